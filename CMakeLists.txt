@@ -1,0 +1,33 @@
+cmake_minimum_required(VERSION 3.25)
+project(OsteoMesh VERSION 0.1.0 LANGUAGES C CXX)  # C: VTK's MPI target and ITK's HDF5 probe need it
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  # Debug builds run the level set ~9x slower; tests and the workstation build optimised.
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELWITHDEBINFO "-O2 -g1 -DNDEBUG")
+
+find_program(CCACHE ccache)
+if(CCACHE)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE})
+  set(CMAKE_C_COMPILER_LAUNCHER ${CCACHE})
+endif()
+
+# Real CT scans live beside the repository (CI has them, a fresh clone does not).
+set(OSTEO_SHARED_DATA "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "Folder of real CT scans for realdata tests")
+
+find_package(ITK 5.2 REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKIONIFTI ITKIONRRD ITKIOMeta
+             ITKIOGDCM ITKLevelSets ITKImageFunction)
+include(${ITK_USE_FILE})
+find_package(GDCM REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+
+enable_testing()
+add_subdirectory(core)
+add_subdirectory(app)
+add_subdirectory(tests)

@@ -1,0 +1,58 @@
+#include "Args.h"
+
+#include <sstream>
+
+namespace osteo::cli {
+
+Result<Args> Args::parse(const std::vector<std::string>& argv, const std::set<std::string>& options,
+                         const std::set<std::string>& switches) {
+  Args a;
+  for (size_t i = 0; i < argv.size(); ++i) {
+    const std::string& s = argv[i];
+    if (s.rfind("--", 0) != 0 || s == "--") {
+      a.positional_.push_back(s);
+      continue;
+    }
+    const std::string name = s.substr(2);
+    if (switches.count(name)) {
+      a.switches_.insert(name);
+    } else if (options.count(name)) {
+      if (i + 1 >= argv.size()) return badInput("option --" + name + " needs a value");
+      a.values_.emplace(name, argv[++i]);
+    } else {
+      return badInput("unknown option --" + name);
+    }
+  }
+  return a;
+}
+
+std::string Args::get(const std::string& name, const std::string& fallback) const {
+  auto it = values_.find(name);
+  return it == values_.end() ? fallback : it->second;
+}
+
+std::vector<std::string> Args::all(const std::string& name) const {
+  std::vector<std::string> out;
+  auto [b, e] = values_.equal_range(name);
+  for (auto it = b; it != e; ++it) out.push_back(it->second);
+  return out;
+}
+
+Result<std::vector<double>> parseNumbers(const std::string& text, size_t count, const std::string& what) {
+  std::vector<double> out;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    try {
+      size_t used = 0;
+      out.push_back(std::stod(item, &used));
+      if (used != item.size()) throw std::invalid_argument(item);
+    } catch (...) {
+      return badInput(what + ": '" + item + "' is not a number");
+    }
+  }
+  if (out.size() != count) return badInput(what + " needs " + std::to_string(count) + " comma-separated numbers, got '" + text + "'");
+  return out;
+}
+
+}  // namespace osteo::cli

@@ -1,0 +1,320 @@
+#include "Commands.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "Args.h"
+#include "base/Memory.h"
+#include "io/ImageFile.h"
+#include "io/LabelMapFile.h"
+#include "io/Scan.h"
+#include "io/SliceCheck.h"
+#include "phantom/LimbPhantom.h"
+#include "pipeline/ParamsJson.h"
+#include "pipeline/Presets.h"
+#include "pipeline/SegmentPipeline.h"
+
+namespace osteo::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+int fail(const Error& e) {
+  std::fprintf(stderr, "osteomesh-cli: error: %s\n", e.message.c_str());
+  switch (e.kind) {
+    case ErrorKind::BadInput:
+    case ErrorKind::Io: return 2;
+    case ErrorKind::Cancelled: return 130;
+    case ErrorKind::Internal: return 1;
+  }
+  return 1;
+}
+
+std::string orUnrecorded(const std::string& s) { return s.empty() ? "(not recorded)" : s; }
+std::string orUnrecorded(double v, const char* unit) {
+  if (v == 0) return "(not recorded)";
+  char b[64];
+  std::snprintf(b, sizeof b, "%g%s", v, unit);
+  return b;
+}
+
+void printInfo(const io::ScanInfo& i) {
+  auto row = [](const char* k, const std::string& v) { std::printf("  %-22s %s\n", k, v.c_str()); };
+  char b[128];
+  std::printf("Scan %s (%s)\n", i.source.c_str(), i.format.c_str());
+  if (!i.seriesUid.empty()) std::printf("  %-22s %s\n", "SeriesInstanceUID", i.seriesUid.c_str());
+  std::printf("ACQUISITION PARAMETERS\n");
+  row("Modality", orUnrecorded(i.modality));
+  row("Manufacturer", orUnrecorded(i.manufacturer));
+  row("ManufacturerModelName", orUnrecorded(i.model));
+  row("KVP", orUnrecorded(i.kvp, " kV"));
+  row("XRayTubeCurrent", orUnrecorded(i.tubeCurrentMa, " mA"));
+  row("Exposure", orUnrecorded(i.exposureMas, " mAs"));
+  row("ScanOptions", orUnrecorded(i.scanOptions));
+  std::snprintf(b, sizeof b, "%.4g mm (median of slice positions)", i.sliceSpacingMm);
+  row("SpacingBetweenSlices", b);
+  row("SliceThickness", orUnrecorded(i.sliceThicknessMm, " mm"));
+  std::snprintf(b, sizeof b, "%.6g x %.6g mm", i.pixelSpacingMm[0], i.pixelSpacingMm[1]);
+  row("PixelSpacing (x, y)", b);
+  std::printf("3D IMAGE PARAMETERS\n");
+  row("Rows", std::to_string(i.rows));
+  row("Columns", std::to_string(i.columns));
+  row("NumberOfSlices", std::to_string(i.slices));
+  row("BitDepth", i.bitsStored ? std::to_string(i.bitsStored) + " stored / " + std::to_string(i.bitsAllocated) + " allocated"
+                               : "(not recorded)");
+  if (i.rescaleSlope != 1 || i.rescaleIntercept != 0) {
+    std::snprintf(b, sizeof b, "HU = %g * stored + %g", i.rescaleSlope, i.rescaleIntercept);
+    row("Rescale", b);
+  }
+  std::snprintf(b, sizeof b, "%.1f MB (int16 HU)", double(i.memoryBytes) / (1024.0 * 1024.0));
+  row("VolumeMemoryUsage", b);
+  std::printf("SLICE CHECK\n");
+  if (i.issues.empty()) std::printf("  no gaps, uniform spacing, no defective slices\n");
+  for (const auto& s : i.issues)
+    std::printf("  %-14s slice %lld: %s: %s\n", s.file.empty() ? "-" : s.file.c_str(), (long long)s.slice,
+                io::toString(s.kind), s.detail.c_str());
+  if (!io::defectiveSlices(i).empty())
+    std::printf("  -> replace defective slices by interpolation: convert/segment --replace-defective\n");
+}
+
+Result<Args> parseOr(const Argv& argv, const std::set<std::string>& options, const std::set<std::string>& switches,
+                     size_t positional, const char* usage) {
+  auto a = Args::parse(argv, options, switches);
+  if (!a) return a;
+  if (a->positional().size() != positional) return badInput(std::string("usage: osteomesh-cli ") + usage);
+  return a;
+}
+
+Result<io::Scan> loadScan(const std::string& path, const std::string& series, bool replaceDefective) {
+  TaskContext ctx;
+  auto scan = io::readScan(path, series, ctx);
+  if (!scan) return scan;
+  if (replaceDefective)
+    if (auto s = io::replaceSlices(scan->volume, io::defectiveSlices(scan->info)); !s) return s.error();
+  return scan;
+}
+
+void printReport(const nlohmann::json& report) {
+  std::printf("%-20s %9s %10s  %s\n", "stage", "seconds", "peak MB", "result");
+  for (const auto& s : report.at("stages")) {
+    const std::string result = s.contains("result") ? s.at("result").dump() : "";
+    std::printf("%-20s %9.2f %10.1f  %s\n", s.at("stage").get<std::string>().c_str(), s.at("seconds").get<double>(),
+                s.at("peak_rss_mb").get<double>(), result.c_str());
+  }
+  std::printf("total %.2f s, peak memory %.1f MB (%.2f x the int16 scan), %lld label voxels\n",
+              report.at("total_seconds").get<double>(), report.at("peak_rss_mb").get<double>(),
+              report.at("peak_rss_mb").get<double>() / report.at("scan_int16_mb").get<double>(),
+              (long long)report.at("label_voxels").get<int64_t>());
+  if (report.contains("dice")) std::printf("Dice against the truth: %.4f\n", report.at("dice").get<double>());
+}
+
+// Runs a recipe, compares with a truth if given, writes the label map and the report.
+int execute(const pipeline::Recipe& recipe, const Args& a, int bits) {
+  if (recipe.output.empty()) return fail(badInput("no output label map given (--out)"));
+  if (bits != 8 && bits != 16) return fail(badInput("--bits must be 8 or 16"));
+  TaskContext ctx;
+  auto result = pipeline::runSegmentation(recipe, ctx);
+  if (!result) return fail(result.error());
+  if (a.has("truth")) {
+    auto truth = io::readLabelMap(a.get("truth"));
+    if (!truth) return fail(truth.error());
+    const int tl = std::stoi(a.get("truth-label", std::to_string(recipe.label.value)));
+    auto d = pipeline::dice(result->labels, recipe.label.value, truth->labels, uint8_t(tl));
+    if (!d) return fail(d.error());
+    result->report["dice"] = *d;
+  }
+  if (auto s = io::writeLabelMap({result->labels, {{recipe.label}}}, recipe.output, bits); !s) return fail(s.error());
+  if (a.has("report"))
+    if (auto s = pipeline::writeTextFile(a.get("report"), result->report.dump(2) + "\n"); !s) return fail(s.error());
+  printReport(result->report);
+  std::printf("wrote %s\n", recipe.output.c_str());
+  return 0;
+}
+
+Status applyOverrides(pipeline::Recipe& r, const Args& a) {
+  using namespace segmentation;
+  if (a.has("roi")) {
+    auto v = parseNumbers(a.get("roi"), 6, "--roi");
+    if (!v) return v.error();
+    image::CropParams c;
+    for (int i = 0; i < 6; ++i) c.roi[i] = int64_t((*v)[i]);
+    if (auto* existing = r.find<image::CropParams>()) {
+      *existing = c;
+    } else {
+      // After the stages that work on the whole scan, before the first filter.
+      auto it = r.stages.begin();
+      while (it != r.stages.end() &&
+             (std::holds_alternative<io::ReplaceSlicesParams>(*it) || std::holds_alternative<TableRemovalParams>(*it)))
+        ++it;
+      r.stages.insert(it, c);
+    }
+  }
+  if (a.has("replace-defective") && !r.find<io::ReplaceSlicesParams>()) r.stages.insert(r.stages.begin(), io::ReplaceSlicesParams{});
+  auto* snake = r.find<SnakeParams>();
+  if (a.has("bubble") || a.has("iterations")) {
+    if (!snake) return badInput("the recipe has no region_competition stage for --bubble/--iterations");
+    if (a.has("bubble")) snake->bubbles.clear();
+    for (const auto& b : a.all("bubble")) {
+      auto v = parseNumbers(b, 4, "--bubble");
+      if (!v) return v.error();
+      snake->bubbles.push_back({{int64_t((*v)[0]), int64_t((*v)[1]), int64_t((*v)[2])}, (*v)[3]});
+    }
+    if (a.has("iterations")) {
+      auto v = parseNumbers(a.get("iterations"), 1, "--iterations");
+      if (!v) return v.error();
+      snake->iterations = int((*v)[0]);
+    }
+  }
+  if (a.has("lower") || a.has("upper") || a.has("smoothness")) {
+    auto* ir = r.find<IntensityRegionParams>();
+    if (!ir) return badInput("the recipe has no intensity_region stage for --lower/--upper/--smoothness");
+    for (auto [flag, field] : {std::pair{"lower", &ir->lower}, {"upper", &ir->upper}, {"smoothness", &ir->smoothness}})
+      if (a.has(flag)) {
+        auto v = parseNumbers(a.get(flag), 1, std::string("--") + flag);
+        if (!v) return v.error();
+        *field = (*v)[0];
+      }
+  }
+  if (a.has("label")) {
+    auto v = parseNumbers(a.get("label"), 1, "--label");
+    if (!v) return v.error();
+    const double n = (*v)[0];
+    if (n < 1 || n > 255 || n != double(int(n))) return badInput("--label must be an integer 1..255");
+    r.label = LabelTable::bones().find(uint8_t(n)).value_or(Label{uint8_t(n), "label " + std::to_string(int(n))});
+  }
+  return ok();
+}
+
+}  // namespace
+
+int infoCommand(const Argv& argv) {
+  auto a = parseOr(argv, {"series"}, {"json"}, 1, "info SCAN [--series UID] [--json]");
+  if (!a) return fail(a.error());
+  auto scan = loadScan(a->positional()[0], a->get("series"), false);
+  if (!scan) return fail(scan.error());
+  if (a->has("json"))
+    std::cout << pipeline::scanInfoToJson(scan->info).dump(2) << "\n";
+  else
+    printInfo(scan->info);
+  return 0;
+}
+
+int seriesCommand(const Argv& argv) {
+  auto a = parseOr(argv, {}, {}, 1, "series FOLDER");
+  if (!a) return fail(a.error());
+  auto list = io::listDicomSeries(a->positional()[0]);
+  if (!list) return fail(list.error());
+  if (list->empty()) return fail(badInput("no DICOM series in " + a->positional()[0]));
+  for (const auto& s : *list)
+    std::printf("%s  %s  %lld files  %s\n", s.uid.c_str(), s.modality.c_str(), (long long)s.files, s.description.c_str());
+  return 0;
+}
+
+int convertCommand(const Argv& argv) {
+  auto a = parseOr(argv, {"out", "series"}, {"replace-defective"}, 1,
+                   "convert SCAN --out FILE [--series UID] [--replace-defective]");
+  if (!a) return fail(a.error());
+  if (!a->has("out")) return fail(badInput("convert needs --out FILE"));
+  auto scan = loadScan(a->positional()[0], a->get("series"), a->has("replace-defective"));
+  if (!scan) return fail(scan.error());
+  if (auto s = io::writeImage(scan->volume, a->get("out")); !s) return fail(s.error());
+  std::printf("wrote %s\n", a->get("out").c_str());
+  return 0;
+}
+
+int phantomCommand(const Argv& argv) {
+  auto a = parseOr(argv, {"out", "seed", "size"}, {}, 0, "phantom --out DIR [--seed N] [--size NX,NY,NZ]");
+  if (!a) return fail(a.error());
+  if (!a->has("out")) return fail(badInput("phantom needs --out DIR"));
+  phantom::LimbPhantomParams p;
+  if (a->has("seed")) p.seed = std::stoull(a->get("seed"));
+  if (a->has("size")) {
+    auto v = parseNumbers(a->get("size"), 3, "--size");
+    if (!v) return fail(v.error());
+    p.nx = int64_t((*v)[0]);
+    p.ny = int64_t((*v)[1]);
+    p.nz = int64_t((*v)[2]);
+  }
+  if (auto s = pipeline::validate(p); !s) return fail(s.error());
+  const fs::path dir = fs::absolute(a->get("out"));
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) return fail(ioError("cannot create " + dir.string() + ": " + ec.message()));
+  const auto ph = phantom::makeLimbPhantom(p);
+  const auto bones = segmentation::LabelTable::bones();
+  const std::string scanPath = (dir / "phantom.nii.gz").string(), truthPath = (dir / "phantom-truth.nii.gz").string();
+  if (auto s = io::writeImage(ph.scan, scanPath); !s) return fail(s.error());
+  if (auto s = io::writeLabelMap({ph.truth, {{*bones.find(phantom::kTibiaLabel), *bones.find(phantom::kFibulaLabel)}}}, truthPath); !s)
+    return fail(s.error());
+  auto recipe = pipeline::loadPreset("tibia");
+  if (!recipe) return fail(recipe.error());
+  recipe->scan = scanPath;
+  recipe->output = (dir / "phantom-labels.nii.gz").string();
+  recipe->stages.insert(recipe->stages.begin(), segmentation::TableRemovalParams{});
+  recipe->find<segmentation::SnakeParams>()->bubbles = ph.tibiaBubbles;
+  // The phantom's edges are blurred between muscle (50 HU) and cortex (1300 HU); a lower threshold
+  // at their midpoint puts the contour where the truth has its boundary (the preset's 170 HU sits
+  // about one voxel outside it).
+  recipe->find<segmentation::IntensityRegionParams>()->lower = 650;
+  const std::string recipePath = (dir / "phantom-recipe.json").string();
+  if (auto s = pipeline::saveRecipe(*recipe, recipePath); !s) return fail(s.error());
+  std::printf("wrote %s\nwrote %s (tibia = %d, fibula = %d)\nwrote %s\n", scanPath.c_str(), truthPath.c_str(),
+              phantom::kTibiaLabel, phantom::kFibulaLabel, recipePath.c_str());
+  return 0;
+}
+
+int segmentCommand(const Argv& argv) {
+  auto a = parseOr(argv,
+                   {"out", "preset", "recipe", "roi", "bubble", "iterations", "lower", "upper", "smoothness", "label",
+                    "report", "series", "truth", "truth-label", "save-recipe", "bits"},
+                   {"replace-defective"}, 1, "segment SCAN --out LABELS [options] (see --help)");
+  if (!a) return fail(a.error());
+  if (a->has("preset") && a->has("recipe")) return fail(badInput("give --preset or --recipe, not both"));
+  auto recipe = a->has("recipe") ? pipeline::loadRecipe(a->get("recipe")) : pipeline::loadPreset(a->get("preset", "tibia"));
+  if (!recipe) return fail(recipe.error());
+  recipe->scan = a->positional()[0];
+  recipe->seriesUid = a->get("series", recipe->seriesUid);
+  recipe->output = a->get("out");
+  if (auto s = applyOverrides(*recipe, *a); !s) return fail(s.error());
+  if (a->has("save-recipe"))
+    if (auto s = pipeline::saveRecipe(*recipe, a->get("save-recipe")); !s) return fail(s.error());
+  return execute(*recipe, *a, std::stoi(a->get("bits", "8")));
+}
+
+int runCommand(const Argv& argv) {
+  auto a = parseOr(argv, {"report", "truth", "truth-label"}, {}, 1, "run RECIPE.json [--report REPORT.json]");
+  if (!a) return fail(a.error());
+  auto recipe = pipeline::loadRecipe(a->positional()[0]);
+  if (!recipe) return fail(recipe.error());
+  if (recipe->scan.empty()) return fail(badInput("the recipe names no scan"));
+  return execute(*recipe, *a, 8);
+}
+
+int diceCommand(const Argv& argv) {
+  auto a = parseOr(argv, {"label", "label-b"}, {}, 2, "dice A B [--label N] [--label-b M]");
+  if (!a) return fail(a.error());
+  auto x = io::readLabelMap(a->positional()[0]);
+  if (!x) return fail(x.error());
+  auto y = io::readLabelMap(a->positional()[1]);
+  if (!y) return fail(y.error());
+  const int la = std::stoi(a->get("label", "1")), lb = std::stoi(a->get("label-b", a->get("label", "1")));
+  auto d = pipeline::dice(x->labels, uint8_t(la), y->labels, uint8_t(lb));
+  if (!d) return fail(d.error());
+  std::printf("%.6f\n", *d);
+  return 0;
+}
+
+int presetsCommand(const Argv& argv) {
+  auto a = parseOr(argv, {}, {}, 0, "presets");
+  if (!a) return fail(a.error());
+  std::printf("presets in %s\n", pipeline::presetDirectory().c_str());
+  for (const auto& name : pipeline::presetNames()) {
+    auto j = pipeline::loadPresetJson(name);
+    if (!j) return fail(j.error());
+    std::printf("  %-8s %s\n", name.c_str(), j->value("description", "").c_str());
+  }
+  return 0;
+}
+
+}  // namespace osteo::cli

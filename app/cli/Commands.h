@@ -1,0 +1,20 @@
+#pragma once
+// The osteomesh-cli subcommands. Each returns the process exit status: 0 success, 2 bad input
+// (one line on stderr), 1 internal error, 130 cancelled.
+#include <string>
+#include <vector>
+
+namespace osteo::cli {
+
+using Argv = std::vector<std::string>;
+
+int infoCommand(const Argv& args);
+int seriesCommand(const Argv& args);
+int convertCommand(const Argv& args);
+int phantomCommand(const Argv& args);
+int segmentCommand(const Argv& args);
+int runCommand(const Argv& args);
+int diceCommand(const Argv& args);
+int presetsCommand(const Argv& args);
+
+}  // namespace osteo::cli

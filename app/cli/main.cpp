@@ -1,0 +1,52 @@
+// osteomesh-cli: the headless OsteoMesh pipeline.
+#include <cstdio>
+#include <functional>
+#include <map>
+#include <string>
+
+#include "Commands.h"
+
+namespace {
+
+const char* kUsage = R"(usage: osteomesh-cli COMMAND [ARGS]
+
+  info SCAN [--series UID] [--json]
+      Scan metadata (reference Tables 9.1, 9.2) and the slice check (gaps, spacing, defective slices).
+  series FOLDER
+      The DICOM series in a folder, by SeriesInstanceUID.
+  convert SCAN --out FILE [--series UID] [--replace-defective]
+      Write the scan as NIfTI (.nii, .nii.gz), NRRD (.nrrd) or MetaImage (.mha), in HU.
+  phantom --out DIR [--seed N] [--size NX,NY,NZ]
+      The procedural lower-leg phantom: DIR/phantom.nii.gz, its truth DIR/phantom-truth.nii.gz and a
+      runnable tibia recipe DIR/phantom-recipe.json.
+  segment SCAN --out LABELS.nii.gz [--preset NAME] [--recipe FILE] [--roi i0,j0,k0,i1,j1,k1]
+          [--bubble i,j,k,r_mm]... [--iterations N] [--lower HU --upper HU --smoothness S] [--label N]
+          [--report REPORT.json] [--series UID] [--replace-defective] [--truth LABELS --truth-label N]
+          [--save-recipe FILE] [--bits 8|16]
+      Scan -> filters -> intensity region -> region competition -> hole filling -> largest component.
+  run RECIPE.json [--report REPORT.json] [--truth LABELS --truth-label N]
+      Replay a recipe (as saved by segment --save-recipe or written by phantom).
+  dice A B [--label N] [--label-b M]
+      Dice overlap of label N in A and label M (default N) in B.
+  presets
+      The per-bone presets and their parameters' sources.
+)";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace osteo::cli;
+  const std::map<std::string, std::function<int(const Argv&)>> commands{
+      {"info", infoCommand},       {"series", seriesCommand}, {"convert", convertCommand}, {"phantom", phantomCommand},
+      {"segment", segmentCommand}, {"run", runCommand},       {"dice", diceCommand},       {"presets", presetsCommand}};
+  if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
+    std::fputs(kUsage, argc < 2 ? stderr : stdout);
+    return argc < 2 ? 2 : 0;
+  }
+  auto it = commands.find(argv[1]);
+  if (it == commands.end()) {
+    std::fprintf(stderr, "osteomesh-cli: unknown command '%s' (try --help)\n", argv[1]);
+    return 2;
+  }
+  return it->second(Argv(argv + 2, argv + argc));
+}

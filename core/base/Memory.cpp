@@ -1,0 +1,20 @@
+#include "base/Memory.h"
+
+#include <fstream>
+#include <string>
+
+namespace osteo {
+namespace {
+int64_t statusField(const char* key) {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  const std::string prefix = std::string(key) + ":";
+  while (std::getline(in, line))
+    if (line.rfind(prefix, 0) == 0) return std::stoll(line.substr(prefix.size())) * 1024;
+  return 0;
+}
+}  // namespace
+
+int64_t peakResidentBytes() { return statusField("VmHWM"); }
+int64_t currentResidentBytes() { return statusField("VmRSS"); }
+}  // namespace osteo

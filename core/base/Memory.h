@@ -1,0 +1,8 @@
+#pragma once
+// Process memory figures from /proc/self/status, in bytes.
+#include <cstdint>
+
+namespace osteo {
+int64_t peakResidentBytes();     // VmHWM: the high-water mark of resident memory
+int64_t currentResidentBytes();  // VmRSS
+}  // namespace osteo

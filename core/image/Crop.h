@@ -1,0 +1,57 @@
+#pragma once
+// Crop to a box region of interest given by inclusive voxel bounds; the cropped geometry keeps
+// world positions (its origin is the world position of the box's first voxel).
+#include <array>
+#include <cstdint>
+#include <string>
+
+#include "base/Result.h"
+#include "image/Volume.h"
+#include "pipeline/Params.h"
+
+namespace osteo::image {
+
+struct Box {
+  Index3 lo{0, 0, 0};  // first voxel, inclusive
+  Index3 hi{0, 0, 0};  // last voxel, inclusive
+  Index3 size() const { return {hi[0] - lo[0] + 1, hi[1] - lo[1] + 1, hi[2] - lo[2] + 1}; }
+};
+
+struct CropParams {
+  static constexpr const char* kStage = "crop";
+  static constexpr int kVersion = 1;
+  std::array<int64_t, 6> roi{0, 0, 0, -1, -1, -1};  // i0, j0, k0, i1, j1, k1 inclusive; -1 = last voxel
+  template <class V>
+  void visit(V& v) {
+    v("roi", roi, pipeline::kAny, "Box i0,j0,k0,i1,j1,k1 in voxels, inclusive (-1 = last voxel)");
+  }
+};
+
+// Resolves -1 bounds against `g` and checks the box lies inside it.
+Result<Box> resolveBox(const CropParams& p, const Geometry& g);
+Geometry cropGeometry(const Geometry& g, const Box& b);
+
+template <class T>
+Volume<T> crop(const Volume<T>& in, const Box& b) {
+  Volume<T> out(cropGeometry(in.geom, b));
+  const Index3 n = b.size();
+  for (int64_t k = 0; k < n[2]; ++k)
+    for (int64_t j = 0; j < n[1]; ++j) {
+      const T* src = &in.at(b.lo[0], b.lo[1] + j, b.lo[2] + k);
+      std::copy(src, src + n[0], &out.at(0, j, k));
+    }
+  return out;
+}
+
+// Writes `part` (a cropped volume) back into `full` at box `b`.
+template <class T>
+void paste(Volume<T>& full, const Volume<T>& part, const Box& b) {
+  const Index3 n = b.size();
+  for (int64_t k = 0; k < n[2]; ++k)
+    for (int64_t j = 0; j < n[1]; ++j) {
+      const T* src = &part.at(0, j, k);
+      std::copy(src, src + n[0], &full.at(b.lo[0], b.lo[1] + j, b.lo[2] + k));
+    }
+}
+
+}  // namespace osteo::image

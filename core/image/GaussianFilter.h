@@ -1,0 +1,31 @@
+#pragma once
+// Gaussian low-pass, reference eq. 5.1: weights exp(-(x^2 + y^2 [+ z^2]) / (2 sigma^2)) over a
+// size x size [x size] voxel mask, normalised to sum 1 (MATLAB fspecial('gaussian')); borders replicate.
+#include "base/Result.h"
+#include "base/TaskContext.h"
+#include "image/Plane.h"
+#include "image/Volume.h"
+#include "pipeline/Params.h"
+
+namespace osteo::image {
+
+struct GaussianParams {
+  static constexpr const char* kStage = "gaussian";
+  static constexpr int kVersion = 1;
+  int size = 5;        // mask edge in voxels (odd), reference Table 9.5
+  double sigma = 2.0;  // standard deviation in voxels
+  Plane plane = Plane::Sagittal;
+  template <class V>
+  void visit(V& v) {
+    v("size", size, pipeline::Range{1, 63}, "Mask size in voxels (odd)");
+    v("sigma", sigma, pipeline::Range{1e-3, 100}, "Standard deviation sigma in voxels (eq. 5.1)");
+    v("plane", plane, pipeline::kAny, "Plane of the slice-wise filter, or 3d");
+  }
+};
+
+Result<FloatVolume> gaussianFilter(const FloatVolume& in, const GaussianParams& p, TaskContext& ctx);
+
+// One separable pass of `kernel` (odd length, centred) along `axis` with replicate borders.
+FloatVolume convolveAxis(const FloatVolume& in, int axis, const std::vector<double>& kernel, bool threaded);
+
+}  // namespace osteo::image

@@ -1,0 +1,68 @@
+#include "image/SliceWise.h"
+
+#include <atomic>
+
+#include "base/Parallel.h"
+
+namespace osteo::image {
+namespace {
+// In-plane axes (u, v) for a slice normal to `axis`, in increasing voxel-axis order.
+std::array<int, 2> inPlaneAxes(int axis) {
+  if (axis == 0) return {1, 2};
+  if (axis == 1) return {0, 2};
+  return {0, 1};
+}
+}  // namespace
+
+FloatVolume extractSlice(const FloatVolume& vol, int axis, int64_t index) {
+  const auto [ua, va] = inPlaneAxes(axis);
+  Geometry g;
+  g.dims = {vol.geom.dims[ua], vol.geom.dims[va], 1};
+  g.spacing = {vol.geom.spacing[ua], vol.geom.spacing[va], vol.geom.spacing[axis]};
+  FloatVolume s(g);
+  Index3 ix{0, 0, 0};
+  ix[axis] = index;
+  for (int64_t v = 0; v < g.dims[1]; ++v) {
+    ix[va] = v;
+    for (int64_t u = 0; u < g.dims[0]; ++u) {
+      ix[ua] = u;
+      s.data[u + g.dims[0] * v] = vol.at(ix[0], ix[1], ix[2]);
+    }
+  }
+  return s;
+}
+
+void insertSlice(FloatVolume& vol, int axis, int64_t index, const FloatVolume& slice) {
+  const auto [ua, va] = inPlaneAxes(axis);
+  Index3 ix{0, 0, 0};
+  ix[axis] = index;
+  for (int64_t v = 0; v < slice.geom.dims[1]; ++v) {
+    ix[va] = v;
+    for (int64_t u = 0; u < slice.geom.dims[0]; ++u) {
+      ix[ua] = u;
+      vol.at(ix[0], ix[1], ix[2]) = slice.data[u + slice.geom.dims[0] * v];
+    }
+  }
+}
+
+Result<FloatVolume> applyInPlane(const FloatVolume& in, Plane plane, const BlockFilter& filter, TaskContext& ctx) {
+  const int axis = normalAxis(plane);
+  if (axis < 0) {
+    FloatVolume out = filter(in, true, ctx);
+    if (ctx.cancelled()) return cancelledError();
+    out.geom = in.geom;
+    return out;
+  }
+  FloatVolume out(in.geom);
+  const int64_t n = in.geom.dims[axis];
+  std::atomic<int64_t> done{0};
+  parallelFor(0, n, [&](int64_t s) {
+    if (ctx.cancelled()) return;
+    insertSlice(out, axis, s, filter(extractSlice(in, axis, s), false, ctx));
+    ctx.progress(double(++done) / double(n));
+  });
+  if (ctx.cancelled()) return cancelledError();
+  return out;
+}
+
+}  // namespace osteo::image

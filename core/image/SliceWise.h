@@ -1,0 +1,24 @@
+#pragma once
+// Runs a volume filter slice by slice along a plane, or once in 3D. Slices run in parallel, one
+// per worker thread; in 3D the filter itself is told it may use the threads.
+#include <functional>
+
+#include "base/Result.h"
+#include "base/TaskContext.h"
+#include "image/Plane.h"
+#include "image/Volume.h"
+
+namespace osteo::image {
+
+// A filter over a block of voxels. A 2D slice arrives as a block one voxel thick, so the filter's
+// neighbourhood must collapse along any axis of extent 1. `threaded`: the filter may use parallelFor.
+// A filter polls ctx.cancelled() between passes and may return early; the result is then dropped.
+using BlockFilter = std::function<FloatVolume(const FloatVolume& block, bool threaded, const TaskContext& ctx)>;
+
+Result<FloatVolume> applyInPlane(const FloatVolume& in, Plane plane, const BlockFilter& filter, TaskContext& ctx);
+
+// Copies slice `index` normal to `axis` into a block whose third axis has extent 1; and back.
+FloatVolume extractSlice(const FloatVolume& vol, int axis, int64_t index);
+void insertSlice(FloatVolume& vol, int axis, int64_t index, const FloatVolume& slice);
+
+}  // namespace osteo::image

@@ -1,0 +1,197 @@
+#include "io/ImageFile.h"
+
+// itkImageFileReader.h pulls in the IO factory registration that ITK_USE_FILE configures.
+#include <itkImageFileReader.h>
+#include <itkImageIOFactory.h>
+
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <type_traits>
+#include <unistd.h>
+
+namespace osteo::io {
+namespace {
+
+namespace fs = std::filesystem;
+using itk::IOComponentEnum;
+
+bool endsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+std::string formatName(const std::string& path) {
+  if (endsWith(path, ".nii") || endsWith(path, ".nii.gz")) return "NIfTI";
+  if (endsWith(path, ".hdr") || endsWith(path, ".img")) return "Analyze";
+  if (endsWith(path, ".nrrd") || endsWith(path, ".nhdr")) return "NRRD";
+  if (endsWith(path, ".mha") || endsWith(path, ".mhd")) return "MetaImage";
+  return "";
+}
+
+template <class T>
+IOComponentEnum componentOf() {
+  if constexpr (std::is_same_v<T, uint8_t>) return IOComponentEnum::UCHAR;
+  else if constexpr (std::is_same_v<T, int16_t>) return IOComponentEnum::SHORT;
+  else if constexpr (std::is_same_v<T, uint16_t>) return IOComponentEnum::USHORT;
+  else return IOComponentEnum::FLOAT;
+}
+
+Result<itk::ImageIOBase::Pointer> openForRead(const std::string& path) {
+  if (!fs::exists(path)) return badInput("no such file: " + path);
+  if (formatName(path).empty()) return badInput("unknown image format: " + path);
+  itk::ImageIOBase::Pointer io =
+      itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::ImageIOFactory::IOFileModeEnum::ReadMode);
+  if (!io) return badInput("cannot read " + path + ": not a valid " + formatName(path) + " file");
+  io->SetFileName(path);
+  try {
+    io->ReadImageInformation();
+  } catch (const itk::ExceptionObject& e) {
+    return badInput("cannot read " + path + ": " + e.GetDescription());
+  }
+  if (io->GetNumberOfComponents() != 1) return badInput(path + " has vector or colour pixels; a scalar volume is needed");
+  if (io->GetNumberOfDimensions() < 2 || io->GetNumberOfDimensions() > 4 ||
+      (io->GetNumberOfDimensions() == 4 && io->GetDimensions(3) > 1))
+    return badInput(path + " is not a 2D or 3D image");
+  return io;
+}
+
+Geometry geometryOf(const itk::ImageIOBase& io) {
+  Geometry g;
+  const unsigned n = std::min(3u, io.GetNumberOfDimensions());
+  for (unsigned a = 0; a < n; ++a) {
+    g.dims[a] = io.GetDimensions(a);
+    g.spacing[a] = io.GetSpacing(a);
+    g.origin[a] = io.GetOrigin(a);
+    const auto dir = io.GetDirection(a);
+    for (unsigned r = 0; r < n; ++r) g.direction[r][a] = dir[r];
+  }
+  for (unsigned a = n; a < 3; ++a) g.dims[a] = 1;
+  return g;
+}
+
+itk::ImageIORegion wholeRegion(const Geometry& g) {
+  itk::ImageIORegion region(3);
+  for (unsigned a = 0; a < 3; ++a) {
+    region.SetIndex(a, 0);
+    region.SetSize(a, size_t(g.dims[a]));
+  }
+  return region;
+}
+
+template <class T, class S>
+Status convertInto(const S* src, size_t n, std::vector<T>& dst, const std::string& path) {
+  dst.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    const double v = double(src[i]);
+    if (!std::isfinite(v)) return badInput(path + " holds NaN or infinite values (voxel " + std::to_string(i) + ")");
+    if constexpr (std::is_integral_v<T>) {
+      if (v < double(std::numeric_limits<T>::min()) || v > double(std::numeric_limits<T>::max()))
+        return badInput(path + ": value " + std::to_string(v) + " does not fit the " + std::to_string(8 * sizeof(T)) +
+                        "-bit volume type");
+      dst[i] = T(std::lround(v));
+    } else {
+      dst[i] = T(v);
+    }
+  }
+  return ok();
+}
+
+}  // namespace
+
+bool isImageFileName(const std::string& path) { return !formatName(path).empty(); }
+
+Result<ImageFileHeader> readImageHeader(const std::string& path) {
+  auto io = openForRead(path);
+  if (!io) return io.error();
+  ImageFileHeader h;
+  h.geom = geometryOf(**io);
+  h.componentType = itk::ImageIOBase::GetComponentTypeAsString((*io)->GetComponentType());
+  h.format = formatName(path);
+  h.bits = int(8 * (*io)->GetComponentSize());
+  return h;
+}
+
+template <class T>
+Result<image::Volume<T>> readImage(const std::string& path) {
+  auto opened = openForRead(path);
+  if (!opened) return opened.error();
+  itk::ImageIOBase& io = **opened;
+  image::Volume<T> vol;
+  vol.geom = geometryOf(io);
+  const size_t n = size_t(vol.geom.voxelCount());
+  std::vector<char> raw(io.GetImageSizeInBytes());
+  io.SetIORegion(wholeRegion(vol.geom));
+  try {
+    io.Read(raw.data());
+  } catch (const itk::ExceptionObject& e) {
+    return badInput("cannot read the voxels of " + path + ": " + e.GetDescription());
+  }
+  Status st = ok();
+  switch (io.GetComponentType()) {
+    case IOComponentEnum::UCHAR: st = convertInto(reinterpret_cast<const uint8_t*>(raw.data()), n, vol.data, path); break;
+    case IOComponentEnum::CHAR: st = convertInto(reinterpret_cast<const int8_t*>(raw.data()), n, vol.data, path); break;
+    case IOComponentEnum::USHORT: st = convertInto(reinterpret_cast<const uint16_t*>(raw.data()), n, vol.data, path); break;
+    case IOComponentEnum::SHORT: st = convertInto(reinterpret_cast<const int16_t*>(raw.data()), n, vol.data, path); break;
+    case IOComponentEnum::UINT: st = convertInto(reinterpret_cast<const uint32_t*>(raw.data()), n, vol.data, path); break;
+    case IOComponentEnum::INT: st = convertInto(reinterpret_cast<const int32_t*>(raw.data()), n, vol.data, path); break;
+    case IOComponentEnum::FLOAT: st = convertInto(reinterpret_cast<const float*>(raw.data()), n, vol.data, path); break;
+    case IOComponentEnum::DOUBLE: st = convertInto(reinterpret_cast<const double*>(raw.data()), n, vol.data, path); break;
+    default: return badInput(path + ": unsupported voxel type " + itk::ImageIOBase::GetComponentTypeAsString(io.GetComponentType()));
+  }
+  if (!st) return st.error();
+  return vol;
+}
+
+template <class T>
+Status writeImage(const image::Volume<T>& vol, const std::string& path) {
+  if (!(endsWith(path, ".nii") || endsWith(path, ".nii.gz") || endsWith(path, ".nrrd") || endsWith(path, ".mha")))
+    return badInput("cannot write " + path + ": use .nii, .nii.gz, .nrrd or .mha");
+  const fs::path target(path);
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  if (!fs::is_directory(dir)) return badInput("cannot write " + path + ": folder " + dir.string() + " does not exist");
+  // Same extension, hidden name: ITK picks the format by extension.
+  const fs::path tmp = dir / (".partial-" + std::to_string(getpid()) + "-" + target.filename().string());
+  itk::ImageIOBase::Pointer io =
+      itk::ImageIOFactory::CreateImageIO(tmp.c_str(), itk::ImageIOFactory::IOFileModeEnum::WriteMode);
+  if (!io) return ioError("no ITK writer for " + path);
+  io->SetNumberOfDimensions(3);
+  for (unsigned a = 0; a < 3; ++a) {
+    io->SetDimensions(a, unsigned(vol.geom.dims[a]));
+    io->SetSpacing(a, vol.geom.spacing[a]);
+    io->SetOrigin(a, vol.geom.origin[a]);
+    std::vector<double> dir3{vol.geom.direction[0][a], vol.geom.direction[1][a], vol.geom.direction[2][a]};
+    io->SetDirection(a, dir3);
+  }
+  io->SetIORegion(wholeRegion(vol.geom));
+  io->SetPixelType(itk::IOPixelEnum::SCALAR);
+  io->SetComponentType(componentOf<T>());
+  io->SetNumberOfComponents(1);
+  io->SetUseCompression(!endsWith(path, ".nii"));
+  io->SetFileName(tmp.string());
+  try {
+    io->WriteImageInformation();
+    io->Write(vol.data.data());
+  } catch (const itk::ExceptionObject& e) {
+    std::error_code ec;
+    fs::remove(tmp, ec);
+    return ioError("cannot write " + path + ": " + e.GetDescription());
+  }
+  std::error_code ec;
+  fs::rename(tmp, target, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    return ioError("cannot write " + path + ": " + ec.message());
+  }
+  return ok();
+}
+
+template Result<image::Volume<uint8_t>> readImage(const std::string&);
+template Result<image::Volume<int16_t>> readImage(const std::string&);
+template Result<image::Volume<uint16_t>> readImage(const std::string&);
+template Result<image::Volume<float>> readImage(const std::string&);
+template Status writeImage(const image::Volume<uint8_t>&, const std::string&);
+template Status writeImage(const image::Volume<int16_t>&, const std::string&);
+template Status writeImage(const image::Volume<uint16_t>&, const std::string&);
+template Status writeImage(const image::Volume<float>&, const std::string&);
+
+}  // namespace osteo::io

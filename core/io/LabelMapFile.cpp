@@ -1,0 +1,53 @@
+#include "io/LabelMapFile.h"
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "io/ImageFile.h"
+#include "pipeline/Recipe.h"
+
+namespace osteo::io {
+
+std::string labelSidecarPath(const std::string& imagePath) {
+  std::string base = imagePath;
+  for (const char* ext : {".nii.gz", ".nii", ".nrrd", ".mha", ".mhd"}) {
+    const std::string e(ext);
+    if (base.size() > e.size() && base.compare(base.size() - e.size(), e.size(), e) == 0) {
+      base.resize(base.size() - e.size());
+      break;
+    }
+  }
+  return base + ".labels.json";
+}
+
+Status writeLabelMap(const LabelMap& map, const std::string& path, int bits) {
+  Status st = bits == 16 ? writeImage(image::convertVolume<uint16_t>(map.labels), path)
+              : bits == 8 ? writeImage(map.labels, path)
+                          : Status(badInput("label maps are written with 8 or 16 bits"));
+  if (!st) return st;
+  return pipeline::writeTextFile(labelSidecarPath(path), nlohmann::json(map.table).dump(2) + "\n");
+}
+
+Result<LabelMap> readLabelMap(const std::string& path) {
+  auto vol = readImage<uint8_t>(path);
+  if (!vol) return badInput(vol.error().message + " (label maps hold labels 0..255)");
+  LabelMap map;
+  map.labels = std::move(vol).value();
+  std::ifstream in(labelSidecarPath(path));
+  if (in) {
+    try {
+      map.table = nlohmann::json::parse(in).get<segmentation::LabelTable>();
+    } catch (const std::exception& e) {
+      return badInput(labelSidecarPath(path) + " is not a valid label table: " + e.what());
+    }
+  } else {
+    const auto bones = segmentation::LabelTable::bones();
+    std::set<uint8_t> present(map.labels.data.begin(), map.labels.data.end());
+    for (uint8_t v : present)
+      if (v) map.table.labels.push_back(bones.find(v).value_or(segmentation::Label{v, "label " + std::to_string(v)}));
+  }
+  return map;
+}
+
+}  // namespace osteo::io

@@ -1,0 +1,22 @@
+#pragma once
+// Label maps on disk: the image (uint8 or uint16 voxels) plus a sidecar "<name>.labels.json" with the
+// label names, colours, visibility and opacity (NIfTI/NRRD/MHA cannot hold them).
+#include <string>
+
+#include "base/Result.h"
+#include "image/Volume.h"
+#include "segmentation/LabelTable.h"
+
+namespace osteo::io {
+
+struct LabelMap {
+  image::LabelVolume labels;
+  segmentation::LabelTable table;
+};
+
+std::string labelSidecarPath(const std::string& imagePath);
+Status writeLabelMap(const LabelMap& map, const std::string& path, int bits = 8);
+// Labels above 255 are refused. Without a sidecar the table lists the bone names of the values present.
+Result<LabelMap> readLabelMap(const std::string& path);
+
+}  // namespace osteo::io

@@ -1,0 +1,117 @@
+#include "pipeline/Recipe.h"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
+
+#include "pipeline/ParamsJson.h"
+
+namespace osteo::pipeline {
+namespace {
+
+template <class P>
+Result<Stage> parseAs(const nlohmann::json& j) {
+  auto p = paramsFromJson<P>(j.contains("params") ? j.at("params") : nlohmann::json::object());
+  if (!p) return p.error();
+  return Stage{std::move(p).value()};
+}
+
+// Tries every alternative of the variant, in order, by stage id.
+template <size_t I = 0>
+Result<Stage> parseStage(const std::string& id, const nlohmann::json& j) {
+  if constexpr (I == std::variant_size_v<Stage>) {
+    return badInput("unknown stage '" + id + "'");
+  } else {
+    using P = std::variant_alternative_t<I, Stage>;
+    if (id == P::kStage) return parseAs<P>(j);
+    return parseStage<I + 1>(id, j);
+  }
+}
+
+}  // namespace
+
+const char* stageId(const Stage& s) {
+  return std::visit([](const auto& p) { return std::decay_t<decltype(p)>::kStage; }, s);
+}
+
+nlohmann::json stageToJson(const Stage& s) {
+  return std::visit(
+      [](const auto& p) {
+        using P = std::decay_t<decltype(p)>;
+        return nlohmann::json{{"stage", P::kStage}, {"version", P::kVersion}, {"params", paramsToJson(p)}};
+      },
+      s);
+}
+
+Result<Stage> stageFromJson(const nlohmann::json& j) {
+  if (!j.is_object() || !j.contains("stage") || !j.at("stage").is_string())
+    return badInput("a recipe stage needs a \"stage\" name");
+  return parseStage(j.at("stage").get<std::string>(), j);
+}
+
+nlohmann::json recipeToJson(const Recipe& r) {
+  nlohmann::json stages = nlohmann::json::array();
+  for (const auto& s : r.stages) stages.push_back(stageToJson(s));
+  return {{"format", "osteomesh-recipe"}, {"version", 1},        {"scan", r.scan},    {"series_uid", r.seriesUid},
+          {"output", r.output},           {"label", r.label},    {"stages", stages}};
+}
+
+Result<Recipe> recipeFromJson(const nlohmann::json& j) {
+  if (!j.is_object() || j.value("format", "") != "osteomesh-recipe")
+    return badInput("not an OsteoMesh recipe (\"format\": \"osteomesh-recipe\" missing)");
+  Recipe r;
+  try {
+    r.scan = j.value("scan", "");
+    r.seriesUid = j.value("series_uid", "");
+    r.output = j.value("output", "");
+    if (j.contains("label")) j.at("label").get_to(r.label);
+  } catch (const std::exception& e) {
+    return badInput(std::string("recipe: ") + e.what());
+  }
+  if (j.contains("stages")) {
+    if (!j.at("stages").is_array()) return badInput("recipe: \"stages\" must be a list");
+    for (const auto& s : j.at("stages")) {
+      auto st = stageFromJson(s);
+      if (!st) return st.error();
+      r.stages.push_back(std::move(st).value());
+    }
+  }
+  return r;
+}
+
+Result<Recipe> loadRecipe(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return badInput("cannot open recipe " + path);
+  nlohmann::json j;
+  try {
+    in >> j;
+  } catch (const std::exception& e) {
+    return badInput("recipe " + path + " is not valid JSON: " + e.what());
+  }
+  return recipeFromJson(j);
+}
+
+Status writeTextFile(const std::string& path, const std::string& text) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  const fs::path tmp = dir / (".partial-" + std::to_string(getpid()) + "-" + target.filename().string());
+  {
+    std::ofstream out(tmp);
+    if (!out) return ioError("cannot write " + path);
+    out << text;
+    if (!out.flush()) return ioError("cannot write " + path);
+  }
+  std::error_code ec;
+  fs::rename(tmp, target, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    return ioError("cannot write " + path + ": " + ec.message());
+  }
+  return ok();
+}
+
+Status saveRecipe(const Recipe& r, const std::string& path) { return writeTextFile(path, recipeToJson(r).dump(2) + "\n"); }
+
+}  // namespace osteo::pipeline

@@ -1,0 +1,61 @@
+#pragma once
+// A recipe: the scan, every stage in order with its parameters, the label written and the output.
+// It is what `osteomesh-cli run` replays, what a preset holds (without scan and output) and what the
+// report records. JSON: {"format": "osteomesh-recipe", "version": 1, "scan", "series_uid", "output",
+// "label", "stages": [{"stage": id, "version": n, "params": {...}}, ...]}.
+#include <string>
+#include <variant>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "base/Result.h"
+#include "image/AnisotropicDiffusion.h"
+#include "image/ContrastStretch.h"
+#include "image/Crop.h"
+#include "image/GaussianFilter.h"
+#include "image/MedianFilter.h"
+#include "image/WienerFilter.h"
+#include "io/SliceCheck.h"
+#include "segmentation/ConnectedComponents.h"
+#include "segmentation/HoleFill.h"
+#include "segmentation/IntensityRegion.h"
+#include "segmentation/LabelTable.h"
+#include "segmentation/RegionCompetition.h"
+#include "segmentation/TableRemoval.h"
+
+namespace osteo::pipeline {
+
+using Stage = std::variant<io::ReplaceSlicesParams, segmentation::TableRemovalParams, image::CropParams,
+                           image::StretchParams, image::AnisoParams, image::GaussianParams, image::MedianParams,
+                           image::WienerParams, segmentation::IntensityRegionParams, segmentation::SnakeParams,
+                           segmentation::HoleFillParams, segmentation::ComponentsParams>;
+
+const char* stageId(const Stage& s);
+
+struct Recipe {
+  std::string scan;       // DICOM folder or file, NIfTI, NRRD, MHA, Analyze
+  std::string seriesUid;  // "" = the folder's only series
+  std::string output;     // label map path (.nii.gz, .nii, .nrrd, .mha)
+  segmentation::Label label{6, "tibia", {145, 30, 180}};
+  std::vector<Stage> stages;
+
+  template <class P>
+  P* find() {
+    for (auto& s : stages)
+      if (auto* p = std::get_if<P>(&s)) return p;
+    return nullptr;
+  }
+};
+
+nlohmann::json stageToJson(const Stage& s);
+Result<Stage> stageFromJson(const nlohmann::json& j);
+nlohmann::json recipeToJson(const Recipe& r);
+Result<Recipe> recipeFromJson(const nlohmann::json& j);
+Result<Recipe> loadRecipe(const std::string& path);
+Status saveRecipe(const Recipe& r, const std::string& path);
+
+// Writes text through a temporary file renamed into place.
+Status writeTextFile(const std::string& path, const std::string& text);
+
+}  // namespace osteo::pipeline

@@ -1,0 +1,241 @@
+#include "pipeline/SegmentPipeline.h"
+
+#include <chrono>
+#include <optional>
+
+#include "base/Memory.h"
+#include "pipeline/ParamsJson.h"
+#include "segmentation/RegionCompetition.h"
+
+namespace osteo::pipeline {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using image::FloatVolume;
+using image::LabelVolume;
+
+double mb(int64_t bytes) { return double(bytes) / (1024.0 * 1024.0); }
+
+template <class T>
+int64_t countValue(const image::Volume<T>& v, T value) {
+  int64_t n = 0;
+  for (const T& x : v.data) n += x == value;
+  return n;
+}
+
+// Everything the stages work on. The full scan is released once the working image exists.
+struct State {
+  io::Scan scan;
+  Geometry fullGrid;
+  image::Box roi;                 // of the working image, in scan voxels
+  std::optional<FloatVolume> work;  // filtered intensities on the ROI
+  std::optional<FloatVolume> speed; // bone probability map on the ROI
+  std::optional<LabelVolume> mask;  // binary result on the ROI (1 = bone)
+  const Recipe* recipe = nullptr;
+
+  FloatVolume& ensureWork() {
+    if (!work) {
+      work = image::convertVolume<float>(image::crop(scan.volume, roi));
+      std::vector<int16_t>().swap(scan.volume.data);
+    }
+    return *work;
+  }
+};
+
+using StageOutcome = Result<nlohmann::json>;
+
+StageOutcome needsMask(const char* id) {
+  return badInput(std::string(id) + " needs the snake's result: put it after region_competition");
+}
+
+struct Runner {
+  State& st;
+  TaskContext& ctx;
+
+  StageOutcome operator()(const io::ReplaceSlicesParams& p) {
+    if (st.work) return badInput("replace_slices must come before the image stages");
+    std::vector<int64_t> slices = p.slices;
+    if (p.defective)
+      for (int64_t k : io::defectiveSlices(st.scan.info)) slices.push_back(k);
+    if (auto s = io::replaceSlices(st.scan.volume, slices); !s) return s.error();
+    nlohmann::json names = nlohmann::json::array();
+    for (int64_t k : slices)
+      names.push_back(k < int64_t(st.scan.info.sliceFiles.size()) ? st.scan.info.sliceFiles[k] : std::to_string(k));
+    return nlohmann::json{{"replaced", names}};
+  }
+  StageOutcome operator()(const segmentation::TableRemovalParams& p) {
+    if (auto s = validate(p); !s) return s.error();
+    const int64_t changed = st.work ? segmentation::removeTable(*st.work, p) : segmentation::removeTable(st.scan.volume, p);
+    return nlohmann::json{{"object_voxels_removed", changed}};
+  }
+  StageOutcome operator()(const image::CropParams& p) {
+    if (st.speed) return badInput("crop must come before intensity_region");
+    const Geometry current = st.work ? st.work->geom : image::cropGeometry(st.fullGrid, st.roi);
+    auto box = image::resolveBox(p, current);
+    if (!box) return box.error();
+    if (st.work) st.work = image::crop(*st.work, *box);
+    for (int a = 0; a < 3; ++a) {
+      box->lo[a] += st.roi.lo[a];
+      box->hi[a] += st.roi.lo[a];
+    }
+    st.roi = *box;
+    const Index3 n = st.roi.size();
+    return nlohmann::json{{"roi_lo", st.roi.lo}, {"roi_hi", st.roi.hi}, {"voxels", n[0] * n[1] * n[2]}};
+  }
+  template <class P, class F>
+  StageOutcome filter(const P& p, F f) {
+    if (st.speed) return badInput(std::string(P::kStage) + " must come before intensity_region");
+    auto out = f(st.ensureWork(), p);
+    if (!out) return out.error();
+    st.work = std::move(out).value();
+    return nlohmann::json{{"voxels", st.work->geom.voxelCount()}};
+  }
+  StageOutcome operator()(const image::StretchParams& p) {
+    return filter(p, [](const FloatVolume& v, const image::StretchParams& q) { return image::contrastStretch(v, q); });
+  }
+  StageOutcome operator()(const image::AnisoParams& p) {
+    return filter(p, [this](const FloatVolume& v, const auto& q) { return image::anisotropicDiffusion(v, q, ctx); });
+  }
+  StageOutcome operator()(const image::GaussianParams& p) {
+    return filter(p, [this](const FloatVolume& v, const auto& q) { return image::gaussianFilter(v, q, ctx); });
+  }
+  StageOutcome operator()(const image::MedianParams& p) {
+    return filter(p, [this](const FloatVolume& v, const auto& q) { return image::medianFilter(v, q, ctx); });
+  }
+  StageOutcome operator()(const image::WienerParams& p) {
+    return filter(p, [this](const FloatVolume& v, const auto& q) { return image::wienerFilter(v, q, ctx); });
+  }
+  StageOutcome operator()(const segmentation::IntensityRegionParams& p) {
+    auto out = segmentation::intensityRegion(st.ensureWork(), p);
+    if (!out) return out.error();
+    st.speed = std::move(out).value();
+    st.work.reset();  // the snake only needs the probability map
+    int64_t bone = 0;
+    for (float v : st.speed->data) bone += v > 0;
+    return nlohmann::json{{"voxels", st.speed->geom.voxelCount()}, {"positive_voxels", bone}};
+  }
+  StageOutcome operator()(const segmentation::SnakeParams& p) {
+    if (!st.speed) return badInput("region_competition needs intensity_region before it");
+    if (auto s = validate(p); !s) return s.error();
+    auto rc = segmentation::RegionCompetition::create(std::move(*st.speed), p, st.roi.lo);
+    st.speed.reset();
+    if (!rc) return rc.error();
+    auto status = (*rc)->run(p.iterations, ctx);
+    if (!status) return status.error();
+    st.mask = (*rc)->mask();
+    return nlohmann::json{{"iterations", status->iterations},
+                          {"rms_change", status->rmsChange},
+                          {"converged", status->converged},
+                          {"foreground_voxels", countValue<uint8_t>(*st.mask, 1)}};
+  }
+  StageOutcome operator()(const segmentation::HoleFillParams&) {
+    if (!st.mask) return needsMask("fill_holes");
+    const int64_t filled = segmentation::fillHolesAxial(*st.mask, 1);
+    return nlohmann::json{{"voxels_filled", filled}, {"foreground_voxels", countValue<uint8_t>(*st.mask, 1)}};
+  }
+  StageOutcome operator()(const segmentation::ComponentsParams& p) {
+    if (!st.mask) return needsMask("components");
+    if (auto s = validate(p); !s) return s.error();
+    const int64_t removed = segmentation::cleanComponents(*st.mask, 1, p);
+    return nlohmann::json{{"voxels_removed", removed}, {"foreground_voxels", countValue<uint8_t>(*st.mask, 1)}};
+  }
+};
+
+}  // namespace
+
+nlohmann::json scanInfoToJson(const io::ScanInfo& i) {
+  nlohmann::json issues = nlohmann::json::array();
+  for (const auto& s : i.issues)
+    issues.push_back({{"kind", io::toString(s.kind)}, {"slice", s.slice}, {"file", s.file}, {"detail", s.detail}});
+  return {{"source", i.source},
+          {"format", i.format},
+          {"series_uid", i.seriesUid},
+          {"series_description", i.seriesDescription},
+          {"modality", i.modality},
+          {"manufacturer", i.manufacturer},
+          {"model", i.model},
+          {"kvp", i.kvp},
+          {"tube_current_ma", i.tubeCurrentMa},
+          {"exposure_mas", i.exposureMas},
+          {"scan_options", i.scanOptions},
+          {"slice_spacing_mm", i.sliceSpacingMm},
+          {"slice_thickness_mm", i.sliceThicknessMm},
+          {"pixel_spacing_mm", {i.pixelSpacingMm[0], i.pixelSpacingMm[1]}},
+          {"rows", i.rows},
+          {"columns", i.columns},
+          {"slices", i.slices},
+          {"bits_stored", i.bitsStored},
+          {"bits_allocated", i.bitsAllocated},
+          {"rescale_slope", i.rescaleSlope},
+          {"rescale_intercept", i.rescaleIntercept},
+          {"memory_bytes", i.memoryBytes},
+          {"issues", issues}};
+}
+
+Result<SegmentResult> runSegmentation(const Recipe& recipe, TaskContext& ctx, io::Scan* preloaded) {
+  const auto t0 = Clock::now();
+  nlohmann::json stages = nlohmann::json::array();
+  State st;
+  st.recipe = &recipe;
+  if (recipe.label.value == 0) return badInput("the output label must be 1..255");
+  if (preloaded) {
+    st.scan = std::move(*preloaded);
+  } else {
+    auto scan = io::readScan(recipe.scan, recipe.seriesUid, ctx);
+    if (!scan) return scan.error();
+    st.scan = std::move(scan).value();
+  }
+  stages.push_back({{"stage", "read"},
+                    {"seconds", std::chrono::duration<double>(Clock::now() - t0).count()},
+                    {"peak_rss_mb", mb(peakResidentBytes())},
+                    {"voxels", st.scan.volume.geom.voxelCount()}});
+  for (const auto& issue : st.scan.info.issues)
+    if (issue.kind == io::SliceIssueKind::Gap)
+      return badInput("the series has a gap at " + issue.file + " (" + issue.detail + "); it cannot be placed on a regular grid");
+  const nlohmann::json scanJson = scanInfoToJson(st.scan.info);
+  st.fullGrid = st.scan.volume.geom;
+  st.roi = {{0, 0, 0}, {st.fullGrid.dims[0] - 1, st.fullGrid.dims[1] - 1, st.fullGrid.dims[2] - 1}};
+
+  Runner run{st, ctx};
+  for (const Stage& stage : recipe.stages) {
+    if (ctx.cancelled()) return cancelledError();
+    const auto s0 = Clock::now();
+    auto outcome = std::visit(run, stage);
+    if (!outcome) return outcome.error();
+    nlohmann::json rec = stageToJson(stage);
+    rec["seconds"] = std::chrono::duration<double>(Clock::now() - s0).count();
+    rec["peak_rss_mb"] = mb(peakResidentBytes());
+    rec["result"] = std::move(outcome).value();
+    stages.push_back(std::move(rec));
+  }
+  if (!st.mask) return badInput("the recipe has no region_competition stage: it produces no label map");
+  SegmentResult out;
+  out.labels = LabelVolume(st.fullGrid);
+  for (auto& v : st.mask->data) v = v ? recipe.label.value : 0;
+  image::paste(out.labels, *st.mask, st.roi);
+  out.report = {{"recipe", recipeToJson(recipe)},
+                {"scan", scanJson},
+                {"stages", stages},
+                {"label", recipe.label},
+                {"label_voxels", countValue<uint8_t>(out.labels, recipe.label.value)},
+                {"total_seconds", std::chrono::duration<double>(Clock::now() - t0).count()},
+                {"peak_rss_mb", mb(peakResidentBytes())},
+                {"scan_int16_mb", mb(st.fullGrid.voxelCount() * 2)},
+                {"osteomesh_version", OSTEO_VERSION}};
+  return out;
+}
+
+Result<double> dice(const image::LabelVolume& x, uint8_t a, const image::LabelVolume& y, uint8_t b) {
+  if (!x.geom.sameGrid(y.geom)) return badInput("dice: the label maps are on different grids");
+  int64_t na = 0, nb = 0, both = 0;
+  for (size_t i = 0; i < x.data.size(); ++i) {
+    const bool pa = x.data[i] == a, pb = y.data[i] == b;
+    na += pa;
+    nb += pb;
+    both += pa && pb;
+  }
+  if (na + nb == 0) return badInput("dice: both labels are empty");
+  return 2.0 * double(both) / double(na + nb);
+}
+
+}  // namespace osteo::pipeline

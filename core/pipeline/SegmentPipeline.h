@@ -1,0 +1,29 @@
+#pragma once
+// Runs a recipe from the scan on disk to a bone label map on the scan's full grid, recording for every
+// stage its wall time, the process's peak memory so far and its voxel counts (the report).
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "base/Result.h"
+#include "base/TaskContext.h"
+#include "image/Volume.h"
+#include "io/Scan.h"
+#include "pipeline/Recipe.h"
+
+namespace osteo::pipeline {
+
+struct SegmentResult {
+  image::LabelVolume labels;  // on the scan's grid; recipe.label.value where bone
+  nlohmann::json report;      // {"recipe", "scan", "stages": [...], "total_seconds", "peak_rss_mb", ...}
+};
+
+// `scan`: an already loaded scan to use instead of reading recipe.scan (it is consumed).
+Result<SegmentResult> runSegmentation(const Recipe& recipe, TaskContext& ctx, io::Scan* scan = nullptr);
+
+// Dice overlap 2|A∩B| / (|A| + |B|) of label a in `x` and label b in `y` (same grid).
+Result<double> dice(const image::LabelVolume& x, uint8_t a, const image::LabelVolume& y, uint8_t b);
+
+nlohmann::json scanInfoToJson(const io::ScanInfo& info);
+
+}  // namespace osteo::pipeline

@@ -1,0 +1,68 @@
+#include "segmentation/ConnectedComponents.h"
+
+#include <algorithm>
+#include <numeric>
+
+namespace osteo::segmentation {
+
+Components labelComponents(const image::LabelVolume& labels, uint8_t label) {
+  const Index3 d = labels.geom.dims;
+  const int64_t n = labels.geom.voxelCount();
+  Components c;
+  c.ids.assign(n, 0);
+  std::vector<int64_t> stack, rawSizes;
+  for (int64_t start = 0; start < n; ++start) {
+    if (labels.data[start] != label || c.ids[start]) continue;
+    const int32_t id = int32_t(rawSizes.size() + 1);
+    int64_t size = 0;
+    c.ids[start] = id;
+    stack.push_back(start);
+    while (!stack.empty()) {
+      const int64_t p = stack.back();
+      stack.pop_back();
+      ++size;
+      const int64_t x = p % d[0], y = (p / d[0]) % d[1], z = p / (d[0] * d[1]);
+      const int64_t nb[6] = {x > 0 ? p - 1 : -1,
+                             x + 1 < d[0] ? p + 1 : -1,
+                             y > 0 ? p - d[0] : -1,
+                             y + 1 < d[1] ? p + d[0] : -1,
+                             z > 0 ? p - d[0] * d[1] : -1,
+                             z + 1 < d[2] ? p + d[0] * d[1] : -1};
+      for (int64_t q : nb)
+        if (q >= 0 && labels.data[q] == label && !c.ids[q]) {
+          c.ids[q] = id;
+          stack.push_back(q);
+        }
+    }
+    rawSizes.push_back(size);
+  }
+  // Renumber so that id 1 is the largest.
+  std::vector<int32_t> order(rawSizes.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int32_t a, int32_t b) { return rawSizes[a] > rawSizes[b]; });
+  std::vector<int32_t> rank(rawSizes.size());
+  for (size_t r = 0; r < order.size(); ++r) {
+    rank[order[r]] = int32_t(r + 1);
+    c.sizes.push_back(rawSizes[order[r]]);
+  }
+  for (auto& id : c.ids)
+    if (id) id = rank[id - 1];
+  return c;
+}
+
+int64_t cleanComponents(image::LabelVolume& labels, uint8_t label, const ComponentsParams& p) {
+  const Components c = labelComponents(labels, label);
+  int64_t removed = 0;
+  for (size_t i = 0; i < c.ids.size(); ++i) {
+    const int32_t id = c.ids[i];
+    if (!id) continue;
+    const bool drop = p.keepLargest ? id != 1 : c.sizes[id - 1] < p.minVoxels;
+    if (drop) {
+      labels.data[i] = 0;
+      ++removed;
+    }
+  }
+  return removed;
+}
+
+}  // namespace osteo::segmentation

@@ -1,0 +1,42 @@
+#include "segmentation/LabelTable.h"
+
+namespace osteo::segmentation {
+
+void to_json(nlohmann::json& j, const Label& l) {
+  j = {{"value", l.value}, {"name", l.name}, {"color", l.color}, {"visible", l.visible}, {"opacity", l.opacity}};
+}
+
+void from_json(const nlohmann::json& j, Label& l) {
+  j.at("value").get_to(l.value);
+  j.at("name").get_to(l.name);
+  if (j.contains("color")) j.at("color").get_to(l.color);
+  if (j.contains("visible")) j.at("visible").get_to(l.visible);
+  if (j.contains("opacity")) j.at("opacity").get_to(l.opacity);
+}
+
+void to_json(nlohmann::json& j, const LabelTable& t) { j = t.labels; }
+void from_json(const nlohmann::json& j, LabelTable& t) { j.get_to(t.labels); }
+
+LabelTable LabelTable::bones() {
+  return {{{1, "humerus", {230, 25, 75}},
+           {2, "radius", {60, 180, 75}},
+           {3, "ulna", {255, 225, 25}},
+           {4, "femur", {0, 130, 200}},
+           {5, "patella", {245, 130, 48}},
+           {6, "tibia", {145, 30, 180}},
+           {7, "fibula", {70, 240, 240}}}};
+}
+
+std::optional<Label> LabelTable::find(uint8_t value) const {
+  for (const auto& l : labels)
+    if (l.value == value) return l;
+  return std::nullopt;
+}
+
+std::optional<Label> LabelTable::findByName(const std::string& name) const {
+  for (const auto& l : labels)
+    if (l.name == name) return l;
+  return std::nullopt;
+}
+
+}  // namespace osteo::segmentation

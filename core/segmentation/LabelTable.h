@@ -1,0 +1,37 @@
+#pragma once
+// Named, coloured labels of a label map. Value 0 is always background. The default table holds the
+// seven bones of the reference, in ITK-SNAP-like distinct colours.
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace osteo::segmentation {
+
+struct Label {
+  uint8_t value = 1;
+  std::string name;
+  std::array<uint8_t, 3> color{255, 0, 0};
+  bool visible = true;
+  double opacity = 1.0;
+  bool operator==(const Label&) const = default;
+};
+
+void to_json(nlohmann::json& j, const Label& l);
+void from_json(const nlohmann::json& j, Label& l);
+
+struct LabelTable {
+  std::vector<Label> labels;
+  static LabelTable bones();  // humerus=1 ... fibula=7
+  std::optional<Label> find(uint8_t value) const;
+  std::optional<Label> findByName(const std::string& name) const;
+  bool operator==(const LabelTable&) const = default;
+};
+
+void to_json(nlohmann::json& j, const LabelTable& t);
+void from_json(const nlohmann::json& j, LabelTable& t);
+
+}  // namespace osteo::segmentation

@@ -1,0 +1,205 @@
+// The one translation unit that instantiates ITK's level-set templates (they cost ~10 s to compile).
+#include "segmentation/RegionCompetition.h"
+
+#include <itkCommand.h>
+#include <itkImage.h>
+#include <itkParallelSparseFieldLevelSetImageFilter.h>
+#include <itkSegmentationLevelSetFunction.h>
+#include <itkSparseFieldLevelSetImageFilter.h>
+
+#include <algorithm>
+#include <cstring>
+
+namespace osteo::segmentation {
+namespace {
+
+using ItkImage = itk::Image<float, 3>;
+
+// Region competition: the speed is the probability map itself and the curvature term keeps the
+// base class's unit curvature speed.
+class RegionCompetitionFunction : public itk::SegmentationLevelSetFunction<ItkImage, ItkImage> {
+ public:
+  using Self = RegionCompetitionFunction;
+  using Superclass = itk::SegmentationLevelSetFunction<ItkImage, ItkImage>;
+  using Pointer = itk::SmartPointer<Self>;
+  itkNewMacro(Self);
+
+  void CalculateSpeedImage() override {
+    const ItkImage* f = GetFeatureImage();
+    std::memcpy(GetSpeedImage()->GetBufferPointer(), f->GetBufferPointer(),
+                f->GetBufferedRegion().GetNumberOfPixels() * sizeof(float));
+  }
+  // Advection along grad P by central differences (per mm): the front is drawn up the probability.
+  void CalculateAdvectionImage() override {
+    const ItkImage* f = GetFeatureImage();
+    VectorImageType* adv = GetAdvectionImage();
+    const auto size = f->GetBufferedRegion().GetSize();
+    const auto sp = f->GetSpacing();
+    const float* p = f->GetBufferPointer();
+    auto* out = adv->GetBufferPointer();
+    const int64_t nx = size[0], ny = size[1], nz = size[2];
+    const int64_t stride[3] = {1, nx, nx * ny};
+    const int64_t n[3] = {nx, ny, nz};
+    for (int64_t k = 0; k < nz; ++k)
+      for (int64_t j = 0; j < ny; ++j)
+        for (int64_t i = 0; i < nx; ++i) {
+          const int64_t idx[3] = {i, j, k}, o = i + nx * (j + ny * k);
+          for (int a = 0; a < 3; ++a) {
+            const int64_t lo = idx[a] > 0 ? o - stride[a] : o, hi = idx[a] + 1 < n[a] ? o + stride[a] : o;
+            const double h = double((hi - lo) / stride[a]) * sp[a];
+            out[o][a] = h > 0 ? float((p[hi] - p[lo]) / h) : 0.0f;
+          }
+        }
+  }
+
+ protected:
+  RegionCompetitionFunction() = default;
+};
+
+ItkImage::Pointer toItk(const image::FloatVolume& v) {
+  auto img = ItkImage::New();
+  ItkImage::SizeType size;
+  ItkImage::SpacingType spacing;
+  for (int a = 0; a < 3; ++a) {
+    size[a] = v.geom.dims[a];
+    spacing[a] = v.geom.spacing[a];
+  }
+  img->SetRegions(ItkImage::RegionType(size));
+  img->SetSpacing(spacing);
+  img->Allocate();
+  std::memcpy(img->GetBufferPointer(), v.data.data(), v.data.size() * sizeof(float));
+  return img;
+}
+
+class CancelObserver : public itk::Command {
+ public:
+  using Self = CancelObserver;
+  using Pointer = itk::SmartPointer<Self>;
+  itkNewMacro(Self);
+  const TaskContext* ctx = nullptr;
+  int done = 0, total = 1;
+  void Execute(itk::Object* caller, const itk::EventObject& e) override {
+    if (!itk::IterationEvent().CheckEvent(&e)) return;
+    ++done;
+    ctx->progress(double(done) / double(total), "region competition");
+    if (ctx->cancelled()) static_cast<itk::ProcessObject*>(caller)->AbortGenerateDataOn();
+  }
+  void Execute(const itk::Object*, const itk::EventObject&) override {}
+};
+
+template <class Filter>
+Result<SnakeStatus> evolve(const image::FloatVolume& speed, image::FloatVolume& phi, const SnakeParams& p,
+                           int iterations, TaskContext& ctx) {
+  auto function = RegionCompetitionFunction::New();
+  auto feature = toItk(speed);
+  function->SetFeatureImage(feature);
+  function->SetPropagationWeight(p.propagation);
+  function->SetCurvatureWeight(p.curvature);
+  function->SetAdvectionWeight(p.advection);
+  function->AllocateSpeedImage();
+  function->CalculateSpeedImage();
+  if (p.advection != 0) {
+    function->AllocateAdvectionImage();
+    function->CalculateAdvectionImage();
+  }
+  RegionCompetitionFunction::RadiusType radius;
+  radius.Fill(1);  // the face-connected neighbourhood the curvature needs
+  function->Initialize(radius);
+  auto filter = Filter::New();
+  filter->SetNumberOfLayers(3);  // as ITK's segmentation filters: one per dimension
+  filter->SetInput(toItk(phi));
+  filter->SetDifferenceFunction(function);
+  filter->SetNumberOfIterations(iterations);
+  filter->SetMaximumRMSError(p.convergence);
+  filter->SetIsoSurfaceValue(0.0);
+  auto observer = CancelObserver::New();
+  observer->ctx = &ctx;
+  observer->total = iterations;
+  filter->AddObserver(itk::IterationEvent(), observer);
+  try {
+    filter->Update();
+  } catch (const itk::ProcessAborted&) {
+    return cancelledError();
+  } catch (const itk::ExceptionObject& e) {
+    return Error{ErrorKind::Internal, std::string("level set: ") + e.GetDescription()};
+  }
+  std::memcpy(phi.data.data(), filter->GetOutput()->GetBufferPointer(), phi.data.size() * sizeof(float));
+  SnakeStatus s;
+  s.iterations = int(filter->GetElapsedIterations());
+  s.rmsChange = filter->GetRMSChange();
+  s.converged = p.convergence > 0 && s.rmsChange <= p.convergence && s.iterations < iterations;
+  return s;
+}
+
+image::FloatVolume padReplicate(const image::FloatVolume& in, int64_t pad) {
+  Geometry g = in.geom;
+  for (int a = 0; a < 3; ++a) g.dims[a] += 2 * pad;
+  image::FloatVolume out(g);
+  const Index3 d = in.geom.dims;
+  for (int64_t k = 0; k < g.dims[2]; ++k)
+    for (int64_t j = 0; j < g.dims[1]; ++j)
+      for (int64_t i = 0; i < g.dims[0]; ++i)
+        out.at(i, j, k) = in.at(std::clamp<int64_t>(i - pad, 0, d[0] - 1), std::clamp<int64_t>(j - pad, 0, d[1] - 1),
+                                std::clamp<int64_t>(k - pad, 0, d[2] - 1));
+  return out;
+}
+
+}  // namespace
+
+RegionCompetition::~RegionCompetition() = default;
+
+Result<std::unique_ptr<RegionCompetition>> RegionCompetition::create(image::FloatVolume speed, const SnakeParams& p,
+                                                                     const Index3& shift) {
+  if (p.bubbles.empty()) return badInput("region_competition: place at least one bubble");
+  for (const Bubble& b : p.bubbles) {
+    const Index3 local{b.center[0] - shift[0], b.center[1] - shift[1], b.center[2] - shift[2]};
+    if (!speed.geom.contains(local))
+      return badInput("bubble at " + std::to_string(b.center[0]) + "," + std::to_string(b.center[1]) + "," +
+                      std::to_string(b.center[2]) + " lies outside the image" +
+                      (shift == Index3{0, 0, 0} ? std::string() : std::string(" region of interest")));
+    if (!(b.radiusMm > 0)) return badInput("bubble radius must be positive");
+  }
+  for (int a = 0; a < 3; ++a)
+    if (speed.geom.dims[a] < 3) return badInput("region_competition: the image must be at least 3 voxels in each direction");
+  // The sparse field never moves its zero level onto the image's outermost voxels: pad by replicating
+  // the border so the contour can reach the ROI's faces, and crop the padding off in mask().
+  std::unique_ptr<RegionCompetition> rc(new RegionCompetition);
+  rc->params_ = p;
+  rc->inner_ = speed.geom;
+  rc->speed_ = padReplicate(speed, kPad);
+  const Index3 padShift{shift[0] - kPad, shift[1] - kPad, shift[2] - kPad};
+  rc->initial_ = bubbleLevelSet(rc->speed_.geom, p.bubbles, padShift);
+  rc->phi_ = rc->initial_;
+  return rc;
+}
+
+Result<SnakeStatus> RegionCompetition::run(int iterations, TaskContext& ctx) {
+  if (iterations <= 0 || status_.converged) return status_;
+  using Sparse = itk::SparseFieldLevelSetImageFilter<ItkImage, ItkImage>;
+  using Parallel = itk::ParallelSparseFieldLevelSetImageFilter<ItkImage, ItkImage>;
+  image::FloatVolume next = phi_;
+  auto r = params_.solver == LevelSetSolver::SparseField ? evolve<Sparse>(speed_, next, params_, iterations, ctx)
+                                                         : evolve<Parallel>(speed_, next, params_, iterations, ctx);
+  if (!r) return r.error();
+  phi_ = std::move(next);
+  status_.iterations += r->iterations;
+  status_.rmsChange = r->rmsChange;
+  status_.converged = r->converged;
+  return status_;
+}
+
+void RegionCompetition::rewind() {
+  phi_ = initial_;
+  status_ = {};
+}
+
+image::LabelVolume RegionCompetition::mask() const {
+  image::LabelVolume m(inner_);
+  for (int64_t k = 0; k < inner_.dims[2]; ++k)
+    for (int64_t j = 0; j < inner_.dims[1]; ++j)
+      for (int64_t i = 0; i < inner_.dims[0]; ++i)
+        m.at(i, j, k) = phi_.at(i + kPad, j + kPad, k + kPad) <= 0 ? 1 : 0;
+  return m;
+}
+
+}  // namespace osteo::segmentation

@@ -1,0 +1,73 @@
+#pragma once
+// Region-competition snake (reference ch. 6, eq. 6.1; ITK-SNAP's region competition mode):
+//   d phi / dt = -(alpha * P(x) - beta * kappa) |grad phi|  (+ gamma * grad P . grad phi)
+// P = the bone probability map in [-1, 1], kappa = mean curvature, NOT scaled by P (ITK's shape
+// detection filter scales it, which anti-smooths where P < 0). Solved with ITK's sparse-field level set.
+// A session is resumable: run N iterations, look, run more, or rewind to the bubbles.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "base/Result.h"
+#include "base/TaskContext.h"
+#include "image/Volume.h"
+#include "pipeline/Params.h"
+#include "segmentation/Bubble.h"
+
+namespace osteo::segmentation {
+
+enum class LevelSetSolver { SparseField, ParallelSparseField };
+NLOHMANN_JSON_SERIALIZE_ENUM(LevelSetSolver, {{LevelSetSolver::SparseField, "sparse_field"},
+                                              {LevelSetSolver::ParallelSparseField, "parallel_sparse_field"}})
+
+struct SnakeParams {
+  static constexpr const char* kStage = "region_competition";
+  static constexpr int kVersion = 1;
+  std::vector<Bubble> bubbles;  // seeds, voxel indices of the full scan
+  double propagation = 1.0;     // alpha, balloon weight (reference Table 9.7: 1; femur, patella: 3)
+  double curvature = 0.2;       // beta, smoothing weight (Table 9.7)
+  double advection = 0.0;       // gamma, pull along grad P (Table 9.7: 0)
+  int iterations = 300;         // maximum iterations
+  double convergence = 0.0;     // stop once the RMS change of phi per iteration falls below this (0 = never)
+  LevelSetSolver solver = LevelSetSolver::SparseField;
+  template <class V>
+  void visit(V& v) {
+    v("bubbles", bubbles, pipeline::kAny, "Spherical seeds: centre voxel index and radius (mm)");
+    v("propagation", propagation, pipeline::Range{-100, 100}, "Propagation (balloon) weight alpha");
+    v("curvature", curvature, pipeline::Range{0, 100}, "Curvature (smoothing) weight beta");
+    v("advection", advection, pipeline::Range{0, 100}, "Advection weight gamma");
+    v("iterations", iterations, pipeline::Range{0, 100000}, "Maximum number of iterations");
+    v("convergence", convergence, pipeline::Range{0, 10}, "RMS change below which evolution stops (0 = never)");
+    v("solver", solver, pipeline::kAny, "ITK level-set solver: sparse_field or parallel_sparse_field");
+  }
+};
+
+struct SnakeStatus {
+  int iterations = 0;   // total since the bubbles
+  double rmsChange = 0; // of the last iteration
+  bool converged = false;
+};
+
+class RegionCompetition {
+ public:
+  // speed: the probability map on the working grid; `shift` = the grid's first voxel in scan indices.
+  static Result<std::unique_ptr<RegionCompetition>> create(image::FloatVolume speed, const SnakeParams& p,
+                                                           const Index3& shift);
+  ~RegionCompetition();
+
+  Result<SnakeStatus> run(int iterations, TaskContext& ctx);
+  void rewind();  // back to the bubbles, exactly
+  const SnakeStatus& status() const { return status_; }
+  const image::FloatVolume& levelSet() const { return phi_; }  // on the grid padded by kPad voxels
+  static constexpr int64_t kPad = 2;
+  image::LabelVolume mask() const;  // 1 where phi <= 0
+
+ private:
+  RegionCompetition() = default;
+  Geometry inner_;  // the caller's grid
+  image::FloatVolume speed_, phi_, initial_;
+  SnakeParams params_;
+  SnakeStatus status_;
+};
+
+}  // namespace osteo::segmentation

@@ -1,0 +1,25 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Core tests on phantoms and small arrays made in code.
+add_executable(core_tests
+  core/FiltersTest.cpp core/ImageFileTest.cpp core/DicomTest.cpp core/SliceCheckTest.cpp
+  core/SegmentationTest.cpp core/RecipeTest.cpp core/PhantomTest.cpp core/CliTest.cpp
+  core/DicomFixtures.cpp core/TempDir.cpp)
+target_link_libraries(core_tests PRIVATE osteo_core GTest::gtest_main)
+target_compile_definitions(core_tests PRIVATE OSTEO_CLI="$<TARGET_FILE:osteomesh-cli>")
+add_dependencies(core_tests osteomesh-cli)
+gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core TIMEOUT 300)
+
+# Tests on ../shared/data (CTest label realdata); they skip with a message when the folder is absent.
+add_executable(realdata_tests core/RealDataTest.cpp core/DicomFixtures.cpp core/TempDir.cpp)
+target_link_libraries(realdata_tests PRIVATE osteo_core GTest::gtest_main)
+target_compile_definitions(realdata_tests PRIVATE OSTEO_DATA="${OSTEO_SHARED_DATA}" OSTEO_CLI="$<TARGET_FILE:osteomesh-cli>")
+add_dependencies(realdata_tests osteomesh-cli)
+gtest_discover_tests(realdata_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS realdata TIMEOUT 600)
+
+# The core must not include Qt headers either (the link check is in core/CMakeLists.txt).
+add_test(NAME core_has_no_qt COMMAND sh -c "! grep -rlE '#include *<Q|#include *\"Q' '${PROJECT_SOURCE_DIR}/core'")
+set_tests_properties(core_has_no_qt PROPERTIES LABELS core)
+
+add_subdirectory(bench)

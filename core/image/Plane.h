@@ -1,16 +1,16 @@
 #pragma once
 // The plane a 2D filter runs in. Voxel axes are taken as an axial acquisition (i: right->left,
 // j: anterior->posterior, k: along the body), so a sagittal slice is the (j, k) image at fixed i.
-#include <nlohmann/json.hpp>
+#include "base/EnumJson.h"
 
 namespace osteo::image {
 
 enum class Plane { Sagittal, Axial, Coronal, Volume3D };
 
-NLOHMANN_JSON_SERIALIZE_ENUM(Plane, {{Plane::Sagittal, "sagittal"},
-                                     {Plane::Axial, "axial"},
-                                     {Plane::Coronal, "coronal"},
-                                     {Plane::Volume3D, "3d"}})
+inline constexpr std::array<std::pair<Plane, const char*>, 4> kPlaneNames{
+    {{Plane::Sagittal, "sagittal"}, {Plane::Axial, "axial"}, {Plane::Coronal, "coronal"}, {Plane::Volume3D, "3d"}}};
+inline void to_json(nlohmann::json& j, Plane p) { enumToJson(j, p, kPlaneNames); }
+inline void from_json(const nlohmann::json& j, Plane& p) { enumFromJson(j, p, kPlaneNames); }
 
 // The voxel axis normal to the plane (0 = i, 1 = j, 2 = k), or -1 for Volume3D.
 inline int normalAxis(Plane p) {

@@ -1,8 +1,7 @@
 #include "io/DicomReader.h"
 
-#include <gdcmDirectory.h>
 #include <gdcmImageReader.h>
-#include <gdcmScanner.h>
+#include <gdcmTrace.h>
 
 #include <algorithm>
 #include <atomic>
@@ -12,51 +11,31 @@
 #include <fstream>
 #include <map>
 #include <mutex>
-#include <sstream>
+#include <optional>
 
 #include "base/Parallel.h"
+#include "io/DicomParser.h"
 
 namespace osteo::io {
 namespace {
 
 namespace fs = std::filesystem;
 
-const gdcm::Tag kSeriesUid(0x0020, 0x000e), kSeriesDescription(0x0008, 0x103e), kModality(0x0008, 0x0060),
-    kManufacturer(0x0008, 0x0070), kModel(0x0008, 0x1090), kKvp(0x0018, 0x0060), kTubeCurrent(0x0018, 0x1151),
-    kExposure(0x0018, 0x1152), kScanOptions(0x0018, 0x0022), kThickness(0x0018, 0x0050),
-    kPixelSpacing(0x0028, 0x0030), kRows(0x0028, 0x0010), kColumns(0x0028, 0x0011), kBitsAllocated(0x0028, 0x0100),
-    kBitsStored(0x0028, 0x0101), kIntercept(0x0028, 0x1052), kSlope(0x0028, 0x1053), kPosition(0x0020, 0x0032),
-    kOrientation(0x0020, 0x0037), kInstance(0x0020, 0x0013), kSamples(0x0028, 0x0002);
-
-std::string trimmed(const char* s) {
-  if (!s) return {};
-  std::string v(s);
-  while (!v.empty() && (v.back() == ' ' || v.back() == '\0')) v.pop_back();
-  while (!v.empty() && v.front() == ' ') v.erase(v.begin());
-  return v;
-}
-
-std::vector<double> numbers(const char* s) {
-  std::vector<double> out;
-  std::stringstream in(trimmed(s));
-  std::string item;
-  while (std::getline(in, item, '\\')) {
-    try {
-      out.push_back(std::stod(item));
-    } catch (...) {
-      return {};
-    }
-  }
-  return out;
-}
-
-double number(const char* s, double fallback = 0) {
-  auto v = numbers(s);
-  return v.empty() ? fallback : v[0];
-}
+constexpr DicomTag kSeriesUid = dicomTag(0x0020, 0x000e), kSeriesDescription = dicomTag(0x0008, 0x103e),
+                   kModality = dicomTag(0x0008, 0x0060), kManufacturer = dicomTag(0x0008, 0x0070),
+                   kModel = dicomTag(0x0008, 0x1090), kKvp = dicomTag(0x0018, 0x0060),
+                   kTubeCurrent = dicomTag(0x0018, 0x1151), kExposure = dicomTag(0x0018, 0x1152),
+                   kScanOptions = dicomTag(0x0018, 0x0022), kThickness = dicomTag(0x0018, 0x0050),
+                   kPixelSpacing = dicomTag(0x0028, 0x0030), kRows = dicomTag(0x0028, 0x0010),
+                   kColumns = dicomTag(0x0028, 0x0011), kBitsAllocated = dicomTag(0x0028, 0x0100),
+                   kBitsStored = dicomTag(0x0028, 0x0101), kPixelRepresentation = dicomTag(0x0028, 0x0103),
+                   kIntercept = dicomTag(0x0028, 0x1052), kSlope = dicomTag(0x0028, 0x1053),
+                   kPosition = dicomTag(0x0020, 0x0032), kOrientation = dicomTag(0x0020, 0x0037),
+                   kSamples = dicomTag(0x0028, 0x0002);
 
 struct FileHeader {
-  std::string path;
+  std::string path, name;
+  DicomHeader dicom;
   Vec3 position{0, 0, 0};
   bool hasPosition = false;
   std::vector<double> orientation;
@@ -64,14 +43,24 @@ struct FileHeader {
   double slope = 1, intercept = 0;
 };
 
-gdcm::Scanner scanHeaders(const std::vector<std::string>& files) {
-  gdcm::Scanner s;
-  for (const auto& t : {kSeriesUid, kSeriesDescription, kModality, kManufacturer, kModel, kKvp, kTubeCurrent,
-                        kExposure, kScanOptions, kThickness, kPixelSpacing, kRows, kColumns, kBitsAllocated,
-                        kBitsStored, kIntercept, kSlope, kPosition, kOrientation, kInstance, kSamples})
-    s.AddTag(t);
-  s.Scan(files);
-  return s;
+Result<FileHeader> readHeader(const std::string& path) {
+  FileHeader h;
+  h.path = path;
+  h.name = fs::path(path).filename().string();
+  auto bytes = readFileBytes(path);
+  if (!bytes) return bytes.error();
+  auto parsed = parseDicom(*bytes, h.name);
+  if (!parsed) return parsed.error();
+  h.dicom = std::move(parsed).value();
+  const auto pos = h.dicom.numbers(kPosition);
+  h.hasPosition = pos.size() == 3;
+  if (h.hasPosition) h.position = {pos[0], pos[1], pos[2]};
+  h.orientation = h.dicom.numbers(kOrientation);
+  h.rows = h.dicom.unsignedShort(kRows, 0);
+  h.columns = h.dicom.unsignedShort(kColumns, 0);
+  h.slope = h.dicom.number(kSlope, 1);
+  h.intercept = h.dicom.number(kIntercept, 0);
+  return h;
 }
 
 std::vector<std::string> folderFiles(const std::string& folder) {
@@ -82,42 +71,81 @@ std::vector<std::string> folderFiles(const std::string& folder) {
   return files;
 }
 
+// Headers of the DICOM files among `files`; files without the DICM preamble are skipped, a DICOM
+// file that cannot be parsed is an error naming it.
+Result<std::vector<FileHeader>> readHeaders(const std::vector<std::string>& files) {
+  std::vector<std::optional<FileHeader>> slots(files.size());
+  std::mutex m;
+  std::string firstError;
+  parallelFor(0, int64_t(files.size()), [&](int64_t i) {
+    if (!looksLikeDicom(files[i])) return;
+    auto h = readHeader(files[i]);
+    if (h) {
+      slots[i] = std::move(h).value();
+    } else {
+      std::lock_guard lock(m);
+      if (firstError.empty()) firstError = h.error().message;
+    }
+  });
+  if (!firstError.empty()) return badInput(firstError);
+  std::vector<FileHeader> out;
+  for (auto& s : slots)
+    if (s) out.push_back(std::move(*s));
+  return out;
+}
+
 Vec3 cross(const Vec3& a, const Vec3& b) {
   return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
 }
 
-// Reads one file's pixels into `dst` (rows x columns int16 HU).
-Status readPixels(const FileHeader& h, int16_t* dst) {
-  const std::string name = fs::path(h.path).filename().string();
+template <class S>
+void storeHu(const S* src, int64_t n, double slope, double intercept, int16_t* dst) {
+  for (int64_t i = 0; i < n; ++i) {
+    const double hu = std::round(double(src[i]) * slope + intercept);
+    dst[i] = int16_t(std::clamp(hu, -32768.0, 32767.0));
+  }
+}
+
+// Decodes compressed pixel data with GDCM (the file structure was validated by parseDicom).
+Status decodeWithGdcm(const FileHeader& h, std::vector<char>& raw) {
   gdcm::ImageReader reader;
   reader.SetFileName(h.path.c_str());
-  if (!reader.Read()) return badInput("cannot read DICOM image " + name + " (truncated or not an image)");
+  if (!reader.Read()) return badInput("cannot decode the pixel data of " + h.name);
   const gdcm::Image& img = reader.GetImage();
-  if (img.GetColumns() != h.columns || img.GetRows() != h.rows)
-    return badInput(name + ": pixel data is " + std::to_string(img.GetColumns()) + "x" + std::to_string(img.GetRows()) +
-                    ", header says " + std::to_string(h.columns) + "x" + std::to_string(h.rows));
-  const gdcm::PixelFormat pf = img.GetPixelFormat();
-  if (pf.GetSamplesPerPixel() != 1) return badInput(name + ": colour images are not CT scans");
-  std::vector<char> buf(img.GetBufferLength());
-  if (!img.GetBuffer(buf.data())) return badInput(name + ": pixel data is truncated or cannot be decoded");
-  const int64_t n = h.rows * h.columns;
-  auto store = [&](auto* src) {
-    for (int64_t i = 0; i < n; ++i) {
-      const double hu = std::round(double(src[i]) * h.slope + h.intercept);
-      dst[i] = int16_t(std::clamp(hu, -32768.0, 32767.0));
-    }
-  };
-  const int64_t need = n * pf.GetPixelSize();
-  if (int64_t(buf.size()) < need) return badInput(name + ": pixel data is truncated");
-  switch (pf.GetScalarType()) {
-    case gdcm::PixelFormat::INT8: store(reinterpret_cast<const int8_t*>(buf.data())); break;
-    case gdcm::PixelFormat::UINT8: store(reinterpret_cast<const uint8_t*>(buf.data())); break;
-    case gdcm::PixelFormat::INT16: store(reinterpret_cast<const int16_t*>(buf.data())); break;
-    case gdcm::PixelFormat::UINT16: store(reinterpret_cast<const uint16_t*>(buf.data())); break;
-    case gdcm::PixelFormat::INT32: store(reinterpret_cast<const int32_t*>(buf.data())); break;
-    case gdcm::PixelFormat::UINT32: store(reinterpret_cast<const uint32_t*>(buf.data())); break;
-    default: return badInput(name + ": unsupported pixel type " + std::string(pf.GetScalarTypeAsString()));
+  raw.resize(img.GetBufferLength());
+  if (!img.GetBuffer(raw.data())) return badInput(h.name + ": compressed pixel data cannot be decoded");
+  return ok();
+}
+
+// Reads one file's pixels into `dst` (rows x columns int16 HU).
+Status readPixels(const FileHeader& h, int16_t* dst) {
+  const DicomHeader& d = h.dicom;
+  if (!d.hasPixelData) return badInput(h.name + " holds no pixel data");
+  if (d.unsignedShort(kSamples, 1) != 1) return badInput(h.name + ": colour images are not CT scans");
+  const int bits = d.unsignedShort(kBitsAllocated, 16);
+  const bool isSigned = d.unsignedShort(kPixelRepresentation, 0) == 1;
+  if (bits != 8 && bits != 16 && bits != 32) return badInput(h.name + ": unsupported BitsAllocated " + std::to_string(bits));
+  const int64_t n = h.rows * h.columns, need = n * bits / 8;
+  std::vector<char> raw;
+  if (d.nativePixels()) {
+    if (d.pixelLength < need)
+      return badInput(h.name + ": pixel data is truncated (" + std::to_string(d.pixelLength) + " of " +
+                      std::to_string(need) + " bytes)");
+    std::ifstream in(h.path, std::ios::binary);
+    raw.resize(size_t(need));
+    in.seekg(d.pixelOffset);
+    if (!in.read(raw.data(), need)) return ioError("cannot read the pixels of " + h.name);
+  } else {
+    if (auto s = decodeWithGdcm(h, raw); !s) return s;
+    if (int64_t(raw.size()) < need) return badInput(h.name + ": decoded pixel data is too short");
   }
+  const char* p = raw.data();
+  if (bits == 8) isSigned ? storeHu(reinterpret_cast<const int8_t*>(p), n, h.slope, h.intercept, dst)
+                          : storeHu(reinterpret_cast<const uint8_t*>(p), n, h.slope, h.intercept, dst);
+  else if (bits == 16) isSigned ? storeHu(reinterpret_cast<const int16_t*>(p), n, h.slope, h.intercept, dst)
+                                : storeHu(reinterpret_cast<const uint16_t*>(p), n, h.slope, h.intercept, dst);
+  else isSigned ? storeHu(reinterpret_cast<const int32_t*>(p), n, h.slope, h.intercept, dst)
+                : storeHu(reinterpret_cast<const uint32_t*>(p), n, h.slope, h.intercept, dst);
   return ok();
 }
 
@@ -132,16 +160,15 @@ bool looksLikeDicom(const std::string& path) {
 
 Result<std::vector<DicomSeriesSummary>> listDicomSeries(const std::string& folder) {
   if (!fs::is_directory(folder)) return badInput("not a folder: " + folder);
-  const auto files = folderFiles(folder);
-  gdcm::Scanner s = scanHeaders(files);
+  auto headers = readHeaders(folderFiles(folder));
+  if (!headers) return headers.error();
   std::map<std::string, DicomSeriesSummary> bySeries;
-  for (const auto& f : files) {
-    if (!s.IsKey(f.c_str())) continue;
-    const std::string uid = trimmed(s.GetValue(f.c_str(), kSeriesUid));
+  for (const auto& h : *headers) {
+    const std::string uid = h.dicom.text(kSeriesUid);
     auto& e = bySeries[uid];
     e.uid = uid;
-    e.description = trimmed(s.GetValue(f.c_str(), kSeriesDescription));
-    e.modality = trimmed(s.GetValue(f.c_str(), kModality));
+    e.description = h.dicom.text(kSeriesDescription);
+    e.modality = h.dicom.text(kModality);
     ++e.files;
   }
   std::vector<DicomSeriesSummary> out;
@@ -151,19 +178,17 @@ Result<std::vector<DicomSeriesSummary>> listDicomSeries(const std::string& folde
 
 Result<Scan> readDicomFiles(const std::vector<std::string>& files, const std::string& seriesUid,
                             const std::string& source, TaskContext& ctx) {
-  gdcm::Scanner s = scanHeaders(files);
-  std::vector<std::string> dicom;
+  // Debian's GDCM prints warnings on stderr; our own messages say what matters.
+  gdcm::Trace::SetWarning(false);
+  gdcm::Trace::SetDebug(false);
+  auto all = readHeaders(files);
+  if (!all) return all.error();
+  std::vector<FileHeader> headers;
   std::map<std::string, int> series;
-  for (const auto& f : files) {
-    if (!s.IsKey(f.c_str())) {
-      if (looksLikeDicom(f)) return badInput("cannot read DICOM file " + fs::path(f).filename().string() + " (truncated or corrupt)");
-      continue;
-    }
-    {
-      const std::string uid = trimmed(s.GetValue(f.c_str(), kSeriesUid));
-      ++series[uid];
-      if (seriesUid.empty() || uid == seriesUid) dicom.push_back(f);
-    }
+  for (auto& h : *all) {
+    const std::string uid = h.dicom.text(kSeriesUid);
+    ++series[uid];
+    if (seriesUid.empty() || uid == seriesUid) headers.push_back(std::move(h));
   }
   if (series.empty()) return badInput("no DICOM files in " + source);
   if (seriesUid.empty() && series.size() > 1) {
@@ -171,30 +196,16 @@ Result<Scan> readDicomFiles(const std::vector<std::string>& files, const std::st
     for (const auto& [uid, n] : series) list += " " + uid + " (" + std::to_string(n) + " files)";
     return badInput(source + " holds " + std::to_string(series.size()) + " series; pick one by SeriesInstanceUID:" + list);
   }
-  if (dicom.empty()) return badInput("series " + seriesUid + " is not in " + source);
-
-  std::vector<FileHeader> headers;
-  for (const auto& f : dicom) {
-    FileHeader h;
-    h.path = f;
-    const auto pos = numbers(s.GetValue(f.c_str(), kPosition));
-    h.hasPosition = pos.size() == 3;
-    if (h.hasPosition) h.position = {pos[0], pos[1], pos[2]};
-    h.orientation = numbers(s.GetValue(f.c_str(), kOrientation));
-    h.rows = int64_t(number(s.GetValue(f.c_str(), kRows)));
-    h.columns = int64_t(number(s.GetValue(f.c_str(), kColumns)));
-    h.slope = number(s.GetValue(f.c_str(), kSlope), 1);
-    h.intercept = number(s.GetValue(f.c_str(), kIntercept), 0);
-    if (h.rows <= 0 || h.columns <= 0)
-      return badInput(fs::path(f).filename().string() + " has no image (Rows/Columns missing)");
-    headers.push_back(h);
-  }
+  if (headers.empty()) return badInput("series " + seriesUid + " is not in " + source);
+  for (const auto& h : headers)
+    if (h.rows <= 0 || h.columns <= 0) return badInput(h.name + " has no image (Rows/Columns missing)");
+  std::sort(headers.begin(), headers.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
   const FileHeader& first = headers.front();
   for (const auto& h : headers) {
-    const std::string name = fs::path(h.path).filename().string();
+    const std::string& name = h.name;
     if (h.rows != first.rows || h.columns != first.columns)
       return badInput("mixed series: " + name + " is " + std::to_string(h.columns) + "x" + std::to_string(h.rows) +
-                      ", " + fs::path(first.path).filename().string() + " is " + std::to_string(first.columns) +
+                      ", " + first.name + " is " + std::to_string(first.columns) +
                       "x" + std::to_string(first.rows));
     if (headers.size() > 1 && !h.hasPosition) return badInput(name + " has no ImagePositionPatient: cannot order the series");
   }
@@ -207,43 +218,43 @@ Result<Scan> readDicomFiles(const std::vector<std::string>& files, const std::st
     if (h.orientation.size() != first.orientation.size()) return badInput("mixed series: orientations differ");
     for (size_t i = 0; i < h.orientation.size(); ++i)
       if (std::abs(h.orientation[i] - first.orientation[i]) > 1e-3)
-        return badInput("mixed series: " + fs::path(h.path).filename().string() + " has another ImageOrientationPatient");
+        return badInput("mixed series: " + h.name + " has another ImageOrientationPatient");
   }
   const Vec3 normal = cross(row, col);
   auto along = [&](const FileHeader& h) { return h.position[0] * normal[0] + h.position[1] * normal[1] + h.position[2] * normal[2]; };
   std::stable_sort(headers.begin(), headers.end(), [&](const auto& a, const auto& b) { return along(a) < along(b); });
   for (size_t i = 1; i < headers.size(); ++i)
     if (std::abs(along(headers[i]) - along(headers[i - 1])) < 1e-4)
-      return badInput("mixed series: " + fs::path(headers[i - 1].path).filename().string() + " and " +
-                      fs::path(headers[i].path).filename().string() + " share one slice position");
+      return badInput("mixed series: " + headers[i - 1].name + " and " +
+                      headers[i].name + " share one slice position");
 
   Scan scan;
   ScanInfo& info = scan.info;
-  const char* f0 = first.path.c_str();
+  const DicomHeader& f0 = headers.front().dicom;
   info.source = source;
   info.format = headers.size() > 1 ? "DICOM series" : "DICOM file";
-  info.seriesUid = trimmed(s.GetValue(f0, kSeriesUid));
-  info.seriesDescription = trimmed(s.GetValue(f0, kSeriesDescription));
-  info.modality = trimmed(s.GetValue(f0, kModality));
-  info.manufacturer = trimmed(s.GetValue(f0, kManufacturer));
-  info.model = trimmed(s.GetValue(f0, kModel));
-  info.scanOptions = trimmed(s.GetValue(f0, kScanOptions));
-  info.kvp = number(s.GetValue(f0, kKvp));
-  info.tubeCurrentMa = number(s.GetValue(f0, kTubeCurrent));
-  info.exposureMas = number(s.GetValue(f0, kExposure));
-  info.sliceThicknessMm = number(s.GetValue(f0, kThickness));
-  const auto ps = numbers(s.GetValue(f0, kPixelSpacing));  // DICOM order: row spacing (y), column spacing (x)
+  info.seriesUid = f0.text(kSeriesUid);
+  info.seriesDescription = f0.text(kSeriesDescription);
+  info.modality = f0.text(kModality);
+  info.manufacturer = f0.text(kManufacturer);
+  info.model = f0.text(kModel);
+  info.scanOptions = f0.text(kScanOptions);
+  info.kvp = f0.number(kKvp, 0);
+  info.tubeCurrentMa = f0.number(kTubeCurrent, 0);
+  info.exposureMas = f0.number(kExposure, 0);
+  info.sliceThicknessMm = f0.number(kThickness, 0);
+  const auto ps = f0.numbers(kPixelSpacing);  // DICOM order: row spacing (y), column spacing (x)
   info.pixelSpacingMm[0] = ps.size() == 2 ? ps[1] : 1.0;
   info.pixelSpacingMm[1] = ps.size() == 2 ? ps[0] : 1.0;
   info.rows = first.rows;
   info.columns = first.columns;
   info.slices = int64_t(headers.size());
-  info.bitsAllocated = int(number(s.GetValue(f0, kBitsAllocated)));
-  info.bitsStored = int(number(s.GetValue(f0, kBitsStored)));
+  info.bitsAllocated = f0.unsignedShort(kBitsAllocated, 0);
+  info.bitsStored = f0.unsignedShort(kBitsStored, 0);
   info.rescaleSlope = first.slope;
   info.rescaleIntercept = first.intercept;
   for (const auto& h : headers) {
-    info.sliceFiles.push_back(fs::path(h.path).filename().string());
+    info.sliceFiles.push_back(h.name);
     info.slicePositionsMm.push_back(along(h));
   }
   std::vector<double> gaps;

@@ -125,6 +125,7 @@ struct Runner {
     st.mask = (*rc)->mask();
     return nlohmann::json{{"iterations", status->iterations},
                           {"rms_change", status->rmsChange},
+                          {"moved_voxels_per_iteration", status->movedVoxels},
                           {"converged", status->converged},
                           {"foreground_voxels", countValue<uint8_t>(*st.mask, 1)}};
   }

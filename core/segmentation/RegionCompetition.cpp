@@ -87,12 +87,9 @@ class CancelObserver : public itk::Command {
   void Execute(const itk::Object*, const itk::EventObject&) override {}
 };
 
-template <class Filter>
-Result<SnakeStatus> evolve(const image::FloatVolume& speed, image::FloatVolume& phi, const SnakeParams& p,
-                           int iterations, TaskContext& ctx) {
+RegionCompetitionFunction::Pointer makeFunction(const image::FloatVolume& speed, const SnakeParams& p) {
   auto function = RegionCompetitionFunction::New();
-  auto feature = toItk(speed);
-  function->SetFeatureImage(feature);
+  function->SetFeatureImage(toItk(speed));
   function->SetPropagationWeight(p.propagation);
   function->SetCurvatureWeight(p.curvature);
   function->SetAdvectionWeight(p.advection);
@@ -105,12 +102,19 @@ Result<SnakeStatus> evolve(const image::FloatVolume& speed, image::FloatVolume& 
   RegionCompetitionFunction::RadiusType radius;
   radius.Fill(1);  // the face-connected neighbourhood the curvature needs
   function->Initialize(radius);
+  function->SetFeatureImage(nullptr);  // the speed (and advection) images hold all the solver needs
+  return function;
+}
+
+// Runs `iterations` of the solver from phi, in place; phi is untouched on failure or cancel.
+template <class Filter>
+Result<SnakeStatus> evolve(RegionCompetitionFunction* function, image::FloatVolume& phi, int iterations,
+                           const TaskContext& ctx) {
   auto filter = Filter::New();
   filter->SetNumberOfLayers(3);  // as ITK's segmentation filters: one per dimension
   filter->SetInput(toItk(phi));
   filter->SetDifferenceFunction(function);
   filter->SetNumberOfIterations(iterations);
-  filter->SetMaximumRMSError(p.convergence);
   filter->SetIsoSurfaceValue(0.0);
   auto observer = CancelObserver::New();
   observer->ctx = &ctx;
@@ -127,8 +131,13 @@ Result<SnakeStatus> evolve(const image::FloatVolume& speed, image::FloatVolume& 
   SnakeStatus s;
   s.iterations = int(filter->GetElapsedIterations());
   s.rmsChange = filter->GetRMSChange();
-  s.converged = p.convergence > 0 && s.rmsChange <= p.convergence && s.iterations < iterations;
   return s;
+}
+
+int64_t flippedVoxels(const image::FloatVolume& a, const image::FloatVolume& b) {
+  int64_t n = 0;
+  for (size_t i = 0; i < a.data.size(); ++i) n += (a.data[i] <= 0) != (b.data[i] <= 0);
+  return n;
 }
 
 image::FloatVolume padReplicate(const image::FloatVolume& in, int64_t pad) {
@@ -173,18 +182,38 @@ Result<std::unique_ptr<RegionCompetition>> RegionCompetition::create(image::Floa
   return rc;
 }
 
+struct RegionCompetition::Solver {
+  RegionCompetitionFunction::Pointer function;
+};
+
 Result<SnakeStatus> RegionCompetition::run(int iterations, TaskContext& ctx) {
   if (iterations <= 0 || status_.converged) return status_;
   using Sparse = itk::SparseFieldLevelSetImageFilter<ItkImage, ItkImage>;
   using Parallel = itk::ParallelSparseFieldLevelSetImageFilter<ItkImage, ItkImage>;
-  image::FloatVolume next = phi_;
-  auto r = params_.solver == LevelSetSolver::SparseField ? evolve<Sparse>(speed_, next, params_, iterations, ctx)
-                                                         : evolve<Parallel>(speed_, next, params_, iterations, ctx);
-  if (!r) return r.error();
-  phi_ = std::move(next);
-  status_.iterations += r->iterations;
-  status_.rmsChange = r->rmsChange;
-  status_.converged = r->converged;
+  if (!solver_) {
+    solver_.reset(new Solver{makeFunction(speed_, params_)});
+    std::vector<float>().swap(speed_.data);  // ITK holds its own copy now
+  }
+  // Without a convergence test one solver run does all iterations; with it, chunks of
+  // kConvergenceChunk iterations, stopping once the contour has (nearly) stopped moving.
+  const bool testing = params_.convergence > 0;
+  const int chunk = testing ? kConvergenceChunk : iterations;
+  image::FloatVolume before;
+  for (int done = 0; done < iterations;) {
+    const int n = std::min(chunk, iterations - done);
+    if (testing) before = phi_;
+    auto r = params_.solver == LevelSetSolver::SparseField ? evolve<Sparse>(solver_->function, phi_, n, ctx)
+                                                           : evolve<Parallel>(solver_->function, phi_, n, ctx);
+    if (!r) return r.error();
+    done += n;
+    status_.iterations += r->iterations;
+    status_.rmsChange = r->rmsChange;
+    if (testing) {
+      status_.movedVoxels = double(flippedVoxels(before, phi_)) / double(n);
+      status_.converged = status_.movedVoxels < params_.convergence;
+      if (status_.converged) break;
+    }
+  }
   return status_;
 }
 

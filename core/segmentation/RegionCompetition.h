@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "base/EnumJson.h"
 #include "base/Result.h"
 #include "base/TaskContext.h"
 #include "image/Volume.h"
@@ -17,8 +18,10 @@
 namespace osteo::segmentation {
 
 enum class LevelSetSolver { SparseField, ParallelSparseField };
-NLOHMANN_JSON_SERIALIZE_ENUM(LevelSetSolver, {{LevelSetSolver::SparseField, "sparse_field"},
-                                              {LevelSetSolver::ParallelSparseField, "parallel_sparse_field"}})
+inline constexpr std::array<std::pair<LevelSetSolver, const char*>, 2> kSolverNames{
+    {{LevelSetSolver::SparseField, "sparse_field"}, {LevelSetSolver::ParallelSparseField, "parallel_sparse_field"}}};
+inline void to_json(nlohmann::json& j, LevelSetSolver s) { enumToJson(j, s, kSolverNames); }
+inline void from_json(const nlohmann::json& j, LevelSetSolver& s) { enumFromJson(j, s, kSolverNames); }
 
 struct SnakeParams {
   static constexpr const char* kStage = "region_competition";
@@ -28,7 +31,7 @@ struct SnakeParams {
   double curvature = 0.2;       // beta, smoothing weight (Table 9.7)
   double advection = 0.0;       // gamma, pull along grad P (Table 9.7: 0)
   int iterations = 300;         // maximum iterations
-  double convergence = 0.0;     // stop once the RMS change of phi per iteration falls below this (0 = never)
+  double convergence = 0.0;     // stop once fewer voxels than this cross the contour per iteration (0 = never)
   LevelSetSolver solver = LevelSetSolver::SparseField;
   template <class V>
   void visit(V& v) {
@@ -37,14 +40,16 @@ struct SnakeParams {
     v("curvature", curvature, pipeline::Range{0, 100}, "Curvature (smoothing) weight beta");
     v("advection", advection, pipeline::Range{0, 100}, "Advection weight gamma");
     v("iterations", iterations, pipeline::Range{0, 100000}, "Maximum number of iterations");
-    v("convergence", convergence, pipeline::Range{0, 10}, "RMS change below which evolution stops (0 = never)");
+    v("convergence", convergence, pipeline::Range{0, 1e9},
+      "Voxels crossing the contour per iteration below which evolution stops (0 = never)");
     v("solver", solver, pipeline::kAny, "ITK level-set solver: sparse_field or parallel_sparse_field");
   }
 };
 
 struct SnakeStatus {
-  int iterations = 0;   // total since the bubbles
-  double rmsChange = 0; // of the last iteration
+  int iterations = 0;      // total since the bubbles
+  double rmsChange = 0;    // ITK's RMS change of phi over the active layer, last iteration
+  double movedVoxels = 0;  // voxels that crossed the contour per iteration, last chunk (with convergence)
   bool converged = false;
 };
 
@@ -54,6 +59,7 @@ class RegionCompetition {
   static Result<std::unique_ptr<RegionCompetition>> create(image::FloatVolume speed, const SnakeParams& p,
                                                            const Index3& shift);
   ~RegionCompetition();
+  static constexpr int kConvergenceChunk = 10;  // iterations between convergence tests
 
   Result<SnakeStatus> run(int iterations, TaskContext& ctx);
   void rewind();  // back to the bubbles, exactly
@@ -68,6 +74,8 @@ class RegionCompetition {
   image::FloatVolume speed_, phi_, initial_;
   SnakeParams params_;
   SnakeStatus status_;
+  struct Solver;  // ITK's level-set function over the speed, built on the first run
+  std::unique_ptr<Solver> solver_;
 };
 
 }  // namespace osteo::segmentation

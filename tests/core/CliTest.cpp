@@ -1,0 +1,163 @@
+// osteomesh-cli end to end: phantom segmentation accuracy, replay, and every bad-input case
+// (exit status 2, one line on stderr, no output file).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "DicomFixtures.h"
+#include "TempDir.h"
+#include "io/ImageFile.h"
+#include "io/LabelMapFile.h"
+#include "pipeline/Recipe.h"
+
+using namespace osteo;
+namespace fs = std::filesystem;
+
+namespace {
+
+test::CommandResult cli(const std::string& args) { return test::runCommand(std::string(OSTEO_CLI) + " " + args); }
+
+nlohmann::json readJson(const std::string& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+void expectBadInput(const test::CommandResult& r, const std::string& needle) {
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
+}
+
+class CliPhantom : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new test::TempDir;
+    auto r = cli("phantom --out " + dir_->path().string());
+    ASSERT_EQ(r.status, 0) << r.err;
+  }
+  static void TearDownTestSuite() { delete dir_; }
+  static std::string file(const std::string& n) { return dir_->file(n); }
+  static test::TempDir* dir_;
+};
+test::TempDir* CliPhantom::dir_ = nullptr;
+
+}  // namespace
+
+TEST_F(CliPhantom, RunRecipeSegmentsTheTibiaWithDiceAbove095) {
+  auto r = cli("run " + file("phantom-recipe.json") + " --truth " + file("phantom-truth.nii.gz") + " --report " +
+               file("report.json"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto report = readJson(file("report.json"));
+  EXPECT_GE(report["dice"].get<double>(), 0.95);
+  EXPECT_EQ(report["recipe"]["format"], "osteomesh-recipe");
+  ASSERT_GE(report["stages"].size(), 6u);
+  for (const auto& s : report["stages"]) {
+    EXPECT_TRUE(s.contains("seconds"));
+    EXPECT_GT(s["peak_rss_mb"].get<double>(), 0);
+  }
+  auto labels = io::readLabelMap(file("phantom-labels.nii.gz"));
+  ASSERT_TRUE(labels);
+  auto scan = io::readImageHeader(file("phantom.nii.gz"));
+  EXPECT_TRUE(labels->labels.geom.sameGrid(scan->geom));
+  EXPECT_EQ(labels->table.labels.at(0).name, "tibia");
+}
+
+TEST_F(CliPhantom, SegmentWithRoiAndFlagsKeepsTheFullGridAndReplays) {
+  auto recipe = pipeline::loadRecipe(file("phantom-recipe.json"));
+  ASSERT_TRUE(recipe);
+  std::string bubbles;
+  for (const auto& b : recipe->find<segmentation::SnakeParams>()->bubbles)
+    bubbles += " --bubble " + std::to_string(b.center[0]) + "," + std::to_string(b.center[1]) + "," +
+               std::to_string(b.center[2]) + "," + std::to_string(b.radiusMm);
+  auto r = cli("segment " + file("phantom.nii.gz") + " --out " + file("roi.nii.gz") +
+               " --preset tibia --roi 20,15,0,90,80,95 --lower 650 --iterations 300" + bubbles + " --truth " +
+               file("phantom-truth.nii.gz") + " --report " + file("roi.json") + " --save-recipe " + file("roi-recipe.json"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto report = readJson(file("roi.json"));
+  EXPECT_GE(report["dice"].get<double>(), 0.95);
+  EXPECT_EQ(report["stages"][1]["stage"], "crop");
+  auto labels = io::readLabelMap(file("roi.nii.gz"));
+  ASSERT_TRUE(labels);
+  EXPECT_EQ(labels->labels.geom.dims, (Index3{128, 128, 96}));
+  // The saved recipe replays to the same label map.
+  auto replay = pipeline::loadRecipe(file("roi-recipe.json"));
+  ASSERT_TRUE(replay);
+  replay->output = file("replay.nii.gz");
+  ASSERT_TRUE(pipeline::saveRecipe(*replay, file("replay.json")));
+  ASSERT_EQ(cli("run " + file("replay.json")).status, 0);
+  EXPECT_EQ(io::readLabelMap(file("replay.nii.gz"))->labels.data, labels->labels.data);
+}
+
+TEST_F(CliPhantom, InfoPrintsTheMetadataTables) {
+  auto r = cli("info " + file("phantom.nii.gz"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* key : {"Modality", "KVP", "PixelSpacing", "Rows", "NumberOfSlices", "BitDepth", "VolumeMemoryUsage",
+                          "SLICE CHECK"})
+    EXPECT_NE(r.out.find(key), std::string::npos) << key;
+}
+
+TEST_F(CliPhantom, BubbleOutsideTheImage) {
+  auto r = cli("segment " + file("phantom.nii.gz") + " --out " + file("bad.nii.gz") + " --bubble 500,10,10,3");
+  expectBadInput(r, "outside");
+  EXPECT_FALSE(fs::exists(file("bad.nii.gz")));
+}
+
+TEST_F(CliPhantom, NanValues) {
+  image::FloatVolume v(io::readImageHeader(file("phantom.nii.gz"))->geom, 0.0f);
+  v.data[100] = std::nanf("");
+  ASSERT_TRUE(io::writeImage(v, file("nan.nrrd")));  // ITK's NIfTI writer would turn NaN into 0
+  auto r = cli("segment " + file("nan.nrrd") + " --out " + file("nan-labels.nii.gz") + " --bubble 10,10,10,3");
+  expectBadInput(r, "NaN");
+  EXPECT_FALSE(fs::exists(file("nan-labels.nii.gz")));
+}
+
+TEST(CliBadInput, MissingFolder) {
+  test::TempDir dir;
+  auto r = cli("segment /nonexistent/scan --out " + dir.file("x.nii.gz") + " --bubble 1,1,1,1");
+  expectBadInput(r, "no such file");
+  EXPECT_TRUE(fs::is_empty(dir.path()));
+  expectBadInput(cli("info /nonexistent/scan"), "no such file");
+}
+
+TEST(CliBadInput, TruncatedDicom) {
+  test::TempDir dir;
+  test::writeDicomSeries(test::rampSeries(5, 1.0), dir.file("series"));
+  fs::resize_file(dir.file("series/slice3.dcm"), 300);
+  expectBadInput(cli("info " + dir.file("series")), "slice3.dcm");
+  auto r = cli("segment " + dir.file("series") + " --out " + dir.file("x.nii.gz") + " --bubble 1,1,1,1");
+  expectBadInput(r, "slice3.dcm");
+  EXPECT_FALSE(fs::exists(dir.file("x.nii.gz")));
+}
+
+TEST(CliBadInput, NonImageFile) {
+  test::TempDir dir;
+  std::ofstream(dir.file("scan.dcm")) << std::string(128, '\0') << "DICMnot really";
+  expectBadInput(cli("info " + dir.file("scan.dcm")), "scan.dcm");
+  std::ofstream(dir.file("notes.txt")) << "hello";
+  expectBadInput(cli("info " + dir.file("notes.txt")), "not a DICOM file");
+}
+
+TEST(CliBadInput, MixedSeries) {
+  test::TempDir dir;
+  auto a = test::rampSeries(3, 1.0), b = test::rampSeries(3, 1.0);
+  b.seriesUid = "1.2.826.0.1.3680043.2.1125.99.3";
+  for (auto& s : b.slices) s.fileName = "b" + s.fileName;
+  test::writeDicomSeries(a, dir.file("s"));
+  test::writeDicomSeries(b, dir.file("s"));
+  auto r = cli("segment " + dir.file("s") + " --out " + dir.file("x.nii.gz") + " --bubble 1,1,1,1");
+  expectBadInput(r, "pick one");
+  EXPECT_FALSE(fs::exists(dir.file("x.nii.gz")));
+  auto listed = cli("series " + dir.file("s"));
+  EXPECT_EQ(listed.status, 0);
+  EXPECT_NE(listed.out.find(b.seriesUid), std::string::npos);
+  EXPECT_EQ(cli("info " + dir.file("s") + " --series " + b.seriesUid).status, 0);
+}
+
+TEST(CliBadInput, UnknownOptionsAndBadNumbers) {
+  expectBadInput(cli("segment x --out y --frobnicate 3"), "frobnicate");
+  expectBadInput(cli("segment x --out y --bubble 1,2,three,4"), "three");
+  expectBadInput(cli("run /nonexistent/recipe.json"), "recipe");
+}

@@ -1,0 +1,115 @@
+// Tests on the Visible Human Female knee CT in ../shared/data/vhf-knee (label realdata). They skip,
+// saying why, only when that folder is absent (a fresh clone without the shared data).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "TempDir.h"
+#include "io/DicomReader.h"
+#include "io/Scan.h"
+#include "io/SliceCheck.h"
+
+using namespace osteo;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kKnee = std::string(OSTEO_DATA) + "/vhf-knee";
+
+#define REQUIRE_KNEE()                                                                                   \
+  if (!fs::is_directory(kKnee)) GTEST_SKIP() << kKnee << " is absent: realdata tests need ../shared/data"
+
+std::vector<std::string> kneeFiles() {
+  std::vector<std::string> files;
+  for (const auto& e : fs::directory_iterator(kKnee)) files.push_back(e.path().string());
+  return files;
+}
+
+}  // namespace
+
+TEST(VhfKnee, LoadsSortedByPositionInHu) {
+  REQUIRE_KNEE();
+  TaskContext ctx;
+  auto scan = io::readScan(kKnee, "", ctx);
+  ASSERT_TRUE(scan) << scan.error().message;
+  EXPECT_EQ(scan->volume.geom.dims, (Index3{512, 512, 350}));
+  EXPECT_NEAR(scan->volume.geom.spacing[2], 1.0, 1e-6);
+  EXPECT_EQ(scan->info.sliceFiles.front(), "vhf.151.dcm");
+  EXPECT_EQ(scan->info.sliceFiles.back(), "vhf.500.dcm");
+  for (size_t k = 1; k < scan->info.slicePositionsMm.size(); ++k)
+    ASSERT_GT(scan->info.slicePositionsMm[k], scan->info.slicePositionsMm[k - 1]);
+  EXPECT_NEAR(scan->volume.geom.origin[2], 150, 1e-6);
+  const auto [lo, hi] = std::minmax_element(scan->volume.data.begin(), scan->volume.data.end());
+  EXPECT_EQ(*lo, -1024);  // RescaleIntercept -1024 applied
+  EXPECT_GT(*hi, 1500);
+  EXPECT_EQ(scan->info.modality, "CT");
+}
+
+TEST(VhfKnee, ReportsExactlyTheDefectiveSlice316AndNoGap) {
+  REQUIRE_KNEE();
+  TaskContext ctx;
+  auto scan = io::readScan(kKnee, "", ctx);
+  ASSERT_TRUE(scan);
+  ASSERT_EQ(scan->info.issues.size(), 1u);
+  EXPECT_EQ(scan->info.issues[0].kind, io::SliceIssueKind::Defective);
+  EXPECT_EQ(scan->info.issues[0].file, "vhf.316.dcm");
+  // Replacing it by interpolation leaves a consistent volume.
+  ASSERT_TRUE(io::replaceSlices(scan->volume, io::defectiveSlices(scan->info)));
+  scan->info.issues.clear();
+  io::checkSlices(*scan);
+  EXPECT_TRUE(scan->info.issues.empty());
+}
+
+TEST(VhfKnee, ReportsAGapWhenFilesAreMissing) {
+  REQUIRE_KNEE();
+  auto files = kneeFiles();
+  std::erase_if(files, [](const std::string& f) {
+    const std::string n = fs::path(f).filename().string();
+    return n == "vhf.200.dcm" || n == "vhf.201.dcm" || n == "vhf.202.dcm";
+  });
+  TaskContext ctx;
+  auto scan = io::readDicomFiles(files, "", kKnee, ctx);
+  ASSERT_TRUE(scan) << scan.error().message;
+  io::checkSlices(*scan);
+  bool gap = false;
+  for (const auto& i : scan->info.issues)
+    if (i.kind == io::SliceIssueKind::Gap) {
+      gap = true;
+      EXPECT_EQ(i.file, "vhf.203.dcm");
+      EXPECT_NE(i.detail.find("3 slice(s) missing"), std::string::npos) << i.detail;
+      EXPECT_NE(i.detail.find("vhf.199.dcm"), std::string::npos) << i.detail;
+    }
+  EXPECT_TRUE(gap);
+}
+
+TEST(VhfKnee, CliInfoNamesTheDefectiveFile) {
+  REQUIRE_KNEE();
+  auto r = test::runCommand(std::string(OSTEO_CLI) + " info " + kKnee);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("vhf.316.dcm"), std::string::npos);
+  EXPECT_NE(r.out.find("defective"), std::string::npos);
+  EXPECT_NE(r.out.find("512"), std::string::npos);
+}
+
+TEST(VhfKnee, SegmentsTheRightTibiaPlausibly) {
+  REQUIRE_KNEE();
+  test::TempDir dir;
+  // Right tibia shaft, seeded by three bubbles over its cross-section (centres read off axial slices).
+  auto r = test::runCommand(std::string(OSTEO_CLI) + " segment " + kKnee + " --out " + dir.file("tibia.nii.gz") +
+                            " --preset tibia --replace-defective --roi 110,180,40,290,370,300"
+                            " --bubble 200,282,100,12 --bubble 190,277,180,12 --bubble 180,270,260,12"
+                            " --iterations 200 --report " + dir.file("report.json"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream in(dir.file("report.json"));
+  const auto report = nlohmann::json::parse(in);
+  const int64_t voxels = report["label_voxels"];
+  // A tibia shaft of 26 cm has a volume of the order of 100 cm^3 (1 mm voxels).
+  EXPECT_GT(voxels, 40000);
+  EXPECT_LT(voxels, 300000);
+  EXPECT_LT(report["peak_rss_mb"].get<double>(), 3 * report["scan_int16_mb"].get<double>());
+  EXPECT_EQ(report["stages"][1]["stage"], "replace_slices");
+  EXPECT_EQ(report["stages"][1]["result"]["replaced"][0], "vhf.316.dcm");
+}

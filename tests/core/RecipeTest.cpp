@@ -1,0 +1,103 @@
+// Recipe JSON round trips, parameter validation and the per-bone presets.
+#include <gtest/gtest.h>
+
+#include "TempDir.h"
+#include "pipeline/ParamsJson.h"
+#include "pipeline/Presets.h"
+#include "pipeline/Recipe.h"
+
+using namespace osteo;
+
+TEST(Recipe, JsonRoundTripOfEveryStage) {
+  pipeline::Recipe r;
+  r.scan = "/data/scan";
+  r.seriesUid = "1.2.3";
+  r.output = "out.nii.gz";
+  r.label = {7, "fibula", {1, 2, 3}, false, 0.5};
+  io::ReplaceSlicesParams rs;
+  rs.slices = {4, 9};
+  segmentation::TableRemovalParams tr;
+  tr.openingMm = 7;
+  image::CropParams crop;
+  crop.roi = {1, 2, 3, 40, 50, 60};
+  image::StretchParams st;
+  st.points = {{0, 0}, {100, 50}};
+  image::AnisoParams an;
+  an.plane = image::Plane::Coronal;
+  an.iterations = 4;
+  image::GaussianParams ga;
+  ga.sigma = 1.5;
+  image::MedianParams me;
+  me.plane = image::Plane::Volume3D;
+  image::WienerParams wi;
+  wi.noise = 12;
+  segmentation::IntensityRegionParams ir;
+  ir.lower = 201.5;
+  segmentation::SnakeParams sn;
+  sn.bubbles = {{{1, 2, 3}, 4.5}, {{7, 8, 9}, 1}};
+  sn.solver = segmentation::LevelSetSolver::ParallelSparseField;
+  segmentation::ComponentsParams cc;
+  cc.keepLargest = false;
+  cc.minVoxels = 99;
+  r.stages = {rs, tr, crop, st, an, ga, me, wi, ir, sn, segmentation::HoleFillParams{}, cc};
+  test::TempDir dir;
+  ASSERT_TRUE(pipeline::saveRecipe(r, dir.file("r.json")));
+  auto back = pipeline::loadRecipe(dir.file("r.json"));
+  ASSERT_TRUE(back) << back.error().message;
+  EXPECT_EQ(pipeline::recipeToJson(*back), pipeline::recipeToJson(r));
+  EXPECT_EQ(back->label, r.label);
+  ASSERT_EQ(back->stages.size(), 12u);
+  EXPECT_EQ(back->find<segmentation::SnakeParams>()->bubbles, sn.bubbles);
+  EXPECT_EQ(back->find<image::AnisoParams>()->plane, image::Plane::Coronal);
+  EXPECT_EQ(back->find<image::CropParams>()->roi, crop.roi);
+}
+
+TEST(Recipe, RejectsUnknownStagesBadValuesAndOutOfRangeParameters) {
+  auto parse = [](const char* text) { return pipeline::recipeFromJson(nlohmann::json::parse(text)); };
+  EXPECT_FALSE(parse(R"({"stages": []})"));
+  auto unknown = parse(R"({"format": "osteomesh-recipe", "stages": [{"stage": "sharpen"}]})");
+  ASSERT_FALSE(unknown);
+  EXPECT_NE(unknown.error().message.find("sharpen"), std::string::npos);
+  auto range = parse(R"({"format": "osteomesh-recipe", "stages": [{"stage": "aniso", "params": {"step": 3}}]})");
+  ASSERT_FALSE(range);
+  EXPECT_NE(range.error().message.find("step"), std::string::npos);
+  auto type = parse(R"({"format": "osteomesh-recipe", "stages": [{"stage": "median", "params": {"size": "big"}}]})");
+  ASSERT_FALSE(type);
+  auto plane = parse(R"({"format": "osteomesh-recipe", "stages": [{"stage": "gaussian", "params": {"plane": "oblique"}}]})");
+  EXPECT_FALSE(plane);
+}
+
+TEST(Presets, TheSevenBonesCarryTheReferenceParameters) {
+  EXPECT_EQ(pipeline::presetNames(),
+            (std::vector<std::string>{"femur", "fibula", "humerus", "patella", "radius", "tibia", "ulna"}));
+  auto tibia = pipeline::loadPreset("tibia");
+  ASSERT_TRUE(tibia) << tibia.error().message;
+  EXPECT_EQ(tibia->label.name, "tibia");
+  auto* ir = tibia->find<segmentation::IntensityRegionParams>();
+  ASSERT_TRUE(ir);
+  EXPECT_EQ(ir->lower, 170);  // Table 9.6
+  EXPECT_EQ(ir->upper, 2156);
+  EXPECT_EQ(ir->smoothness, 10);
+  auto* an = tibia->find<image::AnisoParams>();
+  ASSERT_TRUE(an);  // Table 9.5: N = 10, kappa = 40, lambda = 0.25, sagittal
+  EXPECT_EQ(an->iterations, 10);
+  EXPECT_EQ(an->conductance, 40);
+  EXPECT_EQ(an->step, 0.25);
+  EXPECT_EQ(an->plane, image::Plane::Sagittal);
+  auto femur = pipeline::loadPreset("femur");
+  ASSERT_TRUE(femur);
+  EXPECT_TRUE(femur->find<image::GaussianParams>());
+  EXPECT_EQ(femur->find<image::MedianParams>()->size, 7);
+  EXPECT_EQ(femur->find<segmentation::SnakeParams>()->propagation, 3);  // Table 9.7
+  auto humerus = pipeline::loadPreset("humerus");
+  ASSERT_TRUE(humerus);
+  EXPECT_EQ(humerus->find<image::WienerParams>()->size, 7);
+  EXPECT_EQ(humerus->find<segmentation::SnakeParams>()->curvature, 0.2);
+  auto patella = pipeline::loadPresetJson("patella");
+  ASSERT_TRUE(patella);
+  EXPECT_EQ((*patella)["contrast"]["level"], 109);
+  EXPECT_EQ((*patella)["surface"]["sqcs"]["divisions"][0], 50);  // SQCS Table 9.7
+  auto ulna = pipeline::loadPresetJson("ulna");
+  EXPECT_EQ((*ulna)["surface"]["sds"]["reduction"], 0.9);  // SDS Table 9.6
+  EXPECT_FALSE(pipeline::loadPreset("skull"));
+}

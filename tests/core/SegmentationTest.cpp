@@ -1,0 +1,166 @@
+// Region competition, hole filling, components and table removal on analytic phantoms.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "phantom/LimbPhantom.h"
+#include "pipeline/SegmentPipeline.h"
+#include "segmentation/ConnectedComponents.h"
+#include "segmentation/HoleFill.h"
+#include "segmentation/RegionCompetition.h"
+#include "segmentation/TableRemoval.h"
+
+using namespace osteo;
+using segmentation::SnakeParams;
+
+namespace {
+
+// Probability +1 inside a ball of radius r (voxels) around the centre, -1 outside.
+image::FloatVolume ballSpeed(int64_t n, double r) {
+  Geometry g;
+  g.dims = {n, n, n};
+  image::FloatVolume v(g);
+  const double c = (n - 1) / 2.0;
+  for (int64_t k = 0; k < n; ++k)
+    for (int64_t j = 0; j < n; ++j)
+      for (int64_t i = 0; i < n; ++i) {
+        const double d = std::sqrt((i - c) * (i - c) + (j - c) * (j - c) + (k - c) * (k - c));
+        v.at(i, j, k) = d < r ? 1.0f : -1.0f;
+      }
+  return v;
+}
+
+image::LabelVolume truthOf(const image::FloatVolume& speed) {
+  image::LabelVolume t(speed.geom);
+  for (size_t i = 0; i < t.data.size(); ++i) t.data[i] = speed.data[i] > 0;
+  return t;
+}
+
+SnakeParams centreSeed(int64_t n) {
+  SnakeParams p;
+  p.bubbles = {{{n / 2, n / 2, n / 2}, 2.0}};
+  return p;
+}
+
+}  // namespace
+
+TEST(RegionCompetition, GrowsFromABubbleToTheRegion) {
+  auto speed = ballSpeed(32, 10);
+  const auto truth = truthOf(speed);
+  auto rc = segmentation::RegionCompetition::create(speed, centreSeed(32), {0, 0, 0});
+  ASSERT_TRUE(rc) << rc.error().message;
+  const double before = *pipeline::dice((*rc)->mask(), 1, truth, 1);
+  TaskContext ctx;
+  auto st = (*rc)->run(80, ctx);
+  ASSERT_TRUE(st) << st.error().message;
+  EXPECT_EQ(st->iterations, 80);
+  const double after = *pipeline::dice((*rc)->mask(), 1, truth, 1);
+  EXPECT_LT(before, 0.1);
+  EXPECT_GT(after, 0.95);
+}
+
+TEST(RegionCompetition, ResumesAndRewindsExactly) {
+  auto rc = segmentation::RegionCompetition::create(ballSpeed(24, 8), centreSeed(24), {0, 0, 0});
+  ASSERT_TRUE(rc);
+  const auto initial = (*rc)->mask();
+  TaskContext ctx;
+  ASSERT_TRUE((*rc)->run(10, ctx));
+  const auto after10 = (*rc)->mask();
+  auto st = (*rc)->run(15, ctx);
+  ASSERT_TRUE(st);
+  EXPECT_EQ(st->iterations, 25);
+  EXPECT_GT(std::count(after10.data.begin(), after10.data.end(), 1), std::count(initial.data.begin(), initial.data.end(), 1));
+  (*rc)->rewind();
+  EXPECT_EQ((*rc)->status().iterations, 0);
+  EXPECT_EQ((*rc)->mask().data, initial.data);
+  ASSERT_TRUE((*rc)->run(10, ctx));
+  EXPECT_EQ((*rc)->mask().data, after10.data);  // deterministic from the bubbles
+}
+
+TEST(RegionCompetition, StopsOnConvergence) {
+  SnakeParams p = centreSeed(24);
+  p.convergence = 0.5;  // fewer than one voxel in two iterations
+  auto rc = segmentation::RegionCompetition::create(ballSpeed(24, 6), p, {0, 0, 0});
+  ASSERT_TRUE(rc);
+  TaskContext ctx;
+  auto st = (*rc)->run(2000, ctx);
+  ASSERT_TRUE(st);
+  EXPECT_TRUE(st->converged);
+  EXPECT_LT(st->iterations, 2000);
+}
+
+TEST(RegionCompetition, CancelIsHonouredQuickly) {
+  auto rc = segmentation::RegionCompetition::create(ballSpeed(64, 25), centreSeed(64), {0, 0, 0});
+  ASSERT_TRUE(rc);
+  TaskContext ctx;
+  ctx.cancel();
+  const auto t0 = std::chrono::steady_clock::now();
+  auto st = (*rc)->run(5000, ctx);
+  ASSERT_FALSE(st);
+  EXPECT_EQ(st.error().kind, ErrorKind::Cancelled);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.0);
+}
+
+TEST(RegionCompetition, BubbleOutsideTheImageIsRefused) {
+  SnakeParams p;
+  p.bubbles = {{{40, 3, 3}, 2.0}};
+  auto rc = segmentation::RegionCompetition::create(ballSpeed(16, 4), p, {0, 0, 0});
+  ASSERT_FALSE(rc);
+  EXPECT_NE(rc.error().message.find("outside"), std::string::npos);
+  EXPECT_FALSE(segmentation::RegionCompetition::create(ballSpeed(16, 4), SnakeParams{}, {0, 0, 0}));
+}
+
+TEST(HoleFill, FillsEnclosedBackgroundPerAxialSlice) {
+  Geometry g;
+  g.dims = {12, 12, 3};
+  image::LabelVolume m(g);
+  for (int64_t k = 0; k < 3; ++k)
+    for (int64_t j = 2; j <= 9; ++j)
+      for (int64_t i = 2; i <= 9; ++i)
+        if (i == 2 || i == 9 || j == 2 || j == 9) m.at(i, j, k) = 1;  // a square ring: cortex around marrow
+  m.at(2, 5, 2) = 0;  // the ring is open in the last slice
+  const int64_t filled = segmentation::fillHolesAxial(m, 1);
+  EXPECT_EQ(filled, 2 * 36);
+  EXPECT_EQ(m.at(5, 5, 0), 1);
+  EXPECT_EQ(m.at(5, 5, 2), 0);
+}
+
+TEST(Components, KeepsTheLargestOrDropsSmallIslands) {
+  Geometry g;
+  g.dims = {10, 10, 10};
+  image::LabelVolume m(g);
+  for (int64_t k = 0; k < 4; ++k)
+    for (int64_t j = 0; j < 4; ++j)
+      for (int64_t i = 0; i < 4; ++i) m.at(i, j, k) = 1;  // 64 voxels
+  m.at(8, 8, 8) = 1;
+  m.at(8, 8, 7) = 1;  // 2 voxels
+  m.at(6, 0, 0) = 1;  // 1 voxel
+  auto c = segmentation::labelComponents(m, 1);
+  EXPECT_EQ(c.sizes, (std::vector<int64_t>{64, 2, 1}));
+  auto islands = m;
+  segmentation::ComponentsParams p;
+  p.keepLargest = false;
+  p.minVoxels = 2;
+  EXPECT_EQ(segmentation::cleanComponents(islands, 1, p), 1);
+  p.keepLargest = true;
+  EXPECT_EQ(segmentation::cleanComponents(m, 1, p), 3);
+  EXPECT_EQ(std::count(m.data.begin(), m.data.end(), 1), 64);
+}
+
+TEST(TableRemoval, RemovesThePhantomTableAndKeepsTheLeg) {
+  phantom::LimbPhantomParams pp;
+  pp.nz = 16;
+  auto ph = phantom::makeLimbPhantom(pp);
+  auto scan = ph.scan;
+  const int64_t removed = segmentation::removeTable(scan, segmentation::TableRemovalParams{});
+  EXPECT_GT(removed, 0);
+  // The table plank lies at rows 101-103 under the leg; the leg's centre stays.
+  for (int64_t k = 0; k < pp.nz; ++k) {
+    EXPECT_GT(ph.scan.at(60, 102, k), 0) << k;
+    EXPECT_EQ(scan.at(60, 102, k), -1024) << k;
+    EXPECT_EQ(scan.at(60, 50, k), ph.scan.at(60, 50, k));
+  }
+  for (size_t i = 0; i < scan.data.size(); ++i)
+    if (ph.truth.data[i]) ASSERT_EQ(scan.data[i], ph.scan.data[i]);  // no bone lost
+}

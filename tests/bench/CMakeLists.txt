@@ -1,1 +1,4 @@
-
+# Benchmarks: programs that print figures; run by hand, never asserted.
+add_executable(segment_bench segment_bench.cpp)
+target_link_libraries(segment_bench PRIVATE osteo_core)
+target_compile_definitions(segment_bench PRIVATE OSTEO_DATA="${OSTEO_SHARED_DATA}" OSTEO_CLI="$<TARGET_FILE:osteomesh-cli>")

@@ -1,0 +1,154 @@
+// Times the image half of the pipeline on a real scan (default ../shared/data/vhf-knee) and the ITK
+// filters a user would otherwise run, side by side. Prints one line per measurement.
+//   segment_bench [SCAN]
+#include <itkGradientAnisotropicDiffusionImageFilter.h>
+#include <itkImage.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "base/Memory.h"
+#include "base/Parallel.h"
+#include "image/AnisotropicDiffusion.h"
+#include "image/Crop.h"
+#include "io/DicomReader.h"
+#include "io/SliceCheck.h"
+#include "segmentation/IntensityRegion.h"
+#include "segmentation/RegionCompetition.h"
+
+using namespace osteo;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// The right tibia of vhf-knee: a 200 x 200 x 350 box and three bubbles over its shaft.
+const image::CropParams kRoi{{80, 170, 0, 279, 369, 349}};
+const std::vector<segmentation::Bubble> kBubbles{
+    {{200, 282, 100}, 12}, {{190, 277, 180}, 12}, {{180, 270, 260}, 12}};
+
+double itkAnisoSeconds(const image::FloatVolume& v, int iterations) {
+  using Image = itk::Image<float, 3>;
+  auto img = Image::New();
+  Image::SizeType size;
+  for (int a = 0; a < 3; ++a) size[a] = v.geom.dims[a];
+  img->SetRegions(Image::RegionType(size));
+  img->Allocate();
+  std::memcpy(img->GetBufferPointer(), v.data.data(), v.data.size() * sizeof(float));
+  auto f = itk::GradientAnisotropicDiffusionImageFilter<Image, Image>::New();
+  f->SetInput(img);
+  f->SetNumberOfIterations(iterations);
+  f->SetTimeStep(0.0625);  // ITK's 3D stability bound, 1/2^(N+1)
+  f->SetConductanceParameter(1.0);
+  const auto t0 = Clock::now();
+  f->Update();
+  return since(t0);
+}
+
+// Iterations per second of the region-competition snake with `solver`, in a child process: ITK's
+// parallel sparse field has crashed here, and a crash must not end the benchmark.
+void snakeRate(const image::FloatVolume& speed, segmentation::LevelSetSolver solver, const char* name, int iterations) {
+  std::fflush(stdout);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    segmentation::SnakeParams p;
+    p.bubbles = kBubbles;
+    p.solver = solver;
+    auto rc = segmentation::RegionCompetition::create(speed, p, {kRoi.roi[0], kRoi.roi[1], kRoi.roi[2]});
+    TaskContext ctx;
+    const auto t0 = Clock::now();
+    auto st = (*rc)->run(iterations, ctx);
+    const double s = since(t0);
+    std::printf("snake %-22s %d iterations in %.2f s = %.1f it/s (threads %d), rms %.3f\n", name, st->iterations, s,
+                st->iterations / s, workerCount(), st->rmsChange);
+    std::fflush(stdout);
+    _exit(0);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (WIFSIGNALED(status)) std::printf("snake %-22s crashed with signal %d (%s)\n", name, WTERMSIG(status), strsignal(WTERMSIG(status)));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string scanPath = argc > 1 ? argv[1] : std::string(OSTEO_DATA) + "/vhf-knee";
+  if (!std::filesystem::exists(scanPath)) {
+    std::fprintf(stderr, "segment_bench: %s not found\n", scanPath.c_str());
+    return 2;
+  }
+  std::printf("scan %s, %d worker threads\n", scanPath.c_str(), workerCount());
+  TaskContext ctx;
+  std::vector<std::string> files;
+  for (const auto& e : std::filesystem::directory_iterator(scanPath)) files.push_back(e.path().string());
+  auto t0 = Clock::now();
+  auto scan = io::readDicomFiles(files, "", scanPath, ctx);
+  if (!scan) {
+    std::fprintf(stderr, "segment_bench: %s\n", scan.error().message.c_str());
+    return 2;
+  }
+  const double load = since(t0);
+  t0 = Clock::now();
+  io::checkSlices(*scan);
+  const double check = since(t0);
+  const double volMb = double(scan->volume.bytes()) / 1048576.0;
+  std::printf("load   %.2f s (%lld x %lld x %lld int16, %.0f MB)\n", load, (long long)scan->volume.geom.dims[0],
+              (long long)scan->volume.geom.dims[1], (long long)scan->volume.geom.dims[2], volMb);
+  std::printf("info   %.2f s (load + slice check %.2f s), %zu finding(s)\n", load + check, check, scan->info.issues.size());
+  io::replaceSlices(scan->volume, io::defectiveSlices(scan->info));
+
+  auto box = image::resolveBox(kRoi, scan->volume.geom);
+  auto roi = image::convertVolume<float>(image::crop(scan->volume, *box));
+  image::AnisoParams aniso;
+  aniso.plane = image::Plane::Volume3D;
+  aniso.step = 1.0 / 7.0;
+  t0 = Clock::now();
+  auto filtered = image::anisotropicDiffusion(roi, aniso, ctx);
+  const double ours = since(t0);
+  const double itk = itkAnisoSeconds(roi, aniso.iterations);
+  std::printf("aniso3d 10 it on 200x200x350: osteomesh %.2f s, ITK GradientAnisotropicDiffusion %.2f s (ratio %.1fx)\n",
+              ours, itk, itk / ours);
+  aniso.plane = image::Plane::Sagittal;
+  aniso.step = 0.25;
+  t0 = Clock::now();
+  auto sagittal = image::anisotropicDiffusion(roi, aniso, ctx);
+  std::printf("aniso sagittal 10 it on 200x200x350 (reference chain): %.2f s\n", since(t0));
+
+  segmentation::IntensityRegionParams ir;  // tibia, Table 9.6
+  auto speed = segmentation::intensityRegion(*sagittal, ir);
+  snakeRate(*speed, segmentation::LevelSetSolver::SparseField, "sparse_field", 50);
+  snakeRate(*speed, segmentation::LevelSetSolver::ParallelSparseField, "parallel_sparse_field", 50);
+
+  // Peak memory of a whole `segment` run, as a user runs it.
+  const std::string out = std::filesystem::temp_directory_path() / "segment_bench_labels.nii.gz";
+  const std::string report = std::filesystem::temp_directory_path() / "segment_bench_report.json";
+  const std::string cmd = std::string(OSTEO_CLI) + " segment " + scanPath + " --out " + out +
+                          " --preset tibia --replace-defective --roi 80,170,0,279,369,349"
+                          " --bubble 200,282,100,12 --bubble 190,277,180,12 --bubble 180,270,260,12"
+                          " --iterations 200 --report " + report + " >/dev/null";
+  t0 = Clock::now();
+  if (std::system(cmd.c_str()) != 0) {
+    std::fprintf(stderr, "segment_bench: segment failed\n");
+    return 1;
+  }
+  const double wall = since(t0);
+  std::ifstream in(report);
+  const auto r = nlohmann::json::parse(in);
+  std::printf("segment (tibia preset, 200 iterations): %.1f s, peak %.0f MB = %.2f x the int16 volume, %lld voxels\n", wall,
+              r["peak_rss_mb"].get<double>(), r["peak_rss_mb"].get<double>() / r["scan_int16_mb"].get<double>(),
+              (long long)r["label_voxels"].get<int64_t>());
+  for (const auto& s : r["stages"])
+    std::printf("  %-20s %7.2f s  peak %6.0f MB\n", s["stage"].get<std::string>().c_str(), s["seconds"].get<double>(),
+                s["peak_rss_mb"].get<double>());
+  std::filesystem::remove(out);
+  std::filesystem::remove(report);
+  return 0;
+}

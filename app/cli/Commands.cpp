@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "Args.h"
+#include "base/AtomicFile.h"
 #include "base/Memory.h"
 #include "io/ImageFile.h"
 #include "io/LabelMapFile.h"
@@ -126,7 +127,7 @@ int execute(const pipeline::Recipe& recipe, const Args& a, int bits) {
   }
   if (auto s = io::writeLabelMap({result->labels, {{recipe.label}}}, recipe.output, bits); !s) return fail(s.error());
   if (a.has("report"))
-    if (auto s = pipeline::writeTextFile(a.get("report"), result->report.dump(2) + "\n"); !s) return fail(s.error());
+    if (auto s = writeTextFile(a.get("report"), result->report.dump(2) + "\n"); !s) return fail(s.error());
   printReport(result->report);
   std::printf("wrote %s\n", recipe.output.c_str());
   return 0;

@@ -1,5 +1,7 @@
 #include "io/ImageFile.h"
 
+#include "base/AtomicFile.h"
+
 // itkImageFileReader.h pulls in the IO factory registration that ITK_USE_FILE configures.
 #include <itkImageFileReader.h>
 #include <itkImageIOFactory.h>
@@ -8,7 +10,6 @@
 #include <filesystem>
 #include <limits>
 #include <type_traits>
-#include <unistd.h>
 
 namespace osteo::io {
 namespace {
@@ -146,43 +147,32 @@ template <class T>
 Status writeImage(const image::Volume<T>& vol, const std::string& path) {
   if (!(endsWith(path, ".nii") || endsWith(path, ".nii.gz") || endsWith(path, ".nrrd") || endsWith(path, ".mha")))
     return badInput("cannot write " + path + ": use .nii, .nii.gz, .nrrd or .mha");
-  const fs::path target(path);
-  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  if (!fs::is_directory(dir)) return badInput("cannot write " + path + ": folder " + dir.string() + " does not exist");
-  // Same extension, hidden name: ITK picks the format by extension.
-  const fs::path tmp = dir / (".partial-" + std::to_string(getpid()) + "-" + target.filename().string());
-  itk::ImageIOBase::Pointer io =
-      itk::ImageIOFactory::CreateImageIO(tmp.c_str(), itk::ImageIOFactory::IOFileModeEnum::WriteMode);
-  if (!io) return ioError("no ITK writer for " + path);
-  io->SetNumberOfDimensions(3);
-  for (unsigned a = 0; a < 3; ++a) {
-    io->SetDimensions(a, unsigned(vol.geom.dims[a]));
-    io->SetSpacing(a, vol.geom.spacing[a]);
-    io->SetOrigin(a, vol.geom.origin[a]);
-    std::vector<double> dir3{vol.geom.direction[0][a], vol.geom.direction[1][a], vol.geom.direction[2][a]};
-    io->SetDirection(a, dir3);
-  }
-  io->SetIORegion(wholeRegion(vol.geom));
-  io->SetPixelType(itk::IOPixelEnum::SCALAR);
-  io->SetComponentType(componentOf<T>());
-  io->SetNumberOfComponents(1);
-  io->SetUseCompression(!endsWith(path, ".nii"));
-  io->SetFileName(tmp.string());
-  try {
-    io->WriteImageInformation();
-    io->Write(vol.data.data());
-  } catch (const itk::ExceptionObject& e) {
-    std::error_code ec;
-    fs::remove(tmp, ec);
-    return ioError("cannot write " + path + ": " + e.GetDescription());
-  }
-  std::error_code ec;
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    return ioError("cannot write " + path + ": " + ec.message());
-  }
-  return ok();
+  return writeAtomically(path, [&](const std::string& tmp) -> Status {
+    itk::ImageIOBase::Pointer io =
+        itk::ImageIOFactory::CreateImageIO(tmp.c_str(), itk::ImageIOFactory::IOFileModeEnum::WriteMode);
+    if (!io) return ioError("no ITK writer for " + path);
+    io->SetNumberOfDimensions(3);
+    for (unsigned a = 0; a < 3; ++a) {
+      io->SetDimensions(a, unsigned(vol.geom.dims[a]));
+      io->SetSpacing(a, vol.geom.spacing[a]);
+      io->SetOrigin(a, vol.geom.origin[a]);
+      std::vector<double> dir3{vol.geom.direction[0][a], vol.geom.direction[1][a], vol.geom.direction[2][a]};
+      io->SetDirection(a, dir3);
+    }
+    io->SetIORegion(wholeRegion(vol.geom));
+    io->SetPixelType(itk::IOPixelEnum::SCALAR);
+    io->SetComponentType(componentOf<T>());
+    io->SetNumberOfComponents(1);
+    io->SetUseCompression(!endsWith(path, ".nii"));
+    io->SetFileName(tmp);
+    try {
+      io->WriteImageInformation();
+      io->Write(vol.data.data());
+    } catch (const itk::ExceptionObject& e) {
+      return ioError("cannot write " + path + ": " + e.GetDescription());
+    }
+    return ok();
+  });
 }
 
 template Result<image::Volume<uint8_t>> readImage(const std::string&);

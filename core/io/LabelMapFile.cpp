@@ -5,7 +5,7 @@
 #include <set>
 
 #include "io/ImageFile.h"
-#include "pipeline/Recipe.h"
+#include "base/AtomicFile.h"
 
 namespace osteo::io {
 
@@ -26,7 +26,7 @@ Status writeLabelMap(const LabelMap& map, const std::string& path, int bits) {
               : bits == 8 ? writeImage(map.labels, path)
                           : Status(badInput("label maps are written with 8 or 16 bits"));
   if (!st) return st;
-  return pipeline::writeTextFile(labelSidecarPath(path), nlohmann::json(map.table).dump(2) + "\n");
+  return writeTextFile(labelSidecarPath(path), nlohmann::json(map.table).dump(2) + "\n");
 }
 
 Result<LabelMap> readLabelMap(const std::string& path) {

@@ -2,9 +2,8 @@
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
-#include <unistd.h>
 
+#include "base/AtomicFile.h"
 #include "pipeline/ParamsJson.h"
 
 namespace osteo::pipeline {
@@ -90,26 +89,6 @@ Result<Recipe> loadRecipe(const std::string& path) {
     return badInput("recipe " + path + " is not valid JSON: " + e.what());
   }
   return recipeFromJson(j);
-}
-
-Status writeTextFile(const std::string& path, const std::string& text) {
-  namespace fs = std::filesystem;
-  const fs::path target(path);
-  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  const fs::path tmp = dir / (".partial-" + std::to_string(getpid()) + "-" + target.filename().string());
-  {
-    std::ofstream out(tmp);
-    if (!out) return ioError("cannot write " + path);
-    out << text;
-    if (!out.flush()) return ioError("cannot write " + path);
-  }
-  std::error_code ec;
-  fs::rename(tmp, target, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    return ioError("cannot write " + path + ": " + ec.message());
-  }
-  return ok();
 }
 
 Status saveRecipe(const Recipe& r, const std::string& path) { return writeTextFile(path, recipeToJson(r).dump(2) + "\n"); }

@@ -55,7 +55,4 @@ Result<Recipe> recipeFromJson(const nlohmann::json& j);
 Result<Recipe> loadRecipe(const std::string& path);
 Status saveRecipe(const Recipe& r, const std::string& path);
 
-// Writes text through a temporary file renamed into place.
-Status writeTextFile(const std::string& path, const std::string& text);
-
 }  // namespace osteo::pipeline

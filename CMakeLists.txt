@@ -24,6 +24,12 @@ find_package(ITK 5.2 REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKIONIFTI ITK
              ITKIOGDCM ITKLevelSets ITKImageFunction)
 include(${ITK_USE_FILE})
 find_package(GDCM REQUIRED)
+# VTK: non-rendering modules only in core (never GUISupportQt/RenderingQt: Debian builds them with Qt5).
+find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonExecutionModel FiltersCore FiltersGeneral)
+find_package(OpenMesh REQUIRED CONFIG)
+# TetGen (libtet1.5-dev) has no CMake config.
+find_path(TETGEN_INCLUDE_DIR tetgen.h REQUIRED)
+find_library(TETGEN_LIBRARY tet REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 
 #include "Args.h"
 #include "base/AtomicFile.h"
@@ -99,25 +100,52 @@ Result<io::Scan> loadScan(const std::string& path, const std::string& series, bo
 void printReport(const nlohmann::json& report) {
   std::printf("%-20s %9s %10s  %s\n", "stage", "seconds", "peak MB", "result");
   for (const auto& s : report.at("stages")) {
-    const std::string result = s.contains("result") ? s.at("result").dump() : "";
-    std::printf("%-20s %9.2f %10.1f  %s\n", s.at("stage").get<std::string>().c_str(), s.at("seconds").get<double>(),
+    const std::string stage = s.at("stage");
+    const bool mesh = stage == "surface" || stage == "tetgen" || stage == "export";  // tabulated below
+    const std::string result = s.contains("result") && !mesh ? s.at("result").dump() : "";
+    std::printf("%-20s %9.2f %10.1f  %s\n", stage.c_str(), s.at("seconds").get<double>(),
                 s.at("peak_rss_mb").get<double>(), result.c_str());
   }
-  std::printf("total %.2f s, peak memory %.1f MB (%.2f x the int16 scan), %lld label voxels\n",
+  std::printf("total %.2f s, peak memory %.1f MB (%.2f x the grid as int16), %lld label voxels\n",
               report.at("total_seconds").get<double>(), report.at("peak_rss_mb").get<double>(),
               report.at("peak_rss_mb").get<double>() / report.at("scan_int16_mb").get<double>(),
               (long long)report.at("label_voxels").get<int64_t>());
   if (report.contains("dice")) std::printf("Dice against the truth: %.4f\n", report.at("dice").get<double>());
+  for (const auto& s : report.at("stages")) {
+    const std::string stage = s.at("stage");
+    if (stage == "surface") {
+      std::printf("%-20s %10s %10s %10s %9s\n", "surface stage", "elements", "nodes", "memory MB", "seconds");
+      for (const auto& row : s.at("result").at("stages"))
+        std::printf("%-20s %10lld %10lld %10.3f %9.2f\n", row.at("stage").get<std::string>().c_str(),
+                    (long long)row.at("elements").get<int64_t>(), (long long)row.at("nodes").get<int64_t>(),
+                    row.at("memory_mb").get<double>(), row.at("seconds").get<double>());
+    } else if (stage == "tetgen") {
+      const auto& q = s.at("result").at("quality");
+      std::printf("tetrahedra %lld, nodes %lld, rho min %.3f mean %.3f, min dihedral %.2f deg (%s)\n",
+                  (long long)q.at("elements").get<int64_t>(), (long long)q.at("nodes").get<int64_t>(),
+                  q.at("min_rho").get<double>(), q.at("mean_rho").get<double>(), q.at("min_dihedral_deg").get<double>(),
+                  s.at("result").at("switches").get<std::string>().c_str());
+    } else if (stage == "export") {
+      for (const auto& f : s.at("result").at("files"))
+        std::printf("wrote %s (%lld bytes)\n", f.at("file").get<std::string>().c_str(), (long long)f.at("bytes").get<int64_t>());
+    }
+  }
+}
+
+pipeline::RunOptions runOptions() {
+  std::error_code ec;
+  return {fs::read_symlink("/proc/self/exe", ec).string()};
 }
 
 // Runs a recipe, compares with a truth if given, writes the label map and the report.
 int execute(const pipeline::Recipe& recipe, const Args& a, int bits) {
-  if (recipe.output.empty()) return fail(badInput("no output label map given (--out)"));
+  const bool segments = recipe.find<segmentation::SnakeParams>() != nullptr;
+  if (segments && recipe.output.empty()) return fail(badInput("no output label map given (--out)"));
   if (bits != 8 && bits != 16) return fail(badInput("--bits must be 8 or 16"));
   TaskContext ctx;
-  auto result = pipeline::runSegmentation(recipe, ctx);
+  auto result = pipeline::runRecipe(recipe, runOptions(), ctx);
   if (!result) return fail(result.error());
-  if (a.has("truth")) {
+  if (a.has("truth") && !result->labels.empty()) {
     auto truth = io::readLabelMap(a.get("truth"));
     if (!truth) return fail(truth.error());
     const int tl = std::stoi(a.get("truth-label", std::to_string(recipe.label.value)));
@@ -125,11 +153,12 @@ int execute(const pipeline::Recipe& recipe, const Args& a, int bits) {
     if (!d) return fail(d.error());
     result->report["dice"] = *d;
   }
-  if (auto s = io::writeLabelMap({result->labels, {{recipe.label}}}, recipe.output, bits); !s) return fail(s.error());
+  if (!result->labels.empty() && !recipe.output.empty())
+    if (auto s = io::writeLabelMap({result->labels, {{recipe.label}}}, recipe.output, bits); !s) return fail(s.error());
   if (a.has("report"))
     if (auto s = writeTextFile(a.get("report"), result->report.dump(2) + "\n"); !s) return fail(s.error());
   printReport(result->report);
-  std::printf("wrote %s\n", recipe.output.c_str());
+  if (!result->labels.empty()) std::printf("wrote %s\n", recipe.output.c_str());
   return 0;
 }
 
@@ -283,12 +312,89 @@ int segmentCommand(const Argv& argv) {
   return execute(*recipe, *a, std::stoi(a->get("bits", "8")));
 }
 
+int meshCommand(const Argv& argv) {
+  auto a = parseOr(argv,
+                   {"out", "label", "surface", "tet-size", "quality", "formats", "materials", "scan", "report", "preset",
+                    "name"},
+                   {"no-tets"}, 1, "mesh LABELS --out DIR [options] (see --help)");
+  if (!a) return fail(a.error());
+  if (!a->has("out")) return fail(badInput("mesh needs --out DIR"));
+  pipeline::Recipe r;
+  r.labels = a->positional()[0];
+  r.scan = a->get("scan");
+  auto map = io::readLabelMap(r.labels);
+  if (!map) return fail(map.error());
+  surface::SurfaceParams sp;
+  if (a->has("label")) {
+    sp.label = std::stoi(a->get("label"));
+  } else if (map->table.labels.size() == 1) {
+    sp.label = map->table.labels[0].value;
+  } else {
+    std::string known;
+    for (const auto& l : map->table.labels) known += " " + std::to_string(l.value) + " (" + l.name + ")";
+    return fail(badInput("the label map holds several labels; choose one with --label:" + known));
+  }
+  if (auto l = map->table.find(uint8_t(sp.label))) r.label = *l;
+  if (a->has("surface")) {
+    try {
+      sp.recipe = nlohmann::json(a->get("surface")).get<surface::SurfaceRecipeKind>();
+    } catch (const std::exception& e) {
+      return fail(badInput(std::string("--surface: ") + e.what()));
+    }
+  }
+  if (a->has("preset")) {  // the bone's surface tables (reference Tables 9.6, 9.7)
+    auto pj = pipeline::loadPresetJson(a->get("preset"));
+    if (!pj) return fail(pj.error());
+    const char* key = sp.recipe == surface::SurfaceRecipeKind::Sqcs ? "sqcs" : "sds";
+    if (pj->contains("surface") && (*pj)["surface"].contains(key)) {
+      const auto& t = (*pj)["surface"][key];
+      sp.smoothIterations = t.value("smooth_iterations", sp.smoothIterations);
+      sp.smooth2Iterations = t.value("smooth2_iterations", sp.smooth2Iterations);
+      sp.reduction = t.value("reduction", sp.reduction);
+      sp.featureAngle = t.value("feature_angle", sp.featureAngle);
+      if (t.contains("divisions")) sp.divisions = t["divisions"].get<std::array<int, 3>>();
+    }
+  }
+  r.stages.push_back(sp);
+  if (!a->has("no-tets")) {
+    volmesh::TetParams tp;
+    if (a->has("tet-size")) tp.sizeMm = std::stod(a->get("tet-size"));
+    if (a->has("quality")) tp.radiusEdge = std::stod(a->get("quality"));
+    r.stages.push_back(tp);
+  }
+  pipeline::ExportParams ep;
+  ep.directory = a->get("out");
+  ep.name = a->get("name", r.label.name.empty() ? "bone" : r.label.name);
+  if (a->has("no-tets")) ep.formats = {"stl"};
+  if (a->has("formats")) {
+    ep.formats.clear();
+    std::stringstream in(a->get("formats"));
+    for (std::string f; std::getline(in, f, ',');) ep.formats.push_back(f);
+  }
+  if (a->has("materials")) {
+    try {
+      ep.materials.mode = nlohmann::json(a->get("materials")).get<exporter::MaterialMode>();
+    } catch (const std::exception& e) {
+      return fail(badInput(std::string("--materials: ") + e.what()));
+    }
+  }
+  r.stages.push_back(ep);
+  for (const auto& st : r.stages)
+    if (auto s = std::visit([](const auto& p) { return pipeline::validate(p); }, st); !s) return fail(s.error());
+  return execute(r, *a, 8);
+}
+
+int tetgenWorkerCommand(const Argv& argv) {
+  if (argv.size() != 2) return fail(badInput("usage: osteomesh-cli tetgen-worker IN OUT (internal)"));
+  return volmesh::tetgenWorkerMain(argv[0], argv[1]);
+}
+
 int runCommand(const Argv& argv) {
   auto a = parseOr(argv, {"report", "truth", "truth-label"}, {}, 1, "run RECIPE.json [--report REPORT.json]");
   if (!a) return fail(a.error());
   auto recipe = pipeline::loadRecipe(a->positional()[0]);
   if (!recipe) return fail(recipe.error());
-  if (recipe->scan.empty()) return fail(badInput("the recipe names no scan"));
+  if (recipe->scan.empty() && recipe->labels.empty()) return fail(badInput("the recipe names neither a scan nor a label map"));
   return execute(*recipe, *a, 8);
 }
 

@@ -24,8 +24,13 @@ const char* kUsage = R"(usage: osteomesh-cli COMMAND [ARGS]
           [--report REPORT.json] [--series UID] [--replace-defective] [--truth LABELS --truth-label N]
           [--save-recipe FILE] [--bits 8|16]
       Scan -> filters -> intensity region -> region competition -> hole filling -> largest component.
+  mesh LABELS --out DIR [--label N] [--surface smooth|sds|sqcs] [--preset BONE] [--tet-size MM]
+          [--quality Q] [--formats inp,msh,msh22,vtu,stl,stl_ascii,ply,obj] [--materials homogeneous|hu
+          --scan SCAN] [--name NAME] [--no-tets] [--report REPORT.json]
+      Label map -> surface (SMOOTH/SDS/SQCS, validated and repaired) -> TetGen -> exported files.
   run RECIPE.json [--report REPORT.json] [--truth LABELS --truth-label N]
-      Replay a recipe (as saved by segment --save-recipe or written by phantom).
+      Replay a recipe (as saved by segment --save-recipe or written by phantom); a recipe may run
+      from the scan to the deck.
   dice A B [--label N] [--label-b M]
       Dice overlap of label N in A and label M (default N) in B.
   presets
@@ -38,7 +43,7 @@ int main(int argc, char** argv) {
   using namespace osteo::cli;
   const std::map<std::string, std::function<int(const Argv&)>> commands{
       {"info", infoCommand},       {"series", seriesCommand}, {"convert", convertCommand}, {"phantom", phantomCommand},
-      {"segment", segmentCommand}, {"run", runCommand},       {"dice", diceCommand},       {"presets", presetsCommand}};
+      {"segment", segmentCommand}, {"run", runCommand},       {"mesh", meshCommand}, {"tetgen-worker", tetgenWorkerCommand},       {"dice", diceCommand},       {"presets", presetsCommand}};
   if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
     std::fputs(kUsage, argc < 2 ? stderr : stdout);
     return argc < 2 ? 2 : 0;

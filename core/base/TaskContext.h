@@ -1,7 +1,8 @@
 #pragma once
 // Progress and cancellation for long stages. The GUI and the CLI pass one in; a stage calls
 // progress() now and then and stops with ErrorKind::Cancelled when cancelled() turns true.
-// progress() may be called from worker threads: the callback must be thread-safe.
+// progress() may be called from worker threads: the callback must be thread-safe. A negative
+// fraction means the stage cannot tell how far it is (show a busy indicator).
 #include <atomic>
 #include <functional>
 #include <string>

@@ -1,6 +1,5 @@
 #include "pipeline/Recipe.h"
 
-#include <filesystem>
 #include <fstream>
 
 #include "base/AtomicFile.h"
@@ -52,8 +51,8 @@ Result<Stage> stageFromJson(const nlohmann::json& j) {
 nlohmann::json recipeToJson(const Recipe& r) {
   nlohmann::json stages = nlohmann::json::array();
   for (const auto& s : r.stages) stages.push_back(stageToJson(s));
-  return {{"format", "osteomesh-recipe"}, {"version", 1},        {"scan", r.scan},    {"series_uid", r.seriesUid},
-          {"output", r.output},           {"label", r.label},    {"stages", stages}};
+  return {{"format", "osteomesh-recipe"}, {"version", 1},     {"scan", r.scan},     {"labels", r.labels},
+          {"series_uid", r.seriesUid},    {"output", r.output}, {"label", r.label},   {"stages", stages}};
 }
 
 Result<Recipe> recipeFromJson(const nlohmann::json& j) {
@@ -62,6 +61,7 @@ Result<Recipe> recipeFromJson(const nlohmann::json& j) {
   Recipe r;
   try {
     r.scan = j.value("scan", "");
+    r.labels = j.value("labels", "");
     r.seriesUid = j.value("series_uid", "");
     r.output = j.value("output", "");
     if (j.contains("label")) j.at("label").get_to(r.label);

@@ -1,5 +1,6 @@
 #pragma once
-// A recipe: the scan, every stage in order with its parameters, the label written and the output.
+// A recipe: the scan (or a label map), every stage in order with its parameters, the label written
+// and the output; segmentation stages, then optionally surface, tetgen and export.
 // It is what `osteomesh-cli run` replays, what a preset holds (without scan and output) and what the
 // report records. JSON: {"format": "osteomesh-recipe", "version": 1, "scan", "series_uid", "output",
 // "label", "stages": [{"stage": id, "version": n, "params": {...}}, ...]}.
@@ -17,6 +18,7 @@
 #include "image/MedianFilter.h"
 #include "image/WienerFilter.h"
 #include "io/SliceCheck.h"
+#include "pipeline/MeshStages.h"
 #include "segmentation/ConnectedComponents.h"
 #include "segmentation/HoleFill.h"
 #include "segmentation/IntensityRegion.h"
@@ -29,12 +31,14 @@ namespace osteo::pipeline {
 using Stage = std::variant<io::ReplaceSlicesParams, segmentation::TableRemovalParams, image::CropParams,
                            image::StretchParams, image::AnisoParams, image::GaussianParams, image::MedianParams,
                            image::WienerParams, segmentation::IntensityRegionParams, segmentation::SnakeParams,
-                           segmentation::HoleFillParams, segmentation::ComponentsParams>;
+                           segmentation::HoleFillParams, segmentation::ComponentsParams, surface::SurfaceParams,
+                           volmesh::TetParams, ExportParams>;
 
 const char* stageId(const Stage& s);
 
 struct Recipe {
   std::string scan;       // DICOM folder or file, NIfTI, NRRD, MHA, Analyze
+  std::string labels;     // a label map to start from instead of segmenting (mesh-only recipes)
   std::string seriesUid;  // "" = the folder's only series
   std::string output;     // label map path (.nii.gz, .nii, .nrrd, .mha)
   segmentation::Label label{6, "tibia", {145, 30, 180}};
@@ -45,6 +49,10 @@ struct Recipe {
     for (auto& s : stages)
       if (auto* p = std::get_if<P>(&s)) return p;
     return nullptr;
+  }
+  template <class P>
+  const P* find() const {
+    return const_cast<Recipe*>(this)->find<P>();
   }
 };
 

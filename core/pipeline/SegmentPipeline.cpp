@@ -4,6 +4,7 @@
 #include <optional>
 
 #include "base/Memory.h"
+#include "io/LabelMapFile.h"
 #include "pipeline/ParamsJson.h"
 #include "segmentation/RegionCompetition.h"
 
@@ -31,7 +32,24 @@ struct State {
   std::optional<FloatVolume> work;  // filtered intensities on the ROI
   std::optional<FloatVolume> speed; // bone probability map on the ROI
   std::optional<LabelVolume> mask;  // binary result on the ROI (1 = bone)
+  std::optional<LabelVolume> labels;  // on the full grid, for the mesh stages
+  segmentation::LabelTable table;
+  std::optional<surface::SurfaceResult> surface;
+  std::optional<TetResult> tets;
   const Recipe* recipe = nullptr;
+  const RunOptions* options = nullptr;
+
+  // The label map the mesh stages work on: the loaded one, or the segmentation's on the full grid.
+  Result<LabelVolume*> ensureLabels() {
+    if (labels) return &*labels;
+    if (!mask) return badInput("the mesh stages need a label map: segment first or start from --labels");
+    labels = LabelVolume(fullGrid);
+    LabelVolume part = *mask;
+    for (auto& v : part.data) v = v ? recipe->label.value : 0;
+    image::paste(*labels, part, roi);
+    table = {{recipe->label}};
+    return &*labels;
+  }
 
   FloatVolume& ensureWork() {
     if (!work) {
@@ -53,6 +71,7 @@ struct Runner {
   TaskContext& ctx;
 
   StageOutcome operator()(const io::ReplaceSlicesParams& p) {
+    if (st.labels && !st.mask) return badInput("image stages need a scan, not a label map");
     if (st.work) return badInput("replace_slices must come before the image stages");
     std::vector<int64_t> slices = p.slices;
     if (p.defective)
@@ -84,6 +103,7 @@ struct Runner {
   }
   template <class P, class F>
   StageOutcome filter(const P& p, F f) {
+    if (st.scan.volume.empty() && !st.work) return badInput(std::string(P::kStage) + " needs a scan");
     if (st.speed) return badInput(std::string(P::kStage) + " must come before intensity_region");
     auto out = f(st.ensureWork(), p);
     if (!out) return out.error();
@@ -134,6 +154,41 @@ struct Runner {
     const int64_t filled = segmentation::fillHolesAxial(*st.mask, 1);
     return nlohmann::json{{"voxels_filled", filled}, {"foreground_voxels", countValue<uint8_t>(*st.mask, 1)}};
   }
+  StageOutcome operator()(const surface::SurfaceParams& p) {
+    auto labels = st.ensureLabels();
+    if (!labels) return labels.error();
+    auto r = surface::runSurfaceRecipe(**labels, p, ctx);
+    if (!r) return r.error();
+    st.surface = std::move(r).value();
+    return surface::toJson(*st.surface);
+  }
+  StageOutcome operator()(const volmesh::TetParams& p) {
+    if (!st.surface) return badInput("tetgen needs a surface stage before it");
+    int region = st.recipe->label.value;
+    if (const auto* sp = st.recipe->find<surface::SurfaceParams>()) region = sp->label;
+    nlohmann::json rep;
+    auto r = meshVolume(st.surface->final, p, region, st.options->tetgenWorker, ctx, rep);
+    if (!r) return r.error();
+    st.tets = std::move(r).value();
+    return rep;
+  }
+  StageOutcome operator()(const ExportParams& p) {
+    if (!st.surface) return badInput("export needs a surface stage before it");
+    const image::ScanVolume* scan = nullptr;
+    if (p.materials.mode == exporter::MaterialMode::Hu) {
+      if (st.scan.volume.empty()) {  // released after cropping, or never read: read it (again)
+        if (st.recipe->scan.empty()) return badInput("HU-mapped materials need the scan (--scan)");
+        auto again = io::readScan(st.recipe->scan, st.recipe->seriesUid, ctx);
+        if (!again) return again.error();
+        st.scan = std::move(again).value();
+      }
+      scan = &st.scan.volume;
+    }
+    exporter::Provenance prov{recipeToJson(*st.recipe).dump()};
+    auto files = exportMeshes(st.surface->final, st.tets ? &*st.tets : nullptr, st.table, scan, p, prov);
+    if (!files) return files.error();
+    return nlohmann::json{{"files", *files}};
+  }
   StageOutcome operator()(const segmentation::ComponentsParams& p) {
     if (!st.mask) return needsMask("components");
     if (auto s = validate(p); !s) return s.error();
@@ -173,28 +228,43 @@ nlohmann::json scanInfoToJson(const io::ScanInfo& i) {
           {"issues", issues}};
 }
 
-Result<SegmentResult> runSegmentation(const Recipe& recipe, TaskContext& ctx, io::Scan* preloaded) {
+Result<SegmentResult> runRecipe(const Recipe& recipe, const RunOptions& options, TaskContext& ctx, io::Scan* preloaded) {
   const auto t0 = Clock::now();
   nlohmann::json stages = nlohmann::json::array();
   State st;
   st.recipe = &recipe;
+  st.options = &options;
   if (recipe.label.value == 0) return badInput("the output label must be 1..255");
-  if (preloaded) {
+  if (!recipe.labels.empty()) {
+    auto map = io::readLabelMap(recipe.labels);
+    if (!map) return map.error();
+    st.labels = std::move(map->labels);
+    st.table = std::move(map->table);
+    st.fullGrid = st.labels->geom;
+    stages.push_back({{"stage", "read_labels"},
+                      {"seconds", std::chrono::duration<double>(Clock::now() - t0).count()},
+                      {"peak_rss_mb", mb(peakResidentBytes())},
+                      {"voxels", st.fullGrid.voxelCount()}});
+  } else if (preloaded) {
     st.scan = std::move(*preloaded);
   } else {
+    if (recipe.scan.empty()) return badInput("the recipe names neither a scan nor a label map");
     auto scan = io::readScan(recipe.scan, recipe.seriesUid, ctx);
     if (!scan) return scan.error();
     st.scan = std::move(scan).value();
   }
-  stages.push_back({{"stage", "read"},
-                    {"seconds", std::chrono::duration<double>(Clock::now() - t0).count()},
-                    {"peak_rss_mb", mb(peakResidentBytes())},
-                    {"voxels", st.scan.volume.geom.voxelCount()}});
-  for (const auto& issue : st.scan.info.issues)
-    if (issue.kind == io::SliceIssueKind::Gap)
-      return badInput("the series has a gap at " + issue.file + " (" + issue.detail + "); it cannot be placed on a regular grid");
+  if (recipe.labels.empty()) {
+    stages.push_back({{"stage", "read"},
+                      {"seconds", std::chrono::duration<double>(Clock::now() - t0).count()},
+                      {"peak_rss_mb", mb(peakResidentBytes())},
+                      {"voxels", st.scan.volume.geom.voxelCount()}});
+    for (const auto& issue : st.scan.info.issues)
+      if (issue.kind == io::SliceIssueKind::Gap)
+        return badInput("the series has a gap at " + issue.file + " (" + issue.detail +
+                        "); it cannot be placed on a regular grid");
+    st.fullGrid = st.scan.volume.geom;
+  }
   const nlohmann::json scanJson = scanInfoToJson(st.scan.info);
-  st.fullGrid = st.scan.volume.geom;
   st.roi = {{0, 0, 0}, {st.fullGrid.dims[0] - 1, st.fullGrid.dims[1] - 1, st.fullGrid.dims[2] - 1}};
 
   Runner run{st, ctx};
@@ -209,16 +279,19 @@ Result<SegmentResult> runSegmentation(const Recipe& recipe, TaskContext& ctx, io
     rec["result"] = std::move(outcome).value();
     stages.push_back(std::move(rec));
   }
-  if (!st.mask) return badInput("the recipe has no region_competition stage: it produces no label map");
+  if (!st.mask && !st.surface)
+    return badInput("the recipe has neither a region_competition nor a surface stage: it produces nothing");
   SegmentResult out;
-  out.labels = LabelVolume(st.fullGrid);
-  for (auto& v : st.mask->data) v = v ? recipe.label.value : 0;
-  image::paste(out.labels, *st.mask, st.roi);
+  if (st.mask) {
+    auto labels = st.ensureLabels();
+    if (!labels) return labels.error();
+    out.labels = std::move(**labels);
+  }
   out.report = {{"recipe", recipeToJson(recipe)},
                 {"scan", scanJson},
                 {"stages", stages},
                 {"label", recipe.label},
-                {"label_voxels", countValue<uint8_t>(out.labels, recipe.label.value)},
+                {"label_voxels", out.labels.empty() ? 0 : countValue<uint8_t>(out.labels, recipe.label.value)},
                 {"total_seconds", std::chrono::duration<double>(Clock::now() - t0).count()},
                 {"peak_rss_mb", mb(peakResidentBytes())},
                 {"scan_int16_mb", mb(st.fullGrid.voxelCount() * 2)},

@@ -1,6 +1,7 @@
 #pragma once
-// Runs a recipe from the scan on disk to a bone label map on the scan's full grid, recording for every
-// stage its wall time, the process's peak memory so far and its voxel counts (the report).
+// Runs a recipe from the scan on disk (or a label map) to a bone label map on the scan's full grid
+// and, with mesh stages, to surfaces, tetrahedra and exported files; it records for every stage its
+// wall time, the process's peak memory so far and its counts (the report).
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -13,13 +14,18 @@
 
 namespace osteo::pipeline {
 
+struct RunOptions {
+  std::string tetgenWorker;  // executable with the tetgen-worker command (osteomesh-cli)
+};
+
 struct SegmentResult {
-  image::LabelVolume labels;  // on the scan's grid; recipe.label.value where bone
+  image::LabelVolume labels;  // on the scan's grid; recipe.label.value where bone (empty if none made)
   nlohmann::json report;      // {"recipe", "scan", "stages": [...], "total_seconds", "peak_rss_mb", ...}
 };
 
 // `scan`: an already loaded scan to use instead of reading recipe.scan (it is consumed).
-Result<SegmentResult> runSegmentation(const Recipe& recipe, TaskContext& ctx, io::Scan* scan = nullptr);
+Result<SegmentResult> runRecipe(const Recipe& recipe, const RunOptions& options, TaskContext& ctx,
+                                io::Scan* scan = nullptr);
 
 // Dice overlap 2|A∩B| / (|A| + |B|) of label a in `x` and label b in `y` (same grid).
 Result<double> dice(const image::LabelVolume& x, uint8_t a, const image::LabelVolume& y, uint8_t b);

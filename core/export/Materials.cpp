@@ -1,0 +1,74 @@
+#include "export/Materials.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "pipeline/ParamsJson.h"
+
+namespace osteo::exporter {
+namespace {
+
+double sampleHu(const image::ScanVolume& scan, const Vec3& world) {
+  const Vec3 ix = scan.geom.toIndex(world);
+  const Index3& d = scan.geom.dims;
+  int64_t i0[3];
+  double f[3];
+  for (int a = 0; a < 3; ++a) {
+    const double x = std::clamp(ix[a], 0.0, double(d[a] - 1));
+    i0[a] = std::min<int64_t>(int64_t(std::floor(x)), std::max<int64_t>(d[a] - 2, 0));
+    f[a] = d[a] > 1 ? x - double(i0[a]) : 0.0;
+  }
+  double v = 0;
+  for (int c = 0; c < 8; ++c) {
+    const int64_t i = std::min(i0[0] + (c & 1), d[0] - 1), j = std::min(i0[1] + ((c >> 1) & 1), d[1] - 1),
+                  k = std::min(i0[2] + ((c >> 2) & 1), d[2] - 1);
+    const double w = ((c & 1) ? f[0] : 1 - f[0]) * (((c >> 1) & 1) ? f[1] : 1 - f[1]) * (((c >> 2) & 1) ? f[2] : 1 - f[2]);
+    v += w * scan.at(i, j, k);
+  }
+  return v;
+}
+
+}  // namespace
+
+Result<MaterialAssignment> assignMaterials(const volmesh::TetMesh& m, const MaterialParams& p,
+                                           const image::ScanVolume* scan) {
+  if (auto s = pipeline::validate(p); !s) return s.error();
+  MaterialAssignment a;
+  a.poisson = p.poisson;
+  if (p.mode == MaterialMode::Homogeneous) {
+    a.youngMpa = {p.youngMpa};
+    a.material.assign(m.tets.size(), 0);
+    return a;
+  }
+  if (!scan || scan->empty()) return badInput("HU-mapped materials need the scan (--scan)");
+  std::vector<double> e(m.tets.size());
+  for (size_t t = 0; t < m.tets.size(); ++t) {
+    Vec3 c{0, 0, 0};
+    for (int32_t v : m.tets[t])
+      for (int k = 0; k < 3; ++k) c[k] += m.points[v][k] / 4;
+    const double rho = p.densityA + p.densityB * sampleHu(*scan, c);
+    e[t] = std::max(p.minYoungMpa, rho > 0 ? p.modulusC * std::pow(rho, p.modulusD) : 0.0);
+  }
+  const auto [lo, hi] = std::minmax_element(e.begin(), e.end());
+  const double width = (*hi - *lo) / p.bins;
+  std::vector<double> sum(p.bins, 0);
+  std::vector<int64_t> count(p.bins, 0);
+  a.material.resize(e.size());
+  for (size_t t = 0; t < e.size(); ++t) {
+    const int b = width > 0 ? std::min(p.bins - 1, int((e[t] - *lo) / width)) : 0;
+    a.material[t] = b;
+    sum[b] += e[t];
+    ++count[b];
+  }
+  // Drop empty bins and renumber, so every card is used.
+  std::vector<int32_t> remap(p.bins, -1);
+  for (int b = 0; b < p.bins; ++b)
+    if (count[b]) {
+      remap[b] = int32_t(a.youngMpa.size());
+      a.youngMpa.push_back(sum[b] / double(count[b]));
+    }
+  for (auto& mat : a.material) mat = remap[mat];
+  return a;
+}
+
+}  // namespace osteo::exporter

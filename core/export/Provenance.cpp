@@ -1,0 +1,24 @@
+#include "export/Provenance.h"
+
+#include <gdcmVersion.h>
+#include <itkVersion.h>
+#include <nlohmann/json.hpp>
+#include <vtkVersion.h>
+
+namespace osteo::exporter {
+
+std::string libraryVersions() {
+  return std::string("ITK ") + itk::Version::GetITKVersion() + ", VTK " + vtkVersion::GetVTKVersion() +
+         ", TetGen 1.5.0, GDCM " + gdcm::Version::GetVersion() + ", nlohmann-json " +
+         std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." + std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." +
+         std::to_string(NLOHMANN_JSON_VERSION_PATCH);
+}
+
+std::string provenanceComment(const Provenance& p, const std::string& prefix) {
+  std::string s = prefix + "Written by OsteoMesh " + OSTEO_VERSION + "\n";
+  s += prefix + "Libraries: " + libraryVersions() + "\n";
+  if (!p.recipeJson.empty()) s += prefix + "Recipe: " + p.recipeJson + "\n";
+  return s;
+}
+
+}  // namespace osteo::exporter

@@ -1,0 +1,16 @@
+#pragma once
+// What every exported text file says about its making: OsteoMesh's version, the libraries', and the
+// recipe (JSON) that produced it, as comment lines with the format's comment prefix.
+#include <string>
+
+namespace osteo::exporter {
+
+struct Provenance {
+  std::string recipeJson;  // compact JSON of the recipe, "" if none
+};
+
+std::string libraryVersions();  // "ITK 5.2.1, VTK 9.1.0, TetGen 1.5.0, GDCM 3.0.21, nlohmann-json 3.11.2"
+// One comment line per item, each starting with `prefix` (e.g. "** " for .inp, "# " for OBJ/PLY).
+std::string provenanceComment(const Provenance& p, const std::string& prefix);
+
+}  // namespace osteo::exporter

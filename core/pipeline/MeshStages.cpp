@@ -1,0 +1,103 @@
+#include "pipeline/MeshStages.h"
+
+#include <filesystem>
+
+#include "export/SurfaceWriters.h"
+#include "export/VolumeWriters.h"
+#include "pipeline/ParamsJson.h"
+
+namespace osteo::pipeline {
+
+namespace fs = std::filesystem;
+
+Result<TetResult> meshVolume(const surface::Surface& s, const volmesh::TetParams& p, int region,
+                             const std::string& workerExe, const TaskContext& ctx, nlohmann::json& report) {
+  TetResult r;
+  r.switches = volmesh::tetgenSwitches(p);
+  auto m = volmesh::tetrahedralizeInChild(s, p, workerExe, ctx);
+  if (!m && m.error().kind == ErrorKind::BadInput) {
+    report["first_attempt"] = m.error().message;
+    surface::RepairReport rr;
+    auto fixed = surface::repairSurface(s, {}, rr);
+    if (!fixed) return badInput("TetGen rejected the surface (" + m.error().message + ") and repair failed: " + fixed.error().message);
+    volmesh::TetParams relaxed = p;
+    relaxed.radiusEdge = 2.0;
+    relaxed.minDihedral = 0;
+    r.retried = true;
+    r.switches = volmesh::tetgenSwitches(relaxed);
+    m = volmesh::tetrahedralizeInChild(*fixed, relaxed, workerExe, ctx);
+    if (!m) return Error{m.error().kind, "TetGen failed twice, the second time on the repaired surface: " + m.error().message};
+  }
+  if (!m) return m.error();
+  r.mesh = std::move(m).value();
+  r.mesh.region.assign(r.mesh.tets.size(), region);
+  r.quality = volmesh::meshQuality(r.mesh);
+  r.summary = volmesh::summarize(r.mesh, r.quality);
+  report["switches"] = r.switches;
+  report["retried"] = r.retried;
+  report["quality"] = volmesh::toJson(r.summary);
+  return r;
+}
+
+Result<nlohmann::json> exportMeshes(const surface::Surface& s, const TetResult* tets, const segmentation::LabelTable& labels,
+                                    const image::ScanVolume* scan, const ExportParams& p,
+                                    const exporter::Provenance& prov) {
+  if (auto v = validate(p.materials); !v) return v.error();
+  if (!fs::is_directory(p.directory)) {
+    std::error_code ec;
+    fs::create_directories(p.directory, ec);
+    if (ec) return ioError("cannot create " + p.directory + ": " + ec.message());
+  }
+  nlohmann::json files = nlohmann::json::array();
+  auto path = [&](const std::string& ext) { return (fs::path(p.directory) / (p.name + ext)).string(); };
+  auto needTets = [&](const std::string& f) -> Status {
+    if (!tets) return badInput("format " + f + " needs a volume mesh: add a tetgen stage");
+    return ok();
+  };
+  for (const std::string& f : p.formats) {
+    Status st = ok();
+    std::string file;
+    nlohmann::json extra = nlohmann::json::object();
+    if (f == "inp") {
+      if (st = needTets(f); !st) return st.error();
+      auto mats = exporter::assignMaterials(tets->mesh, p.materials, scan);
+      if (!mats) return mats.error();
+      file = path(".inp");
+      auto sum = exporter::writeInp(tets->mesh, labels, *mats, p.load, file, prov);
+      if (!sum) return sum.error();
+      extra = {{"materials", sum->materials}, {"fixed_nodes", sum->fixedNodes}, {"loaded_nodes", sum->loadedNodes},
+               {"elements", sum->elements}, {"nodes", sum->nodes}};
+    } else if (f == "msh" || f == "msh22") {
+      if (st = needTets(f); !st) return st.error();
+      file = path(f == "msh" ? ".msh" : "-v22.msh");
+      st = exporter::writeMsh(tets->mesh, labels, file, f == "msh", prov);
+    } else if (f == "vtu") {
+      if (st = needTets(f); !st) return st.error();
+      auto mats = exporter::assignMaterials(tets->mesh, p.materials, scan);
+      if (!mats) return mats.error();
+      std::vector<double> rho;
+      for (const auto& q : tets->quality) rho.push_back(q.rho);
+      file = path(".vtu");
+      st = exporter::writeVtu(tets->mesh, rho, mats->material, file, prov);
+    } else if (f == "stl" || f == "stl_ascii") {
+      file = path(f == "stl" ? ".stl" : "-ascii.stl");
+      st = exporter::writeStl(s, file, f == "stl", prov);
+    } else if (f == "ply") {
+      file = path(".ply");
+      st = exporter::writePly(s, file, prov);
+    } else if (f == "obj") {
+      file = path(".obj");
+      st = exporter::writeObj(s, file, prov);
+    } else {
+      return badInput("unknown export format '" + f + "' (inp, msh, msh22, vtu, stl, stl_ascii, ply, obj)");
+    }
+    if (!st) return st.error();
+    extra["format"] = f;
+    extra["file"] = file;
+    extra["bytes"] = int64_t(fs::file_size(file));
+    files.push_back(extra);
+  }
+  return files;
+}
+
+}  // namespace osteo::pipeline

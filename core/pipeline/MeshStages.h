@@ -1,0 +1,59 @@
+#pragma once
+// The mesh half of a recipe: surface (SMOOTH/SDS/SQCS + repair), TetGen, export. Each stage is a
+// function from the previous one's result; the recipe runner calls them in order and reports.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "base/Result.h"
+#include "base/TaskContext.h"
+#include "export/InpWriter.h"
+#include "export/Materials.h"
+#include "export/Provenance.h"
+#include "image/Volume.h"
+#include "pipeline/Params.h"
+#include "segmentation/LabelTable.h"
+#include "surface/SurfaceRecipe.h"
+#include "volmesh/Quality.h"
+#include "volmesh/TetGenMesher.h"
+
+namespace osteo::pipeline {
+
+struct ExportParams {
+  static constexpr const char* kStage = "export";
+  static constexpr int kVersion = 1;
+  std::string directory = ".";
+  std::string name = "bone";  // file names: <name>.inp, <name>.msh, ...
+  // inp, msh (4.1), msh22, vtu, stl (binary), stl_ascii, ply, obj
+  std::vector<std::string> formats{"inp", "msh", "vtu", "stl"};
+  exporter::MaterialParams materials;
+  exporter::LoadParams load;
+  template <class V>
+  void visit(V& v) {
+    v("directory", directory, kAny, "Folder the files are written to");
+    v("name", name, kAny, "Base name of the files");
+    v("formats", formats, kAny, "inp, msh, msh22, vtu, stl, stl_ascii, ply, obj");
+    materials.visit(v);
+    load.visit(v);
+  }
+};
+
+struct TetResult {
+  volmesh::TetMesh mesh;
+  std::vector<volmesh::ElementQuality> quality;
+  volmesh::QualitySummary summary;
+  bool retried = false;
+  std::string switches;
+};
+
+// TetGen in a child process (workerExe tetgen-worker); if it rejects the surface, the surface is
+// repaired and TetGen retried once with its default quality bound (q2.0, no dihedral bound).
+Result<TetResult> meshVolume(const surface::Surface& s, const volmesh::TetParams& p, int region,
+                             const std::string& workerExe, const TaskContext& ctx, nlohmann::json& report);
+
+Result<nlohmann::json> exportMeshes(const surface::Surface& s, const TetResult* tets, const segmentation::LabelTable& labels,
+                                    const image::ScanVolume* scan, const ExportParams& p,
+                                    const exporter::Provenance& prov);
+
+}  // namespace osteo::pipeline

@@ -1,0 +1,57 @@
+#include "surface/IsoSurface.h"
+
+#include <vtkDiscreteFlyingEdges3D.h>
+#include <vtkImageData.h>
+#include <vtkPolyData.h>
+
+#include <algorithm>
+
+#include "surface/SurfaceVtk.h"
+#include "surface/VtkTask.h"
+
+namespace osteo::surface {
+
+Result<Surface> isoSurface(const image::LabelVolume& labels, const IsoSurfaceParams& p, const TaskContext& ctx) {
+  const Geometry& g = labels.geom;
+  const uint8_t value = uint8_t(p.label);
+  Index3 lo{g.dims[0], g.dims[1], g.dims[2]}, hi{-1, -1, -1};
+  for (int64_t k = 0; k < g.dims[2]; ++k)
+    for (int64_t j = 0; j < g.dims[1]; ++j)
+      for (int64_t i = 0; i < g.dims[0]; ++i)
+        if (labels.at(i, j, k) == value) {
+          const Index3 ix{i, j, k};
+          for (int a = 0; a < 3; ++a) {
+            lo[a] = std::min(lo[a], ix[a]);
+            hi[a] = std::max(hi[a], ix[a]);
+          }
+        }
+  if (hi[0] < 0) return badInput("label " + std::to_string(p.label) + " is empty or absent from the label map");
+  // The label's bounding box plus one voxel of background on every side, in index space.
+  auto img = vtkSmartPointer<vtkImageData>::New();
+  int ext[3];
+  for (int a = 0; a < 3; ++a) ext[a] = int(hi[a] - lo[a] + 3);
+  img->SetDimensions(ext);
+  img->SetOrigin(double(lo[0] - 1), double(lo[1] - 1), double(lo[2] - 1));
+  img->AllocateScalars(VTK_UNSIGNED_CHAR, 1);
+  auto* dst = static_cast<uint8_t*>(img->GetScalarPointer());
+  std::fill(dst, dst + int64_t(ext[0]) * ext[1] * ext[2], 0);
+  for (int64_t k = lo[2]; k <= hi[2]; ++k)
+    for (int64_t j = lo[1]; j <= hi[1]; ++j)
+      for (int64_t i = lo[0]; i <= hi[0]; ++i)
+        if (labels.at(i, j, k) == value)
+          dst[(i - lo[0] + 1) + ext[0] * ((j - lo[1] + 1) + int64_t(ext[1]) * (k - lo[2] + 1))] = 1;
+  auto fe = vtkSmartPointer<vtkDiscreteFlyingEdges3D>::New();
+  fe->SetInputData(img);
+  fe->SetValue(0, 1);
+  fe->ComputeNormalsOff();
+  fe->ComputeGradientsOff();
+  fe->ComputeScalarsOff();
+  if (auto s = runVtk(fe, ctx, "iso-surface"); !s) return s.error();
+  Surface s = fromPolyData(fe->GetOutput());
+  for (auto& pt : s.points) pt = g.toWorld(pt);
+  if (signedVolume(s) < 0)
+    for (auto& t : s.triangles) std::swap(t[1], t[2]);
+  return s;
+}
+
+}  // namespace osteo::surface

@@ -1,0 +1,87 @@
+#include "surface/MeshTopology.h"
+
+#include <numeric>
+
+namespace osteo::surface {
+
+std::unordered_map<uint64_t, EdgeUse> edgeUses(const Surface& s) {
+  std::unordered_map<uint64_t, EdgeUse> edges;
+  edges.reserve(s.triangles.size() * 2);
+  for (int32_t t = 0; t < int32_t(s.triangles.size()); ++t) {
+    const Triangle& tr = s.triangles[t];
+    for (int e = 0; e < 3; ++e) {
+      const int32_t a = tr[e], b = tr[(e + 1) % 3];
+      EdgeUse& u = edges[edgeKey(a, b)];
+      ++u.count;
+      u.balance += a < b ? 1 : -1;
+      if (u.first < 0) u.first = t;
+      else if (u.second < 0) u.second = t;
+    }
+  }
+  return edges;
+}
+
+std::vector<std::vector<int32_t>> vertexTriangles(const Surface& s) {
+  std::vector<std::vector<int32_t>> vt(s.points.size());
+  for (int32_t t = 0; t < int32_t(s.triangles.size()); ++t)
+    for (int32_t v : s.triangles[t]) vt[v].push_back(t);
+  return vt;
+}
+
+namespace {
+int32_t findRoot(std::vector<int32_t>& parent, int32_t x) {
+  while (parent[x] != x) x = parent[x] = parent[parent[x]];
+  return x;
+}
+}  // namespace
+
+int connectedTriangleComponents(const Surface& s, const std::unordered_map<uint64_t, EdgeUse>& edges,
+                                std::vector<int32_t>& component) {
+  std::vector<int32_t> parent(s.triangles.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  for (const auto& [key, use] : edges)
+    if (use.count == 2) parent[findRoot(parent, use.first)] = findRoot(parent, use.second);
+  component.assign(s.triangles.size(), -1);
+  std::unordered_map<int32_t, int32_t> ids;
+  for (int32_t t = 0; t < int32_t(s.triangles.size()); ++t) {
+    const int32_t r = findRoot(parent, t);
+    auto it = ids.try_emplace(r, int32_t(ids.size())).first;
+    component[t] = it->second;
+  }
+  return int(ids.size());
+}
+
+std::vector<std::pair<int32_t, std::vector<std::vector<int32_t>>>> nonManifoldVertices(const Surface& s) {
+  std::vector<std::pair<int32_t, std::vector<std::vector<int32_t>>>> out;
+  const auto vt = vertexTriangles(s);
+  for (int32_t v = 0; v < int32_t(vt.size()); ++v) {
+    const auto& tris = vt[v];
+    if (tris.size() < 2) continue;
+    // Union the triangles around v that share an edge through v.
+    std::vector<int32_t> parent(tris.size());
+    std::iota(parent.begin(), parent.end(), 0);
+    auto otherVertices = [&](int32_t t) {
+      std::array<int32_t, 2> o{};
+      int n = 0;
+      for (int32_t x : s.triangles[t])
+        if (x != v && n < 2) o[n++] = x;
+      return o;
+    };
+    for (size_t a = 0; a < tris.size(); ++a)
+      for (size_t b = a + 1; b < tris.size(); ++b) {
+        const auto oa = otherVertices(tris[a]), ob = otherVertices(tris[b]);
+        if (oa[0] == ob[0] || oa[0] == ob[1] || oa[1] == ob[0] || oa[1] == ob[1])
+          parent[findRoot(parent, int32_t(a))] = findRoot(parent, int32_t(b));
+      }
+    std::unordered_map<int32_t, std::vector<int32_t>> fans;
+    for (size_t a = 0; a < tris.size(); ++a) fans[findRoot(parent, int32_t(a))].push_back(tris[a]);
+    if (fans.size() > 1) {
+      std::vector<std::vector<int32_t>> list;
+      for (auto& [r, f] : fans) list.push_back(std::move(f));
+      out.emplace_back(v, std::move(list));
+    }
+  }
+  return out;
+}
+
+}  // namespace osteo::surface

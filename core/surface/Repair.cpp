@@ -1,0 +1,290 @@
+#include "surface/Repair.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <queue>
+#include <set>
+#include <unordered_map>
+
+#include "surface/MeshTopology.h"
+
+namespace osteo::surface {
+namespace {
+
+double dist(const Vec3& a, const Vec3& b) {
+  return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+}
+
+// Each node remembers where it was in the input, to bound the repair's displacement.
+struct Work {
+  Surface s;
+  std::vector<Vec3> origin;
+};
+
+int64_t weld(Work& w, double tol) {
+  std::map<std::array<int64_t, 3>, int32_t> cells;
+  std::vector<int32_t> remap(w.s.points.size());
+  Work out;
+  for (size_t i = 0; i < w.s.points.size(); ++i) {
+    const auto& p = w.s.points[i];
+    const std::array<int64_t, 3> key{std::llround(p[0] / tol), std::llround(p[1] / tol), std::llround(p[2] / tol)};
+    auto [it, added] = cells.try_emplace(key, int32_t(out.s.points.size()));
+    if (added) {
+      out.s.points.push_back(p);
+      out.origin.push_back(w.origin[i]);
+    }
+    remap[i] = it->second;
+  }
+  const int64_t welded = int64_t(w.s.points.size() - out.s.points.size());
+  for (auto t : w.s.triangles) out.s.triangles.push_back({remap[t[0]], remap[t[1]], remap[t[2]]});
+  w = std::move(out);
+  return welded;
+}
+
+void dropDegenerateAndDuplicates(Work& w, double diag, RepairReport& r) {
+  std::set<std::array<int32_t, 3>> seen;
+  std::vector<Triangle> kept;
+  for (const auto& t : w.s.triangles) {
+    const Vec3 n = triangleNormal(w.s, t);
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2] ||
+        std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]) <= 1e-12 * diag * diag) {
+      ++r.removedDegenerate;
+      continue;
+    }
+    auto sorted = t;
+    std::sort(sorted.begin(), sorted.end());
+    if (!seen.insert(sorted).second) {
+      ++r.removedDuplicate;
+      continue;
+    }
+    kept.push_back(t);
+  }
+  w.s.triangles = std::move(kept);
+}
+
+void dropNonManifoldEdges(Work& w, RepairReport& r) {
+  const auto edges = edgeUses(w.s);
+  std::vector<Triangle> kept;
+  for (const auto& t : w.s.triangles) {
+    bool bad = false;
+    for (int e = 0; e < 3; ++e) bad |= edges.at(edgeKey(t[e], t[(e + 1) % 3])).count > 2;
+    if (bad) ++r.removedNonManifold;
+    else kept.push_back(t);
+  }
+  w.s.triangles = std::move(kept);
+}
+
+void splitBowTies(Work& w, RepairReport& r) {
+  for (auto& [v, fans] : nonManifoldVertices(w.s))
+    for (size_t f = 1; f < fans.size(); ++f) {
+      const int32_t copy = int32_t(w.s.points.size());
+      w.s.points.push_back(w.s.points[v]);
+      w.origin.push_back(w.origin[v]);
+      for (int32_t t : fans[f])
+        for (auto& x : w.s.triangles[t])
+          if (x == v) x = copy;
+      ++r.splitVertices;
+    }
+}
+
+// Breadth-first over shared edges, flipping neighbours to traverse each edge opposite ways.
+void orientConsistently(Work& w, RepairReport& r) {
+  const auto edges = edgeUses(w.s);
+  const size_t n = w.s.triangles.size();
+  std::vector<char> done(n, 0);
+  auto traverses = [&](int32_t t, int32_t a, int32_t b) {
+    const Triangle& x = w.s.triangles[t];
+    for (int e = 0; e < 3; ++e)
+      if (x[e] == a && x[(e + 1) % 3] == b) return true;
+    return false;
+  };
+  for (size_t seed = 0; seed < n; ++seed) {
+    if (done[seed]) continue;
+    done[seed] = 1;
+    std::queue<int32_t> q;
+    q.push(int32_t(seed));
+    while (!q.empty()) {
+      const int32_t t = q.front();
+      q.pop();
+      const Triangle x = w.s.triangles[t];
+      for (int e = 0; e < 3; ++e) {
+        const int32_t a = x[e], b = x[(e + 1) % 3];
+        const EdgeUse& u = edges.at(edgeKey(a, b));
+        if (u.count != 2) continue;
+        const int32_t other = u.first == t ? u.second : u.first;
+        if (done[other]) continue;
+        if (traverses(other, a, b)) {
+          std::swap(w.s.triangles[other][1], w.s.triangles[other][2]);
+          ++r.flippedTriangles;
+        }
+        done[other] = 1;
+        q.push(other);
+      }
+    }
+  }
+}
+
+void keepLargestComponent(Work& w, RepairReport& r) {
+  std::vector<int32_t> comp;
+  const int n = connectedTriangleComponents(w.s, edgeUses(w.s), comp);
+  if (n <= 1) return;
+  std::vector<int64_t> size(n, 0);
+  for (int32_t c : comp) ++size[c];
+  const int32_t best = int32_t(std::max_element(size.begin(), size.end()) - size.begin());
+  std::vector<Triangle> kept;
+  for (size_t t = 0; t < w.s.triangles.size(); ++t)
+    if (comp[t] == best) kept.push_back(w.s.triangles[t]);
+    else ++r.removedComponentTriangles;
+  w.s.triangles = std::move(kept);
+}
+
+Status fillHoles(Work& w, const RepairParams& p, RepairReport& r) {
+  const auto edges = edgeUses(w.s);
+  // Hole loops run against the boundary triangles: a triangle edge a->b on a hole gives b->a.
+  std::multimap<int32_t, int32_t> next;
+  for (const auto& t : w.s.triangles)
+    for (int e = 0; e < 3; ++e) {
+      const int32_t a = t[e], b = t[(e + 1) % 3];
+      if (edges.at(edgeKey(a, b)).count == 1) next.emplace(b, a);
+    }
+  while (!next.empty()) {
+    std::vector<int32_t> loop{next.begin()->first};
+    int32_t v = next.begin()->second;
+    next.erase(next.begin());
+    while (v != loop.front()) {
+      auto it = next.find(v);
+      if (it == next.end()) return badInput("a hole's boundary is not a closed loop: the surface is not closable");
+      loop.push_back(v);
+      v = it->second;
+      next.erase(it);
+      if (int64_t(loop.size()) > p.maxHoleEdges)
+        return badInput("a hole of more than " + std::to_string(p.maxHoleEdges) + " edges: the surface is not closable");
+    }
+    ++r.filledHoles;
+    if (loop.size() == 3) {
+      w.s.triangles.push_back({loop[0], loop[1], loop[2]});
+      continue;
+    }
+    Vec3 c{0, 0, 0};
+    for (int32_t x : loop)
+      for (int a = 0; a < 3; ++a) c[a] += w.s.points[x][a] / double(loop.size());
+    const int32_t ci = int32_t(w.s.points.size());
+    w.s.points.push_back(c);
+    // The new node's "origin" is the nearest hole node: its move is the patch's bulge.
+    Vec3 nearest = w.origin[loop[0]];
+    for (int32_t x : loop)
+      if (dist(w.origin[x], c) < dist(nearest, c)) nearest = w.origin[x];
+    w.origin.push_back(nearest);
+    for (size_t i = 0; i < loop.size(); ++i) w.s.triangles.push_back({loop[i], loop[(i + 1) % loop.size()], ci});
+  }
+  return ok();
+}
+
+// Relaxes the nodes of crossing triangles and their neighbours towards their neighbours' mean.
+void relaxIntersections(Work& w, RepairReport& r) {
+  for (int round = 0; round < 30; ++round) {
+    const auto pairs = intersectingTriangles(w.s);
+    if (pairs.empty()) return;
+    std::set<int32_t> nodes;
+    for (auto [a, b] : pairs)
+      for (int32_t t : {a, b})
+        for (int32_t v : w.s.triangles[t]) nodes.insert(v);
+    std::vector<std::set<int32_t>> nbr(w.s.points.size());
+    for (const auto& t : w.s.triangles)
+      for (int e = 0; e < 3; ++e) {
+        nbr[t[e]].insert(t[(e + 1) % 3]);
+        nbr[t[(e + 1) % 3]].insert(t[e]);
+      }
+    std::set<int32_t> ring = nodes;
+    for (int32_t v : nodes) ring.insert(nbr[v].begin(), nbr[v].end());
+    std::vector<std::pair<int32_t, Vec3>> moves;
+    for (int32_t v : ring) {
+      Vec3 m{0, 0, 0};
+      for (int32_t u : nbr[v])
+        for (int a = 0; a < 3; ++a) m[a] += w.s.points[u][a] / double(nbr[v].size());
+      Vec3 x = w.s.points[v];
+      for (int a = 0; a < 3; ++a) x[a] = 0.5 * x[a] + 0.5 * m[a];
+      moves.emplace_back(v, x);
+    }
+    for (auto& [v, x] : moves) w.s.points[v] = x;
+    r.smoothedNodes += int64_t(moves.size());
+  }
+}
+
+void dropUnusedNodes(Work& w) {
+  std::vector<int32_t> remap(w.s.points.size(), -1);
+  Work out;
+  for (auto t : w.s.triangles) {
+    for (auto& v : t) {
+      if (remap[v] < 0) {
+        remap[v] = int32_t(out.s.points.size());
+        out.s.points.push_back(w.s.points[v]);
+        out.origin.push_back(w.origin[v]);
+      }
+      v = remap[v];
+    }
+    out.s.triangles.push_back(t);
+  }
+  w = std::move(out);
+}
+
+}  // namespace
+
+nlohmann::json toJson(const RepairReport& r) {
+  return {{"before", toJson(r.before)},
+          {"after", toJson(r.after)},
+          {"welded_nodes", r.weldedNodes},
+          {"removed_degenerate", r.removedDegenerate},
+          {"removed_duplicate", r.removedDuplicate},
+          {"removed_non_manifold", r.removedNonManifold},
+          {"split_vertices", r.splitVertices},
+          {"flipped_triangles", r.flippedTriangles},
+          {"removed_component_triangles", r.removedComponentTriangles},
+          {"filled_holes", r.filledHoles},
+          {"smoothed_nodes", r.smoothedNodes},
+          {"max_displacement_mm", r.maxDisplacementMm},
+          {"diagonal_mm", r.diagonalMm}};
+}
+
+Result<Surface> repairSurface(const Surface& in, const RepairParams& p, RepairReport& r) {
+  r = {};
+  r.before = validateSurface(in);
+  r.diagonalMm = boundingDiagonal(in);
+  if (in.empty()) return badInput("the surface is empty");
+  if (r.before.watertight()) {
+    r.after = r.before;
+    return in;
+  }
+  Work w{in, in.points};
+  r.weldedNodes = weld(w, 1e-7 * r.diagonalMm);
+  for (int pass = 0; pass < 4; ++pass) {
+    dropDegenerateAndDuplicates(w, r.diagonalMm, r);
+    dropNonManifoldEdges(w, r);
+    splitBowTies(w, r);
+    orientConsistently(w, r);
+    keepLargestComponent(w, r);
+    if (w.s.triangles.empty()) return badInput("nothing is left of the surface after removing its defects");
+    if (auto s = fillHoles(w, p, r); !s) return s.error();
+    const auto edges = edgeUses(w.s);
+    bool clean = nonManifoldVertices(w.s).empty();
+    for (const auto& [k, u] : edges) clean &= u.count == 2 && u.balance == 0;
+    if (clean) break;
+  }
+  if (signedVolume(w.s) < 0) {
+    for (auto& t : w.s.triangles) std::swap(t[1], t[2]);
+    r.flippedTriangles += int64_t(w.s.triangles.size());
+  }
+  relaxIntersections(w, r);
+  dropUnusedNodes(w);
+  for (size_t i = 0; i < w.s.points.size(); ++i) r.maxDisplacementMm = std::max(r.maxDisplacementMm, dist(w.s.points[i], w.origin[i]));
+  r.after = validateSurface(w.s);
+  const double bound = p.maxDisplacement * r.diagonalMm;
+  if (r.maxDisplacementMm > bound)
+    return badInput("repair would move the surface by " + std::to_string(r.maxDisplacementMm) + " mm, more than " +
+                    std::to_string(p.maxDisplacement * 100) + "% of its diagonal (" + std::to_string(bound) + " mm)");
+  if (!r.after.watertight()) return badInput("the surface could not be made watertight: " + r.after.problems());
+  return w.s;
+}
+
+}  // namespace osteo::surface

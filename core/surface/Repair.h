@@ -1,0 +1,41 @@
+#pragma once
+// Automatic surface repair before TetGen: weld duplicate nodes, drop degenerate and duplicate
+// triangles, drop the triangles of non-manifold edges and split bow-tie vertices, orient every
+// component consistently, keep the largest component, fill the holes (a fan around each hole's
+// centroid), face outwards, and relax self-intersections by local Laplacian smoothing. No node may
+// move more than maxDisplacement x the bounding-box diagonal; past that the repair fails and says why.
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "base/Result.h"
+#include "pipeline/Params.h"
+#include "surface/Surface.h"
+#include "surface/Validation.h"
+
+namespace osteo::surface {
+
+struct RepairParams {
+  static constexpr const char* kStage = "repair";
+  static constexpr int kVersion = 1;
+  double maxDisplacement = 0.01;  // fraction of the bounding-box diagonal
+  int maxHoleEdges = 2000;        // larger holes are not filled (the surface is not closable)
+  template <class V>
+  void visit(V& v) {
+    v("max_displacement", maxDisplacement, pipeline::Range{0, 1}, "Largest node move, fraction of the diagonal");
+    v("max_hole_edges", maxHoleEdges, pipeline::Range{3, 1e7}, "Largest hole filled, in boundary edges");
+  }
+};
+
+struct RepairReport {
+  ValidationReport before, after;
+  int64_t weldedNodes = 0, removedDegenerate = 0, removedDuplicate = 0, removedNonManifold = 0, splitVertices = 0,
+          flippedTriangles = 0, removedComponentTriangles = 0, filledHoles = 0, smoothedNodes = 0;
+  double maxDisplacementMm = 0, diagonalMm = 0;
+};
+nlohmann::json toJson(const RepairReport& r);
+
+// Returns the watertight surface, or a BadInput error saying what could not be repaired.
+Result<Surface> repairSurface(const Surface& in, const RepairParams& p, RepairReport& report);
+
+}  // namespace osteo::surface

@@ -1,0 +1,43 @@
+#pragma once
+// Checks a surface must pass before TetGen: closed, 2-manifold, consistently oriented outwards, no
+// self-intersections, no degenerate or duplicate triangles, one component.
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "surface/Surface.h"
+
+namespace osteo::surface {
+
+struct ValidationReport {
+  int64_t triangles = 0, nodes = 0;
+  int64_t boundaryEdges = 0;         // used by one triangle: holes
+  int64_t nonManifoldEdges = 0;      // used by more than two
+  int64_t nonManifoldVertices = 0;   // more than one fan of triangles
+  int64_t inconsistentEdges = 0;     // two triangles traversing the edge the same way
+  int64_t degenerateTriangles = 0;   // repeated node or zero area
+  int64_t duplicateTriangles = 0;
+  int64_t selfIntersections = 0;     // pairs of triangles without a common node that cross
+  int components = 0;
+  double volumeMm3 = 0;              // signed: positive = facing outwards
+
+  bool closed() const { return boundaryEdges == 0; }
+  bool manifold() const { return nonManifoldEdges == 0 && nonManifoldVertices == 0; }
+  bool oriented() const { return inconsistentEdges == 0 && volumeMm3 > 0; }
+  bool watertight() const {
+    return closed() && manifold() && oriented() && degenerateTriangles == 0 && duplicateTriangles == 0 &&
+           selfIntersections == 0 && components == 1;
+  }
+  std::string problems() const;  // "" when watertight
+};
+
+ValidationReport validateSurface(const Surface& s);
+nlohmann::json toJson(const ValidationReport& r);
+
+// Pairs of triangles (without a shared node) that intersect, found through a uniform grid.
+std::vector<std::pair<int32_t, int32_t>> intersectingTriangles(const Surface& s);
+
+}  // namespace osteo::surface

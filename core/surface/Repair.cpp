@@ -8,18 +8,13 @@
 #include <unordered_map>
 
 #include "surface/MeshTopology.h"
+#include "surface/SurfaceDistance.h"
 
 namespace osteo::surface {
 namespace {
 
-double dist(const Vec3& a, const Vec3& b) {
-  return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
-}
-
-// Each node remembers where it was in the input, to bound the repair's displacement.
 struct Work {
   Surface s;
-  std::vector<Vec3> origin;
 };
 
 int64_t weld(Work& w, double tol) {
@@ -30,10 +25,7 @@ int64_t weld(Work& w, double tol) {
     const auto& p = w.s.points[i];
     const std::array<int64_t, 3> key{std::llround(p[0] / tol), std::llround(p[1] / tol), std::llround(p[2] / tol)};
     auto [it, added] = cells.try_emplace(key, int32_t(out.s.points.size()));
-    if (added) {
-      out.s.points.push_back(p);
-      out.origin.push_back(w.origin[i]);
-    }
+    if (added) out.s.points.push_back(p);
     remap[i] = it->second;
   }
   const int64_t welded = int64_t(w.s.points.size() - out.s.points.size());
@@ -80,7 +72,6 @@ void splitBowTies(Work& w, RepairReport& r) {
     for (size_t f = 1; f < fans.size(); ++f) {
       const int32_t copy = int32_t(w.s.points.size());
       w.s.points.push_back(w.s.points[v]);
-      w.origin.push_back(w.origin[v]);
       for (int32_t t : fans[f])
         for (auto& x : w.s.triangles[t])
           if (x == v) x = copy;
@@ -171,11 +162,6 @@ Status fillHoles(Work& w, const RepairParams& p, RepairReport& r) {
       for (int a = 0; a < 3; ++a) c[a] += w.s.points[x][a] / double(loop.size());
     const int32_t ci = int32_t(w.s.points.size());
     w.s.points.push_back(c);
-    // The new node's "origin" is the nearest hole node: its move is the patch's bulge.
-    Vec3 nearest = w.origin[loop[0]];
-    for (int32_t x : loop)
-      if (dist(w.origin[x], c) < dist(nearest, c)) nearest = w.origin[x];
-    w.origin.push_back(nearest);
     for (size_t i = 0; i < loop.size(); ++i) w.s.triangles.push_back({loop[i], loop[(i + 1) % loop.size()], ci});
   }
   return ok();
@@ -220,7 +206,6 @@ void dropUnusedNodes(Work& w) {
       if (remap[v] < 0) {
         remap[v] = int32_t(out.s.points.size());
         out.s.points.push_back(w.s.points[v]);
-        out.origin.push_back(w.origin[v]);
       }
       v = remap[v];
     }
@@ -256,7 +241,7 @@ Result<Surface> repairSurface(const Surface& in, const RepairParams& p, RepairRe
     r.after = r.before;
     return in;
   }
-  Work w{in, in.points};
+  Work w{in};
   r.weldedNodes = weld(w, 1e-7 * r.diagonalMm);
   for (int pass = 0; pass < 4; ++pass) {
     dropDegenerateAndDuplicates(w, r.diagonalMm, r);
@@ -277,11 +262,15 @@ Result<Surface> repairSurface(const Surface& in, const RepairParams& p, RepairRe
   }
   relaxIntersections(w, r);
   dropUnusedNodes(w);
-  for (size_t i = 0; i < w.s.points.size(); ++i) r.maxDisplacementMm = std::max(r.maxDisplacementMm, dist(w.s.points[i], w.origin[i]));
-  r.after = validateSurface(w.s);
+  // How far the repaired surface is from the input: each node's distance to the input triangles
+  // (hole patches and relaxed nodes are the ones that can be away from it).
   const double bound = p.maxDisplacement * r.diagonalMm;
+  const SurfaceDistance distance(in);
+  for (const auto& pt : w.s.points) r.maxDisplacementMm = std::max(r.maxDisplacementMm, distance(pt, 2 * bound));
+  r.after = validateSurface(w.s);
   if (r.maxDisplacementMm > bound)
-    return badInput("repair would move the surface by " + std::to_string(r.maxDisplacementMm) + " mm, more than " +
+    return badInput("repair would move the surface by " + std::string(r.maxDisplacementMm >= 2 * bound ? "at least " : "") +
+                    std::to_string(r.maxDisplacementMm) + " mm, more than " +
                     std::to_string(p.maxDisplacement * 100) + "% of its diagonal (" + std::to_string(bound) + " mm)");
   if (!r.after.watertight()) return badInput("the surface could not be made watertight: " + r.after.problems());
   return w.s;

@@ -2,8 +2,9 @@
 // Automatic surface repair before TetGen: weld duplicate nodes, drop degenerate and duplicate
 // triangles, drop the triangles of non-manifold edges and split bow-tie vertices, orient every
 // component consistently, keep the largest component, fill the holes (a fan around each hole's
-// centroid), face outwards, and relax self-intersections by local Laplacian smoothing. No node may
-// move more than maxDisplacement x the bounding-box diagonal; past that the repair fails and says why.
+// centroid), face outwards, and relax self-intersections by local Laplacian smoothing. No node of the
+// result may lie further than maxDisplacement x the bounding-box diagonal from the input surface;
+// past that the repair fails and says why.
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -31,7 +32,7 @@ struct RepairReport {
   ValidationReport before, after;
   int64_t weldedNodes = 0, removedDegenerate = 0, removedDuplicate = 0, removedNonManifold = 0, splitVertices = 0,
           flippedTriangles = 0, removedComponentTriangles = 0, filledHoles = 0, smoothedNodes = 0;
-  double maxDisplacementMm = 0, diagonalMm = 0;
+  double maxDisplacementMm = 0, diagonalMm = 0;  // distance of the result's nodes to the input (capped at 2x the bound)
 };
 nlohmann::json toJson(const RepairReport& r);
 

@@ -1,0 +1,25 @@
+#pragma once
+// Distance from points to a triangle surface, through a uniform grid of the triangles: how far the
+// repair moved the surface.
+#include <unordered_map>
+#include <vector>
+
+#include "surface/Surface.h"
+
+namespace osteo::surface {
+
+class SurfaceDistance {
+ public:
+  explicit SurfaceDistance(const Surface& s);
+  // The distance from p to the nearest triangle, or `limit` if none is within it.
+  double operator()(const Vec3& p, double limit) const;
+
+ private:
+  const Surface& s_;
+  double cell_ = 1;
+  std::unordered_map<uint64_t, std::vector<int32_t>> grid_;
+};
+
+double pointTriangleDistance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
+
+}  // namespace osteo::surface

@@ -1,0 +1,161 @@
+// The exported files read by their real readers: CalculiX solves the .inp, gmsh and meshio read the
+// .msh, meshio reads the .vtu; plus the mesh command's bad-input cases.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "TempDir.h"
+#include "io/LabelMapFile.h"
+
+using namespace osteo;
+namespace fs = std::filesystem;
+
+namespace {
+
+test::CommandResult cli(const std::string& args) { return test::runCommand(std::string(OSTEO_CLI) + " " + args); }
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Largest displacement magnitude printed by *NODE PRINT in a CalculiX .dat file.
+double maxDisplacement(const std::string& dat) {
+  std::istringstream in(slurp(dat));
+  std::string line;
+  double best = 0;
+  bool inBlock = false;
+  while (std::getline(in, line)) {
+    if (line.find("displacements") != std::string::npos) {
+      inBlock = true;
+      continue;
+    }
+    std::istringstream ls(line);
+    long id;
+    double u[3];
+    if (inBlock && ls >> id >> u[0] >> u[1] >> u[2]) best = std::max(best, std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
+  }
+  return best;
+}
+
+class MeshExport : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new test::TempDir;
+    ASSERT_EQ(cli("phantom --out " + dir_->path().string()).status, 0);
+    // The truth's tibia as the label map to mesh (fast, and its geometry is known).
+    auto truth = io::readLabelMap(dir_->file("phantom-truth.nii.gz"));
+    ASSERT_TRUE(truth);
+    for (auto& v : truth->labels.data) v = v == 6 ? 6 : 0;
+    truth->table.labels.resize(1);
+    ASSERT_TRUE(io::writeLabelMap(*truth, dir_->file("tibia.nii.gz")));
+    auto r = cli("mesh " + dir_->file("tibia.nii.gz") + " --out " + dir_->file("out") +
+                 " --tet-size 3 --formats inp,msh,msh22,vtu,stl,stl_ascii,ply,obj --report " + dir_->file("mesh.json"));
+    ASSERT_EQ(r.status, 0) << r.err;
+  }
+  static void TearDownTestSuite() { delete dir_; }
+  static std::string file(const std::string& n) { return dir_->file(n); }
+  static test::TempDir* dir_;
+};
+test::TempDir* MeshExport::dir_ = nullptr;
+
+}  // namespace
+
+TEST_F(MeshExport, ReportHasStagesValidationAndQuality) {
+  std::ifstream in(file("mesh.json"));
+  const auto rep = nlohmann::json::parse(in);
+  const auto& stages = rep["stages"];
+  ASSERT_EQ(stages.size(), 4u);  // read_labels, surface, tetgen, export
+  EXPECT_EQ(stages[1]["result"]["stages"].size(), 5u);
+  EXPECT_TRUE(stages[1]["result"]["validation"]["after"]["watertight"].get<bool>());
+  const auto& q = stages[2]["result"]["quality"];
+  EXPECT_GT(q["elements"].get<int64_t>(), 1000);
+  EXPECT_GT(q["mean_rho"].get<double>(), 0.5);
+  EXPECT_EQ(q["rho_histogram_0_1_20_bins"].size(), 20u);
+  for (const auto& s : stages) EXPECT_GT(s["peak_rss_mb"].get<double>(), 0);
+}
+
+TEST_F(MeshExport, CalculixSolvesTheDeckWithNonZeroDisplacement) {
+  const std::string deck = file("out/tibia.inp");
+  const std::string text = slurp(deck);
+  EXPECT_NE(text.find("** Written by OsteoMesh"), std::string::npos);
+  EXPECT_NE(text.find("** Libraries: ITK"), std::string::npos);
+  EXPECT_NE(text.find("** Recipe: {"), std::string::npos);
+  EXPECT_NE(text.find("*ELSET, ELSET=TIBIA"), std::string::npos);
+  EXPECT_NE(text.find("*SURFACE, NAME=OUTER"), std::string::npos);
+  auto r = test::runCommand("cd " + file("out") + " && ccx -i tibia");
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("Job finished"), std::string::npos) << r.out;
+  const double u = maxDisplacement(file("out/tibia.dat"));
+  EXPECT_GT(u, 1e-6);
+  EXPECT_LT(u, 10.0);  // 1 kN on a bone-sized cylinder of cortical stiffness: well under a millimetre
+}
+
+TEST_F(MeshExport, GmshReadsBothMshVersions) {
+  for (const char* f : {"out/tibia.msh", "out/tibia-v22.msh"}) {
+    auto r = test::runCommand("gmsh -check " + file(f));
+    ASSERT_EQ(r.status, 0) << r.out << r.err;
+    EXPECT_EQ(r.out.find("Error"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find(" elements"), std::string::npos) << r.out;
+  }
+}
+
+TEST_F(MeshExport, MeshioReadsMshVtuInpAndSurfaces) {
+  const std::string script =
+      "import meshio,sys\n"
+      "for f in sys.argv[1:]:\n"
+      "    m = meshio.read(f)\n"
+      "    n = sum(len(c.data) for c in m.cells)\n"
+      "    print(f.split('/')[-1], len(m.points), n, ' '.join(sorted(m.cell_data)))\n";
+  std::ofstream(file("read.py")) << script;
+  auto r = test::runCommand("/usr/bin/python3 " + file("read.py") + " " + file("out/tibia.msh") + " " +
+                            file("out/tibia-v22.msh") + " " + file("out/tibia.vtu") + " " + file("out/tibia.inp") + " " +
+                            file("out/tibia.stl") + " " + file("out/tibia-ascii.stl") + " " + file("out/tibia.ply") + " " +
+                            file("out/tibia.obj"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::istringstream lines(r.out);
+  std::string name, rest;
+  int64_t points, cells;
+  std::map<std::string, int64_t> counts;
+  while (lines >> name >> points >> cells) {
+    std::getline(lines, rest);
+    counts[name] = cells;
+    if (name == "tibia.vtu") {
+      EXPECT_NE(rest.find("rho"), std::string::npos);
+      EXPECT_NE(rest.find("material"), std::string::npos);
+    }
+  }
+  ASSERT_EQ(counts.size(), 8u) << r.out;
+  EXPECT_EQ(counts["tibia.msh"], counts["tibia.vtu"]);
+  EXPECT_EQ(counts["tibia.inp"], counts["tibia.vtu"]);
+  EXPECT_EQ(counts["tibia.msh"], counts["tibia-v22.msh"]);
+  EXPECT_EQ(counts["tibia.stl"], counts["tibia.ply"]);
+  EXPECT_EQ(counts["tibia.stl"], counts["tibia-ascii.stl"]);
+}
+
+TEST_F(MeshExport, HuMappedMaterialsBinTheScan) {
+  auto r = cli("mesh " + file("tibia.nii.gz") + " --out " + file("hu") + " --formats inp --materials hu --scan " +
+               file("phantom.nii.gz") + " --report " + file("hu.json"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream in(file("hu.json"));
+  const auto rep = nlohmann::json::parse(in);
+  EXPECT_GT(rep["stages"][3]["result"]["files"][0]["materials"].get<int64_t>(), 3);
+  auto solved = test::runCommand("cd " + file("hu") + " && ccx -i tibia");
+  EXPECT_EQ(solved.status, 0) << solved.out;
+}
+
+TEST_F(MeshExport, AbsentLabelIsExitStatus2WithNoFile) {
+  auto r = cli("mesh " + file("tibia.nii.gz") + " --out " + file("none") + " --label 7");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("label 7"), std::string::npos) << r.err;
+  EXPECT_TRUE(!fs::exists(file("none")) || fs::is_empty(file("none")));
+  auto bad = cli("mesh " + file("tibia.nii.gz") + " --out " + file("none") + " --surface cubes");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("cubes"), std::string::npos);
+}

@@ -1,0 +1,170 @@
+// Surfaces from phantom labels: volumes against the analytic values, watertightness, the recipes'
+// stage table, and repair of deliberately broken surfaces.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "surface/IsoSurface.h"
+#include "surface/Repair.h"
+#include "surface/SurfaceRecipe.h"
+#include "surface/Validation.h"
+
+using namespace osteo;
+using namespace osteo::surface;
+
+namespace {
+
+// A label map of an ellipsoid (semi-axes in mm) or a z-aligned cylinder, 0.5 mm voxels.
+image::LabelVolume shapeLabels(bool cylinder, double rx, double ry, double rz) {
+  Geometry g;
+  g.spacing = {0.5, 0.5, 0.5};
+  g.dims = {int64_t(2 * rx / 0.5) + 12, int64_t(2 * ry / 0.5) + 12, int64_t(2 * rz / 0.5) + 12};
+  g.origin = {-10, 5, 20};
+  image::LabelVolume l(g);
+  const Vec3 c = g.toWorld({(g.dims[0] - 1) / 2.0, (g.dims[1] - 1) / 2.0, (g.dims[2] - 1) / 2.0});
+  for (int64_t k = 0; k < g.dims[2]; ++k)
+    for (int64_t j = 0; j < g.dims[1]; ++j)
+      for (int64_t i = 0; i < g.dims[0]; ++i) {
+        const Vec3 p = g.toWorld({double(i), double(j), double(k)});
+        const double x = (p[0] - c[0]) / rx, y = (p[1] - c[1]) / ry, z = (p[2] - c[2]) / rz;
+        const bool in = cylinder ? (x * x + y * y <= 1 && std::abs(z) <= 1) : (x * x + y * y + z * z <= 1);
+        l.at(i, j, k) = in ? 6 : 0;
+      }
+  return l;
+}
+
+SurfaceParams smoothRecipe() {
+  SurfaceParams p;
+  p.recipe = SurfaceRecipeKind::Smooth;
+  return p;
+}
+
+Surface sphereSurface() {
+  auto r = runSurfaceRecipe(shapeLabels(false, 8, 8, 8), smoothRecipe(), TaskContext{});
+  return r->final;
+}
+
+}  // namespace
+
+TEST(Surface, EllipsoidVolumeWithinTwoPercentAfterSmoothAndWatertight) {
+  const double rx = 12, ry = 9, rz = 15;
+  auto r = runSurfaceRecipe(shapeLabels(false, rx, ry, rz), smoothRecipe(), TaskContext{});
+  ASSERT_TRUE(r) << r.error().message;
+  const double analytic = 4.0 / 3.0 * std::numbers::pi * rx * ry * rz;
+  EXPECT_NEAR(signedVolume(r->final), analytic, 0.02 * analytic);
+  const auto v = validateSurface(r->final);
+  EXPECT_TRUE(v.watertight()) << v.problems();
+}
+
+TEST(Surface, CylinderVolumeWithinTwoPercentAfterSmoothAndWatertight) {
+  const double radius = 10, half = 15;
+  auto r = runSurfaceRecipe(shapeLabels(true, radius, radius, half), smoothRecipe(), TaskContext{});
+  ASSERT_TRUE(r) << r.error().message;
+  const double analytic = std::numbers::pi * radius * radius * 2 * half;
+  EXPECT_NEAR(signedVolume(r->final), analytic, 0.02 * analytic);
+  EXPECT_TRUE(validateSurface(r->final).watertight()) << validateSurface(r->final).problems();
+}
+
+TEST(Surface, SdsAndSqcsReduceAndEndWatertightWithAStageTable) {
+  const auto labels = shapeLabels(false, 12, 9, 15);
+  for (auto kind : {SurfaceRecipeKind::Sds, SurfaceRecipeKind::Sqcs}) {
+    SurfaceParams p;
+    p.recipe = kind;
+    p.divisions = {20, 20, 20};
+    auto r = runSurfaceRecipe(labels, p, TaskContext{});
+    ASSERT_TRUE(r) << r.error().message;
+    ASSERT_EQ(r->stages.size(), 5u);
+    EXPECT_EQ(r->stages[0].name, "isosurface");
+    EXPECT_EQ(r->stages[2].name, kind == SurfaceRecipeKind::Sds ? "decimate" : "quadric_clustering");
+    EXPECT_LT(r->stages[2].stats.elements, r->stages[0].stats.elements / 2);
+    EXPECT_NEAR(r->stages[0].stats.memoryMb, (12.0 * r->stages[0].stats.nodes + 16.0 * r->stages[0].stats.elements) / 1e6, 1e-9);
+    EXPECT_TRUE(r->repair.after.watertight()) << r->repair.after.problems();
+    const double analytic = 4.0 / 3.0 * std::numbers::pi * 12 * 9 * 15;
+    EXPECT_NEAR(signedVolume(r->final), analytic, 0.05 * analytic);
+  }
+}
+
+TEST(Surface, EmptyOrAbsentLabelIsAClearError) {
+  auto labels = shapeLabels(false, 5, 5, 5);
+  SurfaceParams p = smoothRecipe();
+  p.label = 9;
+  auto r = runSurfaceRecipe(labels, p, TaskContext{});
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("label 9"), std::string::npos);
+}
+
+TEST(Repair, FillsHolesAndFixesFlippedFaces) {
+  Surface s = sphereSurface();
+  ASSERT_TRUE(validateSurface(s).watertight());
+  s.triangles.erase(s.triangles.begin() + 100);
+  s.triangles.erase(s.triangles.begin() + 500, s.triangles.begin() + 503);
+  for (int i = 0; i < 40; i += 4) std::swap(s.triangles[i][1], s.triangles[i][2]);
+  const auto before = validateSurface(s);
+  EXPECT_GT(before.boundaryEdges, 0);
+  EXPECT_GT(before.inconsistentEdges, 0);
+  RepairReport r;
+  auto fixed = repairSurface(s, {}, r);
+  ASSERT_TRUE(fixed) << fixed.error().message;
+  EXPECT_TRUE(r.after.watertight()) << r.after.problems();
+  EXPECT_GE(r.filledHoles, 2);
+  EXPECT_GT(r.flippedTriangles, 0);
+  EXPECT_LE(r.maxDisplacementMm, 0.01 * r.diagonalMm);
+}
+
+TEST(Repair, WeldsDuplicateVerticesAndDropsDuplicateAndDegenerateTriangles) {
+  Surface s = sphereSurface();
+  // Unweld: every triangle gets its own three nodes (a triangle soup, as from STL).
+  Surface soup;
+  for (const auto& t : s.triangles) {
+    const int32_t b = int32_t(soup.points.size());
+    for (int v = 0; v < 3; ++v) soup.points.push_back(s.points[t[v]]);
+    soup.triangles.push_back({b, b + 1, b + 2});
+  }
+  soup.triangles.push_back(soup.triangles[7]);
+  soup.triangles.push_back({0, 0, 1});
+  EXPECT_FALSE(validateSurface(soup).watertight());
+  RepairReport r;
+  auto fixed = repairSurface(soup, {}, r);
+  ASSERT_TRUE(fixed) << fixed.error().message;
+  EXPECT_TRUE(r.after.watertight()) << r.after.problems();
+  EXPECT_GT(r.weldedNodes, 0);
+  EXPECT_EQ(fixed->points.size(), s.points.size());
+  EXPECT_GE(r.removedDuplicate, 1);
+  EXPECT_GE(r.removedDegenerate, 1);
+}
+
+TEST(Repair, ResolvesANonManifoldEdge) {
+  Surface s = sphereSurface();
+  // A fin: a third triangle on an existing edge, reaching out of the surface.
+  const auto t = s.triangles[10];
+  const Vec3 n = triangleNormal(s, t);
+  Vec3 tip = s.points[t[0]];
+  for (int a = 0; a < 3; ++a) tip[a] += 2 * n[a] / std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  s.points.push_back(tip);
+  s.triangles.push_back({t[0], t[1], int32_t(s.points.size() - 1)});
+  EXPECT_EQ(validateSurface(s).nonManifoldEdges, 1);
+  RepairReport r;
+  auto fixed = repairSurface(s, {}, r);
+  ASSERT_TRUE(fixed) << fixed.error().message;
+  EXPECT_TRUE(r.after.watertight()) << r.after.problems();
+  EXPECT_GT(r.removedNonManifold, 0);
+}
+
+TEST(Repair, RefusesToCloseAHugeHole) {
+  Surface s = sphereSurface();
+  // Remove every triangle above the equator: closing it would move the surface far.
+  const double zc = [&] {
+    double z = 0;
+    for (const auto& p : s.points) z += p[2] / double(s.points.size());
+    return z;
+  }();
+  std::vector<Triangle> kept;
+  for (const auto& t : s.triangles)
+    if (s.points[t[0]][2] < zc) kept.push_back(t);
+  s.triangles = kept;
+  RepairReport r;
+  auto fixed = repairSurface(s, {}, r);
+  ASSERT_FALSE(fixed);
+  EXPECT_NE(fixed.error().message.find("diagonal"), std::string::npos) << fixed.error().message;
+}

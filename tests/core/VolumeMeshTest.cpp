@@ -1,0 +1,138 @@
+// TetGen on phantom surfaces, element quality measures, selection and clipping.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "surface/SurfaceRecipe.h"
+#include "volmesh/Quality.h"
+#include "volmesh/TetGenMesher.h"
+
+using namespace osteo;
+using namespace osteo::volmesh;
+
+namespace {
+
+surface::Surface ellipsoidSurface() {
+  Geometry g;
+  g.spacing = {0.5, 0.5, 0.5};
+  g.dims = {60, 50, 70};
+  image::LabelVolume l(g);
+  for (int64_t k = 0; k < g.dims[2]; ++k)
+    for (int64_t j = 0; j < g.dims[1]; ++j)
+      for (int64_t i = 0; i < g.dims[0]; ++i) {
+        const double x = (i - 29.5) / 24.0, y = (j - 24.5) / 18.0, z = (k - 34.5) / 30.0;
+        l.at(i, j, k) = x * x + y * y + z * z <= 1 ? 6 : 0;
+      }
+  surface::SurfaceParams p;
+  p.recipe = surface::SurfaceRecipeKind::Sds;
+  return surface::runSurfaceRecipe(l, p, TaskContext{})->final;
+}
+
+TetMesh regularTet() {
+  TetMesh m;
+  m.points = {{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}};
+  m.tets = {{0, 1, 2, 3}};
+  m.region = {1};
+  return m;
+}
+
+}  // namespace
+
+TEST(Quality, RegularTetrahedronMeasures) {
+  const auto m = regularTet();
+  const auto q = elementQuality(m, m.tets[0]);
+  EXPECT_NEAR(q.rho, 1.0, 1e-12);
+  EXPECT_NEAR(q.minDihedralDeg, std::acos(1.0 / 3.0) * 180 / std::numbers::pi, 1e-9);
+  EXPECT_NEAR(q.radiusEdge, std::sqrt(6.0) / 4.0, 1e-9);
+  EXPECT_NEAR(std::abs(q.volume), 8.0 / 3.0, 1e-9);
+}
+
+TEST(Quality, SliverHasLowRhoAndDihedral) {
+  TetMesh m;
+  m.points = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0.5, 0.5, 0.01}};
+  m.tets = {{0, 1, 2, 3}};
+  const auto q = elementQuality(m, m.tets[0]);
+  EXPECT_LT(q.minDihedralDeg, 5);
+  EXPECT_LT(q.rho, 0.8);
+}
+
+TEST(TetGen, MeshesAClosedSurfaceWithGoodQualityAndKeepsIt) {
+  const auto s = ellipsoidSurface();
+  TetParams p;
+  p.sizeMm = 2;
+  auto m = tetrahedralize(s, p);
+  ASSERT_TRUE(m) << m.error().message;
+  const auto q = meshQuality(*m);
+  const auto sum = summarize(*m, q);
+  EXPECT_GT(sum.elements, 1000);
+  EXPECT_GT(sum.meanRho, 0.5);
+  EXPECT_GT(sum.minRho, 0.05);
+  for (const auto& e : q) ASSERT_GT(e.volume, 0);  // positive orientation for the exporters
+  EXPECT_NEAR(sum.totalVolume, surface::signedVolume(s), 1e-6 * sum.totalVolume);  // Y keeps the surface
+  EXPECT_EQ(boundaryFaces(*m).size(), s.triangles.size());
+  int64_t total = 0;
+  for (auto c : sum.rhoHistogram.counts) total += c;
+  EXPECT_EQ(total, sum.elements);
+}
+
+TEST(TetGen, ChildProcessGivesTheSameMesh) {
+  const auto s = ellipsoidSurface();
+  TetParams p;
+  p.sizeMm = 3;
+  auto inProcess = tetrahedralize(s, p);
+  auto child = tetrahedralizeInChild(s, p, OSTEO_CLI, TaskContext{});
+  ASSERT_TRUE(inProcess);
+  ASSERT_TRUE(child) << child.error().message;
+  EXPECT_EQ(child->tets.size(), inProcess->tets.size());
+  EXPECT_EQ(child->points.size(), inProcess->points.size());
+}
+
+TEST(TetGen, CancelKillsTheChildQuickly) {
+  const auto s = ellipsoidSurface();
+  TetParams p;
+  p.sizeMm = 0.3;  // millions of elements: long enough to cancel
+  TaskContext ctx;
+  std::thread canceller([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    ctx.cancel();
+  });
+  const auto t0 = std::chrono::steady_clock::now();
+  auto m = tetrahedralizeInChild(s, p, OSTEO_CLI, ctx);
+  canceller.join();
+  ASSERT_FALSE(m);
+  EXPECT_EQ(m.error().kind, ErrorKind::Cancelled);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.5);
+}
+
+TEST(TetGen, SelfIntersectingSurfaceIsAClearError) {
+  auto s = ellipsoidSurface();
+  // A second copy shifted into the first: the union soup crosses itself.
+  const int32_t n = int32_t(s.points.size());
+  const size_t tris = s.triangles.size();
+  for (int32_t i = 0; i < n; ++i) s.points.push_back({s.points[i][0] + 4, s.points[i][1], s.points[i][2]});
+  for (size_t t = 0; t < tris; ++t) s.triangles.push_back({s.triangles[t][0] + n, s.triangles[t][1] + n, s.triangles[t][2] + n});
+  auto m = tetrahedralizeInChild(s, TetParams{}, OSTEO_CLI, TaskContext{});
+  ASSERT_FALSE(m);
+  EXPECT_EQ(m.error().kind, ErrorKind::BadInput);
+  EXPECT_NE(m.error().message.find("TetGen"), std::string::npos) << m.error().message;
+}
+
+TEST(Selection, ByQualityRangeAndByClippingPlanes) {
+  const auto s = ellipsoidSurface();
+  auto m = tetrahedralize(s, TetParams{});
+  ASSERT_TRUE(m);
+  const auto q = meshQuality(*m);
+  const auto low = selectByQuality(q, QualityMeasure::Rho, 0, 0.4);
+  const auto high = selectByQuality(q, QualityMeasure::Rho, 0.4000001, 1);
+  EXPECT_EQ(low.size() + high.size(), m->tets.size());
+  for (int32_t e : low) EXPECT_LE(q[e].rho, 0.4);
+  // Keep x >= 15 (the centre is at x = 14.75): about half, whole elements only.
+  const auto half = clipElements(*m, {{1, 0, 0, -15}});
+  EXPECT_GT(half.size(), m->tets.size() / 3);
+  EXPECT_LT(half.size(), 2 * m->tets.size() / 3);
+  const auto sub = subMesh(*m, half);
+  EXPECT_EQ(sub.tets.size(), half.size());
+  const auto quarter = clipElements(*m, {{1, 0, 0, -15}, {0, 1, 0, -12.25}});
+  EXPECT_LT(quarter.size(), half.size());
+}

@@ -17,7 +17,11 @@ std::string libraryVersions() {
 std::string provenanceComment(const Provenance& p, const std::string& prefix) {
   std::string s = prefix + "Written by OsteoMesh " + OSTEO_VERSION + "\n";
   s += prefix + "Libraries: " + libraryVersions() + "\n";
-  if (!p.recipeJson.empty()) s += prefix + "Recipe: " + p.recipeJson + "\n";
+  // Solvers limit line lengths (CalculiX rejects long lines even in comments): the recipe is split
+  // over lines of at most kChunk characters; concatenating the "Recipe:" lines gives the JSON back.
+  constexpr size_t kChunk = 100;
+  for (size_t at = 0; at < p.recipeJson.size(); at += kChunk)
+    s += prefix + "Recipe: " + p.recipeJson.substr(at, kChunk) + "\n";
   return s;
 }
 

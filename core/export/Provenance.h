@@ -10,7 +10,8 @@ struct Provenance {
 };
 
 std::string libraryVersions();  // "ITK 5.2.1, VTK 9.1.0, TetGen 1.5.0, GDCM 3.0.21, nlohmann-json 3.11.2"
-// One comment line per item, each starting with `prefix` (e.g. "** " for .inp, "# " for OBJ/PLY).
+// Comment lines, each starting with `prefix` (e.g. "** " for .inp, "# " for OBJ/PLY); the recipe
+// spans several "Recipe: " lines of at most 100 characters.
 std::string provenanceComment(const Provenance& p, const std::string& prefix);
 
 }  // namespace osteo::exporter

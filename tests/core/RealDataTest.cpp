@@ -113,3 +113,36 @@ TEST(VhfKnee, SegmentsTheRightTibiaPlausibly) {
   EXPECT_EQ(report["stages"][1]["stage"], "replace_slices");
   EXPECT_EQ(report["stages"][1]["result"]["replaced"][0], "vhf.316.dcm");
 }
+
+TEST(VhfKnee, RightTibiaFromScanToASolvedDeckInOneRecipe) {
+  REQUIRE_KNEE();
+  test::TempDir dir;
+  // The segmentation part of the recipe, as `segment` writes it; then the mesh stages appended.
+  auto seg = test::runCommand(std::string(OSTEO_CLI) + " segment " + kKnee + " --out " + dir.file("tibia.nii.gz") +
+                              " --preset tibia --replace-defective --roi 80,170,0,279,369,349"
+                              " --bubble 200,282,100,12 --bubble 190,277,180,12 --bubble 180,270,260,12"
+                              " --iterations 200 --save-recipe " + dir.file("seg.json"));
+  ASSERT_EQ(seg.status, 0) << seg.err;
+  std::ifstream in(dir.file("seg.json"));
+  auto recipe = nlohmann::json::parse(in);
+  recipe["stages"].push_back({{"stage", "surface"}, {"params", {{"label", 6}, {"recipe", "sds"}}}});
+  recipe["stages"].push_back({{"stage", "tetgen"}, {"params", {{"size_mm", 4.0}}}});
+  recipe["stages"].push_back(
+      {{"stage", "export"}, {"params", {{"directory", dir.file("deck")}, {"name", "tibia"}, {"formats", {"inp", "vtu"}}}}});
+  std::ofstream(dir.file("full.json")) << recipe.dump(2);
+  auto run = test::runCommand(std::string(OSTEO_CLI) + " run " + dir.file("full.json") + " --report " + dir.file("report.json"));
+  ASSERT_EQ(run.status, 0) << run.err;
+  std::ifstream rin(dir.file("report.json"));
+  const auto report = nlohmann::json::parse(rin);
+  const auto& stages = report["stages"];
+  const auto& surface = stages[stages.size() - 3];
+  ASSERT_EQ(surface["stage"], "surface");
+  EXPECT_TRUE(surface["result"]["validation"]["after"]["watertight"].get<bool>());
+  const auto& tet = stages[stages.size() - 2];
+  EXPECT_GT(tet["result"]["quality"]["elements"].get<int64_t>(), 10000);
+  EXPECT_GT(tet["result"]["quality"]["mean_rho"].get<double>(), 0.5);
+  EXPECT_LT(report["total_seconds"].get<double>(), 60.0);
+  auto ccx = test::runCommand("cd " + dir.file("deck") + " && ccx -i tibia");
+  ASSERT_EQ(ccx.status, 0) << ccx.out;
+  EXPECT_NE(ccx.out.find("Job finished"), std::string::npos);
+}

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages OsteoMesh needs to build, run and test; skips what is present.
-# usage: packaging/install-deps.sh [build|test]   (test adds the Xvfb, solver and reader tools)
+# usage: packaging/install-deps.sh [build|test]   (test adds the solver and reader tools the tests run)
 set -euo pipefail
 mode=${1:-test}
 build=(cmake ninja-build g++ ccache pkg-config git
@@ -8,7 +8,7 @@ build=(cmake ninja-build g++ ccache pkg-config git
        qt6-base-dev libqt6opengl6-dev libgl-dev
        libtet1.5-dev libopenmesh-dev libgtest-dev nlohmann-json3-dev)
 run=(xvfb xauth)
-test=(calculix-ccx gmsh tetgen python3-meshio python3-numpy)
+test=(calculix-ccx gmsh tetgen python3-meshio python3-numpy bc)
 wanted=("${build[@]}" "${run[@]}")
 [ "$mode" = test ] && wanted+=("${test[@]}")
 missing=()

@@ -2,3 +2,8 @@
 add_executable(segment_bench segment_bench.cpp)
 target_link_libraries(segment_bench PRIVATE osteo_core)
 target_compile_definitions(segment_bench PRIVATE OSTEO_DATA="${OSTEO_SHARED_DATA}" OSTEO_CLI="$<TARGET_FILE:osteomesh-cli>")
+
+add_executable(mesh_bench mesh_bench.cpp)
+target_link_libraries(mesh_bench PRIVATE osteo_core)
+target_compile_definitions(mesh_bench PRIVATE OSTEO_DATA="${OSTEO_SHARED_DATA}" OSTEO_CLI="$<TARGET_FILE:osteomesh-cli>"
+                           OSTEO_PEERS="${PROJECT_SOURCE_DIR}/../shared/peers")

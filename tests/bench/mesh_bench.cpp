@@ -1,0 +1,150 @@
+// The mesh half on a real tibia, side by side with the tools users would otherwise run:
+//  - each surface stage against the same filter in ParaView's pvpython (../shared/peers/paraview_surface.py);
+//  - tet meshing against the tetgen command line and gmsh -3 (../shared/peers/tet_peers.sh).
+// Prints times, counts, min/mean rho and the ratios.   mesh_bench [LABELS.nii.gz [LABEL]]
+// Without LABELS it segments the right tibia of ../shared/data/vhf-knee first (osteomesh-cli segment).
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "export/SurfaceWriters.h"
+#include "io/LabelMapFile.h"
+#include "surface/SurfaceRecipe.h"
+#include "volmesh/Quality.h"
+#include "volmesh/TetGenMesher.h"
+
+using namespace osteo;
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+std::vector<nlohmann::json> jsonLines(const std::string& cmd) {
+  std::vector<nlohmann::json> out;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return out;
+  char line[4096];
+  while (fgets(line, sizeof line, p))
+    if (line[0] == '{') {
+      std::string text = line;
+      // The peers format seconds with bc, which drops the leading zero (".85"): not JSON.
+      for (size_t at = text.find(": ."); at != std::string::npos; at = text.find(": .")) text.replace(at, 3, ": 0.");
+      try {
+        out.push_back(nlohmann::json::parse(text));
+      } catch (...) {
+      }
+    }
+  pclose(p);
+  return out;
+}
+
+// min/mean rho of a mesh file read by meshio (the peers' outputs).
+std::pair<double, double> peerRho(const std::string& file) {
+  const std::string py =
+      "import meshio,numpy as n,sys\n"
+      "m=meshio.read(sys.argv[1]);t=[c.data for c in m.cells if c.type=='tetra'][0];p=m.points[t]\n"
+      "e=n.stack([n.linalg.norm(p[:,a]-p[:,b],axis=1) for a,b in ((0,1),(0,2),(0,3),(1,2),(1,3),(2,3))])\n"
+      "r=e.min(0)/e.max(0);print('{\"min\":%g,\"mean\":%g}'%(r.min(),r.mean()))\n";
+  const fs::path script = fs::temp_directory_path() / "mesh_bench_rho.py";
+  std::ofstream(script) << py;
+  auto j = jsonLines("/usr/bin/python3 " + script.string() + " " + file + " 2>/dev/null");
+  if (j.empty()) return {0, 0};
+  return {j[0]["min"].get<double>(), j[0]["mean"].get<double>()};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const fs::path work = fs::temp_directory_path() / "mesh_bench";
+  fs::remove_all(work);
+  fs::create_directories(work);
+  std::string labelsPath = argc > 1 ? argv[1] : "";
+  const int label = argc > 2 ? std::atoi(argv[2]) : 6;
+  if (labelsPath.empty()) {
+    labelsPath = (work / "tibia.nii.gz").string();
+    const std::string cmd = std::string(OSTEO_CLI) + " segment " + OSTEO_DATA + "/vhf-knee --out " + labelsPath +
+                            " --preset tibia --replace-defective --roi 80,170,0,279,369,349"
+                            " --bubble 200,282,100,12 --bubble 190,277,180,12 --bubble 180,270,260,12 --iterations 200 >/dev/null";
+    if (std::system(cmd.c_str()) != 0) {
+      std::fprintf(stderr, "mesh_bench: segmentation failed\n");
+      return 1;
+    }
+  }
+  auto map = io::readLabelMap(labelsPath);
+  if (!map) {
+    std::fprintf(stderr, "mesh_bench: %s\n", map.error().message.c_str());
+    return 2;
+  }
+  TaskContext ctx;
+  // Ours, Laplacian smoothing as ParaView's Smooth, and with the windowed-sinc default.
+  std::map<std::string, std::map<std::string, double>> ours;
+  surface::SurfaceResult laplacian;
+  for (auto method : {surface::SmoothMethod::Laplacian, surface::SmoothMethod::WindowedSinc}) {
+    surface::SurfaceParams p;
+    p.label = label;
+    p.smoothMethod = method;
+    auto r = surface::runSurfaceRecipe(map->labels, p, ctx);
+    if (!r) {
+      std::fprintf(stderr, "mesh_bench: %s\n", r.error().message.c_str());
+      return 1;
+    }
+    const std::string name = method == surface::SmoothMethod::Laplacian ? "laplacian" : "windowed_sinc";
+    for (const auto& s : r->stages) ours[name][s.name] = s.seconds;
+    if (method == surface::SmoothMethod::Laplacian) laplacian = std::move(r).value();
+  }
+  const std::string iso = (work / "iso.stl").string(), sds = (work / "sds.stl").string();
+  exporter::writeStl(laplacian.iso, iso, true, {});
+  exporter::writeStl(laplacian.final, sds, true, {});
+  std::printf("surface: iso-surface %lld triangles; SDS result %lld triangles\n", (long long)laplacian.iso.triangles.size(),
+              (long long)laplacian.final.triangles.size());
+  const auto pv = jsonLines("pvpython " + std::string(OSTEO_PEERS) + "/paraview_surface.py " + iso + " sds " +
+                            (work / "pv.stl").string() + " 2>/dev/null");
+  std::map<std::string, double> paraview;
+  for (const auto& j : pv) paraview[j["stage"]] = j["seconds"];
+  std::printf("%-20s %12s %14s %12s %8s\n", "stage", "ParaView s", "ours Lapl. s", "ours sinc s", "ratio");
+  for (const char* stage : {"smooth", "decimate", "smooth2"}) {
+    const double p = paraview.count(stage) ? paraview[stage] : 0;
+    std::printf("%-20s %12.3f %14.3f %12.3f %8s\n", stage, p, ours["laplacian"][stage], ours["windowed_sinc"][stage],
+                p > 0 ? (std::to_string(ours["laplacian"][stage] / p).substr(0, 5) + "x").c_str() : "n/a");
+  }
+  if (pv.empty()) std::printf("(pvpython not found: run packaging/bench.sh, which installs python3-paraview for the run)\n");
+  std::printf("(ours also validates and repairs: %.3f s)\n", ours["laplacian"]["repair"]);
+
+  // Tetrahedra, with the peers' switches: tetgen -pYq1.2a<V>, V = L^3 / (6 sqrt 2).
+  const double L = 4.0;
+  volmesh::TetParams tp;
+  tp.sizeMm = L;
+  tp.radiusEdge = 1.2;
+  tp.minDihedral = 0;
+  auto t0 = Clock::now();
+  auto tets = volmesh::tetrahedralizeInChild(laplacian.final, tp, OSTEO_CLI, ctx);
+  const double ourTet = since(t0);
+  if (!tets) {
+    std::fprintf(stderr, "mesh_bench: %s\n", tets.error().message.c_str());
+    return 1;
+  }
+  const auto sum = volmesh::summarize(*tets, volmesh::meshQuality(*tets));
+  std::printf("%-10s %8s %9s %9s %8s %9s\n", "tet mesher", "seconds", "tets", "nodes", "min rho", "mean rho");
+  std::printf("%-10s %8.2f %9lld %9lld %8.3f %9.3f\n", "osteomesh", ourTet, (long long)sum.elements, (long long)sum.nodes,
+              sum.minRho, sum.meanRho);
+  const auto peers = jsonLines(std::string(OSTEO_PEERS) + "/tet_peers.sh " + sds + " " + std::to_string(L) + " " +
+                               (work / "peers").string() + " 2>/dev/null");
+  for (const auto& j : peers) {
+    const std::string tool = j.value("tool", "?");
+    const std::string file = (work / "peers" / (tool == "tetgen" ? "surface.1.ele" : "gmsh.msh")).string();
+    const auto rho = fs::exists(file) ? peerRho(tool == "tetgen" ? (work / "peers" / "surface.1.ele").string() : file)
+                                      : std::pair<double, double>{0, 0};
+    const double secs = j.value("seconds", 0.0);
+    std::printf("%-10s %8.2f %9lld %9lld %8.3f %9.3f   ours/theirs time %.2fx (status %s)\n", tool.c_str(), secs,
+                (long long)j.value("tets", 0), (long long)j.value("nodes", 0), rho.first, rho.second,
+                secs > 0 ? ourTet / secs : 0.0, j["status"].dump().c_str());
+  }
+  return 0;
+}

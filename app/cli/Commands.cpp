@@ -316,7 +316,7 @@ int meshCommand(const Argv& argv) {
   auto a = parseOr(argv,
                    {"out", "label", "surface", "tet-size", "quality", "formats", "materials", "scan", "report", "preset",
                     "name"},
-                   {"no-tets"}, 1, "mesh LABELS --out DIR [options] (see --help)");
+                   {"no-tets", "quadratic"}, 1, "mesh LABELS --out DIR [options] (see --help)");
   if (!a) return fail(a.error());
   if (!a->has("out")) return fail(badInput("mesh needs --out DIR"));
   pipeline::Recipe r;
@@ -371,6 +371,7 @@ int meshCommand(const Argv& argv) {
     std::stringstream in(a->get("formats"));
     for (std::string f; std::getline(in, f, ',');) ep.formats.push_back(f);
   }
+  ep.load.quadratic = a->has("quadratic");
   if (a->has("materials")) {
     try {
       ep.materials.mode = nlohmann::json(a->get("materials")).get<exporter::MaterialMode>();

@@ -26,7 +26,7 @@ const char* kUsage = R"(usage: osteomesh-cli COMMAND [ARGS]
       Scan -> filters -> intensity region -> region competition -> hole filling -> largest component.
   mesh LABELS --out DIR [--label N] [--surface smooth|sds|sqcs] [--preset BONE] [--tet-size MM]
           [--quality Q] [--formats inp,msh,msh22,vtu,stl,stl_ascii,ply,obj] [--materials homogeneous|hu
-          --scan SCAN] [--name NAME] [--no-tets] [--report REPORT.json]
+          --scan SCAN] [--name NAME] [--quadratic] [--no-tets] [--report REPORT.json]
       Label map -> surface (SMOOTH/SDS/SQCS, validated and repaired) -> TetGen -> exported files.
   run RECIPE.json [--report REPORT.json] [--truth LABELS --truth-label N]
       Replay a recipe (as saved by segment --save-recipe or written by phantom); a recipe may run

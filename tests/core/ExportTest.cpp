@@ -159,3 +159,12 @@ TEST_F(MeshExport, AbsentLabelIsExitStatus2WithNoFile) {
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("cubes"), std::string::npos);
 }
+
+TEST_F(MeshExport, QuadraticC3D10DeckSolves) {
+  auto r = cli("mesh " + file("tibia.nii.gz") + " --out " + file("quad") + " --tet-size 5 --formats inp --quadratic");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(slurp(file("quad/tibia.inp")).find("TYPE=C3D10"), std::string::npos);
+  auto solved = test::runCommand("cd " + file("quad") + " && ccx -i tibia");
+  ASSERT_EQ(solved.status, 0) << solved.out;
+  EXPECT_GT(maxDisplacement(file("quad/tibia.dat")), 1e-6);
+}

@@ -5,13 +5,14 @@
 #include <fstream>
 
 #include "base/AtomicFile.h"
+#include "base/VecMath.h"
 
 namespace osteo::exporter {
 namespace {
 
 Vec3 unitNormal(const surface::Surface& s, const surface::Triangle& t) {
   Vec3 n = surface::triangleNormal(s, t);
-  const double l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  const double l = norm(n);
   if (l > 0)
     for (double& x : n) x /= l;
   return n;

@@ -7,6 +7,7 @@
 #include <set>
 #include <unordered_map>
 
+#include "base/VecMath.h"
 #include "surface/MeshTopology.h"
 #include "surface/SurfaceDistance.h"
 
@@ -40,7 +41,7 @@ void dropDegenerateAndDuplicates(Work& w, double diag, RepairReport& r) {
   for (const auto& t : w.s.triangles) {
     const Vec3 n = triangleNormal(w.s, t);
     if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2] ||
-        std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]) <= 1e-12 * diag * diag) {
+        norm(n) <= 1e-12 * diag * diag) {
       ++r.removedDegenerate;
       continue;
     }

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "base/VecMath.h"
+
 namespace osteo::surface {
 
 SurfaceStats statsOf(const Surface& s) {
@@ -15,9 +17,7 @@ SurfaceStats statsOf(const Surface& s) {
 }
 
 Vec3 triangleNormal(const Surface& s, const Triangle& t) {
-  const Vec3 &a = s.points[t[0]], &b = s.points[t[1]], &c = s.points[t[2]];
-  const Vec3 u{b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v{c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-  return {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+  return cross(sub(s.points[t[1]], s.points[t[0]]), sub(s.points[t[2]], s.points[t[0]]));
 }
 
 double signedVolume(const Surface& s) {
@@ -32,8 +32,7 @@ double signedVolume(const Surface& s) {
 double area(const Surface& s) {
   double a = 0;
   for (const auto& t : s.triangles) {
-    const Vec3 n = triangleNormal(s, t);
-    a += 0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    a += 0.5 * norm(triangleNormal(s, t));
   }
   return a;
 }

@@ -1,10 +1,8 @@
 #pragma once
 // Distance from points to a triangle surface, through a uniform grid of the triangles: how far the
 // repair moved the surface.
-#include <unordered_map>
-#include <vector>
-
 #include "surface/Surface.h"
+#include "surface/TriangleGrid.h"
 
 namespace osteo::surface {
 
@@ -16,8 +14,7 @@ class SurfaceDistance {
 
  private:
   const Surface& s_;
-  double cell_ = 1;
-  std::unordered_map<uint64_t, std::vector<int32_t>> grid_;
+  TriangleGrid grid_;
 };
 
 double pointTriangleDistance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);

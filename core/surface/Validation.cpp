@@ -4,15 +4,14 @@
 #include <cmath>
 #include <set>
 
+#include "base/VecMath.h"
 #include "surface/MeshTopology.h"
+#include "surface/TriangleGrid.h"
 
 namespace osteo::surface {
 namespace {
 
 using V = Vec3;
-V sub(const V& a, const V& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-V cross(const V& a, const V& b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
-double dot(const V& a, const V& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
 // Does the open segment p->q cross the interior of triangle (a, b, c)? (Möller–Trumbore)
 bool segmentCrossesTriangle(const V& p, const V& q, const V& a, const V& b, const V& c) {
@@ -46,35 +45,9 @@ bool trianglesCross(const Surface& s, const Triangle& x, const Triangle& y) {
 std::vector<std::pair<int32_t, int32_t>> intersectingTriangles(const Surface& s) {
   std::vector<std::pair<int32_t, int32_t>> out;
   if (s.triangles.empty()) return out;
-  // Grid cell: twice the mean edge length, so a triangle spans few cells.
-  double edgeSum = 0;
-  for (const auto& t : s.triangles) {
-    const V e = sub(s.points[t[1]], s.points[t[0]]);
-    edgeSum += std::sqrt(dot(e, e));
-  }
-  const double cell = std::max(2.0 * edgeSum / double(s.triangles.size()), 1e-9);
-  std::unordered_map<uint64_t, std::vector<int32_t>> grid;
-  auto keyOf = [](int64_t i, int64_t j, int64_t k) {
-    return (uint64_t(i & 0x1fffff) << 42) | (uint64_t(j & 0x1fffff) << 21) | uint64_t(k & 0x1fffff);
-  };
-  std::vector<std::array<int64_t, 6>> boxes(s.triangles.size());
-  for (int32_t t = 0; t < int32_t(s.triangles.size()); ++t) {
-    auto& b = boxes[t];
-    for (int a = 0; a < 3; ++a) {
-      double lo = s.points[s.triangles[t][0]][a], hi = lo;
-      for (int v = 1; v < 3; ++v) {
-        lo = std::min(lo, s.points[s.triangles[t][v]][a]);
-        hi = std::max(hi, s.points[s.triangles[t][v]][a]);
-      }
-      b[a] = int64_t(std::floor(lo / cell));
-      b[a + 3] = int64_t(std::floor(hi / cell));
-    }
-    for (int64_t i = b[0]; i <= b[3]; ++i)
-      for (int64_t j = b[1]; j <= b[4]; ++j)
-        for (int64_t k = b[2]; k <= b[5]; ++k) grid[keyOf(i, j, k)].push_back(t);
-  }
+  const TriangleGrid grid(s);
   std::set<std::pair<int32_t, int32_t>> seen;
-  for (const auto& [key, tris] : grid)
+  for (const auto& [key, tris] : grid.cells())
     for (size_t a = 0; a < tris.size(); ++a)
       for (size_t b = a + 1; b < tris.size(); ++b) {
         const Triangle &x = s.triangles[tris[a]], &y = s.triangles[tris[b]];
@@ -111,7 +84,7 @@ ValidationReport validateSurface(const Surface& s) {
       continue;
     }
     const V n = triangleNormal(s, t);
-    if (std::sqrt(dot(n, n)) <= 1e-12 * diag * diag) ++r.degenerateTriangles;
+    if (norm(n) <= 1e-12 * diag * diag) ++r.degenerateTriangles;
     std::array<int32_t, 3> sorted = t;
     std::sort(sorted.begin(), sorted.end());
     if (!seen.insert(sorted).second) ++r.duplicateTriangles;

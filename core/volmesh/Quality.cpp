@@ -6,17 +6,10 @@
 #include <numbers>
 
 #include "base/Parallel.h"
+#include "base/VecMath.h"
 
 namespace osteo::volmesh {
-namespace {
-
 using V = Vec3;
-V sub(const V& a, const V& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-V cross(const V& a, const V& b) { return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]}; }
-double dot(const V& a, const V& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-double norm(const V& a) { return std::sqrt(dot(a, a)); }
-
-}  // namespace
 
 ElementQuality elementQuality(const TetMesh& m, const Tet& t) {
   const V p[4] = {m.points[t[0]], m.points[t[1]], m.points[t[2]], m.points[t[3]]};

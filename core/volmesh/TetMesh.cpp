@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <map>
 
+#include "base/VecMath.h"
+
 namespace osteo::volmesh {
 
 std::vector<BoundaryFace> boundaryFaces(const TetMesh& m) {
@@ -25,10 +27,8 @@ std::vector<BoundaryFace> boundaryFaces(const TetMesh& m) {
 }
 
 double tetVolume(const TetMesh& m, const Tet& t) {
-  const Vec3 &a = m.points[t[0]], &b = m.points[t[1]], &c = m.points[t[2]], &d = m.points[t[3]];
-  const Vec3 u{b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v{c[0] - a[0], c[1] - a[1], c[2] - a[2]},
-      w{d[0] - a[0], d[1] - a[1], d[2] - a[2]};
-  return (u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) + u[2] * (v[0] * w[1] - v[1] * w[0])) / 6.0;
+  const Vec3& a = m.points[t[0]];
+  return dot(sub(m.points[t[1]], a), cross(sub(m.points[t[2]], a), sub(m.points[t[3]], a))) / 6.0;
 }
 
 }  // namespace osteo::volmesh

@@ -22,6 +22,15 @@ const std::string kKnee = std::string(OSTEO_DATA) + "/vhf-knee";
 #define REQUIRE_KNEE()                                                                                   \
   if (!fs::is_directory(kKnee)) GTEST_SKIP() << kKnee << " is absent: realdata tests need ../shared/data"
 
+// Segments the right tibia shaft with three bubbles over its cross-section (centres read off axial
+// slices); `extra` adds options.
+test::CommandResult segmentRightTibia(const test::TempDir& dir, const std::string& extra) {
+  return test::runCommand(std::string(OSTEO_CLI) + " segment " + kKnee + " --out " + dir.file("tibia.nii.gz") +
+                          " --preset tibia --replace-defective --roi 80,170,0,279,369,349"
+                          " --bubble 200,282,100,12 --bubble 190,277,180,12 --bubble 180,270,260,12"
+                          " --iterations 200 " + extra);
+}
+
 std::vector<std::string> kneeFiles() {
   std::vector<std::string> files;
   for (const auto& e : fs::directory_iterator(kKnee)) files.push_back(e.path().string());
@@ -97,11 +106,7 @@ TEST(VhfKnee, CliInfoNamesTheDefectiveFile) {
 TEST(VhfKnee, SegmentsTheRightTibiaPlausibly) {
   REQUIRE_KNEE();
   test::TempDir dir;
-  // Right tibia shaft, seeded by three bubbles over its cross-section (centres read off axial slices).
-  auto r = test::runCommand(std::string(OSTEO_CLI) + " segment " + kKnee + " --out " + dir.file("tibia.nii.gz") +
-                            " --preset tibia --replace-defective --roi 110,180,40,290,370,300"
-                            " --bubble 200,282,100,12 --bubble 190,277,180,12 --bubble 180,270,260,12"
-                            " --iterations 200 --report " + dir.file("report.json"));
+  auto r = segmentRightTibia(dir, "--report " + dir.file("report.json"));
   ASSERT_EQ(r.status, 0) << r.err;
   std::ifstream in(dir.file("report.json"));
   const auto report = nlohmann::json::parse(in);
@@ -118,10 +123,7 @@ TEST(VhfKnee, RightTibiaFromScanToASolvedDeckInOneRecipe) {
   REQUIRE_KNEE();
   test::TempDir dir;
   // The segmentation part of the recipe, as `segment` writes it; then the mesh stages appended.
-  auto seg = test::runCommand(std::string(OSTEO_CLI) + " segment " + kKnee + " --out " + dir.file("tibia.nii.gz") +
-                              " --preset tibia --replace-defective --roi 80,170,0,279,369,349"
-                              " --bubble 200,282,100,12 --bubble 190,277,180,12 --bubble 180,270,260,12"
-                              " --iterations 200 --save-recipe " + dir.file("seg.json"));
+  auto seg = segmentRightTibia(dir, "--save-recipe " + dir.file("seg.json"));
   ASSERT_EQ(seg.status, 0) << seg.err;
   std::ifstream in(dir.file("seg.json"));
   auto recipe = nlohmann::json::parse(in);

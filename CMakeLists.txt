@@ -24,16 +24,23 @@ find_package(ITK 5.2 REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKIONIFTI ITK
              ITKIOGDCM ITKLevelSets ITKImageFunction)
 include(${ITK_USE_FILE})
 find_package(GDCM REQUIRED)
-# VTK: non-rendering modules only in core (never GUISupportQt/RenderingQt: Debian builds them with Qt5).
-find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonExecutionModel FiltersCore FiltersGeneral)
+# VTK, found once for the whole tree (a second find_package in a subfolder misses VTK's X11/GLEW
+# dependencies): non-rendering modules for core, rendering ones for widgets. Never
+# GUISupportQt/RenderingQt: Debian builds them with Qt5.
+set(OSTEO_VTK_CORE VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersCore VTK::FiltersGeneral)
+set(OSTEO_VTK_RENDERING VTK::RenderingCore VTK::RenderingOpenGL2 VTK::InteractionStyle)
+find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonExecutionModel FiltersCore FiltersGeneral
+             RenderingCore RenderingOpenGL2 InteractionStyle)
 find_package(OpenMesh REQUIRED CONFIG)
 # TetGen (libtet1.5-dev) has no CMake config.
 find_path(TETGEN_INCLUDE_DIR tetgen.h REQUIRED)
 find_library(TETGEN_LIBRARY tet REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets OpenGL OpenGLWidgets Concurrent Test)
 
 enable_testing()
 add_subdirectory(core)
+add_subdirectory(widgets)
 add_subdirectory(app)
 add_subdirectory(tests)

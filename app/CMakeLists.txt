@@ -1,2 +1,10 @@
 add_executable(osteomesh-cli cli/main.cpp cli/Commands.cpp cli/Args.cpp)
 target_link_libraries(osteomesh-cli PRIVATE osteo_core)
+
+# The workstation: widgets + the main window (a library, so the GUI tests drive the same code).
+add_library(osteo_gui STATIC gui/MainWindow.cpp gui/MainWindow.h)
+set_target_properties(osteo_gui PROPERTIES AUTOMOC ON)
+target_include_directories(osteo_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/gui)
+target_link_libraries(osteo_gui PUBLIC osteo_widgets Qt6::Concurrent)
+add_executable(osteomesh gui/main.cpp)
+target_link_libraries(osteomesh PRIVATE osteo_gui)

@@ -2,11 +2,11 @@
 file(GLOB_RECURSE OSTEO_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(osteo_core STATIC ${OSTEO_CORE_SOURCES})
 target_include_directories(osteo_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(osteo_core PUBLIC ${ITK_LIBRARIES} gdcmMSFF ${VTK_LIBRARIES} ${TETGEN_LIBRARY}
+target_link_libraries(osteo_core PUBLIC ${ITK_LIBRARIES} gdcmMSFF ${OSTEO_VTK_CORE} ${TETGEN_LIBRARY}
                       nlohmann_json::nlohmann_json Threads::Threads)
 target_include_directories(osteo_core SYSTEM PRIVATE ${TETGEN_INCLUDE_DIR})
 target_compile_definitions(osteo_core PRIVATE TETLIBRARY)
-vtk_module_autoinit(TARGETS osteo_core MODULES ${VTK_LIBRARIES})
+vtk_module_autoinit(TARGETS osteo_core MODULES ${OSTEO_VTK_CORE})
 target_compile_options(osteo_core PRIVATE -Wall -Wextra)
 target_compile_definitions(osteo_core PUBLIC OSTEO_VERSION="${PROJECT_VERSION}"
   PRIVATE OSTEO_SOURCE_PRESETS="${PROJECT_SOURCE_DIR}/resources/presets")

@@ -24,3 +24,17 @@ add_test(NAME core_has_no_qt COMMAND sh -c "! grep -rlE '#include *<Q|#include *
 set_tests_properties(core_has_no_qt PROPERTIES LABELS core)
 
 add_subdirectory(bench)
+
+# GUI tests: QtTest under Xvfb (QOpenGLWidget needs the xcb platform, not offscreen).
+add_executable(workstation_tests app/WorkstationTest.cpp)
+set_target_properties(workstation_tests PROPERTIES AUTOMOC ON)
+target_link_libraries(workstation_tests PRIVATE osteo_gui Qt6::Test)
+target_compile_definitions(workstation_tests PRIVATE OSTEO_DATA="${OSTEO_SHARED_DATA}"
+                           OSTEO_SCREENSHOTS="${CMAKE_BINARY_DIR}/screenshots")
+set(OSTEO_XVFB xvfb-run -a -s "-screen 0 1600x1200x24")
+add_test(NAME workstation COMMAND ${OSTEO_XVFB} $<TARGET_FILE:workstation_tests> clickInOneViewMovesTheOthers
+         wheelAndKeysScrollSlices rightDragChangesWindowLevelAndPixels layoutsAndScreenshots)
+set_tests_properties(workstation PROPERTIES LABELS gui ENVIRONMENT "QT_QPA_PLATFORM=xcb" TIMEOUT 300)
+add_test(NAME workstation_vhf_knee COMMAND ${OSTEO_XVFB} $<TARGET_FILE:workstation_tests> opensVhfKneeWithTheDefectWarning)
+set_tests_properties(workstation_vhf_knee PROPERTIES LABELS "gui;realdata" ENVIRONMENT "QT_QPA_PLATFORM=xcb" TIMEOUT 300
+                     SKIP_REGULAR_EXPRESSION "SKIP")

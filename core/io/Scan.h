@@ -20,6 +20,9 @@ struct DicomSeriesSummary {
   int64_t files = 0;
 };
 
+// The metadata a volume without DICOM headers has: its size, spacing and memory.
+ScanInfo infoFromVolume(const image::ScanVolume& v, const std::string& source, const std::string& format, int bits);
+
 // Lists the DICOM series in a folder (non-DICOM files are ignored).
 Result<std::vector<DicomSeriesSummary>> listDicomSeries(const std::string& folder);
 

@@ -9,6 +9,22 @@ namespace osteo::io {
 
 namespace fs = std::filesystem;
 
+ScanInfo infoFromVolume(const image::ScanVolume& v, const std::string& source, const std::string& format, int bits) {
+  ScanInfo info;
+  const Geometry& g = v.geom;
+  info.source = source;
+  info.format = format;
+  info.bitsAllocated = info.bitsStored = bits;
+  info.columns = g.dims[0];
+  info.rows = g.dims[1];
+  info.slices = g.dims[2];
+  info.pixelSpacingMm[0] = g.spacing[0];
+  info.pixelSpacingMm[1] = g.spacing[1];
+  info.sliceSpacingMm = info.sliceThicknessMm = g.spacing[2];
+  info.memoryBytes = v.bytes();
+  return info;
+}
+
 Result<Scan> readScan(const std::string& path, const std::string& seriesUid, TaskContext& ctx) {
   Result<Scan> scan = badInput("");
   if (fs::is_directory(path)) {
@@ -24,18 +40,8 @@ Result<Scan> readScan(const std::string& path, const std::string& seriesUid, Tas
     if (!vol) return vol.error();
     Scan s;
     s.volume = std::move(vol).value();
-    const Geometry& g = s.volume.geom;
-    s.info.source = path;
     auto header = readImageHeader(path);
-    s.info.format = header ? header->format : "";
-    s.info.bitsAllocated = s.info.bitsStored = header ? header->bits : 16;
-    s.info.columns = g.dims[0];
-    s.info.rows = g.dims[1];
-    s.info.slices = g.dims[2];
-    s.info.pixelSpacingMm[0] = g.spacing[0];
-    s.info.pixelSpacingMm[1] = g.spacing[1];
-    s.info.sliceSpacingMm = s.info.sliceThicknessMm = g.spacing[2];
-    s.info.memoryBytes = s.volume.bytes();
+    s.info = infoFromVolume(s.volume, path, header ? header->format : "", header ? header->bits : 16);
     scan = std::move(s);
   } else if (looksLikeDicom(path)) {
     scan = readDicomFiles({path}, seriesUid, path, ctx);

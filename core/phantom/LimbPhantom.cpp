@@ -131,4 +131,13 @@ LimbPhantom makeLimbPhantom(const LimbPhantomParams& p) {
   return out;
 }
 
+io::Scan phantomScan(const LimbPhantomParams& p) {
+  io::Scan s;
+  s.volume = makeLimbPhantom(p).scan;
+  s.info = io::infoFromVolume(s.volume, "bundled phantom (lower leg, seed " + std::to_string(p.seed) + ")",
+                              "procedural phantom", 16);
+  s.info.modality = "CT";
+  return s;
+}
+
 }  // namespace osteo::phantom

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "image/Volume.h"
+#include "io/Scan.h"
 #include "pipeline/Params.h"
 #include "segmentation/Bubble.h"
 
@@ -43,5 +44,8 @@ struct LimbPhantom {
 };
 
 LimbPhantom makeLimbPhantom(const LimbPhantomParams& p);
+
+// The phantom as a scan, with its metadata: the workstation's bundled default.
+io::Scan phantomScan(const LimbPhantomParams& p = {});
 
 }  // namespace osteo::phantom

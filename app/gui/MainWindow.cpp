@@ -1,0 +1,227 @@
+#include "MainWindow.h"
+
+#include <QAction>
+#include <QApplication>
+#include <QDockWidget>
+#include <QFileDialog>
+#include <QGridLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QSettings>
+#include <QStatusBar>
+#include <QTableWidget>
+#include <QtConcurrent/QtConcurrentRun>
+
+#include "SliceView.h"
+#include "VolumeView3D.h"
+
+namespace osteo::app {
+
+using widgets::SliceOrientation;
+using widgets::SliceView;
+
+MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
+  setWindowTitle("OsteoMesh");
+  auto* central = new QWidget;
+  grid_ = new QGridLayout(central);
+  grid_->setSpacing(2);
+  grid_->setContentsMargins(2, 2, 2, 2);
+  views_[0] = new SliceView(SliceOrientation::Axial);
+  views_[1] = new SliceView(SliceOrientation::Sagittal);
+  views_[2] = new SliceView(SliceOrientation::Coronal);
+  view3d_ = new widgets::VolumeView3D;
+  for (SliceView* v : views_) {
+    connect(v, &SliceView::cursorMoved, this, &MainWindow::onCursorMoved);
+    connect(v, &SliceView::windowLevelChanged, this, &MainWindow::setWindowLevel);
+    connect(v, &SliceView::hovered, this, [this](const Index3& ix, int hu) {
+      if (!volume_) return;
+      const Vec3 w = volume_->geom.toWorld({double(ix[0]), double(ix[1]), double(ix[2])});
+      readout_->setText(QString("voxel %1, %2, %3   %4 HU   (%5, %6, %7) mm")
+                            .arg(ix[0]).arg(ix[1]).arg(ix[2]).arg(hu)
+                            .arg(w[0], 0, 'f', 1).arg(w[1], 0, 'f', 1).arg(w[2], 0, 'f', 1));
+    });
+  }
+  setCentralWidget(central);
+  setLayoutMode(Layout::Grid2x2);
+
+  infoTable_ = new QTableWidget(0, 2);
+  infoTable_->setHorizontalHeaderLabels({tr("Field"), tr("Value")});
+  infoTable_->horizontalHeader()->setStretchLastSection(true);
+  infoTable_->verticalHeader()->hide();
+  auto* dock = new QDockWidget(tr("Scan metadata"), this);
+  dock->setObjectName("metadata");
+  dock->setWidget(infoTable_);
+  addDockWidget(Qt::RightDockWidgetArea, dock);
+
+  readout_ = new QLabel;
+  progress_ = new QProgressBar;
+  progress_->setMaximumWidth(200);
+  progress_->hide();
+  cancel_ = new QPushButton(tr("Cancel"));
+  cancel_->hide();
+  statusBar()->addWidget(readout_, 1);
+  statusBar()->addPermanentWidget(progress_);
+  statusBar()->addPermanentWidget(cancel_);
+  connect(cancel_, &QPushButton::clicked, this, [this] {
+    if (job_) job_->cancel();
+  });
+  buildMenus();
+  resize(1400, 950);
+}
+
+MainWindow::~MainWindow() {
+  if (watcher_) {
+    job_->cancel();
+    watcher_->waitForFinished();
+  }
+}
+
+QString MainWindow::statusText() const { return readout_->text(); }
+
+void MainWindow::buildMenus() {
+  QMenu* file = menuBar()->addMenu(tr("&File"));
+  file->addAction(tr("Open DICOM &folder..."), QKeySequence("Ctrl+Shift+O"), this, [this] {
+    const QString dir = QFileDialog::getExistingDirectory(this, tr("Open DICOM folder"));
+    if (!dir.isEmpty()) openScan(dir);
+  });
+  file->addAction(tr("&Open scan file..."), QKeySequence::Open, this, [this] {
+    const QString f = QFileDialog::getOpenFileName(this, tr("Open scan"), {},
+                                                   tr("Scans (*.dcm *.nii *.nii.gz *.nrrd *.nhdr *.mha *.mhd *.hdr);;All files (*)"));
+    if (!f.isEmpty()) openScan(f);
+  });
+  QMenu* recent = file->addMenu(tr("Open &recent"));
+  connect(recent, &QMenu::aboutToShow, this, [this, recent] {
+    recent->clear();
+    for (const QString& p : QSettings().value("recent").toStringList()) recent->addAction(p, this, [this, p] { openScan(p); });
+  });
+  file->addSeparator();
+  file->addAction(tr("&Quit"), QKeySequence::Quit, qApp, &QApplication::quit);
+
+  QMenu* view = menuBar()->addMenu(tr("&View"));
+  view->addAction(tr("2 x 2 layout"), QKeySequence("Ctrl+1"), this, [this] { setLayoutMode(Layout::Grid2x2); });
+  view->addAction(tr("One large, three small"), QKeySequence("Ctrl+2"), this, [this] { setLayoutMode(Layout::OneLargeThreeSmall); });
+  for (int i = 0; i < 4; ++i) {
+    static const char* kNames[4] = {"Axial only", "Sagittal only", "Coronal only", "3D only"};
+    view->addAction(tr(kNames[i]), QKeySequence(QString("Ctrl+%1").arg(i + 3)), this, [this, i] { setLayoutMode(Layout::Single, i); });
+  }
+  QMenu* wl = menuBar()->addMenu(tr("&Window/Level"));
+  wl->addAction(tr("Bone (W 2000, L 300)"), this, [this] { setWindowLevel(2000, 300); });
+  wl->addAction(tr("Soft tissue (W 400, L 40)"), this, [this] { setWindowLevel(400, 40); });
+  wl->addAction(tr("Full range"), this, [this] {
+    if (!volume_) return;
+    const auto [lo, hi] = std::minmax_element(volume_->data.begin(), volume_->data.end());
+    setWindowLevel(double(*hi - *lo), (double(*hi) + double(*lo)) / 2);
+  });
+}
+
+void MainWindow::setLayoutMode(Layout l, int single) {
+  QWidget* all[4] = {views_[0], views_[1], views_[2], view3d_};
+  for (QWidget* w : all) {
+    grid_->removeWidget(w);
+    w->hide();
+  }
+  for (int r = 0; r < 3; ++r) grid_->setRowStretch(r, 0);
+  for (int c = 0; c < 3; ++c) grid_->setColumnStretch(c, 0);
+  if (l == Layout::Grid2x2) {
+    grid_->addWidget(all[0], 0, 0);
+    grid_->addWidget(all[1], 0, 1);
+    grid_->addWidget(all[2], 1, 0);
+    grid_->addWidget(all[3], 1, 1);
+    for (QWidget* w : all) w->show();
+  } else if (l == Layout::OneLargeThreeSmall) {
+    grid_->addWidget(all[single], 0, 0, 3, 1);
+    int row = 0;
+    for (int i = 0; i < 4; ++i)
+      if (i != single) grid_->addWidget(all[i], row++, 1);
+    grid_->setColumnStretch(0, 3);
+    grid_->setColumnStretch(1, 1);
+    for (QWidget* w : all) w->show();
+  } else {
+    grid_->addWidget(all[single], 0, 0);
+    all[single]->show();
+  }
+}
+
+void MainWindow::setWindowLevel(double window, double level) {
+  for (SliceView* v : views_) v->setWindowLevel(window, level);
+  view3d_->setWindowLevel(window, level);
+}
+
+void MainWindow::onCursorMoved(const Index3& voxel) {
+  for (SliceView* v : views_) v->setCursor3(voxel);
+  view3d_->setCursor3(voxel);
+}
+
+void MainWindow::setScan(io::Scan scan) {
+  info_ = scan.info;
+  volume_ = std::make_shared<const image::ScanVolume>(std::move(scan.volume));
+  for (SliceView* v : views_) v->setVolume(volume_);
+  view3d_->setVolume(volume_);
+  setWindowLevel(views_[0]->window(), views_[0]->level());
+  showInfo(info_);
+  setWindowTitle("OsteoMesh - " + QString::fromStdString(info_.source));
+}
+
+void MainWindow::openScan(const QString& path) {
+  if (watcher_) return;
+  job_ = std::make_shared<TaskContext>([this](double f, const std::string&) {
+    QMetaObject::invokeMethod(progress_, [this, f] { progress_->setValue(int(f * 100)); }, Qt::QueuedConnection);
+  });
+  progress_->setValue(0);
+  progress_->show();
+  cancel_->show();
+  watcher_ = new QFutureWatcher<Result<io::Scan>>(this);
+  connect(watcher_, &QFutureWatcher<Result<io::Scan>>::finished, this, [this, path] {
+    Result<io::Scan> r = watcher_->result();
+    watcher_->deleteLater();
+    watcher_ = nullptr;
+    progress_->hide();
+    cancel_->hide();
+    if (!r) {
+      if (r.error().kind != ErrorKind::Cancelled)
+        QMessageBox::warning(this, tr("Cannot open scan"), QString::fromStdString(r.error().message));
+      return;
+    }
+    QSettings s;
+    QStringList recent = s.value("recent").toStringList();
+    recent.removeAll(path);
+    recent.prepend(path);
+    s.setValue("recent", recent.mid(0, 10));
+    setScan(std::move(r).value());
+  });
+  auto job = job_;
+  const std::string p = path.toStdString();
+  watcher_->setFuture(QtConcurrent::run([job, p] { return io::readScan(p, "", *job); }));
+}
+
+void MainWindow::showInfo(const io::ScanInfo& i) {
+  std::vector<std::pair<QString, QString>> rows{
+      {"Format", QString::fromStdString(i.format)},
+      {"Modality", QString::fromStdString(i.modality)},
+      {"Manufacturer", QString::fromStdString(i.manufacturer)},
+      {"Model", QString::fromStdString(i.model)},
+      {"KVP", i.kvp ? QString::number(i.kvp) : QString()},
+      {"Tube current (mA)", i.tubeCurrentMa ? QString::number(i.tubeCurrentMa) : QString()},
+      {"Exposure (mAs)", i.exposureMas ? QString::number(i.exposureMas) : QString()},
+      {"Scan options", QString::fromStdString(i.scanOptions)},
+      {"Slice spacing (mm)", QString::number(i.sliceSpacingMm)},
+      {"Slice thickness (mm)", QString::number(i.sliceThicknessMm)},
+      {"Pixel spacing (mm)", QString("%1 x %2").arg(i.pixelSpacingMm[0]).arg(i.pixelSpacingMm[1])},
+      {"Rows x columns x slices", QString("%1 x %2 x %3").arg(i.rows).arg(i.columns).arg(i.slices)},
+      {"Bits stored", QString::number(i.bitsStored)},
+      {"Memory (MB)", QString::number(double(i.memoryBytes) / 1048576.0, 'f', 1)}};
+  for (const auto& issue : i.issues)
+    rows.push_back({QString("Warning: ") + io::toString(issue.kind),
+                    QString::fromStdString(issue.file + " " + issue.detail)});
+  infoTable_->setRowCount(int(rows.size()));
+  for (int r = 0; r < int(rows.size()); ++r) {
+    infoTable_->setItem(r, 0, new QTableWidgetItem(rows[r].first));
+    infoTable_->setItem(r, 1, new QTableWidgetItem(rows[r].second.isEmpty() ? tr("(not recorded)") : rows[r].second));
+  }
+}
+
+}  // namespace osteo::app

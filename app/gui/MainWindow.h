@@ -1,0 +1,60 @@
+#pragma once
+// The workstation window: tri-planar slice views with a linked crosshair plus the 3D view, in
+// 2x2, one-large-plus-three or single-view layouts; scan opening off the GUI thread with a progress
+// bar and cancel; the metadata panel with the slice-check findings; window/level presets.
+#include <QFutureWatcher>
+#include <QMainWindow>
+#include <memory>
+
+#include "base/TaskContext.h"
+#include "io/Scan.h"
+
+class QLabel;
+class QProgressBar;
+class QPushButton;
+class QTableWidget;
+class QGridLayout;
+
+namespace osteo::widgets {
+class SliceView;
+class VolumeView3D;
+}  // namespace osteo::widgets
+
+namespace osteo::app {
+
+enum class Layout { Grid2x2, OneLargeThreeSmall, Single };
+
+class MainWindow : public QMainWindow {
+  Q_OBJECT
+ public:
+  explicit MainWindow(QWidget* parent = nullptr);
+  ~MainWindow() override;
+
+  void setScan(io::Scan scan);          // shows an already loaded scan
+  void openScan(const QString& path);   // loads in the background
+  void setLayoutMode(Layout l, int single = 0);
+  void setWindowLevel(double window, double level);
+  widgets::SliceView* sliceView(int i) const { return views_[i]; }  // 0 axial, 1 sagittal, 2 coronal
+  widgets::VolumeView3D* view3D() const { return view3d_; }
+  bool loading() const { return watcher_ != nullptr; }
+  QString statusText() const;
+
+ private:
+  void buildMenus();
+  void onCursorMoved(const Index3& voxel);
+  void showInfo(const io::ScanInfo& info);
+
+  std::shared_ptr<const image::ScanVolume> volume_;
+  io::ScanInfo info_;
+  widgets::SliceView* views_[3] = {};
+  widgets::VolumeView3D* view3d_ = nullptr;
+  QGridLayout* grid_ = nullptr;
+  QTableWidget* infoTable_ = nullptr;
+  QLabel* readout_ = nullptr;
+  QProgressBar* progress_ = nullptr;
+  QPushButton* cancel_ = nullptr;
+  std::shared_ptr<TaskContext> job_;
+  QFutureWatcher<Result<io::Scan>>* watcher_ = nullptr;
+};
+
+}  // namespace osteo::app

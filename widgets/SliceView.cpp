@@ -1,0 +1,205 @@
+#include "SliceView.h"
+
+#include <QKeyEvent>
+#include <QMouseEvent>
+#include <QPainter>
+#include <QWheelEvent>
+#include <algorithm>
+#include <cmath>
+
+namespace osteo::widgets {
+
+SliceView::SliceView(SliceOrientation o, QWidget* parent) : QWidget(parent), orientation_(o) {
+  setMouseTracking(true);
+  setFocusPolicy(Qt::StrongFocus);
+  setMinimumSize(120, 120);
+  setAttribute(Qt::WA_OpaquePaintEvent);
+}
+
+int SliceView::normal() const {
+  return orientation_ == SliceOrientation::Axial ? 2 : orientation_ == SliceOrientation::Sagittal ? 0 : 1;
+}
+int SliceView::axisU() const { return orientation_ == SliceOrientation::Sagittal ? 1 : 0; }
+int SliceView::axisV() const { return orientation_ == SliceOrientation::Axial ? 1 : 2; }
+bool SliceView::flipV() const { return orientation_ != SliceOrientation::Axial; }
+
+void SliceView::setVolume(std::shared_ptr<const image::ScanVolume> volume) {
+  volume_ = std::move(volume);
+  if (volume_) cursor_ = {volume_->geom.dims[0] / 2, volume_->geom.dims[1] / 2, volume_->geom.dims[2] / 2};
+  zoom_ = 1;
+  pan_ = {0, 0};
+  imageValid_ = false;
+  update();
+}
+
+void SliceView::setCursor3(const Index3& voxel) {
+  if (voxel[normal()] != cursor_[normal()]) imageValid_ = false;
+  cursor_ = voxel;
+  update();
+}
+
+void SliceView::setWindowLevel(double window, double level) {
+  window_ = std::max(1.0, window);
+  level_ = level;
+  imageValid_ = false;
+  update();
+}
+
+int64_t SliceView::slice() const { return cursor_[normal()]; }
+int64_t SliceView::sliceCount() const { return volume_ ? volume_->geom.dims[normal()] : 0; }
+
+QRectF SliceView::imageRect() const {
+  if (!volume_) return {};
+  const auto& g = volume_->geom;
+  const double wMm = g.dims[axisU()] * g.spacing[axisU()], hMm = g.dims[axisV()] * g.spacing[axisV()];
+  const double scale = std::min(width() / wMm, height() / hMm) * zoom_;
+  const QSizeF size(wMm * scale, hMm * scale);
+  return QRectF(QPointF((width() - size.width()) / 2, (height() - size.height()) / 2) + pan_, size);
+}
+
+QPointF SliceView::widgetPoint(double u, double v) const {
+  const QRectF r = imageRect();
+  const auto& g = volume_->geom;
+  const double fu = (u + 0.5) / double(g.dims[axisU()]);
+  double fv = (v + 0.5) / double(g.dims[axisV()]);
+  if (flipV()) fv = 1 - fv;
+  return {r.left() + fu * r.width(), r.top() + fv * r.height()};
+}
+
+bool SliceView::voxelAt(const QPointF& p, Index3& voxel) const {
+  if (!volume_) return false;
+  const QRectF r = imageRect();
+  const auto& g = volume_->geom;
+  double fu = (p.x() - r.left()) / r.width(), fv = (p.y() - r.top()) / r.height();
+  if (fu < 0 || fu >= 1 || fv < 0 || fv >= 1) return false;
+  if (flipV()) fv = 1 - fv;
+  voxel = cursor_;
+  voxel[axisU()] = std::clamp<int64_t>(int64_t(fu * g.dims[axisU()]), 0, g.dims[axisU()] - 1);
+  voxel[axisV()] = std::clamp<int64_t>(int64_t(fv * g.dims[axisV()]), 0, g.dims[axisV()] - 1);
+  return true;
+}
+
+void SliceView::rebuildImage() {
+  const auto& g = volume_->geom;
+  const int w = int(g.dims[axisU()]), h = int(g.dims[axisV()]);
+  image_ = QImage(w, h, QImage::Format_Grayscale8);
+  // Window/level lookup over the int16 range: one table, then one lookup per pixel.
+  const double lo = level_ - window_ / 2;
+  std::vector<uint8_t> lut(65536);
+  for (int v = -32768; v < 32768; ++v)
+    lut[v + 32768] = uint8_t(std::clamp((double(v) - lo) / window_ * 255.0, 0.0, 255.0));
+  Index3 ix = cursor_;
+  for (int y = 0; y < h; ++y) {
+    uchar* row = image_.scanLine(y);
+    ix[axisV()] = flipV() ? h - 1 - y : y;
+    for (int x = 0; x < w; ++x) {
+      ix[axisU()] = x;
+      row[x] = lut[volume_->at(ix[0], ix[1], ix[2]) + 32768];
+    }
+  }
+  imageValid_ = true;
+}
+
+void SliceView::paintEvent(QPaintEvent*) {
+  QPainter p(this);
+  p.fillRect(rect(), Qt::black);
+  if (!volume_) {
+    p.setPen(Qt::gray);
+    p.drawText(rect(), Qt::AlignCenter, tr("No scan"));
+    return;
+  }
+  if (!imageValid_) rebuildImage();
+  const QRectF r = imageRect();
+  p.setRenderHint(QPainter::SmoothPixmapTransform, false);
+  p.drawImage(r, image_);
+  // Crosshair through the cursor voxel.
+  const QPointF c = widgetPoint(double(cursor_[axisU()]), double(cursor_[axisV()]));
+  p.setPen(QPen(QColor(0, 200, 255), 1));
+  p.drawLine(QPointF(r.left(), c.y()), QPointF(r.right(), c.y()));
+  p.drawLine(QPointF(c.x(), r.top()), QPointF(c.x(), r.bottom()));
+  // Orientation letters (patient LPS axes of an axial acquisition).
+  static const char* kLetters[3][4] = {{"R", "L", "A", "P"}, {"A", "P", "S", "I"}, {"R", "L", "S", "I"}};
+  const auto& L = kLetters[int(orientation_)];
+  p.setPen(QColor(255, 220, 0));
+  const QFontMetrics fm(font());
+  p.drawText(QPointF(4, height() / 2.0), L[0]);
+  p.drawText(QPointF(width() - 4 - fm.horizontalAdvance(L[1]), height() / 2.0), L[1]);
+  p.drawText(QPointF(width() / 2.0, fm.height()), L[2]);
+  p.drawText(QPointF(width() / 2.0, height() - 4), L[3]);
+  // Scale bar: the largest of 1, 2, 5, 10, 20, 50, 100 mm that fits a quarter of the width.
+  const double pxPerMm = r.width() / (volume_->geom.dims[axisU()] * volume_->geom.spacing[axisU()]);
+  double mm = 1;
+  for (double cand : {1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0})
+    if (cand * pxPerMm <= width() / 4.0) mm = cand;
+  const double bar = mm * pxPerMm;
+  p.setPen(QPen(Qt::white, 2));
+  p.drawLine(QPointF(width() - 12 - bar, height() - 12), QPointF(width() - 12, height() - 12));
+  p.drawText(QPointF(width() - 12 - bar, height() - 16), QString::number(mm) + " mm");
+  static const char* kNames[3] = {"Axial", "Sagittal", "Coronal"};
+  p.drawText(QPointF(6, fm.height()), QString("%1  %2/%3").arg(kNames[int(orientation_)]).arg(slice() + 1).arg(sliceCount()));
+}
+
+void SliceView::mousePressEvent(QMouseEvent* e) {
+  dragButton_ = e->button();
+  dragStart_ = e->position();
+  dragWindow_ = window_;
+  dragLevel_ = level_;
+  dragPan_ = pan_;
+  if (e->button() == Qt::LeftButton) {
+    Index3 v;
+    if (voxelAt(e->position(), v)) {
+      setCursor3(v);
+      emit cursorMoved(v);
+    }
+  }
+}
+
+void SliceView::mouseMoveEvent(QMouseEvent* e) {
+  Index3 v;
+  if (voxelAt(e->position(), v)) emit hovered(v, volume_->at(v[0], v[1], v[2]));
+  const QPointF d = e->position() - dragStart_;
+  if (dragButton_ == Qt::LeftButton && voxelAt(e->position(), v)) {
+    setCursor3(v);
+    emit cursorMoved(v);
+  } else if (dragButton_ == Qt::RightButton) {
+    // Window widens to the right, level rises upwards; 4 HU per pixel.
+    setWindowLevel(dragWindow_ + 4 * d.x(), dragLevel_ - 4 * d.y());
+    emit windowLevelChanged(window_, level_);
+  } else if (dragButton_ == Qt::MiddleButton) {
+    pan_ = dragPan_ + d;
+    update();
+  }
+}
+
+void SliceView::mouseReleaseEvent(QMouseEvent*) { dragButton_ = Qt::NoButton; }
+
+void SliceView::stepSlice(int delta) {
+  if (!volume_) return;
+  Index3 v = cursor_;
+  v[normal()] = std::clamp<int64_t>(v[normal()] + delta, 0, sliceCount() - 1);
+  if (v == cursor_) return;
+  setCursor3(v);
+  emit cursorMoved(v);
+}
+
+void SliceView::wheelEvent(QWheelEvent* e) {
+  const int steps = e->angleDelta().y() / 120;
+  if (e->modifiers() & Qt::ControlModifier) {
+    zoom_ = std::clamp(zoom_ * std::pow(1.15, steps), 0.25, 32.0);
+    update();
+  } else {
+    stepSlice(steps);
+  }
+}
+
+void SliceView::keyPressEvent(QKeyEvent* e) {
+  switch (e->key()) {
+    case Qt::Key_Up: stepSlice(1); break;
+    case Qt::Key_Down: stepSlice(-1); break;
+    case Qt::Key_PageUp: stepSlice(10); break;
+    case Qt::Key_PageDown: stepSlice(-10); break;
+    default: QWidget::keyPressEvent(e);
+  }
+}
+
+}  // namespace osteo::widgets

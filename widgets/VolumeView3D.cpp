@@ -1,0 +1,66 @@
+#include "VolumeView3D.h"
+
+#include <vtkCamera.h>
+#include <vtkImageActor.h>
+#include <vtkImageData.h>
+#include <vtkImageMapper3D.h>
+#include <vtkImageProperty.h>
+#include <vtkPointData.h>
+#include <vtkRenderer.h>
+#include <vtkShortArray.h>
+
+namespace osteo::widgets {
+
+VolumeView3D::VolumeView3D(QWidget* parent) : VtkRenderWidget(parent) {
+  renderer()->SetBackground(0.08, 0.08, 0.1);
+  for (auto& p : planes_) {
+    p = vtkSmartPointer<vtkImageActor>::New();
+    p->GetProperty()->SetInterpolationTypeToNearest();
+  }
+}
+
+VolumeView3D::~VolumeView3D() = default;
+
+void VolumeView3D::setVolume(std::shared_ptr<const image::ScanVolume> volume) {
+  volume_ = std::move(volume);
+  for (auto& p : planes_) renderer()->RemoveViewProp(p);
+  if (!volume_) return;
+  const auto& g = volume_->geom;
+  // Wrap the scan's buffer without copying (VTK must not free it: save = 1).
+  image_ = vtkSmartPointer<vtkImageData>::New();
+  image_->SetDimensions(int(g.dims[0]), int(g.dims[1]), int(g.dims[2]));
+  image_->SetSpacing(g.spacing.data());
+  image_->SetOrigin(g.origin.data());
+  auto array = vtkSmartPointer<vtkShortArray>::New();
+  array->SetArray(const_cast<int16_t*>(volume_->data.data()), vtkIdType(volume_->data.size()), 1);
+  image_->GetPointData()->SetScalars(array);
+  for (auto& p : planes_) {
+    p->GetMapper()->SetInputData(image_);
+    renderer()->AddViewProp(p);
+  }
+  setCursor3({g.dims[0] / 2, g.dims[1] / 2, g.dims[2] / 2});
+  renderer()->ResetCamera();
+  renderer()->GetActiveCamera()->Elevation(-60);
+  renderer()->GetActiveCamera()->Azimuth(30);
+  renderer()->ResetCamera();
+  update();
+}
+
+void VolumeView3D::setCursor3(const Index3& c) {
+  if (!volume_) return;
+  const auto& d = volume_->geom.dims;
+  planes_[0]->SetDisplayExtent(int(c[0]), int(c[0]), 0, int(d[1] - 1), 0, int(d[2] - 1));  // sagittal
+  planes_[1]->SetDisplayExtent(0, int(d[0] - 1), int(c[1]), int(c[1]), 0, int(d[2] - 1));  // coronal
+  planes_[2]->SetDisplayExtent(0, int(d[0] - 1), 0, int(d[1] - 1), int(c[2]), int(c[2]));  // axial
+  update();
+}
+
+void VolumeView3D::setWindowLevel(double window, double level) {
+  for (auto& p : planes_) {
+    p->GetProperty()->SetColorWindow(window);
+    p->GetProperty()->SetColorLevel(level);
+  }
+  update();
+}
+
+}  // namespace osteo::widgets

@@ -33,8 +33,10 @@ target_compile_definitions(workstation_tests PRIVATE OSTEO_DATA="${OSTEO_SHARED_
                            OSTEO_SCREENSHOTS="${CMAKE_BINARY_DIR}/screenshots")
 set(OSTEO_XVFB xvfb-run -a -s "-screen 0 1600x1200x24")
 add_test(NAME workstation COMMAND ${OSTEO_XVFB} $<TARGET_FILE:workstation_tests> clickInOneViewMovesTheOthers
-         wheelAndKeysScrollSlices rightDragChangesWindowLevelAndPixels layoutsAndScreenshots)
+         wheelAndKeysScrollSlices rightDragChangesWindowLevelAndPixels drawRoiThenCropUndoRedo histogramCoversTheVolume
+         layoutsAndScreenshots)
 set_tests_properties(workstation PROPERTIES LABELS gui ENVIRONMENT "QT_QPA_PLATFORM=xcb" TIMEOUT 300)
-add_test(NAME workstation_vhf_knee COMMAND ${OSTEO_XVFB} $<TARGET_FILE:workstation_tests> opensVhfKneeWithTheDefectWarning)
+add_test(NAME workstation_vhf_knee COMMAND ${OSTEO_XVFB} $<TARGET_FILE:workstation_tests> opensVhfKneeWithTheDefectWarning
+         loadingNeverStallsAndCancelsWithinASecond)
 set_tests_properties(workstation_vhf_knee PROPERTIES LABELS "gui;realdata" ENVIRONMENT "QT_QPA_PLATFORM=xcb" TIMEOUT 300
                      SKIP_REGULAR_EXPRESSION "SKIP")

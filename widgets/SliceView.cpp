@@ -45,6 +45,11 @@ void SliceView::setWindowLevel(double window, double level) {
   update();
 }
 
+void SliceView::setRoi(const std::optional<image::Box>& roi) {
+  roi_ = roi;
+  update();
+}
+
 int64_t SliceView::slice() const { return cursor_[normal()]; }
 int64_t SliceView::sliceCount() const { return volume_ ? volume_->geom.dims[normal()] : 0; }
 
@@ -117,6 +122,14 @@ void SliceView::paintEvent(QPaintEvent*) {
   p.setPen(QPen(QColor(0, 200, 255), 1));
   p.drawLine(QPointF(r.left(), c.y()), QPointF(r.right(), c.y()));
   p.drawLine(QPointF(c.x(), r.top()), QPointF(c.x(), r.bottom()));
+  if (roi_) {
+    const QPointF a = widgetPoint(roi_->lo[axisU()] - 0.5, roi_->lo[axisV()] - 0.5);
+    const QPointF b = widgetPoint(roi_->hi[axisU()] + 0.5, roi_->hi[axisV()] + 0.5);
+    const bool inside = slice() >= roi_->lo[normal()] && slice() <= roi_->hi[normal()];
+    p.setPen(QPen(QColor(255, 60, 60), 1.5, inside ? Qt::SolidLine : Qt::DashLine));
+    p.setBrush(Qt::NoBrush);
+    p.drawRect(QRectF(a, b).normalized());
+  }
   // Orientation letters (patient LPS axes of an axial acquisition).
   static const char* kLetters[3][4] = {{"R", "L", "A", "P"}, {"A", "P", "S", "I"}, {"R", "L", "S", "I"}};
   const auto& L = kLetters[int(orientation_)];
@@ -140,11 +153,36 @@ void SliceView::paintEvent(QPaintEvent*) {
 }
 
 void SliceView::mousePressEvent(QMouseEvent* e) {
-  dragButton_ = e->button();
+  drag_ = e->button() == Qt::LeftButton    ? Drag::Cursor
+          : e->button() == Qt::RightButton ? Drag::WindowLevel
+          : e->button() == Qt::MiddleButton ? Drag::Pan
+                                            : Drag::None;
   dragStart_ = e->position();
   dragWindow_ = window_;
   dragLevel_ = level_;
   dragPan_ = pan_;
+  if (e->button() == Qt::LeftButton && (e->modifiers() & Qt::ShiftModifier)) {
+    drag_ = Drag::Roi;
+    Index3 v;
+    if (!voxelAt(e->position(), v)) return;
+    roiEdge_ = -1;
+    roiAnchor_ = v;
+    if (roi_) {
+      // Starting on an edge of the box (within 6 px) moves that edge.
+      roiStart_ = *roi_;
+      const QPointF a = widgetPoint(roi_->lo[axisU()] - 0.5, roi_->lo[axisV()] - 0.5);
+      const QPointF b = widgetPoint(roi_->hi[axisU()] + 0.5, roi_->hi[axisV()] + 0.5);
+      const QRectF r = QRectF(a, b).normalized();
+      const QPointF q = e->position();
+      const bool inY = q.y() > r.top() - 6 && q.y() < r.bottom() + 6, inX = q.x() > r.left() - 6 && q.x() < r.right() + 6;
+      if (inY && std::abs(q.x() - r.left()) < 6) roiEdge_ = 0;
+      else if (inY && std::abs(q.x() - r.right()) < 6) roiEdge_ = 1;
+      else if (inX && std::abs(q.y() - r.top()) < 6) roiEdge_ = 2;
+      else if (inX && std::abs(q.y() - r.bottom()) < 6) roiEdge_ = 3;
+    }
+    dragRoi(e->position());
+    return;
+  }
   if (e->button() == Qt::LeftButton) {
     Index3 v;
     if (voxelAt(e->position(), v)) {
@@ -158,20 +196,47 @@ void SliceView::mouseMoveEvent(QMouseEvent* e) {
   Index3 v;
   if (voxelAt(e->position(), v)) emit hovered(v, volume_->at(v[0], v[1], v[2]));
   const QPointF d = e->position() - dragStart_;
-  if (dragButton_ == Qt::LeftButton && voxelAt(e->position(), v)) {
+  if (drag_ == Drag::Roi) {
+    dragRoi(e->position());
+    return;
+  }
+  if (drag_ == Drag::Cursor && voxelAt(e->position(), v)) {
     setCursor3(v);
     emit cursorMoved(v);
-  } else if (dragButton_ == Qt::RightButton) {
+  } else if (drag_ == Drag::WindowLevel) {
     // Window widens to the right, level rises upwards; 4 HU per pixel.
     setWindowLevel(dragWindow_ + 4 * d.x(), dragLevel_ - 4 * d.y());
     emit windowLevelChanged(window_, level_);
-  } else if (dragButton_ == Qt::MiddleButton) {
+  } else if (drag_ == Drag::Pan) {
     pan_ = dragPan_ + d;
     update();
   }
 }
 
-void SliceView::mouseReleaseEvent(QMouseEvent*) { dragButton_ = Qt::NoButton; }
+void SliceView::mouseReleaseEvent(QMouseEvent*) { drag_ = Drag::None; }
+
+void SliceView::dragRoi(const QPointF& p) {
+  Index3 v;
+  if (!voxelAt(p, v)) return;
+  image::Box b;
+  if (roiEdge_ < 0) {
+    b = roi_ ? *roi_ : image::Box{{0, 0, 0}, {volume_->geom.dims[0] - 1, volume_->geom.dims[1] - 1, volume_->geom.dims[2] - 1}};
+    for (int a : {axisU(), axisV()}) {
+      b.lo[a] = std::min(roiAnchor_[a], v[a]);
+      b.hi[a] = std::max(roiAnchor_[a], v[a]);
+    }
+  } else {
+    b = roiStart_;
+    // Edges as drawn: left/right along u; top/bottom along v (top is the high v when flipped).
+    const int a = roiEdge_ < 2 ? axisU() : axisV();
+    const bool low = roiEdge_ == 0 || (roiEdge_ == 2) != flipV();
+    if (low) b.lo[a] = std::min(v[a], b.hi[a]);
+    else b.hi[a] = std::max(v[a], b.lo[a]);
+  }
+  roi_ = b;
+  update();
+  emit roiChanged(b);
+}
 
 void SliceView::stepSlice(int delta) {
   if (!volume_) return;

@@ -4,11 +4,14 @@
 // acquired scan), a scale bar and the slice number.
 // Mouse (ITK-SNAP-like): left click/drag moves the crosshair, wheel or Up/Down / PageUp/PageDown
 // scroll slices, right drag sets window (horizontal) and level (vertical), Ctrl+wheel zooms,
-// middle drag pans. The view reads the scan; it never changes it.
+// middle drag pans, Shift+left drag draws the box ROI (or moves the edge of the box it starts on).
+// The view reads the scan; it never changes it.
 #include <QImage>
 #include <QWidget>
 #include <memory>
+#include <optional>
 
+#include "image/Crop.h"
 #include "image/Volume.h"
 
 namespace osteo::widgets {
@@ -23,6 +26,7 @@ class SliceView : public QWidget {
   void setVolume(std::shared_ptr<const image::ScanVolume> volume);
   void setCursor3(const Index3& voxel);  // the crosshair; the slice shown is its index along the normal
   void setWindowLevel(double window, double level);
+  void setRoi(const std::optional<image::Box>& roi);
   Index3 cursor3() const { return cursor_; }
   int64_t slice() const;
   int64_t sliceCount() const;
@@ -36,6 +40,8 @@ class SliceView : public QWidget {
   void cursorMoved(const Index3& voxel);
   void windowLevelChanged(double window, double level);
   void hovered(const Index3& voxel, int hu);  // the voxel under the mouse and its value
+  // The ROI drawn or adjusted here: in-plane bounds set, the normal's range kept (or the whole).
+  void roiChanged(const image::Box& roi);
 
  protected:
   void paintEvent(QPaintEvent*) override;
@@ -54,6 +60,7 @@ class SliceView : public QWidget {
   bool voxelAt(const QPointF& p, Index3& voxel) const;
   void rebuildImage();
   void stepSlice(int delta);
+  void dragRoi(const QPointF& p);
 
   SliceOrientation orientation_;
   std::shared_ptr<const image::ScanVolume> volume_;
@@ -63,10 +70,15 @@ class SliceView : public QWidget {
   QPointF pan_{0, 0};
   QImage image_;
   bool imageValid_ = false;
-  Qt::MouseButton dragButton_ = Qt::NoButton;
+  enum class Drag { None, Cursor, WindowLevel, Pan, Roi };
+  Drag drag_ = Drag::None;
   QPointF dragStart_;
   double dragWindow_ = 0, dragLevel_ = 0;
   QPointF dragPan_;
+  std::optional<image::Box> roi_;
+  image::Box roiStart_;
+  int roiEdge_ = -1;  // 0 left, 1 right, 2 top, 3 bottom while moving an edge; -1 drawing a new box
+  Index3 roiAnchor_{0, 0, 0};
 };
 
 }  // namespace osteo::widgets

@@ -14,12 +14,34 @@
 #include <QSettings>
 #include <QStatusBar>
 #include <QTableWidget>
+#include <QComboBox>
+#include <QUndoCommand>
+#include <QUndoStack>
+#include <QVBoxLayout>
 #include <QtConcurrent/QtConcurrentRun>
 
+#include "HistogramView.h"
 #include "SliceView.h"
 #include "VolumeView3D.h"
+#include "image/Histogram.h"
 
 namespace osteo::app {
+namespace {
+
+// Crop as an undoable edit: both volumes are immutable and shared, so undo and redo swap pointers.
+class CropCommand : public QUndoCommand {
+ public:
+  CropCommand(MainWindow* w, std::shared_ptr<const image::ScanVolume> before, std::shared_ptr<const image::ScanVolume> after)
+      : QUndoCommand(QObject::tr("Crop to ROI")), w_(w), before_(std::move(before)), after_(std::move(after)) {}
+  void undo() override { w_->showVolume(before_); }
+  void redo() override { w_->showVolume(after_); }
+
+ private:
+  MainWindow* w_;
+  std::shared_ptr<const image::ScanVolume> before_, after_;
+};
+
+}  // namespace
 
 using widgets::SliceOrientation;
 using widgets::SliceView;
@@ -37,6 +59,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   for (SliceView* v : views_) {
     connect(v, &SliceView::cursorMoved, this, &MainWindow::onCursorMoved);
     connect(v, &SliceView::windowLevelChanged, this, &MainWindow::setWindowLevel);
+    connect(v, &SliceView::roiChanged, this, [this](const image::Box& b) { setRoi(b); });
     connect(v, &SliceView::hovered, this, [this](const Index3& ix, int hu) {
       if (!volume_) return;
       const Vec3 w = volume_->geom.toWorld({double(ix[0]), double(ix[1]), double(ix[2])});
@@ -56,6 +79,21 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   dock->setObjectName("metadata");
   dock->setWidget(infoTable_);
   addDockWidget(Qt::RightDockWidgetArea, dock);
+
+  undo_ = new QUndoStack(this);
+  histogram_ = new widgets::HistogramView;
+  histogramScope_ = new QComboBox;
+  histogramScope_->addItems({tr("Whole volume"), tr("ROI")});
+  connect(histogramScope_, &QComboBox::currentIndexChanged, this, [this] { updateHistogram(); });
+  auto* histPanel = new QWidget;
+  auto* histLayout = new QVBoxLayout(histPanel);
+  histLayout->setContentsMargins(2, 2, 2, 2);
+  histLayout->addWidget(histogramScope_);
+  histLayout->addWidget(histogram_);
+  auto* histDock = new QDockWidget(tr("Histogram"), this);
+  histDock->setObjectName("histogram");
+  histDock->setWidget(histPanel);
+  addDockWidget(Qt::RightDockWidgetArea, histDock);
 
   readout_ = new QLabel;
   progress_ = new QProgressBar;
@@ -100,6 +138,17 @@ void MainWindow::buildMenus() {
   });
   file->addSeparator();
   file->addAction(tr("&Quit"), QKeySequence::Quit, qApp, &QApplication::quit);
+
+  QMenu* edit = menuBar()->addMenu(tr("&Edit"));
+  QAction* undoAction = undo_->createUndoAction(this);
+  undoAction->setShortcut(QKeySequence::Undo);
+  QAction* redoAction = undo_->createRedoAction(this);
+  redoAction->setShortcut(QKeySequence::Redo);
+  edit->addAction(undoAction);
+  edit->addAction(redoAction);
+  edit->addSeparator();
+  edit->addAction(tr("&Crop to ROI"), QKeySequence("Ctrl+Shift+C"), this, &MainWindow::cropToRoi);
+  edit->addAction(tr("Clear ROI"), this, [this] { setRoi(std::nullopt); });
 
   QMenu* view = menuBar()->addMenu(tr("&View"));
   view->addAction(tr("2 x 2 layout"), QKeySequence("Ctrl+1"), this, [this] { setLayoutMode(Layout::Grid2x2); });
@@ -149,6 +198,45 @@ void MainWindow::setLayoutMode(Layout l, int single) {
 void MainWindow::setWindowLevel(double window, double level) {
   for (SliceView* v : views_) v->setWindowLevel(window, level);
   view3d_->setWindowLevel(window, level);
+  histogram_->setWindowLevel(window, level);
+}
+
+void MainWindow::setRoi(const std::optional<image::Box>& roi) {
+  roi_ = roi;
+  for (SliceView* v : views_) v->setRoi(roi);
+  if (histogramScope_->currentIndex() == 1) updateHistogram();
+}
+
+void MainWindow::cropToRoi() {
+  if (!volume_ || !roi_) {
+    statusBar()->showMessage(tr("Draw a box ROI first (Shift + drag in a slice view)"), 4000);
+    return;
+  }
+  auto cropped = std::make_shared<const image::ScanVolume>(image::crop(*volume_, *roi_));
+  undo_->push(new CropCommand(this, volume_, std::move(cropped)));
+}
+
+void MainWindow::showVolume(std::shared_ptr<const image::ScanVolume> v) {
+  volume_ = std::move(v);
+  for (SliceView* view : views_) view->setVolume(volume_);
+  view3d_->setVolume(volume_);
+  setRoi(std::nullopt);
+  setWindowLevel(views_[0]->window(), views_[0]->level());
+  updateHistogram();
+}
+
+void MainWindow::updateHistogram() {
+  if (!volume_) return;
+  const bool ofRoi = histogramScope_->currentIndex() == 1 && roi_;
+  // Whole-volume histograms of large scans take ~0.1 s: computed off the GUI thread.
+  auto volume = volume_;
+  const std::optional<image::Box> box = ofRoi ? roi_ : std::nullopt;
+  auto* watcher = new QFutureWatcher<image::IntensityHistogram>(this);
+  connect(watcher, &QFutureWatcher<image::IntensityHistogram>::finished, this, [this, watcher, ofRoi] {
+    histogram_->setHistogram(watcher->result(), ofRoi ? tr("ROI") : tr("Whole volume"));
+    watcher->deleteLater();
+  });
+  watcher->setFuture(QtConcurrent::run([volume, box] { return image::intensityHistogram(*volume, 8, box ? &*box : nullptr); }));
 }
 
 void MainWindow::onCursorMoved(const Index3& voxel) {
@@ -158,10 +246,8 @@ void MainWindow::onCursorMoved(const Index3& voxel) {
 
 void MainWindow::setScan(io::Scan scan) {
   info_ = scan.info;
-  volume_ = std::make_shared<const image::ScanVolume>(std::move(scan.volume));
-  for (SliceView* v : views_) v->setVolume(volume_);
-  view3d_->setVolume(volume_);
-  setWindowLevel(views_[0]->window(), views_[0]->level());
+  undo_->clear();
+  showVolume(std::make_shared<const image::ScanVolume>(std::move(scan.volume)));
   showInfo(info_);
   setWindowTitle("OsteoMesh - " + QString::fromStdString(info_.source));
 }

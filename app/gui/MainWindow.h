@@ -5,8 +5,10 @@
 #include <QFutureWatcher>
 #include <QMainWindow>
 #include <memory>
+#include <optional>
 
 #include "base/TaskContext.h"
+#include "image/Crop.h"
 #include "io/Scan.h"
 
 class QLabel;
@@ -14,10 +16,13 @@ class QProgressBar;
 class QPushButton;
 class QTableWidget;
 class QGridLayout;
+class QComboBox;
+class QUndoStack;
 
 namespace osteo::widgets {
 class SliceView;
 class VolumeView3D;
+class HistogramView;
 }  // namespace osteo::widgets
 
 namespace osteo::app {
@@ -38,11 +43,20 @@ class MainWindow : public QMainWindow {
   widgets::VolumeView3D* view3D() const { return view3d_; }
   bool loading() const { return watcher_ != nullptr; }
   QString statusText() const;
+  const image::ScanVolume* volume() const { return volume_.get(); }
+  const std::optional<image::Box>& roi() const { return roi_; }
+  void setRoi(const std::optional<image::Box>& roi);
+  void cropToRoi();  // an undoable edit
+  QUndoStack* undoStack() const { return undo_; }
+  widgets::HistogramView* histogramView() const { return histogram_; }
+  // Shows a volume (the crop edit and its undo swap volumes through here).
+  void showVolume(std::shared_ptr<const image::ScanVolume> v);
 
  private:
   void buildMenus();
   void onCursorMoved(const Index3& voxel);
   void showInfo(const io::ScanInfo& info);
+  void updateHistogram();
 
   std::shared_ptr<const image::ScanVolume> volume_;
   io::ScanInfo info_;
@@ -50,6 +64,10 @@ class MainWindow : public QMainWindow {
   widgets::VolumeView3D* view3d_ = nullptr;
   QGridLayout* grid_ = nullptr;
   QTableWidget* infoTable_ = nullptr;
+  widgets::HistogramView* histogram_ = nullptr;
+  QComboBox* histogramScope_ = nullptr;
+  QUndoStack* undo_ = nullptr;
+  std::optional<image::Box> roi_;
   QLabel* readout_ = nullptr;
   QProgressBar* progress_ = nullptr;
   QPushButton* cancel_ = nullptr;

@@ -1,13 +1,18 @@
 // The workstation driven like a user, under Xvfb: real mouse, wheel and key events on the views;
 // screenshots of the main window in each layout are written to OSTEO_SCREENSHOTS.
 #include <QApplication>
+#include <QElapsedTimer>
+#include <QTimer>
+#include <QUndoStack>
 #include <QDir>
+#include <QPushButton>
 #include <QTableWidget>
 #include <QTest>
 #include <QWheelEvent>
 
 #include "MainWindow.h"
 #include "SliceView.h"
+#include "HistogramView.h"
 #include "VolumeView3D.h"
 #include "VtkRenderWidget.h"
 #include "phantom/LimbPhantom.h"
@@ -20,6 +25,16 @@ namespace {
 void wheel(QWidget* w, QPointF at, int steps, Qt::KeyboardModifiers mods = Qt::NoModifier) {
   QWheelEvent e(at, w->mapToGlobal(at), QPoint(), QPoint(0, 120 * steps), Qt::NoButton, mods, Qt::NoScrollPhase, false);
   QApplication::sendEvent(w, &e);
+}
+
+void shiftDrag(QWidget* w, QPointF from, QPointF to) {
+  QTest::mousePress(w, Qt::LeftButton, Qt::ShiftModifier, from.toPoint());
+  for (int s = 1; s <= 4; ++s) {
+    const QPointF p = from + (to - from) * (s / 4.0);
+    QMouseEvent move(QEvent::MouseMove, p, w->mapToGlobal(p), Qt::NoButton, Qt::LeftButton, Qt::ShiftModifier);
+    QApplication::sendEvent(w, &move);
+  }
+  QTest::mouseRelease(w, Qt::LeftButton, Qt::ShiftModifier, to.toPoint());
 }
 
 void screenshot(QWidget* w, const QString& name) {
@@ -93,6 +108,42 @@ class WorkstationTest : public QObject {
     QVERIFY2(changed > 100, qPrintable(QString("only %1 sampled pixels changed").arg(changed)));
   }
 
+  void drawRoiThenCropUndoRedo() {
+    window_->setScan(phantom::phantomScan());
+    SliceView* axial = window_->sliceView(0);
+    SliceView* sagittal = window_->sliceView(1);
+    shiftDrag(axial, axial->widgetPoint(20, 30), axial->widgetPoint(99, 89));  // i 20..99, j 30..89
+    QVERIFY(window_->roi().has_value());
+    QCOMPARE(window_->roi()->lo[0], 20);
+    QCOMPARE(window_->roi()->hi[1], 89);
+    // A new box in the sagittal view (started away from the axial box's edges): j 35..84, k 10..59.
+    shiftDrag(sagittal, sagittal->widgetPoint(35, 10), sagittal->widgetPoint(84, 59));
+    QCOMPARE(window_->roi()->lo[1], 35);
+    QCOMPARE(window_->roi()->hi[2], 59);
+    QCOMPARE(window_->roi()->lo[0], 20);  // the axial box's i range stays
+    // Drag the box's left edge (j = 35, drawn at j - 0.5) to j = 40.
+    shiftDrag(sagittal, sagittal->widgetPoint(34.5, 30), sagittal->widgetPoint(40, 30));
+    QCOMPARE(window_->roi()->lo[1], 40);
+    QTRY_VERIFY(window_->histogramView()->histogram().total > 0);
+    screenshot(window_.get(), "roi-drawn");
+    window_->cropToRoi();
+    QCOMPARE(window_->volume()->geom.dims, (Index3{80, 45, 50}));
+    QCOMPARE(axial->sliceCount(), 50);
+    QTRY_COMPARE(window_->histogramView()->histogram().total, int64_t(80 * 45 * 50));
+    screenshot(window_.get(), "roi-cropped");
+    window_->undoStack()->undo();
+    QCOMPARE(window_->volume()->geom.dims, (Index3{128, 128, 96}));
+    window_->undoStack()->redo();
+    QCOMPARE(window_->volume()->geom.dims, (Index3{80, 45, 50}));
+    QTRY_COMPARE(window_->histogramView()->histogram().total, int64_t(80 * 45 * 50));
+  }
+
+  void histogramCoversTheVolume() {
+    window_->setScan(phantom::phantomScan());
+    QTRY_COMPARE(window_->histogramView()->histogram().total, int64_t(128 * 128 * 96));
+    QVERIFY(window_->histogramView()->histogram().lo <= -1000);
+  }
+
   void layoutsAndScreenshots() {
     window_->setScan(phantom::phantomScan());
     window_->setLayoutMode(app::Layout::Grid2x2);
@@ -109,6 +160,39 @@ class WorkstationTest : public QObject {
     }
     QVERIFY(window_->view3D()->isVisible());
     QVERIFY(!window_->sliceView(0)->isVisible());
+  }
+
+  void loadingNeverStallsAndCancelsWithinASecond() {
+    const QString knee = QString(OSTEO_DATA) + "/vhf-knee";
+    if (!QDir(knee).exists()) QSKIP("../shared/data/vhf-knee is absent: realdata GUI test skipped");
+    // The GUI thread must keep answering while the scan loads: a 10 ms timer never waits > 100 ms.
+    QElapsedTimer clock;
+    qint64 last = 0, worst = 0;
+    QTimer tick;
+    connect(&tick, &QTimer::timeout, [&] {
+      if (window_->loading()) worst = std::max(worst, clock.elapsed() - last);  // while the job runs
+      last = clock.elapsed();
+    });
+    clock.start();
+    tick.start(10);
+    window_->openScan(knee);
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->loading(), 30000);
+    tick.stop();
+    QVERIFY2(worst <= 100, qPrintable(QString("the event loop stalled %1 ms while loading").arg(worst)));
+    // Cancel: the job stops within a second and the previous state stays.
+    window_->setScan(phantom::phantomScan());
+    window_->openScan(knee);
+    QTest::qWait(50);
+    QElapsedTimer cancelClock;
+    cancelClock.start();
+    QPushButton* cancel = nullptr;
+    for (auto* b : window_->findChildren<QPushButton*>())
+      if (b->text() == "Cancel") cancel = b;
+    QVERIFY(cancel);
+    QTest::mouseClick(cancel, Qt::LeftButton);
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->loading(), 1000);
+    QVERIFY(cancelClock.elapsed() < 1000);
+    QCOMPARE(window_->sliceView(0)->sliceCount(), 96);  // still the phantom
   }
 
   void opensVhfKneeWithTheDefectWarning() {

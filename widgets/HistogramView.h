@@ -1,0 +1,28 @@
+#pragma once
+// The volume histogram with a logarithmic count axis (reference Fig. 5.1), HU along x, and the
+// current window drawn as a shaded band.
+#include <QWidget>
+
+#include "image/Histogram.h"
+
+namespace osteo::widgets {
+
+class HistogramView : public QWidget {
+  Q_OBJECT
+ public:
+  explicit HistogramView(QWidget* parent = nullptr);
+  void setHistogram(image::IntensityHistogram h, const QString& title);
+  void setWindowLevel(double window, double level);
+  const image::IntensityHistogram& histogram() const { return hist_; }
+  QSize sizeHint() const override { return {320, 180}; }
+
+ protected:
+  void paintEvent(QPaintEvent*) override;
+
+ private:
+  image::IntensityHistogram hist_;
+  QString title_;
+  double window_ = 0, level_ = 0;
+};
+
+}  // namespace osteo::widgets

@@ -37,6 +37,6 @@ add_test(NAME workstation COMMAND ${OSTEO_XVFB} $<TARGET_FILE:workstation_tests>
          layoutsAndScreenshots)
 set_tests_properties(workstation PROPERTIES LABELS gui ENVIRONMENT "QT_QPA_PLATFORM=xcb" TIMEOUT 300)
 add_test(NAME workstation_vhf_knee COMMAND ${OSTEO_XVFB} $<TARGET_FILE:workstation_tests> opensVhfKneeWithTheDefectWarning
-         loadingNeverStallsAndCancelsWithinASecond)
+         cancelStopsLoadingWithinASecond)
 set_tests_properties(workstation_vhf_knee PROPERTIES LABELS "gui;realdata" ENVIRONMENT "QT_QPA_PLATFORM=xcb" TIMEOUT 300
                      SKIP_REGULAR_EXPRESSION "SKIP")

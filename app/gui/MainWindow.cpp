@@ -1,6 +1,7 @@
 #include "MainWindow.h"
 
 #include <QAction>
+#include <atomic>
 #include <QApplication>
 #include <QDockWidget>
 #include <QFileDialog>
@@ -23,6 +24,7 @@
 #include "HistogramView.h"
 #include "SliceView.h"
 #include "VolumeView3D.h"
+#include "base/Parallel.h"
 #include "image/Histogram.h"
 
 namespace osteo::app {
@@ -48,6 +50,7 @@ using widgets::SliceView;
 
 MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   setWindowTitle("OsteoMesh");
+  setWorkerNiceness(5);  // jobs yield to the GUI thread (2-core machines)
   auto* central = new QWidget;
   grid_ = new QGridLayout(central);
   grid_->setSpacing(2);
@@ -254,15 +257,19 @@ void MainWindow::setScan(io::Scan scan) {
 
 void MainWindow::openScan(const QString& path) {
   if (watcher_) return;
-  job_ = std::make_shared<TaskContext>([this](double f, const std::string&) {
-    QMetaObject::invokeMethod(progress_, [this, f] { progress_->setValue(int(f * 100)); }, Qt::QueuedConnection);
+  // Workers report often; the bar is told only when the whole percent changes (at most 100 events).
+  auto shown = std::make_shared<std::atomic<int>>(-1);
+  job_ = std::make_shared<TaskContext>([this, shown](double f, const std::string&) {
+    const int percent = int(f * 100);
+    if (f < 0 || shown->exchange(percent) == percent) return;
+    QMetaObject::invokeMethod(progress_, [this, percent] { progress_->setValue(percent); }, Qt::QueuedConnection);
   });
   progress_->setValue(0);
   progress_->show();
   cancel_->show();
-  watcher_ = new QFutureWatcher<Result<io::Scan>>(this);
-  connect(watcher_, &QFutureWatcher<Result<io::Scan>>::finished, this, [this, path] {
-    Result<io::Scan> r = watcher_->result();
+  watcher_ = new QFutureWatcher<ScanJob>(this);
+  connect(watcher_, &QFutureWatcher<ScanJob>::finished, this, [this, path] {
+    Result<io::Scan> r = std::move(*watcher_->result());
     watcher_->deleteLater();
     watcher_ = nullptr;
     progress_->hide();
@@ -281,7 +288,7 @@ void MainWindow::openScan(const QString& path) {
   });
   auto job = job_;
   const std::string p = path.toStdString();
-  watcher_->setFuture(QtConcurrent::run([job, p] { return io::readScan(p, "", *job); }));
+  watcher_->setFuture(QtConcurrent::run([job, p] { return std::make_shared<Result<io::Scan>>(io::readScan(p, "", *job)); }));
 }
 
 void MainWindow::showInfo(const io::ScanInfo& i) {

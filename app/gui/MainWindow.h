@@ -72,7 +72,10 @@ class MainWindow : public QMainWindow {
   QProgressBar* progress_ = nullptr;
   QPushButton* cancel_ = nullptr;
   std::shared_ptr<TaskContext> job_;
-  QFutureWatcher<Result<io::Scan>>* watcher_ = nullptr;
+  // The job hands over a pointer: a scan-sized result copied inside QFuture's locked result store
+  // would block the GUI thread that polls the future.
+  using ScanJob = std::shared_ptr<Result<io::Scan>>;
+  QFutureWatcher<ScanJob>* watcher_ = nullptr;
 };
 
 }  // namespace osteo::app

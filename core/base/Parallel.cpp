@@ -2,10 +2,19 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <atomic>
+#include <sys/resource.h>
 #include <thread>
+#include <unistd.h>
 #include <vector>
 
 namespace osteo {
+
+namespace {
+std::atomic<int> workerNice{0};
+}
+
+void setWorkerNiceness(int nice) { workerNice = nice; }
 
 int workerCount() {
   if (const char* env = std::getenv("OSTEO_THREADS")) {
@@ -28,6 +37,7 @@ void parallelFor(int64_t begin, int64_t end, const std::function<void(int64_t)>&
   for (int64_t t = 0; t < threads; ++t) {
     const int64_t b = begin + n * t / threads, e = begin + n * (t + 1) / threads;
     pool.emplace_back([b, e, &body] {
+      if (const int nice = workerNice.load()) setpriority(PRIO_PROCESS, pid_t(gettid()), nice);
       for (int64_t i = b; i < e; ++i) body(i);
     });
   }

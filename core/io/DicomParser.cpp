@@ -158,14 +158,14 @@ bool DicomHeader::nativePixels() const {
   return !encapsulated && (transferSyntax == "1.2.840.10008.1.2" || transferSyntax == "1.2.840.10008.1.2.1");
 }
 
-Result<std::vector<char>> readFileBytes(const std::string& path) {
+Status readFileBytes(const std::string& path, std::vector<char>& bytes) {
   std::ifstream in(path, std::ios::binary | std::ios::ate);
   if (!in) return ioError("cannot open " + path);
   const std::streamsize n = in.tellg();
-  std::vector<char> bytes(size_t(std::max<std::streamsize>(n, 0)));
+  bytes.resize(size_t(std::max<std::streamsize>(n, 0)));
   in.seekg(0);
   if (!in.read(bytes.data(), n)) return ioError("cannot read " + path);
-  return bytes;
+  return ok();
 }
 
 Result<DicomHeader> parseDicom(const std::vector<char>& bytes, const std::string& name) {

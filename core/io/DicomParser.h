@@ -35,6 +35,8 @@ struct DicomHeader {
 
 // Parses the file at `path`. `bytes` is its content (the caller reads it, so tests can feed buffers).
 Result<DicomHeader> parseDicom(const std::vector<char>& bytes, const std::string& name);
-Result<std::vector<char>> readFileBytes(const std::string& path);
+// Reads a whole file into `bytes` (reused by the caller: per-file allocations of this size go through
+// mmap/munmap, whose locking stalls the other threads' page faults, the GUI's among them).
+Status readFileBytes(const std::string& path, std::vector<char>& bytes);
 
 }  // namespace osteo::io

@@ -47,9 +47,9 @@ Result<FileHeader> readHeader(const std::string& path) {
   FileHeader h;
   h.path = path;
   h.name = fs::path(path).filename().string();
-  auto bytes = readFileBytes(path);
-  if (!bytes) return bytes.error();
-  auto parsed = parseDicom(*bytes, h.name);
+  thread_local std::vector<char> bytes;
+  if (auto st = readFileBytes(path, bytes); !st) return st.error();
+  auto parsed = parseDicom(bytes, h.name);
   if (!parsed) return parsed.error();
   h.dicom = std::move(parsed).value();
   const auto pos = h.dicom.numbers(kPosition);
@@ -126,7 +126,7 @@ Status readPixels(const FileHeader& h, int16_t* dst) {
   const bool isSigned = d.unsignedShort(kPixelRepresentation, 0) == 1;
   if (bits != 8 && bits != 16 && bits != 32) return badInput(h.name + ": unsupported BitsAllocated " + std::to_string(bits));
   const int64_t n = h.rows * h.columns, need = n * bits / 8;
-  std::vector<char> raw;
+  thread_local std::vector<char> raw;  // reused: see readFileBytes
   if (d.nativePixels()) {
     if (d.pixelLength < need)
       return badInput(h.name + ": pixel data is truncated (" + std::to_string(d.pixelLength) + " of " +

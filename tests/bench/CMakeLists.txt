@@ -7,3 +7,7 @@ add_executable(mesh_bench mesh_bench.cpp)
 target_link_libraries(mesh_bench PRIVATE osteo_core)
 target_compile_definitions(mesh_bench PRIVATE OSTEO_DATA="${OSTEO_SHARED_DATA}" OSTEO_CLI="$<TARGET_FILE:osteomesh-cli>"
                            OSTEO_PEERS="${PROJECT_SOURCE_DIR}/../shared/peers")
+
+add_executable(gui_bench gui_bench.cpp)
+target_link_libraries(gui_bench PRIVATE osteo_gui)
+target_compile_definitions(gui_bench PRIVATE OSTEO_DATA="${OSTEO_SHARED_DATA}")

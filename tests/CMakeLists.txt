@@ -26,7 +26,7 @@ set_tests_properties(core_has_no_qt PROPERTIES LABELS core)
 add_subdirectory(bench)
 
 # GUI tests: QtTest under Xvfb (QOpenGLWidget needs the xcb platform, not offscreen).
-add_executable(workstation_tests app/WorkstationTest.cpp)
+add_executable(workstation_tests app/WorkstationTest.cpp core/DicomFixtures.cpp core/TempDir.cpp)
 set_target_properties(workstation_tests PROPERTIES AUTOMOC ON)
 target_link_libraries(workstation_tests PRIVATE osteo_gui Qt6::Test)
 target_compile_definitions(workstation_tests PRIVATE OSTEO_DATA="${OSTEO_SHARED_DATA}"
@@ -34,7 +34,7 @@ target_compile_definitions(workstation_tests PRIVATE OSTEO_DATA="${OSTEO_SHARED_
 set(OSTEO_XVFB xvfb-run -a -s "-screen 0 1600x1200x24")
 add_test(NAME workstation COMMAND ${OSTEO_XVFB} $<TARGET_FILE:workstation_tests> clickInOneViewMovesTheOthers
          wheelAndKeysScrollSlices rightDragChangesWindowLevelAndPixels drawRoiThenCropUndoRedo histogramCoversTheVolume
-         layoutsAndScreenshots)
+         folderWithTwoSeriesAsksWhichToOpen dropAFileToOpenIt layoutsAndScreenshots)
 set_tests_properties(workstation PROPERTIES LABELS gui ENVIRONMENT "QT_QPA_PLATFORM=xcb" TIMEOUT 300)
 add_test(NAME workstation_vhf_knee COMMAND ${OSTEO_XVFB} $<TARGET_FILE:workstation_tests> opensVhfKneeWithTheDefectWarning
          cancelStopsLoadingWithinASecond)

@@ -16,6 +16,11 @@
 #include <QStatusBar>
 #include <QTableWidget>
 #include <QComboBox>
+#include <QDragEnterEvent>
+#include <QDropEvent>
+#include <QFileInfo>
+#include <QInputDialog>
+#include <QMimeData>
 #include <QUndoCommand>
 #include <QUndoStack>
 #include <QVBoxLayout>
@@ -111,6 +116,7 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
     if (job_) job_->cancel();
   });
   buildMenus();
+  setAcceptDrops(true);
   resize(1400, 950);
 }
 
@@ -255,7 +261,28 @@ void MainWindow::setScan(io::Scan scan) {
   setWindowTitle("OsteoMesh - " + QString::fromStdString(info_.source));
 }
 
-void MainWindow::openScan(const QString& path) {
+void MainWindow::dragEnterEvent(QDragEnterEvent* e) {
+  if (e->mimeData()->hasUrls()) e->acceptProposedAction();
+}
+
+void MainWindow::dropEvent(QDropEvent* e) {
+  const auto urls = e->mimeData()->urls();
+  if (!urls.isEmpty() && urls.front().isLocalFile()) openScan(urls.front().toLocalFile());
+}
+
+std::optional<std::string> MainWindow::chooseSeries(const std::vector<io::DicomSeriesSummary>& list) {
+  QStringList items;
+  for (const auto& s : list)
+    items << QString("%1 - %2 files - %3 %4").arg(QString::fromStdString(s.uid)).arg(s.files)
+                 .arg(QString::fromStdString(s.modality), QString::fromStdString(s.description));
+  bool ok = false;
+  const QString picked = QInputDialog::getItem(this, tr("Choose a series"), tr("The folder holds several series:"),
+                                               items, 0, false, &ok);
+  if (!ok) return std::nullopt;
+  return list[size_t(items.indexOf(picked))].uid;
+}
+
+void MainWindow::openScan(const QString& path, const std::string& seriesUid) {
   if (watcher_) return;
   // Workers report often; the bar is told only when the whole percent changes (at most 100 events).
   auto shown = std::make_shared<std::atomic<int>>(-1);
@@ -269,11 +296,16 @@ void MainWindow::openScan(const QString& path) {
   cancel_->show();
   watcher_ = new QFutureWatcher<ScanJob>(this);
   connect(watcher_, &QFutureWatcher<ScanJob>::finished, this, [this, path] {
-    Result<io::Scan> r = std::move(*watcher_->result());
+    ScanJob job = watcher_->result();
     watcher_->deleteLater();
     watcher_ = nullptr;
     progress_->hide();
     cancel_->hide();
+    if (!job->series.empty()) {
+      if (auto uid = chooseSeries(job->series)) openScan(path, *uid);
+      return;
+    }
+    Result<io::Scan> r = std::move(job->scan);
     if (!r) {
       if (r.error().kind != ErrorKind::Cancelled)
         QMessageBox::warning(this, tr("Cannot open scan"), QString::fromStdString(r.error().message));
@@ -288,7 +320,16 @@ void MainWindow::openScan(const QString& path) {
   });
   auto job = job_;
   const std::string p = path.toStdString();
-  watcher_->setFuture(QtConcurrent::run([job, p] { return std::make_shared<Result<io::Scan>>(io::readScan(p, "", *job)); }));
+  const bool folder = QFileInfo(path).isDir();
+  watcher_->setFuture(QtConcurrent::run([job, p, seriesUid, folder] {
+    auto out = std::make_shared<ScanJobResult>();
+    out->scan = io::readScan(p, seriesUid, *job);
+    if (!out->scan && folder && seriesUid.empty()) {  // several series? then the GUI asks which
+      auto list = io::listDicomSeries(p);
+      if (list && list->size() > 1) out->series = std::move(list).value();
+    }
+    return out;
+  }));
 }
 
 void MainWindow::showInfo(const io::ScanInfo& i) {

@@ -36,7 +36,7 @@ class MainWindow : public QMainWindow {
   ~MainWindow() override;
 
   void setScan(io::Scan scan);          // shows an already loaded scan
-  void openScan(const QString& path);   // loads in the background
+  void openScan(const QString& path, const std::string& seriesUid = {});  // loads in the background
   void setLayoutMode(Layout l, int single = 0);
   void setWindowLevel(double window, double level);
   widgets::SliceView* sliceView(int i) const { return views_[i]; }  // 0 axial, 1 sagittal, 2 coronal
@@ -54,6 +54,10 @@ class MainWindow : public QMainWindow {
 
  private:
   void buildMenus();
+  void dragEnterEvent(QDragEnterEvent* e) override;
+  void dropEvent(QDropEvent* e) override;
+  // For a folder holding several DICOM series: asks which one (nullopt = cancelled).
+  std::optional<std::string> chooseSeries(const std::vector<io::DicomSeriesSummary>& series);
   void onCursorMoved(const Index3& voxel);
   void showInfo(const io::ScanInfo& info);
   void updateHistogram();
@@ -74,7 +78,11 @@ class MainWindow : public QMainWindow {
   std::shared_ptr<TaskContext> job_;
   // The job hands over a pointer: a scan-sized result copied inside QFuture's locked result store
   // would block the GUI thread that polls the future.
-  using ScanJob = std::shared_ptr<Result<io::Scan>>;
+  struct ScanJobResult {
+    Result<io::Scan> scan = badInput("");
+    std::vector<io::DicomSeriesSummary> series;  // set instead when a folder holds several series
+  };
+  using ScanJob = std::shared_ptr<ScanJobResult>;
   QFutureWatcher<ScanJob>* watcher_ = nullptr;
 };
 

@@ -2,6 +2,9 @@
 // screenshots of the main window in each layout are written to OSTEO_SCREENSHOTS.
 #include <QApplication>
 #include <QElapsedTimer>
+#include <QInputDialog>
+#include <QMimeData>
+#include <QTimer>
 #include <QUndoStack>
 #include <QDir>
 #include <QPushButton>
@@ -11,6 +14,8 @@
 
 #include "MainWindow.h"
 #include "SliceView.h"
+#include "../core/DicomFixtures.h"
+#include "../core/TempDir.h"
 #include "HistogramView.h"
 #include "VolumeView3D.h"
 #include "VtkRenderWidget.h"
@@ -141,6 +146,44 @@ class WorkstationTest : public QObject {
     window_->setScan(phantom::phantomScan());
     QTRY_COMPARE(window_->histogramView()->histogram().total, int64_t(128 * 128 * 96));
     QVERIFY(window_->histogramView()->histogram().lo <= -1000);
+  }
+
+  void folderWithTwoSeriesAsksWhichToOpen() {
+    test::TempDir dir;
+    auto a = test::rampSeries(3, 1.0), b = test::rampSeries(5, 1.0);
+    b.seriesUid = "1.2.826.0.1.3680043.2.1125.99.7";
+    for (auto& sl : b.slices) sl.fileName = "b" + sl.fileName;
+    test::writeDicomSeries(a, dir.path().string());
+    test::writeDicomSeries(b, dir.path().string());
+    // The chooser pops up when the job finds two series: pick the second one like a user would.
+    bool asked = false;
+    QTimer poll;
+    connect(&poll, &QTimer::timeout, [&] {
+      for (QWidget* w : QApplication::topLevelWidgets())
+        if (auto* d = qobject_cast<QInputDialog*>(w); d && d->isVisible()) {
+          asked = true;
+          d->setTextValue(d->comboBoxItems().at(1));
+          d->accept();
+        }
+    });
+    poll.start(20);
+    window_->openScan(QString::fromStdString(dir.path().string()));
+    QTRY_VERIFY_WITH_TIMEOUT(asked, 5000);
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->loading() && window_->volume(), 5000);
+    QTRY_COMPARE(window_->sliceView(0)->sliceCount(), 5);
+  }
+
+  void dropAFileToOpenIt() {
+    test::TempDir dir;
+    test::writeDicomSeries(test::rampSeries(4, 1.0), dir.path().string());
+    QMimeData mime;
+    mime.setUrls({QUrl::fromLocalFile(QString::fromStdString(dir.path().string()))});
+    QDragEnterEvent enter(QPoint(50, 50), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
+    QApplication::sendEvent(window_.get(), &enter);
+    QVERIFY(enter.isAccepted());
+    QDropEvent drop(QPointF(50, 50), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
+    QApplication::sendEvent(window_.get(), &drop);
+    QTRY_COMPARE_WITH_TIMEOUT(window_->sliceView(0)->sliceCount(), 4, 5000);
   }
 
   void layoutsAndScreenshots() {

@@ -34,7 +34,8 @@ target_compile_definitions(workstation_tests PRIVATE OSTEO_DATA="${OSTEO_SHARED_
 set(OSTEO_XVFB xvfb-run -a -s "-screen 0 1600x1200x24")
 add_test(NAME workstation COMMAND ${OSTEO_XVFB} $<TARGET_FILE:workstation_tests> clickInOneViewMovesTheOthers
          wheelAndKeysScrollSlices rightDragChangesWindowLevelAndPixels drawRoiThenCropUndoRedo histogramCoversTheVolume
-         folderWithTwoSeriesAsksWhichToOpen dropAFileToOpenIt layoutsAndScreenshots)
+         folderWithTwoSeriesAsksWhichToOpen dropAFileToOpenIt saveAndReopenGivesTheSameDocument killedSessionIsRecovered
+         layoutsAndScreenshots)
 set_tests_properties(workstation PROPERTIES LABELS gui ENVIRONMENT "QT_QPA_PLATFORM=xcb" TIMEOUT 300)
 add_test(NAME workstation_vhf_knee COMMAND ${OSTEO_XVFB} $<TARGET_FILE:workstation_tests> opensVhfKneeWithTheDefectWarning
          cancelStopsLoadingWithinASecond)

@@ -15,7 +15,12 @@
 #include <QSettings>
 #include <QStatusBar>
 #include <QTableWidget>
+#include <QCloseEvent>
 #include <QComboBox>
+#include <QDateTime>
+#include <QDir>
+#include <QStandardPaths>
+#include <QTimer>
 #include <QDragEnterEvent>
 #include <QDropEvent>
 #include <QFileInfo>
@@ -31,30 +36,49 @@
 #include "VolumeView3D.h"
 #include "base/Parallel.h"
 #include "image/Histogram.h"
+#include "phantom/LimbPhantom.h"
 
 namespace osteo::app {
 namespace {
 
 // Crop as an undoable edit: both volumes are immutable and shared, so undo and redo swap pointers.
+// Undo and redo are journalled (the crop itself is journalled before the command is pushed).
 class CropCommand : public QUndoCommand {
  public:
   CropCommand(MainWindow* w, std::shared_ptr<const image::ScanVolume> before, std::shared_ptr<const image::ScanVolume> after)
       : QUndoCommand(QObject::tr("Crop to ROI")), w_(w), before_(std::move(before)), after_(std::move(after)) {}
-  void undo() override { w_->showVolume(before_); }
-  void redo() override { w_->showVolume(after_); }
+  void undo() override {
+    if (!w_->replaying()) w_->journal({{"op", "undo"}});
+    w_->showVolume(before_);
+  }
+  void redo() override {
+    if (!first_ && !w_->replaying()) w_->journal({{"op", "redo"}});
+    first_ = false;
+    w_->showVolume(after_);
+  }
 
  private:
   MainWindow* w_;
   std::shared_ptr<const image::ScanVolume> before_, after_;
+  bool first_ = true;
 };
+
+QString sessionFolder() {
+  const QByteArray env = qgetenv("OSTEO_SESSION");
+  const QString dir = env.isEmpty() ? QStandardPaths::writableLocation(QStandardPaths::AppDataLocation) + "/session"
+                                    : QString::fromLocal8Bit(env);
+  QDir().mkpath(dir);
+  return dir;
+}
 
 }  // namespace
 
 using widgets::SliceOrientation;
 using widgets::SliceView;
 
-MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
-  setWindowTitle("OsteoMesh");
+MainWindow::MainWindow(QWidget* parent)
+    : QMainWindow(parent), journal_((sessionFolder() + "/journal.jsonl").toStdString()) {
+  setWindowTitle("OsteoMesh[*]");  // [*]: Qt shows the unsaved-changes mark there
   setWorkerNiceness(5);  // jobs yield to the GUI thread (2-core machines)
   auto* central = new QWidget;
   grid_ = new QGridLayout(central);
@@ -112,9 +136,30 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   statusBar()->addWidget(readout_, 1);
   statusBar()->addPermanentWidget(progress_);
   statusBar()->addPermanentWidget(cancel_);
+  // Cancel returns the window to idle at once; the job stops at its next check and its result,
+  // if any, is dropped.
   connect(cancel_, &QPushButton::clicked, this, [this] {
-    if (job_) job_->cancel();
+    if (!watcher_) return;
+    job_->cancel();
+    disconnect(watcher_, nullptr, this, nullptr);
+    connect(watcher_, &QFutureWatcherBase::finished, watcher_, &QObject::deleteLater);
+    watcher_ = nullptr;
+    progress_->hide();
+    cancel_->hide();
+    statusBar()->showMessage(tr("Cancelled"), 3000);
   });
+  viewStateTimer_ = new QTimer(this);
+  viewStateTimer_->setSingleShot(true);
+  viewStateTimer_->setInterval(300);
+  connect(viewStateTimer_, &QTimer::timeout, this, [this] {
+    if (!volume_) return;
+    if (roi_ != state_.roi) journal(document::roiRecord(roi_));
+    if (views_[0]->window() != state_.window || views_[0]->level() != state_.level)
+      journal({{"op", "window_level"}, {"window", views_[0]->window()}, {"level", views_[0]->level()}});
+  });
+  auto* autosaveTimer = new QTimer(this);
+  connect(autosaveTimer, &QTimer::timeout, this, &MainWindow::autosave);
+  autosaveTimer->start(30000);
   buildMenus();
   setAcceptDrops(true);
   resize(1400, 950);
@@ -140,6 +185,19 @@ void MainWindow::buildMenus() {
                                                    tr("Scans (*.dcm *.nii *.nii.gz *.nrrd *.nhdr *.mha *.mhd *.hdr);;All files (*)"));
     if (!f.isEmpty()) openScan(f);
   });
+  file->addAction(tr("Open &project..."), QKeySequence("Ctrl+Alt+O"), this, [this] {
+    const QString dir = QFileDialog::getExistingDirectory(this, tr("Open project (.osteo folder)"));
+    if (dir.isEmpty()) return;
+    if (auto st = openProject(dir); !st) QMessageBox::warning(this, tr("Cannot open project"), QString::fromStdString(st.error().message));
+  });
+  file->addAction(tr("&Save project"), QKeySequence::Save, this, [this] {
+    QString dir = projectPath_;
+    if (dir.isEmpty()) dir = QFileDialog::getSaveFileName(this, tr("Save project"), "untitled.osteo");
+    if (dir.isEmpty()) return;
+    if (!dir.endsWith(".osteo")) dir += ".osteo";
+    if (auto st = saveProjectAs(dir); !st) QMessageBox::warning(this, tr("Cannot save"), QString::fromStdString(st.error().message));
+  });
+  file->addAction(tr("Open the bundled &phantom"), this, &MainWindow::openPhantom);
   QMenu* recent = file->addMenu(tr("Open &recent"));
   connect(recent, &QMenu::aboutToShow, this, [this, recent] {
     recent->clear();
@@ -205,6 +263,7 @@ void MainWindow::setLayoutMode(Layout l, int single) {
 }
 
 void MainWindow::setWindowLevel(double window, double level) {
+  if (!replaying_ && volume_) viewStateTimer_->start();
   for (SliceView* v : views_) v->setWindowLevel(window, level);
   view3d_->setWindowLevel(window, level);
   histogram_->setWindowLevel(window, level);
@@ -212,6 +271,7 @@ void MainWindow::setWindowLevel(double window, double level) {
 
 void MainWindow::setRoi(const std::optional<image::Box>& roi) {
   roi_ = roi;
+  if (!replaying_) viewStateTimer_->start();
   for (SliceView* v : views_) v->setRoi(roi);
   if (histogramScope_->currentIndex() == 1) updateHistogram();
 }
@@ -221,7 +281,14 @@ void MainWindow::cropToRoi() {
     statusBar()->showMessage(tr("Draw a box ROI first (Shift + drag in a slice view)"), 4000);
     return;
   }
-  auto cropped = std::make_shared<const image::ScanVolume>(image::crop(*volume_, *roi_));
+  const image::Box box = *roi_;
+  for (int a = 0; a < 3; ++a)
+    if (box.lo[a] < 0 || box.hi[a] >= volume_->geom.dims[a] || box.lo[a] > box.hi[a]) {
+      statusBar()->showMessage(tr("The ROI does not fit the volume"), 4000);
+      return;
+    }
+  if (!replaying_) journal(document::cropRecord(box));
+  auto cropped = std::make_shared<const image::ScanVolume>(image::crop(*volume_, box));
   undo_->push(new CropCommand(this, volume_, std::move(cropped)));
 }
 
@@ -255,10 +322,30 @@ void MainWindow::onCursorMoved(const Index3& voxel) {
 
 void MainWindow::setScan(io::Scan scan) {
   info_ = scan.info;
+  if (!replaying_) journal({{"op", "open"}, {"scan", info_.source}, {"series_uid", info_.seriesUid}});
   undo_->clear();
   showVolume(std::make_shared<const image::ScanVolume>(std::move(scan.volume)));
   showInfo(info_);
-  setWindowTitle("OsteoMesh - " + QString::fromStdString(info_.source));
+  if (afterLoad_) {  // a project or a recovered session: replay its edits on the scan
+    const document::ProjectState s = *afterLoad_;
+    afterLoad_.reset();
+    replaying_ = true;
+    for (const auto& b : s.crops) {
+      setRoi(b);
+      cropToRoi();
+    }
+    for (auto it = s.redo.rbegin(); it != s.redo.rend(); ++it) {
+      setRoi(*it);
+      cropToRoi();
+    }
+    for (size_t i = 0; i < s.redo.size(); ++i) undo_->undo();
+    setRoi(s.roi);
+    setWindowLevel(s.window, s.level);
+    replaying_ = false;
+    state_ = s;
+    journal({{"op", "state"}, {"project", document::toJson(state_)}});
+  }
+  updateTitle();
 }
 
 void MainWindow::dragEnterEvent(QDragEnterEvent* e) {
@@ -280,6 +367,111 @@ std::optional<std::string> MainWindow::chooseSeries(const std::vector<io::DicomS
                                                items, 0, false, &ok);
   if (!ok) return std::nullopt;
   return list[size_t(items.indexOf(picked))].uid;
+}
+
+void MainWindow::openPhantom() {
+  io::Scan s = phantom::phantomScan();
+  s.info.source = "phantom";
+  setScan(std::move(s));
+}
+
+void MainWindow::journal(const nlohmann::json& record) {
+  if (auto st = journal_.append(record); !st)
+    statusBar()->showMessage(tr("Warning: the edit journal cannot be written: ") + QString::fromStdString(st.error().message));
+  document::applyRecord(state_, record);
+  setWindowModified(true);
+}
+
+void MainWindow::updateTitle() {
+  const QString doc = projectPath_.isEmpty() ? QString::fromStdString(state_.scan) : QFileInfo(projectPath_).fileName();
+  setWindowTitle("OsteoMesh - " + doc + "[*]");
+}
+
+Status MainWindow::saveProjectAs(const QString& folder) {
+  if (auto st = document::saveProject(state_, folder.toStdString()); !st) return st;
+  projectPath_ = folder;
+  // The journal restarts from the saved state: recovery replays only what came after the save.
+  journal_.clear();
+  journal({{"op", "state"}, {"project", document::toJson(state_)}});
+  setWindowModified(false);
+  updateTitle();
+  return ok();
+}
+
+Status MainWindow::openProject(const QString& folder) {
+  auto p = document::loadProject(folder.toStdString());
+  if (!p) return p.error();
+  projectPath_ = folder;
+  restoreState(*p);
+  setWindowModified(false);
+  return ok();
+}
+
+std::optional<document::ProjectState> MainWindow::pendingRecovery() const {
+  if (journal_.empty()) return std::nullopt;
+  auto records = journal_.read();
+  if (!records || records->empty()) return std::nullopt;
+  document::ProjectState s;
+  for (const auto& r : *records)
+    if (!document::applyRecord(s, r)) break;  // keep what replays cleanly
+  if (s.scan.empty()) return std::nullopt;
+  return s;
+}
+
+void MainWindow::restoreState(const document::ProjectState& s) {
+  afterLoad_ = s;
+  replaying_ = true;
+  if (s.scan == "phantom") {
+    openPhantom();
+  } else {
+    replaying_ = false;  // the load is asynchronous; setScan replays afterLoad_ when it arrives
+    openScan(QString::fromStdString(s.scan), s.seriesUid);
+    return;
+  }
+  replaying_ = false;
+}
+
+void MainWindow::offerRecovery() {
+  auto s = pendingRecovery();
+  if (!s) return;
+  const auto answer = QMessageBox::question(
+      this, tr("Recover the last session?"),
+      tr("OsteoMesh did not close normally. Recover the last session (%1, %2 crop edit(s))?")
+          .arg(QString::fromStdString(s->scan)).arg(s->crops.size()),
+      QMessageBox::Yes | QMessageBox::No, QMessageBox::Yes);
+  if (answer == QMessageBox::Yes) restoreState(*s);
+  else journal_.clear();
+}
+
+void MainWindow::autosave() {
+  if (!isWindowModified() || state_.scan.empty()) return;
+  // Compact the journal to one state record (recovery stays quick however long the session).
+  const QString dir = QFileInfo(QString::fromStdString(journal_.path())).absolutePath();
+  document::saveProject(state_, (dir + "/autosave.osteo").toStdString());
+  journal_.clear();
+  journal_.append({{"op", "state"}, {"project", document::toJson(state_)}});
+}
+
+void MainWindow::closeEvent(QCloseEvent* e) {
+  if (isWindowModified()) {
+    const auto answer = QMessageBox::question(this, tr("Unsaved changes"), tr("Save the project before closing?"),
+                                              QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel);
+    if (answer == QMessageBox::Cancel) {
+      e->ignore();
+      return;
+    }
+    if (answer == QMessageBox::Save) {
+      QString dir = projectPath_.isEmpty() ? QFileDialog::getSaveFileName(this, tr("Save project"), "untitled.osteo") : projectPath_;
+      if (dir.isEmpty()) {
+        e->ignore();
+        return;
+      }
+      if (!dir.endsWith(".osteo")) dir += ".osteo";
+      saveProjectAs(dir);
+    }
+  }
+  journal_.clear();  // a clean end: nothing to recover
+  e->accept();
 }
 
 void MainWindow::openScan(const QString& path, const std::string& seriesUid) {

@@ -8,6 +8,8 @@
 #include <optional>
 
 #include "base/TaskContext.h"
+#include "document/Journal.h"
+#include "document/Project.h"
 #include "image/Crop.h"
 #include "io/Scan.h"
 
@@ -18,6 +20,7 @@ class QTableWidget;
 class QGridLayout;
 class QComboBox;
 class QUndoStack;
+class QTimer;
 
 namespace osteo::widgets {
 class SliceView;
@@ -29,13 +32,17 @@ namespace osteo::app {
 
 enum class Layout { Grid2x2, OneLargeThreeSmall, Single };
 
+// Every edit is journalled (document::Journal, in the session folder: $OSTEO_SESSION or the
+// application data folder) before it is applied; a session that did not end cleanly is offered for
+// recovery at the next start. Projects (NAME.osteo folders) save the same state.
 class MainWindow : public QMainWindow {
   Q_OBJECT
  public:
   explicit MainWindow(QWidget* parent = nullptr);
   ~MainWindow() override;
 
-  void setScan(io::Scan scan);          // shows an already loaded scan
+  void setScan(io::Scan scan);          // shows an already loaded scan (journalled as opened)
+  void openPhantom();                   // the bundled phantom ("phantom" as the document's scan)
   void openScan(const QString& path, const std::string& seriesUid = {});  // loads in the background
   void setLayoutMode(Layout l, int single = 0);
   void setWindowLevel(double window, double level);
@@ -52,8 +59,21 @@ class MainWindow : public QMainWindow {
   // Shows a volume (the crop edit and its undo swap volumes through here).
   void showVolume(std::shared_ptr<const image::ScanVolume> v);
 
+  const document::ProjectState& state() const { return state_; }
+  Status saveProjectAs(const QString& folder);
+  Status openProject(const QString& folder);
+  // The state a killed session left in its journal, if any; restoreState rebuilds it.
+  std::optional<document::ProjectState> pendingRecovery() const;
+  void restoreState(const document::ProjectState& s);
+  void offerRecovery();  // asks the user, at start-up
+  void journal(const nlohmann::json& record);  // append, then apply to the state
+  bool replaying() const { return replaying_; }
+
  private:
   void buildMenus();
+  void closeEvent(QCloseEvent* e) override;
+  void autosave();
+  void updateTitle();
   void dragEnterEvent(QDragEnterEvent* e) override;
   void dropEvent(QDropEvent* e) override;
   // For a folder holding several DICOM series: asks which one (nullopt = cancelled).
@@ -72,6 +92,12 @@ class MainWindow : public QMainWindow {
   QComboBox* histogramScope_ = nullptr;
   QUndoStack* undo_ = nullptr;
   std::optional<image::Box> roi_;
+  document::ProjectState state_;
+  document::Journal journal_;
+  QString projectPath_;
+  bool replaying_ = false;
+  std::optional<document::ProjectState> afterLoad_;  // crops etc. to apply once the scan is loaded
+  QTimer* viewStateTimer_ = nullptr;                  // journals ROI and window/level once they settle
   QLabel* readout_ = nullptr;
   QProgressBar* progress_ = nullptr;
   QPushButton* cancel_ = nullptr;

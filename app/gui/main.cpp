@@ -15,8 +15,10 @@ int main(int argc, char** argv) {
   const QStringList args = app.arguments();
   if (args.size() > 1) {
     w.openScan(args[1]);
+  } else if (w.pendingRecovery()) {
+    w.offerRecovery();
   } else {
-    w.setScan(osteo::phantom::phantomScan());
+    w.openPhantom();
   }
   return app.exec();
 }

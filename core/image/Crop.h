@@ -15,6 +15,7 @@ struct Box {
   Index3 lo{0, 0, 0};  // first voxel, inclusive
   Index3 hi{0, 0, 0};  // last voxel, inclusive
   Index3 size() const { return {hi[0] - lo[0] + 1, hi[1] - lo[1] + 1, hi[2] - lo[2] + 1}; }
+  bool operator==(const Box&) const = default;
 };
 
 struct CropParams {

@@ -73,12 +73,12 @@ std::vector<std::string> folderFiles(const std::string& folder) {
 
 // Headers of the DICOM files among `files`; files without the DICM preamble are skipped, a DICOM
 // file that cannot be parsed is an error naming it.
-Result<std::vector<FileHeader>> readHeaders(const std::vector<std::string>& files) {
+Result<std::vector<FileHeader>> readHeaders(const std::vector<std::string>& files, const TaskContext& ctx) {
   std::vector<std::optional<FileHeader>> slots(files.size());
   std::mutex m;
   std::string firstError;
   parallelFor(0, int64_t(files.size()), [&](int64_t i) {
-    if (!looksLikeDicom(files[i])) return;
+    if (ctx.cancelled() || !looksLikeDicom(files[i])) return;
     auto h = readHeader(files[i]);
     if (h) {
       slots[i] = std::move(h).value();
@@ -87,6 +87,7 @@ Result<std::vector<FileHeader>> readHeaders(const std::vector<std::string>& file
       if (firstError.empty()) firstError = h.error().message;
     }
   });
+  if (ctx.cancelled()) return cancelledError();
   if (!firstError.empty()) return badInput(firstError);
   std::vector<FileHeader> out;
   for (auto& s : slots)
@@ -160,7 +161,7 @@ bool looksLikeDicom(const std::string& path) {
 
 Result<std::vector<DicomSeriesSummary>> listDicomSeries(const std::string& folder) {
   if (!fs::is_directory(folder)) return badInput("not a folder: " + folder);
-  auto headers = readHeaders(folderFiles(folder));
+  auto headers = readHeaders(folderFiles(folder), TaskContext{});
   if (!headers) return headers.error();
   std::map<std::string, DicomSeriesSummary> bySeries;
   for (const auto& h : *headers) {
@@ -181,7 +182,7 @@ Result<Scan> readDicomFiles(const std::vector<std::string>& files, const std::st
   // Debian's GDCM prints warnings on stderr; our own messages say what matters.
   gdcm::Trace::SetWarning(false);
   gdcm::Trace::SetDebug(false);
-  auto all = readHeaders(files);
+  auto all = readHeaders(files, ctx);
   if (!all) return all.error();
   std::vector<FileHeader> headers;
   std::map<std::string, int> series;
@@ -276,6 +277,7 @@ Result<Scan> readDicomFiles(const std::vector<std::string>& files, const std::st
     g.direction[r][1] = col[r];
     g.direction[r][2] = normal[r];
   }
+  if (ctx.cancelled()) return cancelledError();
   scan.volume.data.resize(size_t(g.voxelCount()));
   const int64_t sliceVoxels = g.dims[0] * g.dims[1];
   std::mutex errorMutex;

@@ -49,6 +49,7 @@ Result<Scan> readScan(const std::string& path, const std::string& seriesUid, Tas
     return badInput("not a DICOM file or a known image format: " + path);
   }
   if (!scan) return scan;
+  if (ctx.cancelled()) return cancelledError();
   checkSlices(scan.value());
   return scan;
 }

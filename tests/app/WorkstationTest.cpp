@@ -7,6 +7,7 @@
 #include <QTimer>
 #include <QUndoStack>
 #include <QDir>
+#include <QProcess>
 #include <QPushButton>
 #include <QTableWidget>
 #include <QTest>
@@ -52,11 +53,89 @@ class WorkstationTest : public QObject {
   Q_OBJECT
  private slots:
   void init() {
+    // Each test has its own session folder, so no test sees another's journal.
+    session_ = std::make_unique<test::TempDir>();
+    qputenv("OSTEO_SESSION", QByteArray::fromStdString(session_->path().string()));
     window_ = std::make_unique<app::MainWindow>();
     window_->show();
     QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
   }
-  void cleanup() { window_.reset(); }
+  void cleanup() {
+    window_.reset();
+    session_.reset();
+  }
+
+  void saveAndReopenGivesTheSameDocument() {
+    window_->openPhantom();
+    SliceView* axial = window_->sliceView(0);
+    shiftDrag(axial, axial->widgetPoint(10, 20), axial->widgetPoint(90, 100));
+    window_->cropToRoi();
+    shiftDrag(axial, axial->widgetPoint(5, 5), axial->widgetPoint(60, 70));
+    QTest::qWait(400);  // the ROI is journalled once it settles
+    test::TempDir projects;
+    const QString folder = QString::fromStdString(projects.file("leg.osteo"));
+    QVERIFY(window_->saveProjectAs(folder));
+    QVERIFY(!window_->isWindowModified());
+    QVERIFY(window_->windowTitle().contains("leg.osteo"));
+    const auto saved = window_->state();
+    const auto volume = *window_->volume();
+    QCOMPARE(saved.crops.size(), size_t(1));
+    QVERIFY(saved.roi.has_value());
+    window_ = std::make_unique<app::MainWindow>();
+    window_->show();
+    QVERIFY(window_->openProject(folder));
+    QTRY_VERIFY(window_->volume());
+    QVERIFY(window_->state() == saved);
+    QCOMPARE(window_->volume()->geom.dims, volume.geom.dims);
+    QVERIFY(window_->volume()->data == volume.data);
+    QVERIFY(window_->roi() == saved.roi);
+    window_->undoStack()->undo();  // the reopened crop is undoable too
+    QCOMPARE(window_->volume()->geom.dims, (Index3{128, 128, 96}));
+  }
+
+  // Run in a child process by killedSessionIsRecovered: edits, says so, then waits to be killed.
+  void childEditsThenWaits() {
+    if (qEnvironmentVariableIsEmpty("OSTEO_CHILD_SESSION")) QSKIP("only run as the child of killedSessionIsRecovered");
+    window_.reset();
+    qputenv("OSTEO_SESSION", qgetenv("OSTEO_CHILD_SESSION"));
+    window_ = std::make_unique<app::MainWindow>();
+    window_->show();
+    window_->openPhantom();
+    SliceView* axial = window_->sliceView(0);
+    shiftDrag(axial, axial->widgetPoint(10, 20), axial->widgetPoint(90, 100));
+    window_->cropToRoi();
+    std::printf("EDITS DONE\n");
+    std::fflush(stdout);
+    QTest::qWait(60000);
+  }
+
+  void killedSessionIsRecovered() {
+    test::TempDir childSession;
+    QProcess child;
+    QProcessEnvironment env = QProcessEnvironment::systemEnvironment();
+    env.insert("OSTEO_CHILD_SESSION", QString::fromStdString(childSession.path().string()));
+    child.setProcessEnvironment(env);
+    child.start(QCoreApplication::applicationFilePath(), {"childEditsThenWaits"});
+    QVERIFY(child.waitForStarted(10000));
+    QByteArray out;
+    QTRY_VERIFY_WITH_TIMEOUT((out += child.readAllStandardOutput()).contains("EDITS DONE") ||
+                                 child.state() == QProcess::NotRunning, 30000);
+    QVERIFY2(child.state() == QProcess::Running, out.constData());
+    child.kill();  // SIGKILL: no chance to save or clean up
+    QVERIFY(child.waitForFinished(5000));
+    window_.reset();
+    qputenv("OSTEO_SESSION", QByteArray::fromStdString(childSession.path().string()));
+    window_ = std::make_unique<app::MainWindow>();
+    window_->show();
+    const auto pending = window_->pendingRecovery();
+    QVERIFY(pending.has_value());
+    QCOMPARE(pending->scan, std::string("phantom"));
+    QCOMPARE(pending->crops.size(), size_t(1));
+    window_->restoreState(*pending);
+    QTRY_VERIFY(window_->volume());
+    QCOMPARE(window_->volume()->geom.dims, (Index3{81, 81, 96}));
+    screenshot(window_.get(), "recovered-after-kill");
+  }
 
   void clickInOneViewMovesTheOthers() {
     window_->setScan(phantom::phantomScan());
@@ -245,6 +324,7 @@ class WorkstationTest : public QObject {
   }
 
  private:
+  std::unique_ptr<test::TempDir> session_;
   std::unique_ptr<app::MainWindow> window_;
 };
 

@@ -27,7 +27,7 @@ void HistogramView::paintEvent(QPaintEvent*) {
   p.setPen(Qt::gray);
   p.drawRect(plot);
   if (hist_.counts.empty()) {
-    p.drawText(plot, Qt::AlignCenter, tr("No scan"));
+    p.drawText(plot, Qt::AlignCenter, title_.isEmpty() ? tr("No scan") : title_);
     return;
   }
   const double maxLog = std::log10(double(*std::max_element(hist_.counts.begin(), hist_.counts.end())) + 1);

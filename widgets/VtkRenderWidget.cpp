@@ -47,6 +47,7 @@ VtkRenderWidget::VtkRenderWidget(QWidget* parent) : QOpenGLWidget(parent) {
   interactor_->AddObserver(vtkCommand::RenderEvent, cb);
   setMouseTracking(true);
   setFocusPolicy(Qt::StrongFocus);
+  setMinimumSize(160, 160);  // a layout (a floating dock) must not collapse the view to nothing
 }
 
 VtkRenderWidget::~VtkRenderWidget() {

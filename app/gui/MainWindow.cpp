@@ -36,6 +36,7 @@
 #include "VolumeView3D.h"
 #include "base/Parallel.h"
 #include "image/Histogram.h"
+#include "io/SliceCheck.h"
 #include "phantom/LimbPhantom.h"
 
 namespace osteo::app {
@@ -216,6 +217,7 @@ void MainWindow::buildMenus() {
   edit->addSeparator();
   edit->addAction(tr("&Crop to ROI"), QKeySequence("Ctrl+Shift+C"), this, &MainWindow::cropToRoi);
   edit->addAction(tr("Clear ROI"), this, [this] { setRoi(std::nullopt); });
+  edit->addAction(tr("Replace defective slices by interpolation"), this, &MainWindow::replaceDefectiveSlices);
 
   QMenu* view = menuBar()->addMenu(tr("&View"));
   view->addAction(tr("2 x 2 layout"), QKeySequence("Ctrl+1"), this, [this] { setLayoutMode(Layout::Grid2x2); });
@@ -292,6 +294,25 @@ void MainWindow::cropToRoi() {
   undo_->push(new CropCommand(this, volume_, std::move(cropped)));
 }
 
+void MainWindow::replaceDefectiveSlices() {
+  const auto slices = io::defectiveSlices(info_);
+  if (!volume_ || slices.empty()) {
+    statusBar()->showMessage(tr("The slice check found no defective slice"), 4000);
+    return;
+  }
+  if (!state_.crops.empty()) {
+    statusBar()->showMessage(tr("Replace defective slices before cropping (undo the crops first)"), 5000);
+    return;
+  }
+  if (!replaying_) journal({{"op", "replace_defective"}});
+  image::ScanVolume repaired = *volume_;
+  io::replaceSlices(repaired, slices);
+  std::erase_if(info_.issues, [](const io::SliceIssue& i) { return i.kind == io::SliceIssueKind::Defective; });
+  showVolume(std::make_shared<const image::ScanVolume>(std::move(repaired)));
+  showInfo(info_);
+  statusBar()->showMessage(tr("Replaced %1 defective slice(s) by interpolation").arg(slices.size()), 4000);
+}
+
 void MainWindow::showVolume(std::shared_ptr<const image::ScanVolume> v) {
   volume_ = std::move(v);
   for (SliceView* view : views_) view->setVolume(volume_);
@@ -307,6 +328,7 @@ void MainWindow::updateHistogram() {
   // Whole-volume histograms of large scans take ~0.1 s: computed off the GUI thread.
   auto volume = volume_;
   const std::optional<image::Box> box = ofRoi ? roi_ : std::nullopt;
+  histogram_->setHistogram({}, tr("Computing the histogram..."));
   auto* watcher = new QFutureWatcher<image::IntensityHistogram>(this);
   connect(watcher, &QFutureWatcher<image::IntensityHistogram>::finished, this, [this, watcher, ofRoi] {
     histogram_->setHistogram(watcher->result(), ofRoi ? tr("ROI") : tr("Whole volume"));
@@ -330,6 +352,7 @@ void MainWindow::setScan(io::Scan scan) {
     const document::ProjectState s = *afterLoad_;
     afterLoad_.reset();
     replaying_ = true;
+    if (s.replaceDefective) replaceDefectiveSlices();
     for (const auto& b : s.crops) {
       setRoi(b);
       cropToRoi();

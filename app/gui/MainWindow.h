@@ -54,6 +54,7 @@ class MainWindow : public QMainWindow {
   const std::optional<image::Box>& roi() const { return roi_; }
   void setRoi(const std::optional<image::Box>& roi);
   void cropToRoi();  // an undoable edit
+  void replaceDefectiveSlices();  // interpolates the slices the check reported (before any crop)
   QUndoStack* undoStack() const { return undo_; }
   widgets::HistogramView* histogramView() const { return histogram_; }
   // Shows a volume (the crop edit and its undo swap volumes through here).

@@ -26,7 +26,7 @@ nlohmann::json toJson(const ProjectState& s) {
   for (const auto& b : s.crops) crops.push_back(boxJson(b));
   for (const auto& b : s.redo) redo.push_back(boxJson(b));
   return {{"format", "osteomesh-project"}, {"version", 1},     {"scan", s.scan},
-          {"series_uid", s.seriesUid},     {"window", s.window}, {"level", s.level},
+          {"series_uid", s.seriesUid},     {"window", s.window}, {"level", s.level}, {"replace_defective", s.replaceDefective},
           {"roi", s.roi ? boxJson(*s.roi) : nlohmann::json()},  {"crops", crops}, {"redo", redo}};
 }
 
@@ -38,6 +38,7 @@ Result<ProjectState> projectFromJson(const nlohmann::json& j) {
     s.seriesUid = j.value("series_uid", "");
     s.window = j.value("window", s.window);
     s.level = j.value("level", s.level);
+    s.replaceDefective = j.value("replace_defective", false);
     if (j.contains("roi") && !j.at("roi").is_null()) s.roi = boxFrom(j.at("roi"));
     for (const auto& b : j.value("crops", nlohmann::json::array())) s.crops.push_back(boxFrom(b));
     for (const auto& b : j.value("redo", nlohmann::json::array())) s.redo.push_back(boxFrom(b));
@@ -75,6 +76,9 @@ Status applyRecord(ProjectState& s, const nlohmann::json& r) {
     } else if (op == "roi") {
       if (r.at("box").is_null()) s.roi.reset();
       else s.roi = boxFrom(r.at("box"));
+    } else if (op == "replace_defective") {
+      if (!s.crops.empty()) return badInput("journal: slices are replaced before cropping");
+      s.replaceDefective = true;
     } else if (op == "window_level") {
       s.window = r.at("window").get<double>();
       s.level = r.at("level").get<double>();

@@ -18,6 +18,7 @@ namespace osteo::document {
 struct ProjectState {
   std::string scan;       // path of the scan, or "phantom" for the bundled phantom
   std::string seriesUid;
+  bool replaceDefective = false;  // defective slices interpolated before any crop
   double window = 2000, level = 300;
   std::optional<image::Box> roi;
   std::vector<image::Box> crops;   // applied in order
@@ -29,7 +30,7 @@ nlohmann::json toJson(const ProjectState& s);
 Result<ProjectState> projectFromJson(const nlohmann::json& j);
 
 // Journal records: {"op": "open", "scan", "series_uid"} | {"op": "crop", "box"} | {"op": "undo"} |
-// {"op": "redo"} | {"op": "roi", "box" (or null)} | {"op": "window_level", "window", "level"} |
+// {"op": "redo"} | {"op": "replace_defective"} | {"op": "roi", "box" (or null)} | {"op": "window_level", "window", "level"} |
 // {"op": "state", ...ProjectState} (a whole state, e.g. a project opened from disk).
 Status applyRecord(ProjectState& s, const nlohmann::json& record);
 nlohmann::json cropRecord(const image::Box& b);

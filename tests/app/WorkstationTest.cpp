@@ -1,6 +1,7 @@
 // The workstation driven like a user, under Xvfb: real mouse, wheel and key events on the views;
 // screenshots of the main window in each layout are written to OSTEO_SCREENSHOTS.
 #include <QApplication>
+#include <QDockWidget>
 #include <QElapsedTimer>
 #include <QInputDialog>
 #include <QMimeData>
@@ -265,6 +266,43 @@ class WorkstationTest : public QObject {
     QTRY_COMPARE_WITH_TIMEOUT(window_->sliceView(0)->sliceCount(), 4, 5000);
   }
 
+  // The Qt6/VTK bridge: a second instance in a floating dock, resized, hidden and shown again,
+  // still renders the planes (not a black or transparent frame).
+  void bridgeSurvivesDockResizeHideShowAndTwoInstances() {
+    window_->openPhantom();
+    auto volume = std::make_shared<const image::ScanVolume>(*window_->volume());
+    auto* dock = new QDockWidget("second 3D view", window_.get());
+    auto* second = new widgets::VolumeView3D;
+    dock->setWidget(second);
+    window_->addDockWidget(Qt::LeftDockWidgetArea, dock);
+    second->setVolume(volume);
+    QTest::qWait(200);
+    auto lit = [](QWidget* w) {
+      const QImage img = w->grab().toImage();
+      int bright = 0;
+      for (int y = 0; y < img.height(); y += 3)
+        for (int x = 0; x < img.width(); x += 3) bright += qGray(img.pixel(x, y)) > 60 && qAlpha(img.pixel(x, y)) == 255;
+      return bright;
+    };
+    QVERIFY(lit(window_->view3D()) > 50);
+    QVERIFY(lit(second) > 50);
+    dock->setFloating(true);
+    dock->resize(500, 420);
+    QTest::qWait(200);
+    QVERIFY(lit(second) > 50);
+    second->hide();
+    QTest::qWait(50);
+    second->show();
+    window_->resize(1100, 800);
+    QTest::qWait(200);
+    QVERIFY(lit(second) > 50);
+    QVERIFY(lit(window_->view3D()) > 50);
+    screenshot(dock, "bridge-floating-dock");
+    delete dock;  // destroying one instance leaves the other working
+    QTest::qWait(100);
+    QVERIFY(lit(window_->view3D()) > 50);
+  }
+
   void layoutsAndScreenshots() {
     window_->setScan(phantom::phantomScan());
     window_->setLayoutMode(app::Layout::Grid2x2);
@@ -319,6 +357,13 @@ class WorkstationTest : public QObject {
     QCOMPARE(window_->sliceView(1)->slice(), 180);
     QTest::mouseMove(axial, axial->widgetPoint(100, 100).toPoint());
     QVERIFY(window_->statusText().contains("HU"));
+    // Slice 165 (vhf.316.dcm) is cut off: the interpolation replaces it with its neighbours' mean.
+    const int16_t before = window_->volume()->at(256, 300, 165);
+    window_->replaceDefectiveSlices();
+    const auto* v = window_->volume();
+    QCOMPARE(long(v->at(256, 300, 165)), std::lround((v->at(256, 300, 164) + v->at(256, 300, 166)) / 2.0));
+    QVERIFY(before != v->at(256, 300, 165) || v->at(256, 300, 164) == before);
+    QVERIFY(window_->state().replaceDefective);
     QTest::qWait(300);
     screenshot(window_.get(), "vhf-knee-2x2");
   }

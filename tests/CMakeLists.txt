@@ -29,7 +29,7 @@ add_subdirectory(bench)
 add_executable(workstation_tests app/WorkstationTest.cpp core/DicomFixtures.cpp core/TempDir.cpp)
 set_target_properties(workstation_tests PROPERTIES AUTOMOC ON)
 target_link_libraries(workstation_tests PRIVATE osteo_gui Qt6::Test)
-target_compile_definitions(workstation_tests PRIVATE OSTEO_DATA="${OSTEO_SHARED_DATA}"
+target_compile_definitions(workstation_tests PRIVATE OSTEO_DATA="${OSTEO_SHARED_DATA}" OSTEO_CLI="$<TARGET_FILE:osteomesh-cli>"
                            OSTEO_SCREENSHOTS="${CMAKE_BINARY_DIR}/screenshots")
 set(OSTEO_XVFB xvfb-run -a -s "-screen 0 1600x1200x24")
 add_test(NAME workstation COMMAND ${OSTEO_XVFB} $<TARGET_FILE:workstation_tests> clickInOneViewMovesTheOthers

@@ -191,13 +191,7 @@ void MainWindow::buildMenus() {
     if (dir.isEmpty()) return;
     if (auto st = openProject(dir); !st) QMessageBox::warning(this, tr("Cannot open project"), QString::fromStdString(st.error().message));
   });
-  file->addAction(tr("&Save project"), QKeySequence::Save, this, [this] {
-    QString dir = projectPath_;
-    if (dir.isEmpty()) dir = QFileDialog::getSaveFileName(this, tr("Save project"), "untitled.osteo");
-    if (dir.isEmpty()) return;
-    if (!dir.endsWith(".osteo")) dir += ".osteo";
-    if (auto st = saveProjectAs(dir); !st) QMessageBox::warning(this, tr("Cannot save"), QString::fromStdString(st.error().message));
-  });
+  file->addAction(tr("&Save project"), QKeySequence::Save, this, [this] { saveInteractively(); });
   file->addAction(tr("Open the bundled &phantom"), this, &MainWindow::openPhantom);
   QMenu* recent = file->addMenu(tr("Open &recent"));
   connect(recent, &QMenu::aboutToShow, this, [this, recent] {
@@ -329,9 +323,11 @@ void MainWindow::updateHistogram() {
   auto volume = volume_;
   const std::optional<image::Box> box = ofRoi ? roi_ : std::nullopt;
   histogram_->setHistogram({}, tr("Computing the histogram..."));
+  // Only the newest request is shown: an older one finishing later (after an undo, say) is stale.
+  const int generation = ++histogramGeneration_;
   auto* watcher = new QFutureWatcher<image::IntensityHistogram>(this);
-  connect(watcher, &QFutureWatcher<image::IntensityHistogram>::finished, this, [this, watcher, ofRoi] {
-    histogram_->setHistogram(watcher->result(), ofRoi ? tr("ROI") : tr("Whole volume"));
+  connect(watcher, &QFutureWatcher<image::IntensityHistogram>::finished, this, [this, watcher, ofRoi, generation] {
+    if (generation == histogramGeneration_) histogram_->setHistogram(watcher->result(), ofRoi ? tr("ROI") : tr("Whole volume"));
     watcher->deleteLater();
   });
   watcher->setFuture(QtConcurrent::run([volume, box] { return image::intensityHistogram(*volume, 8, box ? &*box : nullptr); }));
@@ -475,6 +471,18 @@ void MainWindow::autosave() {
   journal_.append({{"op", "state"}, {"project", document::toJson(state_)}});
 }
 
+bool MainWindow::saveInteractively() {
+  QString dir = projectPath_;
+  if (dir.isEmpty()) dir = QFileDialog::getSaveFileName(this, tr("Save project"), "untitled.osteo");
+  if (dir.isEmpty()) return false;
+  if (!dir.endsWith(".osteo")) dir += ".osteo";
+  if (auto st = saveProjectAs(dir); !st) {
+    QMessageBox::warning(this, tr("Cannot save"), QString::fromStdString(st.error().message));
+    return false;
+  }
+  return true;
+}
+
 void MainWindow::closeEvent(QCloseEvent* e) {
   if (isWindowModified()) {
     const auto answer = QMessageBox::question(this, tr("Unsaved changes"), tr("Save the project before closing?"),
@@ -483,14 +491,9 @@ void MainWindow::closeEvent(QCloseEvent* e) {
       e->ignore();
       return;
     }
-    if (answer == QMessageBox::Save) {
-      QString dir = projectPath_.isEmpty() ? QFileDialog::getSaveFileName(this, tr("Save project"), "untitled.osteo") : projectPath_;
-      if (dir.isEmpty()) {
-        e->ignore();
-        return;
-      }
-      if (!dir.endsWith(".osteo")) dir += ".osteo";
-      saveProjectAs(dir);
+    if (answer == QMessageBox::Save && !saveInteractively()) {
+      e->ignore();
+      return;
     }
   }
   journal_.clear();  // a clean end: nothing to recover

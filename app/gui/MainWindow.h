@@ -73,6 +73,7 @@ class MainWindow : public QMainWindow {
  private:
   void buildMenus();
   void closeEvent(QCloseEvent* e) override;
+  bool saveInteractively();  // to the project's folder, or one the user picks; false if not saved
   void autosave();
   void updateTitle();
   void dragEnterEvent(QDragEnterEvent* e) override;
@@ -91,6 +92,7 @@ class MainWindow : public QMainWindow {
   QTableWidget* infoTable_ = nullptr;
   widgets::HistogramView* histogram_ = nullptr;
   QComboBox* histogramScope_ = nullptr;
+  int histogramGeneration_ = 0;
   QUndoStack* undo_ = nullptr;
   std::optional<image::Box> roi_;
   document::ProjectState state_;

@@ -18,7 +18,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-test::CommandResult cli(const std::string& args) { return test::runCommand(std::string(OSTEO_CLI) + " " + args); }
+using test::cli;
 
 nlohmann::json readJson(const std::string& path) {
   std::ifstream in(path);

@@ -23,4 +23,7 @@ struct CommandResult {
 };
 CommandResult runCommand(const std::string& command);
 
+// Runs osteomesh-cli (OSTEO_CLI, defined by the test targets) with `args`.
+inline CommandResult cli(const std::string& args) { return runCommand(std::string(OSTEO_CLI) + " " + args); }
+
 }  // namespace osteo::test

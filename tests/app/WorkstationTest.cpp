@@ -353,8 +353,19 @@ class WorkstationTest : public QObject {
     for (int r = 0; r < table->rowCount(); ++r) warned |= table->item(r, 1)->text().contains("vhf.316.dcm");
     QVERIFY(warned);
     SliceView* axial = window_->sliceView(0);
+    SliceView* sagittal = window_->sliceView(1);
+    SliceView* coronal = window_->sliceView(2);
     QTest::mouseClick(axial, Qt::LeftButton, {}, axial->widgetPoint(180, 270).toPoint());
-    QCOMPARE(window_->sliceView(1)->slice(), 180);
+    QCOMPARE(sagittal->slice(), 180);
+    QCOMPARE(coronal->slice(), 270);
+    wheel(axial, axial->rect().center(), -20);  // scroll down 20 slices
+    QCOMPARE(sagittal->cursor3()[2], axial->slice());
+    QTest::mouseClick(sagittal, Qt::LeftButton, {}, sagittal->widgetPoint(250, 300).toPoint());
+    QCOMPARE(axial->slice(), 300);
+    QCOMPARE(coronal->slice(), 250);
+    QTest::mouseClick(coronal, Qt::LeftButton, {}, coronal->widgetPoint(330, 120).toPoint());
+    QCOMPARE(sagittal->slice(), 330);
+    QCOMPARE(axial->slice(), 120);
     QTest::mouseMove(axial, axial->widgetPoint(100, 100).toPoint());
     QVERIFY(window_->statusText().contains("HU"));
     // Slice 165 (vhf.316.dcm) is cut off: the interpolation replaces it with its neighbours' mean.

@@ -42,6 +42,6 @@ add_test(NAME workstation_hidpi COMMAND ${OSTEO_XVFB} $<TARGET_FILE:workstation_
          rightDragChangesWindowLevelAndPixels bridgeSurvivesDockResizeHideShowAndTwoInstances)
 set_tests_properties(workstation_hidpi PROPERTIES LABELS gui ENVIRONMENT "QT_QPA_PLATFORM=xcb;QT_SCALE_FACTOR=2" TIMEOUT 300)
 add_test(NAME workstation_vhf_knee COMMAND ${OSTEO_XVFB} $<TARGET_FILE:workstation_tests> opensVhfKneeWithTheDefectWarning
-         cancelStopsLoadingWithinASecond)
+         loadingNeverStallsTheEventLoop cancelStopsLoadingWithinASecond)
 set_tests_properties(workstation_vhf_knee PROPERTIES LABELS "gui;realdata" ENVIRONMENT "QT_QPA_PLATFORM=xcb" TIMEOUT 300
                      SKIP_REGULAR_EXPRESSION "SKIP")

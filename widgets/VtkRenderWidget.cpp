@@ -74,7 +74,9 @@ void VtkRenderWidget::onVtkEvent(vtkObject*, unsigned long event, void* client, 
       break;
     case vtkCommand::WindowFrameEvent:
     case vtkCommand::RenderEvent:
-      self->update();
+      // A frame VTK finished inside paintGL is blitted there; asking for another paint would
+      // render again and again (a busy loop on software GL).
+      if (!self->painting_) self->update();
       break;
   }
 }
@@ -102,7 +104,9 @@ void VtkRenderWidget::resizeGL(int w, int h) {
 
 void VtkRenderWidget::paintGL() {
   if (!window_->GetReadyForRendering()) return;
+  painting_ = true;
   window_->Render();
+  painting_ = false;
   // Blit VTK's framebuffer into the widget's.
   auto* f = context()->extraFunctions();
   vtkOpenGLFramebufferObject* fbo = window_->GetRenderFramebuffer();

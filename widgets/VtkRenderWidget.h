@@ -42,6 +42,7 @@ class VtkRenderWidget : public QOpenGLWidget {
   static void onVtkEvent(vtkObject* caller, unsigned long event, void* client, void* callData);
 
   QMetaObject::Connection contextGone_;
+  bool painting_ = false;  // inside paintGL: VTK's frame event then needs no new paint
   vtkSmartPointer<vtkGenericOpenGLRenderWindow> window_;
   vtkSmartPointer<vtkGenericRenderWindowInteractor> interactor_;
   vtkSmartPointer<vtkRenderer> renderer_;

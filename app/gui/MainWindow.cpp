@@ -80,7 +80,7 @@ using widgets::SliceView;
 MainWindow::MainWindow(QWidget* parent)
     : QMainWindow(parent), journal_((sessionFolder() + "/journal.jsonl").toStdString()) {
   setWindowTitle("OsteoMesh[*]");  // [*]: Qt shows the unsaved-changes mark there
-  setWorkerNiceness(5);  // jobs yield to the GUI thread (2-core machines)
+  setWorkerNiceness(5);  // jobs yield to the GUI thread and the GL compositor (2-core machines)
   auto* central = new QWidget;
   grid_ = new QGridLayout(central);
   grid_->setSpacing(2);
@@ -502,10 +502,11 @@ void MainWindow::closeEvent(QCloseEvent* e) {
 
 void MainWindow::openScan(const QString& path, const std::string& seriesUid) {
   if (watcher_) return;
-  // Workers report often; the bar is told only when the whole percent changes (at most 100 events).
+  // Workers report often; the bar is told only in 10% steps. Under a QOpenGLWidget every repaint
+  // recomposes the whole window through OpenGL, which on software GL costs tens of milliseconds.
   auto shown = std::make_shared<std::atomic<int>>(-1);
   job_ = std::make_shared<TaskContext>([this, shown](double f, const std::string&) {
-    const int percent = int(f * 100);
+    const int percent = int(f * 10) * 10;  // repaints compose the whole GL window: keep them few
     if (f < 0 || shown->exchange(percent) == percent) return;
     QMetaObject::invokeMethod(progress_, [this, percent] { progress_->setValue(percent); }, Qt::QueuedConnection);
   });

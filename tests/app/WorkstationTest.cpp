@@ -321,6 +321,27 @@ class WorkstationTest : public QObject {
     QVERIFY(!window_->sliceView(0)->isVisible());
   }
 
+  void loadingNeverStallsTheEventLoop() {
+    const QString knee = QString(OSTEO_DATA) + "/vhf-knee";
+    if (!QDir(knee).exists()) QSKIP("../shared/data/vhf-knee is absent: realdata GUI test skipped");
+    QTest::qWait(300);  // the window's first paint (GL context creation) is not part of the job
+    // While the scan loads, a 10 ms timer must never wait more than 100 ms.
+    QElapsedTimer clock;
+    qint64 last = 0, worst = 0;
+    QTimer tick;
+    connect(&tick, &QTimer::timeout, [&] {
+      if (window_->loading()) worst = std::max(worst, clock.elapsed() - last);
+      last = clock.elapsed();
+    });
+    clock.start();
+    tick.start(10);
+    window_->openScan(knee);
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->loading(), 30000);
+    tick.stop();
+    QVERIFY2(worst <= 100, qPrintable(QString("the event loop stalled %1 ms while loading").arg(worst)));
+    QCOMPARE(window_->sliceView(0)->sliceCount(), 350);
+  }
+
   void cancelStopsLoadingWithinASecond() {
     const QString knee = QString(OSTEO_DATA) + "/vhf-knee";
     if (!QDir(knee).exists()) QSKIP("../shared/data/vhf-knee is absent: realdata GUI test skipped");

@@ -3,6 +3,7 @@
 // gap while the scan loads.   xvfb-run -a -s "-screen 0 1600x1200x24" gui_bench [SCAN]
 #include <QApplication>
 #include <QElapsedTimer>
+#include <QEventLoop>
 #include <QTimer>
 #include <QWheelEvent>
 #include <QWindow>
@@ -34,7 +35,15 @@ int main(int argc, char** argv) {
   });
   tick.start(10);
   w.openScan(scan);
-  while (w.loading()) app.processEvents(QEventLoop::AllEvents, 10);
+  {  // wait in a real event loop (a processEvents spin would itself take a core from the job)
+    QEventLoop loop;
+    QTimer poll;
+    QObject::connect(&poll, &QTimer::timeout, [&] {
+      if (!w.loading()) loop.quit();
+    });
+    poll.start(10);
+    loop.exec();
+  }
   auto* axial = w.sliceView(0);
   axial->repaint();
   const qint64 firstImage = launch.elapsed();

@@ -103,6 +103,9 @@ MainWindow::MainWindow(QWidget* parent)
   }
   setCentralWidget(central);
   setLayoutMode(Layout::Grid2x2);
+  for (QWidget* w : {static_cast<QWidget*>(views_[0]), static_cast<QWidget*>(views_[1]), static_cast<QWidget*>(views_[2]),
+                     static_cast<QWidget*>(view3d_)})
+    w->installEventFilter(this);
 
   infoTable_ = new QTableWidget(0, 2);
   infoTable_->setHorizontalHeaderLabels({tr("Field"), tr("Value")});
@@ -216,6 +219,9 @@ void MainWindow::buildMenus() {
   QMenu* view = menuBar()->addMenu(tr("&View"));
   view->addAction(tr("2 x 2 layout"), QKeySequence("Ctrl+1"), this, [this] { setLayoutMode(Layout::Grid2x2); });
   view->addAction(tr("One large, three small"), QKeySequence("Ctrl+2"), this, [this] { setLayoutMode(Layout::OneLargeThreeSmall); });
+  view->addAction(tr("Full screen"), QKeySequence(Qt::Key_F11), this, [this] {
+    isFullScreen() ? showNormal() : showFullScreen();
+  });
   for (int i = 0; i < 4; ++i) {
     static const char* kNames[4] = {"Axial only", "Sagittal only", "Coronal only", "3D only"};
     view->addAction(tr(kNames[i]), QKeySequence(QString("Ctrl+%1").arg(i + 3)), this, [this, i] { setLayoutMode(Layout::Single, i); });
@@ -230,7 +236,25 @@ void MainWindow::buildMenus() {
   });
 }
 
+bool MainWindow::eventFilter(QObject* watched, QEvent* e) {
+  if (e->type() == QEvent::MouseButtonDblClick) {
+    QWidget* all[4] = {views_[0], views_[1], views_[2], view3d_};
+    for (int i = 0; i < 4; ++i)
+      if (watched == all[i]) {
+        if (layout_ == Layout::Single) setLayoutMode(layoutBeforeSingle_, layoutView_);
+        else {
+          layoutBeforeSingle_ = layout_;
+          setLayoutMode(Layout::Single, i);
+        }
+        return true;
+      }
+  }
+  return QMainWindow::eventFilter(watched, e);
+}
+
 void MainWindow::setLayoutMode(Layout l, int single) {
+  layout_ = l;
+  layoutView_ = single;
   QWidget* all[4] = {views_[0], views_[1], views_[2], view3d_};
   for (QWidget* w : all) {
     grid_->removeWidget(w);

@@ -73,6 +73,7 @@ class MainWindow : public QMainWindow {
  private:
   void buildMenus();
   void closeEvent(QCloseEvent* e) override;
+  bool eventFilter(QObject* watched, QEvent* e) override;  // double-click: a view fills the window
   bool saveInteractively();  // to the project's folder, or one the user picks; false if not saved
   void autosave();
   void updateTitle();
@@ -89,6 +90,9 @@ class MainWindow : public QMainWindow {
   widgets::SliceView* views_[3] = {};
   widgets::VolumeView3D* view3d_ = nullptr;
   QGridLayout* grid_ = nullptr;
+  Layout layout_ = Layout::Grid2x2;
+  int layoutView_ = 0;
+  Layout layoutBeforeSingle_ = Layout::Grid2x2;
   QTableWidget* infoTable_ = nullptr;
   widgets::HistogramView* histogram_ = nullptr;
   QComboBox* histogramScope_ = nullptr;

@@ -319,6 +319,16 @@ class WorkstationTest : public QObject {
     }
     QVERIFY(window_->view3D()->isVisible());
     QVERIFY(!window_->sliceView(0)->isVisible());
+    // Double-click: any view fills the window, and back.
+    window_->setLayoutMode(app::Layout::Grid2x2);
+    SliceView* sagittal = window_->sliceView(1);
+    QTest::mouseDClick(sagittal, Qt::LeftButton, {}, sagittal->rect().center());
+    QVERIFY(sagittal->isVisible());
+    QVERIFY(!window_->sliceView(0)->isVisible() && !window_->view3D()->isVisible());
+    QTest::qWait(100);
+    screenshot(window_.get(), "sagittal-filling-the-window");
+    QTest::mouseDClick(sagittal, Qt::LeftButton, {}, sagittal->rect().center());
+    QVERIFY(window_->sliceView(0)->isVisible() && window_->view3D()->isVisible());
   }
 
   void loadingNeverStallsTheEventLoop() {

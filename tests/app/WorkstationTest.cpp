@@ -170,6 +170,19 @@ class WorkstationTest : public QObject {
     QTest::keyClick(axial, Qt::Key_PageUp);
     QCOMPARE(axial->slice(), start + 12);
     QCOMPARE(window_->sliceView(1)->cursor3()[2], start + 12);  // the others follow
+    // Ctrl+wheel zooms about the view, middle drag pans.
+    const QPointF before = axial->widgetPoint(10, 10);
+    wheel(axial, axial->rect().center(), 2, Qt::ControlModifier);
+    QCOMPARE(axial->slice(), start + 12);  // zooming does not scroll
+    const QPointF zoomed = axial->widgetPoint(10, 10);
+    QVERIFY(QLineF(before, zoomed).length() > 5);
+    const QPoint c = axial->rect().center();
+    QTest::mousePress(axial, Qt::MiddleButton, {}, c);
+    QMouseEvent move(QEvent::MouseMove, QPointF(c + QPoint(30, -20)), axial->mapToGlobal(QPointF(c + QPoint(30, -20))),
+                     Qt::NoButton, Qt::MiddleButton, Qt::NoModifier);
+    QApplication::sendEvent(axial, &move);
+    QTest::mouseRelease(axial, Qt::MiddleButton, {}, c + QPoint(30, -20));
+    QCOMPARE(axial->widgetPoint(10, 10), zoomed + QPointF(30, -20));
   }
 
   void rightDragChangesWindowLevelAndPixels() {

@@ -43,6 +43,18 @@ void shiftDrag(QWidget* w, QPointF from, QPointF to) {
   QTest::mouseRelease(w, Qt::LeftButton, Qt::ShiftModifier, to.toPoint());
 }
 
+// Clicks the in-plane voxel (u, v) of slice view `which` (0 axial, 1 sagittal, 2 coronal) and checks
+// that the views normal to u and to v now show slices u and v.
+void clickAndCheckTheOthersFollow(app::MainWindow* w, int which, int u, int v) {
+  static constexpr int kNormal[3] = {2, 0, 1}, kU[3] = {0, 1, 0}, kV[3] = {1, 2, 2};
+  SliceView* view = w->sliceView(which);
+  QTest::mouseClick(view, Qt::LeftButton, {}, view->widgetPoint(u, v).toPoint());
+  for (int other = 0; other < 3; ++other) {
+    if (kNormal[other] == kU[which]) QCOMPARE(w->sliceView(other)->slice(), int64_t(u));
+    if (kNormal[other] == kV[which]) QCOMPARE(w->sliceView(other)->slice(), int64_t(v));
+  }
+}
+
 void screenshot(QWidget* w, const QString& name) {
   QDir().mkpath(OSTEO_SCREENSHOTS);
   QVERIFY(w->grab().save(QString(OSTEO_SCREENSHOTS) + "/" + name + ".png"));
@@ -142,17 +154,11 @@ class WorkstationTest : public QObject {
     window_->setScan(phantom::phantomScan());
     SliceView* axial = window_->sliceView(0);
     SliceView* sagittal = window_->sliceView(1);
-    SliceView* coronal = window_->sliceView(2);
-    QTest::mouseClick(axial, Qt::LeftButton, {}, axial->widgetPoint(40, 70).toPoint());
-    QCOMPARE(sagittal->slice(), 40);
-    QCOMPARE(coronal->slice(), 70);
+    clickAndCheckTheOthersFollow(window_.get(), 0, 40, 70);
     QCOMPARE(axial->cursor3()[0], 40);
-    QTest::mouseClick(sagittal, Qt::LeftButton, {}, sagittal->widgetPoint(55, 30).toPoint());
-    QCOMPARE(axial->slice(), 30);
-    QCOMPARE(coronal->slice(), 55);
-    QTest::mouseClick(coronal, Qt::LeftButton, {}, coronal->widgetPoint(90, 10).toPoint());
+    clickAndCheckTheOthersFollow(window_.get(), 1, 55, 30);
+    clickAndCheckTheOthersFollow(window_.get(), 2, 90, 10);
     QCOMPARE(sagittal->slice(), 90);
-    QCOMPARE(axial->slice(), 10);
     QTest::mouseMove(axial, axial->widgetPoint(20, 20).toPoint());
     QVERIFY(window_->statusText().contains("HU"));
     screenshot(window_.get(), "crosshair-2x2");
@@ -397,19 +403,11 @@ class WorkstationTest : public QObject {
     for (int r = 0; r < table->rowCount(); ++r) warned |= table->item(r, 1)->text().contains("vhf.316.dcm");
     QVERIFY(warned);
     SliceView* axial = window_->sliceView(0);
-    SliceView* sagittal = window_->sliceView(1);
-    SliceView* coronal = window_->sliceView(2);
-    QTest::mouseClick(axial, Qt::LeftButton, {}, axial->widgetPoint(180, 270).toPoint());
-    QCOMPARE(sagittal->slice(), 180);
-    QCOMPARE(coronal->slice(), 270);
+    clickAndCheckTheOthersFollow(window_.get(), 0, 180, 270);
     wheel(axial, axial->rect().center(), -20);  // scroll down 20 slices
-    QCOMPARE(sagittal->cursor3()[2], axial->slice());
-    QTest::mouseClick(sagittal, Qt::LeftButton, {}, sagittal->widgetPoint(250, 300).toPoint());
-    QCOMPARE(axial->slice(), 300);
-    QCOMPARE(coronal->slice(), 250);
-    QTest::mouseClick(coronal, Qt::LeftButton, {}, coronal->widgetPoint(330, 120).toPoint());
-    QCOMPARE(sagittal->slice(), 330);
-    QCOMPARE(axial->slice(), 120);
+    QCOMPARE(window_->sliceView(1)->cursor3()[2], axial->slice());
+    clickAndCheckTheOthersFollow(window_.get(), 1, 250, 300);
+    clickAndCheckTheOthersFollow(window_.get(), 2, 330, 120);
     QTest::mouseMove(axial, axial->widgetPoint(100, 100).toPoint());
     QVERIFY(window_->statusText().contains("HU"));
     // Slice 165 (vhf.316.dcm) is cut off: the interpolation replaces it with its neighbours' mean.

@@ -20,6 +20,11 @@ void HistogramView::setWindowLevel(double window, double level) {
   update();
 }
 
+void HistogramView::setIntensityRegion(const std::optional<segmentation::IntensityRegionParams>& p) {
+  region_ = p;
+  update();
+}
+
 void HistogramView::paintEvent(QPaintEvent*) {
   QPainter p(this);
   p.fillRect(rect(), QColor(25, 25, 30));
@@ -44,6 +49,16 @@ void HistogramView::paintEvent(QPaintEvent*) {
     const double hgt = std::log10(double(hist_.counts[b]) + 1) / maxLog * plot.height();
     const double x = xOf(hist_.lo + double(b) * hist_.binWidth);
     p.drawLine(QPointF(x, plot.bottom()), QPointF(x, plot.bottom() - hgt));
+  }
+  if (region_) {  // the sigmoid, P = -1 at the bottom to +1 at the top
+    QPolygonF curve;
+    for (int px = 0; px <= int(plot.width()); px += 2) {
+      const double hu = hu0 + (hu1 - hu0) * px / plot.width();
+      const double pv = segmentation::intensityRegionValue(*region_, hu);
+      curve << QPointF(plot.left() + px, plot.bottom() - (pv + 1) / 2 * plot.height());
+    }
+    p.setPen(QPen(QColor(255, 80, 80), 1.5));
+    p.drawPolyline(curve);
   }
   // Axes: decades of counts, HU ticks every 500.
   p.setPen(Qt::gray);

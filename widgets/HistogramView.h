@@ -3,7 +3,10 @@
 // current window drawn as a shaded band.
 #include <QWidget>
 
+#include <optional>
+
 #include "image/Histogram.h"
+#include "segmentation/IntensityRegion.h"
 
 namespace osteo::widgets {
 
@@ -13,6 +16,8 @@ class HistogramView : public QWidget {
   explicit HistogramView(QWidget* parent = nullptr);
   void setHistogram(image::IntensityHistogram h, const QString& title);
   void setWindowLevel(double window, double level);
+  // Draws the threshold sigmoid P(x) in [-1, 1] over the histogram.
+  void setIntensityRegion(const std::optional<segmentation::IntensityRegionParams>& p);
   const image::IntensityHistogram& histogram() const { return hist_; }
   QSize sizeHint() const override { return {320, 180}; }
 
@@ -23,6 +28,7 @@ class HistogramView : public QWidget {
   image::IntensityHistogram hist_;
   QString title_;
   double window_ = 0, level_ = 0;
+  std::optional<segmentation::IntensityRegionParams> region_;
 };
 
 }  // namespace osteo::widgets

@@ -41,6 +41,14 @@ void SliceView::setCursor3(const Index3& voxel) {
 void SliceView::setWindowLevel(double window, double level) {
   window_ = std::max(1.0, window);
   level_ = level;
+  lut_.clear();
+  imageValid_ = false;
+  update();
+}
+
+void SliceView::setIntensityRegion(const std::optional<segmentation::IntensityRegionParams>& p) {
+  region_ = p;
+  lut_.clear();
   imageValid_ = false;
   update();
 }
@@ -87,15 +95,23 @@ bool SliceView::voxelAt(const QPointF& p, Index3& voxel) const {
 void SliceView::rebuildImage() {
   const auto& g = volume_->geom;
   const int w = int(g.dims[axisU()]), h = int(g.dims[axisV()]);
-  image_ = QImage(w, h, QImage::Format_Grayscale8);
-  // Window/level lookup over the int16 range: one table, then one lookup per pixel.
-  const double lo = level_ - window_ / 2;
-  std::vector<uint8_t> lut(65536);
-  for (int v = -32768; v < 32768; ++v)
-    lut[v + 32768] = uint8_t(std::clamp((double(v) - lo) / window_ * 255.0, 0.0, 255.0));
+  // One table over the int16 range, then one lookup per pixel: grey from window/level, blended
+  // towards red by the bone probability P where P > 0.
+  if (lut_.empty()) {
+    const double lo = level_ - window_ / 2;
+    lut_.resize(65536);
+    for (int v = -32768; v < 32768; ++v) {
+      const int grey = int(std::clamp((double(v) - lo) / window_ * 255.0, 0.0, 255.0));
+      const double p = region_ ? segmentation::intensityRegionValue(*region_, v) : 0.0;
+      const double a = p > 0 ? 0.6 * p : 0.0;
+      lut_[v + 32768] = qRgb(int(grey * (1 - a) + 255 * a), int(grey * (1 - a)), int(grey * (1 - a)));
+    }
+  }
+  const std::vector<QRgb>& lut = lut_;
+  image_ = QImage(w, h, QImage::Format_RGB32);
   Index3 ix = cursor_;
   for (int y = 0; y < h; ++y) {
-    uchar* row = image_.scanLine(y);
+    auto* row = reinterpret_cast<QRgb*>(image_.scanLine(y));
     ix[axisV()] = flipV() ? h - 1 - y : y;
     for (int x = 0; x < w; ++x) {
       ix[axisU()] = x;

@@ -10,8 +10,10 @@
 #include <QWidget>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "image/Crop.h"
+#include "segmentation/IntensityRegion.h"
 #include "image/Volume.h"
 
 namespace osteo::widgets {
@@ -27,6 +29,8 @@ class SliceView : public QWidget {
   void setCursor3(const Index3& voxel);  // the crosshair; the slice shown is its index along the normal
   void setWindowLevel(double window, double level);
   void setRoi(const std::optional<image::Box>& roi);
+  // The bone probability map P in [-1, 1] (intensity region) as a red overlay where P > 0.
+  void setIntensityRegion(const std::optional<segmentation::IntensityRegionParams>& p);
   Index3 cursor3() const { return cursor_; }
   int64_t slice() const;
   int64_t sliceCount() const;
@@ -70,12 +74,14 @@ class SliceView : public QWidget {
   QPointF pan_{0, 0};
   QImage image_;
   bool imageValid_ = false;
+  std::vector<QRgb> lut_;  // int16 value -> colour; rebuilt when window/level or the region change
   enum class Drag { None, Cursor, WindowLevel, Pan, Roi };
   Drag drag_ = Drag::None;
   QPointF dragStart_;
   double dragWindow_ = 0, dragLevel_ = 0;
   QPointF dragPan_;
   std::optional<image::Box> roi_;
+  std::optional<segmentation::IntensityRegionParams> region_;
   image::Box roiStart_;
   int roiEdge_ = -1;  // 0 left, 1 right, 2 top, 3 bottom while moving an edge; -1 drawing a new box
   Index3 roiAnchor_{0, 0, 0};

@@ -16,7 +16,10 @@
 #include <QStatusBar>
 #include <QTableWidget>
 #include <QCloseEvent>
+#include <QCheckBox>
 #include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QFormLayout>
 #include <QDateTime>
 #include <QDir>
 #include <QStandardPaths>
@@ -130,6 +133,41 @@ MainWindow::MainWindow(QWidget* parent)
   histDock->setObjectName("histogram");
   histDock->setWidget(histPanel);
   addDockWidget(Qt::RightDockWidgetArea, histDock);
+
+  // Intensity region (reference ch. 6): thresholds and smoothness, previewed live.
+  auto* regionPanel = new QWidget;
+  auto* form = new QFormLayout(regionPanel);
+  auto spin = [](double lo, double hi, double value, const QString& tip) {
+    auto* b = new QDoubleSpinBox;
+    b->setRange(lo, hi);
+    b->setDecimals(1);
+    b->setValue(value);
+    b->setToolTip(tip);
+    return b;
+  };
+  const segmentation::IntensityRegionParams defaults;
+  lower_ = spin(-4096, 65535, defaults.lower, tr("Lower threshold (HU): P = 0 there"));
+  upper_ = spin(-4096, 65535, defaults.upper, tr("Upper threshold (HU): P = 0 there"));
+  smoothness_ = spin(0.1, 10000, defaults.smoothness, tr("Width of the sigmoid transitions (HU)"));
+  showRegion_ = new QCheckBox(tr("Show the bone probability overlay"));
+  form->addRow(tr("Lower (HU)"), lower_);
+  form->addRow(tr("Upper (HU)"), upper_);
+  form->addRow(tr("Smoothness (HU)"), smoothness_);
+  form->addRow(showRegion_);
+  auto regionChanged = [this] {
+    if (!showRegion_->isChecked()) return setIntensityRegion(std::nullopt);
+    segmentation::IntensityRegionParams p;
+    p.lower = lower_->value();
+    p.upper = upper_->value();
+    p.smoothness = smoothness_->value();
+    setIntensityRegion(p);
+  };
+  for (QDoubleSpinBox* b : {lower_, upper_, smoothness_}) connect(b, &QDoubleSpinBox::valueChanged, this, regionChanged);
+  connect(showRegion_, &QCheckBox::toggled, this, regionChanged);
+  auto* regionDock = new QDockWidget(tr("Intensity region"), this);
+  regionDock->setObjectName("intensity-region");
+  regionDock->setWidget(regionPanel);
+  addDockWidget(Qt::RightDockWidgetArea, regionDock);
 
   readout_ = new QLabel;
   progress_ = new QProgressBar;
@@ -287,6 +325,15 @@ void MainWindow::setWindowLevel(double window, double level) {
   for (SliceView* v : views_) v->setWindowLevel(window, level);
   view3d_->setWindowLevel(window, level);
   histogram_->setWindowLevel(window, level);
+}
+
+void MainWindow::setIntensityRegion(const std::optional<segmentation::IntensityRegionParams>& p) {
+  if (p && !(p->lower < p->upper)) {
+    statusBar()->showMessage(tr("The lower threshold must be below the upper one"), 3000);
+    return;
+  }
+  for (SliceView* v : views_) v->setIntensityRegion(p);
+  histogram_->setIntensityRegion(p);
 }
 
 void MainWindow::setRoi(const std::optional<image::Box>& roi) {

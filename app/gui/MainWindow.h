@@ -12,6 +12,7 @@
 #include "document/Project.h"
 #include "image/Crop.h"
 #include "io/Scan.h"
+#include "segmentation/IntensityRegion.h"
 
 class QLabel;
 class QProgressBar;
@@ -19,6 +20,8 @@ class QPushButton;
 class QTableWidget;
 class QGridLayout;
 class QComboBox;
+class QDoubleSpinBox;
+class QCheckBox;
 class QUndoStack;
 class QTimer;
 
@@ -46,6 +49,8 @@ class MainWindow : public QMainWindow {
   void openScan(const QString& path, const std::string& seriesUid = {});  // loads in the background
   void setLayoutMode(Layout l, int single = 0);
   void setWindowLevel(double window, double level);
+  // The intensity-region (threshold) preview: overlay in the slice views, sigmoid over the histogram.
+  void setIntensityRegion(const std::optional<segmentation::IntensityRegionParams>& p);
   widgets::SliceView* sliceView(int i) const { return views_[i]; }  // 0 axial, 1 sagittal, 2 coronal
   widgets::VolumeView3D* view3D() const { return view3d_; }
   bool loading() const { return watcher_ != nullptr; }
@@ -97,6 +102,10 @@ class MainWindow : public QMainWindow {
   widgets::HistogramView* histogram_ = nullptr;
   QComboBox* histogramScope_ = nullptr;
   int histogramGeneration_ = 0;
+  QDoubleSpinBox* lower_ = nullptr;
+  QDoubleSpinBox* upper_ = nullptr;
+  QDoubleSpinBox* smoothness_ = nullptr;
+  QCheckBox* showRegion_ = nullptr;
   QUndoStack* undo_ = nullptr;
   std::optional<image::Box> roi_;
   document::ProjectState state_;

@@ -1,7 +1,9 @@
 // The workstation driven like a user, under Xvfb: real mouse, wheel and key events on the views;
 // screenshots of the main window in each layout are written to OSTEO_SCREENSHOTS.
 #include <QApplication>
+#include <QCheckBox>
 #include <QDockWidget>
+#include <QDoubleSpinBox>
 #include <QElapsedTimer>
 #include <QInputDialog>
 #include <QMimeData>
@@ -320,6 +322,44 @@ class WorkstationTest : public QObject {
     delete dock;  // destroying one instance leaves the other working
     QTest::qWait(100);
     QVERIFY(lit(window_->view3D()) > 50);
+  }
+
+  void intensityRegionOverlayFollowsTheThresholds() {
+    window_->openPhantom();
+    const auto bubble = phantom::makeLimbPhantom({}).tibiaBubbles.front();  // a voxel in the tibia's cortex
+    clickAndCheckTheOthersFollow(window_.get(), 2, int(bubble.center[0]), int(bubble.center[2]));  // coronal
+    SliceView* axial = window_->sliceView(0);
+    QCOMPARE(axial->slice(), bubble.center[2]);
+    auto* show = window_->findChild<QCheckBox*>();
+    QVERIFY(show);
+    QTest::mouseClick(show, Qt::LeftButton, {}, QPoint(8, show->height() / 2));
+    QVERIFY(show->isChecked());
+    const auto spins = window_->findChildren<QDoubleSpinBox*>();
+    QCOMPARE(spins.size(), 3);
+    QDoubleSpinBox* lower = spins[0];
+    lower->setFocus();
+    lower->selectAll();
+    QTest::keyClicks(lower, "650");
+    QTest::keyClick(lower, Qt::Key_Return);
+    QCOMPARE(lower->value(), 650.0);
+    auto colourAt = [&](int64_t i, int64_t j) {
+      return axial->grab().toImage().pixel(axial->widgetPoint(double(i), double(j)).toPoint());
+    };
+    const QRgb cortex = colourAt(bubble.center[0], bubble.center[1]);
+    QVERIFY2(qRed(cortex) > qGreen(cortex) + 60, "the cortex is not overlaid in red");
+    const QRgb muscle = colourAt(60, 80);  // between the bones: soft tissue
+    QVERIFY(std::abs(qRed(muscle) - qGreen(muscle)) < 10);
+    // Raise the lower threshold above the cortex: the overlay goes.
+    lower->selectAll();
+    QTest::keyClicks(lower, "1900");
+    QTest::keyClick(lower, Qt::Key_Return);
+    const QRgb after = colourAt(bubble.center[0], bubble.center[1]);
+    QVERIFY(std::abs(qRed(after) - qGreen(after)) < 10);
+    lower->selectAll();
+    QTest::keyClicks(lower, "650");
+    QTest::keyClick(lower, Qt::Key_Return);
+    QTRY_VERIFY(window_->histogramView()->histogram().total > 0);
+    screenshot(window_.get(), "intensity-region-overlay");
   }
 
   void layoutsAndScreenshots() {

@@ -35,7 +35,8 @@ set(OSTEO_XVFB xvfb-run -a -s "-screen 0 1600x1200x24")
 add_test(NAME workstation COMMAND ${OSTEO_XVFB} $<TARGET_FILE:workstation_tests> clickInOneViewMovesTheOthers
          wheelAndKeysScrollSlices rightDragChangesWindowLevelAndPixels drawRoiThenCropUndoRedo histogramCoversTheVolume
          folderWithTwoSeriesAsksWhichToOpen dropAFileToOpenIt saveAndReopenGivesTheSameDocument killedSessionIsRecovered
-         bridgeSurvivesDockResizeHideShowAndTwoInstances intensityRegionOverlayFollowsTheThresholds layoutsAndScreenshots)
+         bridgeSurvivesDockResizeHideShowAndTwoInstances intensityRegionOverlayFollowsTheThresholds
+         choosingAPresetLoadsItsParameters layoutsAndScreenshots)
 set_tests_properties(workstation PROPERTIES LABELS gui ENVIRONMENT "QT_QPA_PLATFORM=xcb" TIMEOUT 300)
 # High-DPI: the same interactions at a device pixel ratio of 2.
 add_test(NAME workstation_hidpi COMMAND ${OSTEO_XVFB} $<TARGET_FILE:workstation_tests> clickInOneViewMovesTheOthers

@@ -41,6 +41,7 @@
 #include "image/Histogram.h"
 #include "io/SliceCheck.h"
 #include "phantom/LimbPhantom.h"
+#include "pipeline/Presets.h"
 
 namespace osteo::app {
 namespace {
@@ -150,6 +151,16 @@ MainWindow::MainWindow(QWidget* parent)
   upper_ = spin(-4096, 65535, defaults.upper, tr("Upper threshold (HU): P = 0 there"));
   smoothness_ = spin(0.1, 10000, defaults.smoothness, tr("Width of the sigmoid transitions (HU)"));
   showRegion_ = new QCheckBox(tr("Show the bone probability overlay"));
+  preset_ = new QComboBox;
+  preset_->addItem(tr("(choose a bone)"));
+  for (const auto& name : pipeline::presetNames()) preset_->addItem(QString::fromStdString(name));
+  preset_->setToolTip(tr("Per-bone parameters of the reference (Tables 9.5-9.7)"));
+  connect(preset_, &QComboBox::activated, this, [this](int index) {
+    if (index > 0)
+      if (auto st = applyPreset(preset_->itemText(index)); !st)
+        QMessageBox::warning(this, tr("Preset"), QString::fromStdString(st.error().message));
+  });
+  form->addRow(tr("Preset"), preset_);
   form->addRow(tr("Lower (HU)"), lower_);
   form->addRow(tr("Upper (HU)"), upper_);
   form->addRow(tr("Smoothness (HU)"), smoothness_);
@@ -334,6 +345,27 @@ void MainWindow::setIntensityRegion(const std::optional<segmentation::IntensityR
   }
   for (SliceView* v : views_) v->setIntensityRegion(p);
   histogram_->setIntensityRegion(p);
+}
+
+Status MainWindow::applyPreset(const QString& bone) {
+  auto j = pipeline::loadPresetJson(bone.toStdString());
+  if (!j) return j.error();
+  auto recipe = pipeline::recipeFromJson(*j);
+  if (!recipe) return recipe.error();
+  if (const auto* ir = recipe->find<segmentation::IntensityRegionParams>()) {
+    const QSignalBlocker b1(lower_), b2(upper_), b3(smoothness_);
+    lower_->setValue(ir->lower);
+    upper_->setValue(ir->upper);
+    smoothness_->setValue(ir->smoothness);
+  }
+  showRegion_->setChecked(true);
+  setIntensityRegion(segmentation::IntensityRegionParams{lower_->value(), upper_->value(), smoothness_->value()});
+  // Table 9.6's contrast: "level" is the lower end of the stretched interval, "window" its width.
+  if (j->contains("contrast")) {
+    const double window = (*j)["contrast"].value("window", 2000.0), low = (*j)["contrast"].value("level", 0.0);
+    setWindowLevel(window, low + window / 2);
+  }
+  return ok();
 }
 
 void MainWindow::setRoi(const std::optional<image::Box>& roi) {

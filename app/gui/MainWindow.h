@@ -51,6 +51,8 @@ class MainWindow : public QMainWindow {
   void setWindowLevel(double window, double level);
   // The intensity-region (threshold) preview: overlay in the slice views, sigmoid over the histogram.
   void setIntensityRegion(const std::optional<segmentation::IntensityRegionParams>& p);
+  // Loads a bone's preset (reference Tables 9.6): thresholds and the contrast window.
+  Status applyPreset(const QString& bone);
   widgets::SliceView* sliceView(int i) const { return views_[i]; }  // 0 axial, 1 sagittal, 2 coronal
   widgets::VolumeView3D* view3D() const { return view3d_; }
   bool loading() const { return watcher_ != nullptr; }
@@ -106,6 +108,7 @@ class MainWindow : public QMainWindow {
   QDoubleSpinBox* upper_ = nullptr;
   QDoubleSpinBox* smoothness_ = nullptr;
   QCheckBox* showRegion_ = nullptr;
+  QComboBox* preset_ = nullptr;
   QUndoStack* undo_ = nullptr;
   std::optional<image::Box> roi_;
   document::ProjectState state_;

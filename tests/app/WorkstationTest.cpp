@@ -2,6 +2,7 @@
 // screenshots of the main window in each layout are written to OSTEO_SCREENSHOTS.
 #include <QApplication>
 #include <QCheckBox>
+#include <QComboBox>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QElapsedTimer>
@@ -360,6 +361,24 @@ class WorkstationTest : public QObject {
     QTest::keyClick(lower, Qt::Key_Return);
     QTRY_VERIFY(window_->histogramView()->histogram().total > 0);
     screenshot(window_.get(), "intensity-region-overlay");
+  }
+
+  void choosingAPresetLoadsItsParameters() {
+    window_->openPhantom();
+    QComboBox* preset = nullptr;
+    for (auto* c : window_->findChildren<QComboBox*>())
+      if (c->findText("tibia") >= 0) preset = c;
+    QVERIFY(preset);
+    preset->setFocus();
+    QTest::keyClick(preset, Qt::Key_T);  // keyboard search picks "tibia", as a user typing does
+    QCOMPARE(preset->currentText(), QString("tibia"));
+    const auto spins = window_->findChildren<QDoubleSpinBox*>();
+    QCOMPARE(spins[0]->value(), 170.0);   // Table 9.6, tibia: lower threshold
+    QCOMPARE(spins[1]->value(), 2156.0);  // upper
+    QCOMPARE(spins[2]->value(), 10.0);    // smoothness
+    QCOMPARE(window_->sliceView(0)->window(), 297.0);  // contrast window
+    QCOMPARE(window_->sliceView(0)->level(), 108.0 + 297.0 / 2);
+    QVERIFY(window_->findChild<QCheckBox*>()->isChecked());
   }
 
   void layoutsAndScreenshots() {

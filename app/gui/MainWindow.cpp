@@ -513,8 +513,7 @@ Status MainWindow::saveProjectAs(const QString& folder) {
   if (auto st = document::saveProject(state_, folder.toStdString()); !st) return st;
   projectPath_ = folder;
   // The journal restarts from the saved state: recovery replays only what came after the save.
-  journal_.clear();
-  journal({{"op", "state"}, {"project", document::toJson(state_)}});
+  journal_.reset({{"op", "state"}, {"project", document::toJson(state_)}});
   setWindowModified(false);
   updateTitle();
   return ok();
@@ -567,11 +566,8 @@ void MainWindow::offerRecovery() {
 
 void MainWindow::autosave() {
   if (!isWindowModified() || state_.scan.empty()) return;
-  // Compact the journal to one state record (recovery stays quick however long the session).
-  const QString dir = QFileInfo(QString::fromStdString(journal_.path())).absolutePath();
-  document::saveProject(state_, (dir + "/autosave.osteo").toStdString());
-  journal_.clear();
-  journal_.append({{"op", "state"}, {"project", document::toJson(state_)}});
+  // Compact the journal to one state record, atomically: recovery stays quick however long the session.
+  journal_.reset({{"op", "state"}, {"project", document::toJson(state_)}});
 }
 
 bool MainWindow::saveInteractively() {

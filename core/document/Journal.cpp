@@ -32,6 +32,15 @@ Result<std::vector<nlohmann::json>> Journal::read() const {
   return records;
 }
 
+Status Journal::reset(const nlohmann::json& record) {
+  const std::string tmp = path_ + ".new";
+  std::error_code ec;
+  std::filesystem::remove(tmp, ec);
+  if (auto st = Journal(tmp).append(record); !st) return st;
+  std::filesystem::rename(tmp, path_, ec);
+  return ec ? ioError("cannot replace the journal " + path_ + ": " + ec.message()) : ok();
+}
+
 Status Journal::clear() {
   std::error_code ec;
   std::filesystem::remove(path_, ec);

@@ -17,6 +17,9 @@ class Journal {
   Status append(const nlohmann::json& record);  // returns only once the record is on disk
   Result<std::vector<nlohmann::json>> read() const;  // a torn last line (killed mid-write) is dropped
   Status clear();
+  // Replaces the whole journal by one record, atomically (a kill at any moment leaves either the
+  // old journal or the new one, never none).
+  Status reset(const nlohmann::json& record);
   bool empty() const;
 
  private:

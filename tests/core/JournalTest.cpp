@@ -1,0 +1,55 @@
+// The edit journal and the project state it rebuilds.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "TempDir.h"
+#include "document/Journal.h"
+#include "document/Project.h"
+
+using namespace osteo;
+
+TEST(Journal, ReplaysEditsAndDropsATornLastLine) {
+  test::TempDir dir;
+  document::Journal j(dir.file("journal.jsonl"));
+  EXPECT_TRUE(j.empty());
+  ASSERT_TRUE(j.append({{"op", "open"}, {"scan", "phantom"}}));
+  ASSERT_TRUE(j.append(document::cropRecord({{1, 2, 3}, {40, 50, 60}})));
+  ASSERT_TRUE(j.append(document::cropRecord({{0, 0, 0}, {10, 10, 10}})));
+  ASSERT_TRUE(j.append({{"op", "undo"}}));
+  ASSERT_TRUE(j.append({{"op", "window_level"}, {"window", 400}, {"level", 40}}));
+  std::ofstream(dir.file("journal.jsonl"), std::ios::app) << R"({"op": "crop", "bo)";  // killed mid-write
+  auto records = j.read();
+  ASSERT_TRUE(records);
+  ASSERT_EQ(records->size(), 5u);
+  document::ProjectState s;
+  for (const auto& r : *records) ASSERT_TRUE(document::applyRecord(s, r));
+  EXPECT_EQ(s.scan, "phantom");
+  ASSERT_EQ(s.crops.size(), 1u);
+  EXPECT_EQ(s.crops[0].hi[2], 60);
+  ASSERT_EQ(s.redo.size(), 1u);
+  EXPECT_EQ(s.window, 400);
+}
+
+TEST(Journal, ResetKeepsOneStateRecordAndProjectsRoundTrip) {
+  test::TempDir dir;
+  document::ProjectState s;
+  s.scan = "/data/knee";
+  s.crops = {{{1, 1, 1}, {9, 9, 9}}};
+  s.roi = image::Box{{2, 2, 2}, {5, 5, 5}};
+  s.replaceDefective = true;
+  document::Journal j(dir.file("journal.jsonl"));
+  ASSERT_TRUE(j.append({{"op", "open"}, {"scan", "x"}}));
+  ASSERT_TRUE(j.reset({{"op", "state"}, {"project", document::toJson(s)}}));
+  auto records = j.read();
+  ASSERT_EQ(records->size(), 1u);
+  document::ProjectState back;
+  ASSERT_TRUE(document::applyRecord(back, records->front()));
+  EXPECT_TRUE(back == s);
+  ASSERT_TRUE(document::saveProject(s, dir.file("p.osteo")));
+  auto loaded = document::loadProject(dir.file("p.osteo"));
+  ASSERT_TRUE(loaded);
+  EXPECT_TRUE(*loaded == s);
+  EXPECT_FALSE(document::loadProject(dir.file("missing.osteo")));
+  EXPECT_FALSE(document::applyRecord(back, {{"op", "teleport"}}));
+}

@@ -465,7 +465,8 @@ void MainWindow::setScan(io::Scan scan) {
     setWindowLevel(s.window, s.level);
     replaying_ = false;
     state_ = s;
-    journal({{"op", "state"}, {"project", document::toJson(state_)}});
+    journal_.reset({{"op", "state"}, {"project", document::toJson(state_)}});
+    setWindowModified(!afterLoadIsSaved_);  // a recovered session still has to be saved
   }
   updateTitle();
 }
@@ -523,8 +524,7 @@ Status MainWindow::openProject(const QString& folder) {
   auto p = document::loadProject(folder.toStdString());
   if (!p) return p.error();
   projectPath_ = folder;
-  restoreState(*p);
-  setWindowModified(false);
+  restoreState(*p, true);
   return ok();
 }
 
@@ -539,8 +539,9 @@ std::optional<document::ProjectState> MainWindow::pendingRecovery() const {
   return s;
 }
 
-void MainWindow::restoreState(const document::ProjectState& s) {
+void MainWindow::restoreState(const document::ProjectState& s, bool saved) {
   afterLoad_ = s;
+  afterLoadIsSaved_ = saved;
   replaying_ = true;
   if (s.scan == "phantom") {
     openPhantom();

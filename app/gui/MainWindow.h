@@ -72,7 +72,7 @@ class MainWindow : public QMainWindow {
   Status openProject(const QString& folder);
   // The state a killed session left in its journal, if any; restoreState rebuilds it.
   std::optional<document::ProjectState> pendingRecovery() const;
-  void restoreState(const document::ProjectState& s);
+  void restoreState(const document::ProjectState& s, bool saved = false);  // saved: from a project on disk
   void offerRecovery();  // asks the user, at start-up
   void journal(const nlohmann::json& record);  // append, then apply to the state
   bool replaying() const { return replaying_; }
@@ -116,6 +116,7 @@ class MainWindow : public QMainWindow {
   QString projectPath_;
   bool replaying_ = false;
   std::optional<document::ProjectState> afterLoad_;  // crops etc. to apply once the scan is loaded
+  bool afterLoadIsSaved_ = false;                     // it came from a saved project (not a recovery)
   QTimer* viewStateTimer_ = nullptr;                  // journals ROI and window/level once they settle
   QLabel* readout_ = nullptr;
   QProgressBar* progress_ = nullptr;

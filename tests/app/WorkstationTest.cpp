@@ -102,6 +102,7 @@ class WorkstationTest : public QObject {
     QVERIFY(window_->openProject(folder));
     QTRY_VERIFY(window_->volume());
     QVERIFY(window_->state() == saved);
+    QVERIFY(!window_->isWindowModified());  // just opened: nothing to save
     QCOMPARE(window_->volume()->geom.dims, volume.geom.dims);
     QVERIFY(window_->volume()->data == volume.data);
     QVERIFY(window_->roi() == saved.roi);
@@ -150,6 +151,7 @@ class WorkstationTest : public QObject {
     window_->restoreState(*pending);
     QTRY_VERIFY(window_->volume());
     QCOMPARE(window_->volume()->geom.dims, (Index3{81, 81, 96}));
+    QVERIFY(window_->isWindowModified());  // recovered work is not saved yet
     screenshot(window_.get(), "recovered-after-kill");
   }
 

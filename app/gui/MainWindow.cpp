@@ -553,16 +553,20 @@ void MainWindow::restoreState(const document::ProjectState& s, bool saved) {
   replaying_ = false;
 }
 
-void MainWindow::offerRecovery() {
+bool MainWindow::offerRecovery() {
   auto s = pendingRecovery();
-  if (!s) return;
+  if (!s) return false;
   const auto answer = QMessageBox::question(
       this, tr("Recover the last session?"),
       tr("OsteoMesh did not close normally. Recover the last session (%1, %2 crop edit(s))?")
           .arg(QString::fromStdString(s->scan)).arg(s->crops.size()),
       QMessageBox::Yes | QMessageBox::No, QMessageBox::Yes);
-  if (answer == QMessageBox::Yes) restoreState(*s);
-  else journal_.clear();
+  if (answer == QMessageBox::Yes) {
+    restoreState(*s);
+    return true;
+  }
+  journal_.clear();
+  return false;
 }
 
 void MainWindow::autosave() {

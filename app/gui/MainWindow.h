@@ -73,7 +73,7 @@ class MainWindow : public QMainWindow {
   // The state a killed session left in its journal, if any; restoreState rebuilds it.
   std::optional<document::ProjectState> pendingRecovery() const;
   void restoreState(const document::ProjectState& s, bool saved = false);  // saved: from a project on disk
-  void offerRecovery();  // asks the user, at start-up
+  bool offerRecovery();  // at start-up: asks the user; true if a session was restored
   void journal(const nlohmann::json& record);  // append, then apply to the state
   bool replaying() const { return replaying_; }
 

@@ -15,9 +15,7 @@ int main(int argc, char** argv) {
   const QStringList args = app.arguments();
   if (args.size() > 1) {
     w.openScan(args[1]);
-  } else if (w.pendingRecovery()) {
-    w.offerRecovery();
-  } else {
+  } else if (!w.offerRecovery()) {  // declining a recovery opens the phantom too
     w.openPhantom();
   }
   return app.exec();

@@ -33,10 +33,4 @@ std::optional<Label> LabelTable::find(uint8_t value) const {
   return std::nullopt;
 }
 
-std::optional<Label> LabelTable::findByName(const std::string& name) const {
-  for (const auto& l : labels)
-    if (l.name == name) return l;
-  return std::nullopt;
-}
-
 }  // namespace osteo::segmentation

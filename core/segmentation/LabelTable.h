@@ -27,7 +27,6 @@ struct LabelTable {
   std::vector<Label> labels;
   static LabelTable bones();  // humerus=1 ... fibula=7
   std::optional<Label> find(uint8_t value) const;
-  std::optional<Label> findByName(const std::string& name) const;
   bool operator==(const LabelTable&) const = default;
 };
 

@@ -397,7 +397,7 @@ void MainWindow::replaceDefectiveSlices() {
     statusBar()->showMessage(tr("The slice check found no defective slice"), 4000);
     return;
   }
-  if (!state_.crops.empty()) {
+  if (state_.cropCount() > 0) {
     statusBar()->showMessage(tr("Replace defective slices before cropping (undo the crops first)"), 5000);
     return;
   }
@@ -558,8 +558,8 @@ bool MainWindow::offerRecovery() {
   if (!s) return false;
   const auto answer = QMessageBox::question(
       this, tr("Recover the last session?"),
-      tr("OsteoMesh did not close normally. Recover the last session (%1, %2 crop edit(s))?")
-          .arg(QString::fromStdString(s->scan)).arg(s->crops.size()),
+      tr("OsteoMesh did not close normally. Recover the last session (%1, %2 edit(s))?")
+          .arg(QString::fromStdString(s->scan)).arg(s->edits.size()),
       QMessageBox::Yes | QMessageBox::No, QMessageBox::Yes);
   if (answer == QMessageBox::Yes) {
     restoreState(*s);

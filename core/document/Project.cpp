@@ -3,12 +3,13 @@
 #include <filesystem>
 #include <fstream>
 
+#include <algorithm>
+
 #include "base/AtomicFile.h"
 
 namespace osteo::document {
 namespace {
 
-nlohmann::json boxJson(const image::Box& b) { return {b.lo[0], b.lo[1], b.lo[2], b.hi[0], b.hi[1], b.hi[2]}; }
 image::Box boxFrom(const nlohmann::json& j) {
   const auto v = j.get<std::array<int64_t, 6>>();
   return {{v[0], v[1], v[2]}, {v[3], v[4], v[5]}};
@@ -16,18 +17,34 @@ image::Box boxFrom(const nlohmann::json& j) {
 
 }  // namespace
 
+nlohmann::json boxJson(const image::Box& b) { return {b.lo[0], b.lo[1], b.lo[2], b.hi[0], b.hi[1], b.hi[2]}; }
+Result<image::Box> boxFromJson(const nlohmann::json& j) {
+  try {
+    return boxFrom(j);
+  } catch (const std::exception& e) {
+    return badInput(std::string("box: ") + e.what());
+  }
+}
+
+bool isEdit(const nlohmann::json& r) {
+  const std::string op = r.value("op", "");
+  return op == "crop" || op == "filter" || op == "label";
+}
+
+int ProjectState::cropCount() const {
+  return int(std::count_if(edits.begin(), edits.end(), [](const nlohmann::json& e) { return e.value("op", "") == "crop"; }));
+}
+
 nlohmann::json cropRecord(const image::Box& b) { return {{"op", "crop"}, {"box", boxJson(b)}}; }
 nlohmann::json roiRecord(const std::optional<image::Box>& b) {
   return {{"op", "roi"}, {"box", b ? boxJson(*b) : nlohmann::json()}};
 }
 
 nlohmann::json toJson(const ProjectState& s) {
-  nlohmann::json crops = nlohmann::json::array(), redo = nlohmann::json::array();
-  for (const auto& b : s.crops) crops.push_back(boxJson(b));
-  for (const auto& b : s.redo) redo.push_back(boxJson(b));
-  return {{"format", "osteomesh-project"}, {"version", 1},     {"scan", s.scan},
+  return {{"format", "osteomesh-project"}, {"version", 2},     {"scan", s.scan},
           {"series_uid", s.seriesUid},     {"window", s.window}, {"level", s.level}, {"replace_defective", s.replaceDefective},
-          {"roi", s.roi ? boxJson(*s.roi) : nlohmann::json()},  {"crops", crops}, {"redo", redo}};
+          {"roi", s.roi ? boxJson(*s.roi) : nlohmann::json()},  {"edits", s.edits}, {"redo", s.redo},
+          {"settings", s.settings}};
 }
 
 Result<ProjectState> projectFromJson(const nlohmann::json& j) {
@@ -40,8 +57,16 @@ Result<ProjectState> projectFromJson(const nlohmann::json& j) {
     s.level = j.value("level", s.level);
     s.replaceDefective = j.value("replace_defective", false);
     if (j.contains("roi") && !j.at("roi").is_null()) s.roi = boxFrom(j.at("roi"));
-    for (const auto& b : j.value("crops", nlohmann::json::array())) s.crops.push_back(boxFrom(b));
-    for (const auto& b : j.value("redo", nlohmann::json::array())) s.redo.push_back(boxFrom(b));
+    for (const auto& e : j.value("edits", nlohmann::json::array())) {
+      if (!isEdit(e)) return badInput("project: '" + e.dump() + "' is not an edit");
+      s.edits.push_back(e);
+    }
+    for (const auto& e : j.value("redo", nlohmann::json::array())) {
+      if (!isEdit(e)) return badInput("project: '" + e.dump() + "' is not an edit");
+      s.redo.push_back(e);
+    }
+    s.settings = j.value("settings", nlohmann::json::object());
+    if (!s.settings.is_object()) return badInput("project: settings must be an object");
   } catch (const std::exception& e) {
     return badInput(std::string("project: ") + e.what());
   }
@@ -59,25 +84,30 @@ Status applyRecord(ProjectState& s, const nlohmann::json& r) {
       auto p = projectFromJson(r.at("project"));
       if (!p) return p.error();
       s = std::move(p).value();
-    } else if (op == "crop") {
-      s.crops.push_back(boxFrom(r.at("box")));
+    } else if (isEdit(r)) {
+      if (op == "crop") {
+        boxFrom(r.at("box"));
+        s.roi.reset();
+      }
+      s.edits.push_back(r);
       s.redo.clear();
-      s.roi.reset();
     } else if (op == "undo") {
-      if (s.crops.empty()) return badInput("journal: undo with nothing to undo");
-      s.redo.push_back(s.crops.back());
-      s.crops.pop_back();
-      s.roi.reset();
+      if (s.edits.empty()) return badInput("journal: undo with nothing to undo");
+      if (s.edits.back().value("op", "") == "crop") s.roi.reset();
+      s.redo.push_back(s.edits.back());
+      s.edits.pop_back();
     } else if (op == "redo") {
       if (s.redo.empty()) return badInput("journal: redo with nothing to redo");
-      s.crops.push_back(s.redo.back());
+      if (s.redo.back().value("op", "") == "crop") s.roi.reset();
+      s.edits.push_back(s.redo.back());
       s.redo.pop_back();
-      s.roi.reset();
+    } else if (op == "set") {
+      s.settings[r.at("key").get<std::string>()] = r.at("value");
     } else if (op == "roi") {
       if (r.at("box").is_null()) s.roi.reset();
       else s.roi = boxFrom(r.at("box"));
     } else if (op == "replace_defective") {
-      if (!s.crops.empty()) return badInput("journal: slices are replaced before cropping");
+      if (s.cropCount() > 0) return badInput("journal: slices are replaced before cropping");
       s.replaceDefective = true;
     } else if (op == "window_level") {
       s.window = r.at("window").get<double>();

@@ -25,8 +25,8 @@ TEST(Journal, ReplaysEditsAndDropsATornLastLine) {
   document::ProjectState s;
   for (const auto& r : *records) ASSERT_TRUE(document::applyRecord(s, r));
   EXPECT_EQ(s.scan, "phantom");
-  ASSERT_EQ(s.crops.size(), 1u);
-  EXPECT_EQ(s.crops[0].hi[2], 60);
+  ASSERT_EQ(s.edits.size(), 1u);
+  EXPECT_EQ(s.edits[0]["box"][5], 60);
   ASSERT_EQ(s.redo.size(), 1u);
   EXPECT_EQ(s.window, 400);
 }
@@ -35,7 +35,8 @@ TEST(Journal, ResetKeepsOneStateRecordAndProjectsRoundTrip) {
   test::TempDir dir;
   document::ProjectState s;
   s.scan = "/data/knee";
-  s.crops = {{{1, 1, 1}, {9, 9, 9}}};
+  s.edits = {document::cropRecord({{1, 1, 1}, {9, 9, 9}}), {{"op", "label"}, {"what", "brush"}, {"runs", {5, 3, 0, 6}}}};
+  s.settings["snake"] = {{"propagation", 2.0}};
   s.roi = image::Box{{2, 2, 2}, {5, 5, 5}};
   s.replaceDefective = true;
   document::Journal j(dir.file("journal.jsonl"));
@@ -52,4 +53,23 @@ TEST(Journal, ResetKeepsOneStateRecordAndProjectsRoundTrip) {
   EXPECT_TRUE(*loaded == s);
   EXPECT_FALSE(document::loadProject(dir.file("missing.osteo")));
   EXPECT_FALSE(document::applyRecord(back, {{"op", "teleport"}}));
+}
+
+TEST(Journal, LabelEditsUndoAndSettingsReplay) {
+  document::ProjectState s;
+  ASSERT_TRUE(document::applyRecord(s, {{"op", "open"}, {"scan", "phantom"}}));
+  ASSERT_TRUE(document::applyRecord(s, {{"op", "label"}, {"what", "brush"}, {"runs", {1, 2, 0, 3}}}));
+  ASSERT_TRUE(document::applyRecord(s, {{"op", "filter"}, {"chain", nlohmann::json::array()}, {"box", nullptr}}));
+  ASSERT_TRUE(document::applyRecord(s, {{"op", "undo"}}));
+  ASSERT_TRUE(document::applyRecord(s, {{"op", "set"}, {"key", "stretch"}, {"value", {{"points", {{0, 0}, {1, 1}}}}}}));
+  EXPECT_EQ(s.edits.size(), 1u);
+  EXPECT_EQ(s.redo.size(), 1u);
+  EXPECT_EQ(s.settings["stretch"]["points"][1][0], 1);
+  EXPECT_EQ(s.cropCount(), 0);
+  ASSERT_TRUE(document::applyRecord(s, {{"op", "redo"}}));
+  EXPECT_EQ(s.edits.size(), 2u);
+  // replacing defective slices is allowed after label edits but not after a crop
+  EXPECT_TRUE(document::applyRecord(s, {{"op", "replace_defective"}}));
+  ASSERT_TRUE(document::applyRecord(s, document::cropRecord({{0, 0, 0}, {3, 3, 3}})));
+  EXPECT_FALSE(document::applyRecord(s, {{"op", "replace_defective"}}));
 }

@@ -1,12 +1,81 @@
 #include "HistogramView.h"
 
+#include <QMouseEvent>
 #include <QPainter>
 #include <algorithm>
 #include <cmath>
 
 namespace osteo::widgets {
 
-HistogramView::HistogramView(QWidget* parent) : QWidget(parent) { setMinimumSize(200, 120); }
+HistogramView::HistogramView(QWidget* parent) : QWidget(parent) {
+  setMinimumSize(200, 120);
+  setToolTip(tr("Stretch curve: drag a point, click to add one, right-click a point to remove it"));
+}
+
+void HistogramView::setStretch(const image::StretchParams& s) {
+  stretch_ = s;
+  update();
+}
+
+QRectF HistogramView::plot() const { return QRectF(rect()).adjusted(40, 18, -8, -22); }
+double HistogramView::hu0() const { return hist_.counts.empty() ? -1024 : hist_.lo; }
+double HistogramView::hu1() const {
+  return hist_.counts.empty() ? 3071 : hist_.lo + double(hist_.counts.size()) * hist_.binWidth;
+}
+
+QPointF HistogramView::pointPosition(size_t i) const {
+  const QRectF r = plot();
+  const auto& pt = stretch_.points[i];
+  return {r.left() + (pt[0] - hu0()) / (hu1() - hu0()) * r.width(), r.bottom() - (pt[1] - hu0()) / (hu1() - hu0()) * r.height()};
+}
+
+std::array<double, 2> HistogramView::valueAt(const QPointF& p) const {
+  const QRectF r = plot();
+  return {hu0() + (p.x() - r.left()) / r.width() * (hu1() - hu0()), hu0() + (r.bottom() - p.y()) / r.height() * (hu1() - hu0())};
+}
+
+int HistogramView::pointNear(const QPointF& p) const {
+  for (size_t i = 0; i < stretch_.points.size(); ++i)
+    if (QLineF(pointPosition(i), p).length() < 8) return int(i);
+  return -1;
+}
+
+void HistogramView::mousePressEvent(QMouseEvent* e) {
+  const int near = pointNear(e->position());
+  if (e->button() == Qt::RightButton) {
+    if (near >= 0 && stretch_.points.size() > 2) {
+      stretch_.points.erase(stretch_.points.begin() + near);
+      update();
+      emit stretchChanged(stretch_);
+    }
+    return;
+  }
+  if (e->button() != Qt::LeftButton) return;
+  dragging_ = near;
+  if (near < 0 && plot().contains(e->position())) {  // a new point where the user clicked
+    const auto [x, y] = valueAt(e->position());
+    auto& pts = stretch_.points;
+    auto it = std::lower_bound(pts.begin(), pts.end(), x, [](const std::array<double, 2>& a, double v) { return a[0] < v; });
+    if (it != pts.end() && std::abs((*it)[0] - x) < 1) return;
+    dragging_ = int(pts.insert(it, {x, y}) - pts.begin());
+    update();
+    emit stretchChanged(stretch_);
+  }
+}
+
+void HistogramView::mouseMoveEvent(QMouseEvent* e) {
+  if (dragging_ < 0) return;
+  auto& pts = stretch_.points;
+  // Inputs stay strictly increasing: a point moves between its neighbours.
+  const double lo = dragging_ > 0 ? pts[size_t(dragging_) - 1][0] + 1 : -32768;
+  const double hi = dragging_ + 1 < int(pts.size()) ? pts[size_t(dragging_) + 1][0] - 1 : 32767;
+  const auto [x, y] = valueAt(e->position());
+  pts[size_t(dragging_)] = {std::round(std::clamp(x, lo, hi)), std::round(std::clamp(y, -32768.0, 32767.0))};
+  update();
+  emit stretchChanged(stretch_);
+}
+
+void HistogramView::mouseReleaseEvent(QMouseEvent*) { dragging_ = -1; }
 
 void HistogramView::setHistogram(image::IntensityHistogram h, const QString& title) {
   hist_ = std::move(h);
@@ -28,7 +97,7 @@ void HistogramView::setIntensityRegion(const std::optional<segmentation::Intensi
 void HistogramView::paintEvent(QPaintEvent*) {
   QPainter p(this);
   p.fillRect(rect(), QColor(25, 25, 30));
-  const QRectF plot = QRectF(rect()).adjusted(40, 18, -8, -22);
+  const QRectF plot = this->plot();
   p.setPen(Qt::gray);
   p.drawRect(plot);
   if (hist_.counts.empty()) {
@@ -59,6 +128,19 @@ void HistogramView::paintEvent(QPaintEvent*) {
     }
     p.setPen(QPen(QColor(255, 80, 80), 1.5));
     p.drawPolyline(curve);
+  }
+  {  // the stretch curve, saturating beyond its end points
+    QPolygonF curve;
+    curve << QPointF(plot.left(), pointPosition(0).y());
+    for (size_t i = 0; i < stretch_.points.size(); ++i) curve << pointPosition(i);
+    curve << QPointF(plot.right(), pointPosition(stretch_.points.size() - 1).y());
+    p.save();
+    p.setClipRect(plot);
+    p.setPen(QPen(QColor(255, 210, 0), 1.5));
+    p.drawPolyline(curve);
+    p.setBrush(QColor(255, 210, 0));
+    for (size_t i = 0; i < stretch_.points.size(); ++i) p.drawRect(QRectF(pointPosition(i) - QPointF(3.5, 3.5), QSizeF(7, 7)));
+    p.restore();
   }
   // Axes: decades of counts, HU ticks every 500.
   p.setPen(Qt::gray);

@@ -53,6 +53,70 @@ void SliceView::setIntensityRegion(const std::optional<segmentation::IntensityRe
   update();
 }
 
+void SliceView::setStretch(const image::StretchParams& st) {
+  stretch_ = st;
+  lut_.clear();
+  imageValid_ = false;
+  update();
+}
+
+void SliceView::setLabels(std::shared_ptr<const image::LabelVolume> labels, const LabelColours& colours) {
+  labels_ = std::move(labels);
+  colours_ = colours;
+  labelsEdited();
+}
+
+void SliceView::labelsEdited() {
+  imageValid_ = false;
+  update();
+}
+
+void SliceView::setSnake(std::shared_ptr<const image::LabelVolume> mask, const Index3& shift) {
+  snake_ = std::move(mask);
+  snakeShift_ = shift;
+  imageValid_ = false;
+  update();
+}
+
+void SliceView::setBubbles(const std::vector<segmentation::Bubble>& bubbles, int selected) {
+  bubbles_ = bubbles;
+  selectedBubble_ = selected;
+  update();
+}
+
+void SliceView::setPolygon(const std::vector<QPointF>& uv, bool closed, int64_t slice) {
+  polygon_ = uv;
+  polygonClosed_ = closed;
+  polygonSlice_ = slice;
+  update();
+}
+
+void SliceView::setPreview(std::shared_ptr<const image::FloatVolume> slice, int64_t index, PreviewMode mode) {
+  preview_ = std::move(slice);
+  previewIndex_ = index;
+  previewMode_ = mode;
+  imageValid_ = false;
+  update();
+}
+
+void SliceView::setTool(SliceTool t) {
+  tool_ = t;
+  setCursor(t == SliceTool::Navigate ? Qt::ArrowCursor : Qt::CrossCursor);
+  update();
+}
+
+void SliceView::setBrushOutline(double uMm, double vMm, bool round) {
+  brushU_ = uMm;
+  brushV_ = vMm;
+  brushRound_ = round;
+  update();
+}
+
+QRgb SliceView::displayedPixel(int u, int v) {
+  if (!imageValid_) rebuildImage();
+  return image_.pixel(u, flipV() ? image_.height() - 1 - v : v);
+}
+
 void SliceView::setRoi(const std::optional<image::Box>& roi) {
   roi_ = roi;
   update();
@@ -79,6 +143,18 @@ QPointF SliceView::widgetPoint(double u, double v) const {
   return {r.left() + fu * r.width(), r.top() + fv * r.height()};
 }
 
+QPointF SliceView::inPlane(const QPointF& p) const {
+  const QRectF r = imageRect();
+  const auto& g = volume_->geom;
+  double fv = (p.y() - r.top()) / r.height();
+  if (flipV()) fv = 1 - fv;
+  return {(p.x() - r.left()) / r.width() * double(g.dims[axisU()]) - 0.5, fv * double(g.dims[axisV()]) - 0.5};
+}
+
+QRgb SliceView::lookup(float value) const {
+  return lut_[size_t(std::clamp(std::lround(value), -32768L, 32767L) + 32768)];
+}
+
 bool SliceView::voxelAt(const QPointF& p, Index3& voxel) const {
   if (!volume_) return false;
   const QRectF r = imageRect();
@@ -95,13 +171,13 @@ bool SliceView::voxelAt(const QPointF& p, Index3& voxel) const {
 void SliceView::rebuildImage() {
   const auto& g = volume_->geom;
   const int w = int(g.dims[axisU()]), h = int(g.dims[axisV()]);
-  // One table over the int16 range, then one lookup per pixel: grey from window/level, blended
-  // towards red by the bone probability P where P > 0.
+  // One table over the int16 range, then one lookup per pixel: grey from window/level of the stretch
+  // curve's output, blended towards red by the bone probability P where P > 0.
   if (lut_.empty()) {
     const double lo = level_ - window_ / 2;
     lut_.resize(65536);
     for (int v = -32768; v < 32768; ++v) {
-      const int grey = int(std::clamp((double(v) - lo) / window_ * 255.0, 0.0, 255.0));
+      const int grey = int(std::clamp((image::stretchValue(stretch_, v) - lo) / window_ * 255.0, 0.0, 255.0));
       const double p = region_ ? segmentation::intensityRegionValue(*region_, v) : 0.0;
       const double a = p > 0 ? 0.6 * p : 0.0;
       lut_[v + 32768] = qRgb(int(grey * (1 - a) + 255 * a), int(grey * (1 - a)), int(grey * (1 - a)));
@@ -110,12 +186,33 @@ void SliceView::rebuildImage() {
   const std::vector<QRgb>& lut = lut_;
   image_ = QImage(w, h, QImage::Format_RGB32);
   Index3 ix = cursor_;
+  const bool preview = previewMode_ != PreviewMode::Off && preview_ && previewIndex_ == slice() &&
+                       preview_->geom.dims[0] == w && preview_->geom.dims[1] == h;
+  const int previewFrom = previewMode_ == PreviewMode::Split ? w / 2 : 0;
+  const bool labels = labels_ && labels_->geom.dims == g.dims;
+  auto blend = [](QRgb c, QRgb over, float a) {
+    return qRgb(int(qRed(c) * (1 - a) + qRed(over) * a), int(qGreen(c) * (1 - a) + qGreen(over) * a),
+                int(qBlue(c) * (1 - a) + qBlue(over) * a));
+  };
+  const QRgb snakeColour = qRgb(255, 230, 0);
   for (int y = 0; y < h; ++y) {
     auto* row = reinterpret_cast<QRgb*>(image_.scanLine(y));
-    ix[axisV()] = flipV() ? h - 1 - y : y;
+    const int vv = flipV() ? h - 1 - y : y;
+    ix[axisV()] = vv;
     for (int x = 0; x < w; ++x) {
       ix[axisU()] = x;
-      row[x] = lut[volume_->at(ix[0], ix[1], ix[2]) + 32768];
+      const int64_t off = g.offset(ix[0], ix[1], ix[2]);
+      QRgb c = preview && x >= previewFrom ? lookup(preview_->data[size_t(x + int64_t(w) * vv)])
+                                           : lut[volume_->data[size_t(off)] + 32768];
+      if (labels) {
+        const uint8_t l = labels_->data[size_t(off)];
+        if (l && colours_.alpha[l] > 0) c = blend(c, colours_.rgb[l], colours_.alpha[l]);
+      }
+      if (snake_) {
+        const Index3 s{ix[0] - snakeShift_[0], ix[1] - snakeShift_[1], ix[2] - snakeShift_[2]};
+        if (snake_->geom.contains(s) && snake_->at(s[0], s[1], s[2])) c = blend(c, snakeColour, 0.45f);
+      }
+      row[x] = c;
     }
   }
   imageValid_ = true;
@@ -146,6 +243,40 @@ void SliceView::paintEvent(QPaintEvent*) {
     p.setBrush(Qt::NoBrush);
     p.drawRect(QRectF(a, b).normalized());
   }
+  if (previewMode_ == PreviewMode::Split && preview_ && previewIndex_ == slice()) {
+    const double x = widgetPoint(volume_->geom.dims[axisU()] / 2 - 0.5, 0).x();
+    p.setPen(QPen(QColor(0, 255, 120), 1.5));
+    p.drawLine(QPointF(x, r.top()), QPointF(x, r.bottom()));
+    p.drawText(QPointF(x + 4, r.top() + 14), tr("filtered"));
+  }
+  const auto& g = volume_->geom;
+  const double pxPerMm = r.width() / (g.dims[axisU()] * g.spacing[axisU()]);
+  for (size_t i = 0; i < bubbles_.size(); ++i) {  // the circle each sphere cuts in this slice
+    const auto& b = bubbles_[i];
+    const double d = double(slice() - b.center[normal()]) * g.spacing[normal()];
+    if (std::abs(d) >= b.radiusMm) continue;
+    const double rc = std::sqrt(b.radiusMm * b.radiusMm - d * d) * pxPerMm;
+    const bool selected = int(i) == selectedBubble_;
+    p.setPen(QPen(selected ? QColor(255, 255, 0) : QColor(0, 255, 255), selected ? 2.5 : 1.5));
+    p.setBrush(Qt::NoBrush);
+    p.drawEllipse(widgetPoint(double(b.center[axisU()]), double(b.center[axisV()])), rc, rc);
+  }
+  if (!polygon_.empty() && polygonSlice_ == slice()) {
+    QPolygonF poly;
+    for (const QPointF& uv : polygon_) poly << widgetPoint(uv.x(), uv.y());
+    p.setPen(QPen(QColor(255, 120, 0), 1.5));
+    p.setBrush(polygonClosed_ ? QBrush(QColor(255, 120, 0, 60)) : Qt::NoBrush);
+    polygonClosed_ ? p.drawPolygon(poly) : p.drawPolyline(poly);
+    p.setBrush(QColor(255, 120, 0));
+    for (const QPointF& q : poly) p.drawRect(QRectF(q - QPointF(3, 3), QSizeF(6, 6)));
+  }
+  if (tool_ == SliceTool::Brush && mouse_) {
+    const QSizeF size(brushU_ * pxPerMm, brushV_ * pxPerMm);
+    const QRectF box(*mouse_ - QPointF(size.width() / 2, size.height() / 2), size);
+    p.setPen(QPen(Qt::white, 1, Qt::DashLine));
+    p.setBrush(Qt::NoBrush);
+    brushRound_ ? p.drawEllipse(box) : p.drawRect(box);
+  }
   // Orientation letters (patient LPS axes of an axial acquisition).
   static const char* kLetters[3][4] = {{"R", "L", "A", "P"}, {"A", "P", "S", "I"}, {"R", "L", "S", "I"}};
   const auto& L = kLetters[int(orientation_)];
@@ -156,7 +287,6 @@ void SliceView::paintEvent(QPaintEvent*) {
   p.drawText(QPointF(width() / 2.0, fm.height()), L[2]);
   p.drawText(QPointF(width() / 2.0, height() - 4), L[3]);
   // Scale bar: the largest of 1, 2, 5, 10, 20, 50, 100 mm that fits a quarter of the width.
-  const double pxPerMm = r.width() / (volume_->geom.dims[axisU()] * volume_->geom.spacing[axisU()]);
   double mm = 1;
   for (double cand : {1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0, 200.0})
     if (cand * pxPerMm <= width() / 4.0) mm = cand;
@@ -199,6 +329,12 @@ void SliceView::mousePressEvent(QMouseEvent* e) {
     dragRoi(e->position());
     return;
   }
+  if (e->button() == Qt::LeftButton && tool_ != SliceTool::Navigate) {
+    drag_ = Drag::Tool;
+    Index3 v;
+    if (voxelAt(e->position(), v)) emit toolPressed(v, inPlane(e->position()), e->modifiers());
+    return;
+  }
   if (e->button() == Qt::LeftButton) {
     Index3 v;
     if (voxelAt(e->position(), v)) {
@@ -208,9 +344,31 @@ void SliceView::mousePressEvent(QMouseEvent* e) {
   }
 }
 
+void SliceView::mouseDoubleClickEvent(QMouseEvent* e) {
+  if (tool_ != SliceTool::Navigate && e->button() == Qt::LeftButton && volume_) {
+    emit toolDoubleClicked(inPlane(e->position()));
+    return;
+  }
+  QWidget::mouseDoubleClickEvent(e);
+}
+
+void SliceView::leaveEvent(QEvent*) {
+  mouse_.reset();
+  update();
+}
+
 void SliceView::mouseMoveEvent(QMouseEvent* e) {
   Index3 v;
+  if (!volume_) return;
   if (voxelAt(e->position(), v)) emit hovered(v, volume_->at(v[0], v[1], v[2]));
+  if (tool_ == SliceTool::Brush) {
+    mouse_ = e->position();
+    update();
+  }
+  if (drag_ == Drag::Tool) {
+    if (voxelAt(e->position(), v)) emit toolMoved(v, inPlane(e->position()));
+    return;
+  }
   const QPointF d = e->position() - dragStart_;
   if (drag_ == Drag::Roi) {
     dragRoi(e->position());
@@ -229,7 +387,10 @@ void SliceView::mouseMoveEvent(QMouseEvent* e) {
   }
 }
 
-void SliceView::mouseReleaseEvent(QMouseEvent*) { drag_ = Drag::None; }
+void SliceView::mouseReleaseEvent(QMouseEvent*) {
+  if (drag_ == Drag::Tool) emit toolReleased();
+  drag_ = Drag::None;
+}
 
 void SliceView::dragRoi(const QPointF& p) {
   Index3 v;
@@ -265,6 +426,10 @@ void SliceView::stepSlice(int delta) {
 
 void SliceView::wheelEvent(QWheelEvent* e) {
   const int steps = e->angleDelta().y() / 120;
+  if (tool_ != SliceTool::Navigate && (e->modifiers() & Qt::ShiftModifier)) {
+    emit toolWheel(steps != 0 ? steps : e->angleDelta().x() / 120);  // some systems turn Shift+wheel sideways
+    return;
+  }
   if (e->modifiers() & Qt::ControlModifier) {
     zoom_ = std::clamp(zoom_ * std::pow(1.15, steps), 0.25, 32.0);
     update();
@@ -279,6 +444,16 @@ void SliceView::keyPressEvent(QKeyEvent* e) {
     case Qt::Key_Down: stepSlice(-1); break;
     case Qt::Key_PageUp: stepSlice(10); break;
     case Qt::Key_PageDown: stepSlice(-10); break;
+    case Qt::Key_Return:
+    case Qt::Key_Enter:
+    case Qt::Key_Escape:
+    case Qt::Key_Delete:
+    case Qt::Key_Backspace:
+      if (tool_ != SliceTool::Navigate) {
+        emit toolKey(e->key());
+        break;
+      }
+      [[fallthrough]];
     default: QWidget::keyPressEvent(e);
   }
 }

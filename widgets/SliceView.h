@@ -5,7 +5,12 @@
 // Mouse (ITK-SNAP-like): left click/drag moves the crosshair, wheel or Up/Down / PageUp/PageDown
 // scroll slices, right drag sets window (horizontal) and level (vertical), Ctrl+wheel zooms,
 // middle drag pans, Shift+left drag draws the box ROI (or moves the edge of the box it starts on).
-// The view reads the scan; it never changes it.
+// Overlays: the label map in its labels' colours and opacities, the evolving snake, the bubbles (the
+// circle each sphere cuts in this slice), the polygon being drawn, the brush outline under the mouse,
+// and a filter preview of this slice (after, or split: original left, filtered right). Grey is the
+// window/level of the stretch curve's output.
+// With a tool other than Navigate the left button reports voxels (tool signals) instead of moving
+// the crosshair; the window decides what a tool does. The view reads the data; it never changes it.
 #include <QImage>
 #include <QWidget>
 #include <memory>
@@ -13,12 +18,21 @@
 #include <vector>
 
 #include "image/Crop.h"
+#include "image/ContrastStretch.h"
+#include "segmentation/Bubble.h"
 #include "segmentation/IntensityRegion.h"
 #include "image/Volume.h"
 
 namespace osteo::widgets {
 
 enum class SliceOrientation { Axial, Sagittal, Coronal };
+enum class SliceTool { Navigate, Brush, Polygon, Bubble };
+enum class PreviewMode { Off, After, Split };
+
+struct LabelColours {
+  std::array<QRgb, 256> rgb{};
+  std::array<float, 256> alpha{};  // 0 = hidden
+};
 
 class SliceView : public QWidget {
   Q_OBJECT
@@ -31,6 +45,23 @@ class SliceView : public QWidget {
   void setRoi(const std::optional<image::Box>& roi);
   // The bone probability map P in [-1, 1] (intensity region) as a red overlay where P > 0.
   void setIntensityRegion(const std::optional<segmentation::IntensityRegionParams>& p);
+  void setStretch(const image::StretchParams& s);
+  // The label map on the scan's grid; call labelsEdited() after changing it in place.
+  void setLabels(std::shared_ptr<const image::LabelVolume> labels, const LabelColours& colours);
+  void labelsEdited();
+  // The snake's inside (non-zero voxels) on its own grid, whose first voxel is `shift` in the scan.
+  void setSnake(std::shared_ptr<const image::LabelVolume> mask, const Index3& shift);
+  void setBubbles(const std::vector<segmentation::Bubble>& bubbles, int selected);
+  // Polygon vertices in this view's in-plane voxel coordinates (u, v), shown on slice `slice` only.
+  void setPolygon(const std::vector<QPointF>& uv, bool closed, int64_t slice);
+  // The filtered slice `index` (extractSlice layout: u fastest) and how to show it.
+  void setPreview(std::shared_ptr<const image::FloatVolume> slice, int64_t index, PreviewMode mode);
+  void setTool(SliceTool t);
+  // The brush's extent in mm along u and v and its shape, outlined under the mouse in Brush mode.
+  void setBrushOutline(double uMm, double vMm, bool round);
+  SliceTool tool() const { return tool_; }
+  PreviewMode previewMode() const { return previewMode_; }
+  QRgb displayedPixel(int u, int v);  // the colour shown for in-plane voxel (u, v), for tests
   Index3 cursor3() const { return cursor_; }
   int64_t slice() const;
   int64_t sliceCount() const;
@@ -39,6 +70,10 @@ class SliceView : public QWidget {
   SliceOrientation orientation() const { return orientation_; }
   // Widget position of the centre of in-plane voxel (u, v): for tests and overlays.
   QPointF widgetPoint(double u, double v) const;
+  QPointF inPlane(const QPointF& widget) const;  // continuous (u, v) voxel coordinates of a widget point
+  int axisU() const;
+  int axisV() const;
+  int normal() const;
 
  signals:
   void cursorMoved(const Index3& voxel);
@@ -46,6 +81,13 @@ class SliceView : public QWidget {
   void hovered(const Index3& voxel, int hu);  // the voxel under the mouse and its value
   // The ROI drawn or adjusted here: in-plane bounds set, the normal's range kept (or the whole).
   void roiChanged(const image::Box& roi);
+  // Tools: the left button pressed, dragged and released over voxel `voxel` at in-plane `uv`.
+  void toolPressed(const Index3& voxel, const QPointF& uv, Qt::KeyboardModifiers mods);
+  void toolMoved(const Index3& voxel, const QPointF& uv);
+  void toolReleased();
+  void toolDoubleClicked(const QPointF& uv);
+  void toolWheel(int steps);  // Shift + wheel with a tool
+  void toolKey(int key);      // Return, Escape, Delete with a tool
 
  protected:
   void paintEvent(QPaintEvent*) override;
@@ -54,11 +96,10 @@ class SliceView : public QWidget {
   void mouseReleaseEvent(QMouseEvent* e) override;
   void wheelEvent(QWheelEvent* e) override;
   void keyPressEvent(QKeyEvent* e) override;
+  void mouseDoubleClickEvent(QMouseEvent* e) override;
+  void leaveEvent(QEvent* e) override;
 
  private:
-  int axisU() const;
-  int axisV() const;
-  int normal() const;
   bool flipV() const;  // sagittal and coronal show superior at the top
   QRectF imageRect() const;
   bool voxelAt(const QPointF& p, Index3& voxel) const;
@@ -74,8 +115,26 @@ class SliceView : public QWidget {
   QPointF pan_{0, 0};
   QImage image_;
   bool imageValid_ = false;
-  std::vector<QRgb> lut_;  // int16 value -> colour; rebuilt when window/level or the region change
-  enum class Drag { None, Cursor, WindowLevel, Pan, Roi };
+  std::vector<QRgb> lut_;  // int16 value -> colour; rebuilt when window/level, stretch or region change
+  QRgb lookup(float value) const;
+  image::StretchParams stretch_;
+  std::shared_ptr<const image::LabelVolume> labels_;
+  LabelColours colours_;
+  std::shared_ptr<const image::LabelVolume> snake_;
+  Index3 snakeShift_{0, 0, 0};
+  std::vector<segmentation::Bubble> bubbles_;
+  int selectedBubble_ = -1;
+  std::vector<QPointF> polygon_;
+  bool polygonClosed_ = false;
+  int64_t polygonSlice_ = -1;
+  std::shared_ptr<const image::FloatVolume> preview_;
+  int64_t previewIndex_ = -1;
+  PreviewMode previewMode_ = PreviewMode::Off;
+  SliceTool tool_ = SliceTool::Navigate;
+  double brushU_ = 0, brushV_ = 0;
+  bool brushRound_ = true;
+  std::optional<QPointF> mouse_;
+  enum class Drag { None, Cursor, WindowLevel, Pan, Roi, Tool };
   Drag drag_ = Drag::None;
   QPointF dragStart_;
   double dragWindow_ = 0, dragLevel_ = 0;

@@ -1,13 +1,19 @@
 #include "VolumeView3D.h"
 
+#include <vtkActor.h>
 #include <vtkCamera.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
 #include <vtkImageActor.h>
 #include <vtkImageData.h>
 #include <vtkImageMapper3D.h>
 #include <vtkImageProperty.h>
+#include <vtkPolyData.h>
 #include <vtkPointData.h>
 #include <vtkRenderer.h>
 #include <vtkShortArray.h>
+
+#include "surface/SurfaceVtk.h"
 
 namespace osteo::widgets {
 
@@ -20,6 +26,20 @@ VolumeView3D::VolumeView3D(QWidget* parent) : VtkRenderWidget(parent) {
 }
 
 VolumeView3D::~VolumeView3D() = default;
+
+void VolumeView3D::setContour(const surface::Surface* s) {
+  if (!contour_) {
+    contour_ = vtkSmartPointer<vtkActor>::New();
+    contour_->SetMapper(vtkSmartPointer<vtkPolyDataMapper>::New());
+    contour_->GetProperty()->SetColor(1.0, 0.9, 0.0);
+    renderer()->AddActor(contour_);
+  }
+  contour_->SetVisibility(s != nullptr);
+  if (s) vtkPolyDataMapper::SafeDownCast(contour_->GetMapper())->SetInputData(surface::toPolyData(*s));
+  update();
+}
+
+bool VolumeView3D::showsContour() const { return contour_ && contour_->GetVisibility(); }
 
 void VolumeView3D::setVolume(std::shared_ptr<const image::ScanVolume> volume) {
   volume_ = std::move(volume);

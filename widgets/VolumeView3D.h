@@ -1,14 +1,16 @@
 #pragma once
 // The 3D view: the scan's three orthogonal slice planes through the crosshair, in world mm, rotated
-// with the mouse (trackball). Surfaces join it with the meshing issues.
+// with the mouse (trackball), and the snake's contour as a surface while it evolves.
 #include <array>
 #include <memory>
 
 #include "VtkRenderWidget.h"
 #include "image/Volume.h"
+#include "surface/Surface.h"
 
 class vtkImageActor;
 class vtkImageData;
+class vtkActor;
 
 namespace osteo::widgets {
 
@@ -20,11 +22,14 @@ class VolumeView3D : public VtkRenderWidget {
   void setVolume(std::shared_ptr<const image::ScanVolume> volume);
   void setCursor3(const Index3& voxel);
   void setWindowLevel(double window, double level);
+  void setContour(const surface::Surface* s);  // nullptr hides it
+  bool showsContour() const;
 
  private:
   std::shared_ptr<const image::ScanVolume> volume_;
   vtkSmartPointer<vtkImageData> image_;
   std::array<vtkSmartPointer<vtkImageActor>, 3> planes_;
+  vtkSmartPointer<vtkActor> contour_;
 };
 
 }  // namespace osteo::widgets

@@ -8,7 +8,9 @@
 #include <itkSparseFieldLevelSetImageFilter.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
+#include <vector>
 
 namespace osteo::segmentation {
 namespace {
@@ -24,10 +26,25 @@ class RegionCompetitionFunction : public itk::SegmentationLevelSetFunction<ItkIm
   using Pointer = itk::SmartPointer<Self>;
   itkNewMacro(Self);
 
+  // ITK-SNAP's advanced exponents: each force is weighted by |P|^n (the sign of P kept for the
+  // propagation and advection). n = 1, 0, 1 is the plain region competition of eq. 6.1.
+  double propagationExponent = 1, curvatureExponent = 0, advectionExponent = 1;
+
   void CalculateSpeedImage() override {
     const ItkImage* f = GetFeatureImage();
-    std::memcpy(GetSpeedImage()->GetBufferPointer(), f->GetBufferPointer(),
-                f->GetBufferedRegion().GetNumberOfPixels() * sizeof(float));
+    const size_t n = f->GetBufferedRegion().GetNumberOfPixels();
+    powered(f->GetBufferPointer(), n, propagationExponent, GetSpeedImage()->GetBufferPointer());
+    if (curvatureExponent != 0) {
+      curvatureImage_ = ItkImage::New();
+      curvatureImage_->CopyInformation(f);
+      curvatureImage_->SetRegions(f->GetBufferedRegion());
+      curvatureImage_->Allocate();
+      float* c = curvatureImage_->GetBufferPointer();
+      for (size_t i = 0; i < n; ++i) c[i] = float(std::pow(std::abs(f->GetBufferPointer()[i]), curvatureExponent));
+    }
+  }
+  ScalarValueType CurvatureSpeed(const NeighborhoodType& nb, const FloatOffsetType&, GlobalDataStruct* = nullptr) const override {
+    return curvatureImage_ ? curvatureImage_->GetPixel(nb.GetIndex()) : 1.0;
   }
   // Advection along grad P by central differences (per mm): the front is drawn up the probability.
   void CalculateAdvectionImage() override {
@@ -35,7 +52,9 @@ class RegionCompetitionFunction : public itk::SegmentationLevelSetFunction<ItkIm
     VectorImageType* adv = GetAdvectionImage();
     const auto size = f->GetBufferedRegion().GetSize();
     const auto sp = f->GetSpacing();
-    const float* p = f->GetBufferPointer();
+    std::vector<float> pv(f->GetBufferedRegion().GetNumberOfPixels());
+    powered(f->GetBufferPointer(), pv.size(), advectionExponent, pv.data());
+    const float* p = pv.data();
     auto* out = adv->GetBufferPointer();
     const int64_t nx = size[0], ny = size[1], nz = size[2];
     const int64_t stride[3] = {1, nx, nx * ny};
@@ -51,6 +70,16 @@ class RegionCompetitionFunction : public itk::SegmentationLevelSetFunction<ItkIm
           }
         }
   }
+
+ private:
+  static void powered(const float* in, size_t n, double exponent, float* out) {
+    if (exponent == 1) {
+      std::memcpy(out, in, n * sizeof(float));
+      return;
+    }
+    for (size_t i = 0; i < n; ++i) out[i] = std::copysign(float(std::pow(std::abs(in[i]), exponent)), in[i]);
+  }
+  ItkImage::Pointer curvatureImage_;
 
  protected:
   RegionCompetitionFunction() = default;
@@ -93,6 +122,9 @@ RegionCompetitionFunction::Pointer makeFunction(const image::FloatVolume& speed,
   function->SetPropagationWeight(p.propagation);
   function->SetCurvatureWeight(p.curvature);
   function->SetAdvectionWeight(p.advection);
+  function->propagationExponent = p.propagationExponent;
+  function->curvatureExponent = p.curvatureExponent;
+  function->advectionExponent = p.advectionExponent;
   function->AllocateSpeedImage();
   function->CalculateSpeedImage();
   if (p.advection != 0) {

@@ -30,6 +30,8 @@ struct SnakeParams {
   double propagation = 1.0;     // alpha, balloon weight (reference Table 9.7: 1; femur, patella: 3)
   double curvature = 0.2;       // beta, smoothing weight (Table 9.7)
   double advection = 0.0;       // gamma, pull along grad P (Table 9.7: 0)
+  // ITK-SNAP's advanced mode: each force weighted by |P|^n (defaults: plain region competition)
+  double propagationExponent = 1, curvatureExponent = 0, advectionExponent = 1;
   int iterations = 300;         // maximum iterations
   double convergence = 0.0;     // stop once fewer voxels than this cross the contour per iteration (0 = never)
   LevelSetSolver solver = LevelSetSolver::SparseField;
@@ -39,6 +41,9 @@ struct SnakeParams {
     v("propagation", propagation, pipeline::Range{-100, 100}, "Propagation (balloon) weight alpha");
     v("curvature", curvature, pipeline::Range{0, 100}, "Curvature (smoothing) weight beta");
     v("advection", advection, pipeline::Range{0, 100}, "Advection weight gamma");
+    v("propagation_exponent", propagationExponent, pipeline::Range{0, 10}, "Exponent n of |P|^n weighting the propagation");
+    v("curvature_exponent", curvatureExponent, pipeline::Range{0, 10}, "Exponent n of |P|^n weighting the curvature (0 = unweighted)");
+    v("advection_exponent", advectionExponent, pipeline::Range{0, 10}, "Exponent n of |P|^n in the advected field");
     v("iterations", iterations, pipeline::Range{0, 100000}, "Maximum number of iterations");
     v("convergence", convergence, pipeline::Range{0, 1e9},
       "Voxels crossing the contour per iteration below which evolution stops (0 = never)");

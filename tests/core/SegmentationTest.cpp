@@ -60,6 +60,23 @@ TEST(RegionCompetition, GrowsFromABubbleToTheRegion) {
   EXPECT_GT(after, 0.95);
 }
 
+TEST(RegionCompetition, AdvancedExponentsChangeTheForcesButStillSegment) {
+  auto speed = ballSpeed(32, 10);
+  const auto truth = truthOf(speed);
+  for (auto& v : speed.data) v *= 0.6f;  // |P| < 1, so that the exponents matter
+  SnakeParams p = centreSeed(32);
+  p.propagationExponent = 2;
+  p.curvatureExponent = 1;
+  auto plain = segmentation::RegionCompetition::create(speed, centreSeed(32), {0, 0, 0});
+  auto powered = segmentation::RegionCompetition::create(speed, p, {0, 0, 0});
+  ASSERT_TRUE(plain && powered);
+  TaskContext ctx;
+  ASSERT_TRUE((*plain)->run(30, ctx) && (*powered)->run(30, ctx));
+  EXPECT_NE((*plain)->levelSet().data, (*powered)->levelSet().data);
+  ASSERT_TRUE((*powered)->run(120, ctx));
+  EXPECT_GT(*pipeline::dice((*powered)->mask(), 1, truth, 1), 0.9);
+}
+
 TEST(RegionCompetition, ResumesAndRewindsExactly) {
   auto rc = segmentation::RegionCompetition::create(ballSpeed(24, 8), centreSeed(24), {0, 0, 0});
   ASSERT_TRUE(rc);

@@ -104,14 +104,21 @@ class CancelObserver : public itk::Command {
  public:
   using Self = CancelObserver;
   using Pointer = itk::SmartPointer<Self>;
+  using Filter = itk::FiniteDifferenceImageFilter<ItkImage, ItkImage>;
   itkNewMacro(Self);
   const TaskContext* ctx = nullptr;
+  const RegionCompetition::IterationHook* hook = nullptr;
+  int before = 0;  // iterations of the session before this run
   int done = 0, total = 1;
   void Execute(itk::Object* caller, const itk::EventObject& e) override {
     if (!itk::IterationEvent().CheckEvent(&e)) return;
     ++done;
     ctx->progress(double(done) / double(total), "region competition");
-    if (ctx->cancelled()) static_cast<itk::ProcessObject*>(caller)->AbortGenerateDataOn();
+    auto* filter = static_cast<Filter*>(caller);
+    if (ctx->cancelled()) filter->AbortGenerateDataOn();
+    // A hook that asks to stop ends the run after this iteration with its state kept (pause).
+    else if (hook && *hook && !(*hook)(before + done, filter->GetOutput()->GetBufferPointer()))
+      filter->SetNumberOfIterations(filter->GetElapsedIterations());
   }
   void Execute(const itk::Object*, const itk::EventObject&) override {}
 };
@@ -141,7 +148,7 @@ RegionCompetitionFunction::Pointer makeFunction(const image::FloatVolume& speed,
 // Runs `iterations` of the solver from phi, in place; phi is untouched on failure or cancel.
 template <class Filter>
 Result<SnakeStatus> evolve(RegionCompetitionFunction* function, image::FloatVolume& phi, int iterations,
-                           const TaskContext& ctx) {
+                           const TaskContext& ctx, const RegionCompetition::IterationHook& hook, int before) {
   auto filter = Filter::New();
   filter->SetNumberOfLayers(3);  // as ITK's segmentation filters: one per dimension
   filter->SetInput(toItk(phi));
@@ -150,6 +157,8 @@ Result<SnakeStatus> evolve(RegionCompetitionFunction* function, image::FloatVolu
   filter->SetIsoSurfaceValue(0.0);
   auto observer = CancelObserver::New();
   observer->ctx = &ctx;
+  observer->hook = &hook;
+  observer->before = before;
   observer->total = iterations;
   filter->AddObserver(itk::IterationEvent(), observer);
   try {
@@ -218,7 +227,7 @@ struct RegionCompetition::Solver {
   RegionCompetitionFunction::Pointer function;
 };
 
-Result<SnakeStatus> RegionCompetition::run(int iterations, TaskContext& ctx) {
+Result<SnakeStatus> RegionCompetition::run(int iterations, TaskContext& ctx, const IterationHook& hook) {
   if (iterations <= 0 || status_.converged) return status_;
   using Sparse = itk::SparseFieldLevelSetImageFilter<ItkImage, ItkImage>;
   using Parallel = itk::ParallelSparseFieldLevelSetImageFilter<ItkImage, ItkImage>;
@@ -234,12 +243,14 @@ Result<SnakeStatus> RegionCompetition::run(int iterations, TaskContext& ctx) {
   for (int done = 0; done < iterations;) {
     const int n = std::min(chunk, iterations - done);
     if (testing) before = phi_;
-    auto r = params_.solver == LevelSetSolver::SparseField ? evolve<Sparse>(solver_->function, phi_, n, ctx)
-                                                           : evolve<Parallel>(solver_->function, phi_, n, ctx);
+    const int sofar = status_.iterations;
+    auto r = params_.solver == LevelSetSolver::SparseField ? evolve<Sparse>(solver_->function, phi_, n, ctx, hook, sofar)
+                                                           : evolve<Parallel>(solver_->function, phi_, n, ctx, hook, sofar);
     if (!r) return r.error();
     done += n;
     status_.iterations += r->iterations;
     status_.rmsChange = r->rmsChange;
+    if (r->iterations < n) break;  // the hook paused it
     if (testing) {
       status_.movedVoxels = double(flippedVoxels(before, phi_)) / double(n);
       status_.converged = status_.movedVoxels < params_.convergence;
@@ -254,12 +265,17 @@ void RegionCompetition::rewind() {
   status_ = {};
 }
 
-image::LabelVolume RegionCompetition::mask() const {
+image::LabelVolume RegionCompetition::mask() const { return maskOf(phi_.data.data()); }
+
+image::LabelVolume RegionCompetition::maskOf(const float* phi) const {
   image::LabelVolume m(inner_);
+  const Index3 d = phi_.geom.dims;
   for (int64_t k = 0; k < inner_.dims[2]; ++k)
-    for (int64_t j = 0; j < inner_.dims[1]; ++j)
-      for (int64_t i = 0; i < inner_.dims[0]; ++i)
-        m.at(i, j, k) = phi_.at(i + kPad, j + kPad, k + kPad) <= 0 ? 1 : 0;
+    for (int64_t j = 0; j < inner_.dims[1]; ++j) {
+      const float* row = phi + (kPad + d[0] * ((j + kPad) + d[1] * (k + kPad)));
+      uint8_t* out = &m.at(0, j, k);
+      for (int64_t i = 0; i < inner_.dims[0]; ++i) out[i] = row[i] <= 0 ? 1 : 0;
+    }
   return m;
 }
 

@@ -4,6 +4,7 @@
 // P = the bone probability map in [-1, 1], kappa = mean curvature, NOT scaled by P (ITK's shape
 // detection filter scales it, which anti-smooths where P < 0). Solved with ITK's sparse-field level set.
 // A session is resumable: run N iterations, look, run more, or rewind to the bubbles.
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -66,12 +67,18 @@ class RegionCompetition {
   ~RegionCompetition();
   static constexpr int kConvergenceChunk = 10;  // iterations between convergence tests
 
-  Result<SnakeStatus> run(int iterations, TaskContext& ctx);
+  // Called after every iteration with the session's iteration count and the running level set (on
+  // the padded grid; the parallel solver writes it only at the end of a run). Returning false ends
+  // the run after that iteration with its state kept: a pause. The run then reports fewer iterations.
+  using IterationHook = std::function<bool(int iterations, const float* phi)>;
+  Result<SnakeStatus> run(int iterations, TaskContext& ctx, const IterationHook& hook = {});
   void rewind();  // back to the bubbles, exactly
   const SnakeStatus& status() const { return status_; }
   const image::FloatVolume& levelSet() const { return phi_; }  // on the grid padded by kPad voxels
   static constexpr int64_t kPad = 2;
-  image::LabelVolume mask() const;  // 1 where phi <= 0
+  image::LabelVolume mask() const;  // 1 where phi <= 0, on the caller's grid
+  image::LabelVolume maskOf(const float* phi) const;  // the same of a running level set the hook saw
+  const Geometry& grid() const { return inner_; }
 
  private:
   RegionCompetition() = default;

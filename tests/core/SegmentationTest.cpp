@@ -95,6 +95,25 @@ TEST(RegionCompetition, ResumesAndRewindsExactly) {
   EXPECT_EQ((*rc)->mask().data, after10.data);  // deterministic from the bubbles
 }
 
+TEST(RegionCompetition, AHookSeesEveryIterationAndPausesWithTheStateKept) {
+  auto rc = segmentation::RegionCompetition::create(ballSpeed(24, 8), centreSeed(24), {0, 0, 0});
+  ASSERT_TRUE(rc);
+  TaskContext ctx;
+  std::vector<int> seen;
+  image::LabelVolume atPause;
+  auto st = (*rc)->run(100, ctx, [&](int it, const float* phi) {
+    seen.push_back(it);
+    if (it == 7) atPause = (*rc)->maskOf(phi);
+    return it < 7;
+  });
+  ASSERT_TRUE(st);
+  EXPECT_EQ(st->iterations, 7);
+  EXPECT_EQ(seen, (std::vector<int>{1, 2, 3, 4, 5, 6, 7}));
+  EXPECT_EQ((*rc)->mask().data, atPause.data);
+  ASSERT_TRUE((*rc)->run(3, ctx));
+  EXPECT_EQ((*rc)->status().iterations, 10);
+}
+
 TEST(RegionCompetition, StopsOnConvergence) {
   SnakeParams p = centreSeed(24);
   p.convergence = 0.5;  // fewer than one voxel in two iterations

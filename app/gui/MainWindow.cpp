@@ -34,6 +34,7 @@
 #include <QVBoxLayout>
 #include <QtConcurrent/QtConcurrentRun>
 
+#include "EditCommands.h"
 #include "HistogramView.h"
 #include "SliceView.h"
 #include "VolumeView3D.h"
@@ -41,32 +42,14 @@
 #include "image/Histogram.h"
 #include "io/SliceCheck.h"
 #include "phantom/LimbPhantom.h"
+#include "FilterPanel.h"
+#include "LabelPanel.h"
+#include "SnakePanel.h"
 #include "pipeline/Presets.h"
+#include "pipeline/Recipe.h"
 
 namespace osteo::app {
 namespace {
-
-// Crop as an undoable edit: both volumes are immutable and shared, so undo and redo swap pointers.
-// Undo and redo are journalled (the crop itself is journalled before the command is pushed).
-class CropCommand : public QUndoCommand {
- public:
-  CropCommand(MainWindow* w, std::shared_ptr<const image::ScanVolume> before, std::shared_ptr<const image::ScanVolume> after)
-      : QUndoCommand(QObject::tr("Crop to ROI")), w_(w), before_(std::move(before)), after_(std::move(after)) {}
-  void undo() override {
-    if (!w_->replaying()) w_->journal({{"op", "undo"}});
-    w_->showVolume(before_);
-  }
-  void redo() override {
-    if (!first_ && !w_->replaying()) w_->journal({{"op", "redo"}});
-    first_ = false;
-    w_->showVolume(after_);
-  }
-
- private:
-  MainWindow* w_;
-  std::shared_ptr<const image::ScanVolume> before_, after_;
-  bool first_ = true;
-};
 
 QString sessionFolder() {
   const QByteArray env = qgetenv("OSTEO_SESSION");
@@ -151,6 +134,10 @@ MainWindow::MainWindow(QWidget* parent)
   upper_ = spin(-4096, 65535, defaults.upper, tr("Upper threshold (HU): P = 0 there"));
   smoothness_ = spin(0.1, 10000, defaults.smoothness, tr("Width of the sigmoid transitions (HU)"));
   showRegion_ = new QCheckBox(tr("Show the bone probability overlay"));
+  showRegion_->setObjectName("region-show");
+  lower_->setObjectName("region-lower");
+  upper_->setObjectName("region-upper");
+  smoothness_->setObjectName("region-smoothness");
   preset_ = new QComboBox;
   preset_->addItem(tr("(choose a bone)"));
   for (const auto& name : pipeline::presetNames()) preset_->addItem(QString::fromStdString(name));
@@ -166,6 +153,8 @@ MainWindow::MainWindow(QWidget* parent)
   form->addRow(tr("Smoothness (HU)"), smoothness_);
   form->addRow(showRegion_);
   auto regionChanged = [this] {
+    snakeSettingsChanged();  // the snake's speed is this region
+    settingsTimer_->start();
     if (!showRegion_->isChecked()) return setIntensityRegion(std::nullopt);
     segmentation::IntensityRegionParams p;
     p.lower = lower_->value();
@@ -192,7 +181,7 @@ MainWindow::MainWindow(QWidget* parent)
   // Cancel returns the window to idle at once; the job stops at its next check and its result,
   // if any, is dropped.
   connect(cancel_, &QPushButton::clicked, this, [this] {
-    if (!watcher_) return;
+    if (!watcher_) return;  // a scan load; filter jobs are cancelled below
     job_->cancel();
     disconnect(watcher_, nullptr, this, nullptr);
     connect(watcher_, &QFutureWatcherBase::finished, watcher_, &QObject::deleteLater);
@@ -201,6 +190,10 @@ MainWindow::MainWindow(QWidget* parent)
     cancel_->hide();
     statusBar()->showMessage(tr("Cancelled"), 3000);
   });
+  connect(cancel_, &QPushButton::clicked, this, [this] {
+    if (filterJob_) filterContext_->cancel();
+  });
+  buildSegmentationDocks();
   viewStateTimer_ = new QTimer(this);
   viewStateTimer_->setSingleShot(true);
   viewStateTimer_->setInterval(300);
@@ -286,7 +279,9 @@ void MainWindow::buildMenus() {
 }
 
 bool MainWindow::eventFilter(QObject* watched, QEvent* e) {
-  if (e->type() == QEvent::MouseButtonDblClick) {
+  // Double-click toggles the single-view layout, except where a tool uses it (closing a polygon).
+  const bool toolView = viewIndex(watched) >= 0 && views_[viewIndex(watched)]->tool() != widgets::SliceTool::Navigate;
+  if (e->type() == QEvent::MouseButtonDblClick && !toolView) {
     QWidget* all[4] = {views_[0], views_[1], views_[2], view3d_};
     for (int i = 0; i < 4; ++i)
       if (watched == all[i]) {
@@ -352,6 +347,25 @@ Status MainWindow::applyPreset(const QString& bone) {
   if (!j) return j.error();
   auto recipe = pipeline::recipeFromJson(*j);
   if (!recipe) return recipe.error();
+  // Table 9.5's filter chain, Table 9.7's snake forces (the bubbles stay: they belong to this scan).
+  pipeline::FilterChain chain;
+  for (const auto& stage : recipe->stages)
+    std::visit(
+        [&](const auto& p) {
+          if constexpr (std::is_constructible_v<pipeline::FilterStage, std::decay_t<decltype(p)>>) chain.push_back(p);
+        },
+        stage);
+  filterPanel_->setChain(chain);
+  if (const auto* sp = recipe->find<segmentation::SnakeParams>()) {
+    segmentation::SnakeParams p = *sp;
+    p.bubbles = bubbles_;
+    snakePanel_->setParams(p);
+  }
+  labelPanel_->setActiveLabel(recipe->label.value);
+  setStretch({});
+  snakeSettingsChanged();
+  schedulePreview();
+  settingsTimer_->start();
   if (const auto* ir = recipe->find<segmentation::IntensityRegionParams>()) {
     const QSignalBlocker b1(lower_), b2(upper_), b3(smoothness_);
     lower_->setValue(ir->lower);
@@ -388,7 +402,8 @@ void MainWindow::cropToRoi() {
     }
   if (!replaying_) journal(document::cropRecord(box));
   auto cropped = std::make_shared<const image::ScanVolume>(image::crop(*volume_, box));
-  undo_->push(new CropCommand(this, volume_, std::move(cropped)));
+  auto croppedLabels = std::make_shared<image::LabelVolume>(image::crop(*labels_, box));
+  undo_->push(new SwapCommand(this, tr("Crop to ROI"), {volume_, labels_}, {std::move(cropped), std::move(croppedLabels)}));
 }
 
 void MainWindow::replaceDefectiveSlices() {
@@ -405,18 +420,22 @@ void MainWindow::replaceDefectiveSlices() {
   image::ScanVolume repaired = *volume_;
   io::replaceSlices(repaired, slices);
   std::erase_if(info_.issues, [](const io::SliceIssue& i) { return i.kind == io::SliceIssueKind::Defective; });
-  showVolume(std::make_shared<const image::ScanVolume>(std::move(repaired)));
+  showVolume(std::make_shared<const image::ScanVolume>(std::move(repaired)), labels_);
   showInfo(info_);
   statusBar()->showMessage(tr("Replaced %1 defective slice(s) by interpolation").arg(slices.size()), 4000);
 }
 
-void MainWindow::showVolume(std::shared_ptr<const image::ScanVolume> v) {
+void MainWindow::showVolume(std::shared_ptr<const image::ScanVolume> v, std::shared_ptr<image::LabelVolume> labels) {
   volume_ = std::move(v);
+  labels_ = std::move(labels);
   for (SliceView* view : views_) view->setVolume(volume_);
   view3d_->setVolume(volume_);
+  updateLabelColours();
+  snakeSettingsChanged();  // a snake session belongs to the grid it started on
   setRoi(std::nullopt);
   setWindowLevel(views_[0]->window(), views_[0]->level());
   updateHistogram();
+  schedulePreview();
 }
 
 void MainWindow::updateHistogram() {
@@ -437,7 +456,9 @@ void MainWindow::updateHistogram() {
 }
 
 void MainWindow::onCursorMoved(const Index3& voxel) {
+  const Index3 before = views_[0]->cursor3();
   for (SliceView* v : views_) v->setCursor3(voxel);
+  if (before != voxel) schedulePreview();
   view3d_->setCursor3(voxel);
 }
 
@@ -445,24 +466,27 @@ void MainWindow::setScan(io::Scan scan) {
   info_ = scan.info;
   if (!replaying_) journal({{"op", "open"}, {"scan", info_.source}, {"series_uid", info_.seriesUid}});
   undo_->clear();
-  showVolume(std::make_shared<const image::ScanVolume>(std::move(scan.volume)));
+  auto labels = std::make_shared<image::LabelVolume>(scan.volume.geom);
+  showVolume(std::make_shared<const image::ScanVolume>(std::move(scan.volume)), std::move(labels));
   showInfo(info_);
   if (afterLoad_) {  // a project or a recovered session: replay its edits on the scan
     const document::ProjectState s = *afterLoad_;
     afterLoad_.reset();
     replaying_ = true;
     if (s.replaceDefective) replaceDefectiveSlices();
-    for (const auto& b : s.crops) {
-      setRoi(b);
-      cropToRoi();
-    }
-    for (auto it = s.redo.rbegin(); it != s.redo.rend(); ++it) {
-      setRoi(*it);
-      cropToRoi();
-    }
+    // Every edit, then the undone ones (most recent last) redone and undone again: the undo stack
+    // is as it was.
+    std::vector<nlohmann::json> all = s.edits;
+    all.insert(all.end(), s.redo.rbegin(), s.redo.rend());
+    for (const auto& e : all)
+      if (auto st = applyEdit(e); !st) {
+        QMessageBox::warning(this, tr("Cannot replay an edit"), QString::fromStdString(st.error().message));
+        break;
+      }
     for (size_t i = 0; i < s.redo.size(); ++i) undo_->undo();
     setRoi(s.roi);
     setWindowLevel(s.window, s.level);
+    restoreSettings(s.settings);
     replaying_ = false;
     state_ = s;
     journal_.reset({{"op", "state"}, {"project", document::toJson(state_)}});

@@ -1,7 +1,9 @@
 #pragma once
 // The workstation window: tri-planar slice views with a linked crosshair plus the 3D view, in
 // 2x2, one-large-plus-three or single-view layouts; scan opening off the GUI thread with a progress
-// bar and cancel; the metadata panel with the slice-check findings; window/level presets.
+// bar and cancel; the metadata panel with the slice-check findings; window/level presets; and the
+// interactive segmentation: filter chain with live preview, stretch curve, intensity region, bubbles
+// and the step-by-step snake, brush and polygon correction of the labels (MainWindowSegmentation.cpp).
 #include <QFutureWatcher>
 #include <QMainWindow>
 #include <memory>
@@ -12,7 +14,13 @@
 #include "document/Project.h"
 #include "image/Crop.h"
 #include "io/Scan.h"
+#include "SliceView.h"
+#include "image/ContrastStretch.h"
+#include "pipeline/FilterChain.h"
+#include "segmentation/Bubble.h"
 #include "segmentation/IntensityRegion.h"
+#include "segmentation/LabelEdit.h"
+#include "segmentation/LabelTable.h"
 
 class QLabel;
 class QProgressBar;
@@ -33,6 +41,13 @@ class HistogramView;
 
 namespace osteo::app {
 
+class FilterPanel;
+class SnakePanel;
+class LabelPanel;
+class ToolPanel;
+class SnakeRunner;
+struct SnakeFrame;
+
 enum class Layout { Grid2x2, OneLargeThreeSmall, Single };
 
 // Every edit is journalled (document::Journal, in the session folder: $OSTEO_SESSION or the
@@ -51,7 +66,7 @@ class MainWindow : public QMainWindow {
   void setWindowLevel(double window, double level);
   // The intensity-region (threshold) preview: overlay in the slice views, sigmoid over the histogram.
   void setIntensityRegion(const std::optional<segmentation::IntensityRegionParams>& p);
-  // Loads a bone's preset (reference Tables 9.6): thresholds and the contrast window.
+  // Loads a bone's preset (reference Tables 9.5-9.7): filter chain, thresholds, contrast window, snake forces, label.
   Status applyPreset(const QString& bone);
   widgets::SliceView* sliceView(int i) const { return views_[i]; }  // 0 axial, 1 sagittal, 2 coronal
   widgets::VolumeView3D* view3D() const { return view3d_; }
@@ -64,8 +79,32 @@ class MainWindow : public QMainWindow {
   void replaceDefectiveSlices();  // interpolates the slices the check reported (before any crop)
   QUndoStack* undoStack() const { return undo_; }
   widgets::HistogramView* histogramView() const { return histogram_; }
-  // Shows a volume (the crop edit and its undo swap volumes through here).
-  void showVolume(std::shared_ptr<const image::ScanVolume> v);
+  // Shows a volume and its label map (edits and their undo swap them through here).
+  void showVolume(std::shared_ptr<const image::ScanVolume> v, std::shared_ptr<image::LabelVolume> labels);
+
+  // Segmentation.
+  image::LabelVolume* labels() const { return labels_.get(); }
+  void labelsEdited();  // the label map changed in place: redraw
+  const std::vector<segmentation::Bubble>& bubbles() const { return bubbles_; }
+  int selectedBubble() const { return selectedBubble_; }
+  void setBubbles(std::vector<segmentation::Bubble> bubbles, int selected);
+  void setStretch(const image::StretchParams& s);
+  const image::StretchParams& stretch() const { return stretch_; }
+  // An edit made by a tool, already applied to the label map: journalled and pushed as undoable.
+  void commitLabelEdit(segmentation::LabelDelta delta, const QString& what);
+  void applyFilterChain(bool roiOnly);  // a job; undoable once done
+  void finishSnake();                   // the newest contour into the active label
+  void fillHolesOfActiveLabel();
+  void keepLargestOfActiveLabel();
+  void fillPolygon(bool erase);
+  void pastePolygonOnNextSlice();
+  FilterPanel* filterPanel() const { return filterPanel_; }
+  SnakePanel* snakePanel() const { return snakePanel_; }
+  LabelPanel* labelPanel() const { return labelPanel_; }
+  ToolPanel* toolPanel() const { return toolPanel_; }
+  SnakeRunner* snakeRunner() const { return runner_; }
+  bool busy() const { return filterJob_ != nullptr; }
+  nlohmann::json currentSettings() const;  // the panels' parameters, as the project stores them
 
   const document::ProjectState& state() const { return state_; }
   Status saveProjectAs(const QString& folder);
@@ -91,9 +130,54 @@ class MainWindow : public QMainWindow {
   void onCursorMoved(const Index3& voxel);
   void showInfo(const io::ScanInfo& info);
   void updateHistogram();
+  void buildSegmentationDocks();
+  Status applyEdit(const nlohmann::json& edit);  // replays a journalled edit record
+  void restoreSettings(const nlohmann::json& settings);
+  void journalSettings();  // the parameters that changed since the last record
+  void schedulePreview();
+  void updatePreview();
+  void updateLabelColours();
+  void updateBrushOutline();
+  void snakeSettingsChanged();  // the contour restarts from the bubbles
+  void ensureSnakeSession();
+  void showSnakeFrame(const SnakeFrame& f);
+  int viewIndex(const QObject* view) const;
+  void onToolPressed(int view, const Index3& voxel, const QPointF& uv, Qt::KeyboardModifiers mods);
+  void onToolMoved(int view, const Index3& voxel, const QPointF& uv);
+  void onToolReleased(int view);
+  void onToolDoubleClicked(int view, const QPointF& uv);
+  void onToolWheel(int view, int steps);
+  void onToolKey(int view, int key);
+  void paintBrush(int view, const Index3& voxel);
+  void showPolygon();
 
   std::shared_ptr<const image::ScanVolume> volume_;
+  std::shared_ptr<image::LabelVolume> labels_;
   io::ScanInfo info_;
+  FilterPanel* filterPanel_ = nullptr;
+  SnakePanel* snakePanel_ = nullptr;
+  LabelPanel* labelPanel_ = nullptr;
+  ToolPanel* toolPanel_ = nullptr;
+  SnakeRunner* runner_ = nullptr;
+  image::StretchParams stretch_;
+  std::vector<segmentation::Bubble> bubbles_;
+  int selectedBubble_ = -1;
+  bool movingBubble_ = false;
+  std::optional<segmentation::LabelStroke> stroke_;
+  Index3 lastBrushVoxel_{0, 0, 0};
+  struct Polygon {
+    std::vector<QPointF> uv;  // in-plane voxel coordinates of view `view`, slice `slice`
+    int view = -1;
+    int64_t slice = -1;
+    bool closed = false;
+  };
+  Polygon polygon_, lastPolygon_;
+  int polygonDrag_ = -1;  // the vertex being moved
+  QTimer* previewTimer_ = nullptr;
+  int previewGeneration_ = 0;
+  QTimer* settingsTimer_ = nullptr;
+  std::shared_ptr<TaskContext> filterContext_;
+  QFutureWatcher<std::shared_ptr<Result<image::ScanVolume>>>* filterJob_ = nullptr;
   widgets::SliceView* views_[3] = {};
   widgets::VolumeView3D* view3d_ = nullptr;
   QGridLayout* grid_ = nullptr;

@@ -51,10 +51,15 @@ void shiftDrag(QWidget* w, QPointF from, QPointF to) {
 void clickAndCheckTheOthersFollow(app::MainWindow* w, int which, int u, int v) {
   static constexpr int kNormal[3] = {2, 0, 1}, kU[3] = {0, 1, 0}, kV[3] = {1, 2, 2};
   SliceView* view = w->sliceView(which);
-  QTest::mouseClick(view, Qt::LeftButton, {}, view->widgetPoint(u, v).toPoint());
+  const QPoint at = view->widgetPoint(u, v).toPoint();
+  // Where voxels are smaller than a pixel the click lands on the voxel under that pixel.
+  const QPointF uv = view->inPlane(at);
+  const auto hitU = int64_t(std::floor(uv.x() + 0.5)), hitV = int64_t(std::floor(uv.y() + 0.5));
+  QVERIFY(std::abs(hitU - u) <= 1 && std::abs(hitV - v) <= 1);
+  QTest::mouseClick(view, Qt::LeftButton, {}, at);
   for (int other = 0; other < 3; ++other) {
-    if (kNormal[other] == kU[which]) QCOMPARE(w->sliceView(other)->slice(), int64_t(u));
-    if (kNormal[other] == kV[which]) QCOMPARE(w->sliceView(other)->slice(), int64_t(v));
+    if (kNormal[other] == kU[which]) QCOMPARE(w->sliceView(other)->slice(), hitU);
+    if (kNormal[other] == kV[which]) QCOMPARE(w->sliceView(other)->slice(), hitV);
   }
 }
 
@@ -95,7 +100,7 @@ class WorkstationTest : public QObject {
     QVERIFY(window_->windowTitle().contains("leg.osteo"));
     const auto saved = window_->state();
     const auto volume = *window_->volume();
-    QCOMPARE(saved.crops.size(), size_t(1));
+    QCOMPARE(saved.cropCount(), 1);
     QVERIFY(saved.roi.has_value());
     window_ = std::make_unique<app::MainWindow>();
     window_->show();
@@ -147,7 +152,7 @@ class WorkstationTest : public QObject {
     const auto pending = window_->pendingRecovery();
     QVERIFY(pending.has_value());
     QCOMPARE(pending->scan, std::string("phantom"));
-    QCOMPARE(pending->crops.size(), size_t(1));
+    QCOMPARE(pending->cropCount(), 1);
     window_->restoreState(*pending);
     QTRY_VERIFY(window_->volume());
     QCOMPARE(window_->volume()->geom.dims, (Index3{81, 81, 96}));
@@ -333,13 +338,12 @@ class WorkstationTest : public QObject {
     clickAndCheckTheOthersFollow(window_.get(), 2, int(bubble.center[0]), int(bubble.center[2]));  // coronal
     SliceView* axial = window_->sliceView(0);
     QCOMPARE(axial->slice(), bubble.center[2]);
-    auto* show = window_->findChild<QCheckBox*>();
+    auto* show = window_->findChild<QCheckBox*>("region-show");
     QVERIFY(show);
     QTest::mouseClick(show, Qt::LeftButton, {}, QPoint(8, show->height() / 2));
     QVERIFY(show->isChecked());
-    const auto spins = window_->findChildren<QDoubleSpinBox*>();
-    QCOMPARE(spins.size(), 3);
-    QDoubleSpinBox* lower = spins[0];
+    auto* lower = window_->findChild<QDoubleSpinBox*>("region-lower");
+    QVERIFY(lower);
     lower->setFocus();
     lower->selectAll();
     QTest::keyClicks(lower, "650");

@@ -1,0 +1,45 @@
+#pragma once
+// The label list (the seven bones by default, in distinct colours): the active label is the
+// selected row; each has a visibility box, a colour (double-click to change it), an editable name
+// and an opacity. Add creates the next label. The draw-over rule decides which voxels painting may
+// change: all, unlabeled only, or one chosen label.
+#include <QWidget>
+
+#include "segmentation/LabelEdit.h"
+#include "segmentation/LabelTable.h"
+
+class QTableWidget;
+class QComboBox;
+
+namespace osteo::app {
+
+class LabelPanel : public QWidget {
+  Q_OBJECT
+ public:
+  explicit LabelPanel(QWidget* parent = nullptr);
+  const segmentation::LabelTable& table() const { return table_; }
+  void setTable(const segmentation::LabelTable& t);  // does not emit
+  uint8_t activeLabel() const;
+  void setActiveLabel(uint8_t value);
+  segmentation::DrawRule drawRule() const;
+  void setDrawRule(const segmentation::DrawRule& r);
+  QTableWidget* tableWidget() const { return list_; }
+  QComboBox* drawOverBox() const { return drawOver_; }
+  void addLabel();
+  void setColour(int row, const QColor& c);
+
+ signals:
+  void tableChanged();  // names, colours, visibility, opacity, labels added
+  void activeChanged();
+  void drawRuleChanged();
+
+ private:
+  void refresh();
+  void refreshDrawOver();
+  segmentation::LabelTable table_;
+  QTableWidget* list_ = nullptr;
+  QComboBox* drawOver_ = nullptr;
+  bool refreshing_ = false;
+};
+
+}  // namespace osteo::app

@@ -1,0 +1,700 @@
+// The workstation's interactive segmentation: the filter chain and its live preview, the stretch
+// curve, bubbles and the snake, the brush and polygon tools, label clean-up, and how all of it is
+// journalled and restored. The computing is the core's; this file wires panels, views and jobs.
+#include <QCheckBox>
+#include <QDockWidget>
+#include <QDoubleSpinBox>
+#include <QHBoxLayout>
+#include <QMessageBox>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QStatusBar>
+#include <QTimer>
+#include <QUndoStack>
+#include <QVBoxLayout>
+#include <QtConcurrent/QtConcurrentRun>
+#include <cmath>
+
+#include "EditCommands.h"
+#include "FilterPanel.h"
+#include "HistogramView.h"
+#include "LabelPanel.h"
+#include "MainWindow.h"
+#include "SnakePanel.h"
+#include "SnakeRunner.h"
+#include "ToolPanel.h"
+#include "VolumeView3D.h"
+#include "document/Project.h"
+#include "pipeline/ParamsJson.h"
+#include "segmentation/Brush.h"
+#include "segmentation/ConnectedComponents.h"
+#include "segmentation/HoleFill.h"
+
+namespace osteo::app {
+
+using widgets::SliceTool;
+using widgets::SliceView;
+
+namespace {
+
+// The view showing slices normal to voxel axis `axis` (axial: k, sagittal: i, coronal: j).
+int viewOfAxis(int axis) { return axis == 2 ? 0 : axis == 0 ? 1 : 2; }
+
+QDockWidget* dock(QMainWindow* w, const QString& title, const char* name, QWidget* content) {
+  auto* d = new QDockWidget(title, w);
+  d->setObjectName(name);
+  d->setWidget(content);
+  w->addDockWidget(Qt::LeftDockWidgetArea, d);
+  return d;
+}
+
+}  // namespace
+
+void MainWindow::buildSegmentationDocks() {
+  settingsTimer_ = new QTimer(this);
+  settingsTimer_->setSingleShot(true);
+  settingsTimer_->setInterval(400);
+  connect(settingsTimer_, &QTimer::timeout, this, &MainWindow::journalSettings);
+  previewTimer_ = new QTimer(this);
+  previewTimer_->setSingleShot(true);
+  previewTimer_->setInterval(120);  // debounce: a spin box held down asks for one preview, not dozens
+  connect(previewTimer_, &QTimer::timeout, this, &MainWindow::updatePreview);
+
+  filterPanel_ = new FilterPanel;
+  connect(filterPanel_, &FilterPanel::chainChanged, this, [this] {
+    schedulePreview();
+    settingsTimer_->start();
+  });
+  connect(filterPanel_, &FilterPanel::previewModeChanged, this, &MainWindow::schedulePreview);
+  connect(filterPanel_, &FilterPanel::applyRequested, this, &MainWindow::applyFilterChain);
+  filterPanel_->setChain({image::AnisoParams{}});
+
+  toolPanel_ = new ToolPanel;
+  labelPanel_ = new LabelPanel;
+  auto* labelsAndTools = new QWidget;
+  auto* lt = new QVBoxLayout(labelsAndTools);
+  lt->setContentsMargins(0, 0, 0, 0);
+  lt->addWidget(labelPanel_, 2);
+  lt->addWidget(toolPanel_, 3);
+  connect(labelPanel_, &LabelPanel::tableChanged, this, [this] {
+    updateLabelColours();
+    settingsTimer_->start();
+  });
+  connect(labelPanel_, &LabelPanel::activeChanged, this, [this] { settingsTimer_->start(); });
+  connect(labelPanel_, &LabelPanel::drawRuleChanged, this, [this] { settingsTimer_->start(); });
+  connect(toolPanel_, &ToolPanel::toolChanged, this, [this] {
+    for (SliceView* v : views_) v->setTool(toolPanel_->tool());
+    static const char* kHints[] = {"Navigate: click or drag to move the crosshair",
+                                   "Brush: drag to paint the active label (erase mode clears); Shift+wheel: size",
+                                   "Polygon: click vertices, click the first or double-click to close, Return fills",
+                                   "Bubbles: click to place, drag to move, Shift+wheel resizes, Delete removes"};
+    statusBar()->showMessage(tr(kHints[int(toolPanel_->tool())]));
+  });
+  connect(toolPanel_, &ToolPanel::brushChanged, this, &MainWindow::updateBrushOutline);
+  connect(toolPanel_, &ToolPanel::polygonFill, this, &MainWindow::fillPolygon);
+  connect(toolPanel_, &ToolPanel::polygonPaste, this, &MainWindow::pastePolygonOnNextSlice);
+  connect(toolPanel_, &ToolPanel::polygonClear, this, [this] {
+    polygon_ = {};
+    showPolygon();
+  });
+  connect(toolPanel_, &ToolPanel::fillHoles, this, &MainWindow::fillHolesOfActiveLabel);
+  connect(toolPanel_, &ToolPanel::keepLargest, this, &MainWindow::keepLargestOfActiveLabel);
+
+  snakePanel_ = new SnakePanel;
+  runner_ = new SnakeRunner(this);
+  connect(snakePanel_, &SnakePanel::paramsChanged, this, [this] {
+    snakeSettingsChanged();
+    settingsTimer_->start();
+  });
+  connect(snakePanel_, &SnakePanel::bubbleSelected, this, [this](int i) { setBubbles(bubbles_, i); });
+  connect(snakePanel_, &SnakePanel::radiusChanged, this, [this](double mm) {
+    if (selectedBubble_ < 0) return;
+    auto b = bubbles_;
+    b[size_t(selectedBubble_)].radiusMm = mm;
+    setBubbles(std::move(b), selectedBubble_);
+  });
+  connect(snakePanel_, &SnakePanel::addBubbleRequested, this, [this] {
+    if (!volume_) return;
+    auto b = bubbles_;
+    b.push_back({views_[0]->cursor3(), snakePanel_->radius()});
+    setBubbles(std::move(b), int(bubbles_.size()));
+  });
+  connect(snakePanel_, &SnakePanel::deleteBubbleRequested, this, [this] {
+    if (selectedBubble_ < 0) return;
+    auto b = bubbles_;
+    b.erase(b.begin() + selectedBubble_);
+    setBubbles(std::move(b), std::min(selectedBubble_, int(b.size()) - 1));
+  });
+  connect(snakePanel_, &SnakePanel::stepRequested, this, [this](int n) {
+    ensureSnakeSession();
+    runner_->step(n);
+  });
+  connect(snakePanel_, &SnakePanel::playToggled, this, [this](bool on) {
+    if (!on) return runner_->pause();
+    ensureSnakeSession();
+    runner_->play();
+  });
+  connect(snakePanel_, &SnakePanel::rewindRequested, runner_, &SnakeRunner::rewind);
+  connect(snakePanel_, &SnakePanel::finishRequested, this, &MainWindow::finishSnake);
+  connect(runner_, &SnakeRunner::frame, this, &MainWindow::showSnakeFrame);
+  connect(runner_, &SnakeRunner::stopped, this, [this] { snakePanel_->setStatus(runner_->latest().status, false); });
+  connect(runner_, &SnakeRunner::failed, this, [this](const QString& m) {
+    snakePanel_->setStatus(runner_->latest().status, false);
+    QMessageBox::warning(this, tr("Snake"), m);
+  });
+
+  QDockWidget* filters = dock(this, tr("Filters"), "filters", filterPanel_);
+  QDockWidget* snake = dock(this, tr("Snake"), "snake", snakePanel_);
+  QDockWidget* labels = dock(this, tr("Labels and tools"), "labels", labelsAndTools);
+  tabifyDockWidget(filters, snake);
+  tabifyDockWidget(snake, labels);
+  // The metadata joins them on the left, so the right keeps the histogram and the thresholds.
+  auto* metadata = findChild<QDockWidget*>("metadata");
+  removeDockWidget(metadata);
+  addDockWidget(Qt::LeftDockWidgetArea, metadata);
+  tabifyDockWidget(labels, metadata);
+  metadata->show();
+  filters->raise();
+
+  // Stretch-curve shortcuts under the histogram.
+  connect(histogram_, &widgets::HistogramView::stretchChanged, this, &MainWindow::setStretch);
+  auto* row = new QHBoxLayout;
+  auto* identity = new QPushButton(tr("Identity curve"));
+  identity->setToolTip(tr("Reset the stretch curve to output = input"));
+  auto* fromWindow = new QPushButton(tr("Stretch the window"));
+  fromWindow->setToolTip(tr("A curve that stretches the current window [L - W/2, L + W/2] over the whole range "
+                            "(reference Fig. 5.1), then shows the whole range"));
+  row->addWidget(identity);
+  row->addWidget(fromWindow);
+  static_cast<QVBoxLayout*>(histogram_->parentWidget()->layout())->addLayout(row);
+  connect(identity, &QPushButton::clicked, this, [this] { setStretch({}); });
+  connect(fromWindow, &QPushButton::clicked, this, [this] {
+    const double lo = views_[0]->level() - views_[0]->window() / 2, hi = views_[0]->level() + views_[0]->window() / 2;
+    const auto& h = histogram_->histogram();
+    const double a = h.counts.empty() ? -1024 : h.lo, b = h.counts.empty() ? 3071 : h.lo + double(h.counts.size()) * h.binWidth;
+    if (!(a < lo && lo < hi && hi < b)) {
+      statusBar()->showMessage(tr("The window must lie inside the histogram's range"), 4000);
+      return;
+    }
+    setStretch({{{a, a}, {lo, a}, {hi, b}, {b, b}}});
+    setWindowLevel(b - a, (a + b) / 2);
+  });
+
+  for (int i = 0; i < 3; ++i) {
+    SliceView* v = views_[i];
+    connect(v, &SliceView::toolPressed, this, [this, i](const Index3& x, const QPointF& uv, Qt::KeyboardModifiers m) {
+      onToolPressed(i, x, uv, m);
+    });
+    connect(v, &SliceView::toolMoved, this, [this, i](const Index3& x, const QPointF& uv) { onToolMoved(i, x, uv); });
+    connect(v, &SliceView::toolReleased, this, [this, i] { onToolReleased(i); });
+    connect(v, &SliceView::toolDoubleClicked, this, [this, i](const QPointF& uv) { onToolDoubleClicked(i, uv); });
+    connect(v, &SliceView::toolWheel, this, [this, i](int steps) { onToolWheel(i, steps); });
+    connect(v, &SliceView::toolKey, this, [this, i](int key) { onToolKey(i, key); });
+  }
+  updateBrushOutline();
+}
+
+int MainWindow::viewIndex(const QObject* view) const {
+  for (int i = 0; i < 3; ++i)
+    if (view == views_[i]) return i;
+  return -1;
+}
+
+// ---- settings: journalled when they settle, restored from a project ----
+
+nlohmann::json MainWindow::currentSettings() const {
+  const segmentation::DrawRule rule = labelPanel_->drawRule();
+  segmentation::SnakeParams snake = snakePanel_->params();
+  snake.bubbles = bubbles_;
+  return {{"filters", pipeline::chainToJson(filterPanel_->chain())},
+          {"stretch", pipeline::paramsToJson(stretch_)},
+          {"region", {{"lower", lower_->value()}, {"upper", upper_->value()}, {"smoothness", smoothness_->value()},
+                      {"shown", showRegion_->isChecked()}}},
+          {"snake", pipeline::paramsToJson(snake)},
+          {"labels", labelPanel_->table()},
+          {"active_label", labelPanel_->activeLabel()},
+          {"draw_over", {{"mode", rule.mode}, {"label", rule.only}}}};
+}
+
+void MainWindow::journalSettings() {
+  if (!volume_ || replaying_) return;
+  const nlohmann::json now = currentSettings();
+  for (const auto& [key, value] : now.items())
+    if (!state_.settings.contains(key) || state_.settings[key] != value) journal({{"op", "set"}, {"key", key}, {"value", value}});
+}
+
+void MainWindow::restoreSettings(const nlohmann::json& s) {
+  auto warn = [this](const std::string& m) { statusBar()->showMessage(tr("Project settings: ") + QString::fromStdString(m), 6000); };
+  if (s.contains("filters")) {
+    if (auto chain = pipeline::chainFromJson(s["filters"])) filterPanel_->setChain(*chain);
+    else warn(chain.error().message);
+  }
+  if (s.contains("stretch")) {
+    if (auto st = pipeline::paramsFromJson<image::StretchParams>(s["stretch"]); st && image::validateStretch(*st)) setStretch(*st);
+  }
+  if (s.contains("region")) {
+    const auto& r = s["region"];
+    const QSignalBlocker b1(lower_), b2(upper_), b3(smoothness_), b4(showRegion_);
+    lower_->setValue(r.value("lower", lower_->value()));
+    upper_->setValue(r.value("upper", upper_->value()));
+    smoothness_->setValue(r.value("smoothness", smoothness_->value()));
+    showRegion_->setChecked(r.value("shown", false));
+    setIntensityRegion(showRegion_->isChecked() ? std::optional(segmentation::IntensityRegionParams{
+                                                      lower_->value(), upper_->value(), smoothness_->value()})
+                                                : std::nullopt);
+  }
+  try {
+    if (s.contains("labels")) labelPanel_->setTable(s["labels"].get<segmentation::LabelTable>());
+    if (s.contains("active_label")) labelPanel_->setActiveLabel(s["active_label"].get<uint8_t>());
+    if (s.contains("draw_over"))
+      labelPanel_->setDrawRule({s["draw_over"].at("mode").get<segmentation::DrawOver>(), s["draw_over"].at("label").get<uint8_t>()});
+  } catch (const std::exception& e) {
+    warn(e.what());
+  }
+  if (s.contains("snake")) {
+    if (auto p = pipeline::paramsFromJson<segmentation::SnakeParams>(s["snake"])) {
+      snakePanel_->setParams(*p);
+      setBubbles(p->bubbles, p->bubbles.empty() ? -1 : 0);
+    } else {
+      warn(p.error().message);
+    }
+  }
+  updateLabelColours();
+}
+
+// ---- edits ----
+
+void MainWindow::labelsEdited() {
+  for (SliceView* v : views_) v->labelsEdited();
+}
+
+void MainWindow::updateLabelColours() {
+  widgets::LabelColours c;
+  for (const auto& l : labelPanel_->table().labels) {
+    c.rgb[l.value] = qRgb(l.color[0], l.color[1], l.color[2]);
+    c.alpha[l.value] = l.visible ? float(std::clamp(l.opacity, 0.0, 1.0)) * 0.6f : 0.0f;
+  }
+  for (SliceView* v : views_) v->setLabels(labels_, c);
+}
+
+void MainWindow::commitLabelEdit(segmentation::LabelDelta delta, const QString& what) {
+  if (delta.empty()) return;
+  if (!replaying_) journal({{"op", "label"}, {"what", what.toStdString()}, {"runs", delta.toJson()}});
+  undo_->push(new LabelCommand(this, what, std::move(delta)));
+  labelsEdited();
+}
+
+Status MainWindow::applyEdit(const nlohmann::json& e) {
+  const std::string op = e.value("op", "");
+  if (op == "crop") {
+    auto box = document::boxFromJson(e.at("box"));
+    if (!box) return box.error();
+    setRoi(*box);
+    cropToRoi();
+    return ok();
+  }
+  if (op == "label") {
+    auto d = segmentation::LabelDelta::fromJson(e.value("runs", nlohmann::json()), labels_->geom.voxelCount());
+    if (!d) return d.error();
+    d->apply(*labels_);
+    commitLabelEdit(std::move(d).value(), QString::fromStdString(e.value("what", "label edit")));
+    return ok();
+  }
+  if (op == "filter") {  // recomputed: the chain is deterministic
+    auto chain = pipeline::chainFromJson(e.value("chain", nlohmann::json()));
+    if (!chain) return chain.error();
+    std::optional<image::Box> box;
+    if (e.contains("box") && !e["box"].is_null()) {
+      auto b = document::boxFromJson(e["box"]);
+      if (!b) return b.error();
+      box = *b;
+    }
+    TaskContext ctx;
+    auto out = pipeline::filterScan(*volume_, *chain, box, ctx);
+    if (!out) return out.error();
+    undo_->push(new SwapCommand(this, tr("Filter"), {volume_, labels_},
+                                {std::make_shared<const image::ScanVolume>(std::move(out).value()), labels_}));
+    return ok();
+  }
+  return badInput("unknown edit '" + op + "'");
+}
+
+void MainWindow::applyFilterChain(bool roiOnly) {
+  if (!volume_ || filterJob_) return;
+  const pipeline::FilterChain chain = filterPanel_->chain();
+  if (chain.empty()) {
+    statusBar()->showMessage(tr("Add a filter to the chain first"), 4000);
+    return;
+  }
+  if (roiOnly && !roi_) {
+    statusBar()->showMessage(tr("Draw a box ROI first (Shift + drag in a slice view)"), 4000);
+    return;
+  }
+  const std::optional<image::Box> box = roiOnly ? roi_ : std::nullopt;
+  const nlohmann::json record = {{"op", "filter"}, {"chain", pipeline::chainToJson(chain)},
+                                 {"box", box ? document::boxJson(*box) : nlohmann::json()}};
+  auto shown = std::make_shared<std::atomic<int>>(-1);
+  filterContext_ = std::make_shared<TaskContext>([this, shown](double f, const std::string&) {
+    const int percent = int(f * 10) * 10;  // repaints compose the whole GL window: keep them few
+    if (f < 0 || shown->exchange(percent) == percent) return;
+    QMetaObject::invokeMethod(progress_, [this, percent] { progress_->setValue(percent); }, Qt::QueuedConnection);
+  });
+  progress_->setValue(0);
+  progress_->show();
+  cancel_->show();
+  filterPanel_->setBusy(true);
+  statusBar()->showMessage(tr("Filtering..."));
+  using Job = std::shared_ptr<Result<image::ScanVolume>>;
+  filterJob_ = new QFutureWatcher<Job>(this);
+  connect(filterJob_, &QFutureWatcher<Job>::finished, this, [this, record] {
+    Job r = filterJob_->result();
+    filterJob_->deleteLater();
+    filterJob_ = nullptr;
+    progress_->hide();
+    cancel_->hide();
+    filterPanel_->setBusy(false);
+    if (!*r) {
+      statusBar()->showMessage(r->error().kind == ErrorKind::Cancelled ? tr("Filtering cancelled")
+                                                                      : QString::fromStdString(r->error().message), 5000);
+      return;
+    }
+    journal(record);
+    auto after = std::make_shared<const image::ScanVolume>(std::move(*r).value());
+    undo_->push(new SwapCommand(this, tr("Filter"), {volume_, labels_}, {std::move(after), labels_}));
+    statusBar()->showMessage(tr("Filtered"), 3000);
+  });
+  auto ctx = filterContext_;
+  auto volume = volume_;
+  filterJob_->setFuture(QtConcurrent::run([ctx, volume, chain, box]() -> Job {
+    return std::make_shared<Result<image::ScanVolume>>(pipeline::filterScan(*volume, chain, box, *ctx));
+  }));
+}
+
+// ---- live filter preview ----
+
+void MainWindow::schedulePreview() {
+  if (previewTimer_ && volume_) previewTimer_->start();
+}
+
+void MainWindow::updatePreview() {
+  const widgets::PreviewMode mode = filterPanel_->previewMode();
+  const pipeline::FilterChain chain = filterPanel_->chain();
+  if (!volume_ || mode == widgets::PreviewMode::Off || chain.empty()) {
+    ++previewGeneration_;
+    for (SliceView* v : views_) v->setPreview(nullptr, -1, widgets::PreviewMode::Off);
+    return;
+  }
+  const int stageAxis = image::normalAxis(pipeline::planeOf(chain.front()));
+  const int previewAxis = stageAxis < 0 ? 2 : stageAxis;  // a 3D chain previews axially
+  const int shown = viewOfAxis(previewAxis);
+  const int64_t index = views_[shown]->slice();
+  const int generation = ++previewGeneration_;
+  auto volume = volume_;
+  using Slice = std::shared_ptr<const image::FloatVolume>;
+  auto* watcher = new QFutureWatcher<Slice>(this);
+  connect(watcher, &QFutureWatcher<Slice>::finished, this, [this, watcher, generation, shown, index] {
+    Slice s = watcher->result();
+    watcher->deleteLater();
+    if (generation != previewGeneration_ || !s) return;  // a newer request is on its way
+    for (int i = 0; i < 3; ++i)
+      views_[i]->setPreview(i == shown ? s : nullptr, index, i == shown ? filterPanel_->previewMode() : widgets::PreviewMode::Off);
+  });
+  watcher->setFuture(QtConcurrent::run([volume, chain, previewAxis, index]() -> Slice {
+    TaskContext ctx;
+    auto r = pipeline::previewSlice(*volume, chain, previewAxis, index, ctx);
+    return r ? std::make_shared<const image::FloatVolume>(std::move(r).value()) : nullptr;
+  }));
+}
+
+// ---- stretch ----
+
+void MainWindow::setStretch(const image::StretchParams& s) {
+  stretch_ = s;
+  for (SliceView* v : views_) v->setStretch(s);
+  if (histogram_->stretch().points != s.points) histogram_->setStretch(s);
+  if (settingsTimer_) settingsTimer_->start();
+}
+
+// ---- bubbles and the snake ----
+
+void MainWindow::setBubbles(std::vector<segmentation::Bubble> bubbles, int selected) {
+  const bool changed = bubbles != bubbles_;
+  bubbles_ = std::move(bubbles);
+  selectedBubble_ = selected >= 0 && selected < int(bubbles_.size()) ? selected : -1;
+  for (SliceView* v : views_) v->setBubbles(bubbles_, selectedBubble_);
+  snakePanel_->setBubbles(bubbles_, selectedBubble_);
+  if (changed) {
+    snakeSettingsChanged();
+    settingsTimer_->start();
+  }
+}
+
+void MainWindow::snakeSettingsChanged() {
+  if (!runner_ || !runner_->hasSession()) return;
+  runner_->reset();
+  for (SliceView* v : views_) v->setSnake(nullptr, {0, 0, 0});
+  view3d_->setContour(nullptr);
+  snakePanel_->setStatus({}, false);
+  statusBar()->showMessage(tr("The snake restarts from the bubbles"), 3000);
+}
+
+void MainWindow::ensureSnakeSession() {
+  if (!volume_ || runner_->hasSession()) return;
+  if (bubbles_.empty()) {
+    statusBar()->showMessage(tr("Place at least one bubble first (bubble tool, or Add at cursor)"), 5000);
+    return;
+  }
+  const auto& d = volume_->geom.dims;
+  const image::Box box = roi_ ? *roi_ : image::Box{{0, 0, 0}, {d[0] - 1, d[1] - 1, d[2] - 1}};
+  segmentation::SnakeParams p = snakePanel_->params();
+  p.bubbles = bubbles_;
+  runner_->start(volume_, box, {lower_->value(), upper_->value(), smoothness_->value()}, p);
+}
+
+void MainWindow::showSnakeFrame(const SnakeFrame& f) {
+  for (SliceView* v : views_) v->setSnake(f.mask, f.shift);
+  if (f.surface) view3d_->setContour(f.surface.get());
+  snakePanel_->setStatus(f.status, runner_->running());
+}
+
+void MainWindow::finishSnake() {
+  const SnakeFrame f = runner_->latest();
+  if (!f.mask || !labels_) {
+    statusBar()->showMessage(tr("No contour to finish: Step or Play the snake first"), 4000);
+    return;
+  }
+  const uint8_t label = labelPanel_->activeLabel();
+  if (label == 0) return;
+  runner_->pause();
+  segmentation::LabelStroke stroke(*labels_, label, labelPanel_->drawRule());
+  const Index3 d = f.mask->geom.dims;
+  for (int64_t k = 0; k < d[2]; ++k)
+    for (int64_t j = 0; j < d[1]; ++j)
+      for (int64_t i = 0; i < d[0]; ++i)
+        if (f.mask->at(i, j, k)) stroke.paint(i + f.shift[0], j + f.shift[1], k + f.shift[2]);
+  const int64_t n = stroke.changed();
+  commitLabelEdit(stroke.finish(), tr("Snake result"));
+  statusBar()->showMessage(tr("The contour set %1 voxels of the active label").arg(n), 4000);
+}
+
+// ---- label clean-up ----
+
+void MainWindow::fillHolesOfActiveLabel() {
+  if (!labels_) return;
+  image::LabelVolume after = *labels_;
+  const int64_t n = segmentation::fillHolesAxial(after, labelPanel_->activeLabel());
+  auto delta = segmentation::LabelDelta::between(*labels_, after);
+  delta.apply(*labels_);
+  commitLabelEdit(std::move(delta), tr("Fill holes"));
+  statusBar()->showMessage(tr("Filled %1 voxels").arg(n), 4000);
+}
+
+void MainWindow::keepLargestOfActiveLabel() {
+  if (!labels_) return;
+  image::LabelVolume after = *labels_;
+  const int64_t n = segmentation::cleanComponents(after, labelPanel_->activeLabel(), {});
+  auto delta = segmentation::LabelDelta::between(*labels_, after);
+  delta.apply(*labels_);
+  commitLabelEdit(std::move(delta), tr("Keep largest component"));
+  statusBar()->showMessage(tr("Removed %1 voxels of smaller components").arg(n), 4000);
+}
+
+// ---- tools ----
+
+void MainWindow::updateBrushOutline() {
+  if (!volume_) return;
+  const auto b = toolPanel_->brush();
+  for (SliceView* v : views_) {
+    // The footprint's extent: whole voxels, as brushVoxels covers them.
+    auto extent = [&](int axis) {
+      const double sp = volume_->geom.spacing[axis];
+      return double(std::max<int64_t>(1, std::llround(b.inMm ? b.size / sp : b.size))) * sp;
+    };
+    v->setBrushOutline(extent(v->axisU()), extent(v->axisV()), b.round);
+  }
+}
+
+void MainWindow::paintBrush(int view, const Index3& voxel) {
+  // From the last voxel of the stroke to this one, so that a fast drag leaves no gaps.
+  const Index3 from = lastBrushVoxel_;
+  int64_t steps = 0;
+  for (int a = 0; a < 3; ++a) steps = std::max<int64_t>(steps, std::abs(voxel[a] - from[a]));
+  const auto shape = toolPanel_->brush();
+  for (int64_t s = steps > 0 ? 1 : 0; s <= steps; ++s) {
+    Index3 at;
+    for (int a = 0; a < 3; ++a) at[a] = from[a] + (steps ? std::llround(double(voxel[a] - from[a]) * double(s) / double(steps)) : 0);
+    for (const Index3& v : segmentation::brushVoxels(labels_->geom, at, views_[view]->normal(), shape)) stroke_->paint(v[0], v[1], v[2]);
+  }
+  lastBrushVoxel_ = voxel;
+  labelsEdited();
+}
+
+void MainWindow::showPolygon() {
+  for (int i = 0; i < 3; ++i)
+    views_[i]->setPolygon(i == polygon_.view ? polygon_.uv : std::vector<QPointF>{}, polygon_.closed, polygon_.slice);
+}
+
+void MainWindow::onToolPressed(int view, const Index3& voxel, const QPointF& uv, Qt::KeyboardModifiers) {
+  if (!labels_) return;
+  SliceView* v = views_[view];
+  switch (v->tool()) {
+    case SliceTool::Brush: {
+      const uint8_t value = toolPanel_->erasing() ? 0 : labelPanel_->activeLabel();
+      stroke_.emplace(*labels_, value, labelPanel_->drawRule());
+      lastBrushVoxel_ = voxel;
+      paintBrush(view, voxel);
+      break;
+    }
+    case SliceTool::Polygon: {
+      if (polygon_.view != view || polygon_.slice != v->slice()) polygon_ = {{}, view, v->slice(), false};
+      // A press on a vertex (within 6 px) moves it; on the first vertex of an open polygon, closes it.
+      polygonDrag_ = -1;
+      const QPointF at = v->widgetPoint(uv.x(), uv.y());
+      for (size_t i = 0; i < polygon_.uv.size(); ++i)
+        if (QLineF(v->widgetPoint(polygon_.uv[i].x(), polygon_.uv[i].y()), at).length() < 6) polygonDrag_ = int(i);
+      if (polygonDrag_ == 0 && !polygon_.closed && polygon_.uv.size() >= 3) {
+        polygon_.closed = true;
+        polygonDrag_ = -1;
+      } else if (polygonDrag_ < 0 && !polygon_.closed) {
+        polygon_.uv.push_back(uv);
+      }
+      showPolygon();
+      break;
+    }
+    case SliceTool::Bubble: {
+      // A press inside a bubble's circle selects it and starts moving it; elsewhere places a new one.
+      const auto& g = volume_->geom;
+      int hit = -1;
+      for (size_t i = 0; i < bubbles_.size(); ++i) {
+        const auto& b = bubbles_[i];
+        double d2 = 0;
+        for (int a = 0; a < 3; ++a) {
+          const double d = double(voxel[a] - b.center[a]) * g.spacing[a];
+          d2 += d * d;
+        }
+        if (d2 <= b.radiusMm * b.radiusMm) hit = int(i);
+      }
+      if (hit >= 0) {
+        movingBubble_ = true;
+        setBubbles(bubbles_, hit);
+      } else {
+        auto b = bubbles_;
+        b.push_back({voxel, snakePanel_->radius()});
+        setBubbles(std::move(b), int(bubbles_.size()));
+        movingBubble_ = false;
+      }
+      break;
+    }
+    case SliceTool::Navigate: break;
+  }
+}
+
+void MainWindow::onToolMoved(int view, const Index3& voxel, const QPointF& uv) {
+  SliceView* v = views_[view];
+  if (v->tool() == SliceTool::Brush && stroke_) paintBrush(view, voxel);
+  if (v->tool() == SliceTool::Polygon && polygonDrag_ >= 0 && polygon_.view == view) {
+    polygon_.uv[size_t(polygonDrag_)] = uv;
+    showPolygon();
+  }
+  if (v->tool() == SliceTool::Bubble && movingBubble_ && selectedBubble_ >= 0) {
+    auto b = bubbles_;
+    Index3& c = b[size_t(selectedBubble_)].center;
+    c[v->axisU()] = voxel[v->axisU()];
+    c[v->axisV()] = voxel[v->axisV()];
+    setBubbles(std::move(b), selectedBubble_);
+  }
+}
+
+void MainWindow::onToolReleased(int) {
+  if (stroke_) {
+    const bool erase = toolPanel_->erasing();
+    commitLabelEdit(stroke_->finish(), erase ? tr("Erase stroke") : tr("Brush stroke"));
+    stroke_.reset();
+  }
+  polygonDrag_ = -1;
+  movingBubble_ = false;
+}
+
+void MainWindow::onToolDoubleClicked(int view, const QPointF&) {
+  if (views_[view]->tool() == SliceTool::Polygon && polygon_.view == view && polygon_.uv.size() >= 3) {
+    // The double-click's first press added a vertex on top of the last one: drop the duplicate.
+    if (polygon_.uv.size() > 3 && QLineF(polygon_.uv.back(), polygon_.uv[polygon_.uv.size() - 2]).length() < 1)
+      polygon_.uv.pop_back();
+    polygon_.closed = true;
+    showPolygon();
+  }
+}
+
+void MainWindow::onToolWheel(int view, int steps) {
+  const SliceTool t = views_[view]->tool();
+  if (t == SliceTool::Bubble && selectedBubble_ >= 0) {
+    auto b = bubbles_;
+    double& r = b[size_t(selectedBubble_)].radiusMm;
+    r = std::clamp(r * std::pow(1.1, steps), 0.5, 100.0);
+    setBubbles(std::move(b), selectedBubble_);
+  } else if (t == SliceTool::Brush) {
+    toolPanel_->sizeBox()->setValue(toolPanel_->sizeBox()->value() + steps);
+  }
+}
+
+void MainWindow::onToolKey(int view, int key) {
+  const SliceTool t = views_[view]->tool();
+  if (t == SliceTool::Polygon) {
+    if (key == Qt::Key_Return || key == Qt::Key_Enter) fillPolygon(false);
+    else if (key == Qt::Key_Escape) {
+      polygon_ = {};
+      showPolygon();
+    } else if ((key == Qt::Key_Backspace || key == Qt::Key_Delete) && !polygon_.uv.empty() && !polygon_.closed) {
+      polygon_.uv.pop_back();
+      showPolygon();
+    }
+  } else if (t == SliceTool::Bubble && (key == Qt::Key_Delete || key == Qt::Key_Backspace) && selectedBubble_ >= 0) {
+    auto b = bubbles_;
+    b.erase(b.begin() + selectedBubble_);
+    setBubbles(std::move(b), std::min(selectedBubble_, int(b.size()) - 1));
+  }
+}
+
+void MainWindow::fillPolygon(bool erase) {
+  if (!labels_ || polygon_.view < 0 || polygon_.uv.size() < 3) {
+    statusBar()->showMessage(tr("Draw a polygon of three or more vertices first (polygon tool)"), 4000);
+    return;
+  }
+  SliceView* v = views_[polygon_.view];
+  const auto& d = labels_->geom.dims;
+  std::vector<std::array<double, 2>> poly;
+  for (const QPointF& p : polygon_.uv) poly.push_back({p.x(), p.y()});
+  segmentation::LabelStroke stroke(*labels_, erase ? 0 : labelPanel_->activeLabel(), labelPanel_->drawRule());
+  Index3 ix{0, 0, 0};
+  ix[v->normal()] = polygon_.slice;
+  for (const auto& [u, w] : segmentation::polygonPixels(poly, d[v->axisU()], d[v->axisV()])) {
+    ix[v->axisU()] = u;
+    ix[v->axisV()] = w;
+    stroke.paint(ix[0], ix[1], ix[2]);
+  }
+  const int64_t n = stroke.changed();
+  commitLabelEdit(stroke.finish(), erase ? tr("Polygon erase") : tr("Polygon fill"));
+  lastPolygon_ = polygon_;
+  polygon_ = {};
+  showPolygon();
+  statusBar()->showMessage(tr("The polygon changed %1 voxels").arg(n), 4000);
+}
+
+void MainWindow::pastePolygonOnNextSlice() {
+  if (lastPolygon_.view < 0) {
+    statusBar()->showMessage(tr("No polygon filled yet"), 4000);
+    return;
+  }
+  SliceView* v = views_[lastPolygon_.view];
+  const int64_t next = std::min(lastPolygon_.slice + 1, v->sliceCount() - 1);
+  Index3 c = v->cursor3();
+  c[v->normal()] = next;
+  onCursorMoved(c);
+  polygon_ = lastPolygon_;
+  polygon_.slice = next;
+  polygon_.closed = true;
+  lastPolygon_.slice = next;
+  showPolygon();
+}
+
+}  // namespace osteo::app

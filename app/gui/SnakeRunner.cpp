@@ -1,0 +1,148 @@
+#include "SnakeRunner.h"
+
+#include <QtConcurrent/QtConcurrentRun>
+#include <chrono>
+
+#include "surface/IsoSurface.h"
+
+namespace osteo::app {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
+}  // namespace
+
+SnakeRunner::SnakeRunner(QObject* parent) : QObject(parent) { qRegisterMetaType<SnakeFrame>(); }
+
+SnakeRunner::~SnakeRunner() {
+  if (watcher_) {
+    pause_ = true;
+    watcher_->waitForFinished();
+  }
+}
+
+void SnakeRunner::publish(const segmentation::RegionCompetition& rc, const float* phi, bool withSurface) {
+  SnakeFrame f;
+  f.mask = std::make_shared<const image::LabelVolume>(rc.maskOf(phi));
+  f.shift = shift_;
+  f.status = rc.status();
+  if (withSurface) {
+    TaskContext ctx;
+    if (auto s = surface::isoSurface(*f.mask, {1}, ctx)) f.surface = std::make_shared<const surface::Surface>(std::move(s).value());
+  }
+  QMetaObject::invokeMethod(this, [this, f] {
+    SnakeFrame shown = f;
+    if (!shown.surface) shown.surface = latest_.surface;  // the last surface until a newer one
+    latest_ = shown;
+    emit frame(shown);
+  }, Qt::QueuedConnection);
+}
+
+void SnakeRunner::start(std::shared_ptr<const image::ScanVolume> scan, const image::Box& box,
+                        const segmentation::IntensityRegionParams& region, const segmentation::SnakeParams& params) {
+  if (watcher_) {  // once the current run has stopped
+    pause_ = true;
+    pending_.push_back([=, this] { start(scan, box, region, params); });
+    return;
+  }
+  session_.reset();
+  latest_ = {};
+  params_ = params;
+  shift_ = box.lo;
+  starting_ = true;
+  watcher_ = new QFutureWatcher<QString>(this);
+  connect(watcher_, &QFutureWatcher<QString>::finished, this, &SnakeRunner::finished);
+  watcher_->setFuture(QtConcurrent::run([this, scan, box, region, params]() -> QString {
+    auto speed = segmentation::intensityRegion(image::convertVolume<float>(image::crop(*scan, box)), region);
+    if (!speed) return QString::fromStdString(speed.error().message);
+    auto rc = segmentation::RegionCompetition::create(std::move(speed).value(), params, box.lo);
+    if (!rc) return QString::fromStdString(rc.error().message);
+    std::shared_ptr<segmentation::RegionCompetition> s(std::move(rc).value());
+    publish(*s, s->levelSet().data.data(), true);
+    QMetaObject::invokeMethod(this, [this, s] { session_ = s; }, Qt::QueuedConnection);
+    return {};
+  }));
+}
+
+void SnakeRunner::launch(int iterations) {
+  if (watcher_) {  // a session being built: run once it is there
+    if (starting_) pending_.push_back([this, iterations] { launch(iterations); });
+    return;
+  }
+  if (!session_ || iterations <= 0) return;
+  pause_ = false;
+  watcher_ = new QFutureWatcher<QString>(this);
+  connect(watcher_, &QFutureWatcher<QString>::finished, this, &SnakeRunner::finished);
+  auto rc = session_;
+  watcher_->setFuture(QtConcurrent::run([this, rc, iterations]() -> QString {
+    TaskContext ctx;
+    auto lastFrame = Clock::now(), lastSurface = Clock::now();
+    auto r = rc->run(iterations, ctx, [&](int, const float* phi) {
+      if (pause_) return false;
+      if (msSince(lastFrame) >= kFrameMs) {
+        const bool surface = msSince(lastSurface) >= kSurfaceMs;
+        publish(*rc, phi, surface);
+        lastFrame = Clock::now();
+        if (surface) lastSurface = lastFrame;
+      }
+      return true;
+    });
+    if (!r) return QString::fromStdString(r.error().message);
+    publish(*rc, rc->levelSet().data.data(), true);
+    return {};
+  }));
+}
+
+void SnakeRunner::finished() {
+  const QString error = watcher_->result();
+  watcher_->deleteLater();
+  watcher_ = nullptr;
+  starting_ = false;
+  if (!error.isEmpty()) emit failed(error);
+  if (rewindPending_) {
+    rewindPending_ = false;
+    rewind();
+  }
+  emit stopped();
+  if (!pending_.empty()) {
+    auto next = pending_.front();
+    pending_.erase(pending_.begin());
+    next();
+  }
+}
+
+void SnakeRunner::step(int iterations) { launch(iterations); }
+
+void SnakeRunner::play() {
+  if (starting_) {
+    pending_.push_back([this] { play(); });
+    return;
+  }
+  if (session_) launch(params_.iterations - session_->status().iterations);
+}
+
+void SnakeRunner::pause() {
+  pause_ = true;
+  pending_.clear();
+}
+
+void SnakeRunner::rewind() {
+  if (watcher_) {
+    pause_ = true;
+    rewindPending_ = true;
+    return;
+  }
+  if (!session_) return;
+  session_->rewind();
+  publish(*session_, session_->levelSet().data.data(), true);
+}
+
+void SnakeRunner::reset() {
+  if (watcher_) pause_ = true;
+  pending_.clear();
+  rewindPending_ = false;
+  session_.reset();
+  latest_ = {};
+}
+
+}  // namespace osteo::app

@@ -1,0 +1,71 @@
+#pragma once
+// Runs the region-competition snake on a worker thread for the workstation: step N iterations, play
+// until paused (or the maximum), rewind to the bubbles. While it runs it hands the GUI the newest
+// inside mask about every 80 ms and a surface of it about once a second; the GUI never waits for it.
+// Commands given while a run is going (rewind, a new session) are carried out when it stops.
+#include <QFutureWatcher>
+#include <QObject>
+#include <atomic>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "image/Crop.h"
+#include "segmentation/IntensityRegion.h"
+#include "segmentation/RegionCompetition.h"
+#include "surface/Surface.h"
+
+namespace osteo::app {
+
+struct SnakeFrame {
+  std::shared_ptr<const image::LabelVolume> mask;  // on the ROI grid
+  Index3 shift{0, 0, 0};                           // the ROI's first voxel in the scan
+  segmentation::SnakeStatus status;
+  std::shared_ptr<const surface::Surface> surface;  // set on some frames only
+};
+
+class SnakeRunner : public QObject {
+  Q_OBJECT
+ public:
+  explicit SnakeRunner(QObject* parent = nullptr);
+  ~SnakeRunner() override;
+
+  // A new session: the speed is the intensity region of the scan inside `box`.
+  void start(std::shared_ptr<const image::ScanVolume> scan, const image::Box& box,
+             const segmentation::IntensityRegionParams& region, const segmentation::SnakeParams& params);
+  bool hasSession() const { return session_ != nullptr || starting_; }
+  void step(int iterations);
+  void play();  // up to the parameters' maximum iterations
+  void pause();
+  void rewind();
+  void reset();  // drops the session
+  bool running() const { return watcher_ != nullptr; }
+  const SnakeFrame& latest() const { return latest_; }
+  // Milliseconds between published frames (tests and benchmarks read how many arrived).
+  static constexpr int kFrameMs = 80, kSurfaceMs = 1000;
+
+ signals:
+  void frame(const osteo::app::SnakeFrame& f);
+  void stopped();  // a run ended (paused, done or converged)
+  void failed(const QString& message);
+
+ private:
+  void launch(int iterations);
+  void finished();
+  void publish(const segmentation::RegionCompetition& rc, const float* phi, bool withSurface);
+
+  std::shared_ptr<segmentation::RegionCompetition> session_;
+  Index3 shift_{0, 0, 0};
+  segmentation::SnakeParams params_;
+  bool starting_ = false;
+  std::atomic<bool> pause_{false};
+  bool rewindPending_ = false;
+  std::vector<std::function<void()>> pending_;  // commands given while a job ran, in order
+  SnakeFrame latest_;
+  QFutureWatcher<QString>* watcher_ = nullptr;  // the running job; its result is an error message or ""
+};
+
+}  // namespace osteo::app
+
+Q_DECLARE_METATYPE(osteo::app::SnakeFrame)

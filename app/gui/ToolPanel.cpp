@@ -1,0 +1,122 @@
+#include "ToolPanel.h"
+
+#include <QButtonGroup>
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QGridLayout>
+#include <QGroupBox>
+#include <QPushButton>
+#include <QVBoxLayout>
+
+namespace osteo::app {
+
+ToolPanel::ToolPanel(QWidget* parent) : QWidget(parent) {
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(2, 2, 2, 2);
+  auto* toolRow = new QGridLayout;
+  tools_ = new QButtonGroup(this);
+  const struct {
+    const char* name;
+    const char* text;
+    const char* tip;
+  } kTools[] = {{"tool-navigate", "Navigate", "Click moves the crosshair (N)"},
+                {"tool-brush", "Brush", "Paint or erase the active label (B); Shift+wheel changes the size"},
+                {"tool-polygon", "Polygon", "Click vertices, click the first one or double-click to close, drag a "
+                                            "vertex to move it; Return fills, Escape clears (P)"},
+                {"tool-bubble", "Bubbles", "Click to place a bubble, drag one to move it, Shift+wheel resizes, "
+                                           "Delete removes it (S)"}};
+  for (int i = 0; i < 4; ++i) {
+    auto* b = new QPushButton(tr(kTools[i].text));
+    b->setObjectName(kTools[i].name);
+    b->setToolTip(tr(kTools[i].tip));
+    b->setCheckable(true);
+    tools_->addButton(b, i);
+    toolRow->addWidget(b, i / 2, i % 2);
+  }
+  tools_->button(0)->setChecked(true);
+  connect(tools_, &QButtonGroup::idClicked, this, [this] { emit toolChanged(); });
+  layout->addLayout(toolRow);
+
+  auto* brushBox = new QGroupBox(tr("Paintbrush"));
+  auto* form = new QFormLayout(brushBox);
+  mode_ = new QComboBox;
+  mode_->setObjectName("brush-mode");
+  mode_->addItems({tr("Paint"), tr("Erase")});
+  mode_->setToolTip(tr("Paint the active label, or erase to background (draw-over rule applies)"));
+  shape_ = new QComboBox;
+  shape_->addItems({tr("Round"), tr("Square")});
+  shape_->setToolTip(tr("Disc/sphere or square/cube"));
+  size_ = new QDoubleSpinBox;
+  size_->setObjectName("brush-size");
+  size_->setRange(1, 200);
+  size_->setValue(9);
+  size_->setDecimals(1);
+  size_->setToolTip(tr("Brush diameter, in voxels or millimetres"));
+  units_ = new QComboBox;
+  units_->addItems({tr("voxels"), tr("mm")});
+  units_->setToolTip(tr("Unit of the brush size"));
+  sphere_ = new QCheckBox(tr("3D sphere"));
+  sphere_->setToolTip(tr("Paint a sphere through neighbouring slices instead of a disc in this slice"));
+  form->addRow(tr("Mode"), mode_);
+  form->addRow(tr("Shape"), shape_);
+  form->addRow(tr("Size"), size_);
+  form->addRow(tr("Units"), units_);
+  form->addRow(sphere_);
+  for (QComboBox* c : {mode_, shape_, units_}) connect(c, &QComboBox::currentIndexChanged, this, [this] { emit brushChanged(); });
+  connect(size_, &QDoubleSpinBox::valueChanged, this, [this] { emit brushChanged(); });
+  connect(sphere_, &QCheckBox::toggled, this, [this] { emit brushChanged(); });
+  layout->addWidget(brushBox);
+
+  auto* polyBox = new QGroupBox(tr("Polygon"));
+  auto* polyRow = new QGridLayout(polyBox);
+  auto makeButton = [this](const char* name, const QString& text, const QString& tip) {
+    auto* b = new QPushButton(text);
+    b->setObjectName(name);
+    b->setToolTip(tip);
+    return b;
+  };
+  auto* fill = makeButton("polygon-fill", tr("Fill"), tr("Paint the polygon's inside with the active label (Return)"));
+  auto* erase = makeButton("polygon-erase", tr("Erase inside"), tr("Erase the polygon's inside to background"));
+  auto* paste = makeButton("polygon-paste", tr("Paste on next slice"), tr("The last polygon, on the next slice, to edit and fill"));
+  auto* clear = makeButton("polygon-clear", tr("Clear"), tr("Drop the polygon being drawn (Escape)"));
+  polyRow->addWidget(fill, 0, 0);
+  polyRow->addWidget(erase, 0, 1);
+  polyRow->addWidget(paste, 1, 0);
+  polyRow->addWidget(clear, 1, 1);
+  connect(fill, &QPushButton::clicked, this, [this] { emit polygonFill(false); });
+  connect(erase, &QPushButton::clicked, this, [this] { emit polygonFill(true); });
+  connect(paste, &QPushButton::clicked, this, [this] { emit polygonPaste(); });
+  connect(clear, &QPushButton::clicked, this, [this] { emit polygonClear(); });
+  layout->addWidget(polyBox);
+
+  auto* cleanBox = new QGroupBox(tr("Clean up the active label"));
+  auto* cleanRow = new QGridLayout(cleanBox);
+  auto* holes = makeButton("fill-holes", tr("Fill holes"), tr("Fill the holes of each axial slice (the marrow), undoable"));
+  auto* largest = makeButton("keep-largest", tr("Keep largest"), tr("Keep only the largest 6-connected component, undoable"));
+  cleanRow->addWidget(holes, 0, 0);
+  cleanRow->addWidget(largest, 0, 1);
+  connect(holes, &QPushButton::clicked, this, [this] { emit fillHoles(); });
+  connect(largest, &QPushButton::clicked, this, [this] { emit keepLargest(); });
+  layout->addWidget(cleanBox);
+  layout->addStretch(1);
+}
+
+widgets::SliceTool ToolPanel::tool() const { return widgets::SliceTool(tools_->checkedId()); }
+
+void ToolPanel::setTool(widgets::SliceTool t) {
+  tools_->button(int(t))->setChecked(true);
+  emit toolChanged();
+}
+
+segmentation::BrushShape ToolPanel::brush() const {
+  return {size_->value(), units_->currentIndex() == 1, shape_->currentIndex() == 0, sphere_->isChecked()};
+}
+
+bool ToolPanel::erasing() const { return mode_->currentIndex() == 1; }
+void ToolPanel::setErasing(bool erase) { mode_->setCurrentIndex(erase ? 1 : 0); }
+
+QPushButton* ToolPanel::button(const QString& name) const { return findChild<QPushButton*>(name); }
+
+}  // namespace osteo::app

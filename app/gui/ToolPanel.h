@@ -1,0 +1,49 @@
+#pragma once
+// The manual-correction tools: navigate, paintbrush, polygon and bubble placement; the brush's
+// mode (paint or erase), shape (round or square), size (voxels or mm) and 2D disc or 3D sphere; the
+// polygon's Fill, Erase inside, Paste onto the next slice and Clear; and the clean-up actions on the
+// active label: fill holes per slice and keep the largest component.
+#include <QWidget>
+
+#include "SliceView.h"
+#include "segmentation/Brush.h"
+
+class QButtonGroup;
+class QComboBox;
+class QDoubleSpinBox;
+class QCheckBox;
+class QPushButton;
+
+namespace osteo::app {
+
+class ToolPanel : public QWidget {
+  Q_OBJECT
+ public:
+  explicit ToolPanel(QWidget* parent = nullptr);
+  widgets::SliceTool tool() const;
+  void setTool(widgets::SliceTool t);
+  segmentation::BrushShape brush() const;
+  bool erasing() const;
+  void setErasing(bool erase);
+  QDoubleSpinBox* sizeBox() const { return size_; }
+  QPushButton* button(const QString& name) const;  // by object name, for tests
+
+ signals:
+  void toolChanged();
+  void brushChanged();
+  void polygonFill(bool erase);
+  void polygonPaste();
+  void polygonClear();
+  void fillHoles();
+  void keepLargest();
+
+ private:
+  QButtonGroup* tools_ = nullptr;
+  QComboBox* mode_ = nullptr;
+  QComboBox* shape_ = nullptr;
+  QDoubleSpinBox* size_ = nullptr;
+  QComboBox* units_ = nullptr;
+  QCheckBox* sphere_ = nullptr;
+};
+
+}  // namespace osteo::app

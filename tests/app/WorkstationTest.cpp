@@ -17,6 +17,7 @@
 #include <QTest>
 #include <QWheelEvent>
 
+#include "GuiTestUtil.h"
 #include "MainWindow.h"
 #include "SliceView.h"
 #include "../core/DicomFixtures.h"
@@ -28,47 +29,7 @@
 
 using namespace osteo;
 using widgets::SliceView;
-
-namespace {
-
-void wheel(QWidget* w, QPointF at, int steps, Qt::KeyboardModifiers mods = Qt::NoModifier) {
-  QWheelEvent e(at, w->mapToGlobal(at), QPoint(), QPoint(0, 120 * steps), Qt::NoButton, mods, Qt::NoScrollPhase, false);
-  QApplication::sendEvent(w, &e);
-}
-
-void shiftDrag(QWidget* w, QPointF from, QPointF to) {
-  QTest::mousePress(w, Qt::LeftButton, Qt::ShiftModifier, from.toPoint());
-  for (int s = 1; s <= 4; ++s) {
-    const QPointF p = from + (to - from) * (s / 4.0);
-    QMouseEvent move(QEvent::MouseMove, p, w->mapToGlobal(p), Qt::NoButton, Qt::LeftButton, Qt::ShiftModifier);
-    QApplication::sendEvent(w, &move);
-  }
-  QTest::mouseRelease(w, Qt::LeftButton, Qt::ShiftModifier, to.toPoint());
-}
-
-// Clicks the in-plane voxel (u, v) of slice view `which` (0 axial, 1 sagittal, 2 coronal) and checks
-// that the views normal to u and to v now show slices u and v.
-void clickAndCheckTheOthersFollow(app::MainWindow* w, int which, int u, int v) {
-  static constexpr int kNormal[3] = {2, 0, 1}, kU[3] = {0, 1, 0}, kV[3] = {1, 2, 2};
-  SliceView* view = w->sliceView(which);
-  const QPoint at = view->widgetPoint(u, v).toPoint();
-  // Where voxels are smaller than a pixel the click lands on the voxel under that pixel.
-  const QPointF uv = view->inPlane(at);
-  const auto hitU = int64_t(std::floor(uv.x() + 0.5)), hitV = int64_t(std::floor(uv.y() + 0.5));
-  QVERIFY(std::abs(hitU - u) <= 1 && std::abs(hitV - v) <= 1);
-  QTest::mouseClick(view, Qt::LeftButton, {}, at);
-  for (int other = 0; other < 3; ++other) {
-    if (kNormal[other] == kU[which]) QCOMPARE(w->sliceView(other)->slice(), hitU);
-    if (kNormal[other] == kV[which]) QCOMPARE(w->sliceView(other)->slice(), hitV);
-  }
-}
-
-void screenshot(QWidget* w, const QString& name) {
-  QDir().mkpath(OSTEO_SCREENSHOTS);
-  QVERIFY(w->grab().save(QString(OSTEO_SCREENSHOTS) + "/" + name + ".png"));
-}
-
-}  // namespace
+using namespace osteo::test;
 
 class WorkstationTest : public QObject {
   Q_OBJECT

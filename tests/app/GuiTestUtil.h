@@ -1,0 +1,61 @@
+#pragma once
+// Helpers of the GUI tests: real mouse and wheel events on widgets, and screenshots.
+#include <QApplication>
+#include <QDir>
+#include <QMouseEvent>
+#include <QTest>
+#include <QWheelEvent>
+#include <cmath>
+
+#include "MainWindow.h"
+#include "SliceView.h"
+
+namespace osteo::test {
+
+using widgets::SliceView;
+
+inline void wheel(QWidget* w, QPointF at, int steps, Qt::KeyboardModifiers mods = Qt::NoModifier) {
+  QWheelEvent e(at, w->mapToGlobal(at), QPoint(), QPoint(0, 120 * steps), Qt::NoButton, mods, Qt::NoScrollPhase, false);
+  QApplication::sendEvent(w, &e);
+}
+
+// A left-button drag through `points` with real press, move and release events.
+inline void drag(QWidget* w, const std::vector<QPointF>& points, Qt::KeyboardModifiers mods = Qt::NoModifier) {
+  QTest::mousePress(w, Qt::LeftButton, mods, points.front().toPoint());
+  for (const QPointF& p : points) {
+    QMouseEvent move(QEvent::MouseMove, p, w->mapToGlobal(p), Qt::NoButton, Qt::LeftButton, mods);
+    QApplication::sendEvent(w, &move);
+  }
+  QTest::mouseRelease(w, Qt::LeftButton, mods, points.back().toPoint());
+}
+
+inline void shiftDrag(QWidget* w, QPointF from, QPointF to) {
+  std::vector<QPointF> points;
+  for (int s = 0; s <= 4; ++s) points.push_back(from + (to - from) * (s / 4.0));
+  drag(w, points, Qt::ShiftModifier);
+}
+
+// Clicks the in-plane voxel (u, v) of slice view `which` (0 axial, 1 sagittal, 2 coronal) and checks
+// that the views normal to u and to v now show slices u and v.
+inline void clickAndCheckTheOthersFollow(app::MainWindow* w, int which, int u, int v) {
+  static constexpr int kNormal[3] = {2, 0, 1}, kU[3] = {0, 1, 0}, kV[3] = {1, 2, 2};
+  SliceView* view = w->sliceView(which);
+  const QPoint at = view->widgetPoint(u, v).toPoint();
+  // Where voxels are smaller than a pixel the click lands on the voxel under that pixel.
+  const QPointF uv = view->inPlane(at);
+  const auto hitU = int64_t(std::floor(uv.x() + 0.5)), hitV = int64_t(std::floor(uv.y() + 0.5));
+  QVERIFY(std::abs(hitU - u) <= 1 && std::abs(hitV - v) <= 1);
+  QTest::mouseClick(view, Qt::LeftButton, {}, at);
+  for (int other = 0; other < 3; ++other) {
+    if (kNormal[other] == kU[which]) QCOMPARE(w->sliceView(other)->slice(), hitU);
+    if (kNormal[other] == kV[which]) QCOMPARE(w->sliceView(other)->slice(), hitV);
+  }
+}
+
+inline void screenshot(QWidget* w, const QString& name) {
+  QDir().mkpath(OSTEO_SCREENSHOTS);
+  QVERIFY(w->grab().save(QString(OSTEO_SCREENSHOTS) + "/" + name + ".png"));
+}
+
+
+}  // namespace osteo::test

@@ -1,0 +1,390 @@
+// The interactive segmentation driven like a user under Xvfb: bubbles placed with clicks, the snake
+// stepped, played, paused and rewound with its buttons, the stretch curve dragged, polygons and
+// brush strokes drawn with the mouse, undo and redo, presets, the filter preview, and the project
+// keeping all of it. Screenshots of each mode go to OSTEO_SCREENSHOTS.
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDockWidget>
+#include <QDoubleSpinBox>
+#include <QLabel>
+#include <QListWidget>
+#include <QPushButton>
+#include <QSpinBox>
+#include <QTableWidget>
+#include <QUndoStack>
+
+#include "../core/TempDir.h"
+#include "FilterPanel.h"
+#include "GuiTestUtil.h"
+#include "HistogramView.h"
+#include "LabelPanel.h"
+#include "ParamForm.h"
+#include "SnakePanel.h"
+#include "SnakeRunner.h"
+#include "ToolPanel.h"
+#include "VolumeView3D.h"
+#include "VtkRenderWidget.h"
+#include "phantom/LimbPhantom.h"
+#include "pipeline/SegmentPipeline.h"
+#include "segmentation/Brush.h"
+
+using namespace osteo;
+using namespace osteo::test;
+using widgets::SliceTool;
+
+namespace {
+
+int64_t count(const image::LabelVolume& l, uint8_t value) { return std::count(l.data.begin(), l.data.end(), value); }
+
+// The snake's inside on the scan's grid (the runner works on the ROI, here the whole scan).
+image::LabelVolume snakeMask(app::MainWindow* w, uint8_t value) {
+  const auto& f = w->snakeRunner()->latest();
+  image::LabelVolume out(w->volume()->geom);
+  const Index3 d = f.mask->geom.dims;
+  for (int64_t k = 0; k < d[2]; ++k)
+    for (int64_t j = 0; j < d[1]; ++j)
+      for (int64_t i = 0; i < d[0]; ++i)
+        if (f.mask->at(i, j, k)) out.at(i + f.shift[0], j + f.shift[1], k + f.shift[2]) = value;
+  return out;
+}
+
+void click(QPushButton* b) { QTest::mouseClick(b, Qt::LeftButton, {}, b->rect().center()); }
+
+// Brings a panel's tab to the front, as a user would before using it (and for the screenshots).
+void raise(app::MainWindow* w, const char* dock) { w->findChild<QDockWidget*>(dock)->raise(); }
+
+}  // namespace
+
+class SegmentationGuiTest : public QObject {
+  Q_OBJECT
+ private slots:
+  void init() {
+    session_ = std::make_unique<test::TempDir>();
+    qputenv("OSTEO_SESSION", QByteArray::fromStdString(session_->path().string()));
+    window_ = std::make_unique<app::MainWindow>();
+    window_->show();
+    QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
+    window_->openPhantom();
+  }
+  void cleanup() {
+    window_.reset();
+    session_.reset();
+  }
+
+  // Scrolls the axial view to slice k with the wheel (which scrolls whatever the tool).
+  void goToAxialSlice(int64_t k) {
+    SliceView* axial = window_->sliceView(0);
+    wheel(axial, axial->rect().center(), int(k - axial->slice()));
+    QCOMPARE(axial->slice(), k);
+  }
+
+  void setLowerThreshold(double hu) {
+    auto* lower = window_->findChild<QDoubleSpinBox*>("region-lower");
+    lower->setFocus();
+    lower->selectAll();
+    QTest::keyClicks(lower, QString::number(hu));
+    QTest::keyClick(lower, Qt::Key_Return);
+    QCOMPARE(lower->value(), hu);
+  }
+
+  void twoBubblesAndFiftyIterationsGrowTowardsTheTruth() {
+    const auto ph = phantom::makeLimbPhantom({});
+    setLowerThreshold(650);  // the phantom's cortex edge (see `osteomesh-cli phantom`)
+    raise(window_.get(), "labels");
+    click(window_->toolPanel()->button("tool-bubble"));
+    raise(window_.get(), "snake");
+    SliceView* axial = window_->sliceView(0);
+    QCOMPARE(axial->tool(), SliceTool::Bubble);
+    for (int n = 0; n < 2; ++n) {
+      const auto& b = ph.tibiaBubbles[size_t(n * 3)];
+      goToAxialSlice(b.center[2]);
+      QTest::mouseClick(axial, Qt::LeftButton, {}, axial->widgetPoint(double(b.center[0]), double(b.center[1])).toPoint());
+    }
+    QCOMPARE(window_->bubbles().size(), size_t(2));
+    QCOMPARE(window_->snakePanel()->bubbleList()->count(), 2);
+    screenshot(window_.get(), "segmentation-bubbles");
+    auto* steps = window_->snakePanel()->findChild<QSpinBox*>();
+    steps->setValue(50);
+    click(window_->snakePanel()->stepButton());
+    QTRY_VERIFY_WITH_TIMEOUT(window_->snakeRunner()->latest().mask != nullptr, 10000);
+    const auto start = snakeMask(window_.get(), phantom::kTibiaLabel);
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->snakeRunner()->running() && window_->snakeRunner()->latest().status.iterations == 50, 30000);
+    const auto after = snakeMask(window_.get(), phantom::kTibiaLabel);
+    qInfo("contour: %lld voxels with the bubbles, %lld after 50 iterations", (long long)count(start, phantom::kTibiaLabel), (long long)count(after, phantom::kTibiaLabel));
+    QVERIFY(count(after, phantom::kTibiaLabel) > count(start, phantom::kTibiaLabel) * 5 / 4);
+    const double diceBefore = *pipeline::dice(start, phantom::kTibiaLabel, ph.truth, phantom::kTibiaLabel);
+    const double diceAfter = *pipeline::dice(after, phantom::kTibiaLabel, ph.truth, phantom::kTibiaLabel);
+    qInfo("Dice against the truth: %.3f with the bubbles, %.3f after 50 iterations", diceBefore, diceAfter);
+    QVERIFY(diceAfter > diceBefore + 0.01);
+    QVERIFY(window_->snakePanel()->findChild<QLabel*>("snake-status")->text().contains("Iteration 50"));
+    QTRY_VERIFY(window_->view3D()->showsContour());
+    screenshot(window_.get(), "segmentation-snake-50-iterations");
+    // Finish writes the contour into the active label (tibia, the preset's) as one undoable edit.
+    window_->labelPanel()->setActiveLabel(phantom::kTibiaLabel);
+    click(window_->snakePanel()->finishButton());
+    QCOMPARE(count(*window_->labels(), phantom::kTibiaLabel), count(after, phantom::kTibiaLabel));
+    window_->undoStack()->undo();
+    QCOMPARE(count(*window_->labels(), phantom::kTibiaLabel), int64_t(0));
+  }
+
+  void pauseAndRewindRestoreTheExactBubbleState() {
+    const auto ph = phantom::makeLimbPhantom({});
+    setLowerThreshold(650);
+    raise(window_.get(), "snake");
+    window_->setBubbles({ph.tibiaBubbles[0], ph.tibiaBubbles[4]}, 0);
+    click(window_->snakePanel()->playButton());
+    QTRY_VERIFY_WITH_TIMEOUT(window_->snakeRunner()->latest().status.iterations >= 15, 20000);
+    click(window_->snakePanel()->playButton());  // now reads Pause
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->snakeRunner()->running(), 5000);
+    const int paused = window_->snakeRunner()->latest().status.iterations;
+    QVERIFY(paused >= 15);
+    QTest::qWait(300);
+    QCOMPARE(window_->snakeRunner()->latest().status.iterations, paused);  // it stays paused
+    screenshot(window_.get(), "segmentation-snake-paused");
+    click(window_->snakePanel()->rewindButton());
+    QTRY_COMPARE(window_->snakeRunner()->latest().status.iterations, 0);
+    // The rewound contour is exactly the bubbles' union.
+    const auto rewound = snakeMask(window_.get(), 1);
+    image::LabelVolume bubbles(window_->volume()->geom);
+    const auto phi = segmentation::bubbleLevelSet(bubbles.geom, window_->bubbles(), {0, 0, 0});
+    for (size_t i = 0; i < phi.data.size(); ++i) bubbles.data[i] = phi.data[i] <= 0;
+    QVERIFY(rewound.data == bubbles.data);
+    QCOMPARE(window_->bubbles().size(), size_t(2));
+  }
+
+  void bubblesMoveResizeAndDeleteWithTheMouse() {
+    click(window_->toolPanel()->button("tool-bubble"));
+    SliceView* axial = window_->sliceView(0);
+    const Index3 c = axial->cursor3();
+    QTest::mouseClick(axial, Qt::LeftButton, {}, axial->widgetPoint(40, 50).toPoint());
+    QCOMPARE(window_->bubbles().size(), size_t(1));
+    QCOMPARE(window_->bubbles()[0].center, (Index3{40, 50, c[2]}));
+    drag(axial, {axial->widgetPoint(40, 50), axial->widgetPoint(50, 55), axial->widgetPoint(60, 62)});
+    QCOMPARE(window_->bubbles()[0].center, (Index3{60, 62, c[2]}));
+    const double r = window_->bubbles()[0].radiusMm;
+    wheel(axial, axial->widgetPoint(60, 62), 2, Qt::ShiftModifier);
+    QVERIFY(window_->bubbles()[0].radiusMm > r * 1.15);
+    axial->setFocus();
+    QTest::keyClick(axial, Qt::Key_Delete);
+    QVERIFY(window_->bubbles().empty());
+  }
+
+  void draggingAStretchPointChangesTheDisplayedPixels() {
+    auto* h = window_->histogramView();
+    QTRY_VERIFY(h->histogram().total > 0);
+    SliceView* axial = window_->sliceView(0);
+    const auto ph = phantom::makeLimbPhantom({});
+    const auto& b = ph.tibiaBubbles[0];
+    goToAxialSlice(b.center[2]);
+    const QRgb before = axial->displayedPixel(int(b.center[0]), int(b.center[1]));
+    // Drag the upper end point of the identity curve down: bright bone turns darker.
+    const QPointF top = h->pointPosition(1);
+    drag(h, {top, top + QPointF(0, 20), top + QPointF(0, 60)});
+    QVERIFY(window_->stretch().points[1][1] < window_->stretch().points[1][0] - 200);
+    const QRgb after = axial->displayedPixel(int(b.center[0]), int(b.center[1]));
+    QVERIFY2(qGray(after) < qGray(before), "the stretch did not darken the cortex");
+    // Click adds a point, right-click removes it.
+    const QPointF mid = (h->pointPosition(0) + h->pointPosition(1)) / 2 + QPointF(0, -30);
+    QTest::mouseClick(h, Qt::LeftButton, {}, mid.toPoint());
+    QCOMPARE(window_->stretch().points.size(), size_t(3));
+    screenshot(window_.get(), "segmentation-stretch-curve");
+    QTest::mouseClick(h, Qt::RightButton, {}, h->pointPosition(1).toPoint());
+    QCOMPARE(window_->stretch().points.size(), size_t(2));
+  }
+
+  void polygonFillsTheVoxelsInside() {
+    raise(window_.get(), "labels");
+    click(window_->toolPanel()->button("tool-polygon"));
+    SliceView* axial = window_->sliceView(0);
+    window_->labelPanel()->setActiveLabel(3);
+    // A 21 x 11 voxel rectangle through voxel centres 30..50 x 40..50, closed on its first vertex.
+    const std::vector<QPointF> corners{axial->widgetPoint(30, 40), axial->widgetPoint(50, 40), axial->widgetPoint(50, 50),
+                                       axial->widgetPoint(30, 50)};
+    for (const QPointF& p : corners) QTest::mouseClick(axial, Qt::LeftButton, {}, p.toPoint());
+    QTest::mouseClick(axial, Qt::LeftButton, {}, corners[0].toPoint());
+    screenshot(window_.get(), "segmentation-polygon");
+    axial->setFocus();
+    QTest::keyClick(axial, Qt::Key_Return);
+    // The clicks land on whole pixels: the count is that of the polygon through the clicked points.
+    std::vector<std::array<double, 2>> poly;
+    for (const QPointF& p : corners) {
+      const QPointF uv = axial->inPlane(p.toPoint());
+      poly.push_back({uv.x(), uv.y()});
+    }
+    const auto expected = int64_t(segmentation::polygonPixels(poly, 128, 128).size());
+    QVERIFY(std::abs(expected - 21 * 11) < 40);
+    QCOMPARE(count(*window_->labels(), 3), expected);
+    // Paste onto the next slice, move a vertex, fill: the next slice gets its own polygon.
+    click(window_->toolPanel()->button("polygon-paste"));
+    QCOMPARE(axial->slice(), window_->sliceView(1)->cursor3()[2]);
+    drag(axial, {corners[2], corners[2] + QPointF(10, 10)});
+    click(window_->toolPanel()->button("polygon-fill"));
+    QVERIFY(count(*window_->labels(), 3) > 2 * expected);
+    window_->undoStack()->undo();
+    QCOMPARE(count(*window_->labels(), 3), expected);
+  }
+
+  void brushStrokeUndoRedoGivesIdenticalLabelMaps() {
+    raise(window_.get(), "labels");
+    click(window_->toolPanel()->button("tool-brush"));
+    window_->labelPanel()->setActiveLabel(6);
+    SliceView* axial = window_->sliceView(0);
+    const image::LabelVolume empty = *window_->labels();
+    std::vector<QPointF> stroke;
+    for (int s = 0; s <= 20; ++s) stroke.push_back(axial->widgetPoint(20 + 3 * s, 30 + s));
+    drag(axial, stroke);
+    const image::LabelVolume painted = *window_->labels();
+    QVERIFY(count(painted, 6) > 300);
+    screenshot(window_.get(), "segmentation-brush");
+    window_->undoStack()->undo();
+    QVERIFY(window_->labels()->data == empty.data);
+    window_->undoStack()->redo();
+    QVERIFY(window_->labels()->data == painted.data);
+    // Erase under "only tibia": erasing a stroke across removes tibia voxels and nothing else.
+    window_->toolPanel()->setErasing(true);
+    drag(axial, {axial->widgetPoint(40, 20), axial->widgetPoint(40, 60)});
+    QVERIFY(count(*window_->labels(), 6) < count(painted, 6));
+    window_->undoStack()->undo();
+    QVERIFY(window_->labels()->data == painted.data);
+  }
+
+  void drawOverUnlabeledKeepsOtherLabels() {
+    click(window_->toolPanel()->button("tool-brush"));
+    SliceView* axial = window_->sliceView(0);
+    window_->labelPanel()->setActiveLabel(1);
+    drag(axial, {axial->widgetPoint(30, 40), axial->widgetPoint(60, 40)});
+    const int64_t first = count(*window_->labels(), 1);
+    window_->labelPanel()->setActiveLabel(2);
+    window_->labelPanel()->drawOverBox()->setCurrentIndex(1);  // unlabeled voxels only
+    drag(axial, {axial->widgetPoint(45, 30), axial->widgetPoint(45, 50)});
+    QCOMPARE(count(*window_->labels(), 1), first);
+    QVERIFY(count(*window_->labels(), 2) > 0);
+  }
+
+  void labelListAddsRenamesAndHides() {
+    auto* table = window_->labelPanel()->tableWidget();
+    QCOMPARE(table->rowCount(), 7);
+    QCOMPARE(table->item(5, 2)->text(), QString("tibia"));
+    window_->labelPanel()->addLabel();
+    QCOMPARE(table->rowCount(), 8);
+    QCOMPARE(window_->labelPanel()->activeLabel(), uint8_t(8));
+    table->item(7, 2)->setText("tibial plateau");
+    QCOMPARE(window_->labelPanel()->table().labels[7].name, std::string("tibial plateau"));
+    // Paint, then hide: the pixel returns to grey.
+    click(window_->toolPanel()->button("tool-brush"));
+    SliceView* axial = window_->sliceView(0);
+    drag(axial, {axial->widgetPoint(40, 40), axial->widgetPoint(44, 40)});
+    const QRgb shown = axial->displayedPixel(42, 40);
+    QVERIFY(qRed(shown) != qGreen(shown) || qGreen(shown) != qBlue(shown));
+    table->item(7, 0)->setCheckState(Qt::Unchecked);
+    const QRgb hidden = axial->displayedPixel(42, 40);
+    QVERIFY(qRed(hidden) == qGreen(hidden) && qGreen(hidden) == qBlue(hidden));
+  }
+
+  void holeFillingAndLargestComponentAreUndoableActions() {
+    window_->labelPanel()->setActiveLabel(6);
+    SliceView* axial = window_->sliceView(0);
+    // A ring drawn with the brush, plus a speck far away.
+    click(window_->toolPanel()->button("tool-brush"));
+    window_->toolPanel()->sizeBox()->setValue(3);
+    std::vector<QPointF> ring;
+    for (int a = 0; a <= 72; ++a)
+      ring.push_back(axial->widgetPoint(64 + 15 * std::cos(a * M_PI / 36), 64 + 15 * std::sin(a * M_PI / 36)));
+    drag(axial, ring);
+    drag(axial, {axial->widgetPoint(10, 10)});
+    const int64_t ringVoxels = count(*window_->labels(), 6);
+    click(window_->toolPanel()->button("fill-holes"));
+    QVERIFY(count(*window_->labels(), 6) > ringVoxels + 400);  // the inside, about pi 14^2
+    click(window_->toolPanel()->button("keep-largest"));
+    QCOMPARE(window_->labels()->at(10, 10, axial->slice()), uint8_t(0));
+    window_->undoStack()->undo();
+    window_->undoStack()->undo();
+    QCOMPARE(count(*window_->labels(), 6), ringVoxels);
+  }
+
+  void presetLoadsFilterChainThresholdsAndSnakeForces() {
+    window_->applyPreset("femur");
+    const auto& chain = window_->filterPanel()->chain();
+    QVERIFY(!chain.empty());
+    QCOMPARE(window_->snakePanel()->params().propagation, 3.0);  // Table 9.7: femur 3
+    QCOMPARE(window_->labelPanel()->activeLabel(), uint8_t(4));
+    window_->applyPreset("tibia");
+    QCOMPARE(window_->snakePanel()->params().propagation, 1.0);
+    QCOMPARE(window_->snakePanel()->params().curvature, 0.2);
+    QCOMPARE(window_->labelPanel()->activeLabel(), uint8_t(6));
+    QVERIFY(std::holds_alternative<image::AnisoParams>(window_->filterPanel()->chain().front()));
+    QCOMPARE(std::get<image::AnisoParams>(window_->filterPanel()->chain().front()).iterations, 10);
+    // The advanced mode shows every weight and exponent of the same parameters.
+    window_->snakePanel()->modeBox()->setCurrentIndex(1);
+    auto* exponent = qobject_cast<QDoubleSpinBox*>(window_->snakePanel()->advancedForm()->field("curvature_exponent"));
+    QVERIFY(exponent);
+    exponent->setValue(1.0);
+    QCOMPARE(window_->snakePanel()->params().curvatureExponent, 1.0);
+    QCOMPARE(window_->snakePanel()->params().curvature, 0.2);
+  }
+
+  void filterPreviewSplitsTheSliceAndApplyIsUndoable() {
+    auto* panel = window_->filterPanel();
+    panel->setChain({image::MedianParams{7, image::Plane::Sagittal}});
+    SliceView* sagittal = window_->sliceView(1);
+    panel->findChild<QComboBox*>("filter-preview")->setCurrentIndex(2);  // split
+    QTRY_VERIFY_WITH_TIMEOUT(sagittal->previewMode() == widgets::PreviewMode::Split, 5000);
+    screenshot(window_.get(), "segmentation-filter-preview-split");
+    // Changing a parameter in the form refreshes the preview (debounced, off the GUI thread).
+    auto* size = qobject_cast<QSpinBox*>(panel->form()->field("size"));
+    QVERIFY(size);
+    size->setValue(3);
+    QCOMPARE(std::get<image::MedianParams>(panel->chain().front()).size, 3);
+    const auto before = *window_->volume();
+    for (auto* b : panel->findChildren<QPushButton*>())
+      if (b->text() == "Apply to volume") click(b);
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->busy(), 20000);
+    QVERIFY(window_->volume()->data != before.data);
+    QCOMPARE(window_->state().edits.back()["op"].get<std::string>(), std::string("filter"));
+    window_->undoStack()->undo();
+    QVERIFY(window_->volume()->data == before.data);
+  }
+
+  void projectKeepsBubblesLabelsAndSettings() {
+    const auto ph = phantom::makeLimbPhantom({});
+    window_->setBubbles({ph.tibiaBubbles[0], ph.tibiaBubbles[5]}, 1);
+    click(window_->toolPanel()->button("tool-brush"));
+    window_->labelPanel()->setActiveLabel(7);
+    SliceView* axial = window_->sliceView(0);
+    drag(axial, {axial->widgetPoint(30, 30), axial->widgetPoint(50, 35)});
+    window_->filterPanel()->addStage(image::GaussianParams{});
+    const QPointF top = window_->histogramView()->pointPosition(1);
+    drag(window_->histogramView(), {top, top + QPointF(0, 30)});
+    QTest::qWait(600);  // settings are journalled once they settle
+    const image::LabelVolume labels = *window_->labels();
+    const auto stretch = window_->stretch();
+    test::TempDir projects;
+    const QString folder = QString::fromStdString(projects.file("leg.osteo"));
+    QVERIFY(window_->saveProjectAs(folder));
+    window_ = std::make_unique<app::MainWindow>();
+    window_->show();
+    QVERIFY(window_->openProject(folder));
+    QTRY_VERIFY(window_->volume());
+    QCOMPARE(window_->bubbles().size(), size_t(2));
+    QCOMPARE(window_->bubbles()[1], ph.tibiaBubbles[5]);
+    QVERIFY(window_->labels()->data == labels.data);
+    QCOMPARE(window_->filterPanel()->chain().size(), size_t(2));
+    QVERIFY(window_->stretch().points == stretch.points);
+    QCOMPARE(window_->labelPanel()->activeLabel(), uint8_t(7));
+    window_->undoStack()->undo();  // the stroke is undoable after reopening
+    QCOMPARE(count(*window_->labels(), 7), int64_t(0));
+  }
+
+ private:
+  std::unique_ptr<test::TempDir> session_;
+  std::unique_ptr<app::MainWindow> window_;
+};
+
+int main(int argc, char** argv) {
+  widgets::VtkRenderWidget::setDefaultSurfaceFormat();
+  QApplication app(argc, argv);
+  SegmentationGuiTest t;
+  return QTest::qExec(&t, argc, argv);
+}
+
+#include "SegmentationGuiTest.moc"

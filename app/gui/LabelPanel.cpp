@@ -18,7 +18,11 @@ LabelPanel::LabelPanel(QWidget* parent) : QWidget(parent), table_(segmentation::
   list_ = new QTableWidget(0, 4);
   list_->setObjectName("labels");
   list_->setHorizontalHeaderLabels({tr("Show"), tr("Colour"), tr("Name"), tr("Opacity %")});
+  list_->horizontalHeader()->setSectionResizeMode(0, QHeaderView::ResizeToContents);
+  list_->horizontalHeader()->setSectionResizeMode(1, QHeaderView::Fixed);
+  list_->horizontalHeader()->resizeSection(1, 48);
   list_->horizontalHeader()->setSectionResizeMode(2, QHeaderView::Stretch);
+  list_->horizontalHeader()->setSectionResizeMode(3, QHeaderView::ResizeToContents);
   list_->verticalHeader()->hide();
   list_->setSelectionBehavior(QAbstractItemView::SelectRows);
   list_->setSelectionMode(QAbstractItemView::SingleSelection);

@@ -57,7 +57,7 @@ void MainWindow::buildSegmentationDocks() {
   connect(settingsTimer_, &QTimer::timeout, this, &MainWindow::journalSettings);
   previewTimer_ = new QTimer(this);
   previewTimer_->setSingleShot(true);
-  previewTimer_->setInterval(120);  // debounce: a spin box held down asks for one preview, not dozens
+  previewTimer_->setInterval(50);  // debounce: a spin box held down asks for few previews, not dozens
   connect(previewTimer_, &QTimer::timeout, this, &MainWindow::updatePreview);
 
   filterPanel_ = new FilterPanel;

@@ -19,23 +19,35 @@ SnakeRunner::~SnakeRunner() {
     pause_ = true;
     watcher_->waitForFinished();
   }
+  surfaceJob_.waitForFinished();  // it reports to this object
 }
 
-void SnakeRunner::publish(const segmentation::RegionCompetition& rc, const float* phi, bool withSurface) {
+void SnakeRunner::publish(const segmentation::RegionCompetition& rc, const float* phi, bool withSurface,
+                          const segmentation::SnakeStatus& status) {
   SnakeFrame f;
   f.mask = std::make_shared<const image::LabelVolume>(rc.maskOf(phi));
   f.shift = shift_;
-  f.status = rc.status();
-  if (withSurface) {
-    TaskContext ctx;
-    if (auto s = surface::isoSurface(*f.mask, {1}, ctx)) f.surface = std::make_shared<const surface::Surface>(std::move(s).value());
-  }
+  f.status = status;
   QMetaObject::invokeMethod(this, [this, f] {
     SnakeFrame shown = f;
-    if (!shown.surface) shown.surface = latest_.surface;  // the last surface until a newer one
+    shown.surface = latest_.surface;  // the last surface until a newer one is ready
     latest_ = shown;
     emit frame(shown);
   }, Qt::QueuedConnection);
+  // The surface takes a few hundred milliseconds on a large ROI: made beside the evolution, one at a
+  // time, so that neither the contour nor the iterations wait for it.
+  if (!withSurface || surfacing_.exchange(true)) return;
+  surfaceJob_ = QtConcurrent::run([this, mask = f.mask] {
+    TaskContext ctx;
+    auto s = surface::isoSurface(*mask, {1}, ctx);
+    std::shared_ptr<const surface::Surface> made = s ? std::make_shared<const surface::Surface>(std::move(s).value()) : nullptr;
+    QMetaObject::invokeMethod(this, [this, made] {
+      surfacing_ = false;
+      if (!made || !latest_.mask) return;
+      latest_.surface = made;
+      emit frame(latest_);
+    }, Qt::QueuedConnection);
+  });
 }
 
 void SnakeRunner::start(std::shared_ptr<const image::ScanVolume> scan, const image::Box& box,
@@ -58,7 +70,7 @@ void SnakeRunner::start(std::shared_ptr<const image::ScanVolume> scan, const ima
     auto rc = segmentation::RegionCompetition::create(std::move(speed).value(), params, box.lo);
     if (!rc) return QString::fromStdString(rc.error().message);
     std::shared_ptr<segmentation::RegionCompetition> s(std::move(rc).value());
-    publish(*s, s->levelSet().data.data(), true);
+    publish(*s, s->levelSet().data.data(), true, s->status());
     QMetaObject::invokeMethod(this, [this, s] { session_ = s; }, Qt::QueuedConnection);
     return {};
   }));
@@ -77,18 +89,21 @@ void SnakeRunner::launch(int iterations) {
   watcher_->setFuture(QtConcurrent::run([this, rc, iterations]() -> QString {
     TaskContext ctx;
     auto lastFrame = Clock::now(), lastSurface = Clock::now();
-    auto r = rc->run(iterations, ctx, [&](int, const float* phi) {
+    auto r = rc->run(iterations, ctx, [&](int done, double rms, const float* phi) {
       if (pause_) return false;
       if (msSince(lastFrame) >= kFrameMs) {
         const bool surface = msSince(lastSurface) >= kSurfaceMs;
-        publish(*rc, phi, surface);
+        segmentation::SnakeStatus running = rc->status();
+        running.iterations = done;
+        running.rmsChange = rms;
+        publish(*rc, phi, surface, running);
         lastFrame = Clock::now();
         if (surface) lastSurface = lastFrame;
       }
       return true;
     });
     if (!r) return QString::fromStdString(r.error().message);
-    publish(*rc, rc->levelSet().data.data(), true);
+    publish(*rc, rc->levelSet().data.data(), true, rc->status());
     return {};
   }));
 }
@@ -134,7 +149,7 @@ void SnakeRunner::rewind() {
   }
   if (!session_) return;
   session_->rewind();
-  publish(*session_, session_->levelSet().data.data(), true);
+  publish(*session_, session_->levelSet().data.data(), true, session_->status());
 }
 
 void SnakeRunner::reset() {

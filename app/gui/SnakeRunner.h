@@ -1,7 +1,7 @@
 #pragma once
 // Runs the region-competition snake on a worker thread for the workstation: step N iterations, play
 // until paused (or the maximum), rewind to the bubbles. While it runs it hands the GUI the newest
-// inside mask about every 80 ms and a surface of it about once a second; the GUI never waits for it.
+// inside mask about every 50 ms and a surface of it about once a second; the GUI never waits for it.
 // Commands given while a run is going (rewind, a new session) are carried out when it stops.
 #include <QFutureWatcher>
 #include <QObject>
@@ -43,7 +43,7 @@ class SnakeRunner : public QObject {
   bool running() const { return watcher_ != nullptr; }
   const SnakeFrame& latest() const { return latest_; }
   // Milliseconds between published frames (tests and benchmarks read how many arrived).
-  static constexpr int kFrameMs = 80, kSurfaceMs = 1000;
+  static constexpr int kFrameMs = 50, kSurfaceMs = 1000;
 
  signals:
   void frame(const osteo::app::SnakeFrame& f);
@@ -53,13 +53,16 @@ class SnakeRunner : public QObject {
  private:
   void launch(int iterations);
   void finished();
-  void publish(const segmentation::RegionCompetition& rc, const float* phi, bool withSurface);
+  void publish(const segmentation::RegionCompetition& rc, const float* phi, bool withSurface,
+               const segmentation::SnakeStatus& status);
 
   std::shared_ptr<segmentation::RegionCompetition> session_;
   Index3 shift_{0, 0, 0};
   segmentation::SnakeParams params_;
   bool starting_ = false;
   std::atomic<bool> pause_{false};
+  std::atomic<bool> surfacing_{false};  // a surface job is running
+  QFuture<void> surfaceJob_;
   bool rewindPending_ = false;
   std::vector<std::function<void()>> pending_;  // commands given while a job ran, in order
   SnakeFrame latest_;

@@ -117,7 +117,7 @@ class CancelObserver : public itk::Command {
     auto* filter = static_cast<Filter*>(caller);
     if (ctx->cancelled()) filter->AbortGenerateDataOn();
     // A hook that asks to stop ends the run after this iteration with its state kept (pause).
-    else if (hook && *hook && !(*hook)(before + done, filter->GetOutput()->GetBufferPointer()))
+    else if (hook && *hook && !(*hook)(before + done, filter->GetRMSChange(), filter->GetOutput()->GetBufferPointer()))
       filter->SetNumberOfIterations(filter->GetElapsedIterations());
   }
   void Execute(const itk::Object*, const itk::EventObject&) override {}

@@ -67,10 +67,11 @@ class RegionCompetition {
   ~RegionCompetition();
   static constexpr int kConvergenceChunk = 10;  // iterations between convergence tests
 
-  // Called after every iteration with the session's iteration count and the running level set (on
-  // the padded grid; the parallel solver writes it only at the end of a run). Returning false ends
-  // the run after that iteration with its state kept: a pause. The run then reports fewer iterations.
-  using IterationHook = std::function<bool(int iterations, const float* phi)>;
+  // Called after every iteration with the session's iteration count, that iteration's RMS change and
+  // the running level set (on the padded grid; the parallel solver writes it only at the end of a
+  // run). Returning false ends the run after that iteration with its state kept: a pause. The run
+  // then reports fewer iterations.
+  using IterationHook = std::function<bool(int iterations, double rmsChange, const float* phi)>;
   Result<SnakeStatus> run(int iterations, TaskContext& ctx, const IterationHook& hook = {});
   void rewind();  // back to the bubbles, exactly
   const SnakeStatus& status() const { return status_; }

@@ -11,3 +11,7 @@ target_compile_definitions(mesh_bench PRIVATE OSTEO_DATA="${OSTEO_SHARED_DATA}" 
 add_executable(gui_bench gui_bench.cpp)
 target_link_libraries(gui_bench PRIVATE osteo_gui)
 target_compile_definitions(gui_bench PRIVATE OSTEO_DATA="${OSTEO_SHARED_DATA}")
+
+add_executable(segmentation_bench segmentation_bench.cpp)
+target_link_libraries(segmentation_bench PRIVATE osteo_gui)
+target_compile_definitions(segmentation_bench PRIVATE OSTEO_DATA="${OSTEO_SHARED_DATA}")

@@ -101,7 +101,7 @@ TEST(RegionCompetition, AHookSeesEveryIterationAndPausesWithTheStateKept) {
   TaskContext ctx;
   std::vector<int> seen;
   image::LabelVolume atPause;
-  auto st = (*rc)->run(100, ctx, [&](int it, const float* phi) {
+  auto st = (*rc)->run(100, ctx, [&](int it, double, const float* phi) {
     seen.push_back(it);
     if (it == 7) atPause = (*rc)->maskOf(phi);
     return it < 7;

@@ -431,6 +431,7 @@ void MainWindow::showVolume(std::shared_ptr<const image::ScanVolume> v, std::sha
   for (SliceView* view : views_) view->setVolume(volume_);
   view3d_->setVolume(volume_);
   updateLabelColours();
+  updateBrushOutline();
   snakeSettingsChanged();  // a snake session belongs to the grid it started on
   setRoi(std::nullopt);
   setWindowLevel(views_[0]->window(), views_[0]->level());

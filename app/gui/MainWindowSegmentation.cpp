@@ -1,6 +1,7 @@
 // The workstation's interactive segmentation: the filter chain and its live preview, the stretch
 // curve, bubbles and the snake, the brush and polygon tools, label clean-up, and how all of it is
 // journalled and restored. The computing is the core's; this file wires panels, views and jobs.
+#include <QAction>
 #include <QCheckBox>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
@@ -91,6 +92,16 @@ void MainWindow::buildSegmentationDocks() {
     statusBar()->showMessage(tr(kHints[int(toolPanel_->tool())]));
   });
   connect(toolPanel_, &ToolPanel::brushChanged, this, &MainWindow::updateBrushOutline);
+  // Tool keys while the pointer's view (or any view) has the focus, not while typing in a panel.
+  const std::pair<const char*, SliceTool> kToolKeys[] = {
+      {"N", SliceTool::Navigate}, {"B", SliceTool::Brush}, {"P", SliceTool::Polygon}, {"S", SliceTool::Bubble}};
+  for (const auto& [key, tool] : kToolKeys) {
+    auto* a = new QAction(this);
+    a->setShortcut(QKeySequence(key));
+    a->setShortcutContext(Qt::WidgetWithChildrenShortcut);
+    centralWidget()->addAction(a);
+    connect(a, &QAction::triggered, this, [this, tool = tool] { toolPanel_->setTool(tool); });
+  }
   connect(toolPanel_, &ToolPanel::polygonFill, this, &MainWindow::fillPolygon);
   connect(toolPanel_, &ToolPanel::polygonPaste, this, &MainWindow::pastePolygonOnNextSlice);
   connect(toolPanel_, &ToolPanel::polygonClear, this, [this] {

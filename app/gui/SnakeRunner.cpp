@@ -28,7 +28,10 @@ void SnakeRunner::publish(const segmentation::RegionCompetition& rc, const float
   f.mask = std::make_shared<const image::LabelVolume>(rc.maskOf(phi));
   f.shift = shift_;
   f.status = status;
-  QMetaObject::invokeMethod(this, [this, f] {
+  // Frames of a session dropped meanwhile (new bubbles or forces) are stale: not shown.
+  const segmentation::RegionCompetition* source = &rc;
+  QMetaObject::invokeMethod(this, [this, f, source] {
+    if (session_.get() != source) return;
     SnakeFrame shown = f;
     shown.surface = latest_.surface;  // the last surface until a newer one is ready
     latest_ = shown;
@@ -37,13 +40,13 @@ void SnakeRunner::publish(const segmentation::RegionCompetition& rc, const float
   // The surface takes a few hundred milliseconds on a large ROI: made beside the evolution, one at a
   // time, so that neither the contour nor the iterations wait for it.
   if (!withSurface || surfacing_.exchange(true)) return;
-  surfaceJob_ = QtConcurrent::run([this, mask = f.mask] {
+  surfaceJob_ = QtConcurrent::run([this, mask = f.mask, source] {
     TaskContext ctx;
     auto s = surface::isoSurface(*mask, {1}, ctx);
     std::shared_ptr<const surface::Surface> made = s ? std::make_shared<const surface::Surface>(std::move(s).value()) : nullptr;
-    QMetaObject::invokeMethod(this, [this, made] {
+    QMetaObject::invokeMethod(this, [this, made, source] {
       surfacing_ = false;
-      if (!made || !latest_.mask) return;
+      if (!made || session_.get() != source) return;
       latest_.surface = made;
       emit frame(latest_);
     }, Qt::QueuedConnection);
@@ -70,8 +73,8 @@ void SnakeRunner::start(std::shared_ptr<const image::ScanVolume> scan, const ima
     auto rc = segmentation::RegionCompetition::create(std::move(speed).value(), params, box.lo);
     if (!rc) return QString::fromStdString(rc.error().message);
     std::shared_ptr<segmentation::RegionCompetition> s(std::move(rc).value());
+    QMetaObject::invokeMethod(this, [this, s] { session_ = s; }, Qt::QueuedConnection);  // before its first frame
     publish(*s, s->levelSet().data.data(), true, s->status());
-    QMetaObject::invokeMethod(this, [this, s] { session_ = s; }, Qt::QueuedConnection);
     return {};
   }));
 }

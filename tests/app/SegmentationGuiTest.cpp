@@ -153,8 +153,12 @@ class SegmentationGuiTest : public QObject {
   }
 
   void bubblesMoveResizeAndDeleteWithTheMouse() {
-    click(window_->toolPanel()->button("tool-bubble"));
     SliceView* axial = window_->sliceView(0);
+    window_->activateWindow();  // shortcuts go to the active window
+    QVERIFY(QTest::qWaitForWindowActive(window_.get()));
+    axial->setFocus();
+    QTest::keyClick(axial, Qt::Key_S);  // the bubble tool's key
+    QCOMPARE(window_->toolPanel()->tool(), SliceTool::Bubble);
     const Index3 c = axial->cursor3();
     QTest::mouseClick(axial, Qt::LeftButton, {}, axial->widgetPoint(40, 50).toPoint());
     QCOMPARE(window_->bubbles().size(), size_t(1));

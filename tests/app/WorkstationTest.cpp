@@ -87,7 +87,12 @@ class WorkstationTest : public QObject {
     SliceView* axial = window_->sliceView(0);
     shiftDrag(axial, axial->widgetPoint(10, 20), axial->widgetPoint(90, 100));
     window_->cropToRoi();
-    std::printf("EDITS DONE\n");
+    window_->activateWindow();  // shortcuts go to the active window
+    QVERIFY(QTest::qWaitForWindowActive(window_.get()));
+    axial->setFocus();
+    QTest::keyClick(axial, Qt::Key_B);  // the brush
+    drag(axial, {axial->widgetPoint(20, 20), axial->widgetPoint(40, 30)});
+    std::printf("EDITS DONE %lld\n", (long long)std::count(window_->labels()->data.begin(), window_->labels()->data.end(), 1));
     std::fflush(stdout);
     QTest::qWait(60000);
   }
@@ -117,6 +122,10 @@ class WorkstationTest : public QObject {
     window_->restoreState(*pending);
     QTRY_VERIFY(window_->volume());
     QCOMPARE(window_->volume()->geom.dims, (Index3{81, 81, 96}));
+    // The brush stroke made after the crop is back, voxel for voxel as the child reported it.
+    const QByteArray painted = out.mid(out.indexOf("EDITS DONE") + 11).split('\n').front();
+    QVERIFY(painted.toLongLong() > 100);
+    QCOMPARE((long long)std::count(window_->labels()->data.begin(), window_->labels()->data.end(), 1), painted.toLongLong());
     QVERIFY(window_->isWindowModified());  // recovered work is not saved yet
     screenshot(window_.get(), "recovered-after-kill");
   }

@@ -58,6 +58,7 @@ ToolPanel::ToolPanel(QWidget* parent) : QWidget(parent) {
   units_->addItems({tr("voxels"), tr("mm")});
   units_->setToolTip(tr("Unit of the brush size"));
   sphere_ = new QCheckBox(tr("3D sphere"));
+  sphere_->setObjectName("brush-sphere");
   sphere_->setToolTip(tr("Paint a sphere through neighbouring slices instead of a disc in this slice"));
   form->addRow(tr("Mode"), mode_);
   form->addRow(tr("Shape"), shape_);

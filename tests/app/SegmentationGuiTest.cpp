@@ -280,9 +280,31 @@ class SegmentationGuiTest : public QObject {
     drag(axial, {axial->widgetPoint(40, 40), axial->widgetPoint(44, 40)});
     const QRgb shown = axial->displayedPixel(42, 40);
     QVERIFY(qRed(shown) != qGreen(shown) || qGreen(shown) != qBlue(shown));
+    // Recolour (what the colour dialog's choice does) and opacity.
+    window_->labelPanel()->setColour(7, QColor(0, 255, 0));
+    const QRgb green = axial->displayedPixel(42, 40);
+    QVERIFY(qGreen(green) > qRed(green) + 60 && qGreen(green) > qBlue(green) + 60);
+    auto* opacity = qobject_cast<QSpinBox*>(table->cellWidget(7, 3));
+    opacity->setValue(20);
+    const QRgb faint = axial->displayedPixel(42, 40);
+    QVERIFY(qGreen(faint) - qRed(faint) < qGreen(green) - qRed(green));
     table->item(7, 0)->setCheckState(Qt::Unchecked);
     const QRgb hidden = axial->displayedPixel(42, 40);
     QVERIFY(qRed(hidden) == qGreen(hidden) && qGreen(hidden) == qBlue(hidden));
+  }
+
+  void sphereBrushPaintsNeighbouringSlices() {
+    raise(window_.get(), "labels");
+    click(window_->toolPanel()->button("tool-brush"));
+    window_->findChild<QCheckBox*>("brush-sphere")->setChecked(true);
+    window_->toolPanel()->sizeBox()->setValue(5);
+    SliceView* axial = window_->sliceView(0);
+    const int64_t k = axial->slice();
+    QTest::mouseClick(axial, Qt::LeftButton, {}, axial->widgetPoint(50, 50).toPoint());
+    const image::LabelVolume& l = *window_->labels();
+    QVERIFY(l.at(50, 50, k) != 0 && l.at(50, 50, k + 2) != 0 && l.at(50, 50, k - 2) != 0);
+    QCOMPARE(l.at(50, 50, k + 3), uint8_t(0));
+    QCOMPARE(count(l, l.at(50, 50, k)), int64_t(segmentation::brushVoxels(l.geom, {50, 50, k}, 2, {5, false, true, true}).size()));
   }
 
   void holeFillingAndLargestComponentAreUndoableActions() {

@@ -362,7 +362,6 @@ Status MainWindow::applyPreset(const QString& bone) {
     snakePanel_->setParams(p);
   }
   labelPanel_->setActiveLabel(recipe->label.value);
-  setStretch({});
   snakeSettingsChanged();
   schedulePreview();
   settingsTimer_->start();
@@ -377,7 +376,7 @@ Status MainWindow::applyPreset(const QString& bone) {
   // Table 9.6's contrast: "level" is the lower end of the stretched interval, "window" its width.
   if (j->contains("contrast")) {
     const double window = (*j)["contrast"].value("window", 2000.0), low = (*j)["contrast"].value("level", 0.0);
-    setWindowLevel(window, low + window / 2);
+    stretchWindow(low, low + window);
   }
   return ok();
 }
@@ -629,19 +628,24 @@ void MainWindow::closeEvent(QCloseEvent* e) {
   e->accept();
 }
 
-void MainWindow::openScan(const QString& path, const std::string& seriesUid) {
-  if (watcher_) return;
+std::shared_ptr<TaskContext> MainWindow::startProgress() {
   // Workers report often; the bar is told only in 10% steps. Under a QOpenGLWidget every repaint
   // recomposes the whole window through OpenGL, which on software GL costs tens of milliseconds.
   auto shown = std::make_shared<std::atomic<int>>(-1);
-  job_ = std::make_shared<TaskContext>([this, shown](double f, const std::string&) {
-    const int percent = int(f * 10) * 10;  // repaints compose the whole GL window: keep them few
+  auto ctx = std::make_shared<TaskContext>([this, shown](double f, const std::string&) {
+    const int percent = int(f * 10) * 10;
     if (f < 0 || shown->exchange(percent) == percent) return;
     QMetaObject::invokeMethod(progress_, [this, percent] { progress_->setValue(percent); }, Qt::QueuedConnection);
   });
   progress_->setValue(0);
   progress_->show();
   cancel_->show();
+  return ctx;
+}
+
+void MainWindow::openScan(const QString& path, const std::string& seriesUid) {
+  if (watcher_) return;
+  job_ = startProgress();
   watcher_ = new QFutureWatcher<ScanJob>(this);
   connect(watcher_, &QFutureWatcher<ScanJob>::finished, this, [this, path] {
     ScanJob job = watcher_->result();

@@ -6,6 +6,7 @@
 // and the step-by-step snake, brush and polygon correction of the labels (MainWindowSegmentation.cpp).
 #include <QFutureWatcher>
 #include <QMainWindow>
+#include <functional>
 #include <memory>
 #include <optional>
 
@@ -90,6 +91,9 @@ class MainWindow : public QMainWindow {
   void setBubbles(std::vector<segmentation::Bubble> bubbles, int selected);
   void setStretch(const image::StretchParams& s);
   const image::StretchParams& stretch() const { return stretch_; }
+  // The stretch curve of reference Fig. 5.1: [lo, hi] stretched over the scan's whole range, which
+  // the window then shows.
+  void stretchWindow(double lo, double hi);
   // An edit made by a tool, already applied to the label map: journalled and pushed as undoable.
   void commitLabelEdit(segmentation::LabelDelta delta, const QString& what);
   void applyFilterChain(bool roiOnly);  // a job; undoable once done
@@ -149,6 +153,10 @@ class MainWindow : public QMainWindow {
   void onToolWheel(int view, int steps);
   void onToolKey(int view, int key);
   void paintBrush(int view, const Index3& voxel);
+  // A label-map operation on a copy (returns the voxels it changed), committed as one undoable edit.
+  void editActiveLabel(const QString& what, const std::function<int64_t(image::LabelVolume&, uint8_t)>& edit,
+                       const QString& done);
+  std::shared_ptr<TaskContext> startProgress();  // a job's context reporting to the status-bar progress
   void showPolygon();
 
   std::shared_ptr<const image::ScanVolume> volume_;

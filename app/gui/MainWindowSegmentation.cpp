@@ -14,6 +14,7 @@
 #include <QUndoStack>
 #include <QVBoxLayout>
 #include <QtConcurrent/QtConcurrentRun>
+#include <algorithm>
 #include <cmath>
 
 #include "EditCommands.h"
@@ -180,15 +181,7 @@ void MainWindow::buildSegmentationDocks() {
   static_cast<QVBoxLayout*>(histogram_->parentWidget()->layout())->addLayout(row);
   connect(identity, &QPushButton::clicked, this, [this] { setStretch({}); });
   connect(fromWindow, &QPushButton::clicked, this, [this] {
-    const double lo = views_[0]->level() - views_[0]->window() / 2, hi = views_[0]->level() + views_[0]->window() / 2;
-    const auto& h = histogram_->histogram();
-    const double a = h.counts.empty() ? -1024 : h.lo, b = h.counts.empty() ? 3071 : h.lo + double(h.counts.size()) * h.binWidth;
-    if (!(a < lo && lo < hi && hi < b)) {
-      statusBar()->showMessage(tr("The window must lie inside the histogram's range"), 4000);
-      return;
-    }
-    setStretch({{{a, a}, {lo, a}, {hi, b}, {b, b}}});
-    setWindowLevel(b - a, (a + b) / 2);
+    stretchWindow(views_[0]->level() - views_[0]->window() / 2, views_[0]->level() + views_[0]->window() / 2);
   });
 
   for (int i = 0; i < 3; ++i) {
@@ -344,15 +337,7 @@ void MainWindow::applyFilterChain(bool roiOnly) {
   const std::optional<image::Box> box = roiOnly ? roi_ : std::nullopt;
   const nlohmann::json record = {{"op", "filter"}, {"chain", pipeline::chainToJson(chain)},
                                  {"box", box ? document::boxJson(*box) : nlohmann::json()}};
-  auto shown = std::make_shared<std::atomic<int>>(-1);
-  filterContext_ = std::make_shared<TaskContext>([this, shown](double f, const std::string&) {
-    const int percent = int(f * 10) * 10;  // repaints compose the whole GL window: keep them few
-    if (f < 0 || shown->exchange(percent) == percent) return;
-    QMetaObject::invokeMethod(progress_, [this, percent] { progress_->setValue(percent); }, Qt::QueuedConnection);
-  });
-  progress_->setValue(0);
-  progress_->show();
-  cancel_->show();
+  filterContext_ = startProgress();
   filterPanel_->setBusy(true);
   statusBar()->showMessage(tr("Filtering..."));
   using Job = std::shared_ptr<Result<image::ScanVolume>>;
@@ -426,6 +411,15 @@ void MainWindow::setStretch(const image::StretchParams& s) {
   if (settingsTimer_) settingsTimer_->start();
 }
 
+void MainWindow::stretchWindow(double lo, double hi) {
+  if (!volume_) return;
+  const auto [mn, mx] = std::minmax_element(volume_->data.begin(), volume_->data.end());
+  const double a = std::min<double>(*mn, lo - 1), b = std::max<double>(*mx, hi + 1);
+  if (!(lo < hi)) return;
+  setStretch({{{a, a}, {lo, a}, {hi, b}, {b, b}}});
+  setWindowLevel(b - a, (a + b) / 2);
+}
+
 // ---- bubbles and the snake ----
 
 void MainWindow::setBubbles(std::vector<segmentation::Bubble> bubbles, int selected) {
@@ -490,24 +484,26 @@ void MainWindow::finishSnake() {
 
 // ---- label clean-up ----
 
-void MainWindow::fillHolesOfActiveLabel() {
+void MainWindow::editActiveLabel(const QString& what, const std::function<int64_t(image::LabelVolume&, uint8_t)>& edit,
+                                 const QString& done) {
   if (!labels_) return;
   image::LabelVolume after = *labels_;
-  const int64_t n = segmentation::fillHolesAxial(after, labelPanel_->activeLabel());
+  const int64_t n = edit(after, labelPanel_->activeLabel());
   auto delta = segmentation::LabelDelta::between(*labels_, after);
   delta.apply(*labels_);
-  commitLabelEdit(std::move(delta), tr("Fill holes"));
-  statusBar()->showMessage(tr("Filled %1 voxels").arg(n), 4000);
+  commitLabelEdit(std::move(delta), what);
+  statusBar()->showMessage(done.arg(n), 4000);
+}
+
+void MainWindow::fillHolesOfActiveLabel() {
+  editActiveLabel(tr("Fill holes"), segmentation::fillHolesAxial, tr("Filled %1 voxels"));
 }
 
 void MainWindow::keepLargestOfActiveLabel() {
-  if (!labels_) return;
-  image::LabelVolume after = *labels_;
-  const int64_t n = segmentation::cleanComponents(after, labelPanel_->activeLabel(), {});
-  auto delta = segmentation::LabelDelta::between(*labels_, after);
-  delta.apply(*labels_);
-  commitLabelEdit(std::move(delta), tr("Keep largest component"));
-  statusBar()->showMessage(tr("Removed %1 voxels of smaller components").arg(n), 4000);
+  editActiveLabel(
+      tr("Keep largest component"),
+      [](image::LabelVolume& l, uint8_t label) { return segmentation::cleanComponents(l, label, {}); },
+      tr("Removed %1 voxels of smaller components"));
 }
 
 // ---- tools ----

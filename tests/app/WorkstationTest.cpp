@@ -348,13 +348,19 @@ class WorkstationTest : public QObject {
     preset->setFocus();
     QTest::keyClick(preset, Qt::Key_T);  // keyboard search picks "tibia", as a user typing does
     QCOMPARE(preset->currentText(), QString("tibia"));
-    const auto spins = window_->findChildren<QDoubleSpinBox*>();
-    QCOMPARE(spins[0]->value(), 170.0);   // Table 9.6, tibia: lower threshold
-    QCOMPARE(spins[1]->value(), 2156.0);  // upper
-    QCOMPARE(spins[2]->value(), 10.0);    // smoothness
-    QCOMPARE(window_->sliceView(0)->window(), 297.0);  // contrast window
-    QCOMPARE(window_->sliceView(0)->level(), 108.0 + 297.0 / 2);
-    QVERIFY(window_->findChild<QCheckBox*>()->isChecked());
+    auto value = [&](const char* name) { return window_->findChild<QDoubleSpinBox*>(name)->value(); };
+    QCOMPARE(value("region-lower"), 170.0);   // Table 9.6, tibia: lower threshold
+    QCOMPARE(value("region-upper"), 2156.0);  // upper
+    QCOMPARE(value("region-smoothness"), 10.0);
+    // Table 9.6's contrast, level 108 and window 297: [108, 405] stretched over the whole range.
+    const auto& points = window_->stretch().points;
+    QCOMPARE(points.size(), size_t(4));
+    QCOMPARE(points[1][0], 108.0);
+    QCOMPARE(points[2][0], 405.0);
+    QCOMPARE(points[1][1], points[0][1]);
+    QCOMPARE(points[2][1], points[3][1]);
+    QCOMPARE(window_->sliceView(0)->window(), points[3][1] - points[0][1]);
+    QVERIFY(window_->findChild<QCheckBox*>("region-show")->isChecked());
   }
 
   void layoutsAndScreenshots() {

@@ -51,6 +51,9 @@ add_executable(segmentation_gui_tests app/SegmentationGuiTest.cpp core/TempDir.c
 set_target_properties(segmentation_gui_tests PROPERTIES AUTOMOC ON)
 target_link_libraries(segmentation_gui_tests PRIVATE osteo_gui Qt6::Test)
 target_compile_definitions(segmentation_gui_tests PRIVATE OSTEO_SCREENSHOTS="${CMAKE_BINARY_DIR}/screenshots"
-                           OSTEO_CLI="$<TARGET_FILE:osteomesh-cli>")
+                           OSTEO_CLI="$<TARGET_FILE:osteomesh-cli>" OSTEO_DATA="${OSTEO_SHARED_DATA}")
 add_test(NAME segmentation_gui COMMAND ${OSTEO_XVFB} $<TARGET_FILE:segmentation_gui_tests>)
 set_tests_properties(segmentation_gui PROPERTIES LABELS gui ENVIRONMENT "QT_QPA_PLATFORM=xcb" TIMEOUT 300)
+add_test(NAME segmentation_gui_vhf_knee COMMAND ${OSTEO_XVFB} $<TARGET_FILE:segmentation_gui_tests> snakeOnTheVhfKneeTibia)
+set_tests_properties(segmentation_gui_vhf_knee PROPERTIES LABELS "gui;realdata" TIMEOUT 300 SKIP_REGULAR_EXPRESSION "SKIP"
+                     ENVIRONMENT "QT_QPA_PLATFORM=xcb;OSTEO_REALDATA=1")

@@ -8,10 +8,13 @@
 #include <vtkImageData.h>
 #include <vtkImageMapper3D.h>
 #include <vtkImageProperty.h>
+#include <vtkLookupTable.h>
 #include <vtkPolyData.h>
 #include <vtkPointData.h>
 #include <vtkRenderer.h>
 #include <vtkShortArray.h>
+
+#include <algorithm>
 
 #include "surface/SurfaceVtk.h"
 
@@ -75,10 +78,23 @@ void VolumeView3D::setCursor3(const Index3& c) {
   update();
 }
 
-void VolumeView3D::setWindowLevel(double window, double level) {
+void VolumeView3D::setDisplay(const image::StretchParams& stretch, double window, double level) {
+  // A table over the CT range, one entry per 4 HU: fine enough for any curve a user drags.
+  constexpr double lo = -2048, hi = 6144;
+  constexpr int n = 2048;
+  if (!lut_) lut_ = vtkSmartPointer<vtkLookupTable>::New();
+  lut_->SetNumberOfTableValues(n);
+  lut_->SetTableRange(lo, hi);
+  const double w = std::max(1.0, window), bottom = level - w / 2;
+  for (int i = 0; i < n; ++i) {
+    const double x = lo + (hi - lo) * (i + 0.5) / n;
+    const double g = std::clamp((image::stretchValue(stretch, x) - bottom) / w, 0.0, 1.0);
+    lut_->SetTableValue(i, g, g, g, 1.0);
+  }
+  lut_->Modified();
   for (auto& p : planes_) {
-    p->GetProperty()->SetColorWindow(window);
-    p->GetProperty()->SetColorLevel(level);
+    p->GetProperty()->SetLookupTable(lut_);
+    p->GetProperty()->UseLookupTableScalarRangeOn();
   }
   update();
 }

@@ -5,12 +5,14 @@
 #include <memory>
 
 #include "VtkRenderWidget.h"
+#include "image/ContrastStretch.h"
 #include "image/Volume.h"
 #include "surface/Surface.h"
 
 class vtkImageActor;
 class vtkImageData;
 class vtkActor;
+class vtkLookupTable;
 
 namespace osteo::widgets {
 
@@ -21,7 +23,8 @@ class VolumeView3D : public VtkRenderWidget {
   ~VolumeView3D() override;
   void setVolume(std::shared_ptr<const image::ScanVolume> volume);
   void setCursor3(const Index3& voxel);
-  void setWindowLevel(double window, double level);
+  // Grey as in the slice views: the window/level of the stretch curve's output.
+  void setDisplay(const image::StretchParams& stretch, double window, double level);
   void setContour(const surface::Surface* s);  // nullptr hides it
   bool showsContour() const;
 
@@ -30,6 +33,7 @@ class VolumeView3D : public VtkRenderWidget {
   vtkSmartPointer<vtkImageData> image_;
   std::array<vtkSmartPointer<vtkImageActor>, 3> planes_;
   vtkSmartPointer<vtkActor> contour_;
+  vtkSmartPointer<vtkLookupTable> lut_;
 };
 
 }  // namespace osteo::widgets

@@ -329,7 +329,7 @@ void MainWindow::setLayoutMode(Layout l, int single) {
 void MainWindow::setWindowLevel(double window, double level) {
   if (!replaying_ && volume_) viewStateTimer_->start();
   for (SliceView* v : views_) v->setWindowLevel(window, level);
-  view3d_->setWindowLevel(window, level);
+  view3d_->setDisplay(stretch_, window, level);
   histogram_->setWindowLevel(window, level);
 }
 

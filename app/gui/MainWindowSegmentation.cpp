@@ -407,6 +407,7 @@ void MainWindow::updatePreview() {
 void MainWindow::setStretch(const image::StretchParams& s) {
   stretch_ = s;
   for (SliceView* v : views_) v->setStretch(s);
+  view3d_->setDisplay(s, views_[0]->window(), views_[0]->level());
   if (histogram_->stretch().points != s.points) histogram_->setStretch(s);
   if (settingsTimer_) settingsTimer_->start();
 }

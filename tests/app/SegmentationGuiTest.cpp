@@ -4,6 +4,7 @@
 // keeping all of it. Screenshots of each mode go to OSTEO_SCREENSHOTS.
 #include <QCheckBox>
 #include <QComboBox>
+#include <QDir>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QLabel>
@@ -369,6 +370,41 @@ class SegmentationGuiTest : public QObject {
     QCOMPARE(window_->state().edits.back()["op"].get<std::string>(), std::string("filter"));
     window_->undoStack()->undo();
     QVERIFY(window_->volume()->data == before.data);
+  }
+
+  // Real data (ctest segmentation_gui_vhf_knee, label realdata): the right tibia of vhf-knee with the
+  // tibia preset, three bubbles and 40 iterations, finished into the tibia label.
+  void snakeOnTheVhfKneeTibia() {
+    if (qEnvironmentVariableIsEmpty("OSTEO_REALDATA")) QSKIP("run by the segmentation_gui_vhf_knee test");
+    const QString knee = QString(OSTEO_DATA) + "/vhf-knee";
+    if (!QDir(knee).exists()) QSKIP("../shared/data/vhf-knee is absent: realdata GUI test skipped");
+    window_->openScan(knee);
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->loading() && window_->volume()->geom.dims[2] == 350, 30000);
+    QVERIFY(window_->applyPreset("tibia"));
+    window_->setRoi(image::Box{{80, 170, 0}, {279, 369, 349}});
+    window_->setBubbles({{{200, 282, 100}, 12}, {{190, 277, 180}, 12}, {{180, 270, 260}, 12}}, 0);
+    raise(window_.get(), "snake");
+    auto* steps = window_->snakePanel()->findChild<QSpinBox*>();
+    steps->setValue(40);
+    click(window_->snakePanel()->stepButton());
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->snakeRunner()->running() && window_->snakeRunner()->latest().status.iterations == 40, 60000);
+    wheel(window_->sliceView(0), window_->sliceView(0)->rect().center(), int(180 - window_->sliceView(0)->slice()));
+    click(window_->toolPanel()->button("tool-navigate"));
+    clickAndCheckTheOthersFollow(window_.get(), 0, 196, 262);  // the crosshair through the tibia
+    QTRY_VERIFY_WITH_TIMEOUT(window_->view3D()->showsContour(), 10000);
+    screenshot(window_.get(), "vhf-knee-snake-40-iterations");
+    click(window_->snakePanel()->finishButton());
+    const int64_t tibia = count(*window_->labels(), 6);
+    qInfo("vhf-knee right tibia after 40 iterations: %lld voxels", (long long)tibia);
+    QVERIFY(tibia > 20000);
+    // Everything it wrote lies in the ROI.
+    int64_t outside = 0;
+    const auto& l = *window_->labels();
+    for (int64_t k = 0; k < 350; ++k)
+      for (int64_t j = 0; j < 512; ++j)
+        for (int64_t i = 0; i < 512; ++i)
+          outside += l.at(i, j, k) && (i < 80 || i > 279 || j < 170 || j > 369);
+    QCOMPARE(outside, int64_t(0));
   }
 
   void projectKeepsBubblesLabelsAndSettings() {

@@ -1,27 +1,41 @@
 #include "volmesh/TetMesh.h"
 
 #include <algorithm>
-#include <map>
 
 #include "base/VecMath.h"
 
 namespace osteo::volmesh {
 
-std::vector<BoundaryFace> boundaryFaces(const TetMesh& m) {
-  std::map<std::array<int32_t, 3>, std::pair<int, BoundaryFace>> faces;
-  for (int32_t t = 0; t < int32_t(m.tets.size()); ++t)
+std::vector<BoundaryFace> boundaryFaces(const TetMesh& m, const std::vector<int32_t>* elements) {
+  // Every face keyed by its sorted nodes; after a sort, a face met once is on the boundary. A sort
+  // rather than a map: a 200k-element selection takes tens of milliseconds, not hundreds.
+  struct Face {
+    std::array<int32_t, 3> key;
+    int32_t tet;
+    int face;
+  };
+  std::vector<Face> all;
+  const size_t n = elements ? elements->size() : m.tets.size();
+  all.reserve(4 * n);
+  for (size_t e = 0; e < n; ++e) {
+    const int32_t t = elements ? (*elements)[e] : int32_t(e);
     for (int f = 0; f < 4; ++f) {
       std::array<int32_t, 3> key;
-      int n = 0;
+      int k = 0;
       for (int v = 0; v < 4; ++v)
-        if (v != f) key[n++] = m.tets[t][v];
+        if (v != f) key[k++] = m.tets[size_t(t)][size_t(v)];
       std::sort(key.begin(), key.end());
-      auto [it, added] = faces.try_emplace(key, 0, BoundaryFace{t, f});
-      ++it->second.first;
+      all.push_back({key, t, f});
     }
+  }
+  std::sort(all.begin(), all.end(), [](const Face& a, const Face& b) { return a.key < b.key; });
   std::vector<BoundaryFace> out;
-  for (const auto& [key, use] : faces)
-    if (use.first == 1) out.push_back(use.second);
+  for (size_t i = 0; i < all.size();) {
+    size_t j = i + 1;
+    while (j < all.size() && all[j].key == all[i].key) ++j;
+    if (j - i == 1) out.push_back({all[i].tet, all[i].face});
+    i = j;
+  }
   std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.tet != b.tet ? a.tet < b.tet : a.face < b.face; });
   return out;
 }

@@ -23,7 +23,8 @@ struct BoundaryFace {
   int32_t tet = 0;
   int face = 0;
 };
-std::vector<BoundaryFace> boundaryFaces(const TetMesh& m);
+// Of the given elements only (a selection, a clipped part) when `elements` is set.
+std::vector<BoundaryFace> boundaryFaces(const TetMesh& m, const std::vector<int32_t>* elements = nullptr);
 
 double tetVolume(const TetMesh& m, const Tet& t);  // signed, positive for TetGen's orientation
 

@@ -1,6 +1,8 @@
 // TetGen on phantom surfaces, element quality measures, selection and clipping.
 #include <gtest/gtest.h>
 
+#include <map>
+
 #include <cmath>
 #include <numbers>
 
@@ -71,6 +73,18 @@ TEST(TetGen, MeshesAClosedSurfaceWithGoodQualityAndKeepsIt) {
   for (const auto& e : q) ASSERT_GT(e.volume, 0);  // positive orientation for the exporters
   EXPECT_NEAR(sum.totalVolume, surface::signedVolume(s), 1e-6 * sum.totalVolume);  // Y keeps the surface
   EXPECT_EQ(boundaryFaces(*m).size(), s.triangles.size());
+  // A clipped half: its boundary closes (each edge of its boundary faces is shared by two of them).
+  const auto half = clipElements(*m, {{0, 0, 1, 0}});
+  ASSERT_GT(half.size(), 100u);
+  const auto faces = boundaryFaces(*m, &half);
+  std::map<std::pair<int32_t, int32_t>, int> edges;
+  for (const auto& f : faces) {
+    std::vector<int32_t> n;
+    for (int v = 0; v < 4; ++v)
+      if (v != f.face) n.push_back(m->tets[size_t(f.tet)][size_t(v)]);
+    for (int e = 0; e < 3; ++e) ++edges[std::minmax(n[e], n[(e + 1) % 3])];
+  }
+  for (const auto& [edge, uses] : edges) ASSERT_EQ(uses, 2);
   int64_t total = 0;
   for (auto c : sum.rhoHistogram.counts) total += c;
   EXPECT_EQ(total, sum.elements);

@@ -28,9 +28,9 @@ find_package(GDCM REQUIRED)
 # dependencies): non-rendering modules for core, rendering ones for widgets. Never
 # GUISupportQt/RenderingQt: Debian builds them with Qt5.
 set(OSTEO_VTK_CORE VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersCore VTK::FiltersGeneral)
-set(OSTEO_VTK_RENDERING VTK::RenderingCore VTK::RenderingOpenGL2 VTK::InteractionStyle)
+set(OSTEO_VTK_RENDERING VTK::RenderingCore VTK::RenderingOpenGL2 VTK::InteractionStyle VTK::FiltersSources)
 find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel CommonExecutionModel FiltersCore FiltersGeneral
-             RenderingCore RenderingOpenGL2 InteractionStyle)
+             RenderingCore RenderingOpenGL2 InteractionStyle FiltersSources)
 find_package(OpenMesh REQUIRED CONFIG)
 # TetGen (libtet1.5-dev) has no CMake config.
 find_path(TETGEN_INCLUDE_DIR tetgen.h REQUIRED)

@@ -5,7 +5,8 @@ target_link_libraries(osteomesh-cli PRIVATE osteo_core)
 add_library(osteo_gui STATIC gui/MainWindow.cpp gui/MainWindow.h gui/MainWindowSegmentation.cpp gui/EditCommands.cpp
             gui/EditCommands.h gui/FilterPanel.cpp gui/FilterPanel.h gui/LabelPanel.cpp gui/LabelPanel.h
             gui/ParamForm.cpp gui/ParamForm.h gui/SnakePanel.cpp gui/SnakePanel.h gui/SnakeRunner.cpp
-            gui/SnakeRunner.h gui/ToolPanel.cpp gui/ToolPanel.h)
+            gui/SnakeRunner.h gui/ToolPanel.cpp gui/ToolPanel.h gui/MainWindowMesh.cpp gui/MeshPanel.cpp gui/MeshPanel.h
+            gui/ExportDialog.cpp gui/ExportDialog.h)
 set_target_properties(osteo_gui PROPERTIES AUTOMOC ON)
 target_include_directories(osteo_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/gui)
 target_link_libraries(osteo_gui PUBLIC osteo_widgets Qt6::Concurrent)

@@ -14,7 +14,9 @@
 #include <vtkRenderer.h>
 #include <vtkShortArray.h>
 
+#include <QMouseEvent>
 #include <algorithm>
+#include <cmath>
 
 #include "surface/SurfaceVtk.h"
 
@@ -25,7 +27,9 @@ VolumeView3D::VolumeView3D(QWidget* parent) : VtkRenderWidget(parent) {
   for (auto& p : planes_) {
     p = vtkSmartPointer<vtkImageActor>::New();
     p->GetProperty()->SetInterpolationTypeToNearest();
+    p->PickableOff();
   }
+  scene_ = std::make_unique<MeshScene>(renderer());
 }
 
 VolumeView3D::~VolumeView3D() = default;
@@ -43,6 +47,83 @@ void VolumeView3D::setContour(const surface::Surface* s) {
 }
 
 bool VolumeView3D::showsContour() const { return contour_ && contour_->GetVisibility(); }
+
+void VolumeView3D::setSlicesVisible(bool visible) {
+  for (auto& p : planes_) p->SetVisibility(visible);
+  update();
+}
+
+void VolumeView3D::setClipPlanes(const std::vector<volmesh::Plane>& planes, int active) {
+  activePlane_ = active;
+  scene_->setClipPlanes(planes);
+  update();
+}
+
+void VolumeView3D::viewFrom(Direction d) {
+  auto* cam = renderer()->GetActiveCamera();
+  double b[6];
+  if (scene_->hasMesh()) {
+    const auto mb = scene_->meshBounds();
+    std::copy(mb.begin(), mb.end(), b);
+  } else if (volume_) {
+    const auto& g = volume_->geom;
+    const Vec3 lo = g.toWorld({0, 0, 0}), hi = g.toWorld({double(g.dims[0] - 1), double(g.dims[1] - 1), double(g.dims[2] - 1)});
+    for (int a = 0; a < 3; ++a) {
+      b[2 * a] = std::min(lo[a], hi[a]);
+      b[2 * a + 1] = std::max(lo[a], hi[a]);
+    }
+  } else {
+    return;
+  }
+  const double c[3] = {(b[0] + b[1]) / 2, (b[2] + b[3]) / 2, (b[4] + b[5]) / 2};
+  // Patient LPS axes: anterior is -y, the right side -x, superior +z.
+  static constexpr double kFrom[3][3] = {{0, -1, 0}, {-1, 0, 0}, {0, 0, 1}};
+  static constexpr double kUp[3][3] = {{0, 0, 1}, {0, 0, 1}, {0, -1, 0}};
+  const int i = int(d);
+  cam->SetFocalPoint(c);
+  cam->SetPosition(c[0] + kFrom[i][0], c[1] + kFrom[i][1], c[2] + kFrom[i][2]);
+  cam->SetViewUp(kUp[i][0], kUp[i][1], kUp[i][2]);
+  renderer()->ResetCamera(b);
+  update();
+}
+
+void VolumeView3D::mousePressEvent(QMouseEvent* e) {
+  pressAt_ = e->position();
+  const auto& planes = scene_->clipPlanes();
+  clipDrag_ = e->button() == Qt::LeftButton && (e->modifiers() & Qt::ControlModifier) && activePlane_ >= 0 &&
+              activePlane_ < int(planes.size());
+  if (clipDrag_) {
+    clipStartD_ = planes[size_t(activePlane_)].d;
+    return;
+  }
+  VtkRenderWidget::mousePressEvent(e);
+}
+
+void VolumeView3D::mouseMoveEvent(QMouseEvent* e) {
+  if (!clipDrag_) return VtkRenderWidget::mouseMoveEvent(e);
+  // Millimetres per pixel at the focal point, so the plane follows the pointer.
+  auto* cam = renderer()->GetActiveCamera();
+  const double mmPerPx = 2 * cam->GetDistance() * std::tan(cam->GetViewAngle() * M_PI / 360) / std::max(1, height());
+  auto planes = scene_->clipPlanes();
+  auto& p = planes[size_t(activePlane_)];
+  const double len = std::sqrt(p.a * p.a + p.b * p.b + p.c * p.c);
+  p.d = clipStartD_ + (e->position().y() - pressAt_.y()) * mmPerPx * len;  // up: the plane moves along +normal
+  scene_->setClipPlanes(planes);
+  update();
+  emit clipPlanesChanged(planes);
+}
+
+void VolumeView3D::mouseReleaseEvent(QMouseEvent* e) {
+  if (clipDrag_) {
+    clipDrag_ = false;
+    return;
+  }
+  VtkRenderWidget::mouseReleaseEvent(e);
+  if (e->button() == Qt::LeftButton && QLineF(pressAt_, e->position()).length() < 3 && scene_->hasMesh()) {
+    const qreal dpr = devicePixelRatioF();
+    emit elementPicked(scene_->pick(int(e->position().x() * dpr), int((height() - e->position().y()) * dpr)));
+  }
+}
 
 void VolumeView3D::setVolume(std::shared_ptr<const image::ScanVolume> volume) {
   volume_ = std::move(volume);

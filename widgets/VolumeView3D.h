@@ -1,12 +1,15 @@
 #pragma once
 // The 3D view: the scan's three orthogonal slice planes through the crosshair, in world mm, rotated
-// with the mouse (trackball), and the snake's contour as a surface while it evolves.
+// with the mouse (trackball), the snake's contour as a surface while it evolves, and the meshes
+// (MeshScene). A click without dragging picks a mesh element; Ctrl + drag moves the active clipping
+// plane along its normal (up = towards +normal).
 #include <array>
 #include <memory>
 
 #include "VtkRenderWidget.h"
 #include "image/ContrastStretch.h"
 #include "image/Volume.h"
+#include "MeshScene.h"
 #include "surface/Surface.h"
 
 class vtkImageActor;
@@ -27,6 +30,21 @@ class VolumeView3D : public VtkRenderWidget {
   void setDisplay(const image::StretchParams& stretch, double window, double level);
   void setContour(const surface::Surface* s);  // nullptr hides it
   bool showsContour() const;
+  void setSlicesVisible(bool visible);
+  MeshScene& scene() { return *scene_; }
+  // The clipping planes (the active one is moved by Ctrl + drag).
+  void setClipPlanes(const std::vector<volmesh::Plane>& planes, int active);
+  enum class Direction { Anterior, Lateral, Superior };
+  void viewFrom(Direction d);  // resets the camera to a standard view of the mesh (or the scan)
+
+ signals:
+  void elementPicked(int32_t element);  // -1: nothing under the click
+  void clipPlanesChanged(const std::vector<osteo::volmesh::Plane>& planes);
+
+ protected:
+  void mousePressEvent(QMouseEvent* e) override;
+  void mouseMoveEvent(QMouseEvent* e) override;
+  void mouseReleaseEvent(QMouseEvent* e) override;
 
  private:
   std::shared_ptr<const image::ScanVolume> volume_;
@@ -34,6 +52,11 @@ class VolumeView3D : public VtkRenderWidget {
   std::array<vtkSmartPointer<vtkImageActor>, 3> planes_;
   vtkSmartPointer<vtkActor> contour_;
   vtkSmartPointer<vtkLookupTable> lut_;
+  std::unique_ptr<MeshScene> scene_;
+  int activePlane_ = -1;
+  QPointF pressAt_;
+  bool clipDrag_ = false;
+  double clipStartD_ = 0;
 };
 
 }  // namespace osteo::widgets

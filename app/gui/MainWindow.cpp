@@ -192,8 +192,11 @@ MainWindow::MainWindow(QWidget* parent)
   });
   connect(cancel_, &QPushButton::clicked, this, [this] {
     if (filterJob_) filterContext_->cancel();
+    if (meshJob_) meshContext_->cancel();
   });
   buildSegmentationDocks();
+  buildMeshDock();
+  exportParams_.directory = QDir::currentPath().toStdString();
   viewStateTimer_ = new QTimer(this);
   viewStateTimer_->setSingleShot(true);
   viewStateTimer_->setInterval(300);
@@ -216,6 +219,12 @@ MainWindow::~MainWindow() {
     job_->cancel();
     watcher_->waitForFinished();
   }
+  const std::pair<TaskContext*, QFutureWatcherBase*> jobs[] = {{filterContext_.get(), filterJob_}, {meshContext_.get(), meshJob_}};
+  for (const auto& [ctx, job] : jobs)
+    if (job) {
+      ctx->cancel();
+      job->waitForFinished();
+    }
 }
 
 QString MainWindow::statusText() const { return readout_->text(); }
@@ -466,6 +475,12 @@ void MainWindow::setScan(io::Scan scan) {
   info_ = scan.info;
   if (!replaying_) journal({{"op", "open"}, {"scan", info_.source}, {"series_uid", info_.seriesUid}});
   undo_->clear();
+  surfaces_.clear();  // meshes belong to the scan they were made from
+  tets_.reset();
+  tetMesh_.reset();
+  quality_.reset();
+  view3d_->scene().setMesh(nullptr, nullptr, {});
+  view3d_->scene().setSurfaces({});
   auto labels = std::make_shared<image::LabelVolume>(scan.volume.geom);
   showVolume(std::make_shared<const image::ScanVolume>(std::move(scan.volume)), std::move(labels));
   showInfo(info_);

@@ -18,6 +18,7 @@
 #include "SliceView.h"
 #include "image/ContrastStretch.h"
 #include "pipeline/FilterChain.h"
+#include "pipeline/MeshStages.h"
 #include "segmentation/Bubble.h"
 #include "segmentation/IntensityRegion.h"
 #include "segmentation/LabelEdit.h"
@@ -47,6 +48,7 @@ class SnakePanel;
 class LabelPanel;
 class ToolPanel;
 class SnakeRunner;
+class MeshPanel;
 struct SnakeFrame;
 
 enum class Layout { Grid2x2, OneLargeThreeSmall, Single };
@@ -110,6 +112,19 @@ class MainWindow : public QMainWindow {
   bool busy() const { return filterJob_ != nullptr; }
   nlohmann::json currentSettings() const;  // the panels' parameters, as the project stores them
 
+  // Meshing (MainWindowMesh.cpp).
+  MeshPanel* meshPanel() const { return meshPanel_; }
+  void makeSurfaces();  // jobs
+  void makeTets();
+  bool exportMeshesTo(const pipeline::ExportParams& params);
+  void exportMeshesInteractively();  // the export dialog, then the job
+  bool meshBusy() const { return meshJob_ != nullptr; }
+  const std::vector<std::pair<uint8_t, surface::SurfaceResult>>& surfaces() const { return surfaces_; }
+  std::shared_ptr<const pipeline::TetResult> tets() const { return tets_; }
+  const std::optional<pipeline::ExportParams>& lastExport() const { return lastExport_; }
+  int32_t pickedElement() const { return pickedElement_; }
+  QString tetgenWorker() const;
+
   const document::ProjectState& state() const { return state_; }
   Status saveProjectAs(const QString& folder);
   Status openProject(const QString& folder);
@@ -158,6 +173,12 @@ class MainWindow : public QMainWindow {
                        const QString& done);
   std::shared_ptr<TaskContext> startProgress();  // a job's context reporting to the status-bar progress
   void showPolygon();
+  void buildMeshDock();
+  bool startMeshJob(const QString& what, std::function<QString(TaskContext&)> work, std::function<void()> done);
+  void showMeshSurfaces();
+  void updateQualityHistogram();
+  void selectElementsByQuality(double lo, double hi);
+  void showPickedElement(int32_t element);
 
   std::shared_ptr<const image::ScanVolume> volume_;
   std::shared_ptr<image::LabelVolume> labels_;
@@ -186,6 +207,16 @@ class MainWindow : public QMainWindow {
   QTimer* settingsTimer_ = nullptr;
   std::shared_ptr<TaskContext> filterContext_;
   QFutureWatcher<std::shared_ptr<Result<image::ScanVolume>>>* filterJob_ = nullptr;
+  MeshPanel* meshPanel_ = nullptr;
+  std::vector<std::pair<uint8_t, surface::SurfaceResult>> surfaces_;
+  std::shared_ptr<const pipeline::TetResult> tets_;
+  std::shared_ptr<const volmesh::TetMesh> tetMesh_;
+  std::shared_ptr<const std::vector<volmesh::ElementQuality>> quality_;
+  pipeline::ExportParams exportParams_;
+  std::optional<pipeline::ExportParams> lastExport_;
+  int32_t pickedElement_ = -1;
+  std::shared_ptr<TaskContext> meshContext_;
+  QFutureWatcher<QString>* meshJob_ = nullptr;
   widgets::SliceView* views_[3] = {};
   widgets::VolumeView3D* view3d_ = nullptr;
   QGridLayout* grid_ = nullptr;

@@ -21,6 +21,7 @@
 #include "FilterPanel.h"
 #include "HistogramView.h"
 #include "LabelPanel.h"
+#include "MeshPanel.h"
 #include "MainWindow.h"
 #include "SnakePanel.h"
 #include "SnakeRunner.h"
@@ -217,7 +218,10 @@ nlohmann::json MainWindow::currentSettings() const {
           {"snake", pipeline::paramsToJson(snake)},
           {"labels", labelPanel_->table()},
           {"active_label", labelPanel_->activeLabel()},
-          {"draw_over", {{"mode", rule.mode}, {"label", rule.only}}}};
+          {"draw_over", {{"mode", rule.mode}, {"label", rule.only}}},
+          {"surface", pipeline::paramsToJson(meshPanel_->surfaceParams())},
+          {"tetgen", pipeline::paramsToJson(meshPanel_->tetParams())},
+          {"export", pipeline::paramsToJson(exportParams_)}};
 }
 
 void MainWindow::journalSettings() {
@@ -262,6 +266,18 @@ void MainWindow::restoreSettings(const nlohmann::json& s) {
     } else {
       warn(p.error().message);
     }
+  }
+  if (s.contains("surface")) {
+    if (auto p = pipeline::paramsFromJson<surface::SurfaceParams>(s["surface"])) meshPanel_->setSurfaceParams(*p);
+    else warn(p.error().message);
+  }
+  if (s.contains("tetgen")) {
+    if (auto p = pipeline::paramsFromJson<volmesh::TetParams>(s["tetgen"])) meshPanel_->setTetParams(*p);
+    else warn(p.error().message);
+  }
+  if (s.contains("export")) {
+    if (auto p = pipeline::paramsFromJson<pipeline::ExportParams>(s["export"])) exportParams_ = *p;
+    else warn(p.error().message);
   }
   updateLabelColours();
 }

@@ -1,15 +1,18 @@
 #pragma once
 // A form generated from a params struct's visit() declarations: a spin box per number, a check box
-// per flag, a combo box per named enum, each with the declaration's help and range as its tooltip.
-// Fields of other types (bubble lists, curve points) are edited elsewhere. The form edits a copy of
+// per flag, a combo box per named enum, a row of spin boxes per fixed-size number array, each with the
+// declaration's help and range as its tooltip. Fields of other types (bubble lists, curve points,
+// names) are edited elsewhere. The form edits a copy of
 // the struct; value<P>() returns it.
 #include <QCheckBox>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
+#include <QHBoxLayout>
 #include <QSpinBox>
 #include <QWidget>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -21,6 +24,11 @@
 #include "pipeline/Params.h"
 
 namespace osteo::app {
+
+template <class T>
+struct IsNumberArray : std::false_type {};
+template <class E, size_t N>
+struct IsNumberArray<std::array<E, N>> : std::is_arithmetic<E> {};
 
 class ParamForm : public QWidget {
   Q_OBJECT
@@ -85,6 +93,25 @@ class ParamForm : public QWidget {
           emit f->changed();
         });
         form->addRow(name, box, tip + QString(" [%1, %2]").arg(lo).arg(hi));
+      } else if constexpr (IsNumberArray<T>::value) {
+        // A row of spin boxes: a plane's A, B, C, D, a force vector, clustering divisions.
+        auto* row = new QWidget;
+        auto* h = new QHBoxLayout(row);
+        h->setContentsMargins(0, 0, 0, 0);
+        for (size_t i = 0; i < field.size(); ++i) {
+          auto* box = new QDoubleSpinBox;
+          box->setObjectName(QString("%1_%2").arg(name).arg(i));
+          box->setDecimals(std::is_integral_v<typename T::value_type> ? 0 : 3);
+          box->setRange(std::max(lo, -1e9), std::min(hi, 1e9));
+          box->setValue(double(field[i]));
+          box->setToolTip(tip);
+          QObject::connect(box, &QDoubleSpinBox::valueChanged, form, [f = form, &field, i](double v) {
+            field[i] = typename T::value_type(v);
+            emit f->changed();
+          });
+          h->addWidget(box);
+        }
+        form->addRow(name, row, tip);
       } else if constexpr (std::is_enum_v<T>) {
         // The enum's JSON names are its choices; values without a name end the list.
         auto* box = new QComboBox;

@@ -202,9 +202,9 @@ class SegmentationGuiTest : public QObject {
     click(window_->toolPanel()->button("tool-polygon"));
     SliceView* axial = window_->sliceView(0);
     window_->labelPanel()->setActiveLabel(3);
-    // A 21 x 11 voxel rectangle through voxel centres 30..50 x 40..50, closed on its first vertex.
-    const std::vector<QPointF> corners{axial->widgetPoint(30, 40), axial->widgetPoint(50, 40), axial->widgetPoint(50, 50),
-                                       axial->widgetPoint(30, 50)};
+    // A rectangle along voxel edges around centres 30..50 x 40..50 (21 x 11), closed on its first vertex.
+    const std::vector<QPointF> corners{axial->widgetPoint(29.5, 39.5), axial->widgetPoint(50.5, 39.5),
+                                       axial->widgetPoint(50.5, 50.5), axial->widgetPoint(29.5, 50.5)};
     for (const QPointF& p : corners) QTest::mouseClick(axial, Qt::LeftButton, {}, p.toPoint());
     QTest::mouseClick(axial, Qt::LeftButton, {}, corners[0].toPoint());
     screenshot(window_.get(), "segmentation-polygon");
@@ -217,7 +217,7 @@ class SegmentationGuiTest : public QObject {
       poly.push_back({uv.x(), uv.y()});
     }
     const auto expected = int64_t(segmentation::polygonPixels(poly, 128, 128).size());
-    QVERIFY(std::abs(expected - 21 * 11) < 40);
+    QVERIFY2(std::abs(expected - 21 * 11) < 25, qPrintable(QString::number(expected)));
     QCOMPARE(count(*window_->labels(), 3), expected);
     // Paste onto the next slice, move a vertex, fill: the next slice gets its own polygon.
     click(window_->toolPanel()->button("polygon-paste"));

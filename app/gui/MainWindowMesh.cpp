@@ -1,0 +1,334 @@
+// The workstation's meshing: surfaces per label with a recipe, TetGen, the quality histogram and its
+// selection, colouring, clipping planes, picking, standard views and export, each long step a job
+// with progress and cancel. The computing is the core's (surface/, volmesh/, export/, pipeline/).
+#include <QComboBox>
+#include <QCoreApplication>
+#include <QDockWidget>
+#include <QFileInfo>
+#include <QMessageBox>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QScrollArea>
+#include <QStatusBar>
+#include <QTimer>
+#include <QtConcurrent/QtConcurrentRun>
+#include <chrono>
+
+#include "ExportDialog.h"
+#include "LabelPanel.h"
+#include "MainWindow.h"
+#include "MeshPanel.h"
+#include "QualityHistogramView.h"
+#include "VolumeView3D.h"
+#include "export/Materials.h"
+#include "pipeline/ParamsJson.h"
+#include "surface/Validation.h"
+
+namespace osteo::app {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// The surface shown for a label in the chosen mode; side by side shifts the stages along x.
+std::shared_ptr<const surface::Surface> shownSurface(const surface::SurfaceResult& r, SurfaceShown mode, int stage) {
+  const surface::Surface& s = mode == SurfaceShown::Iso ? r.iso : mode == SurfaceShown::Smoothed ? r.smoothed
+                              : mode == SurfaceShown::Final ? r.final
+                              : stage == 0 ? r.iso : stage == 1 ? r.smoothed : r.final;
+  return std::make_shared<const surface::Surface>(s);
+}
+
+}  // namespace
+
+QString MainWindow::tetgenWorker() const {
+  // The CLI beside this program (build tree and installed alike), or OSTEOMESH_CLI (the tests).
+  const QByteArray env = qgetenv("OSTEOMESH_CLI");
+  if (!env.isEmpty()) return QString::fromLocal8Bit(env);
+  const QString beside = QCoreApplication::applicationDirPath() + "/osteomesh-cli";
+  return QFileInfo::exists(beside) ? beside : QString("osteomesh-cli");
+}
+
+void MainWindow::buildMeshDock() {
+  meshPanel_ = new MeshPanel;
+  auto* d = new QDockWidget(tr("Mesh"), this);
+  d->setObjectName("mesh");
+  auto* scroll = new QScrollArea;  // a tall panel: it scrolls rather than stretching the window
+  scroll->setWidget(meshPanel_);
+  scroll->setWidgetResizable(true);
+  scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  d->setWidget(scroll);
+  addDockWidget(Qt::LeftDockWidgetArea, d);
+  tabifyDockWidget(findChild<QDockWidget*>("labels"), d);
+  findChild<QDockWidget*>("filters")->raise();
+  connect(meshPanel_, &MeshPanel::runSurface, this, &MainWindow::makeSurfaces);
+  connect(meshPanel_, &MeshPanel::runTets, this, &MainWindow::makeTets);
+  connect(meshPanel_, &MeshPanel::exportRequested, this, [this] { exportMeshesInteractively(); });
+  connect(meshPanel_, &MeshPanel::surfaceShownChanged, this, &MainWindow::showMeshSurfaces);
+  connect(meshPanel_, &MeshPanel::colouringChanged, this, [this] {
+    view3d_->scene().setColouring(meshPanel_->colouring());
+    updateQualityHistogram();
+    view3d_->update();
+    settingsTimer_->start();
+  });
+  connect(meshPanel_, &MeshPanel::planesChanged, this, [this] {
+    view3d_->setClipPlanes(meshPanel_->planes(), meshPanel_->activePlane());
+  });
+  connect(view3d_, &widgets::VolumeView3D::clipPlanesChanged, this, [this](const std::vector<volmesh::Plane>& p) {
+    meshPanel_->setPlanes(p);
+  });
+  connect(meshPanel_, &MeshPanel::viewFrom, this, [this](int d) { view3d_->viewFrom(widgets::VolumeView3D::Direction(d)); });
+  connect(meshPanel_->histogram(), &widgets::QualityHistogramView::rangeSelected, this, &MainWindow::selectElementsByQuality);
+  connect(meshPanel_->histogram(), &widgets::QualityHistogramView::selectionCleared, this, [this] {
+    view3d_->scene().setSelection(std::nullopt);
+    view3d_->update();
+  });
+  connect(view3d_, &widgets::VolumeView3D::elementPicked, this, &MainWindow::showPickedElement);
+  connect(labelPanel_, &LabelPanel::tableChanged, this, [this] {
+    meshPanel_->setLabels(labelPanel_->table(), labelPanel_->activeLabel());
+    showMeshSurfaces();
+  });
+  connect(labelPanel_, &LabelPanel::activeChanged, this, [this] { meshPanel_->setLabels(labelPanel_->table(), labelPanel_->activeLabel()); });
+  meshPanel_->setLabels(labelPanel_->table(), labelPanel_->activeLabel());
+}
+
+bool MainWindow::startMeshJob(const QString& what, std::function<QString(TaskContext&)> work, std::function<void()> done) {
+  if (meshJob_ || !volume_) return false;
+  meshContext_ = startProgress();
+  meshPanel_->setBusy(true);
+  statusBar()->showMessage(what);
+  meshJob_ = new QFutureWatcher<QString>(this);
+  connect(meshJob_, &QFutureWatcher<QString>::finished, this, [this, done, what] {
+    const QString error = meshJob_->result();
+    meshJob_->deleteLater();
+    meshJob_ = nullptr;
+    progress_->hide();
+    cancel_->hide();
+    meshPanel_->setBusy(false);
+    if (meshContext_->cancelled()) {
+      statusBar()->showMessage(tr("Cancelled"), 4000);
+      return;
+    }
+    if (!error.isEmpty()) {
+      statusBar()->showMessage(error, 8000);
+      QMessageBox::warning(this, what, error);
+      return;
+    }
+    done();
+  });
+  auto ctx = meshContext_;
+  meshJob_->setFuture(QtConcurrent::run([ctx, work] { return work(*ctx); }));
+  return true;
+}
+
+void MainWindow::makeSurfaces() {
+  const std::vector<uint8_t> chosen = meshPanel_->checkedLabels();
+  if (chosen.empty()) {
+    statusBar()->showMessage(tr("Tick the labels to mesh first"), 4000);
+    return;
+  }
+  for (uint8_t l : chosen)
+    if (std::find(labels_->data.begin(), labels_->data.end(), l) == labels_->data.end()) {
+      statusBar()->showMessage(tr("Label %1 has no voxels: segment it first").arg(l), 5000);
+      return;
+    }
+  const surface::SurfaceParams params = meshPanel_->surfaceParams();
+  auto labels = std::make_shared<const image::LabelVolume>(*labels_);  // the job reads a snapshot
+  auto out = std::make_shared<std::vector<std::pair<uint8_t, surface::SurfaceResult>>>();
+  settingsTimer_->start();
+  startMeshJob(
+      tr("Making surfaces..."),
+      [labels, params, chosen, out](TaskContext& ctx) -> QString {
+        for (uint8_t l : chosen) {
+          surface::SurfaceParams p = params;
+          p.label = l;
+          auto r = surface::runSurfaceRecipe(*labels, p, ctx);
+          if (!r) return QString("Label %1: %2").arg(l).arg(QString::fromStdString(r.error().message));
+          if (!r->repaired) r->repair.after = surface::validateSurface(r->final);  // SMOOTH is not repaired
+          out->emplace_back(l, std::move(r).value());
+        }
+        return {};
+      },
+      [this, out] {
+        surfaces_ = std::move(*out);
+        tetMesh_.reset();
+        quality_.reset();
+        view3d_->scene().setMesh(nullptr, nullptr, {});
+        meshPanel_->showSurfaceStages(surfaces_, labelPanel_->table());
+        showMeshSurfaces();
+        view3d_->viewFrom(widgets::VolumeView3D::Direction::Anterior);
+        statusBar()->showMessage(tr("Surfaces made"), 4000);
+      });
+}
+
+void MainWindow::showMeshSurfaces() {
+  std::vector<widgets::LabelSurface> shown;
+  const SurfaceShown mode = meshPanel_->surfaceShown();
+  const bool sideBySide = mode == SurfaceShown::SideBySide;
+  for (const auto& [label, r] : surfaces_) {
+    const auto l = labelPanel_->table().find(label);
+    for (int stage = 0; stage < (sideBySide ? 3 : 1); ++stage) {
+      auto s = shownSurface(r, mode, stage);
+      if (sideBySide && stage > 0) {  // side by side: each stage shifted by 1.2 widths along x
+        double lo = 1e300, hi = -1e300;
+        for (const Vec3& p : r.iso.points) {
+          lo = std::min(lo, p[0]);
+          hi = std::max(hi, p[0]);
+        }
+        auto shifted = std::make_shared<surface::Surface>(*s);
+        for (Vec3& p : shifted->points) p[0] += 1.2 * (hi - lo) * stage;
+        s = shifted;
+      }
+      shown.push_back({label, s, l ? l->color : std::array<uint8_t, 3>{230, 230, 230}, l ? l->opacity : 1.0,
+                       l ? l->visible : true});
+    }
+  }
+  view3d_->scene().setSurfaces(shown);
+  view3d_->setSlicesVisible(shown.empty() && !tetMesh_);
+  view3d_->update();
+}
+
+void MainWindow::makeTets() {
+  if (surfaces_.empty()) {
+    statusBar()->showMessage(tr("Make the surfaces first"), 4000);
+    return;
+  }
+  const volmesh::TetParams params = meshPanel_->tetParams();
+  auto surfaces = std::make_shared<const std::vector<std::pair<uint8_t, surface::SurfaceResult>>>(surfaces_);
+  auto merged = std::make_shared<pipeline::TetResult>();
+  const std::string worker = tetgenWorker().toStdString();
+  settingsTimer_->start();
+  startMeshJob(
+      tr("Meshing with TetGen..."),
+      [surfaces, params, merged, worker](TaskContext& ctx) -> QString {
+        // One TetGen run per label; the meshes are merged with the label as each element's region.
+        for (const auto& [label, r] : *surfaces) {
+          nlohmann::json report;
+          auto t = pipeline::meshVolume(r.final, params, label, worker, ctx, report);
+          if (!t) return QString("Label %1: %2").arg(label).arg(QString::fromStdString(t.error().message));
+          const auto offset = int32_t(merged->mesh.points.size());
+          merged->mesh.points.insert(merged->mesh.points.end(), t->mesh.points.begin(), t->mesh.points.end());
+          for (auto tet : t->mesh.tets) {
+            for (auto& n : tet) n += offset;
+            merged->mesh.tets.push_back(tet);
+          }
+          merged->mesh.region.insert(merged->mesh.region.end(), t->mesh.region.begin(), t->mesh.region.end());
+          merged->quality.insert(merged->quality.end(), t->quality.begin(), t->quality.end());
+          merged->retried = merged->retried || t->retried;
+          merged->switches = t->switches;
+        }
+        merged->summary = volmesh::summarize(merged->mesh, merged->quality);
+        return {};
+      },
+      [this, merged] {
+        tets_ = merged;
+        tetMesh_ = std::shared_ptr<const volmesh::TetMesh>(merged, &merged->mesh);
+        quality_ = std::shared_ptr<const std::vector<volmesh::ElementQuality>>(merged, &merged->quality);
+        std::array<std::array<uint8_t, 3>, 256> colours{};
+        for (auto& c : colours) c = {200, 200, 200};
+        for (const auto& l : labelPanel_->table().labels) colours[l.value] = l.color;
+        view3d_->scene().setMesh(tetMesh_, quality_, colours);
+        view3d_->scene().setColouring(meshPanel_->colouring());
+        const auto b = view3d_->scene().meshBounds();
+        meshPanel_->setDefaultPlane({0, 0, 1, -(b[4] + b[5]) / 2});
+        view3d_->setClipPlanes(meshPanel_->planes(), meshPanel_->activePlane());
+        meshPanel_->showTetSummary(merged->summary, merged->retried);
+        updateQualityHistogram();
+        showMeshSurfaces();
+        view3d_->scene().setSurfaces({});  // the mesh replaces the surfaces in the view
+        view3d_->update();
+        statusBar()->showMessage(tr("%1 tetrahedra").arg(merged->summary.elements), 4000);
+      });
+}
+
+void MainWindow::updateQualityHistogram() {
+  if (!quality_) return meshPanel_->histogram()->setHistogram({}, {});
+  const auto m = meshPanel_->histogramMeasure();
+  const double hi = m == volmesh::QualityMeasure::Rho ? 1 : m == volmesh::QualityMeasure::MinDihedral ? 75 : 3;
+  const double lo = m == volmesh::QualityMeasure::RadiusEdge ? 0.5 : 0;
+  static const char* kNames[] = {"rho", "minimum dihedral (deg)", "radius-edge ratio", "volume"};
+  meshPanel_->histogram()->setHistogram(volmesh::histogram(*quality_, m, 20, lo, hi), kNames[int(m)]);
+  view3d_->scene().setSelection(std::nullopt);
+}
+
+void MainWindow::selectElementsByQuality(double lo, double hi) {
+  if (!quality_) return;
+  auto sel = volmesh::selectByQuality(*quality_, meshPanel_->histogramMeasure(), lo, hi);
+  statusBar()->showMessage(tr("%1 elements with %2 in [%3, %4]").arg(sel.size()).arg(meshPanel_->colourBox()->currentText().section(' ', 2))
+                               .arg(lo, 0, 'g', 3).arg(hi, 0, 'g', 3), 5000);
+  view3d_->scene().setSelection(std::move(sel));
+  view3d_->update();
+}
+
+void MainWindow::showPickedElement(int32_t e) {
+  if (!tetMesh_ || e < 0 || e >= int32_t(tetMesh_->tets.size())) {
+    meshPanel_->showPicked(tr("No element under the pointer"));
+    return;
+  }
+  const auto& q = (*quality_)[size_t(e)];
+  const int region = tetMesh_->region.empty() ? 0 : tetMesh_->region[size_t(e)];
+  const auto l = labelPanel_->table().find(uint8_t(region));
+  // The material the deck would give it, with the export settings.
+  QString material;
+  auto mats = exporter::assignMaterials(*tetMesh_, exportParams_.materials, volume_.get());
+  if (mats) material = tr("E = %1 MPa").arg(mats->youngMpa[size_t(mats->material[size_t(e)])], 0, 'f', 0);
+  else material = QString::fromStdString(mats.error().message);
+  meshPanel_->showPicked(tr("Element %1 (%2): rho %3, minimum dihedral %4 deg, radius-edge %5; %6")
+                             .arg(e + 1).arg(l ? QString::fromStdString(l->name) : QString::number(region))
+                             .arg(q.rho, 0, 'f', 3).arg(q.minDihedralDeg, 0, 'f', 1).arg(q.radiusEdge, 0, 'f', 2).arg(material));
+  pickedElement_ = e;
+}
+
+void MainWindow::exportMeshesInteractively() {
+  if (surfaces_.empty()) {
+    statusBar()->showMessage(tr("Make the surfaces (and the tetrahedra for volume formats) first"), 4000);
+    return;
+  }
+  ExportDialog dialog(exportParams_, this);
+  if (dialog.exec() != QDialog::Accepted) return;
+  exportParams_ = dialog.params();
+  settingsTimer_->start();
+  exportMeshesTo(exportParams_);
+}
+
+bool MainWindow::exportMeshesTo(const pipeline::ExportParams& params) {
+  auto surfaces = std::make_shared<const std::vector<std::pair<uint8_t, surface::SurfaceResult>>>(surfaces_);
+  auto tets = tets_;
+  auto volume = volume_;
+  const segmentation::LabelTable table = labelPanel_->table();
+  exporter::Provenance prov;
+  prov.recipeJson = currentSettings().dump();
+  auto written = std::make_shared<nlohmann::json>();
+  return startMeshJob(
+      tr("Exporting..."),
+      [surfaces, tets, volume, table, params, prov, written](TaskContext&) -> QString {
+        // Volume formats once for all labels; surface formats once per label (NAME_label.stl when several).
+        static const std::vector<std::string> kSurfaceFormats{"stl", "stl_ascii", "ply", "obj"};
+        pipeline::ExportParams volumeOnly = params;
+        std::erase_if(volumeOnly.formats, [](const std::string& f) {
+          return std::find(kSurfaceFormats.begin(), kSurfaceFormats.end(), f) != kSurfaceFormats.end();
+        });
+        if (!volumeOnly.formats.empty()) {
+          auto r = pipeline::exportMeshes(surfaces->front().second.final, tets.get(), table, volume.get(), volumeOnly, prov);
+          if (!r) return QString::fromStdString(r.error().message);
+          (*written)["volume"] = *r;
+        }
+        for (const auto& [label, s] : *surfaces) {
+          pipeline::ExportParams p = params;
+          std::erase_if(p.formats, [](const std::string& f) {
+            return std::find(kSurfaceFormats.begin(), kSurfaceFormats.end(), f) == kSurfaceFormats.end();
+          });
+          if (p.formats.empty()) break;
+          if (surfaces->size() > 1) p.name += "_" + std::to_string(label);
+          auto r = pipeline::exportMeshes(s.final, nullptr, table, nullptr, p, prov);
+          if (!r) return QString::fromStdString(r.error().message);
+          (*written)[std::to_string(label)] = *r;
+        }
+        return {};
+      },
+      [this, params] {
+        lastExport_ = params;
+        statusBar()->showMessage(tr("Exported to %1").arg(QString::fromStdString(params.directory)), 6000);
+      });
+}
+
+}  // namespace osteo::app

@@ -1,0 +1,224 @@
+#include "MeshScene.h"
+
+#include <vtkActor.h>
+#include <vtkCellArray.h>
+#include <vtkCellData.h>
+#include <vtkCellPicker.h>
+#include <vtkIntArray.h>
+#include <vtkPlaneSource.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
+#include <vtkRenderer.h>
+#include <vtkUnsignedCharArray.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "surface/SurfaceVtk.h"
+
+namespace osteo::widgets {
+
+std::array<uint8_t, 3> qualityColour(volmesh::QualityMeasure m, double v) {
+  // t = 0 poor ... 1 good, over the range a mesh user reads: rho [0, 1], dihedral [0, 70.5] degrees,
+  // radius-edge [0.612 (regular), 3].
+  double t = 0;
+  switch (m) {
+    case volmesh::QualityMeasure::Rho: t = v; break;
+    case volmesh::QualityMeasure::MinDihedral: t = v / 70.53; break;
+    case volmesh::QualityMeasure::RadiusEdge: t = 1 - (v - 0.612) / (3 - 0.612); break;
+    case volmesh::QualityMeasure::Volume: t = 0.5; break;
+  }
+  t = std::clamp(t, 0.0, 1.0);
+  return {uint8_t(255 * std::min(1.0, 2 * (1 - t))), uint8_t(255 * std::min(1.0, 2 * t)), 40};
+}
+
+MeshScene::MeshScene(vtkRenderer* renderer) : renderer_(renderer) {
+  for (auto* a : {&solid_, &ghost_}) {
+    *a = vtkSmartPointer<vtkActor>::New();
+    (*a)->SetMapper(vtkSmartPointer<vtkPolyDataMapper>::New());
+    (*a)->SetVisibility(false);
+    renderer_->AddActor(*a);
+  }
+  ghost_->GetProperty()->SetOpacity(0.12);
+  ghost_->GetProperty()->SetColor(0.8, 0.8, 0.85);
+  ghost_->PickableOff();
+  solid_->GetProperty()->EdgeVisibilityOn();  // element edges, as mesh viewers show them
+  solid_->GetProperty()->SetEdgeColor(0.15, 0.15, 0.15);
+}
+
+MeshScene::~MeshScene() {
+  for (auto& a : surfaceActors_) renderer_->RemoveActor(a);
+  for (auto& a : planeActors_) renderer_->RemoveActor(a);
+  renderer_->RemoveActor(solid_);
+  renderer_->RemoveActor(ghost_);
+}
+
+void MeshScene::setSurfaces(const std::vector<LabelSurface>& surfaces) {
+  for (auto& a : surfaceActors_) renderer_->RemoveActor(a);
+  surfaceActors_.clear();
+  for (const auto& s : surfaces) {
+    if (!s.surface) continue;
+    auto actor = vtkSmartPointer<vtkActor>::New();
+    auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+    mapper->SetInputData(surface::toPolyData(*s.surface));
+    actor->SetMapper(mapper);
+    actor->GetProperty()->SetColor(s.rgb[0] / 255.0, s.rgb[1] / 255.0, s.rgb[2] / 255.0);
+    actor->GetProperty()->SetOpacity(s.opacity);
+    actor->SetVisibility(s.visible);
+    actor->PickableOff();
+    renderer_->AddActor(actor);
+    surfaceActors_.push_back(actor);
+  }
+}
+
+void MeshScene::setMesh(std::shared_ptr<const volmesh::TetMesh> mesh,
+                        std::shared_ptr<const std::vector<volmesh::ElementQuality>> q,
+                        const std::array<std::array<uint8_t, 3>, 256>& regionColours) {
+  mesh_ = std::move(mesh);
+  quality_ = std::move(q);
+  regionColours_ = regionColours;
+  selection_.reset();
+  points_ = vtkSmartPointer<vtkPoints>::New();
+  if (mesh_) {
+    points_->SetNumberOfPoints(vtkIdType(mesh_->points.size()));
+    for (size_t i = 0; i < mesh_->points.size(); ++i) points_->SetPoint(vtkIdType(i), mesh_->points[i].data());
+  }
+  rebuild();
+}
+
+void MeshScene::setColouring(std::optional<volmesh::QualityMeasure> m) {
+  colouring_ = m;
+  rebuild();
+}
+
+void MeshScene::setClipPlanes(const std::vector<volmesh::Plane>& planes) {
+  planes_ = planes;
+  rebuild();
+}
+
+void MeshScene::setSelection(std::optional<std::vector<int32_t>> elements) {
+  selection_ = std::move(elements);
+  rebuild();
+}
+
+void MeshScene::setMeshVisible(bool visible) {
+  meshVisible_ = visible;
+  rebuild();
+}
+
+std::array<double, 6> MeshScene::meshBounds() const {
+  std::array<double, 6> b{0, 0, 0, 0, 0, 0};
+  if (!mesh_ || mesh_->points.empty()) return b;
+  b = {1e300, -1e300, 1e300, -1e300, 1e300, -1e300};
+  for (const Vec3& p : mesh_->points)
+    for (int a = 0; a < 3; ++a) {
+      b[2 * a] = std::min(b[2 * a], p[a]);
+      b[2 * a + 1] = std::max(b[2 * a + 1], p[a]);
+    }
+  return b;
+}
+
+vtkSmartPointer<vtkPolyData> MeshScene::facesOf(const std::vector<int32_t>& elements, bool colour) const {
+  const auto faces = volmesh::boundaryFaces(*mesh_, &elements);
+  auto cells = vtkSmartPointer<vtkCellArray>::New();
+  cells->AllocateExact(vtkIdType(faces.size()), vtkIdType(3 * faces.size()));
+  auto owner = vtkSmartPointer<vtkIntArray>::New();
+  owner->SetName("element");
+  owner->SetNumberOfValues(vtkIdType(faces.size()));
+  auto rgb = vtkSmartPointer<vtkUnsignedCharArray>::New();
+  rgb->SetName("colour");
+  rgb->SetNumberOfComponents(3);
+  if (colour) rgb->SetNumberOfTuples(vtkIdType(faces.size()));
+  for (size_t i = 0; i < faces.size(); ++i) {
+    const auto& t = mesh_->tets[size_t(faces[i].tet)];
+    vtkIdType ids[3];
+    int n = 0;
+    for (int v = 0; v < 4; ++v)
+      if (v != faces[i].face) ids[n++] = t[size_t(v)];
+    cells->InsertNextCell(3, ids);
+    owner->SetValue(vtkIdType(i), faces[i].tet);
+    if (colour) {
+      const auto c = colouring_ ? qualityColour(*colouring_, volmesh::measureOf((*quality_)[size_t(faces[i].tet)], *colouring_))
+                                : regionColours_[size_t(std::clamp(mesh_->region.empty() ? 1 : mesh_->region[size_t(faces[i].tet)], 0, 255))];
+      rgb->SetTypedTuple(vtkIdType(i), c.data());
+    }
+  }
+  auto pd = vtkSmartPointer<vtkPolyData>::New();
+  pd->SetPoints(points_);
+  pd->SetPolys(cells);
+  pd->GetCellData()->AddArray(owner);
+  if (colour) pd->GetCellData()->SetScalars(rgb);
+  return pd;
+}
+
+void MeshScene::rebuild() {
+  for (auto& a : planeActors_) renderer_->RemoveActor(a);
+  planeActors_.clear();
+  solid_->SetVisibility(false);
+  ghost_->SetVisibility(false);
+  shown_ = triangles_ = 0;
+  if (!mesh_ || !meshVisible_) return;
+  std::vector<int32_t> kept = volmesh::clipElements(*mesh_, planes_);
+  std::vector<int32_t> solid = kept;
+  if (selection_) {
+    std::vector<int32_t> sel = *selection_;
+    std::sort(sel.begin(), sel.end());
+    solid.clear();
+    std::set_intersection(kept.begin(), kept.end(), sel.begin(), sel.end(), std::back_inserter(solid));
+    auto ghost = facesOf(kept, false);
+    vtkPolyDataMapper::SafeDownCast(ghost_->GetMapper())->SetInputData(ghost);
+    ghost_->SetVisibility(true);
+  }
+  auto pd = facesOf(solid, true);
+  auto* mapper = vtkPolyDataMapper::SafeDownCast(solid_->GetMapper());
+  mapper->SetInputData(pd);
+  mapper->SetScalarModeToUseCellData();
+  mapper->SetColorModeToDirectScalars();
+  solid_->SetVisibility(true);
+  shown_ = int64_t(solid.size());
+  triangles_ = pd->GetNumberOfPolys();
+  // Each plane as a translucent square over the mesh's extent, centred on the mesh's centre projection.
+  const auto b = meshBounds();
+  const double size = std::max({b[1] - b[0], b[3] - b[2], b[5] - b[4]}) * 0.75;
+  const Vec3 c{(b[0] + b[1]) / 2, (b[2] + b[3]) / 2, (b[4] + b[5]) / 2};
+  for (const auto& p : planes_) {
+    const double len = std::sqrt(p.a * p.a + p.b * p.b + p.c * p.c);
+    if (len == 0) continue;
+    const Vec3 n{p.a / len, p.b / len, p.c / len};
+    const double dist = (n[0] * c[0] + n[1] * c[1] + n[2] * c[2]) + p.d / len;
+    const Vec3 o{c[0] - dist * n[0], c[1] - dist * n[1], c[2] - dist * n[2]};
+    auto source = vtkSmartPointer<vtkPlaneSource>::New();
+    source->SetOrigin(-size, -size, 0);
+    source->SetPoint1(size, -size, 0);
+    source->SetPoint2(-size, size, 0);
+    source->SetCenter(o[0], o[1], o[2]);
+    source->SetNormal(n[0], n[1], n[2]);
+    source->Update();
+    auto actor = vtkSmartPointer<vtkActor>::New();
+    auto m = vtkSmartPointer<vtkPolyDataMapper>::New();
+    m->SetInputData(source->GetOutput());
+    actor->SetMapper(m);
+    actor->GetProperty()->SetColor(0.3, 0.7, 1.0);
+    actor->GetProperty()->SetOpacity(0.2);
+    actor->PickableOff();
+    renderer_->AddActor(actor);
+    planeActors_.push_back(actor);
+  }
+}
+
+int32_t MeshScene::pick(int x, int y) const {
+  if (!mesh_ || !solid_->GetVisibility()) return -1;
+  auto picker = vtkSmartPointer<vtkCellPicker>::New();
+  picker->SetTolerance(0.0005);
+  picker->PickFromListOn();
+  picker->AddPickList(solid_);
+  if (!picker->Pick(x, y, 0, renderer_)) return -1;
+  auto* pd = vtkPolyData::SafeDownCast(picker->GetDataSet());
+  if (!pd || picker->GetCellId() < 0) return -1;
+  auto* owner = vtkIntArray::SafeDownCast(pd->GetCellData()->GetArray("element"));
+  return owner ? owner->GetValue(picker->GetCellId()) : -1;
+}
+
+}  // namespace osteo::widgets

@@ -57,3 +57,15 @@ set_tests_properties(segmentation_gui PROPERTIES LABELS gui ENVIRONMENT "QT_QPA_
 add_test(NAME segmentation_gui_vhf_knee COMMAND ${OSTEO_XVFB} $<TARGET_FILE:segmentation_gui_tests> snakeOnTheVhfKneeTibia)
 set_tests_properties(segmentation_gui_vhf_knee PROPERTIES LABELS "gui;realdata" TIMEOUT 300 SKIP_REGULAR_EXPRESSION "SKIP"
                      ENVIRONMENT "QT_QPA_PLATFORM=xcb;OSTEO_REALDATA=1")
+
+add_executable(mesh_gui_tests app/MeshGuiTest.cpp core/TempDir.cpp)
+set_target_properties(mesh_gui_tests PROPERTIES AUTOMOC ON)
+target_link_libraries(mesh_gui_tests PRIVATE osteo_gui Qt6::Test)
+target_compile_definitions(mesh_gui_tests PRIVATE OSTEO_SCREENSHOTS="${CMAKE_BINARY_DIR}/screenshots"
+                           OSTEO_CLI="$<TARGET_FILE:osteomesh-cli>" OSTEO_DATA="${OSTEO_SHARED_DATA}")
+add_dependencies(mesh_gui_tests osteomesh-cli)
+add_test(NAME mesh_gui COMMAND ${OSTEO_XVFB} $<TARGET_FILE:mesh_gui_tests>)
+set_tests_properties(mesh_gui PROPERTIES LABELS gui ENVIRONMENT "QT_QPA_PLATFORM=xcb" TIMEOUT 600)
+add_test(NAME mesh_gui_vhf_knee COMMAND ${OSTEO_XVFB} $<TARGET_FILE:mesh_gui_tests> vhfKneeFromScanToSolvedDeck)
+set_tests_properties(mesh_gui_vhf_knee PROPERTIES LABELS "gui;realdata" TIMEOUT 600 SKIP_REGULAR_EXPRESSION "SKIP"
+                     ENVIRONMENT "QT_QPA_PLATFORM=xcb;OSTEO_REALDATA=1")

@@ -12,7 +12,6 @@
 #include <QStatusBar>
 #include <QTimer>
 #include <QtConcurrent/QtConcurrentRun>
-#include <chrono>
 
 #include "ExportDialog.h"
 #include "LabelPanel.h"
@@ -28,7 +27,7 @@ namespace osteo::app {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+const char* kMeasureNames[] = {"rho", "minimum dihedral (deg)", "radius-edge ratio", "volume"};
 
 // The surface shown for a label in the chosen mode; side by side shifts the stages along x.
 std::shared_ptr<const surface::Surface> shownSurface(const surface::SurfaceResult& r, SurfaceShown mode, int stage) {
@@ -245,15 +244,14 @@ void MainWindow::updateQualityHistogram() {
   const auto m = meshPanel_->histogramMeasure();
   const double hi = m == volmesh::QualityMeasure::Rho ? 1 : m == volmesh::QualityMeasure::MinDihedral ? 75 : 3;
   const double lo = m == volmesh::QualityMeasure::RadiusEdge ? 0.5 : 0;
-  static const char* kNames[] = {"rho", "minimum dihedral (deg)", "radius-edge ratio", "volume"};
-  meshPanel_->histogram()->setHistogram(volmesh::histogram(*quality_, m, 20, lo, hi), kNames[int(m)]);
+  meshPanel_->histogram()->setHistogram(volmesh::histogram(*quality_, m, 20, lo, hi), kMeasureNames[int(m)]);
   view3d_->scene().setSelection(std::nullopt);
 }
 
 void MainWindow::selectElementsByQuality(double lo, double hi) {
   if (!quality_) return;
   auto sel = volmesh::selectByQuality(*quality_, meshPanel_->histogramMeasure(), lo, hi);
-  statusBar()->showMessage(tr("%1 elements with %2 in [%3, %4]").arg(sel.size()).arg(meshPanel_->colourBox()->currentText().section(' ', 2))
+  statusBar()->showMessage(tr("%1 elements with %2 in [%3, %4]").arg(sel.size()).arg(kMeasureNames[int(meshPanel_->histogramMeasure())])
                                .arg(lo, 0, 'g', 3).arg(hi, 0, 'g', 3), 5000);
   view3d_->scene().setSelection(std::move(sel));
   view3d_->update();

@@ -496,6 +496,8 @@ void MainWindow::finishSnake() {
         if (f.mask->at(i, j, k)) stroke.paint(i + f.shift[0], j + f.shift[1], k + f.shift[2]);
   const int64_t n = stroke.changed();
   commitLabelEdit(stroke.finish(), tr("Snake result"));
+  // The contour is now the label: its overlay and surface go (the bubbles stay for another run).
+  snakeSettingsChanged();
   statusBar()->showMessage(tr("The contour set %1 voxels of the active label").arg(n), 4000);
 }
 

@@ -41,6 +41,7 @@ MeshPanel::MeshPanel(QWidget* parent) : QWidget(parent) {
   labels_->setMaximumHeight(70);
   labels_->setToolTip(tr("The labels to mesh, each into its own surface and region"));
   sl->addWidget(labels_);
+  connect(labels_, &QListWidget::itemChanged, this, [this] { userTicked_ = true; });
   recipe_ = new QComboBox;
   recipe_->setObjectName("surface-recipe");
   recipe_->addItems({tr("SMOOTH (visualisation)"), tr("SDS: smooth, decimate, smooth"), tr("SQCS: smooth, cluster, smooth")});
@@ -170,13 +171,15 @@ MeshPanel::MeshPanel(QWidget* parent) : QWidget(parent) {
   setSurfaceParams({});
 }
 
-void MeshPanel::setLabels(const segmentation::LabelTable& table, uint8_t checked) {
+void MeshPanel::setLabels(const segmentation::LabelTable& table, uint8_t active) {
+  // The active label is meshed, until the user ticks labels themselves.
   const std::vector<uint8_t> before = checkedLabels();
+  const QSignalBlocker block(labels_);
   labels_->clear();
   for (const auto& l : table.labels) {
     auto* item = new QListWidgetItem(QString("%1 %2").arg(l.value).arg(QString::fromStdString(l.name)));
     item->setData(Qt::UserRole, l.value);
-    const bool on = before.empty() ? l.value == checked : std::find(before.begin(), before.end(), l.value) != before.end();
+    const bool on = userTicked_ ? std::find(before.begin(), before.end(), l.value) != before.end() : l.value == active;
     item->setCheckState(on ? Qt::Checked : Qt::Unchecked);
     labels_->addItem(item);
   }

@@ -38,7 +38,7 @@ class MeshPanel : public QWidget {
  public:
   explicit MeshPanel(QWidget* parent = nullptr);
 
-  void setLabels(const segmentation::LabelTable& table, uint8_t checked);
+  void setLabels(const segmentation::LabelTable& table, uint8_t active);
   std::vector<uint8_t> checkedLabels() const;
   surface::SurfaceParams surfaceParams() const;
   void setSurfaceParams(const surface::SurfaceParams& p);
@@ -97,6 +97,7 @@ class MeshPanel : public QWidget {
   std::vector<volmesh::Plane> planes_;
   volmesh::Plane defaultPlane_{0, 0, 1, 0};
   std::vector<QPushButton*> jobButtons_;
+  bool userTicked_ = false;
 };
 
 }  // namespace osteo::app

@@ -1,6 +1,7 @@
 #include "ParamForm.h"
 
 #include <QLabel>
+#include <cstring>
 
 namespace osteo::app {
 
@@ -14,7 +15,12 @@ void ParamForm::clear() {
 }
 
 QString ParamForm::label(const char* name) {
-  QString s = QString::fromUtf8(name).replace('_', ' ');
+  // Unit suffixes of the declarations read as units: young_mpa -> "Young (MPa)", size_mm -> "Size (mm)".
+  QString s = QString::fromUtf8(name);
+  static const std::pair<const char*, const char*> kUnits[] = {{"_mpa", " (MPa)"}, {"_mm", " (mm)"}, {"_n", " (N)"}};
+  for (const auto& [suffix, unit] : kUnits)
+    if (s.endsWith(suffix)) s = s.left(s.size() - int(std::strlen(suffix))) + unit;
+  s.replace('_', ' ');
   if (!s.isEmpty()) s[0] = s[0].toUpper();
   return s;
 }

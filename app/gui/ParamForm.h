@@ -84,7 +84,8 @@ class ParamForm : public QWidget {
         form->addRow(name, box, tip + QString(" [%1, %2]").arg(lo).arg(hi));
       } else if constexpr (std::is_floating_point_v<T>) {
         auto* box = new QDoubleSpinBox;
-        box->setDecimals(std::abs(hi - lo) <= 10 ? 3 : 2);
+        // Enough decimals for small calibration factors (0.0008 g/cm^3 per HU) to survive.
+        box->setDecimals(field != 0 && std::abs(field) < 0.01 ? 6 : std::abs(hi - lo) <= 10 ? 3 : 2);
         box->setSingleStep(std::abs(hi - lo) <= 1 ? 0.01 : std::abs(hi - lo) <= 10 ? 0.1 : 1.0);
         box->setRange(lo, hi);
         box->setValue(field);

@@ -2,7 +2,9 @@
 // Helpers of the GUI tests: real mouse and wheel events on widgets, and screenshots.
 #include <QApplication>
 #include <QDir>
+#include <QMessageBox>
 #include <QMouseEvent>
+#include <QTimer>
 #include <QTest>
 #include <QWheelEvent>
 #include <cmath>
@@ -57,5 +59,26 @@ inline void screenshot(QWidget* w, const QString& name) {
   QVERIFY(w->grab().save(QString(OSTEO_SCREENSHOTS) + "/" + name + ".png"));
 }
 
+
+// Closes any message box that opens (a test must not hang on a modal error) and keeps its text,
+// so the test can fail with it.
+class MessageBoxWatch : public QObject {
+ public:
+  MessageBoxWatch() {
+    timer_.setInterval(100);
+    QObject::connect(&timer_, &QTimer::timeout, [this] {
+      if (auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget())) {
+        text_ += box->text() + "\n";
+        box->close();
+      }
+    });
+    timer_.start();
+  }
+  const QString& text() const { return text_; }
+
+ private:
+  QTimer timer_;
+  QString text_;
+};
 
 }  // namespace osteo::test

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "CalculixDat.h"
 #include "TempDir.h"
 #include "io/LabelMapFile.h"
 
@@ -23,25 +24,6 @@ std::string slurp(const std::string& path) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-// Largest displacement magnitude printed by *NODE PRINT in a CalculiX .dat file.
-double maxDisplacement(const std::string& dat) {
-  std::istringstream in(slurp(dat));
-  std::string line;
-  double best = 0;
-  bool inBlock = false;
-  while (std::getline(in, line)) {
-    if (line.find("displacements") != std::string::npos) {
-      inBlock = true;
-      continue;
-    }
-    std::istringstream ls(line);
-    long id;
-    double u[3];
-    if (inBlock && ls >> id >> u[0] >> u[1] >> u[2]) best = std::max(best, std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
-  }
-  return best;
 }
 
 class MeshExport : public ::testing::Test {
@@ -92,7 +74,7 @@ TEST_F(MeshExport, CalculixSolvesTheDeckWithNonZeroDisplacement) {
   auto r = test::runCommand("cd " + file("out") + " && ccx -i tibia");
   ASSERT_EQ(r.status, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("Job finished"), std::string::npos) << r.out;
-  const double u = maxDisplacement(file("out/tibia.dat"));
+  const double u = test::maxDisplacement(file("out/tibia.dat"));
   EXPECT_GT(u, 1e-6);
   EXPECT_LT(u, 10.0);  // 1 kN on a bone-sized cylinder of cortical stiffness: well under a millimetre
 }
@@ -166,5 +148,5 @@ TEST_F(MeshExport, QuadraticC3D10DeckSolves) {
   EXPECT_NE(slurp(file("quad/tibia.inp")).find("TYPE=C3D10"), std::string::npos);
   auto solved = test::runCommand("cd " + file("quad") + " && ccx -i tibia");
   ASSERT_EQ(solved.status, 0) << solved.out;
-  EXPECT_GT(maxDisplacement(file("quad/tibia.dat")), 1e-6);
+  EXPECT_GT(test::maxDisplacement(file("quad/tibia.dat")), 1e-6);
 }

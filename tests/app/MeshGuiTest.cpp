@@ -1,0 +1,257 @@
+// Meshing in the workstation driven like a user under Xvfb: from the phantom scan, segment the tibia
+// with the snake, make its SDS surface and the tetrahedra with buttons, select elements from the
+// quality histogram, colour by quality, clip by Ctrl-dragging in the 3D view, pick an element, export
+// through the dialog and solve the deck with CalculiX. On vhf-knee (realdata) the same flow on the
+// right tibia. Screenshots of each mode go to OSTEO_SCREENSHOTS.
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDialog>
+#include <QDir>
+#include <QDockWidget>
+#include <QDoubleSpinBox>
+#include <QLabel>
+#include <QLineEdit>
+#include <QPlainTextEdit>
+#include <QPushButton>
+#include <QTableWidget>
+#include <QSpinBox>
+#include <QTimer>
+
+#include "../core/CalculixDat.h"
+#include "../core/TempDir.h"
+#include "ExportDialog.h"
+#include "FilterPanel.h"
+#include "GuiTestUtil.h"
+#include "LabelPanel.h"
+#include "MeshPanel.h"
+#include "QualityHistogramView.h"
+#include "SnakePanel.h"
+#include "SnakeRunner.h"
+#include "ToolPanel.h"
+#include "VolumeView3D.h"
+#include "VtkRenderWidget.h"
+#include "phantom/LimbPhantom.h"
+
+using namespace osteo;
+using namespace osteo::test;
+
+namespace {
+
+void click(QPushButton* b) { QTest::mouseClick(b, Qt::LeftButton, {}, b->rect().center()); }
+
+}  // namespace
+
+class MeshGuiTest : public QObject {
+  Q_OBJECT
+ private slots:
+  void initTestCase() {
+    qputenv("OSTEOMESH_CLI", OSTEO_CLI);  // the tetgen worker
+    session_ = std::make_unique<test::TempDir>();
+    qputenv("OSTEO_SESSION", QByteArray::fromStdString(session_->path().string()));
+    window_ = std::make_unique<app::MainWindow>();
+    window_->show();
+    QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
+  }
+  void cleanupTestCase() {
+    window_.reset();
+    session_.reset();
+  }
+
+  // Segments the tibia: preset, bubbles, the snake to its maximum, Finish, fill holes, largest part.
+  void segment(const std::vector<segmentation::Bubble>& bubbles, double lower, int iterations) {
+    QVERIFY(window_->applyPreset("tibia"));
+    // The preset's filter chain (aniso, Table 9.5) applied to the scan, as the recipe does.
+    window_->findChild<QDockWidget*>("filters")->raise();
+    for (auto* b : window_->filterPanel()->findChildren<QPushButton*>())
+      if (b->text() == "Apply to volume") click(b);
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->busy(), 60000);
+    QCOMPARE(window_->state().edits.back()["op"].get<std::string>(), std::string("filter"));
+    auto* lowerBox = window_->findChild<QDoubleSpinBox*>("region-lower");
+    lowerBox->setValue(lower);
+    window_->setBubbles(bubbles, 0);
+    window_->findChild<QDockWidget*>("snake")->raise();
+    window_->snakePanel()->findChild<QSpinBox*>()->setValue(iterations);  // Step size
+    click(window_->snakePanel()->stepButton());
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->snakeRunner()->running() && window_->snakeRunner()->latest().status.iterations > 0, 120000);
+    click(window_->snakePanel()->finishButton());
+    window_->findChild<QDockWidget*>("labels")->raise();
+    click(window_->toolPanel()->button("fill-holes"));
+    click(window_->toolPanel()->button("keep-largest"));
+    QVERIFY(std::count(window_->labels()->data.begin(), window_->labels()->data.end(), 6) > 1000);
+  }
+
+  void mesh(double sizeMm) {
+    window_->findChild<QDockWidget*>("mesh")->raise();
+    app::MeshPanel* panel = window_->meshPanel();
+    QCOMPARE(panel->checkedLabels(), std::vector<uint8_t>{6});  // the active label, tibia
+    click(panel->button("run-surface"));
+    QVERIFY(window_->meshBusy());
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->meshBusy(), 120000);
+    QVERIFY2(boxes_.text().isEmpty(), qPrintable(boxes_.text()));
+    QCOMPARE(window_->surfaces().size(), size_t(1));
+    QVERIFY(panel->stageTable()->rowCount() >= 4);  // isosurface, smooth, decimate, smooth2 (+ repair)
+    QVERIFY2(panel->report()->toPlainText().contains("Watertight"), qPrintable(panel->report()->toPlainText()));
+    screenshot(window_.get(), "mesh-surface-sds");
+    panel->shownBox()->setCurrentIndex(3);  // side by side
+    screenshot(window_.get(), "mesh-surface-side-by-side");
+    panel->shownBox()->setCurrentIndex(2);
+    window_->setLayoutMode(app::Layout::OneLargeThreeSmall, 3);  // the 3D view large
+    auto* size = window_->meshPanel()->findChild<QDoubleSpinBox*>("size_mm");
+    QVERIFY(size);
+    size->setValue(sizeMm);
+    click(panel->button("run-tets"));
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->meshBusy(), 120000);
+    QVERIFY2(boxes_.text().isEmpty(), qPrintable(boxes_.text()));
+    QVERIFY(window_->tets());
+    QVERIFY(window_->tets()->summary.elements > 500);
+    QVERIFY(panel->findChild<QLabel*>("tet-summary")->text().contains("elements"));
+  }
+
+  void exportAndSolve(const QString& folder) {
+    // The export dialog, driven by a user's clicks once it is up.
+    bool driven = false;
+    QTimer::singleShot(200, [&] {
+      auto* dialog = qobject_cast<app::ExportDialog*>(QApplication::activeModalWidget());
+      QVERIFY(dialog);
+      dialog->folderEdit()->setText(folder);
+      dialog->findChild<QLineEdit*>("export-name")->setText("tibia");
+      for (const char* f : {"inp", "msh", "vtu", "stl", "ply", "obj"})
+        if (!dialog->formatBox(f)->isChecked()) QTest::mouseClick(dialog->formatBox(f), Qt::LeftButton, {}, QPoint(6, 6));
+      screenshot(dialog, "mesh-export-dialog");
+      click(dialog->findChild<QPushButton*>("export-ok"));
+      driven = true;
+    });
+    click(window_->meshPanel()->button("export"));
+    QVERIFY(driven);
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->meshBusy(), 60000);
+    QVERIFY2(boxes_.text().isEmpty(), qPrintable(boxes_.text()));
+    QVERIFY(window_->lastExport().has_value());
+    for (const char* f : {"tibia.inp", "tibia.msh", "tibia.vtu", "tibia.stl", "tibia.ply", "tibia.obj"})
+      QVERIFY2(QFile::exists(folder + "/" + f), f);
+    const auto solved = test::runCommand("cd " + folder.toStdString() + " && ccx -i tibia");
+    QVERIFY2(solved.status == 0, solved.out.c_str());
+    const double u = test::maxDisplacement(folder.toStdString() + "/tibia.dat");
+    qInfo("CalculiX solved the exported deck: largest displacement %.4g mm", u);
+    QVERIFY(u > 1e-6 && u < 10);
+  }
+
+  void phantomFromScanToSolvedDeck() {
+    window_->openPhantom();
+    const auto ph = phantom::makeLimbPhantom({});
+    segment(ph.tibiaBubbles, 650, 300);
+    mesh(3.0);
+    app::MeshPanel* panel = window_->meshPanel();
+    widgets::VolumeView3D* view = window_->view3D();
+    const int64_t all = view->scene().shownElements();
+    QCOMPARE(all, window_->tets()->summary.elements);
+
+    // Histogram range selection: drag over the lowest bins; those elements light up, the rest ghosted.
+    auto* hist = panel->histogram();
+    QElapsedTimer t;
+    t.start();
+    drag(hist, {hist->binCentre(0), hist->binCentre(4), hist->binCentre(9)});
+    const double selectMs = double(t.nsecsElapsed()) / 1e6;
+    const int64_t selected = view->scene().shownElements();
+    QVERIFY(selected > 0 && selected < all);
+    const auto range = *hist->selection();
+    QCOMPARE(range.first, 0.0);
+    QCOMPARE(range.second, 0.5);
+    int64_t expected = 0;
+    for (const auto& q : window_->tets()->quality) expected += q.rho >= 0 && q.rho <= 0.5;
+    QCOMPARE(selected, expected);
+    qInfo("histogram selection of %lld of %lld elements shown in %.0f ms", (long long)selected, (long long)all, selectMs);
+    screenshot(window_.get(), "mesh-histogram-selection");
+    QTest::mouseClick(hist, Qt::RightButton, {}, hist->binCentre(3).toPoint());
+    QCOMPARE(view->scene().shownElements(), all);
+
+    // Colour by quality.
+    panel->colourBox()->setCurrentIndex(1);
+    QCOMPARE(panel->colouring(), std::optional(volmesh::QualityMeasure::Rho));
+    screenshot(window_.get(), "mesh-colour-by-rho");
+    panel->colourBox()->setCurrentIndex(2);
+    screenshot(window_.get(), "mesh-colour-by-dihedral");
+
+    // A clipping plane through the middle, then moved by Ctrl + drag: fields and kept cells follow.
+    click(panel->button("add-plane"));
+    QCOMPARE(panel->planes().size(), size_t(1));
+    const int64_t half = view->scene().shownElements();
+    QVERIFY(half > all / 5 && half < all * 4 / 5);
+    const double d0 = panel->findChild<QDoubleSpinBox*>("plane-D")->value();
+    QTest::mousePress(view, Qt::LeftButton, Qt::ControlModifier, view->rect().center());
+    for (int dy = 5; dy <= 60; dy += 5) {
+      const QPointF p = view->rect().center() + QPointF(0, dy);
+      QMouseEvent move(QEvent::MouseMove, p, view->mapToGlobal(p), Qt::NoButton, Qt::LeftButton, Qt::ControlModifier);
+      QApplication::sendEvent(view, &move);
+    }
+    QTest::mouseRelease(view, Qt::LeftButton, Qt::ControlModifier, (view->rect().center() + QPoint(0, 60)));
+    const double d1 = panel->findChild<QDoubleSpinBox*>("plane-D")->value();
+    QVERIFY2(d1 > d0 + 1, qPrintable(QString("D %1 -> %2").arg(d0).arg(d1)));
+    QVERIFY(std::abs(view->scene().clipPlanes().front().d - d1) < 0.051);  // the field shows one decimal
+    QVERIFY(view->scene().shownElements() > half);  // dragging down moves the plane along -normal: more kept
+    view->viewFrom(widgets::VolumeView3D::Direction::Anterior);
+    drag(view, {view->rect().center(), view->rect().center() + QPointF(60, -40)});  // trackball: look from above
+    screenshot(window_.get(), "mesh-clipped-by-dragging");
+
+    // Picking: a click on the mesh in the middle of the view names an element.
+    view->viewFrom(widgets::VolumeView3D::Direction::Anterior);
+    QTest::qWait(100);
+    QTest::mouseClick(view, Qt::LeftButton, {}, view->rect().center());
+    QTRY_VERIFY(window_->pickedElement() >= 0);
+    QVERIFY(panel->findChild<QLabel*>("picked")->text().contains("rho"));
+    QVERIFY(panel->findChild<QLabel*>("picked")->text().contains("MPa"));
+    click(panel->button("remove-plane"));
+    QCOMPARE(view->scene().shownElements(), all);
+    click(panel->button("view-superior"));
+    click(panel->button("view-lateral"));
+    screenshot(window_.get(), "mesh-lateral-view");
+
+    test::TempDir out;
+    exportAndSolve(QString::fromStdString(out.path().string()));
+  }
+
+  void cancellingTetGenStopsTheJob() {
+    QVERIFY(!window_->surfaces().empty());
+    window_->meshPanel()->findChild<QDoubleSpinBox*>("size_mm")->setValue(0.6);  // a long run
+    click(window_->meshPanel()->button("run-tets"));
+    QVERIFY(window_->meshBusy());
+    QTest::qWait(300);
+    QPushButton* cancel = nullptr;
+    for (auto* b : window_->findChildren<QPushButton*>())
+      if (b->text() == "Cancel" && b->isVisible()) cancel = b;
+    QVERIFY(cancel);
+    QElapsedTimer t;
+    t.start();
+    click(cancel);
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->meshBusy(), 5000);
+    QVERIFY(t.elapsed() < 2000);
+    QVERIFY(window_->tets());  // the previous mesh stays
+  }
+
+  void vhfKneeFromScanToSolvedDeck() {
+    if (qEnvironmentVariableIsEmpty("OSTEO_REALDATA")) QSKIP("run by the mesh_gui_vhf_knee test");
+    const QString knee = QString(OSTEO_DATA) + "/vhf-knee";
+    if (!QDir(knee).exists()) QSKIP("../shared/data/vhf-knee is absent: realdata GUI test skipped");
+    window_->openScan(knee);
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->loading() && window_->volume()->geom.dims[2] == 350, 30000);
+    window_->setRoi(image::Box{{80, 170, 0}, {279, 369, 349}});
+    segment({{{200, 282, 100}, 12}, {{190, 277, 180}, 12}, {{180, 270, 260}, 12}}, 170, 300);
+    mesh(4.0);
+    screenshot(window_.get(), "vhf-knee-tibia-mesh");
+    test::TempDir out;
+    exportAndSolve(QString::fromStdString(out.path().string()));
+  }
+
+ private:
+  std::unique_ptr<test::TempDir> session_;
+  std::unique_ptr<app::MainWindow> window_;
+  MessageBoxWatch boxes_;
+};
+
+int main(int argc, char** argv) {
+  widgets::VtkRenderWidget::setDefaultSurfaceFormat();
+  QApplication app(argc, argv);
+  MeshGuiTest t;
+  return QTest::qExec(&t, argc, argv);
+}
+
+#include "MeshGuiTest.moc"

@@ -45,7 +45,8 @@ MeshScene::MeshScene(vtkRenderer* renderer) : renderer_(renderer) {
   ghost_->GetProperty()->SetColor(0.8, 0.8, 0.85);
   ghost_->PickableOff();
   solid_->GetProperty()->EdgeVisibilityOn();  // element edges, as mesh viewers show them
-  solid_->GetProperty()->SetEdgeColor(0.15, 0.15, 0.15);
+  solid_->GetProperty()->SetEdgeColor(0.25, 0.25, 0.25);
+  solid_->GetProperty()->SetAmbient(0.25);  // the cut faces stay readable whatever the light
 }
 
 MeshScene::~MeshScene() {

@@ -234,7 +234,7 @@ void MainWindow::makeTets() {
         updateQualityHistogram();
         showMeshSurfaces();
         view3d_->scene().setSurfaces({});  // the mesh replaces the surfaces in the view
-        view3d_->update();
+        view3d_->viewFrom(widgets::VolumeView3D::Direction::Anterior);
         statusBar()->showMessage(tr("%1 tetrahedra").arg(merged->summary.elements), 4000);
       });
 }

@@ -13,5 +13,6 @@ build/tests/bench/segment_bench "$@" || true
 build/tests/bench/mesh_bench || true
 xvfb-run -a -s "-screen 0 1600x1200x24" build/tests/bench/gui_bench || true
 xvfb-run -a -s "-screen 0 1600x1200x24" build/tests/bench/segmentation_bench || true
+xvfb-run -a -s "-screen 0 1600x1200x24" build/tests/bench/mesh_gui_bench || true
 DEBIAN_FRONTEND=noninteractive $sudo apt-get remove -y -qq python3-paraview paraview >/dev/null
 packaging/install-deps.sh test

@@ -81,6 +81,7 @@ void MeshScene::setMesh(std::shared_ptr<const volmesh::TetMesh> mesh,
   quality_ = std::move(q);
   regionColours_ = regionColours;
   selection_.reset();
+  keptValid_ = false;
   points_ = vtkSmartPointer<vtkPoints>::New();
   if (mesh_) {
     points_->SetNumberOfPoints(vtkIdType(mesh_->points.size()));
@@ -161,15 +162,25 @@ void MeshScene::rebuild() {
   ghost_->SetVisibility(false);
   shown_ = triangles_ = 0;
   if (!mesh_ || !meshVisible_) return;
-  std::vector<int32_t> kept = volmesh::clipElements(*mesh_, planes_);
-  std::vector<int32_t> solid = kept;
+  // The clipped part and its ghost depend on the planes only: kept while the selection changes.
+  const bool planesChanged = !keptValid_ || keptPlanes_.size() != planes_.size() ||
+                             !std::equal(planes_.begin(), planes_.end(), keptPlanes_.begin(), [](const auto& a, const auto& b) {
+                               return a.a == b.a && a.b == b.b && a.c == b.c && a.d == b.d;
+                             });
+  if (planesChanged) {
+    kept_ = volmesh::clipElements(*mesh_, planes_);
+    keptPlanes_ = planes_;
+    keptValid_ = true;
+    ghostData_ = nullptr;
+  }
+  std::vector<int32_t> solid = kept_;
   if (selection_) {
     std::vector<int32_t> sel = *selection_;
     std::sort(sel.begin(), sel.end());
     solid.clear();
-    std::set_intersection(kept.begin(), kept.end(), sel.begin(), sel.end(), std::back_inserter(solid));
-    auto ghost = facesOf(kept, false);
-    vtkPolyDataMapper::SafeDownCast(ghost_->GetMapper())->SetInputData(ghost);
+    std::set_intersection(kept_.begin(), kept_.end(), sel.begin(), sel.end(), std::back_inserter(solid));
+    if (!ghostData_) ghostData_ = facesOf(kept_, false);
+    vtkPolyDataMapper::SafeDownCast(ghost_->GetMapper())->SetInputData(ghostData_);
     ghost_->SetVisibility(true);
   }
   auto pd = facesOf(solid, true);

@@ -67,6 +67,10 @@ class MeshScene {
   std::optional<volmesh::QualityMeasure> colouring_;
   std::vector<volmesh::Plane> planes_;
   std::optional<std::vector<int32_t>> selection_;
+  std::vector<int32_t> kept_;                 // elements the planes keep (cached with the planes)
+  std::vector<volmesh::Plane> keptPlanes_;
+  bool keptValid_ = false;
+  vtkSmartPointer<vtkPolyData> ghostData_;  // the faces of kept_, drawn ghosted under a selection
   bool meshVisible_ = true;
   int64_t shown_ = 0, triangles_ = 0;
 };

@@ -319,9 +319,7 @@ class WorkstationTest : public QObject {
     QTest::keyClicks(lower, "650");
     QTest::keyClick(lower, Qt::Key_Return);
     QCOMPARE(lower->value(), 650.0);
-    auto colourAt = [&](int64_t i, int64_t j) {
-      return axial->grab().toImage().pixel(axial->widgetPoint(double(i), double(j)).toPoint());
-    };
+    auto colourAt = [&](int64_t i, int64_t j) { return axial->displayedPixel(int(i), int(j)); };
     const QRgb cortex = colourAt(bubble.center[0], bubble.center[1]);
     QVERIFY2(qRed(cortex) > qGreen(cortex) + 60, "the cortex is not overlaid in red");
     const QRgb muscle = colourAt(60, 80);  // between the bones: soft tissue

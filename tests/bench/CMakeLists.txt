@@ -15,3 +15,7 @@ target_compile_definitions(gui_bench PRIVATE OSTEO_DATA="${OSTEO_SHARED_DATA}")
 add_executable(segmentation_bench segmentation_bench.cpp)
 target_link_libraries(segmentation_bench PRIVATE osteo_gui)
 target_compile_definitions(segmentation_bench PRIVATE OSTEO_DATA="${OSTEO_SHARED_DATA}")
+
+add_executable(mesh_gui_bench mesh_gui_bench.cpp)
+target_link_libraries(mesh_gui_bench PRIVATE osteo_gui)
+target_compile_definitions(mesh_gui_bench PRIVATE OSTEO_CLI="$<TARGET_FILE:osteomesh-cli>")

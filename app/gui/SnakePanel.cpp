@@ -27,6 +27,7 @@ SnakePanel::SnakePanel(QWidget* parent) : QWidget(parent) {
   layout->addWidget(bubbles_);
   auto* bubbleRow = new QHBoxLayout;
   radius_ = new QDoubleSpinBox;
+  radius_->setObjectName("bubble-radius");
   radius_->setRange(0.5, 100);
   radius_->setValue(5);
   radius_->setSuffix(" mm");

@@ -58,8 +58,16 @@ class MeshGuiTest : public QObject {
   }
 
   // Segments the tibia: preset, bubbles, the snake to its maximum, Finish, fill holes, largest part.
-  void segment(const std::vector<segmentation::Bubble>& bubbles, double lower, int iterations) {
-    QVERIFY(window_->applyPreset("tibia"));
+  // With `clicks`, the preset is chosen by keyboard and the bubbles placed by clicks with the bubble tool.
+  void segment(const std::vector<segmentation::Bubble>& bubbles, double lower, int iterations, bool clicks = false) {
+    if (clicks) {
+      auto* preset = window_->findChild<QDockWidget*>("intensity-region")->findChild<QComboBox*>();
+      preset->setFocus();
+      QTest::keyClick(preset, Qt::Key_T);
+      QCOMPARE(preset->currentText(), QString("tibia"));
+    } else {
+      QVERIFY(window_->applyPreset("tibia"));
+    }
     // The preset's filter chain (aniso, Table 9.5) applied to the scan, as the recipe does.
     window_->findChild<QDockWidget*>("filters")->raise();
     for (auto* b : window_->filterPanel()->findChildren<QPushButton*>())
@@ -68,8 +76,26 @@ class MeshGuiTest : public QObject {
     QCOMPARE(window_->state().edits.back()["op"].get<std::string>(), std::string("filter"));
     auto* lowerBox = window_->findChild<QDoubleSpinBox*>("region-lower");
     lowerBox->setValue(lower);
-    window_->setBubbles(bubbles, 0);
     window_->findChild<QDockWidget*>("snake")->raise();
+    if (clicks) {
+      window_->findChild<QDockWidget*>("labels")->raise();
+      click(window_->toolPanel()->button("tool-bubble"));
+      window_->findChild<QDockWidget*>("snake")->raise();
+      widgets::SliceView* axial = window_->sliceView(0);
+      for (const auto& b : bubbles) {
+        window_->snakePanel()->findChild<QDoubleSpinBox*>("bubble-radius")->setValue(b.radiusMm);
+        wheel(axial, axial->rect().center(), int(b.center[2] - axial->slice()));
+        QTest::mouseClick(axial, Qt::LeftButton, {}, axial->widgetPoint(double(b.center[0]), double(b.center[1])).toPoint());
+      }
+      QCOMPARE(window_->bubbles().size(), bubbles.size());
+      for (size_t i = 0; i < bubbles.size(); ++i) {  // within a voxel of the aim: clicks land on pixels
+        for (int a = 0; a < 2; ++a) QVERIFY(std::abs(window_->bubbles()[i].center[size_t(a)] - bubbles[i].center[size_t(a)]) <= 1);
+        QCOMPARE(window_->bubbles()[i].center[2], bubbles[i].center[2]);
+      }
+      click(window_->toolPanel()->button("tool-navigate"));
+    } else {
+      window_->setBubbles(bubbles, 0);
+    }
     window_->snakePanel()->findChild<QSpinBox*>()->setValue(iterations);  // Step size
     click(window_->snakePanel()->stepButton());
     QTRY_VERIFY_WITH_TIMEOUT(!window_->snakeRunner()->running() && window_->snakeRunner()->latest().status.iterations > 0, 120000);
@@ -199,6 +225,16 @@ class MeshGuiTest : public QObject {
     QTRY_VERIFY(window_->pickedElement() >= 0);
     QVERIFY(panel->findChild<QLabel*>("picked")->text().contains("rho"));
     QVERIFY(panel->findChild<QLabel*>("picked")->text().contains("MPa"));
+    // A second plane (x >= centre) cuts further: the kept elements satisfy both.
+    const auto b = view->scene().meshBounds();
+    click(panel->button("add-plane"));
+    panel->findChild<QDoubleSpinBox*>("plane-C")->setValue(0);
+    panel->findChild<QDoubleSpinBox*>("plane-A")->setValue(1);
+    panel->findChild<QDoubleSpinBox*>("plane-D")->setValue(-(b[0] + b[1]) / 2);
+    QCOMPARE(view->scene().clipPlanes().size(), size_t(2));
+    const int64_t quarter = view->scene().shownElements();
+    QVERIFY(quarter > 0 && quarter < half);
+    click(panel->button("remove-plane"));
     click(panel->button("remove-plane"));
     QCOMPARE(view->scene().shownElements(), all);
     click(panel->button("view-superior"));
@@ -233,8 +269,12 @@ class MeshGuiTest : public QObject {
     if (!QDir(knee).exists()) QSKIP("../shared/data/vhf-knee is absent: realdata GUI test skipped");
     window_->openScan(knee);
     QTRY_VERIFY_WITH_TIMEOUT(!window_->loading() && window_->volume()->geom.dims[2] == 350, 30000);
-    window_->setRoi(image::Box{{80, 170, 0}, {279, 369, 349}});
-    segment({{{200, 282, 100}, 12}, {{190, 277, 180}, 12}, {{180, 270, 260}, 12}}, 170, 300);
+    // The right tibia's ROI drawn with Shift + drag in the axial view (all slices).
+    widgets::SliceView* axial = window_->sliceView(0);
+    shiftDrag(axial, axial->widgetPoint(80, 170), axial->widgetPoint(279, 369));
+    QVERIFY(window_->roi().has_value());
+    QVERIFY(std::abs(window_->roi()->lo[0] - 80) <= 1 && std::abs(window_->roi()->hi[1] - 369) <= 1);
+    segment({{{200, 282, 100}, 12}, {{190, 277, 180}, 12}, {{180, 270, 260}, 12}}, 170, 300, true);
     mesh(4.0);
     screenshot(window_.get(), "vhf-knee-tibia-mesh");
     test::TempDir out;

@@ -36,7 +36,8 @@ add_test(NAME workstation COMMAND ${OSTEO_XVFB} $<TARGET_FILE:workstation_tests>
          wheelAndKeysScrollSlices rightDragChangesWindowLevelAndPixels drawRoiThenCropUndoRedo histogramCoversTheVolume
          folderWithTwoSeriesAsksWhichToOpen dropAFileToOpenIt saveAndReopenGivesTheSameDocument killedSessionIsRecovered
          bridgeSurvivesDockResizeHideShowAndTwoInstances intensityRegionOverlayFollowsTheThresholds
-         choosingAPresetLoadsItsParameters layoutsAndScreenshots)
+         choosingAPresetLoadsItsParameters welcomePageOffersThePhantomAndRecentProjects helpShowsShortcutsAndAbout
+         layoutsAndScreenshots)
 set_tests_properties(workstation PROPERTIES LABELS gui ENVIRONMENT "QT_QPA_PLATFORM=xcb" TIMEOUT 300)
 # High-DPI: the same interactions at a device pixel ratio of 2.
 add_test(NAME workstation_hidpi COMMAND ${OSTEO_XVFB} $<TARGET_FILE:workstation_tests> clickInOneViewMovesTheOthers

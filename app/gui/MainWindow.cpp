@@ -13,6 +13,7 @@
 #include <QProgressBar>
 #include <QPushButton>
 #include <QSettings>
+#include <QStackedWidget>
 #include <QStatusBar>
 #include <QTableWidget>
 #include <QCloseEvent>
@@ -35,6 +36,8 @@
 #include <QtConcurrent/QtConcurrentRun>
 
 #include "EditCommands.h"
+#include "HelpDialogs.h"
+#include "WelcomePage.h"
 #include "HistogramView.h"
 #include "SliceView.h"
 #include "VolumeView3D.h"
@@ -88,7 +91,20 @@ MainWindow::MainWindow(QWidget* parent)
                             .arg(w[0], 0, 'f', 1).arg(w[1], 0, 'f', 1).arg(w[2], 0, 'f', 1));
     });
   }
-  setCentralWidget(central);
+  // Before a scan is open the centre shows the welcome page; afterwards the views.
+  stack_ = new QStackedWidget;
+  welcome_ = new WelcomePage;
+  stack_->addWidget(welcome_);
+  stack_->addWidget(central);
+  setCentralWidget(stack_);
+  connect(welcome_, &WelcomePage::phantomRequested, this, &MainWindow::openPhantom);
+  connect(welcome_, &WelcomePage::dicomFolderRequested, this, &MainWindow::openDicomFolderDialog);
+  connect(welcome_, &WelcomePage::scanFileRequested, this, &MainWindow::openScanFileDialog);
+  connect(welcome_, &WelcomePage::projectRequested, this, &MainWindow::openProjectDialog);
+  connect(welcome_, &WelcomePage::recentChosen, this, [this](const QString& path, bool project) {
+    if (!project) return openScan(path);
+    if (auto st = openProject(path); !st) QMessageBox::warning(this, tr("Cannot open project"), QString::fromStdString(st.error().message));
+  });
   setLayoutMode(Layout::Grid2x2);
   for (QWidget* w : {static_cast<QWidget*>(views_[0]), static_cast<QWidget*>(views_[1]), static_cast<QWidget*>(views_[2]),
                      static_cast<QWidget*>(view3d_)})
@@ -231,20 +247,9 @@ QString MainWindow::statusText() const { return readout_->text(); }
 
 void MainWindow::buildMenus() {
   QMenu* file = menuBar()->addMenu(tr("&File"));
-  file->addAction(tr("Open DICOM &folder..."), QKeySequence("Ctrl+Shift+O"), this, [this] {
-    const QString dir = QFileDialog::getExistingDirectory(this, tr("Open DICOM folder"));
-    if (!dir.isEmpty()) openScan(dir);
-  });
-  file->addAction(tr("&Open scan file..."), QKeySequence::Open, this, [this] {
-    const QString f = QFileDialog::getOpenFileName(this, tr("Open scan"), {},
-                                                   tr("Scans (*.dcm *.nii *.nii.gz *.nrrd *.nhdr *.mha *.mhd *.hdr);;All files (*)"));
-    if (!f.isEmpty()) openScan(f);
-  });
-  file->addAction(tr("Open &project..."), QKeySequence("Ctrl+Alt+O"), this, [this] {
-    const QString dir = QFileDialog::getExistingDirectory(this, tr("Open project (.osteo folder)"));
-    if (dir.isEmpty()) return;
-    if (auto st = openProject(dir); !st) QMessageBox::warning(this, tr("Cannot open project"), QString::fromStdString(st.error().message));
-  });
+  file->addAction(tr("Open DICOM &folder..."), QKeySequence("Ctrl+Shift+O"), this, &MainWindow::openDicomFolderDialog);
+  file->addAction(tr("&Open scan file..."), QKeySequence::Open, this, &MainWindow::openScanFileDialog);
+  file->addAction(tr("Open &project..."), QKeySequence("Ctrl+Alt+O"), this, &MainWindow::openProjectDialog);
   file->addAction(tr("&Save project"), QKeySequence::Save, this, [this] { saveInteractively(); });
   file->addAction(tr("Open the bundled &phantom"), this, &MainWindow::openPhantom);
   QMenu* recent = file->addMenu(tr("Open &recent"));
@@ -277,6 +282,9 @@ void MainWindow::buildMenus() {
     static const char* kNames[4] = {"Axial only", "Sagittal only", "Coronal only", "3D only"};
     view->addAction(tr(kNames[i]), QKeySequence(QString("Ctrl+%1").arg(i + 3)), this, [this, i] { setLayoutMode(Layout::Single, i); });
   }
+  view->addAction(tr("3D view: anterior"), QKeySequence("Ctrl+Shift+A"), this, [this] { view3d_->viewFrom(widgets::VolumeView3D::Direction::Anterior); });
+  view->addAction(tr("3D view: lateral"), QKeySequence("Ctrl+Shift+L"), this, [this] { view3d_->viewFrom(widgets::VolumeView3D::Direction::Lateral); });
+  view->addAction(tr("3D view: superior"), QKeySequence("Ctrl+Shift+S"), this, [this] { view3d_->viewFrom(widgets::VolumeView3D::Direction::Superior); });
   QMenu* wl = menuBar()->addMenu(tr("&Window/Level"));
   wl->addAction(tr("Bone (W 2000, L 300)"), this, [this] { setWindowLevel(2000, 300); });
   wl->addAction(tr("Soft tissue (W 400, L 40)"), this, [this] { setWindowLevel(400, 40); });
@@ -285,7 +293,32 @@ void MainWindow::buildMenus() {
     const auto [lo, hi] = std::minmax_element(volume_->data.begin(), volume_->data.end());
     setWindowLevel(double(*hi - *lo), (double(*hi) + double(*lo)) / 2);
   });
+  QMenu* help = menuBar()->addMenu(tr("&Help"));
+  help->addAction(tr("Keyboard &shortcuts..."), QKeySequence(Qt::Key_F1), this, [this] {
+    ShortcutsDialog d(actionsWithShortcuts(menuBar()->actions(), views_[0]->parentWidget()->actions()), this);
+    d.exec();
+  });
+  help->addAction(tr("&About OsteoMesh"), this, [this] { QMessageBox::about(this, tr("About OsteoMesh"), aboutText()); });
 }
+
+void MainWindow::openDicomFolderDialog() {
+  const QString dir = QFileDialog::getExistingDirectory(this, tr("Open DICOM folder"));
+  if (!dir.isEmpty()) openScan(dir);
+}
+
+void MainWindow::openScanFileDialog() {
+  const QString f = QFileDialog::getOpenFileName(this, tr("Open scan"), {},
+                                                 tr("Scans (*.dcm *.nii *.nii.gz *.nrrd *.nhdr *.mha *.mhd *.hdr);;All files (*)"));
+  if (!f.isEmpty()) openScan(f);
+}
+
+void MainWindow::openProjectDialog() {
+  const QString dir = QFileDialog::getExistingDirectory(this, tr("Open project (.osteo folder)"));
+  if (dir.isEmpty()) return;
+  if (auto st = openProject(dir); !st) QMessageBox::warning(this, tr("Cannot open project"), QString::fromStdString(st.error().message));
+}
+
+bool MainWindow::showsWelcome() const { return stack_->currentIndex() == 0; }
 
 bool MainWindow::eventFilter(QObject* watched, QEvent* e) {
   // Double-click toggles the single-view layout, except where a tool uses it (closing a polygon).
@@ -436,6 +469,7 @@ void MainWindow::replaceDefectiveSlices() {
 void MainWindow::showVolume(std::shared_ptr<const image::ScanVolume> v, std::shared_ptr<image::LabelVolume> labels) {
   volume_ = std::move(v);
   labels_ = std::move(labels);
+  stack_->setCurrentIndex(volume_ ? 1 : 0);
   for (SliceView* view : views_) view->setVolume(volume_);
   view3d_->setVolume(volume_);
   updateLabelColours();
@@ -549,9 +583,19 @@ void MainWindow::updateTitle() {
   setWindowTitle("OsteoMesh - " + doc + "[*]");
 }
 
+void MainWindow::rememberProject(const QString& folder) {
+  QSettings s;
+  QStringList recent = s.value("recentProjects").toStringList();
+  recent.removeAll(folder);
+  recent.prepend(folder);
+  s.setValue("recentProjects", recent.mid(0, 10));
+  welcome_->refreshRecent();
+}
+
 Status MainWindow::saveProjectAs(const QString& folder) {
   if (auto st = document::saveProject(state_, folder.toStdString()); !st) return st;
   projectPath_ = folder;
+  rememberProject(folder);
   // The journal restarts from the saved state: recovery replays only what came after the save.
   journal_.reset({{"op", "state"}, {"project", document::toJson(state_)}});
   setWindowModified(false);
@@ -563,6 +607,7 @@ Status MainWindow::openProject(const QString& folder) {
   auto p = document::loadProject(folder.toStdString());
   if (!p) return p.error();
   projectPath_ = folder;
+  rememberProject(folder);
   restoreState(*p, true);
   return ok();
 }

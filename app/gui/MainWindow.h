@@ -34,6 +34,7 @@ class QDoubleSpinBox;
 class QCheckBox;
 class QUndoStack;
 class QTimer;
+class QStackedWidget;
 
 namespace osteo::widgets {
 class SliceView;
@@ -49,6 +50,7 @@ class LabelPanel;
 class ToolPanel;
 class SnakeRunner;
 class MeshPanel;
+class WelcomePage;
 struct SnakeFrame;
 
 enum class Layout { Grid2x2, OneLargeThreeSmall, Single };
@@ -64,6 +66,11 @@ class MainWindow : public QMainWindow {
 
   void setScan(io::Scan scan);          // shows an already loaded scan (journalled as opened)
   void openPhantom();                   // the bundled phantom ("phantom" as the document's scan)
+  void openDicomFolderDialog();
+  void openScanFileDialog();
+  void openProjectDialog();
+  WelcomePage* welcomePage() const { return welcome_; }
+  bool showsWelcome() const;
   void openScan(const QString& path, const std::string& seriesUid = {});  // loads in the background
   void setLayoutMode(Layout l, int single = 0);
   void setWindowLevel(double window, double level);
@@ -137,6 +144,7 @@ class MainWindow : public QMainWindow {
 
  private:
   void buildMenus();
+  void rememberProject(const QString& folder);
   void closeEvent(QCloseEvent* e) override;
   bool eventFilter(QObject* watched, QEvent* e) override;  // double-click: a view fills the window
   bool saveInteractively();  // to the project's folder, or one the user picks; false if not saved
@@ -220,6 +228,8 @@ class MainWindow : public QMainWindow {
   widgets::SliceView* views_[3] = {};
   widgets::VolumeView3D* view3d_ = nullptr;
   QGridLayout* grid_ = nullptr;
+  QStackedWidget* stack_ = nullptr;
+  WelcomePage* welcome_ = nullptr;
   Layout layout_ = Layout::Grid2x2;
   int layoutView_ = 0;
   Layout layoutBeforeSingle_ = Layout::Grid2x2;

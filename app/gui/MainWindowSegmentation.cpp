@@ -95,13 +95,15 @@ void MainWindow::buildSegmentationDocks() {
   });
   connect(toolPanel_, &ToolPanel::brushChanged, this, &MainWindow::updateBrushOutline);
   // Tool keys while the pointer's view (or any view) has the focus, not while typing in a panel.
+  static const char* kToolNames[] = {"navigate", "paintbrush", "polygon", "bubbles"};
   const std::pair<const char*, SliceTool> kToolKeys[] = {
       {"N", SliceTool::Navigate}, {"B", SliceTool::Brush}, {"P", SliceTool::Polygon}, {"S", SliceTool::Bubble}};
   for (const auto& [key, tool] : kToolKeys) {
     auto* a = new QAction(this);
     a->setShortcut(QKeySequence(key));
     a->setShortcutContext(Qt::WidgetWithChildrenShortcut);
-    centralWidget()->addAction(a);
+    a->setText(tr("Tool: %1").arg(tr(kToolNames[int(tool)])));
+    views_[0]->parentWidget()->addAction(a);  // the views' grid
     connect(a, &QAction::triggered, this, [this, tool = tool] { toolPanel_->setTool(tool); });
   }
   connect(toolPanel_, &ToolPanel::polygonFill, this, &MainWindow::fillPolygon);

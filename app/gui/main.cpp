@@ -1,22 +1,35 @@
-// osteomesh: the workstation. With a scan path it opens that scan; without one, the bundled phantom.
+// osteomesh: the workstation. `osteomesh SCAN` opens a scan, `osteomesh PROJECT.osteo` a project,
+// `osteomesh --phantom` the bundled phantom; without an argument it offers to recover a session that
+// did not end cleanly, else shows the welcome page.
 #include <QApplication>
+#include <QFileInfo>
+#include <QIcon>
+#include <QMessageBox>
 
 #include "MainWindow.h"
 #include "VtkRenderWidget.h"
-#include "phantom/LimbPhantom.h"
 
 int main(int argc, char** argv) {
   osteo::widgets::VtkRenderWidget::setDefaultSurfaceFormat();  // before QApplication (VTK's GL needs)
   QApplication app(argc, argv);
   QApplication::setOrganizationName("OsteoMesh");
   QApplication::setApplicationName("OsteoMesh");
+  QApplication::setWindowIcon(QIcon::fromTheme("osteomesh"));
   osteo::app::MainWindow w;
   w.show();
   const QStringList args = app.arguments();
-  if (args.size() > 1) {
-    w.openScan(args[1]);
-  } else if (!w.offerRecovery()) {  // declining a recovery opens the phantom too
+  if (args.size() > 1 && args[1] == "--phantom") {
     w.openPhantom();
+  } else if (args.size() > 1) {
+    const QFileInfo f(args[1]);
+    const bool project = f.suffix() == "osteo" || f.fileName() == "project.json";
+    if (!project) {
+      w.openScan(args[1]);
+    } else if (auto st = w.openProject(f.fileName() == "project.json" ? f.absolutePath() : args[1]); !st) {
+      QMessageBox::warning(&w, QObject::tr("Cannot open project"), QString::fromStdString(st.error().message));
+    }
+  } else {
+    w.offerRecovery();
   }
   return app.exec();
 }

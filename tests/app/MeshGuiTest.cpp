@@ -21,6 +21,8 @@
 #include "../core/TempDir.h"
 #include "ExportDialog.h"
 #include "FilterPanel.h"
+#include <QStandardPaths>
+
 #include "GuiTestUtil.h"
 #include "LabelPanel.h"
 #include "MeshPanel.h"
@@ -290,6 +292,7 @@ class MeshGuiTest : public QObject {
 int main(int argc, char** argv) {
   widgets::VtkRenderWidget::setDefaultSurfaceFormat();
   QApplication app(argc, argv);
+  QStandardPaths::setTestModeEnabled(true);  // settings (recent files) under ~/.qttest, not the user's
   MeshGuiTest t;
   return QTest::qExec(&t, argc, argv);
 }

@@ -16,6 +16,8 @@
 
 #include "../core/TempDir.h"
 #include "FilterPanel.h"
+#include <QStandardPaths>
+
 #include "GuiTestUtil.h"
 #include "HistogramView.h"
 #include "LabelPanel.h"
@@ -445,6 +447,7 @@ class SegmentationGuiTest : public QObject {
 int main(int argc, char** argv) {
   widgets::VtkRenderWidget::setDefaultSurfaceFormat();
   QApplication app(argc, argv);
+  QStandardPaths::setTestModeEnabled(true);  // settings (recent files) under ~/.qttest, not the user's
   SegmentationGuiTest t;
   return QTest::qExec(&t, argc, argv);
 }

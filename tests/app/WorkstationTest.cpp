@@ -7,17 +7,22 @@
 #include <QDoubleSpinBox>
 #include <QElapsedTimer>
 #include <QInputDialog>
+#include <QMenuBar>
+#include <QMessageBox>
 #include <QMimeData>
+#include <QListWidget>
 #include <QTimer>
 #include <QUndoStack>
 #include <QDir>
 #include <QProcess>
 #include <QPushButton>
 #include <QTableWidget>
+#include <QStandardPaths>
 #include <QTest>
 #include <QWheelEvent>
 
 #include "GuiTestUtil.h"
+#include "WelcomePage.h"
 #include "MainWindow.h"
 #include "SliceView.h"
 #include "../core/DicomFixtures.h"
@@ -361,6 +366,65 @@ class WorkstationTest : public QObject {
     QVERIFY(window_->findChild<QCheckBox*>("region-show")->isChecked());
   }
 
+  void welcomePageOffersThePhantomAndRecentProjects() {
+    QVERIFY(window_->showsWelcome());
+    screenshot(window_.get(), "welcome-page");
+    auto* phantom = window_->findChild<QPushButton*>("welcome-phantom");
+    QVERIFY(phantom && phantom->isVisible());
+    QTest::mouseClick(phantom, Qt::LeftButton, {}, phantom->rect().center());
+    QVERIFY(!window_->showsWelcome());
+    QCOMPARE(window_->sliceView(0)->sliceCount(), 96);
+    test::TempDir projects;
+    const QString folder = QString::fromStdString(projects.file("welcome.osteo"));
+    QVERIFY(window_->saveProjectAs(folder));
+    window_ = std::make_unique<app::MainWindow>();
+    window_->show();
+    QVERIFY(window_->showsWelcome());
+    auto* recent = window_->welcomePage()->recentList();
+    QVERIFY(recent->count() > 0);
+    QCOMPARE(recent->item(0)->data(Qt::UserRole).toString(), folder);
+    recent->setCurrentRow(0);
+    recent->setFocus();
+    QTest::keyClick(recent, Qt::Key_Return);  // opens it
+    QTRY_VERIFY(window_->volume());
+    QVERIFY(window_->windowTitle().contains("welcome.osteo"));
+  }
+
+  void helpShowsShortcutsAndAbout() {
+    window_->openPhantom();
+    QString about;
+    QTimer::singleShot(300, [&] {
+      if (auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget())) {
+        about = box->text();
+        screenshot(box, "help-about");
+        box->accept();
+      }
+    });
+    for (QAction* a : window_->menuBar()->actions())
+      if (a->text() == "&Help")
+        for (QAction* h : a->menu()->actions())
+          if (h->text().contains("About")) h->trigger();
+    QVERIFY2(about.contains("ITK") && about.contains("VTK") && about.contains("TetGen") && about.contains("Qt"),
+             qPrintable(about));
+    int rows = 0;
+    bool brush = false;
+    QTimer::singleShot(300, [&] {
+      auto* dialog = QApplication::activeModalWidget();
+      QVERIFY(dialog);
+      auto* table = dialog->findChild<QTableWidget*>("shortcuts");
+      rows = table->rowCount();
+      for (int r = 0; r < rows; ++r)
+        brush |= table->item(r, 0)->text() == "B" && table->item(r, 1)->text().contains("paintbrush");
+      screenshot(dialog, "help-shortcuts");
+      dialog->close();
+    });
+    window_->activateWindow();
+    QVERIFY(QTest::qWaitForWindowActive(window_.get()));
+    QTest::keyClick(window_.get(), Qt::Key_F1);
+    QVERIFY(rows > 25);
+    QVERIFY(brush);
+  }
+
   void layoutsAndScreenshots() {
     window_->setScan(phantom::phantomScan());
     window_->setLayoutMode(app::Layout::Grid2x2);
@@ -468,6 +532,7 @@ class WorkstationTest : public QObject {
 int main(int argc, char** argv) {
   widgets::VtkRenderWidget::setDefaultSurfaceFormat();
   QApplication app(argc, argv);
+  QStandardPaths::setTestModeEnabled(true);  // settings (recent files) under ~/.qttest, not the user's
   WorkstationTest t;
   return QTest::qExec(&t, argc, argv);
 }

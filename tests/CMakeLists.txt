@@ -45,7 +45,8 @@ add_test(NAME workstation_hidpi COMMAND ${OSTEO_XVFB} $<TARGET_FILE:workstation_
 set_tests_properties(workstation_hidpi PROPERTIES LABELS gui ENVIRONMENT "QT_QPA_PLATFORM=xcb;QT_SCALE_FACTOR=2" TIMEOUT 300)
 add_test(NAME workstation_vhf_knee COMMAND ${OSTEO_XVFB} $<TARGET_FILE:workstation_tests> opensVhfKneeWithTheDefectWarning
          loadingNeverStallsTheEventLoop cancelStopsLoadingWithinASecond)
-set_tests_properties(workstation_vhf_knee PROPERTIES LABELS "gui;realdata" ENVIRONMENT "QT_QPA_PLATFORM=xcb" TIMEOUT 300
+# It measures event-loop gaps and cancel latency: alone, not beside another test taking the cores.
+set_tests_properties(workstation_vhf_knee PROPERTIES LABELS "gui;realdata" ENVIRONMENT "QT_QPA_PLATFORM=xcb" TIMEOUT 300 RUN_SERIAL ON
                      SKIP_REGULAR_EXPRESSION "SKIP")
 
 add_executable(segmentation_gui_tests app/SegmentationGuiTest.cpp core/TempDir.cpp)

@@ -71,3 +71,7 @@ set_tests_properties(mesh_gui PROPERTIES LABELS gui ENVIRONMENT "QT_QPA_PLATFORM
 add_test(NAME mesh_gui_vhf_knee COMMAND ${OSTEO_XVFB} $<TARGET_FILE:mesh_gui_tests> vhfKneeFromScanToSolvedDeck)
 set_tests_properties(mesh_gui_vhf_knee PROPERTIES LABELS "gui;realdata" TIMEOUT 600 SKIP_REGULAR_EXPRESSION "SKIP"
                      ENVIRONMENT "QT_QPA_PLATFORM=xcb;OSTEO_REALDATA=1")
+
+# The user guide and the README show only screenshots that are in the repository.
+add_test(NAME docs_images_exist COMMAND sh -c "cd '${PROJECT_SOURCE_DIR}' && n=0 && for i in $(grep -ohE 'images/[a-z0-9-]+[.]png' README.md docs/user-guide.md); do test -f docs/$i || { echo missing docs/$i; exit 1; }; n=$((n+1)); done && echo $n images present && test $n -gt 10")
+set_tests_properties(docs_images_exist PROPERTIES LABELS docs)

@@ -22,10 +22,10 @@ set(CPACK_PACKAGE_DESCRIPTION "OsteoMesh loads a CT scan of a limb, enhances it,
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_STRIP_FILES ON)
-# The shared libraries' packages, exact, from dpkg-shlibdeps; plus what the GUI needs at run time
-# without linking it: Mesa's drivers (software GL included) and a font.
+# The shared libraries' packages, exact, from dpkg-shlibdeps; plus what the GUI loads at run time
+# without linking it: Mesa's drivers (software GL included), a font, Qt's SVG icon plugin.
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
-set(CPACK_DEBIAN_PACKAGE_DEPENDS "libgl1-mesa-dri, fonts-dejavu-core")
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "libgl1-mesa-dri, fonts-dejavu-core, libqt6svg6")
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "calculix-ccx")
 include(CPack)
 

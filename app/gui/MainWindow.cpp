@@ -51,6 +51,10 @@
 #include "pipeline/Presets.h"
 #include "pipeline/Recipe.h"
 
+// The icons are compiled into the static osteo_gui library: its resources need registering by hand
+// (Q_INIT_RESOURCE must be called outside any namespace).
+static void initResources() { Q_INIT_RESOURCE(osteomesh); }
+
 namespace osteo::app {
 namespace {
 
@@ -69,6 +73,7 @@ using widgets::SliceView;
 
 MainWindow::MainWindow(QWidget* parent)
     : QMainWindow(parent), journal_((sessionFolder() + "/journal.jsonl").toStdString()) {
+  initResources();
   setWindowTitle("OsteoMesh[*]");  // [*]: Qt shows the unsaved-changes mark there
   setWorkerNiceness(5);  // jobs yield to the GUI thread and the GL compositor (2-core machines)
   auto* central = new QWidget;

@@ -7,6 +7,7 @@
 #include <QFormLayout>
 #include <QGridLayout>
 #include <QGroupBox>
+#include <QIcon>
 #include <QPushButton>
 #include <QVBoxLayout>
 
@@ -30,6 +31,8 @@ ToolPanel::ToolPanel(QWidget* parent) : QWidget(parent) {
   for (int i = 0; i < 4; ++i) {
     auto* b = new QPushButton(tr(kTools[i].text));
     b->setObjectName(kTools[i].name);
+    b->setIcon(QIcon(QString(":/icons/%1.svg").arg(kTools[i].name)));  // resources/icons (SVG)
+    b->setIconSize(QSize(20, 20));
     b->setToolTip(tr(kTools[i].tip));
     b->setCheckable(true);
     tools_->addButton(b, i);

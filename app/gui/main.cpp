@@ -14,8 +14,8 @@ int main(int argc, char** argv) {
   QApplication app(argc, argv);
   QApplication::setOrganizationName("OsteoMesh");
   QApplication::setApplicationName("OsteoMesh");
-  QApplication::setWindowIcon(QIcon::fromTheme("osteomesh"));
-  osteo::app::MainWindow w;
+  osteo::app::MainWindow w;  // registers the icons
+  QApplication::setWindowIcon(QIcon(":/icons/osteomesh.svg"));
   w.show();
   const QStringList args = app.arguments();
   if (args.size() > 1 && args[1] == "--phantom") {

@@ -392,6 +392,15 @@ class WorkstationTest : public QObject {
 
   void helpShowsShortcutsAndAbout() {
     window_->openPhantom();
+    // The tool buttons' SVG icons (resources/icons) render: Qt's SVG icon plugin is there.
+    auto* brushButton = window_->findChild<QPushButton*>("tool-brush");
+    QVERIFY(!brushButton->icon().isNull());
+    const QImage icon = brushButton->icon().pixmap(32, 32).toImage();
+    QVERIFY(!icon.isNull());
+    int painted = 0;
+    for (int y = 0; y < icon.height(); ++y)
+      for (int x = 0; x < icon.width(); ++x) painted += qAlpha(icon.pixel(x, y)) > 0;
+    QVERIFY2(painted > 50, "the brush icon rendered empty");
     QString about;
     QTimer::singleShot(300, [&] {
       if (auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget())) {

@@ -47,6 +47,7 @@
 #include "phantom/LimbPhantom.h"
 #include "FilterPanel.h"
 #include "LabelPanel.h"
+#include "MeshPanel.h"
 #include "SnakePanel.h"
 #include "pipeline/Presets.h"
 #include "pipeline/Recipe.h"
@@ -212,8 +213,7 @@ MainWindow::MainWindow(QWidget* parent)
     statusBar()->showMessage(tr("Cancelled"), 3000);
   });
   connect(cancel_, &QPushButton::clicked, this, [this] {
-    if (filterJob_) filterContext_->cancel();
-    if (meshJob_) meshContext_->cancel();
+    if (jobWatcher_) jobContext_->cancel();
   });
   buildSegmentationDocks();
   buildMeshDock();
@@ -240,12 +240,10 @@ MainWindow::~MainWindow() {
     job_->cancel();
     watcher_->waitForFinished();
   }
-  const std::pair<TaskContext*, QFutureWatcherBase*> jobs[] = {{filterContext_.get(), filterJob_}, {meshContext_.get(), meshJob_}};
-  for (const auto& [ctx, job] : jobs)
-    if (job) {
-      ctx->cancel();
-      job->waitForFinished();
-    }
+  if (jobWatcher_) {
+    jobContext_->cancel();
+    jobWatcher_->waitForFinished();
+  }
 }
 
 QString MainWindow::statusText() const { return readout_->text(); }
@@ -706,6 +704,37 @@ std::shared_ptr<TaskContext> MainWindow::startProgress() {
   progress_->show();
   cancel_->show();
   return ctx;
+}
+
+bool MainWindow::startJob(const QString& what, std::function<QString(TaskContext&)> work, std::function<void()> done) {
+  if (jobWatcher_ || !volume_) return false;
+  jobContext_ = startProgress();
+  meshPanel_->setBusy(true);
+  filterPanel_->setBusy(true);
+  statusBar()->showMessage(what);
+  jobWatcher_ = new QFutureWatcher<QString>(this);
+  connect(jobWatcher_, &QFutureWatcher<QString>::finished, this, [this, done, what] {
+    const QString error = jobWatcher_->result();
+    jobWatcher_->deleteLater();
+    jobWatcher_ = nullptr;
+    progress_->hide();
+    cancel_->hide();
+    meshPanel_->setBusy(false);
+    filterPanel_->setBusy(false);
+    if (jobContext_->cancelled()) {
+      statusBar()->showMessage(tr("Cancelled"), 4000);
+      return;
+    }
+    if (!error.isEmpty()) {
+      statusBar()->showMessage(error, 8000);
+      QMessageBox::warning(this, what, error);
+      return;
+    }
+    done();
+  });
+  auto ctx = jobContext_;
+  jobWatcher_->setFuture(QtConcurrent::run([ctx, work] { return work(*ctx); }));
+  return true;
 }
 
 void MainWindow::openScan(const QString& path, const std::string& seriesUid) {

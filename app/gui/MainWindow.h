@@ -116,7 +116,7 @@ class MainWindow : public QMainWindow {
   LabelPanel* labelPanel() const { return labelPanel_; }
   ToolPanel* toolPanel() const { return toolPanel_; }
   SnakeRunner* snakeRunner() const { return runner_; }
-  bool busy() const { return filterJob_ != nullptr; }
+  bool busy() const { return jobWatcher_ != nullptr; }  // a filter, surface, TetGen or export job runs
   nlohmann::json currentSettings() const;  // the panels' parameters, as the project stores them
 
   // Meshing (MainWindowMesh.cpp).
@@ -125,7 +125,6 @@ class MainWindow : public QMainWindow {
   void makeTets();
   bool exportMeshesTo(const pipeline::ExportParams& params);
   void exportMeshesInteractively();  // the export dialog, then the job
-  bool meshBusy() const { return meshJob_ != nullptr; }
   const std::vector<std::pair<uint8_t, surface::SurfaceResult>>& surfaces() const { return surfaces_; }
   std::shared_ptr<const pipeline::TetResult> tets() const { return tets_; }
   const std::optional<pipeline::ExportParams>& lastExport() const { return lastExport_; }
@@ -182,7 +181,9 @@ class MainWindow : public QMainWindow {
   std::shared_ptr<TaskContext> startProgress();  // a job's context reporting to the status-bar progress
   void showPolygon();
   void buildMeshDock();
-  bool startMeshJob(const QString& what, std::function<QString(TaskContext&)> work, std::function<void()> done);
+  // One job at a time beside the scan loading: `work` runs off the GUI thread (its result: an error
+  // message or ""), `done` on it afterwards; progress and Cancel in the status bar.
+  bool startJob(const QString& what, std::function<QString(TaskContext&)> work, std::function<void()> done);
   void showMeshSurfaces();
   void updateQualityHistogram();
   void selectElementsByQuality(double lo, double hi);
@@ -213,8 +214,6 @@ class MainWindow : public QMainWindow {
   QTimer* previewTimer_ = nullptr;
   int previewGeneration_ = 0;
   QTimer* settingsTimer_ = nullptr;
-  std::shared_ptr<TaskContext> filterContext_;
-  QFutureWatcher<std::shared_ptr<Result<image::ScanVolume>>>* filterJob_ = nullptr;
   MeshPanel* meshPanel_ = nullptr;
   std::vector<std::pair<uint8_t, surface::SurfaceResult>> surfaces_;
   std::shared_ptr<const pipeline::TetResult> tets_;
@@ -223,8 +222,8 @@ class MainWindow : public QMainWindow {
   pipeline::ExportParams exportParams_;
   std::optional<pipeline::ExportParams> lastExport_;
   int32_t pickedElement_ = -1;
-  std::shared_ptr<TaskContext> meshContext_;
-  QFutureWatcher<QString>* meshJob_ = nullptr;
+  std::shared_ptr<TaskContext> jobContext_;
+  QFutureWatcher<QString>* jobWatcher_ = nullptr;
   widgets::SliceView* views_[3] = {};
   widgets::VolumeView3D* view3d_ = nullptr;
   QGridLayout* grid_ = nullptr;

@@ -90,35 +90,6 @@ void MainWindow::buildMeshDock() {
   meshPanel_->setLabels(labelPanel_->table(), labelPanel_->activeLabel());
 }
 
-bool MainWindow::startMeshJob(const QString& what, std::function<QString(TaskContext&)> work, std::function<void()> done) {
-  if (meshJob_ || !volume_) return false;
-  meshContext_ = startProgress();
-  meshPanel_->setBusy(true);
-  statusBar()->showMessage(what);
-  meshJob_ = new QFutureWatcher<QString>(this);
-  connect(meshJob_, &QFutureWatcher<QString>::finished, this, [this, done, what] {
-    const QString error = meshJob_->result();
-    meshJob_->deleteLater();
-    meshJob_ = nullptr;
-    progress_->hide();
-    cancel_->hide();
-    meshPanel_->setBusy(false);
-    if (meshContext_->cancelled()) {
-      statusBar()->showMessage(tr("Cancelled"), 4000);
-      return;
-    }
-    if (!error.isEmpty()) {
-      statusBar()->showMessage(error, 8000);
-      QMessageBox::warning(this, what, error);
-      return;
-    }
-    done();
-  });
-  auto ctx = meshContext_;
-  meshJob_->setFuture(QtConcurrent::run([ctx, work] { return work(*ctx); }));
-  return true;
-}
-
 void MainWindow::makeSurfaces() {
   const std::vector<uint8_t> chosen = meshPanel_->checkedLabels();
   if (chosen.empty()) {
@@ -134,7 +105,7 @@ void MainWindow::makeSurfaces() {
   auto labels = std::make_shared<const image::LabelVolume>(*labels_);  // the job reads a snapshot
   auto out = std::make_shared<std::vector<std::pair<uint8_t, surface::SurfaceResult>>>();
   settingsTimer_->start();
-  startMeshJob(
+  startJob(
       tr("Making surfaces..."),
       [labels, params, chosen, out](TaskContext& ctx) -> QString {
         for (uint8_t l : chosen) {
@@ -196,7 +167,7 @@ void MainWindow::makeTets() {
   auto merged = std::make_shared<pipeline::TetResult>();
   const std::string worker = tetgenWorker().toStdString();
   settingsTimer_->start();
-  startMeshJob(
+  startJob(
       tr("Meshing with TetGen..."),
       [surfaces, params, merged, worker](TaskContext& ctx) -> QString {
         // One TetGen run per label; the meshes are merged with the label as each element's region.
@@ -296,7 +267,7 @@ bool MainWindow::exportMeshesTo(const pipeline::ExportParams& params) {
   exporter::Provenance prov;
   prov.recipeJson = currentSettings().dump();
   auto written = std::make_shared<nlohmann::json>();
-  return startMeshJob(
+  return startJob(
       tr("Exporting..."),
       [surfaces, tets, volume, table, params, prov, written](TaskContext&) -> QString {
         // Volume formats once for all labels; surface formats once per label (NAME_label.stl when several).

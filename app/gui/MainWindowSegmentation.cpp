@@ -342,7 +342,7 @@ Status MainWindow::applyEdit(const nlohmann::json& e) {
 }
 
 void MainWindow::applyFilterChain(bool roiOnly) {
-  if (!volume_ || filterJob_) return;
+  if (!volume_ || busy()) return;
   const pipeline::FilterChain chain = filterPanel_->chain();
   if (chain.empty()) {
     statusBar()->showMessage(tr("Add a filter to the chain first"), 4000);
@@ -355,33 +355,22 @@ void MainWindow::applyFilterChain(bool roiOnly) {
   const std::optional<image::Box> box = roiOnly ? roi_ : std::nullopt;
   const nlohmann::json record = {{"op", "filter"}, {"chain", pipeline::chainToJson(chain)},
                                  {"box", box ? document::boxJson(*box) : nlohmann::json()}};
-  filterContext_ = startProgress();
-  filterPanel_->setBusy(true);
-  statusBar()->showMessage(tr("Filtering..."));
-  using Job = std::shared_ptr<Result<image::ScanVolume>>;
-  filterJob_ = new QFutureWatcher<Job>(this);
-  connect(filterJob_, &QFutureWatcher<Job>::finished, this, [this, record] {
-    Job r = filterJob_->result();
-    filterJob_->deleteLater();
-    filterJob_ = nullptr;
-    progress_->hide();
-    cancel_->hide();
-    filterPanel_->setBusy(false);
-    if (!*r) {
-      statusBar()->showMessage(r->error().kind == ErrorKind::Cancelled ? tr("Filtering cancelled")
-                                                                      : QString::fromStdString(r->error().message), 5000);
-      return;
-    }
-    journal(record);
-    auto after = std::make_shared<const image::ScanVolume>(std::move(*r).value());
-    undo_->push(new SwapCommand(this, tr("Filter"), {volume_, labels_}, {std::move(after), labels_}));
-    statusBar()->showMessage(tr("Filtered"), 3000);
-  });
-  auto ctx = filterContext_;
+  auto out = std::make_shared<image::ScanVolume>();
   auto volume = volume_;
-  filterJob_->setFuture(QtConcurrent::run([ctx, volume, chain, box]() -> Job {
-    return std::make_shared<Result<image::ScanVolume>>(pipeline::filterScan(*volume, chain, box, *ctx));
-  }));
+  startJob(
+      tr("Filtering..."),
+      [volume, chain, box, out](TaskContext& ctx) -> QString {
+        auto r = pipeline::filterScan(*volume, chain, box, ctx);
+        if (!r) return QString::fromStdString(r.error().message);
+        *out = std::move(r).value();
+        return {};
+      },
+      [this, record, out] {
+        journal(record);
+        undo_->push(new SwapCommand(this, tr("Filter"), {volume_, labels_},
+                                    {std::make_shared<const image::ScanVolume>(std::move(*out)), labels_}));
+        statusBar()->showMessage(tr("Filtered"), 3000);
+      });
 }
 
 // ---- live filter preview ----

@@ -4,13 +4,17 @@
 #include <QDir>
 #include <QMessageBox>
 #include <QMouseEvent>
+#include <QStandardPaths>
 #include <QTimer>
 #include <QTest>
 #include <QWheelEvent>
 #include <cmath>
+#include <memory>
 
+#include "../core/TempDir.h"
 #include "MainWindow.h"
 #include "SliceView.h"
+#include "VtkRenderWidget.h"
 
 namespace osteo::test {
 
@@ -80,5 +84,27 @@ class MessageBoxWatch : public QObject {
   QTimer timer_;
   QString text_;
 };
+
+// A window of its own session folder (so no test sees another's journal), shown and exposed.
+struct TestWindow {
+  std::unique_ptr<TempDir> session = std::make_unique<TempDir>();
+  std::unique_ptr<app::MainWindow> window;
+  TestWindow() {
+    qputenv("OSTEO_SESSION", QByteArray::fromStdString(session->path().string()));
+    window = std::make_unique<app::MainWindow>();
+    window->show();
+    if (!QTest::qWaitForWindowExposed(window.get())) qWarning("the test window was not exposed");
+  }
+};
+
+// main() of a GUI test program: VTK's GL format, the application, settings kept out of the user's.
+template <class Test>
+int guiTestMain(int argc, char** argv) {
+  widgets::VtkRenderWidget::setDefaultSurfaceFormat();
+  QApplication app(argc, argv);
+  QStandardPaths::setTestModeEnabled(true);  // settings (recent files) under ~/.qttest
+  Test t;
+  return QTest::qExec(&t, argc, argv);
+}
 
 }  // namespace osteo::test

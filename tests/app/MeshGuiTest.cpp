@@ -113,8 +113,8 @@ class MeshGuiTest : public QObject {
     app::MeshPanel* panel = window_->meshPanel();
     QCOMPARE(panel->checkedLabels(), std::vector<uint8_t>{6});  // the active label, tibia
     click(panel->button("run-surface"));
-    QVERIFY(window_->meshBusy());
-    QTRY_VERIFY_WITH_TIMEOUT(!window_->meshBusy(), 120000);
+    QVERIFY(window_->busy());
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->busy(), 120000);
     QVERIFY2(boxes_.text().isEmpty(), qPrintable(boxes_.text()));
     QCOMPARE(window_->surfaces().size(), size_t(1));
     QVERIFY(panel->stageTable()->rowCount() >= 4);  // isosurface, smooth, decimate, smooth2 (+ repair)
@@ -128,7 +128,7 @@ class MeshGuiTest : public QObject {
     QVERIFY(size);
     size->setValue(sizeMm);
     click(panel->button("run-tets"));
-    QTRY_VERIFY_WITH_TIMEOUT(!window_->meshBusy(), 120000);
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->busy(), 120000);
     QVERIFY2(boxes_.text().isEmpty(), qPrintable(boxes_.text()));
     QVERIFY(window_->tets());
     QVERIFY(window_->tets()->summary.elements > 500);
@@ -151,7 +151,7 @@ class MeshGuiTest : public QObject {
     });
     click(window_->meshPanel()->button("export"));
     QVERIFY(driven);
-    QTRY_VERIFY_WITH_TIMEOUT(!window_->meshBusy(), 60000);
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->busy(), 60000);
     QVERIFY2(boxes_.text().isEmpty(), qPrintable(boxes_.text()));
     QVERIFY(window_->lastExport().has_value());
     for (const char* f : {"tibia.inp", "tibia.msh", "tibia.vtu", "tibia.stl", "tibia.ply", "tibia.obj"})
@@ -251,7 +251,7 @@ class MeshGuiTest : public QObject {
     QVERIFY(!window_->surfaces().empty());
     window_->meshPanel()->findChild<QDoubleSpinBox*>("size_mm")->setValue(0.6);  // a long run
     click(window_->meshPanel()->button("run-tets"));
-    QVERIFY(window_->meshBusy());
+    QVERIFY(window_->busy());
     QTest::qWait(300);
     QPushButton* cancel = nullptr;
     for (auto* b : window_->findChildren<QPushButton*>())
@@ -260,7 +260,7 @@ class MeshGuiTest : public QObject {
     QElapsedTimer t;
     t.start();
     click(cancel);
-    QTRY_VERIFY_WITH_TIMEOUT(!window_->meshBusy(), 5000);
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->busy(), 5000);
     QVERIFY(t.elapsed() < 2000);
     QVERIFY(window_->tets());  // the previous mesh stays
   }
@@ -289,12 +289,6 @@ class MeshGuiTest : public QObject {
   MessageBoxWatch boxes_;
 };
 
-int main(int argc, char** argv) {
-  widgets::VtkRenderWidget::setDefaultSurfaceFormat();
-  QApplication app(argc, argv);
-  QStandardPaths::setTestModeEnabled(true);  // settings (recent files) under ~/.qttest, not the user's
-  MeshGuiTest t;
-  return QTest::qExec(&t, argc, argv);
-}
+int main(int argc, char** argv) { return osteo::test::guiTestMain<MeshGuiTest>(argc, argv); }
 
 #include "MeshGuiTest.moc"

@@ -62,17 +62,15 @@ class SegmentationGuiTest : public QObject {
   Q_OBJECT
  private slots:
   void init() {
-    session_ = std::make_unique<test::TempDir>();
-    qputenv("OSTEO_SESSION", QByteArray::fromStdString(session_->path().string()));
-    window_ = std::make_unique<app::MainWindow>();
-    window_->show();
-    QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
+    fixture_ = std::make_unique<TestWindow>();
+    window_ = std::move(fixture_->window);
     window_->openPhantom();
   }
   void cleanup() {
     window_.reset();
-    session_.reset();
+    fixture_.reset();
   }
+
 
   // Scrolls the axial view to slice k with the wheel (which scrolls whatever the tool).
   void goToAxialSlice(int64_t k) {
@@ -440,16 +438,10 @@ class SegmentationGuiTest : public QObject {
   }
 
  private:
-  std::unique_ptr<test::TempDir> session_;
+  std::unique_ptr<TestWindow> fixture_;  // the session folder
   std::unique_ptr<app::MainWindow> window_;
 };
 
-int main(int argc, char** argv) {
-  widgets::VtkRenderWidget::setDefaultSurfaceFormat();
-  QApplication app(argc, argv);
-  QStandardPaths::setTestModeEnabled(true);  // settings (recent files) under ~/.qttest, not the user's
-  SegmentationGuiTest t;
-  return QTest::qExec(&t, argc, argv);
-}
+int main(int argc, char** argv) { return osteo::test::guiTestMain<SegmentationGuiTest>(argc, argv); }
 
 #include "SegmentationGuiTest.moc"

@@ -40,17 +40,14 @@ class WorkstationTest : public QObject {
   Q_OBJECT
  private slots:
   void init() {
-    // Each test has its own session folder, so no test sees another's journal.
-    session_ = std::make_unique<test::TempDir>();
-    qputenv("OSTEO_SESSION", QByteArray::fromStdString(session_->path().string()));
-    window_ = std::make_unique<app::MainWindow>();
-    window_->show();
-    QVERIFY(QTest::qWaitForWindowExposed(window_.get()));
+    fixture_ = std::make_unique<TestWindow>();
+    window_ = std::move(fixture_->window);
   }
   void cleanup() {
     window_.reset();
-    session_.reset();
+    fixture_.reset();
   }
+
 
   void saveAndReopenGivesTheSameDocument() {
     window_->openPhantom();
@@ -534,16 +531,10 @@ class WorkstationTest : public QObject {
   }
 
  private:
-  std::unique_ptr<test::TempDir> session_;
+  std::unique_ptr<TestWindow> fixture_;  // the session folder
   std::unique_ptr<app::MainWindow> window_;
 };
 
-int main(int argc, char** argv) {
-  widgets::VtkRenderWidget::setDefaultSurfaceFormat();
-  QApplication app(argc, argv);
-  QStandardPaths::setTestModeEnabled(true);  // settings (recent files) under ~/.qttest, not the user's
-  WorkstationTest t;
-  return QTest::qExec(&t, argc, argv);
-}
+int main(int argc, char** argv) { return osteo::test::guiTestMain<WorkstationTest>(argc, argv); }
 
 #include "WorkstationTest.moc"

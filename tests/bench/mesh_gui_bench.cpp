@@ -20,6 +20,7 @@
 #include <filesystem>
 
 #include "LabelPanel.h"
+#include "BenchEventLoop.h"
 #include "MainWindow.h"
 #include "MeshPanel.h"
 #include "QualityHistogramView.h"
@@ -29,20 +30,10 @@
 #include "phantom/LimbPhantom.h"
 
 using namespace osteo;
+using bench::waitUntil;
 
 namespace {
 
-void waitUntil(const std::function<bool()>& done, int timeoutMs) {
-  QEventLoop loop;
-  QTimer poll;
-  QElapsedTimer t;
-  t.start();
-  QObject::connect(&poll, &QTimer::timeout, [&] {
-    if (done() || t.elapsed() > timeoutMs) loop.quit();
-  });
-  poll.start(2);
-  loop.exec();
-}
 
 double seconds(const std::function<void()>& f) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -72,7 +63,7 @@ int main(int argc, char** argv) {
   for (int i = 0; i < 3; ++i)
     gui = std::min(gui, seconds([&] {
       panel->button("run-surface")->click();
-      waitUntil([&] { return !w.meshBusy(); }, 120000);
+      waitUntil([&] { return !w.busy(); }, 120000);
     }));
   const auto dir = std::filesystem::temp_directory_path() / "osteo-mesh-gui-bench";
   std::filesystem::create_directories(dir);
@@ -92,7 +83,7 @@ int main(int argc, char** argv) {
   size->setValue(argc > 1 ? std::atof(argv[1]) : 1.1);
   const double tetSeconds = seconds([&] {
     panel->button("run-tets")->click();
-    waitUntil([&] { return !w.meshBusy(); }, 600000);
+    waitUntil([&] { return !w.busy(); }, 600000);
   });
   if (!w.tets()) {
     std::fprintf(stderr, "mesh_gui_bench: TetGen failed\n");

@@ -14,6 +14,7 @@
 
 #include "EditCommands.h"
 #include "FilterPanel.h"
+#include "BenchEventLoop.h"
 #include "MainWindow.h"
 #include "SliceView.h"
 #include "SnakePanel.h"
@@ -23,20 +24,10 @@
 #include "pipeline/FilterChain.h"
 
 using namespace osteo;
+using bench::waitUntil;
 
 namespace {
 
-void waitUntil(const std::function<bool()>& done, int timeoutMs) {
-  QEventLoop loop;
-  QTimer poll;
-  QElapsedTimer t;
-  t.start();
-  QObject::connect(&poll, &QTimer::timeout, [&] {
-    if (done() || t.elapsed() > timeoutMs) loop.quit();
-  });
-  poll.start(5);
-  loop.exec();
-}
 
 void send(QWidget* w, QEvent::Type type, QPointF p, Qt::MouseButtons buttons) {
   QMouseEvent e(type, p, w->mapToGlobal(p), type == QEvent::MouseMove ? Qt::NoButton : Qt::LeftButton, buttons,

@@ -129,6 +129,7 @@ MainWindow::MainWindow(QWidget* parent)
   histogram_ = new widgets::HistogramView;
   histogramScope_ = new QComboBox;
   histogramScope_->addItems({tr("Whole volume"), tr("ROI")});
+  histogramScope_->setToolTip(tr("Histogram of the whole volume or of the box ROI (counts on a log scale, HU)"));
   connect(histogramScope_, &QComboBox::currentIndexChanged, this, [this] { updateHistogram(); });
   auto* histPanel = new QWidget;
   auto* histLayout = new QVBoxLayout(histPanel);
@@ -157,6 +158,7 @@ MainWindow::MainWindow(QWidget* parent)
   smoothness_ = spin(0.1, 10000, defaults.smoothness, tr("Width of the sigmoid transitions (HU)"));
   showRegion_ = new QCheckBox(tr("Show the bone probability overlay"));
   showRegion_->setObjectName("region-show");
+  showRegion_->setToolTip(tr("Red over the slices where the bone probability P > 0 (alpha = 0.6 P)"));
   lower_->setObjectName("region-lower");
   upper_->setObjectName("region-upper");
   smoothness_->setObjectName("region-smoothness");

@@ -387,6 +387,21 @@ class WorkstationTest : public QObject {
     QVERIFY(window_->windowTitle().contains("welcome.osteo"));
   }
 
+  void everyParameterHasATooltip() {
+    window_->openPhantom();
+    QStringList missing;
+    auto check = [&](QWidget* w) {
+      // A row of spin boxes (a plane, a vector) is explained by its row.
+      const bool explained = !w->toolTip().isEmpty() || (w->parentWidget() && !w->parentWidget()->toolTip().isEmpty());
+      if (!explained) missing << QString("%1 '%2' in %3").arg(w->metaObject()->className(), w->objectName(),
+                                                               w->parentWidget() ? w->parentWidget()->objectName() : "");
+    };
+    for (auto* w : window_->findChildren<QAbstractSpinBox*>()) check(w);
+    for (auto* w : window_->findChildren<QComboBox*>()) check(w);
+    for (auto* w : window_->findChildren<QCheckBox*>()) check(w);
+    QVERIFY2(missing.isEmpty(), qPrintable(missing.join("\n")));
+  }
+
   void helpShowsShortcutsAndAbout() {
     window_->openPhantom();
     // The tool buttons' SVG icons (resources/icons) render: Qt's SVG icon plugin is there.

@@ -110,6 +110,12 @@ void MeshScene::setMeshVisible(bool visible) {
   rebuild();
 }
 
+int MeshScene::visibleSurfaces() const {
+  return int(std::count_if(surfaceActors_.begin(), surfaceActors_.end(), [](const vtkSmartPointer<vtkActor>& a) {
+    return a->GetVisibility() && a->GetProperty()->GetOpacity() > 0;
+  }));
+}
+
 std::array<double, 6> MeshScene::meshBounds() const {
   std::array<double, 6> b{0, 0, 0, 0, 0, 0};
   if (!mesh_ || mesh_->points.empty()) return b;

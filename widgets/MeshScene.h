@@ -50,6 +50,7 @@ class MeshScene {
   int64_t shownTriangles() const { return triangles_; }
   const std::vector<volmesh::Plane>& clipPlanes() const { return planes_; }
   bool hasMesh() const { return mesh_ != nullptr; }
+  int visibleSurfaces() const;  // label surfaces drawn (visible and not fully transparent)
   std::array<double, 6> meshBounds() const;  // xmin, xmax, ymin, ymax, zmin, zmax
 
  private:

@@ -32,6 +32,8 @@
 #include "ToolPanel.h"
 #include "VolumeView3D.h"
 #include "VtkRenderWidget.h"
+#include <vtkCamera.h>
+#include <vtkRenderer.h>
 #include "phantom/LimbPhantom.h"
 
 using namespace osteo;
@@ -120,9 +122,25 @@ class MeshGuiTest : public QObject {
     QVERIFY(panel->stageTable()->rowCount() >= 4);  // isosurface, smooth, decimate, smooth2 (+ repair)
     QVERIFY2(panel->report()->toPlainText().contains("Watertight"), qPrintable(panel->report()->toPlainText()));
     screenshot(window_.get(), "mesh-surface-sds");
-    panel->shownBox()->setCurrentIndex(3);  // side by side
+    panel->shownBox()->setCurrentIndex(3);  // side by side: iso, smoothed, final
+    QCOMPARE(window_->view3D()->scene().visibleSurfaces(), 3);
     screenshot(window_.get(), "mesh-surface-side-by-side");
     panel->shownBox()->setCurrentIndex(2);
+    QCOMPARE(window_->view3D()->scene().visibleSurfaces(), 1);
+    // The surface follows its label's visibility in the label list.
+    auto* labels = window_->labelPanel()->tableWidget();
+    labels->item(5, 0)->setCheckState(Qt::Unchecked);  // tibia
+    QCOMPARE(window_->view3D()->scene().visibleSurfaces(), 0);
+    labels->item(5, 0)->setCheckState(Qt::Checked);
+    QCOMPARE(window_->view3D()->scene().visibleSurfaces(), 1);
+    // The trackball: a drag turns the camera.
+    widgets::VolumeView3D* view = window_->view3D();
+    double before[3], after[3];
+    view->renderer()->GetActiveCamera()->GetPosition(before);
+    drag(view, {view->rect().center(), view->rect().center() + QPointF(20, 0), view->rect().center() + QPointF(80, 0)});
+    view->renderer()->GetActiveCamera()->GetPosition(after);
+    QVERIFY(std::abs(after[0] - before[0]) + std::abs(after[1] - before[1]) + std::abs(after[2] - before[2]) > 1);
+    view->viewFrom(widgets::VolumeView3D::Direction::Anterior);
     window_->setLayoutMode(app::Layout::OneLargeThreeSmall, 3);  // the 3D view large
     auto* size = window_->meshPanel()->findChild<QDoubleSpinBox*>("size_mm");
     QVERIFY(size);

@@ -90,19 +90,30 @@ void MeshScene::setMesh(std::shared_ptr<const volmesh::TetMesh> mesh,
   rebuild();
 }
 
+// The setters rebuild only on a real change: a new mesh is followed by its colouring, planes and
+// selection being set again, and each rebuild walks every kept element's faces.
 void MeshScene::setColouring(std::optional<volmesh::QualityMeasure> m) {
+  if (m == colouring_) return;
   colouring_ = m;
   rebuild();
 }
 
 void MeshScene::setClipPlanes(const std::vector<volmesh::Plane>& planes) {
+  if (samePlanes(planes, planes_)) return;
   planes_ = planes;
   rebuild();
 }
 
 void MeshScene::setSelection(std::optional<std::vector<int32_t>> elements) {
+  if (!elements && !selection_) return;
   selection_ = std::move(elements);
   rebuild();
+}
+
+bool MeshScene::samePlanes(const std::vector<volmesh::Plane>& x, const std::vector<volmesh::Plane>& y) {
+  return x.size() == y.size() && std::equal(x.begin(), x.end(), y.begin(), [](const auto& a, const auto& b) {
+           return a.a == b.a && a.b == b.b && a.c == b.c && a.d == b.d;
+         });
 }
 
 void MeshScene::setMeshVisible(bool visible) {
@@ -169,11 +180,7 @@ void MeshScene::rebuild() {
   shown_ = triangles_ = 0;
   if (!mesh_ || !meshVisible_) return;
   // The clipped part and its ghost depend on the planes only: kept while the selection changes.
-  const bool planesChanged = !keptValid_ || keptPlanes_.size() != planes_.size() ||
-                             !std::equal(planes_.begin(), planes_.end(), keptPlanes_.begin(), [](const auto& a, const auto& b) {
-                               return a.a == b.a && a.b == b.b && a.c == b.c && a.d == b.d;
-                             });
-  if (planesChanged) {
+  if (!keptValid_ || !samePlanes(planes_, keptPlanes_)) {
     kept_ = volmesh::clipElements(*mesh_, planes_);
     keptPlanes_ = planes_;
     keptValid_ = true;

@@ -55,6 +55,7 @@ class MeshScene {
 
  private:
   void rebuild();
+  static bool samePlanes(const std::vector<volmesh::Plane>& x, const std::vector<volmesh::Plane>& y);
   vtkSmartPointer<vtkPolyData> facesOf(const std::vector<int32_t>& elements, bool colour) const;
 
   vtkRenderer* renderer_;

@@ -179,12 +179,7 @@ MainWindow::MainWindow(QWidget* parent)
   auto regionChanged = [this] {
     snakeSettingsChanged();  // the snake's speed is this region
     settingsTimer_->start();
-    if (!showRegion_->isChecked()) return setIntensityRegion(std::nullopt);
-    segmentation::IntensityRegionParams p;
-    p.lower = lower_->value();
-    p.upper = upper_->value();
-    p.smoothness = smoothness_->value();
-    setIntensityRegion(p);
+    setIntensityRegion(showRegion_->isChecked() ? std::optional(regionParams()) : std::nullopt);
   };
   for (QDoubleSpinBox* b : {lower_, upper_, smoothness_}) connect(b, &QDoubleSpinBox::valueChanged, this, regionChanged);
   connect(showRegion_, &QCheckBox::toggled, this, regionChanged);
@@ -389,6 +384,21 @@ void MainWindow::setIntensityRegion(const std::optional<segmentation::IntensityR
   histogram_->setIntensityRegion(p);
 }
 
+segmentation::IntensityRegionParams MainWindow::regionParams() const {
+  return {lower_->value(), upper_->value(), smoothness_->value()};
+}
+
+void MainWindow::setRegionPanel(const segmentation::IntensityRegionParams& p, bool shown) {
+  {
+    const QSignalBlocker b1(lower_), b2(upper_), b3(smoothness_), b4(showRegion_);
+    lower_->setValue(p.lower);
+    upper_->setValue(p.upper);
+    smoothness_->setValue(p.smoothness);
+    showRegion_->setChecked(shown);
+  }
+  setIntensityRegion(shown ? std::optional(regionParams()) : std::nullopt);
+}
+
 Status MainWindow::applyPreset(const QString& bone) {
   auto j = pipeline::loadPresetJson(bone.toStdString());
   if (!j) return j.error();
@@ -412,14 +422,8 @@ Status MainWindow::applyPreset(const QString& bone) {
   snakeSettingsChanged();
   schedulePreview();
   settingsTimer_->start();
-  if (const auto* ir = recipe->find<segmentation::IntensityRegionParams>()) {
-    const QSignalBlocker b1(lower_), b2(upper_), b3(smoothness_);
-    lower_->setValue(ir->lower);
-    upper_->setValue(ir->upper);
-    smoothness_->setValue(ir->smoothness);
-  }
-  showRegion_->setChecked(true);
-  setIntensityRegion(segmentation::IntensityRegionParams{lower_->value(), upper_->value(), smoothness_->value()});
+  const auto* ir = recipe->find<segmentation::IntensityRegionParams>();
+  setRegionPanel(ir ? *ir : regionParams(), true);
   // Table 9.6's contrast: "level" is the lower end of the stretched interval, "window" its width.
   if (j->contains("contrast")) {
     const double window = (*j)["contrast"].value("window", 2000.0), low = (*j)["contrast"].value("level", 0.0);

@@ -76,6 +76,9 @@ class MainWindow : public QMainWindow {
   void setWindowLevel(double window, double level);
   // The intensity-region (threshold) preview: overlay in the slice views, sigmoid over the histogram.
   void setIntensityRegion(const std::optional<segmentation::IntensityRegionParams>& p);
+  segmentation::IntensityRegionParams regionParams() const;  // the panel's thresholds and smoothness
+  // Sets the panel (without echoing its change signals) and shows the overlay if `shown`.
+  void setRegionPanel(const segmentation::IntensityRegionParams& p, bool shown);
   // Loads a bone's preset (reference Tables 9.5-9.7): filter chain, thresholds, contrast window, snake forces, label.
   Status applyPreset(const QString& bone);
   widgets::SliceView* sliceView(int i) const { return views_[i]; }  // 0 axial, 1 sagittal, 2 coronal

@@ -213,10 +213,11 @@ nlohmann::json MainWindow::currentSettings() const {
   const segmentation::DrawRule rule = labelPanel_->drawRule();
   segmentation::SnakeParams snake = snakePanel_->params();
   snake.bubbles = bubbles_;
+  nlohmann::json region = pipeline::paramsToJson(regionParams());
+  region["shown"] = showRegion_->isChecked();
   return {{"filters", pipeline::chainToJson(filterPanel_->chain())},
           {"stretch", pipeline::paramsToJson(stretch_)},
-          {"region", {{"lower", lower_->value()}, {"upper", upper_->value()}, {"smoothness", smoothness_->value()},
-                      {"shown", showRegion_->isChecked()}}},
+          {"region", region},
           {"snake", pipeline::paramsToJson(snake)},
           {"labels", labelPanel_->table()},
           {"active_label", labelPanel_->activeLabel()},
@@ -244,14 +245,9 @@ void MainWindow::restoreSettings(const nlohmann::json& s) {
   }
   if (s.contains("region")) {
     const auto& r = s["region"];
-    const QSignalBlocker b1(lower_), b2(upper_), b3(smoothness_), b4(showRegion_);
-    lower_->setValue(r.value("lower", lower_->value()));
-    upper_->setValue(r.value("upper", upper_->value()));
-    smoothness_->setValue(r.value("smoothness", smoothness_->value()));
-    showRegion_->setChecked(r.value("shown", false));
-    setIntensityRegion(showRegion_->isChecked() ? std::optional(segmentation::IntensityRegionParams{
-                                                      lower_->value(), upper_->value(), smoothness_->value()})
-                                                : std::nullopt);
+    const auto now = regionParams();
+    setRegionPanel({r.value("lower", now.lower), r.value("upper", now.upper), r.value("smoothness", now.smoothness)},
+                   r.value("shown", false));
   }
   try {
     if (s.contains("labels")) labelPanel_->setTable(s["labels"].get<segmentation::LabelTable>());
@@ -461,7 +457,7 @@ void MainWindow::ensureSnakeSession() {
   const image::Box box = roi_ ? *roi_ : image::Box{{0, 0, 0}, {d[0] - 1, d[1] - 1, d[2] - 1}};
   segmentation::SnakeParams p = snakePanel_->params();
   p.bubbles = bubbles_;
-  runner_->start(volume_, box, {lower_->value(), upper_->value(), smoothness_->value()}, p);
+  runner_->start(volume_, box, regionParams(), p);
 }
 
 void MainWindow::showSnakeFrame(const SnakeFrame& f) {

@@ -5,6 +5,7 @@
 
 #include "base/Memory.h"
 #include "io/LabelMapFile.h"
+#include "pipeline/FilterChain.h"
 #include "pipeline/ParamsJson.h"
 #include "segmentation/RegionCompetition.h"
 
@@ -113,17 +114,10 @@ struct Runner {
   StageOutcome operator()(const image::StretchParams& p) {
     return filter(p, [](const FloatVolume& v, const image::StretchParams& q) { return image::contrastStretch(v, q); });
   }
-  StageOutcome operator()(const image::AnisoParams& p) {
-    return filter(p, [this](const FloatVolume& v, const auto& q) { return image::anisotropicDiffusion(v, q, ctx); });
-  }
-  StageOutcome operator()(const image::GaussianParams& p) {
-    return filter(p, [this](const FloatVolume& v, const auto& q) { return image::gaussianFilter(v, q, ctx); });
-  }
-  StageOutcome operator()(const image::MedianParams& p) {
-    return filter(p, [this](const FloatVolume& v, const auto& q) { return image::medianFilter(v, q, ctx); });
-  }
-  StageOutcome operator()(const image::WienerParams& p) {
-    return filter(p, [this](const FloatVolume& v, const auto& q) { return image::wienerFilter(v, q, ctx); });
+  template <class P>
+    requires std::is_constructible_v<FilterStage, P>  // aniso, Gaussian, median, Wiener
+  StageOutcome operator()(const P& p) {
+    return filter(p, [this](const FloatVolume& v, const P& q) { return applyFilter(v, FilterStage(q), ctx); });
   }
   StageOutcome operator()(const segmentation::IntensityRegionParams& p) {
     auto out = segmentation::intensityRegion(st.ensureWork(), p);

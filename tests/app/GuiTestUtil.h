@@ -4,6 +4,7 @@
 #include <QDir>
 #include <QMessageBox>
 #include <QMouseEvent>
+#include <QPushButton>
 #include <QStandardPaths>
 #include <QTimer>
 #include <QTest>
@@ -34,6 +35,8 @@ inline void drag(QWidget* w, const std::vector<QPointF>& points, Qt::KeyboardMod
   }
   QTest::mouseRelease(w, Qt::LeftButton, mods, points.back().toPoint());
 }
+
+inline void click(QPushButton* b) { QTest::mouseClick(b, Qt::LeftButton, {}, b->rect().center()); }
 
 inline void shiftDrag(QWidget* w, QPointF from, QPointF to) {
   std::vector<QPointF> points;

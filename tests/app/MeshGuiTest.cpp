@@ -39,12 +39,6 @@
 using namespace osteo;
 using namespace osteo::test;
 
-namespace {
-
-void click(QPushButton* b) { QTest::mouseClick(b, Qt::LeftButton, {}, b->rect().center()); }
-
-}  // namespace
-
 class MeshGuiTest : public QObject {
   Q_OBJECT
  private slots:

@@ -51,7 +51,6 @@ image::LabelVolume snakeMask(app::MainWindow* w, uint8_t value) {
   return out;
 }
 
-void click(QPushButton* b) { QTest::mouseClick(b, Qt::LeftButton, {}, b->rect().center()); }
 
 // Brings a panel's tab to the front, as a user would before using it (and for the screenshots).
 void raise(app::MainWindow* w, const char* dock) { w->findChild<QDockWidget*>(dock)->raise(); }
@@ -330,12 +329,12 @@ class SegmentationGuiTest : public QObject {
   }
 
   void presetLoadsFilterChainThresholdsAndSnakeForces() {
-    window_->applyPreset("femur");
+    QVERIFY(window_->applyPreset("femur"));
     const auto& chain = window_->filterPanel()->chain();
     QVERIFY(!chain.empty());
     QCOMPARE(window_->snakePanel()->params().propagation, 3.0);  // Table 9.7: femur 3
     QCOMPARE(window_->labelPanel()->activeLabel(), uint8_t(4));
-    window_->applyPreset("tibia");
+    QVERIFY(window_->applyPreset("tibia"));
     QCOMPARE(window_->snakePanel()->params().propagation, 1.0);
     QCOMPARE(window_->snakePanel()->params().curvature, 0.2);
     QCOMPARE(window_->labelPanel()->activeLabel(), uint8_t(6));

@@ -102,18 +102,18 @@ void MainWindow::makeSurfaces() {
       return;
     }
   const surface::SurfaceParams params = meshPanel_->surfaceParams();
+  const double tetSize = meshPanel_->tetParams().sizeMm;  // the remeshing target
   auto labels = std::make_shared<const image::LabelVolume>(*labels_);  // the job reads a snapshot
   auto out = std::make_shared<std::vector<std::pair<uint8_t, surface::SurfaceResult>>>();
   settingsTimer_->start();
   startJob(
       tr("Making surfaces..."),
-      [labels, params, chosen, out](TaskContext& ctx) -> QString {
+      [labels, params, tetSize, chosen, out](TaskContext& ctx) -> QString {
         for (uint8_t l : chosen) {
           surface::SurfaceParams p = params;
           p.label = l;
-          auto r = surface::runSurfaceRecipe(*labels, p, ctx);
+          auto r = surface::runSurfaceRecipe(*labels, p, ctx, tetSize);
           if (!r) return QString("Label %1: %2").arg(l).arg(QString::fromStdString(r.error().message));
-          if (!r->repaired) r->repair.after = surface::validateSurface(r->final);  // SMOOTH is not repaired
           out->emplace_back(l, std::move(r).value());
         }
         return {};

@@ -31,6 +31,8 @@ Result<TetResult> meshVolume(const surface::Surface& s, const volmesh::TetParams
   if (!m) return m.error();
   r.mesh = std::move(m).value();
   r.mesh.region.assign(r.mesh.tets.size(), region);
+  if (auto st = volmesh::improveMesh(r.mesh, p.improve, ctx, r.improvement); !st) return st.error();
+  report["improvement"] = volmesh::toJson(r.improvement);
   r.quality = volmesh::meshQuality(r.mesh);
   r.summary = volmesh::summarize(r.mesh, r.quality);
   report["switches"] = r.switches;

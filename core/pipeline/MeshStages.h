@@ -41,6 +41,7 @@ struct ExportParams {
 
 struct TetResult {
   volmesh::TetMesh mesh;
+  volmesh::ImproveReport improvement;
   std::vector<volmesh::ElementQuality> quality;
   volmesh::QualitySummary summary;
   bool retried = false;
@@ -48,7 +49,8 @@ struct TetResult {
 };
 
 // TetGen in a child process (workerExe tetgen-worker); if it rejects the surface, the surface is
-// repaired and TetGen retried once with its default quality bound (q2.0, no dihedral bound).
+// repaired and TetGen retried once with its default quality bound (q2.0, no dihedral bound). Then
+// the sliver removal pass (TetImprove.h); the report holds the quality before and after it.
 Result<TetResult> meshVolume(const surface::Surface& s, const volmesh::TetParams& p, int region,
                              const std::string& workerExe, const TaskContext& ctx, nlohmann::json& report);
 

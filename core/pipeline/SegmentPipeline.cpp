@@ -151,7 +151,9 @@ struct Runner {
   StageOutcome operator()(const surface::SurfaceParams& p) {
     auto labels = st.ensureLabels();
     if (!labels) return labels.error();
-    auto r = surface::runSurfaceRecipe(**labels, p, ctx);
+    // The remeshing target is the tet size of a tetgen stage that follows.
+    const auto* tp = st.recipe->find<volmesh::TetParams>();
+    auto r = surface::runSurfaceRecipe(**labels, p, ctx, tp ? tp->sizeMm : 0.0);
     if (!r) return r.error();
     st.surface = std::move(r).value();
     return surface::toJson(*st.surface);

@@ -1,7 +1,10 @@
 #pragma once
 // Mesh simplification (reference ch. 7):
-//  - decimate: vertex removal to a reduction target with a feature angle (vtkDecimatePro, ParaView's
-//    Decimate), topology preserved so a closed surface stays closed;
+//  - decimate: quadric-error edge collapses to a reduction target on OpenMesh's half-edge mesh
+//    (topology preserved), refusing collapses that turn a triangle's normal by more than the feature
+//    angle, make a triangle longer than max_aspect times its height (needles), or leave any removed
+//    node further than max_distance voxels from the result (OpenMesh's normal-flip, aspect-ratio and
+//    Hausdorff modules). The target is a goal: it stops early rather than break one of these;
 //  - quadric clustering: one vertex per cell of a divisions^3 grid, placed by the quadric error
 //    (vtkQuadricClustering); its output is not always manifold, so SQCS repairs it afterwards.
 #include <array>
@@ -17,11 +20,15 @@ struct DecimateParams {
   static constexpr const char* kStage = "decimate";
   static constexpr int kVersion = 1;
   double reduction = 0.75;    // fraction of triangles to remove, reference Table 9.6
-  double featureAngle = 15;   // degrees
+  double featureAngle = 15;   // degrees: the largest normal change one collapse may cause
+  double maxAspect = 5;       // longest edge / height of any triangle a collapse makes
+  double maxDistance = 0.5;   // voxels: Hausdorff bound of the removed nodes to the result
   template <class V>
   void visit(V& v) {
     v("reduction", reduction, pipeline::Range{0, 0.99}, "Target reduction (fraction of triangles removed)");
-    v("feature_angle", featureAngle, pipeline::Range{0, 180}, "Feature angle in degrees");
+    v("feature_angle", featureAngle, pipeline::Range{1, 180}, "Largest triangle normal change per collapse, degrees");
+    v("max_aspect", maxAspect, pipeline::Range{1.5, 1000}, "Largest triangle aspect ratio (edge / height) made");
+    v("max_distance", maxDistance, pipeline::Range{0.01, 100}, "Largest distance of a removed node, in voxels");
   }
 };
 
@@ -35,7 +42,8 @@ struct ClusterParams {
   }
 };
 
-Result<Surface> decimate(const Surface& in, const DecimateParams& p, const TaskContext& ctx);
+// voxelMm: the label map's smallest spacing, the unit of maxDistance.
+Result<Surface> decimate(const Surface& in, const DecimateParams& p, const TaskContext& ctx, double voxelMm = 1.0);
 Result<Surface> quadricCluster(const Surface& in, const ClusterParams& p, const TaskContext& ctx);
 
 }  // namespace osteo::surface

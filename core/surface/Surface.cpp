@@ -49,4 +49,19 @@ double boundingDiagonal(const Surface& s) {
   return std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) + (hi[2] - lo[2]) * (hi[2] - lo[2]));
 }
 
+std::vector<Vec3> nodeNormals(const Surface& s) {
+  std::vector<Vec3> n(s.points.size(), Vec3{0, 0, 0});
+  for (const auto& t : s.triangles) {
+    const Vec3 f = triangleNormal(s, t);
+    for (int32_t v : t)
+      for (int a = 0; a < 3; ++a) n[v][a] += f[a];
+  }
+  for (auto& v : n) {
+    const double len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    if (len > 0)
+      for (double& x : v) x /= len;
+  }
+  return n;
+}
+
 }  // namespace osteo::surface

@@ -28,5 +28,6 @@ double signedVolume(const Surface& s);  // mm^3; positive when the triangles fac
 double area(const Surface& s);
 double boundingDiagonal(const Surface& s);
 Vec3 triangleNormal(const Surface& s, const Triangle& t);  // not normalised: length = 2 x area
+std::vector<Vec3> nodeNormals(const Surface& s);           // unit, area-weighted over each node's triangles
 
 }  // namespace osteo::surface

@@ -11,7 +11,7 @@ Vec3 along(const Vec3& a, const Vec3& d, double t) { return {a[0] + t * d[0], a[
 }  // namespace
 
 // Closest point on a triangle by its Voronoi regions (Ericson, Real-Time Collision Detection 5.1.5).
-double pointTriangleDistance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+Vec3 closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
   const Vec3 ab = sub(b, a), ac = sub(c, a), ap = sub(p, a);
   const double d1 = dot(ab, ap), d2 = dot(ac, ap);
   Vec3 q;
@@ -33,24 +33,38 @@ double pointTriangleDistance(const Vec3& p, const Vec3& a, const Vec3& b, const 
       q = {a[0] + ab[0] * v + ac[0] * w, a[1] + ab[1] * v + ac[1] * w, a[2] + ab[2] * v + ac[2] * w};
     }
   }
-  const Vec3 d = sub(p, q);
-  return std::sqrt(dot(d, d));
+  return q;
+}
+
+double pointTriangleDistance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  return norm(sub(p, closestPointOnTriangle(p, a, b, c)));
 }
 
 SurfaceDistance::SurfaceDistance(const Surface& s) : s_(s), grid_(s) {}
 
-double SurfaceDistance::operator()(const Vec3& p, double limit) const {
-  const int64_t r = int64_t(std::ceil(limit / grid_.cell()));
+double SurfaceDistance::operator()(const Vec3& p, double limit) const { return nearest(p, limit).distance; }
+
+// Cells in growing shells around p's cell; a triangle first met in shell r + 1 is at least r cells
+// away, so the search stops once the best distance is within that.
+SurfaceDistance::Nearest SurfaceDistance::nearest(const Vec3& p, double limit) const {
+  const int64_t rmax = int64_t(std::ceil(limit / grid_.cell()));
   const auto c = grid_.cellOf(p);
-  double best = limit;
-  for (int64_t i = c[0] - r; i <= c[0] + r; ++i)
-    for (int64_t j = c[1] - r; j <= c[1] + r; ++j)
-      for (int64_t k = c[2] - r; k <= c[2] + r; ++k)
-        if (const auto* tris = grid_.triangles(i, j, k))
-          for (int32_t t : *tris) {
-            const auto& tr = s_.triangles[t];
-            best = std::min(best, pointTriangleDistance(p, s_.points[tr[0]], s_.points[tr[1]], s_.points[tr[2]]));
-          }
+  Nearest best{limit, p, -1};
+  for (int64_t r = 0; r <= rmax; ++r) {
+    for (int64_t i = c[0] - r; i <= c[0] + r; ++i)
+      for (int64_t j = c[1] - r; j <= c[1] + r; ++j)
+        for (int64_t k = c[2] - r; k <= c[2] + r; ++k) {
+          if (std::max({std::abs(i - c[0]), std::abs(j - c[1]), std::abs(k - c[2])}) != r) continue;
+          if (const auto* tris = grid_.triangles(i, j, k))
+            for (int32_t t : *tris) {
+              const auto& tr = s_.triangles[t];
+              const Vec3 q = closestPointOnTriangle(p, s_.points[tr[0]], s_.points[tr[1]], s_.points[tr[2]]);
+              const double d = norm(sub(p, q));
+              if (d < best.distance) best = {d, q, t};
+            }
+        }
+    if (best.triangle >= 0 && best.distance <= double(r) * grid_.cell()) break;
+  }
   return best;
 }
 

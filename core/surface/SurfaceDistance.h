@@ -12,11 +12,20 @@ class SurfaceDistance {
   // The distance from p to the nearest triangle, or `limit` if none is within it.
   double operator()(const Vec3& p, double limit) const;
 
+  struct Nearest {
+    double distance = 0;
+    Vec3 point{0, 0, 0};
+    int32_t triangle = -1;  // -1: none within the limit
+  };
+  Nearest nearest(const Vec3& p, double limit) const;
+  const TriangleGrid& grid() const { return grid_; }
+
  private:
   const Surface& s_;
   TriangleGrid grid_;
 };
 
+Vec3 closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
 double pointTriangleDistance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
 
 }  // namespace osteo::surface

@@ -1,23 +1,63 @@
 #include "surface/SurfaceRecipe.h"
 
+#include <algorithm>
 #include <chrono>
 
 #include "pipeline/ParamsJson.h"
 #include "surface/IsoSurface.h"
+#include "surface/SurfaceDistance.h"
 
 namespace osteo::surface {
 
-Result<SurfaceResult> runSurfaceRecipe(const image::LabelVolume& labels, const SurfaceParams& p, const TaskContext& ctx) {
+namespace {
+
+double percentile95(std::vector<double> v) {
+  if (v.empty()) return 0;
+  const size_t k = size_t(0.95 * double(v.size() - 1));
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[k];
+}
+
+double labelVolumeMm3(const image::LabelVolume& labels, int label) {
+  int64_t n = 0;
+  for (uint8_t v : labels.data) n += v == label;
+  const auto& sp = labels.geom.spacing;
+  return double(n) * sp[0] * sp[1] * sp[2];
+}
+
+ShapeFigures shapeFigures(const image::LabelVolume& labels, int label, const Surface& iso, const Surface& final,
+                          double voxelMm) {
+  ShapeFigures f;
+  f.labelVolumeMm3 = labelVolumeMm3(labels, label);
+  f.volumeMm3 = signedVolume(final);
+  f.volumeErrorPercent = f.labelVolumeMm3 > 0 ? 100 * (f.volumeMm3 - f.labelVolumeMm3) / f.labelVolumeMm3 : 0;
+  const double limit = 20 * voxelMm;
+  std::vector<double> d;
+  const SurfaceDistance toIso(iso), toFinal(final);
+  for (const auto& p : final.points) d.push_back(toIso(p, limit));
+  for (const auto& p : iso.points) d.push_back(toFinal(p, limit));
+  f.maxDistanceVoxels = d.empty() ? 0 : *std::max_element(d.begin(), d.end()) / voxelMm;
+  f.p95DistanceVoxels = percentile95(std::move(d)) / voxelMm;
+  return f;
+}
+
+}  // namespace
+
+Result<SurfaceResult> runSurfaceRecipe(const image::LabelVolume& labels, const SurfaceParams& p, const TaskContext& ctx,
+                                       double tetSizeMm) {
   if (auto s = pipeline::validate(p); !s) return s.error();
   SurfaceResult r;
+  const auto& sp = labels.geom.spacing;
+  const double voxelMm = std::min({sp[0], sp[1], sp[2]});
   auto t0 = std::chrono::steady_clock::now();
   auto record = [&](const char* name, const Surface& s) {
     const auto now = std::chrono::steady_clock::now();
-    r.stages.push_back({name, statsOf(s), std::chrono::duration<double>(now - t0).count()});
+    r.stages.push_back({name, statsOf(s), std::chrono::duration<double>(now - t0).count(), signedVolume(s)});
     t0 = now;
   };
   auto iso = isoSurface(labels, {p.label}, ctx);
   if (!iso) return iso.error();
+  const double labelVolume = labelVolumeMm3(labels, p.label);
   r.iso = std::move(iso).value();
   record("isosurface", r.iso);
   SmoothParams sm;
@@ -26,39 +66,53 @@ Result<SurfaceResult> runSurfaceRecipe(const image::LabelVolume& labels, const S
   sm.relaxation = p.relaxation;
   sm.convergence = p.convergence;
   sm.passBand = p.passBand;
-  auto smoothed = smooth(r.iso, sm, ctx);
+  sm.maxDisplacement = p.maxDisplacement;
+  auto smoothed = smooth(r.iso, sm, ctx, voxelMm, labelVolume);
   if (!smoothed) return smoothed.error();
   r.smoothed = std::move(smoothed).value();
   record("smooth", r.smoothed);
-  if (p.recipe == SurfaceRecipeKind::Smooth) {
-    r.final = r.smoothed;
-    r.repair.after = r.repair.before = validateSurface(r.final);
-    return r;
-  }
-  Result<Surface> reduced = p.recipe == SurfaceRecipeKind::Sds ? decimate(r.smoothed, {p.reduction, p.featureAngle}, ctx)
-                                                               : quadricCluster(r.smoothed, {p.divisions}, ctx);
-  if (!reduced) return reduced.error();
-  record(p.recipe == SurfaceRecipeKind::Sds ? "decimate" : "quadric_clustering", *reduced);
-  // Quadric clustering may leave non-manifold edges, which windowed-sinc smoothing cannot handle
-  // gracefully; repairing first, then smoothing, then checking again keeps SQCS watertight.
   RepairParams rp;
   rp.maxDisplacement = p.maxRepairDisplacement;
-  Surface base = std::move(reduced).value();
-  if (p.recipe == SurfaceRecipeKind::Sqcs) {
-    RepairReport pre;
-    auto fixed = repairSurface(base, rp, pre);
-    if (!fixed) return Error{fixed.error().kind, "SQCS: " + fixed.error().message};
-    base = std::move(fixed).value();
+  Surface base = r.smoothed;
+  if (p.recipe != SurfaceRecipeKind::Smooth) {
+    Result<Surface> reduced = p.recipe == SurfaceRecipeKind::Sds
+                                  ? decimate(r.smoothed, {p.reduction, p.featureAngle, p.maxAspect, p.maxDistance}, ctx, voxelMm)
+                                  : quadricCluster(r.smoothed, {p.divisions}, ctx);
+    if (!reduced) return reduced.error();
+    record(p.recipe == SurfaceRecipeKind::Sds ? "decimate" : "quadric_clustering", *reduced);
+    base = std::move(reduced).value();
+    // Quadric clustering may leave non-manifold edges, which smoothing cannot handle gracefully;
+    // repairing first, then smoothing, then checking again keeps SQCS watertight.
+    if (p.recipe == SurfaceRecipeKind::Sqcs) {
+      RepairReport pre;
+      auto fixed = repairSurface(base, rp, pre);
+      if (!fixed) return Error{fixed.error().kind, "SQCS: " + fixed.error().message};
+      base = std::move(fixed).value();
+    }
+    sm.iterations = p.smooth2Iterations;
+    auto second = smooth(base, sm, ctx, voxelMm, labelVolume);
+    if (!second) return second.error();
+    record("smooth2", *second);
+    base = std::move(second).value();
   }
-  sm.iterations = p.smooth2Iterations;
-  auto second = smooth(base, sm, ctx);
-  if (!second) return second.error();
-  record("smooth2", *second);
-  auto repaired = repairSurface(*second, rp, r.repair);
-  if (!repaired) return repaired.error();
-  r.final = std::move(repaired).value();
-  r.repaired = true;
-  record("repair", r.final);
+  if (p.remesh.enabled) {
+    auto re = remesh(base, p.remesh, voxelMm, tetSizeMm, ctx, &r.remesh);
+    if (!re) return re.error();
+    record("remesh", *re);
+    base = std::move(re).value();
+  }
+  r.repair.before = validateSurface(base);
+  if (r.repair.before.watertight()) {
+    r.repair.after = r.repair.before;
+    r.final = std::move(base);
+  } else {
+    auto repaired = repairSurface(base, rp, r.repair);
+    if (!repaired) return repaired.error();
+    r.final = std::move(repaired).value();
+    r.repaired = true;
+    record("repair", r.final);
+  }
+  r.shape = shapeFigures(labels, p.label, r.iso, r.final, voxelMm);
   return r;
 }
 
@@ -69,8 +123,22 @@ nlohmann::json toJson(const SurfaceResult& r) {
                       {"elements", s.stats.elements},
                       {"nodes", s.stats.nodes},
                       {"memory_mb", s.stats.memoryMb},
+                      {"volume_mm3", s.volumeMm3},
                       {"seconds", s.seconds}});
-  return {{"stages", stages}, {"validation", toJson(r.repair)}, {"volume_mm3", signedVolume(r.final)}};
+  return {{"stages", stages},
+          {"validation", toJson(r.repair)},
+          {"volume_mm3", signedVolume(r.final)},
+          {"label_volume_mm3", r.shape.labelVolumeMm3},
+          {"volume_error_percent", r.shape.volumeErrorPercent},
+          {"p95_distance_voxels", r.shape.p95DistanceVoxels},
+          {"max_distance_voxels", r.shape.maxDistanceVoxels},
+          {"remesh",
+           {{"target_mm", r.remesh.targetMm},
+            {"min_target_mm", r.remesh.minTargetMm},
+            {"min_edge_mm", r.remesh.minEdgeMm},
+            {"mean_edge_mm", r.remesh.meanEdgeMm},
+            {"max_edge_mm", r.remesh.maxEdgeMm},
+            {"min_angle_deg", r.remesh.minAngleDeg}}}};
 }
 
 }  // namespace osteo::surface

@@ -1,9 +1,12 @@
 #pragma once
 // The reference's surface recipes (Table 7.1) from a label map, with their parameters as defaults
 // (Tables 9.6, 9.7): SMOOTH for visualisation; SDS = smooth -> decimate -> smooth and
-// SQCS = smooth -> quadric clustering -> smooth for volume meshing, both followed by validation and
-// repair so TetGen gets a watertight surface. Every stage records elements, nodes and memory
-// (Table 9.8) and its time.
+// SQCS = smooth -> quadric clustering -> smooth for volume meshing. Every recipe then remeshes
+// isotropically to the tet size (Remesh.h) and is validated, and repaired where it fails, so TetGen
+// gets a watertight surface that does not intersect itself. Smoothing and decimation are bounded
+// in voxels (Smoothing.h, Simplification.h), so thin walls survive the reference's 500 iterations.
+// Every stage records elements, nodes and memory (Table 9.8) and its time; the result states its
+// volume against the label's voxel volume and its distance to the iso-surface.
 #include <string>
 #include <vector>
 
@@ -14,6 +17,7 @@
 #include "base/TaskContext.h"
 #include "image/Volume.h"
 #include "pipeline/Params.h"
+#include "surface/Remesh.h"
 #include "surface/Repair.h"
 #include "surface/Simplification.h"
 #include "surface/Smoothing.h"
@@ -37,10 +41,14 @@ struct SurfaceParams {
   double relaxation = 0.01;       // Laplacian lambda (eq. 7.1)
   double convergence = 0.0;       // Laplacian convergence (Tables 9.6, 9.7: 0)
   double passBand = 0.01;         // windowed sinc
+  double maxDisplacement = 0.5;   // voxels: how far smoothing may move a node (0 = unbounded)
   double reduction = 0.75;        // SDS decimation target (Table 9.6)
-  double featureAngle = 15;       // SDS, degrees
+  double featureAngle = 15;       // SDS, degrees: largest normal change per collapse
+  double maxAspect = 5;           // SDS: largest triangle aspect ratio a collapse makes
+  double maxDistance = 0.5;       // SDS, voxels: Hausdorff bound of the decimation
   std::array<int, 3> divisions{250, 250, 250};  // SQCS (Table 9.7)
   double maxRepairDisplacement = 0.01;          // fraction of the diagonal
+  RemeshParams remesh;
   template <class V>
   void visit(V& v) {
     v("label", label, pipeline::Range{1, 255}, "Label value to mesh");
@@ -51,17 +59,30 @@ struct SurfaceParams {
     v("relaxation", relaxation, pipeline::Range{0, 1}, "Laplacian step lambda (eq. 7.1)");
     v("convergence", convergence, pipeline::Range{0, 1}, "Laplacian convergence");
     v("pass_band", passBand, pipeline::Range{1e-4, 2}, "Windowed-sinc pass band");
+    v("max_displacement", maxDisplacement, pipeline::Range{0, 100},
+      "Largest distance smoothing may move a node, in voxels (0 = unbounded)");
     v("reduction", reduction, pipeline::Range{0, 0.99}, "Decimation target reduction (SDS)");
-    v("feature_angle", featureAngle, pipeline::Range{0, 180}, "Decimation feature angle in degrees (SDS)");
+    v("feature_angle", featureAngle, pipeline::Range{1, 180}, "Largest normal change per collapse in degrees (SDS)");
+    v("max_aspect", maxAspect, pipeline::Range{1.5, 1000}, "Largest triangle aspect ratio a collapse makes (SDS)");
+    v("max_distance", maxDistance, pipeline::Range{0.01, 100}, "Decimation distance bound in voxels (SDS)");
     v("divisions", divisions, pipeline::kAny, "Quadric clustering divisions x, y, z (SQCS)");
     v("max_repair_displacement", maxRepairDisplacement, pipeline::Range{0, 1}, "Repair bound, fraction of the diagonal");
+    remesh.visit(v);
   }
+};
+
+// How far the final surface is from the label: volume against the voxel count, and the distance of
+// the final surface's nodes to the iso-surface (and back), in voxels of the smallest spacing.
+struct ShapeFigures {
+  double labelVolumeMm3 = 0, volumeMm3 = 0, volumeErrorPercent = 0;
+  double p95DistanceVoxels = 0, maxDistanceVoxels = 0;
 };
 
 struct SurfaceStage {
   std::string name;  // isosurface, smooth, decimate, quadric_clustering, smooth2, repair
   SurfaceStats stats;
   double seconds = 0;
+  double volumeMm3 = 0;
 };
 
 struct SurfaceResult {
@@ -71,9 +92,13 @@ struct SurfaceResult {
   std::vector<SurfaceStage> stages;
   RepairReport repair;
   bool repaired = false;
+  RemeshReport remesh;
+  ShapeFigures shape;
 };
 
-Result<SurfaceResult> runSurfaceRecipe(const image::LabelVolume& labels, const SurfaceParams& p, const TaskContext& ctx);
+// tetSizeMm: the TetGen size L that follows, the remeshing target when remesh_edge_mm is 0.
+Result<SurfaceResult> runSurfaceRecipe(const image::LabelVolume& labels, const SurfaceParams& p, const TaskContext& ctx,
+                                       double tetSizeMm = 0);
 nlohmann::json toJson(const SurfaceResult& r);
 
 }  // namespace osteo::surface

@@ -7,61 +7,38 @@
 #include "base/VecMath.h"
 #include "surface/MeshTopology.h"
 #include "surface/TriangleGrid.h"
+#include "surface/TriangleIntersection.h"
 
 namespace osteo::surface {
-namespace {
 
-using V = Vec3;
-
-// Does the open segment p->q cross the interior of triangle (a, b, c)? (Möller–Trumbore)
-bool segmentCrossesTriangle(const V& p, const V& q, const V& a, const V& b, const V& c) {
-  const V d = sub(q, p), e1 = sub(b, a), e2 = sub(c, a);
-  const V h = cross(d, e2);
-  const double det = dot(e1, h);
-  const double scale = std::sqrt(dot(e1, e1) * dot(e2, e2) * dot(d, d));
-  if (std::abs(det) <= 1e-12 * scale) return false;  // parallel or coplanar
-  const double inv = 1.0 / det;
-  const V s = sub(p, a);
-  const double u = dot(s, h) * inv;
-  if (u <= 1e-9 || u >= 1 - 1e-9) return false;
-  const V qv = cross(s, e1);
-  const double v = dot(d, qv) * inv;
-  if (v <= 1e-9 || u + v >= 1 - 1e-9) return false;
-  const double t = dot(e2, qv) * inv;
-  return t > 1e-9 && t < 1 - 1e-9;
-}
-
-bool trianglesCross(const Surface& s, const Triangle& x, const Triangle& y) {
-  const auto& P = s.points;
-  for (int e = 0; e < 3; ++e) {
-    if (segmentCrossesTriangle(P[x[e]], P[x[(e + 1) % 3]], P[y[0]], P[y[1]], P[y[2]])) return true;
-    if (segmentCrossesTriangle(P[y[e]], P[y[(e + 1) % 3]], P[x[0]], P[x[1]], P[x[2]])) return true;
-  }
-  return false;
-}
-
-}  // namespace
-
+// Pairs of triangles that meet other than through their common nodes and edges, exactly: each
+// triangle is tested against the later triangles of the grid cells its bounding box covers.
 std::vector<std::pair<int32_t, int32_t>> intersectingTriangles(const Surface& s) {
   std::vector<std::pair<int32_t, int32_t>> out;
   if (s.triangles.empty()) return out;
   const TriangleGrid grid(s);
-  std::set<std::pair<int32_t, int32_t>> seen;
-  for (const auto& [key, tris] : grid.cells())
-    for (size_t a = 0; a < tris.size(); ++a)
-      for (size_t b = a + 1; b < tris.size(); ++b) {
-        const Triangle &x = s.triangles[tris[a]], &y = s.triangles[tris[b]];
-        bool shared = false;
-        for (int32_t u : x)
-          for (int32_t w : y) shared |= u == w;
-        if (shared) continue;
-        const auto pair = std::minmax(tris[a], tris[b]);
-        if (seen.count(pair)) continue;
-        if (trianglesCross(s, x, y)) {
-          seen.insert(pair);
-          out.push_back(pair);
-        }
+  std::vector<int32_t> candidates;
+  for (int32_t t = 0; t < int32_t(s.triangles.size()); ++t) {
+    const Triangle& x = s.triangles[t];
+    Vec3 lo = s.points[x[0]], hi = lo;
+    for (int v = 1; v < 3; ++v)
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = std::min(lo[a], s.points[x[v]][a]);
+        hi[a] = std::max(hi[a], s.points[x[v]][a]);
       }
+    const auto c0 = grid.cellOf(lo), c1 = grid.cellOf(hi);
+    candidates.clear();
+    for (int64_t i = c0[0]; i <= c1[0]; ++i)
+      for (int64_t j = c0[1]; j <= c1[1]; ++j)
+        for (int64_t k = c0[2]; k <= c1[2]; ++k)
+          if (const auto* tris = grid.triangles(i, j, k))
+            for (int32_t u : *tris)
+              if (u > t) candidates.push_back(u);
+    std::sort(candidates.begin(), candidates.end());
+    candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+    for (int32_t u : candidates)
+      if (trianglesIntersect(s, x, s.triangles[u])) out.emplace_back(t, u);
+  }
   return out;
 }
 
@@ -83,7 +60,7 @@ ValidationReport validateSurface(const Surface& s) {
       ++r.degenerateTriangles;
       continue;
     }
-    const V n = triangleNormal(s, t);
+    const Vec3 n = triangleNormal(s, t);
     if (norm(n) <= 1e-12 * diag * diag) ++r.degenerateTriangles;
     std::array<int32_t, 3> sorted = t;
     std::sort(sorted.begin(), sorted.end());

@@ -20,7 +20,7 @@ struct ValidationReport {
   int64_t inconsistentEdges = 0;     // two triangles traversing the edge the same way
   int64_t degenerateTriangles = 0;   // repeated node or zero area
   int64_t duplicateTriangles = 0;
-  int64_t selfIntersections = 0;     // pairs of triangles without a common node that cross
+  int64_t selfIntersections = 0;     // pairs of triangles that meet beyond their common nodes (exact, as tetgen -d)
   int components = 0;
   double volumeMm3 = 0;              // signed: positive = facing outwards
 
@@ -37,7 +37,8 @@ struct ValidationReport {
 ValidationReport validateSurface(const Surface& s);
 nlohmann::json toJson(const ValidationReport& r);
 
-// Pairs of triangles (without a shared node) that intersect, found through a uniform grid.
+// Pairs of triangles that meet other than at their common nodes or edge (exact predicates; see
+// TriangleIntersection.h), found through a uniform grid.
 std::vector<std::pair<int32_t, int32_t>> intersectingTriangles(const Surface& s);
 
 }  // namespace osteo::surface

@@ -12,7 +12,11 @@ namespace osteo::volmesh {
 using V = Vec3;
 
 ElementQuality elementQuality(const TetMesh& m, const Tet& t) {
-  const V p[4] = {m.points[t[0]], m.points[t[1]], m.points[t[2]], m.points[t[3]]};
+  return elementQuality(m.points[t[0]], m.points[t[1]], m.points[t[2]], m.points[t[3]]);
+}
+
+ElementQuality elementQuality(const Vec3& p0, const Vec3& p1, const Vec3& p2, const Vec3& p3) {
+  const V p[4] = {p0, p1, p2, p3};
   static constexpr int kEdges[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
   double lo = std::numeric_limits<double>::max(), hi = 0;
   for (const auto& e : kEdges) {
@@ -22,7 +26,7 @@ ElementQuality elementQuality(const TetMesh& m, const Tet& t) {
   }
   ElementQuality q;
   q.rho = hi > 0 ? lo / hi : 0;
-  q.volume = tetVolume(m, t);
+  q.volume = dot(sub(p[1], p[0]), cross(sub(p[2], p[0]), sub(p[3], p[0]))) / 6.0;
   // Dihedral angle along edge (i, j): the angle between the normals of the two faces sharing it.
   const int faces[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};  // face f is opposite node f
   V n[4];

@@ -17,6 +17,7 @@ struct ElementQuality {
 };
 
 ElementQuality elementQuality(const TetMesh& m, const Tet& t);
+ElementQuality elementQuality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
 std::vector<ElementQuality> meshQuality(const TetMesh& m);
 
 enum class QualityMeasure { Rho, MinDihedral, RadiusEdge, Volume };

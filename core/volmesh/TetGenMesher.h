@@ -11,6 +11,7 @@
 #include "base/TaskContext.h"
 #include "pipeline/Params.h"
 #include "surface/Surface.h"
+#include "volmesh/TetImprove.h"
 #include "volmesh/TetMesh.h"
 
 namespace osteo::volmesh {
@@ -21,11 +22,13 @@ struct TetParams {
   double sizeMm = 3.0;        // characteristic length L (0 = no size bound)
   double radiusEdge = 1.4;    // radius-edge ratio bound (TetGen q)
   double minDihedral = 10.0;  // minimum dihedral angle bound, degrees
+  ImproveParams improve;      // sliver removal after TetGen (in this process)
   template <class V>
   void visit(V& v) {
     v("size_mm", sizeMm, pipeline::Range{0, 1000}, "Characteristic element edge length L in mm (0 = none)");
     v("radius_edge", radiusEdge, pipeline::Range{1.0, 10}, "Radius-edge ratio bound");
     v("min_dihedral", minDihedral, pipeline::Range{0, 30}, "Minimum dihedral angle bound in degrees");
+    improve.visit(v);
   }
 };
 

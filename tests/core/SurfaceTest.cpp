@@ -40,8 +40,11 @@ SurfaceParams smoothRecipe() {
   return p;
 }
 
+// Fine triangles, as the iso-surface has them: the repairs below are bounded relative to them.
 Surface sphereSurface() {
-  auto r = runSurfaceRecipe(shapeLabels(false, 8, 8, 8), smoothRecipe(), TaskContext{});
+  auto p = smoothRecipe();
+  p.remesh.enabled = false;
+  auto r = runSurfaceRecipe(shapeLabels(false, 8, 8, 8), p, TaskContext{});
   return r->final;
 }
 
@@ -74,9 +77,12 @@ TEST(Surface, SdsAndSqcsReduceAndEndWatertightWithAStageTable) {
     p.divisions = {20, 20, 20};
     auto r = runSurfaceRecipe(labels, p, TaskContext{});
     ASSERT_TRUE(r) << r.error().message;
-    ASSERT_EQ(r->stages.size(), 5u);
+    ASSERT_GE(r->stages.size(), 5u);
     EXPECT_EQ(r->stages[0].name, "isosurface");
     EXPECT_EQ(r->stages[2].name, kind == SurfaceRecipeKind::Sds ? "decimate" : "quadric_clustering");
+    EXPECT_EQ(r->stages[3].name, "smooth2");
+    EXPECT_EQ(r->stages[4].name, "remesh");
+    EXPECT_EQ(r->stages.size(), r->repaired ? 6u : 5u);
     EXPECT_LT(r->stages[2].stats.elements, r->stages[0].stats.elements / 2);
     EXPECT_NEAR(r->stages[0].stats.memoryMb, (12.0 * r->stages[0].stats.nodes + 16.0 * r->stages[0].stats.elements) / 1e6, 1e-9);
     EXPECT_TRUE(r->repair.after.watertight()) << r->repair.after.problems();

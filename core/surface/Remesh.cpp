@@ -1,0 +1,338 @@
+#include "surface/Remesh.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "base/VecMath.h"
+#include "pipeline/ParamsJson.h"
+#include "surface/HalfEdgeMesh.h"
+#include "surface/Smoothing.h"
+#include "surface/SurfaceDistance.h"
+
+namespace osteo::surface {
+namespace {
+
+using P = HalfEdgeMesh::Point;
+using VH = HalfEdgeMesh::VertexHandle;
+
+Vec3 toVec(const P& p) { return {p[0], p[1], p[2]}; }
+P toPoint(const Vec3& v) { return {v[0], v[1], v[2]}; }
+Vec3 unit(const Vec3& v) {
+  const double n = norm(v);
+  return n > 0 ? Vec3{v[0] / n, v[1] / n, v[2] / n} : Vec3{0, 0, 0};
+}
+
+// Distance from p along d to the first triangle of the grid's surface, or `limit`.
+double rayHit(const Surface& s, const TriangleGrid& grid, const Vec3& p, const Vec3& d, double limit, int32_t skipNode) {
+  double best = limit;
+  std::vector<int32_t> seen;
+  const double stepLen = 0.5 * grid.cell();
+  for (double t = 0; t <= best + grid.cell(); t += stepLen) {
+    const Vec3 q{p[0] + t * d[0], p[1] + t * d[1], p[2] + t * d[2]};
+    const auto c = grid.cellOf(q);
+    const auto* tris = grid.triangles(c[0], c[1], c[2]);
+    if (!tris) continue;
+    for (int32_t tri : *tris) {
+      const auto& T = s.triangles[tri];
+      if (T[0] == skipNode || T[1] == skipNode || T[2] == skipNode) continue;
+      if (std::find(seen.begin(), seen.end(), tri) != seen.end()) continue;
+      seen.push_back(tri);
+      const Vec3 &a = s.points[T[0]], e1 = sub(s.points[T[1]], a), e2 = sub(s.points[T[2]], a);
+      const Vec3 h = cross(d, e2);
+      const double det = dot(e1, h);
+      if (std::abs(det) < 1e-14) continue;
+      const Vec3 sv = sub(p, a);
+      const double u = dot(sv, h) / det;
+      if (u < 0 || u > 1) continue;
+      const Vec3 qv = cross(sv, e1);
+      const double v = dot(d, qv) / det;
+      if (v < 0 || u + v > 1) continue;
+      const double dist = dot(e2, qv) / det;
+      if (dist > 1e-9 && dist < best) best = dist;
+    }
+  }
+  return best;
+}
+
+// Target edge per input node: the tet size, shortened by curvature and wall thickness, graded.
+std::vector<double> sizing(const Surface& s, const SurfaceDistance& dist, const RemeshParams& p, double voxelMm,
+                           double target) {
+  const auto normals = nodeNormals(s);
+  std::vector<std::vector<int32_t>> nbr(s.points.size());
+  for (const auto& t : s.triangles)
+    for (int e = 0; e < 3; ++e) {
+      nbr[t[e]].push_back(t[(e + 1) % 3]);
+      nbr[t[(e + 1) % 3]].push_back(t[e]);
+    }
+  const double hMin = std::min(target, p.minEdge * voxelMm), eps = p.approximation * voxelMm;
+  std::vector<double> h(s.points.size(), target);
+  for (size_t v = 0; v < s.points.size(); ++v) {
+    double kappa = 0;
+    for (int32_t u : nbr[v]) {
+      const double len = norm(sub(s.points[u], s.points[v]));
+      const double c = std::clamp(dot(normals[v], normals[u]), -1.0, 1.0);
+      if (len > 0) kappa = std::max(kappa, std::acos(c) / len);
+    }
+    double hv = kappa > 0 ? std::sqrt(8 * eps / kappa) : target;
+    const Vec3 in{-normals[v][0], -normals[v][1], -normals[v][2]};
+    hv = std::min(hv, rayHit(s, dist.grid(), s.points[v], in, target, int32_t(v)));
+    h[v] = std::clamp(hv, hMin, target);
+  }
+  for (int pass = 0; pass < 50; ++pass) {
+    bool changed = false;
+    for (size_t v = 0; v < s.points.size(); ++v)
+      for (int32_t u : nbr[v]) {
+        const double lim = h[u] + p.gradation * norm(sub(s.points[u], s.points[v]));
+        if (lim < h[v] - 1e-12) {
+          h[v] = lim;
+          changed = true;
+        }
+      }
+    if (!changed) break;
+  }
+  return h;
+}
+
+class Remesher {
+ public:
+  Remesher(const Surface& ref, const std::vector<double>& refSize, HalfEdgeMesh& m)
+      : ref_(ref), dist_(ref), refSize_(refSize), m_(m) {
+    m_.add_property(size_);
+    for (auto v : m_.vertices()) project(v);
+  }
+  ~Remesher() { m_.remove_property(size_); }
+
+  void splitLong() {
+    for (int pass = 0; pass < 10; ++pass) {
+      bool any = false;
+      for (auto e : m_.edges()) {
+        const auto h = m_.halfedge_handle(e, 0);
+        const VH a = m_.from_vertex_handle(h), b = m_.to_vertex_handle(h);
+        if (m_.calc_edge_length(e) <= 4.0 / 3.0 * target(a, b)) continue;
+        const VH v = m_.split(e, 0.5 * (m_.point(a) + m_.point(b)));
+        project(v);
+        any = true;
+      }
+      if (!any) break;
+    }
+  }
+
+  void collapseShort() {
+    for (auto e : m_.edges()) {
+      if (m_.status(e).deleted()) continue;
+      auto h = m_.halfedge_handle(e, 0);
+      const VH a = m_.from_vertex_handle(h), b = m_.to_vertex_handle(h);
+      const double hab = target(a, b);
+      if (m_.calc_edge_length(e) >= 0.8 * hab) continue;
+      const P mid = 0.5 * (m_.point(a) + m_.point(b));
+      if (!m_.is_collapse_ok(h)) {
+        h = m_.opposite_halfedge_handle(h);
+        if (!m_.is_collapse_ok(h)) continue;
+      }
+      if (!collapseKeepsShape(a, b, mid, hab)) continue;
+      const VH kept = m_.to_vertex_handle(h);
+      m_.set_point(kept, mid);
+      m_.collapse(h);
+      project(kept);
+    }
+    m_.garbage_collection();
+  }
+
+  void flipToValence() {
+    for (auto e : m_.edges()) {
+      if (m_.is_boundary(e) || !m_.is_flip_ok(e)) continue;
+      const auto h0 = m_.halfedge_handle(e, 0), h1 = m_.halfedge_handle(e, 1);
+      const VH a = m_.to_vertex_handle(h0), b = m_.to_vertex_handle(h1);
+      const VH c = m_.to_vertex_handle(m_.next_halfedge_handle(h0)), d = m_.to_vertex_handle(m_.next_halfedge_handle(h1));
+      auto dev = [](int val) { return (val - 6) * (val - 6); };
+      const int va = int(m_.valence(a)), vb = int(m_.valence(b)), vc = int(m_.valence(c)), vd = int(m_.valence(d));
+      const int before = dev(va) + dev(vb) + dev(vc) + dev(vd);
+      const int after = dev(va - 1) + dev(vb - 1) + dev(vc + 1) + dev(vd + 1);
+      if (after >= before || va <= 3 || vb <= 3) continue;
+      if (!flipKeepsShape(b, a, c, d)) continue;
+      m_.flip(e);
+    }
+  }
+
+  void relaxTangentially() {
+    std::vector<P> moved(m_.n_vertices());
+    for (auto v : m_.vertices()) {
+      P q(0, 0, 0);
+      double w = 0;
+      for (auto u : m_.vv_range(v)) {
+        q += m_.point(u);
+        w += 1;
+      }
+      const P& x = m_.point(v);
+      if (w == 0) {
+        moved[v.idx()] = x;
+        continue;
+      }
+      q /= w;
+      const Vec3 n = normal(v), d = toVec(q - x);
+      const double along = dot(n, d);
+      moved[v.idx()] = x + P(d[0] - along * n[0], d[1] - along * n[1], d[2] - along * n[2]);
+    }
+    for (auto v : m_.vertices()) {
+      const P before = m_.point(v);
+      m_.set_point(v, moved[v.idx()]);
+      project(v);
+      if (!ringKeepsOrientation(v, before)) {
+        m_.set_point(v, before);
+        project(v);
+      }
+    }
+  }
+
+ private:
+  double target(VH a, VH b) const { return std::min(m_.property(size_, a), m_.property(size_, b)); }
+
+  void project(VH v) {
+    const Vec3 x = toVec(m_.point(v));
+    double limit = 2 * dist_.grid().cell();
+    SurfaceDistance::Nearest n;
+    for (int tries = 0; tries < 8; ++tries, limit *= 2) {
+      n = dist_.nearest(x, limit);
+      if (n.triangle >= 0) break;
+    }
+    if (n.triangle < 0) return;
+    m_.set_point(v, toPoint(n.point));
+    const auto& t = ref_.triangles[n.triangle];
+    m_.property(size_, v) = std::min({refSize_[t[0]], refSize_[t[1]], refSize_[t[2]]});
+  }
+
+  Vec3 normal(VH v) const {
+    Vec3 n{0, 0, 0};
+    for (auto f : m_.vf_range(v)) {
+      const Vec3 fn = faceNormal(f);
+      for (int a = 0; a < 3; ++a) n[a] += fn[a];
+    }
+    return unit(n);
+  }
+  Vec3 faceNormal(HalfEdgeMesh::FaceHandle f) const {
+    auto it = m_.cfv_iter(f);
+    const Vec3 a = toVec(m_.point(*it)), b = toVec(m_.point(*++it)), c = toVec(m_.point(*++it));
+    return cross(sub(b, a), sub(c, a));
+  }
+
+  // After moving v from `before`: no triangle of its ring turned by more than 60 degrees.
+  bool ringKeepsOrientation(VH v, const P& before) {
+    const P now = m_.point(v);
+    std::vector<Vec3> after;
+    for (auto f : m_.vf_range(v)) after.push_back(faceNormal(f));
+    m_.set_point(v, before);
+    size_t i = 0;
+    bool okay = true;
+    for (auto f : m_.vf_range(v)) {
+      const Vec3 n0 = unit(faceNormal(f)), n1 = unit(after[i++]);
+      okay &= dot(n0, n1) > 0.5 && norm(after[i - 1]) > 1e-12;
+    }
+    m_.set_point(v, now);
+    return okay;
+  }
+
+  // Moving a and b to mid: no edge longer than 4/3 target, no triangle turned by more than 45 degrees.
+  bool collapseKeepsShape(VH a, VH b, const P& mid, double hab) {
+    for (VH x : {a, b})
+      for (auto u : m_.vv_range(x))
+        if (u != a && u != b && (m_.point(u) - mid).norm() > 4.0 / 3.0 * hab) return false;
+    for (VH x : {a, b})
+      for (auto f : m_.vf_range(x)) {
+        Vec3 p[3];
+        int i = 0, touches = 0;
+        for (auto w : m_.fv_range(f)) {
+          touches += w == a || w == b;
+          p[i++] = toVec(w == a || w == b ? mid : m_.point(w));
+        }
+        if (touches == 2) continue;  // removed by the collapse
+        const Vec3 n0 = unit(faceNormal(f)), n1 = cross(sub(p[1], p[0]), sub(p[2], p[0]));
+        const double len = norm(n1);
+        if (len < 1e-12 || dot(n0, n1) / len < std::cos(M_PI / 4)) return false;
+        if (minAngle(p[0], p[1], p[2]) < 10) return false;
+      }
+    return true;
+  }
+
+  // Flipping the edge of triangles (a, b, c) and (b, a, d) to c-d: it must not fold the pair, turn
+  // either new triangle away from the old pair, or make the smallest angle worse.
+  bool flipKeepsShape(VH a, VH b, VH c, VH d) const {
+    const Vec3 A = toVec(m_.point(a)), B = toVec(m_.point(b)), C = toVec(m_.point(c)), D = toVec(m_.point(d));
+    const Vec3 n1 = unit(cross(sub(B, A), sub(C, A))), n2 = unit(cross(sub(A, B), sub(D, B)));
+    const Vec3 n3 = cross(sub(A, C), sub(D, C)), n4 = cross(sub(B, D), sub(C, D));
+    if (norm(n3) < 1e-12 || norm(n4) < 1e-12) return false;
+    const double oldDot = dot(n1, n2), newDot = dot(unit(n3), unit(n4));
+    if (newDot < std::min(oldDot, std::cos(M_PI / 9))) return false;
+    // Both new triangles must face the way the old pair did.
+    const Vec3 avg = unit({n1[0] + n2[0], n1[1] + n2[1], n1[2] + n2[2]});
+    if (dot(unit(n3), avg) < 0.5 || dot(unit(n4), avg) < 0.5) return false;
+    return std::min(minAngle(C, A, D), minAngle(D, B, C)) >= std::min(minAngle(A, B, C), minAngle(B, A, D));
+  }
+
+ public:
+  static double minAngle(const Vec3& a, const Vec3& b, const Vec3& c) {
+    auto ang = [](const Vec3& p, const Vec3& q, const Vec3& r) {
+      const Vec3 u = unit(sub(q, p)), v = unit(sub(r, p));
+      return std::acos(std::clamp(dot(u, v), -1.0, 1.0)) * 180 / M_PI;
+    };
+    return std::min({ang(a, b, c), ang(b, c, a), ang(c, a, b)});
+  }
+
+ private:
+  const Surface& ref_;
+  SurfaceDistance dist_;
+  const std::vector<double>& refSize_;
+  HalfEdgeMesh& m_;
+  OpenMesh::VPropHandleT<double> size_;
+};
+
+}  // namespace
+
+Result<Surface> remesh(const Surface& in, const RemeshParams& p, double voxelMm, double edgeMm, const TaskContext& ctx,
+                       RemeshReport* report) {
+  if (auto s = pipeline::validate(p); !s) return s.error();
+  if (in.empty()) return badInput("remesh: the surface is empty");
+  if (!p.enabled) return in;
+  const double target = p.edgeMm > 0 ? p.edgeMm : edgeMm > 0 ? edgeMm : 3 * voxelMm;
+  const SurfaceDistance refDist(in);
+  const auto refSize = sizing(in, refDist, p, voxelMm, target);
+  HalfEdgeMesh m;
+  if (!toHalfEdge(in, m)) return badInput("remesh: the surface is not an oriented 2-manifold");
+  {
+    Remesher r(in, refSize, m);
+    for (int it = 0; it < p.iterations; ++it) {
+      if (ctx.cancelled()) return cancelledError();
+      ctx.progress(double(it) / p.iterations, "remeshing");
+      r.splitLong();
+      r.collapseShort();
+      r.flipToValence();
+      r.relaxTangentially();
+    }
+  }
+  Surface out = fromHalfEdge(m);
+  restoreVolume(out, signedVolume(in), p.approximation * voxelMm);
+  if (report) {
+    *report = {};
+    report->targetMm = target;
+    report->minTargetMm = refSize.empty() ? target : *std::min_element(refSize.begin(), refSize.end());
+    double sum = 0, lo = std::numeric_limits<double>::infinity(), hi = 0, ang = 180;
+    int64_t n = 0;
+    for (const auto& t : out.triangles) {
+      for (int e = 0; e < 3; ++e) {
+        const double len = norm(sub(out.points[t[(e + 1) % 3]], out.points[t[e]]));
+        lo = std::min(lo, len);
+        hi = std::max(hi, len);
+        sum += len;
+        ++n;
+      }
+      ang = std::min(ang, Remesher::minAngle(out.points[t[0]], out.points[t[1]], out.points[t[2]]));
+    }
+    report->minEdgeMm = n ? lo : 0;
+    report->maxEdgeMm = hi;
+    report->meanEdgeMm = n ? sum / double(n) : 0;
+    report->minAngleDeg = ang;
+  }
+  return out;
+}
+
+}  // namespace osteo::surface

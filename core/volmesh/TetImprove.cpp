@@ -1,0 +1,483 @@
+#include "volmesh/TetImprove.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <numbers>
+
+#include "base/VecMath.h"
+#include "pipeline/ParamsJson.h"
+#include "surface/SurfaceDistance.h"
+
+namespace osteo::volmesh {
+namespace {
+
+using V = Vec3;
+using Face = std::array<int32_t, 3>;
+constexpr double kRegularDihedral = 70.528779;
+// Outward faces of a positive tetrahedron: face f is opposite node f.
+constexpr int kFaces[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
+
+V unitOf(const V& v) {
+  const double n = norm(v);
+  return n > 0 ? V{v[0] / n, v[1] / n, v[2] / n} : V{0, 0, 0};
+}
+V add(const V& a, const V& b, double s = 1) { return {a[0] + s * b[0], a[1] + s * b[1], a[2] + s * b[2]}; }
+double signedVolume(const V& a, const V& b, const V& c, const V& d) {
+  return dot(sub(b, a), cross(sub(c, a), sub(d, a))) / 6.0;
+}
+Face sortedFace(Face f) {
+  std::sort(f.begin(), f.end());
+  return f;
+}
+
+// Polygon triangulations of a ring of n = 3..7 nodes (index triples), built once.
+using Triangulation = std::vector<std::array<int, 3>>;
+void triangulate(int lo, int hi, Triangulation& cur, std::vector<Triangulation>& out, std::vector<std::pair<int, int>>& todo) {
+  if (hi - lo < 2) {
+    if (todo.empty()) {
+      out.push_back(cur);
+      return;
+    }
+    auto [l, h] = todo.back();
+    todo.pop_back();
+    triangulate(l, h, cur, out, todo);
+    todo.emplace_back(l, h);
+    return;
+  }
+  for (int k = lo + 1; k < hi; ++k) {
+    cur.push_back({lo, k, hi});
+    todo.emplace_back(k, hi);
+    triangulate(lo, k, cur, out, todo);
+    todo.pop_back();
+    cur.pop_back();
+  }
+}
+const std::vector<Triangulation>& triangulations(int n) {
+  static const auto all = [] {
+    std::vector<std::vector<Triangulation>> t(8);
+    for (int k = 3; k <= 7; ++k) {
+      Triangulation cur;
+      std::vector<std::pair<int, int>> todo;
+      triangulate(0, k - 1, cur, t[k], todo);
+    }
+    return t;
+  }();
+  return all[n];
+}
+
+class Improver {
+ public:
+  Improver(TetMesh& m, const ImproveParams& p) : m_(m), p_(p) {
+    alive_.assign(m_.tets.size(), 1);
+    vt_.resize(m_.points.size());
+    for (int32_t t = 0; t < int32_t(m_.tets.size()); ++t)
+      for (int32_t v : m_.tets[t]) vt_[v].push_back(t);
+    nodeFaces_.resize(m_.points.size());
+    surface::Surface hull;
+    hull.points = m_.points;
+    for (const auto& bf : boundaryFaces(m_)) {
+      const Face f = outwardFace(bf.tet, bf.face);
+      for (int32_t v : f) nodeFaces_[v].push_back(f);
+      hull.triangles.push_back(f);
+    }
+    hull_ = std::move(hull);
+    hullDistance_ = std::make_unique<surface::SurfaceDistance>(hull_);
+  }
+
+  double quality(const Tet& t) const { return qualityAt(t, -1, {}); }
+  double quality(int32_t t) const { return quality(m_.tets[t]); }
+  bool bad(int32_t t) const {
+    const auto q = elementQuality(m_, m_.tets[t]);
+    return q.volume <= 0 || q.minDihedralDeg < p_.goalDihedral || q.rho < p_.goalRho;
+  }
+
+  // Tries to improve element t; true if the mesh changed.
+  bool work(int32_t t, ImproveReport& r) {
+    if (!alive_[t]) return false;
+    const Tet tet = m_.tets[t];
+    static constexpr int kEdges[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
+    for (const auto& e : kEdges)
+      if (removeEdge(tet[e[0]], tet[e[1]])) {
+        ++r.edgeRemovals;
+        return true;
+      }
+    for (int f = 0; f < 4; ++f)
+      if (flip23(t, f)) {
+        ++r.flips23;
+        return true;
+      }
+    bool moved = false;
+    for (int32_t v : tet) {
+      const bool boundary = !nodeFaces_[v].empty();
+      if (moveNode(v)) {
+        moved = true;
+        ++(boundary ? r.boundaryMoves : r.nodeMoves);
+      }
+    }
+    if (moved) return true;
+    if (exude(t)) {
+      ++r.exuded;
+      return true;
+    }
+    return false;
+  }
+
+  std::vector<int32_t> aliveTets() const {
+    std::vector<int32_t> out;
+    for (int32_t t = 0; t < int32_t(alive_.size()); ++t)
+      if (alive_[t]) out.push_back(t);
+    return out;
+  }
+
+  // Drops removed elements and unused nodes.
+  void compact() {
+    TetMesh out;
+    std::vector<int32_t> remap(m_.points.size(), -1);
+    for (int32_t t = 0; t < int32_t(m_.tets.size()); ++t) {
+      if (!alive_[t]) continue;
+      Tet x = m_.tets[t];
+      for (auto& v : x) {
+        if (remap[v] < 0) {
+          remap[v] = int32_t(out.points.size());
+          out.points.push_back(m_.points[v]);
+        }
+        v = remap[v];
+      }
+      out.tets.push_back(x);
+      out.region.push_back(m_.region[t]);
+    }
+    m_ = std::move(out);
+  }
+
+ private:
+  Face outwardFace(int32_t t, int f) const {
+    const Tet& x = m_.tets[t];
+    return {x[kFaces[f][0]], x[kFaces[f][1]], x[kFaces[f][2]]};
+  }
+
+  // Q of t with node `moved` (if >= 0) at position at; -1 if it inverts.
+  double qualityAt(const Tet& t, int32_t moved, const V& at) const {
+    V p[4];
+    for (int i = 0; i < 4; ++i) p[i] = t[i] == moved ? at : m_.points[t[i]];
+    const auto q = elementQuality(p[0], p[1], p[2], p[3]);
+    if (q.volume <= 0) return -1;
+    return std::min(q.minDihedralDeg / kRegularDihedral, q.rho);
+  }
+  double worstAround(int32_t v, const V& at) const {
+    double w = 2;
+    for (int32_t t : vt_[v]) w = std::min(w, qualityAt(m_.tets[t], v, at));
+    return w;
+  }
+
+  // Boundary nodes slide only where their boundary faces are nearly coplanar.
+  bool slidable(int32_t v) const {
+    V mean{0, 0, 0};
+    std::vector<V> normals;
+    for (const auto& f : nodeFaces_[v]) {
+      normals.push_back(unitOf(cross(sub(m_.points[f[1]], m_.points[f[0]]), sub(m_.points[f[2]], m_.points[f[0]]))));
+      mean = add(mean, normals.back());
+    }
+    mean = unitOf(mean);
+    const double c = std::cos(p_.flatAngle * std::numbers::pi / 180);
+    for (const auto& n : normals)
+      if (dot(n, mean) < c) return false;
+    return true;
+  }
+  // A boundary node at `at`: projected onto the original surface; its faces must not turn by more
+  // than the flat angle.
+  bool placeOnSurface(int32_t v, V& at) const {
+    const auto n = hullDistance_->nearest(at, 4 * hullDistance_->grid().cell());
+    if (n.triangle < 0) return false;
+    at = n.point;
+    const double c = std::cos(p_.flatAngle * std::numbers::pi / 180);
+    for (const auto& f : nodeFaces_[v]) {
+      V q[3];
+      for (int i = 0; i < 3; ++i) q[i] = f[i] == v ? at : m_.points[f[i]];
+      const V before = unitOf(cross(sub(m_.points[f[1]], m_.points[f[0]]), sub(m_.points[f[2]], m_.points[f[0]])));
+      const V after = cross(sub(q[1], q[0]), sub(q[2], q[0]));
+      if (norm(after) <= 0 || dot(before, unitOf(after)) < c) return false;
+    }
+    return true;
+  }
+
+  bool moveNode(int32_t v) {
+    const bool boundary = !nodeFaces_[v].empty();
+    if (boundary && !slidable(v)) return false;
+    const V start = m_.points[v];
+    const double q0 = worstAround(v, start);
+    double best = q0;
+    V bestAt = start;
+    auto tryAt = [&](V at) {
+      if (boundary && !placeOnSurface(v, at)) return false;
+      const double q = worstAround(v, at);
+      if (q > best + 1e-9) {
+        best = q;
+        bestAt = at;
+        return true;
+      }
+      return false;
+    };
+    // Candidate 1: the mean of the neighbours.
+    V mean{0, 0, 0};
+    double edge = 0;
+    int n = 0;
+    for (int32_t t : vt_[v])
+      for (int32_t u : m_.tets[t])
+        if (u != v) {
+          mean = add(mean, m_.points[u]);
+          edge += norm(sub(m_.points[u], start));
+          ++n;
+        }
+    if (n == 0) return false;
+    for (double& x : mean) x /= n;
+    edge /= n;
+    tryAt(mean);
+    // Candidate 2: away from the face opposite v in its worst element.
+    int32_t worst = -1;
+    double wq = 3;
+    for (int32_t t : vt_[v]) {
+      const double q = qualityAt(m_.tets[t], -1, {});
+      if (q < wq) {
+        wq = q;
+        worst = t;
+      }
+    }
+    if (worst >= 0) {
+      const Tet& x = m_.tets[worst];
+      const int i = int(std::find(x.begin(), x.end(), v) - x.begin());
+      const V& a = m_.points[x[kFaces[i][0]]];
+      const V dir = unitOf(cross(sub(m_.points[x[kFaces[i][1]]], a), sub(m_.points[x[kFaces[i][2]]], a)));
+      // The outward normal of the opposite face points away from v: go against it.
+      for (double s : {0.05, 0.1, 0.2, 0.4}) tryAt(add(bestAt, dir, -s * edge));
+    }
+    // Compass search around the best so far.
+    static const V kDirs[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+    for (double s = 0.1 * edge; s > 0.005 * edge; s *= 0.5)
+      for (int rep = 0; rep < 3; ++rep) {
+        bool any = false;
+        for (const V& d : kDirs) any |= tryAt(add(bestAt, d, s));
+        if (!any) break;
+      }
+    if (best <= q0 + 1e-9) return false;
+    m_.points[v] = bestAt;
+    return true;
+  }
+
+  std::vector<int32_t> tetsWith(int32_t a, int32_t b) const {
+    std::vector<int32_t> out;
+    for (int32_t t : vt_[a])
+      if (std::find(m_.tets[t].begin(), m_.tets[t].end(), b) != m_.tets[t].end()) out.push_back(t);
+    return out;
+  }
+  double volumeOf(int32_t t) const {
+    const Tet& x = m_.tets[t];
+    return signedVolume(m_.points[x[0]], m_.points[x[1]], m_.points[x[2]], m_.points[x[3]]);
+  }
+  // A candidate element, turned positive; its |volume| is added to `vol`.
+  Tet oriented(Tet t, double& vol) const {
+    const double v = signedVolume(m_.points[t[0]], m_.points[t[1]], m_.points[t[2]], m_.points[t[3]]);
+    if (v < 0) std::swap(t[0], t[1]);
+    vol += std::abs(v);
+    return t;
+  }
+  // Replaces elements `old` by `fresh` (same region) if they fill the same volume and raise the
+  // worst quality.
+  bool replace(const std::vector<int32_t>& old, const std::vector<Tet>& fresh, double freshVolume) {
+    double oldVolume = 0, oldQ = 2, newQ = 2;
+    for (int32_t t : old) {
+      oldVolume += volumeOf(t);
+      oldQ = std::min(oldQ, quality(t));
+    }
+    if (std::abs(freshVolume - oldVolume) > 1e-9 * std::max(oldVolume, 1e-30)) return false;
+    for (const auto& t : fresh) newQ = std::min(newQ, quality(t));
+    if (newQ <= oldQ + 1e-9) return false;
+    const int32_t region = m_.region[old[0]];
+    for (int32_t t : old)
+      if (m_.region[t] != region) return false;
+    for (int32_t t : old) {
+      alive_[t] = 0;
+      for (int32_t v : m_.tets[t]) std::erase(vt_[v], t);
+    }
+    for (const auto& t : fresh) {
+      const int32_t id = int32_t(m_.tets.size());
+      m_.tets.push_back(t);
+      m_.region.push_back(region);
+      alive_.push_back(1);
+      for (int32_t v : t) vt_[v].push_back(id);
+    }
+    return true;
+  }
+
+  bool removeEdge(int32_t a, int32_t b) {
+    const auto ring = tetsWith(a, b);
+    const int n = int(ring.size());
+    if (n < 3 || n > 7) return false;
+    // Order the ring: each element holds a, b and two ring nodes; chain them into a closed cycle.
+    std::vector<std::array<int32_t, 2>> pairs;
+    for (int32_t t : ring) {
+      std::array<int32_t, 2> o{};
+      int k = 0;
+      for (int32_t v : m_.tets[t])
+        if (v != a && v != b) o[k++] = v;
+      pairs.push_back(o);
+    }
+    std::vector<int32_t> cycle{pairs[0][0], pairs[0][1]};
+    std::vector<char> used(n, 0);
+    used[0] = 1;
+    while (int(cycle.size()) < n) {
+      bool found = false;
+      for (int i = 0; i < n && !found; ++i)
+        if (!used[i] && (pairs[i][0] == cycle.back() || pairs[i][1] == cycle.back())) {
+          used[i] = 1;
+          cycle.push_back(pairs[i][0] == cycle.back() ? pairs[i][1] : pairs[i][0]);
+          found = true;
+        }
+      if (!found) return false;  // open ring: the edge is on the boundary
+    }
+    int last = -1;
+    for (int i = 0; i < n; ++i)
+      if (!used[i]) last = i;
+    if (last < 0 || !((pairs[last][0] == cycle.back() && pairs[last][1] == cycle[0]) ||
+                      (pairs[last][1] == cycle.back() && pairs[last][0] == cycle[0])))
+      return false;
+    double bestQ = -1, bestVol = 0;
+    std::vector<Tet> best;
+    for (const auto& tri : triangulations(n)) {
+      std::vector<Tet> fresh;
+      double vol = 0, q = 2;
+      for (const auto& t : tri) {
+        for (int32_t apex : {a, b}) {
+          fresh.push_back(oriented({apex, cycle[t[0]], cycle[t[1]], cycle[t[2]]}, vol));
+          q = std::min(q, quality(fresh.back()));
+        }
+      }
+      if (q > bestQ) {
+        bestQ = q;
+        best = std::move(fresh);
+        bestVol = vol;
+      }
+    }
+    return bestQ > 0 && replace(ring, best, bestVol);
+  }
+
+  bool flip23(int32_t t, int f) {
+    const Face face = outwardFace(t, f);
+    const int32_t p = m_.tets[t][f];
+    int32_t other = -1;
+    for (int32_t u : vt_[face[0]]) {
+      if (u == t) continue;
+      const Tet& x = m_.tets[u];
+      if (std::find(x.begin(), x.end(), face[1]) != x.end() && std::find(x.begin(), x.end(), face[2]) != x.end()) {
+        other = u;
+        break;
+      }
+    }
+    if (other < 0) return false;  // a boundary face
+    int32_t q = -1;
+    for (int32_t v : m_.tets[other])
+      if (v != face[0] && v != face[1] && v != face[2]) q = v;
+    double vol = 0;
+    const std::vector<Tet> fresh{oriented({p, q, face[0], face[1]}, vol), oriented({p, q, face[1], face[2]}, vol),
+                                 oriented({p, q, face[2], face[0]}, vol)};
+    return replace({t, other}, fresh, vol);
+  }
+
+  // An element with two boundary faces on a flat part of the surface: removed, its other two faces
+  // become boundary.
+  bool exude(int32_t t) {
+    const Tet& x = m_.tets[t];
+    std::vector<int> onBoundary;
+    for (int f = 0; f < 4; ++f) {
+      const Face sf = sortedFace(outwardFace(t, f));
+      for (const auto& g : nodeFaces_[sf[0]])
+        if (sortedFace(g) == sf) {
+          onBoundary.push_back(f);
+          break;
+        }
+    }
+    if (onBoundary.size() != 2) return false;
+    const double c = std::cos(p_.flatAngle * std::numbers::pi / 180);
+    auto normalOf = [&](const Face& f) {
+      return unitOf(cross(sub(m_.points[f[1]], m_.points[f[0]]), sub(m_.points[f[2]], m_.points[f[0]])));
+    };
+    const Face b0 = outwardFace(t, onBoundary[0]), b1 = outwardFace(t, onBoundary[1]);
+    const V n0 = normalOf(b0), n1 = normalOf(b1);
+    if (dot(n0, n1) < c) return false;
+    // The faces that become boundary, facing out of the rest of the mesh (reversed).
+    std::vector<Face> fresh;
+    for (int f = 0; f < 4; ++f)
+      if (f != onBoundary[0] && f != onBoundary[1]) {
+        Face g = outwardFace(t, f);
+        std::swap(g[1], g[2]);
+        const V n = normalOf(g);
+        if (dot(n, n0) < c || dot(n, n1) < c) return false;
+        fresh.push_back(g);
+      }
+    // Their common edge (the two nodes opposite the old boundary faces) must not be a boundary edge
+    // already, or the surface would become non-manifold there.
+    const int32_t c0 = x[onBoundary[0]], c1 = x[onBoundary[1]];
+    for (const auto& g : nodeFaces_[c0])
+      if (std::find(g.begin(), g.end(), c1) != g.end()) return false;
+    for (const Face& old : {b0, b1})
+      for (int32_t v : old) std::erase_if(nodeFaces_[v], [&](const Face& g) { return sortedFace(g) == sortedFace(old); });
+    for (const auto& g : fresh)
+      for (int32_t v : g) nodeFaces_[v].push_back(g);
+    alive_[t] = 0;
+    for (int32_t v : x) std::erase(vt_[v], t);
+    return true;
+  }
+
+  TetMesh& m_;
+  const ImproveParams& p_;
+  std::vector<char> alive_;
+  std::vector<std::vector<int32_t>> vt_;
+  std::vector<std::vector<Face>> nodeFaces_;  // boundary faces (outward) at each node
+  surface::Surface hull_;                     // the boundary as TetGen made it, for projection
+  std::unique_ptr<surface::SurfaceDistance> hullDistance_;
+};
+
+}  // namespace
+
+nlohmann::json toJson(const ImproveReport& r) {
+  return {{"before", toJson(r.before)},   {"after", toJson(r.after)},         {"node_moves", r.nodeMoves},
+          {"boundary_moves", r.boundaryMoves}, {"flips_2_3", r.flips23}, {"edge_removals", r.edgeRemovals},
+          {"exuded", r.exuded},             {"rounds", r.rounds},             {"seconds", r.seconds}};
+}
+
+Status improveMesh(TetMesh& m, const ImproveParams& p, const TaskContext& ctx, ImproveReport& r) {
+  if (auto s = pipeline::validate(p); !s) return s.error();
+  const auto t0 = std::chrono::steady_clock::now();
+  r = {};
+  r.before = summarize(m, meshQuality(m));
+  if (!p.enabled || m.empty()) {
+    r.after = r.before;
+    return ok();
+  }
+  if (m.region.size() != m.tets.size()) m.region.assign(m.tets.size(), 0);
+  Improver im(m, p);
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  for (int round = 0; round < p.rounds && elapsed() < p.maxSeconds; ++round) {
+    if (ctx.cancelled()) return cancelledError();
+    ctx.progress(double(round) / p.rounds, "removing slivers");
+    std::vector<std::pair<double, int32_t>> bad;
+    for (int32_t t : im.aliveTets())
+      if (im.bad(t)) bad.emplace_back(im.quality(t), t);
+    if (bad.empty()) break;
+    std::sort(bad.begin(), bad.end());
+    int64_t changed = 0, done = 0;
+    for (auto [q, t] : bad) {
+      if (++done % 256 == 0 && (ctx.cancelled() || elapsed() >= p.maxSeconds)) break;
+      if (im.work(t, r)) ++changed;
+    }
+    r.rounds = round + 1;
+    if (changed == 0) break;
+  }
+  im.compact();
+  r.after = summarize(m, meshQuality(m));
+  r.seconds = elapsed();
+  return ok();
+}
+
+}  // namespace osteo::volmesh

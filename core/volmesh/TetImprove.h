@@ -1,0 +1,56 @@
+#pragma once
+// Sliver removal after TetGen: TetGen's q bounds the radius-edge ratio, not the dihedral angles,
+// so slivers (four nearly coplanar nodes) survive it. This pass raises the worst elements'
+// quality Q = min(min dihedral / 70.53 deg, rho), the two FE-ready criteria on one scale, by
+//   - moving nodes: interior nodes anywhere, boundary nodes only along a smooth part of the surface
+//     and projected back onto it (so boundary faces stay on the surface), each move kept only if
+//     the worst element around the node gets better and none inverts;
+//   - flips that change no boundary face: 2-3 (a face into an edge), and edge removal, which
+//     replaces the 3..7 elements around an interior edge by the best triangulation of their ring
+//     (3-2 and 4-4 flips are its smallest cases), kept only if the worst element gets better;
+//   - exudation at the boundary: an element with two boundary faces on a flat part of the surface
+//     is removed (the surface moves by its thickness, a fraction of the bound `flat_angle` allows).
+// Until every element passes the goal or a round improves nothing, or the time cap is reached.
+#include <nlohmann/json.hpp>
+
+#include "base/Result.h"
+#include "base/TaskContext.h"
+#include "pipeline/Params.h"
+#include "volmesh/Quality.h"
+#include "volmesh/TetMesh.h"
+
+namespace osteo::volmesh {
+
+struct ImproveParams {
+  static constexpr const char* kStage = "improve";
+  static constexpr int kVersion = 1;
+  bool enabled = true;
+  double goalDihedral = 15;   // degrees: elements below are worked on (FE-ready needs 10)
+  double goalRho = 0.2;       // elements below are worked on (FE-ready needs 0.15)
+  double flatAngle = 10;      // degrees: boundary faces this close to coplanar may be exuded / slid along
+  int rounds = 12;
+  double maxSeconds = 60;     // time cap
+  template <class V>
+  void visit(V& v) {
+    v("improve", enabled, pipeline::kAny, "Sliver removal after TetGen");
+    v("improve_dihedral", goalDihedral, pipeline::Range{0, 60}, "Minimum dihedral angle aimed at, degrees");
+    v("improve_rho", goalRho, pipeline::Range{0, 1}, "Minimum rho (min edge / max edge) aimed at");
+    v("improve_flat_angle", flatAngle, pipeline::Range{0, 45},
+      "Boundary nodes move and boundary slivers are removed only where the surface bends less, degrees");
+    v("improve_rounds", rounds, pipeline::Range{0, 1000}, "Rounds over the bad elements");
+    v("improve_max_seconds", maxSeconds, pipeline::Range{0.1, 1e5}, "Time cap in seconds");
+  }
+};
+
+struct ImproveReport {
+  QualitySummary before, after;
+  int64_t nodeMoves = 0, boundaryMoves = 0, flips23 = 0, edgeRemovals = 0, exuded = 0;
+  int rounds = 0;
+  double seconds = 0;
+};
+nlohmann::json toJson(const ImproveReport& r);
+
+// Works on m in place; every element keeps its region. Cancel is honoured between rounds.
+Status improveMesh(TetMesh& m, const ImproveParams& p, const TaskContext& ctx, ImproveReport& report);
+
+}  // namespace osteo::volmesh

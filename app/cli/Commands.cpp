@@ -386,8 +386,9 @@ int meshCommand(const Argv& argv) {
 }
 
 int tetgenWorkerCommand(const Argv& argv) {
-  if (argv.size() != 2) return fail(badInput("usage: osteomesh-cli tetgen-worker IN OUT (internal)"));
-  return volmesh::tetgenWorkerMain(argv[0], argv[1]);
+  if (argv.size() != 2 && argv.size() != 3)
+    return fail(badInput("usage: osteomesh-cli tetgen-worker IN OUT [PARENT_PID] (internal)"));
+  return volmesh::tetgenWorkerMain(argv[0], argv[1], argv.size() == 3 ? std::atol(argv[2].c_str()) : 0);
 }
 
 int runCommand(const Argv& argv) {

@@ -15,7 +15,10 @@ Result<TetResult> meshVolume(const surface::Surface& s, const volmesh::TetParams
   TetResult r;
   r.switches = volmesh::tetgenSwitches(p);
   auto m = volmesh::tetrahedralizeInChild(s, p, workerExe, ctx);
-  if (!m && m.error().kind == ErrorKind::BadInput) {
+  // A rejected surface (or TetGen's crash in its cleanup after rejecting one) is worth a repair
+  // and a second try; a size past the time or element cap is not.
+  const bool capped = !m && m.error().message.find("the cap of") != std::string::npos;
+  if (!m && m.error().kind == ErrorKind::BadInput && !capped) {
     report["first_attempt"] = m.error().message;
     surface::RepairReport rr;
     auto fixed = surface::repairSurface(s, {}, rr);

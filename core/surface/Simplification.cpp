@@ -5,6 +5,7 @@
 #include <OpenMesh/Tools/Decimater/ModHausdorffT.hh>
 #include <OpenMesh/Tools/Decimater/ModNormalFlippingT.hh>
 #include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
+#include <OpenMesh/Tools/Decimater/Observer.hh>
 #include <vtkPolyData.h>
 #include <vtkQuadricClustering.h>
 
@@ -38,20 +39,18 @@ Result<Surface> decimate(const Surface& in, const DecimateParams& p, const TaskC
   d.module(aspect).set_binary(true);
   d.module(hausdorff).set_tolerance(p.maxDistance * voxelMm);
   if (!d.initialize()) return Error{ErrorKind::Internal, "decimate: OpenMesh's decimater did not initialise"};
-  // In steps, so that cancel is honoured and progress shown between them. The decimater counts the
-  // deleted faces until garbage collection: its goal is offset by them, and the live faces are
-  // counted from the collapses (two each on a closed surface).
-  const size_t start = in.triangles.size();
-  const size_t target = size_t(double(start) * (1.0 - p.reduction));
-  size_t faces = start;
-  for (int stepNo = 1; stepNo <= 10 && faces > target; ++stepNo) {
-    if (ctx.cancelled()) return cancelledError();
-    ctx.progress(0.1 * (stepNo - 1), "decimation");
-    const size_t goal = std::max(target, size_t(double(start) * (1.0 - p.reduction * stepNo / 10.0)));
-    const size_t collapses = d.decimate_to_faces(0, goal + (start - faces));
-    faces -= std::min(faces, 2 * collapses);
-    if (collapses == 0) break;  // every remaining collapse breaks a bound
-  }
+  // Progress and cancel through the decimater's observer, every 1000 collapses.
+  struct Watch : dec::Observer {
+    const TaskContext& ctx;
+    size_t total;
+    Watch(const TaskContext& c, size_t n) : dec::Observer(1000), ctx(c), total(std::max<size_t>(n, 1)) {}
+    void notify(size_t step) override { ctx.progress(double(step) / double(total), "decimation"); }
+    bool abort() const override { return ctx.cancelled(); }
+  } watch(ctx, size_t(double(in.triangles.size()) * p.reduction / 2));
+  d.set_observer(&watch);
+  d.decimate_to_faces(0, size_t(double(in.triangles.size()) * (1.0 - p.reduction)));
+  d.set_observer(nullptr);
+  if (ctx.cancelled()) return cancelledError();
   return fromHalfEdge(m);
 }
 

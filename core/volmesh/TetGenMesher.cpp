@@ -6,9 +6,10 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <spawn.h>
+#include <sys/mman.h>
+#include <sys/prctl.h>
 #include <sstream>
 #include <sys/wait.h>
 #include <thread>
@@ -20,8 +21,6 @@ extern char** environ;
 
 namespace osteo::volmesh {
 namespace {
-
-namespace fs = std::filesystem;
 
 template <class T>
 void put(std::ofstream& o, const T& v) {
@@ -44,12 +43,9 @@ bool getVector(std::ifstream& in, std::vector<T>& v) {
   return bool(in.read(reinterpret_cast<char*>(v.data()), std::streamsize(n * sizeof(T))));
 }
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+
+// The volume of a regular tetrahedron of edge L: TetGen's a bound.
+double volumeBound(const TetParams& p) { return std::pow(p.sizeMm, 3) / (6.0 * std::sqrt(2.0)); }
 
 }  // namespace
 
@@ -58,7 +54,7 @@ std::string tetgenSwitches(const TetParams& p) {
   std::snprintf(b, sizeof b, "pYq%.6g/%.6g", p.radiusEdge, p.minDihedral);
   std::string s = b;
   if (p.sizeMm > 0) {
-    std::snprintf(b, sizeof b, "a%.6g", std::pow(p.sizeMm, 3) / (6.0 * std::sqrt(2.0)));
+    std::snprintf(b, sizeof b, "a%.6g", volumeBound(p));
     s += b;
   }
   return s + "zQ";  // zero-based indices, quiet
@@ -110,21 +106,26 @@ Result<TetMesh> tetrahedralize(const surface::Surface& s, const TetParams& p) {
   return m;
 }
 
-int tetgenWorkerMain(const std::string& inPath, const std::string& outPath) {
+int tetgenWorkerMain(const std::string& inPath, const std::string& outPath, long parentPid) {
+  if (parentPid > 0) {
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (getppid() != pid_t(parentPid)) return 2;  // the parent died before the line above
+  }
   std::ifstream in(inPath, std::ios::binary);
+  std::ofstream out(outPath, std::ios::binary | std::ios::trunc);
+  auto failWith = [&](const std::string& why) {
+    out << 'E' << why;
+    out.flush();
+    return 2;
+  };
   TetParams p;
   surface::Surface s;
   if (!get(in, p.sizeMm) || !get(in, p.radiusEdge) || !get(in, p.minDihedral) || !getVector(in, s.points) ||
-      !getVector(in, s.triangles)) {
-    std::ofstream(outPath + ".err") << "cannot read the TetGen input " << inPath;
-    return 2;
-  }
+      !getVector(in, s.triangles))
+    return failWith("cannot read the TetGen input " + inPath);
   auto m = tetrahedralize(s, p);
-  if (!m) {
-    std::ofstream(outPath + ".err") << m.error().message;
-    return 2;
-  }
-  std::ofstream out(outPath, std::ios::binary);
+  if (!m) return failWith(m.error().message);
+  out << 'M';
   putVector(out, m->points);
   putVector(out, m->tets);
   return out.flush() ? 0 : 2;
@@ -133,19 +134,26 @@ int tetgenWorkerMain(const std::string& inPath, const std::string& outPath) {
 Result<TetMesh> tetrahedralizeInChild(const surface::Surface& s, const TetParams& p, const std::string& workerExe,
                                       const TaskContext& ctx) {
   if (auto v = pipeline::validate(p); !v) return v.error();
-  char tmpl[] = "/tmp/osteo-tetgen-XXXXXX";
-  if (!mkdtemp(tmpl)) return ioError("cannot create a temporary folder for TetGen");
-  const fs::path dir(tmpl);
-  struct Cleanup {
-    fs::path d;
-    ~Cleanup() {
-      std::error_code ec;
-      fs::remove_all(d, ec);
+  if (p.sizeMm > 0) {
+    const double atLeast = surface::signedVolume(s) / volumeBound(p);
+    if (atLeast > p.maxElements) {
+      char b[200];
+      std::snprintf(b, sizeof b, "a tet size of %g mm would make at least %.3g elements, more than the cap of %.3g: "
+                    "choose a larger size (or raise max_elements)", p.sizeMm, atLeast, p.maxElements);
+      return badInput(b);
     }
-  } cleanup{dir};
-  const std::string inPath = (dir / "in.bin").string(), outPath = (dir / "out.bin").string();
+  }
+  // Anonymous files: gone with the last descriptor, whichever process ends first and however.
+  struct Fd {
+    int fd;
+    ~Fd() {
+      if (fd >= 0) close(fd);
+    }
+  } inFd{int(memfd_create("osteo-tetgen-in", MFD_CLOEXEC))}, outFd{int(memfd_create("osteo-tetgen-out", MFD_CLOEXEC))};
+  if (inFd.fd < 0 || outFd.fd < 0) return ioError("cannot create the memory files TetGen's input and output pass through");
+  const std::string self = "/proc/self/fd/";
   {
-    std::ofstream o(inPath, std::ios::binary);
+    std::ofstream o(self + std::to_string(inFd.fd), std::ios::binary);
     put(o, p.sizeMm);
     put(o, p.radiusEdge);
     put(o, p.minDihedral);
@@ -153,31 +161,45 @@ Result<TetMesh> tetrahedralizeInChild(const surface::Surface& s, const TetParams
     putVector(o, s.triangles);
     if (!o.flush()) return ioError("cannot write the TetGen input");
   }
-  const char* argv[] = {workerExe.c_str(), "tetgen-worker", inPath.c_str(), outPath.c_str(), nullptr};
+  posix_spawn_file_actions_t files;
+  posix_spawn_file_actions_init(&files);
+  posix_spawn_file_actions_adddup2(&files, inFd.fd, 3);  // dup2 clears close-on-exec on 3 and 4
+  posix_spawn_file_actions_adddup2(&files, outFd.fd, 4);
+  const std::string parent = std::to_string(long(getpid()));
+  const char* argv[] = {workerExe.c_str(), "tetgen-worker", "/dev/fd/3", "/dev/fd/4", parent.c_str(), nullptr};
   pid_t pid = 0;
-  if (posix_spawn(&pid, workerExe.c_str(), nullptr, nullptr, const_cast<char**>(argv), environ) != 0)
-    return Error{ErrorKind::Internal, "cannot start the TetGen worker " + workerExe};
+  const int spawned = posix_spawn(&pid, workerExe.c_str(), &files, nullptr, const_cast<char**>(argv), environ);
+  posix_spawn_file_actions_destroy(&files);
+  if (spawned != 0) return Error{ErrorKind::Internal, "cannot start the TetGen worker " + workerExe};
   int status = 0;
   const auto t0 = std::chrono::steady_clock::now();
+  const std::string tried = "TetGen -" + tetgenSwitches(p) + " on " + std::to_string(s.triangles.size()) + " triangles";
   while (waitpid(pid, &status, WNOHANG) == 0) {
-    if (ctx.cancelled()) {
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (ctx.cancelled() || secs > p.maxSeconds) {
       kill(pid, SIGKILL);
       waitpid(pid, &status, 0);
-      return cancelledError();
+      if (ctx.cancelled()) return cancelledError();
+      return badInput(tried + " ran longer than the cap of " + std::to_string(int(p.maxSeconds)) +
+                      " s and was stopped: choose a larger size (or raise max_seconds)");
     }
     // TetGen reports nothing while it runs: the fraction is unknown, only the time is.
-    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     ctx.progress(-1.0, "TetGen running, " + std::to_string(int(secs)) + " s");
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  if (WIFSIGNALED(status)) return badInput("TetGen crashed (signal " + std::to_string(WTERMSIG(status)) + ")");
-  if (WEXITSTATUS(status) != 0) {
-    const std::string why = slurp(outPath + ".err");
-    return badInput(why.empty() ? "TetGen failed" : why);
+  if (WIFSIGNALED(status))
+    return badInput(tried + " crashed (signal " + std::to_string(WTERMSIG(status)) + ")");
+  std::ifstream in(self + std::to_string(outFd.fd), std::ios::binary);
+  char tag = 0;
+  in.get(tag);
+  if (tag == 'E' || WEXITSTATUS(status) != 0) {
+    std::stringstream why;
+    why << in.rdbuf();
+    return badInput(tag == 'E' && !why.str().empty() ? why.str() : tried + " failed");
   }
-  std::ifstream in(outPath, std::ios::binary);
   TetMesh m;
-  if (!getVector(in, m.points) || !getVector(in, m.tets)) return Error{ErrorKind::Internal, "cannot read TetGen's output"};
+  if (tag != 'M' || !getVector(in, m.points) || !getVector(in, m.tets))
+    return Error{ErrorKind::Internal, "cannot read TetGen's output"};
   m.region.assign(m.tets.size(), 0);
   return m;
 }

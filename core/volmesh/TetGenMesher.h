@@ -4,7 +4,10 @@
 //   tetgen -pYq<radiusEdge>/<minDihedral>a<V>,  V = L^3 / (6 sqrt 2), the volume of a regular
 //   tetrahedron of edge L (the characteristic length).
 // TetGen has no progress or cancel hooks and may run long: tetrahedralizeInChild runs it in a child
-// process (osteomesh-cli tetgen-worker) so that cancel is a kill.
+// process (osteomesh-cli tetgen-worker) so that cancel is a kill, with a time cap, and refuses a
+// size that would make more elements than the cap before it starts. Input and output pass through
+// anonymous memory files (memfd), so nothing is left on disk whatever happens to either process,
+// and the child dies with its parent.
 #include <string>
 
 #include "base/Result.h"
@@ -22,12 +25,16 @@ struct TetParams {
   double sizeMm = 3.0;        // characteristic length L (0 = no size bound)
   double radiusEdge = 1.4;    // radius-edge ratio bound (TetGen q)
   double minDihedral = 10.0;  // minimum dihedral angle bound, degrees
+  double maxSeconds = 600;    // TetGen is killed after this long
+  double maxElements = 2e7;   // a size whose volume bound alone gives more elements is refused
   ImproveParams improve;      // sliver removal after TetGen (in this process)
   template <class V>
   void visit(V& v) {
     v("size_mm", sizeMm, pipeline::Range{0, 1000}, "Characteristic element edge length L in mm (0 = none)");
     v("radius_edge", radiusEdge, pipeline::Range{1.0, 10}, "Radius-edge ratio bound");
     v("min_dihedral", minDihedral, pipeline::Range{0, 30}, "Minimum dihedral angle bound in degrees");
+    v("max_seconds", maxSeconds, pipeline::Range{0.1, 1e6}, "TetGen is stopped after this many seconds");
+    v("max_elements", maxElements, pipeline::Range{1, 1e10}, "Largest number of elements a size may ask for");
     improve.visit(v);
   }
 };
@@ -37,11 +44,13 @@ std::string tetgenSwitches(const TetParams& p);
 // In this process. TetGen's failures (it throws int) become errors.
 Result<TetMesh> tetrahedralize(const surface::Surface& s, const TetParams& p);
 
-// In a child process running `workerExe tetgen-worker IN OUT`; polls ctx and kills the child on cancel.
+// In a child process running `workerExe tetgen-worker IN OUT PARENT_PID`; polls ctx and kills the
+// child on cancel or past the time cap.
 Result<TetMesh> tetrahedralizeInChild(const surface::Surface& s, const TetParams& p, const std::string& workerExe,
                                       const TaskContext& ctx);
 
-// The child's side: reads IN (surface + params), writes OUT (mesh) or OUT.err; returns the exit status.
-int tetgenWorkerMain(const std::string& in, const std::string& out);
+// The child's side: reads IN (surface + params), writes OUT (a tag, then the mesh or the error);
+// returns the exit status. With parentPid > 0 it dies when that process does.
+int tetgenWorkerMain(const std::string& in, const std::string& out, long parentPid = 0);
 
 }  // namespace osteo::volmesh

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "TempDir.h"
+#include "TetgenReferee.h"
 #include "surface/SurfaceRecipe.h"
 #include "surface/Validation.h"
 #include "volmesh/Quality.h"
@@ -93,6 +95,7 @@ const char* nameOf(SurfaceRecipeKind k) {
 }  // namespace
 
 TEST(ThinShapes, SurfacesNeverIntersectAndKeepVolumeAndShape) {
+  test::TempDir dir;
   for (const auto& shape : {plate(1), plate(2), shell(1), shell(2)})
     for (auto kind : {SurfaceRecipeKind::Smooth, SurfaceRecipeKind::Sds, SurfaceRecipeKind::Sqcs}) {
       SCOPED_TRACE(std::string(shape.name) + " " + nameOf(kind));
@@ -108,6 +111,7 @@ TEST(ThinShapes, SurfacesNeverIntersectAndKeepVolumeAndShape) {
         std::printf("    %-18s %7lld triangles %6.2f s  volume %.1f\n", st.name.c_str(), (long long)st.stats.elements, st.seconds, st.volumeMm3);
       EXPECT_TRUE(v.watertight()) << v.problems();
       EXPECT_EQ(v.selfIntersections, 0);
+      EXPECT_EQ(test::tetgenIntersections(r->final, dir), 0);  // the referee agrees
       if (kind != SurfaceRecipeKind::Sqcs) {
         EXPECT_LE(std::abs(r->shape.volumeErrorPercent), 1.0);
         EXPECT_LE(r->shape.p95DistanceVoxels, 1.0);

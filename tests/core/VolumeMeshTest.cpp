@@ -1,7 +1,13 @@
 // TetGen on phantom surfaces, element quality measures, selection and clipping.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
 #include <map>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <numbers>
@@ -117,6 +123,65 @@ TEST(TetGen, CancelKillsTheChildQuickly) {
   ASSERT_FALSE(m);
   EXPECT_EQ(m.error().kind, ErrorKind::Cancelled);
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.5);
+}
+
+TEST(TetGen, AnAbsurdSizeIsRefusedBeforeTetGenStarts) {
+  const auto s = ellipsoidSurface();
+  TetParams p;
+  p.sizeMm = 1e-3;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto m = tetrahedralizeInChild(s, p, OSTEO_CLI, TaskContext{});
+  ASSERT_FALSE(m);
+  EXPECT_EQ(m.error().kind, ErrorKind::BadInput);
+  EXPECT_NE(m.error().message.find("the cap of"), std::string::npos) << m.error().message;
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.0);
+}
+
+TEST(TetGen, TheTimeCapStopsItAndSaysWhatWasTried) {
+  const auto s = ellipsoidSurface();
+  TetParams p;
+  p.sizeMm = 0.3;
+  p.maxSeconds = 0.3;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto m = tetrahedralizeInChild(s, p, OSTEO_CLI, TaskContext{});
+  ASSERT_FALSE(m);
+  EXPECT_NE(m.error().message.find("ran longer than the cap"), std::string::npos) << m.error().message;
+  EXPECT_NE(m.error().message.find(tetgenSwitches(p)), std::string::npos) << m.error().message;
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.5);
+}
+
+// Workers of the given parent still alive (their last argument is the parent's pid).
+int workersOf(pid_t parent) {
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator("/proc")) {
+    std::ifstream in(e.path() / "cmdline");
+    std::string cmd((std::istreambuf_iterator<char>(in)), {});
+    std::replace(cmd.begin(), cmd.end(), '\0', ' ');
+    if (cmd.find("tetgen-worker /dev/fd/3 /dev/fd/4 " + std::to_string(parent) + " ") != std::string::npos) {
+      std::ifstream st(e.path() / "stat");
+      std::string stat((std::istreambuf_iterator<char>(st)), {});
+      if (stat.find(") Z") == std::string::npos) ++n;  // a zombie is dead
+    }
+  }
+  return n;
+}
+
+TEST(TetGen, TheWorkerDiesWithAKilledParent) {
+  const auto s = ellipsoidSurface();
+  const pid_t parent = fork();
+  ASSERT_GE(parent, 0);
+  if (parent == 0) {
+    TetParams p;
+    p.sizeMm = 0.3;
+    (void)tetrahedralizeInChild(s, p, OSTEO_CLI, TaskContext{});
+    _exit(0);
+  }
+  for (int i = 0; i < 100 && workersOf(parent) == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_EQ(workersOf(parent), 1);
+  kill(parent, SIGKILL);
+  waitpid(parent, nullptr, 0);
+  for (int i = 0; i < 50 && workersOf(parent) > 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_EQ(workersOf(parent), 0);
 }
 
 TEST(TetGen, SelfIntersectingSurfaceIsAClearError) {

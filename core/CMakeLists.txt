@@ -3,7 +3,7 @@ file(GLOB_RECURSE OSTEO_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DI
 add_library(osteo_core STATIC ${OSTEO_CORE_SOURCES})
 target_include_directories(osteo_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(osteo_core PUBLIC ${ITK_LIBRARIES} gdcmMSFF ${OSTEO_VTK_CORE} ${TETGEN_LIBRARY}
-                      OpenMeshCore OpenMeshTools nlohmann_json::nlohmann_json Threads::Threads)
+                      OpenMeshCore OpenMeshTools ZLIB::ZLIB nlohmann_json::nlohmann_json Threads::Threads)
 target_include_directories(osteo_core SYSTEM PRIVATE ${TETGEN_INCLUDE_DIR})
 target_compile_definitions(osteo_core PRIVATE TETLIBRARY)
 vtk_module_autoinit(TARGETS osteo_core MODULES ${OSTEO_VTK_CORE})

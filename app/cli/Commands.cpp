@@ -114,17 +114,36 @@ void printReport(const nlohmann::json& report) {
   for (const auto& s : report.at("stages")) {
     const std::string stage = s.at("stage");
     if (stage == "surface") {
-      std::printf("%-20s %10s %10s %10s %9s\n", "surface stage", "elements", "nodes", "memory MB", "seconds");
-      for (const auto& row : s.at("result").at("stages"))
-        std::printf("%-20s %10lld %10lld %10.3f %9.2f\n", row.at("stage").get<std::string>().c_str(),
-                    (long long)row.at("elements").get<int64_t>(), (long long)row.at("nodes").get<int64_t>(),
-                    row.at("memory_mb").get<double>(), row.at("seconds").get<double>());
+      const auto& res = s.at("result");
+      const auto bodies = res.contains("bodies") ? res.at("bodies") : nlohmann::json::array({res});
+      for (const auto& b : bodies) {
+        if (b.contains("label")) std::printf("label %d\n", b.at("label").get<int>());
+        std::printf("%-20s %10s %10s %10s %9s\n", "surface stage", "elements", "nodes", "memory MB", "seconds");
+        for (const auto& row : b.at("stages"))
+          std::printf("%-20s %10lld %10lld %10.3f %9.2f\n", row.at("stage").get<std::string>().c_str(),
+                      (long long)row.at("elements").get<int64_t>(), (long long)row.at("nodes").get<int64_t>(),
+                      row.at("memory_mb").get<double>(), row.at("seconds").get<double>());
+        std::printf("volume %+.2f %% of the label's voxels; 95 %% within %.2f voxels of the iso-surface (max %.2f)\n",
+                    b.at("volume_error_percent").get<double>(), b.at("p95_distance_voxels").get<double>(),
+                    b.at("max_distance_voxels").get<double>());
+      }
     } else if (stage == "tetgen") {
       const auto& q = s.at("result").at("quality");
       std::printf("tetrahedra %lld, nodes %lld, rho min %.3f mean %.3f, min dihedral %.2f deg (%s)\n",
                   (long long)q.at("elements").get<int64_t>(), (long long)q.at("nodes").get<int64_t>(),
                   q.at("min_rho").get<double>(), q.at("mean_rho").get<double>(), q.at("min_dihedral_deg").get<double>(),
                   s.at("result").at("switches").get<std::string>().c_str());
+      const auto& r = s.at("result");
+      const auto bodies = r.contains("bodies") ? r.at("bodies") : nlohmann::json::array({r});
+      for (const auto& b : bodies)
+        if (b.contains("improvement")) {
+          const auto& im = b.at("improvement");
+          std::printf("%ssliver removal %.2f s: min dihedral %.2f -> %.2f deg, rho min %.3f -> %.3f\n",
+                      b.contains("label") ? ("label " + std::to_string(b.at("label").get<int>()) + ": ").c_str() : "",
+                      im.at("seconds").get<double>(), im.at("before").at("min_dihedral_deg").get<double>(),
+                      im.at("after").at("min_dihedral_deg").get<double>(), im.at("before").at("min_rho").get<double>(),
+                      im.at("after").at("min_rho").get<double>());
+        }
     } else if (stage == "export") {
       for (const auto& f : s.at("result").at("files"))
         std::printf("wrote %s (%lld bytes)\n", f.at("file").get<std::string>().c_str(), (long long)f.at("bytes").get<int64_t>());
@@ -316,7 +335,7 @@ int meshCommand(const Argv& argv) {
   auto a = parseOr(argv,
                    {"out", "label", "surface", "tet-size", "quality", "formats", "materials", "scan", "report", "preset",
                     "name"},
-                   {"no-tets", "quadratic"}, 1, "mesh LABELS --out DIR [options] (see --help)");
+                   {"no-tets", "quadratic", "all-labels"}, 1, "mesh LABELS --out DIR [options] (see --help)");
   if (!a) return fail(a.error());
   if (!a->has("out")) return fail(badInput("mesh needs --out DIR"));
   pipeline::Recipe r;
@@ -325,15 +344,31 @@ int meshCommand(const Argv& argv) {
   auto map = io::readLabelMap(r.labels);
   if (!map) return fail(map.error());
   surface::SurfaceParams sp;
-  if (a->has("label")) {
-    sp.label = std::stoi(a->get("label"));
+  if (a->has("label") && a->has("all-labels")) return fail(badInput("give --label or --all-labels, not both"));
+  if (a->has("all-labels")) {
+    std::array<bool, 256> present{};
+    for (uint8_t v : map->labels.data) present[v] = true;
+    for (int v = 1; v < 256; ++v)
+      if (present[size_t(v)]) sp.labels.push_back(v);
+    if (sp.labels.empty()) return fail(badInput("the label map " + r.labels + " holds no labelled voxel"));
+  } else if (a->has("label")) {
+    std::stringstream in(a->get("label"));
+    for (std::string item; std::getline(in, item, ',');) {
+      char* end = nullptr;
+      const long v = std::strtol(item.c_str(), &end, 10);
+      if (item.empty() || *end != '\0' || v < 1 || v > 255)
+        return fail(badInput("--label: '" + item + "' is not a label value 1..255 (give N or N,M,...)"));
+      sp.labels.push_back(int(v));
+    }
   } else if (map->table.labels.size() == 1) {
-    sp.label = map->table.labels[0].value;
+    sp.labels = {map->table.labels[0].value};
   } else {
     std::string known;
     for (const auto& l : map->table.labels) known += " " + std::to_string(l.value) + " (" + l.name + ")";
-    return fail(badInput("the label map holds several labels; choose one with --label:" + known));
+    return fail(badInput("the label map holds several labels; choose with --label N[,M...] or --all-labels:" + known));
   }
+  sp.label = sp.labels.front();
+  if (sp.labels.size() == 1) sp.labels.clear();
   if (auto l = map->table.find(uint8_t(sp.label))) r.label = *l;
   if (a->has("surface")) {
     try {
@@ -364,7 +399,7 @@ int meshCommand(const Argv& argv) {
   }
   pipeline::ExportParams ep;
   ep.directory = a->get("out");
-  ep.name = a->get("name", r.label.name.empty() ? "bone" : r.label.name);
+  ep.name = a->get("name", !sp.labels.empty() ? "bones" : r.label.name.empty() ? "bone" : r.label.name);
   if (a->has("no-tets")) ep.formats = {"stl"};
   if (a->has("formats")) {
     ep.formats.clear();

@@ -24,10 +24,11 @@ const char* kUsage = R"(usage: osteomesh-cli COMMAND [ARGS]
           [--report REPORT.json] [--series UID] [--replace-defective] [--truth LABELS --truth-label N]
           [--save-recipe FILE] [--bits 8|16]
       Scan -> filters -> intensity region -> region competition -> hole filling -> largest component.
-  mesh LABELS --out DIR [--label N] [--surface smooth|sds|sqcs] [--preset BONE] [--tet-size MM]
+  mesh LABELS --out DIR [--label N[,M...] | --all-labels] [--surface smooth|sds|sqcs] [--preset BONE] [--tet-size MM]
           [--quality Q] [--formats inp,msh,msh22,vtu,stl,stl_ascii,ply,obj] [--materials homogeneous|hu
           --scan SCAN] [--name NAME] [--quadratic] [--no-tets] [--report REPORT.json]
-      Label map -> surface (SMOOTH/SDS/SQCS, validated and repaired) -> TetGen -> exported files.
+      Label map -> surface (SMOOTH/SDS/SQCS, remeshed, validated and repaired) -> TetGen -> sliver
+      removal -> exported files. Several labels: one body (ELSET, material) each, kept apart where they touch.
   run RECIPE.json [--report REPORT.json] [--truth LABELS --truth-label N]
       Replay a recipe (as saved by segment --save-recipe or written by phantom); a recipe may run
       from the scan to the deck.

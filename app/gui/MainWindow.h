@@ -128,7 +128,7 @@ class MainWindow : public QMainWindow {
   void makeTets();
   bool exportMeshesTo(const pipeline::ExportParams& params);
   void exportMeshesInteractively();  // the export dialog, then the job
-  const std::vector<std::pair<uint8_t, surface::SurfaceResult>>& surfaces() const { return surfaces_; }
+  const surface::LabelSurfaces& surfaces() const { return surfaces_; }
   std::shared_ptr<const pipeline::TetResult> tets() const { return tets_; }
   const std::optional<pipeline::ExportParams>& lastExport() const { return lastExport_; }
   int32_t pickedElement() const { return pickedElement_; }
@@ -218,7 +218,7 @@ class MainWindow : public QMainWindow {
   int previewGeneration_ = 0;
   QTimer* settingsTimer_ = nullptr;
   MeshPanel* meshPanel_ = nullptr;
-  std::vector<std::pair<uint8_t, surface::SurfaceResult>> surfaces_;
+  surface::LabelSurfaces surfaces_;
   std::shared_ptr<const pipeline::TetResult> tets_;
   std::shared_ptr<const volmesh::TetMesh> tetMesh_;
   std::shared_ptr<const std::vector<volmesh::ElementQuality>> quality_;

@@ -104,18 +104,17 @@ void MainWindow::makeSurfaces() {
   const surface::SurfaceParams params = meshPanel_->surfaceParams();
   const double tetSize = meshPanel_->tetParams().sizeMm;  // the remeshing target
   auto labels = std::make_shared<const image::LabelVolume>(*labels_);  // the job reads a snapshot
-  auto out = std::make_shared<std::vector<std::pair<uint8_t, surface::SurfaceResult>>>();
+  auto out = std::make_shared<surface::LabelSurfaces>();
   settingsTimer_->start();
   startJob(
       tr("Making surfaces..."),
       [labels, params, tetSize, chosen, out](TaskContext& ctx) -> QString {
-        for (uint8_t l : chosen) {
-          surface::SurfaceParams p = params;
-          p.label = l;
-          auto r = surface::runSurfaceRecipe(*labels, p, ctx, tetSize);
-          if (!r) return QString("Label %1: %2").arg(l).arg(QString::fromStdString(r.error().message));
-          out->emplace_back(l, std::move(r).value());
-        }
+        // One body per label, kept apart where they touch (core: runSurfaceRecipes).
+        surface::SurfaceParams p = params;
+        p.labels.assign(chosen.begin(), chosen.end());
+        auto r = surface::runSurfaceRecipes(*labels, p, ctx, tetSize);
+        if (!r) return QString::fromStdString(r.error().message);
+        *out = std::move(r).value();
         return {};
       },
       [this, out] {
@@ -163,30 +162,17 @@ void MainWindow::makeTets() {
     return;
   }
   const volmesh::TetParams params = meshPanel_->tetParams();
-  auto surfaces = std::make_shared<const std::vector<std::pair<uint8_t, surface::SurfaceResult>>>(surfaces_);
+  auto surfaces = std::make_shared<const surface::LabelSurfaces>(surfaces_);
   auto merged = std::make_shared<pipeline::TetResult>();
   const std::string worker = tetgenWorker().toStdString();
   settingsTimer_->start();
   startJob(
       tr("Meshing with TetGen..."),
       [surfaces, params, merged, worker](TaskContext& ctx) -> QString {
-        // One TetGen run per label; the meshes are merged with the label as each element's region.
-        for (const auto& [label, r] : *surfaces) {
-          nlohmann::json report;
-          auto t = pipeline::meshVolume(r.final, params, label, worker, ctx, report);
-          if (!t) return QString("Label %1: %2").arg(label).arg(QString::fromStdString(t.error().message));
-          const auto offset = int32_t(merged->mesh.points.size());
-          merged->mesh.points.insert(merged->mesh.points.end(), t->mesh.points.begin(), t->mesh.points.end());
-          for (auto tet : t->mesh.tets) {
-            for (auto& n : tet) n += offset;
-            merged->mesh.tets.push_back(tet);
-          }
-          merged->mesh.region.insert(merged->mesh.region.end(), t->mesh.region.begin(), t->mesh.region.end());
-          merged->quality.insert(merged->quality.end(), t->quality.begin(), t->quality.end());
-          merged->retried = merged->retried || t->retried;
-          merged->switches = t->switches;
-        }
-        merged->summary = volmesh::summarize(merged->mesh, merged->quality);
+        nlohmann::json report;
+        auto t = pipeline::meshBodies(*surfaces, params, worker, ctx, report);
+        if (!t) return QString::fromStdString(t.error().message);
+        *merged = std::move(t).value();
         return {};
       },
       [this, merged] {
@@ -201,7 +187,7 @@ void MainWindow::makeTets() {
         const auto b = view3d_->scene().meshBounds();
         meshPanel_->setDefaultPlane({0, 0, 1, -(b[4] + b[5]) / 2});
         view3d_->setClipPlanes(meshPanel_->planes(), meshPanel_->activePlane());
-        meshPanel_->showTetSummary(merged->summary, merged->retried);
+        meshPanel_->showTetSummary(merged->summary, merged->improvement, merged->retried);
         updateQualityHistogram();
         showMeshSurfaces();
         view3d_->scene().setSurfaces({});  // the mesh replaces the surfaces in the view
@@ -260,7 +246,7 @@ void MainWindow::exportMeshesInteractively() {
 }
 
 bool MainWindow::exportMeshesTo(const pipeline::ExportParams& params) {
-  auto surfaces = std::make_shared<const std::vector<std::pair<uint8_t, surface::SurfaceResult>>>(surfaces_);
+  auto surfaces = std::make_shared<const surface::LabelSurfaces>(surfaces_);
   auto tets = tets_;
   auto volume = volume_;
   const segmentation::LabelTable table = labelPanel_->table();

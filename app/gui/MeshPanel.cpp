@@ -214,7 +214,7 @@ std::optional<volmesh::QualityMeasure> MeshPanel::colouring() const {
 
 volmesh::QualityMeasure MeshPanel::histogramMeasure() const { return colouring().value_or(volmesh::QualityMeasure::Rho); }
 
-void MeshPanel::showSurfaceStages(const std::vector<std::pair<uint8_t, surface::SurfaceResult>>& results,
+void MeshPanel::showSurfaceStages(const surface::LabelSurfaces& results,
                                   const segmentation::LabelTable& table) {
   int rows = 0;
   for (const auto& [label, r] : results) rows += int(r.stages.size());
@@ -241,17 +241,33 @@ void MeshPanel::showSurfaceStages(const std::vector<std::pair<uint8_t, surface::
                     .arg(rp.filledHoles).arg(rp.flippedTriangles).arg(rp.maxDisplacementMm, 0, 'g', 3);
     }
     report += after.watertight() ? tr("Watertight: closed, manifold, oriented outwards, no self-intersections, one "
-                                      "component; volume %1 mm3.\n").arg(after.volumeMm3, 0, 'f', 0)
-                                 : tr("Not watertight: %1\n").arg(QString::fromStdString(after.problems()));
+                                      "component; volume %1 mm3").arg(after.volumeMm3, 0, 'f', 0)
+                                 : tr("Not watertight: %1").arg(QString::fromStdString(after.problems()));
+    report += tr(", %1 % of the label's voxel volume; 95 % of it within %2 voxels of the iso-surface (at most %3)")
+                  .arg(r.shape.volumeErrorPercent, 0, 'f', 2).arg(r.shape.p95DistanceVoxels, 0, 'f', 2)
+                  .arg(r.shape.maxDistanceVoxels, 0, 'f', 2);
+    if (r.remesh.targetMm > 0)
+      report += tr("; remeshed to %1 mm (down to %2 mm where thin or curved): edges %3-%4 mm, smallest angle %5 deg")
+                    .arg(r.remesh.targetMm, 0, 'g', 3).arg(r.remesh.minTargetMm, 0, 'g', 3).arg(r.remesh.minEdgeMm, 0, 'f', 2)
+                    .arg(r.remesh.maxEdgeMm, 0, 'f', 2).arg(r.remesh.minAngleDeg, 0, 'f', 1);
+    report += ".\n";
   }
   report_->setPlainText(report);
 }
 
-void MeshPanel::showTetSummary(const volmesh::QualitySummary& s, bool retried) {
-  summary_->setText(tr("%1 elements, %2 nodes; rho min %3, mean %4; minimum dihedral %5 deg; %6 elements with rho < 0.2%7")
-                        .arg(s.elements).arg(s.nodes).arg(s.minRho, 0, 'f', 3).arg(s.meanRho, 0, 'f', 3)
-                        .arg(s.minDihedral, 0, 'f', 1).arg(s.rhoBelow02)
-                        .arg(retried ? tr(" (TetGen rejected the surface once: repaired and retried)") : QString()));
+void MeshPanel::showTetSummary(const volmesh::QualitySummary& s, const volmesh::ImproveReport& improvement, bool retried) {
+  QString text = tr("%1 elements, %2 nodes; rho min %3, mean %4; minimum dihedral %5 deg; %6 elements with rho < 0.2")
+                     .arg(s.elements).arg(s.nodes).arg(s.minRho, 0, 'f', 3).arg(s.meanRho, 0, 'f', 3)
+                     .arg(s.minDihedral, 0, 'f', 1).arg(s.rhoBelow02);
+  const auto& b = improvement.before;
+  if (b.elements > 0)
+    text += tr("; TetGen alone: rho min %1, minimum dihedral %2 deg (sliver removal %3 s)")
+                .arg(b.minRho, 0, 'f', 3).arg(b.minDihedral, 0, 'f', 1).arg(improvement.seconds, 0, 'f', 1);
+  // FE-ready: min dihedral >= 10 deg, rho >= 0.15, no inverted element.
+  if (s.minDihedral < 10 || s.minRho < 0.15)
+    text += tr(". NOT FE-READY: below 10 deg or rho 0.15 - select the worst elements in the histogram");
+  if (retried) text += tr(" (TetGen rejected the surface once: repaired and retried)");
+  summary_->setText(text);
 }
 
 void MeshPanel::showPicked(const QString& text) { picked_->setText(text); }

@@ -49,9 +49,9 @@ class MeshPanel : public QWidget {
   volmesh::QualityMeasure histogramMeasure() const;          // the colouring's, rho when by region
 
   // Results to show.
-  void showSurfaceStages(const std::vector<std::pair<uint8_t, surface::SurfaceResult>>& results,
+  void showSurfaceStages(const surface::LabelSurfaces& results,
                          const segmentation::LabelTable& table);
-  void showTetSummary(const volmesh::QualitySummary& s, bool retried);
+  void showTetSummary(const volmesh::QualitySummary& s, const volmesh::ImproveReport& improvement, bool retried);
   void showPicked(const QString& text);
   widgets::QualityHistogramView* histogram() const { return histogram_; }
 

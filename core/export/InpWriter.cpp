@@ -35,20 +35,25 @@ Result<InpSummary> writeInp(const volmesh::TetMesh& m, const segmentation::Label
                             const Provenance& prov) {
   if (m.empty()) return badInput("the volume mesh is empty");
   std::array<double, 4> fixed = load.fixedPlane, loaded = load.loadPlane;
-  if (unset(fixed) || unset(loaded)) {
-    double zmin = std::numeric_limits<double>::max(), zmax = -zmin;
-    for (const auto& p : m.points) {
-      zmin = std::min(zmin, p[2]);
-      zmax = std::max(zmax, p[2]);
-    }
-    const double band = 0.05 * (zmax - zmin);
-    if (unset(fixed)) fixed = {0, 0, 1, -(zmin + band)};     // z <= zmin + band
-    if (unset(loaded)) loaded = {0, 0, 1, -(zmax - band)};   // z >= zmax - band
+  // Automatic planes are per body (region): each bone is fixed at its own lowest 5% along z and
+  // loaded at its highest 5%, so that no body of a multi-bone deck floats free.
+  std::map<int32_t, std::pair<double, double>> zRange;
+  std::vector<int32_t> nodeRegion(m.points.size(), 0);
+  for (size_t t = 0; t < m.tets.size(); ++t)
+    for (int32_t v : m.tets[t]) nodeRegion[size_t(v)] = t < m.region.size() ? m.region[t] : 0;
+  for (size_t i = 0; i < m.points.size(); ++i) {
+    auto [it, added] = zRange.try_emplace(nodeRegion[i], m.points[i][2], m.points[i][2]);
+    it->second.first = std::min(it->second.first, m.points[i][2]);
+    it->second.second = std::max(it->second.second, m.points[i][2]);
   }
   std::vector<int64_t> fixedNodes, loadedNodes;
   for (size_t i = 0; i < m.points.size(); ++i) {
-    if (planeValue(fixed, m.points[i]) <= 0) fixedNodes.push_back(int64_t(i) + 1);
-    else if (planeValue(loaded, m.points[i]) >= 0) loadedNodes.push_back(int64_t(i) + 1);
+    const auto [zmin, zmax] = zRange[nodeRegion[i]];
+    const double band = 0.05 * (zmax - zmin), z = m.points[i][2];
+    const bool isFixed = unset(fixed) ? z <= zmin + band : planeValue(fixed, m.points[i]) <= 0;
+    const bool isLoaded = unset(loaded) ? z >= zmax - band : planeValue(loaded, m.points[i]) >= 0;
+    if (isFixed) fixedNodes.push_back(int64_t(i) + 1);
+    else if (isLoaded) loadedNodes.push_back(int64_t(i) + 1);
   }
   if (fixedNodes.empty()) return badInput("no mesh node lies on the fixed side of the fixed plane");
   if (loadedNodes.empty()) return badInput("no mesh node lies beyond the load plane");
@@ -126,8 +131,12 @@ Result<InpSummary> writeInp(const volmesh::TetMesh& m, const segmentation::Label
     writeIdList(out, fixedNodes);
     out << "*NSET, NSET=NLOAD\n";
     writeIdList(out, loadedNodes);
-    out << "** A static test step: fixed plane " << fixed[0] << ", " << fixed[1] << ", " << fixed[2] << ", " << fixed[3]
-        << "; load plane " << loaded[0] << ", " << loaded[1] << ", " << loaded[2] << ", " << loaded[3] << "\n";
+    auto plane = [](const std::array<double, 4>& p) {
+      return unset(p) ? std::string("automatic (5% of each body along z)")
+                      : std::to_string(p[0]) + ", " + std::to_string(p[1]) + ", " + std::to_string(p[2]) + ", " +
+                            std::to_string(p[3]);
+    };
+    out << "** A static test step: fixed plane " << plane(fixed) << "; load plane " << plane(loaded) << "\n";
     out << "*STEP\n*STATIC\n*BOUNDARY\nNFIXED, 1, 3, 0.\n*CLOAD\n";
     const double share = 1.0 / double(loadedNodes.size());
     for (int dof = 0; dof < 3; ++dof)

@@ -35,9 +35,15 @@ Result<MaterialAssignment> assignMaterials(const volmesh::TetMesh& m, const Mate
   if (auto s = pipeline::validate(p); !s) return s.error();
   MaterialAssignment a;
   a.poisson = p.poisson;
-  if (p.mode == MaterialMode::Homogeneous) {
-    a.youngMpa = {p.youngMpa};
+  if (p.mode == MaterialMode::Homogeneous) {  // one card per bone (region), all with the same E
+    std::vector<int32_t> regions = m.region;
+    std::sort(regions.begin(), regions.end());
+    regions.erase(std::unique(regions.begin(), regions.end()), regions.end());
+    if (regions.empty()) regions = {0};
+    a.youngMpa.assign(regions.size(), p.youngMpa);
     a.material.assign(m.tets.size(), 0);
+    for (size_t t = 0; t < m.tets.size() && t < m.region.size(); ++t)
+      a.material[t] = int32_t(std::lower_bound(regions.begin(), regions.end(), m.region[t]) - regions.begin());
     return a;
   }
   if (!scan || scan->empty()) return badInput("HU-mapped materials need the scan (--scan)");

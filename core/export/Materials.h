@@ -1,6 +1,6 @@
 #pragma once
 // Element materials for the FE deck:
-//  - homogeneous: one linear-elastic material (cortical bone by default);
+//  - homogeneous: one linear-elastic material (cortical bone by default), one card per bone;
 //  - hu: Bonemat-style, from the CT under each element: apparent density rho = a + b * HU (g/cm^3),
 //    E = c * rho^d (MPa), binned into `bins` materials of equal E width (each bin gets its mean E).
 #include <string>

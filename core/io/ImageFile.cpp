@@ -1,6 +1,7 @@
 #include "io/ImageFile.h"
 
 #include "base/AtomicFile.h"
+#include "io/ObliqueNifti.h"
 
 // itkImageFileReader.h pulls in the IO factory registration that ITK_USE_FILE configures.
 #include <itkImageFileReader.h>
@@ -97,12 +98,22 @@ Status convertInto(const S* src, size_t n, std::vector<T>& dst, const std::strin
   return ok();
 }
 
+// ITK refuses a NIfTI sform a little off square when no qform is set; ObliqueNifti.h reads those.
+bool obliqueRefusal(const Error& e, const std::string& path) {
+  return formatName(path) == "NIfTI" && e.message.find("orthonormal") != std::string::npos;
+}
+
 }  // namespace
 
 bool isImageFileName(const std::string& path) { return !formatName(path).empty(); }
 
 Result<ImageFileHeader> readImageHeader(const std::string& path) {
   auto io = openForRead(path);
+  if (!io && obliqueRefusal(io.error(), path)) {
+    auto n = readObliqueNifti(path, true);
+    if (!n) return n.error();
+    return ImageFileHeader{n->geom, n->componentType, "NIfTI", n->bits};
+  }
   if (!io) return io.error();
   ImageFileHeader h;
   h.geom = geometryOf(**io);
@@ -115,6 +126,14 @@ Result<ImageFileHeader> readImageHeader(const std::string& path) {
 template <class T>
 Result<image::Volume<T>> readImage(const std::string& path) {
   auto opened = openForRead(path);
+  if (!opened && obliqueRefusal(opened.error(), path)) {
+    auto n = readObliqueNifti(path);
+    if (!n) return n.error();
+    image::Volume<T> vol;
+    vol.geom = n->geom;
+    if (auto st = convertInto(n->values.data(), n->values.size(), vol.data, path); !st) return st.error();
+    return vol;
+  }
   if (!opened) return opened.error();
   itk::ImageIOBase& io = **opened;
   image::Volume<T> vol;

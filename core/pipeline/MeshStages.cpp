@@ -44,6 +44,45 @@ Result<TetResult> meshVolume(const surface::Surface& s, const volmesh::TetParams
   return r;
 }
 
+Result<TetResult> meshBodies(const surface::LabelSurfaces& bodies, const volmesh::TetParams& p,
+                             const std::string& workerExe, const TaskContext& ctx, nlohmann::json& report) {
+  if (bodies.size() == 1) return meshVolume(bodies.front().second.final, p, bodies.front().first, workerExe, ctx, report);
+  TetResult merged;
+  report["bodies"] = nlohmann::json::array();
+  for (const auto& [label, r] : bodies) {
+    nlohmann::json one;
+    auto t = meshVolume(r.final, p, label, workerExe, ctx, one);
+    if (!t) return Error{t.error().kind, "label " + std::to_string(label) + ": " + t.error().message};
+    one["label"] = label;
+    report["bodies"].push_back(one);
+    const auto offset = int32_t(merged.mesh.points.size());
+    merged.mesh.points.insert(merged.mesh.points.end(), t->mesh.points.begin(), t->mesh.points.end());
+    for (auto tet : t->mesh.tets) {
+      for (auto& n : tet) n += offset;
+      merged.mesh.tets.push_back(tet);
+    }
+    merged.mesh.region.insert(merged.mesh.region.end(), t->mesh.region.begin(), t->mesh.region.end());
+    merged.quality.insert(merged.quality.end(), t->quality.begin(), t->quality.end());
+    merged.retried = merged.retried || t->retried;
+    merged.switches = t->switches;
+    auto& im = merged.improvement;
+    im.nodeMoves += t->improvement.nodeMoves;
+    im.boundaryMoves += t->improvement.boundaryMoves;
+    im.flips23 += t->improvement.flips23;
+    im.edgeRemovals += t->improvement.edgeRemovals;
+    im.exuded += t->improvement.exuded;
+    im.seconds += t->improvement.seconds;
+    im.rounds = std::max(im.rounds, t->improvement.rounds);
+    volmesh::combine(im.before, t->improvement.before);
+  }
+  merged.summary = volmesh::summarize(merged.mesh, merged.quality);
+  merged.improvement.after = merged.summary;
+  report["switches"] = merged.switches;
+  report["retried"] = merged.retried;
+  report["quality"] = volmesh::toJson(merged.summary);
+  return merged;
+}
+
 Result<nlohmann::json> exportMeshes(const surface::Surface& s, const TetResult* tets, const segmentation::LabelTable& labels,
                                     const image::ScanVolume* scan, const ExportParams& p,
                                     const exporter::Provenance& prov) {

@@ -54,6 +54,11 @@ struct TetResult {
 Result<TetResult> meshVolume(const surface::Surface& s, const volmesh::TetParams& p, int region,
                              const std::string& workerExe, const TaskContext& ctx, nlohmann::json& report);
 
+// One TetGen run (and sliver removal) per body, merged with the label as each element's region;
+// bodies share no node. The report lists each body's TetGen report under "bodies".
+Result<TetResult> meshBodies(const surface::LabelSurfaces& bodies, const volmesh::TetParams& p,
+                             const std::string& workerExe, const TaskContext& ctx, nlohmann::json& report);
+
 Result<nlohmann::json> exportMeshes(const surface::Surface& s, const TetResult* tets, const segmentation::LabelTable& labels,
                                     const image::ScanVolume* scan, const ExportParams& p,
                                     const exporter::Provenance& prov);

@@ -35,7 +35,7 @@ struct State {
   std::optional<LabelVolume> mask;  // binary result on the ROI (1 = bone)
   std::optional<LabelVolume> labels;  // on the full grid, for the mesh stages
   segmentation::LabelTable table;
-  std::optional<surface::SurfaceResult> surface;
+  std::optional<surface::LabelSurfaces> surfaces;  // one body per meshed label
   std::optional<TetResult> tets;
   const Recipe* recipe = nullptr;
   const RunOptions* options = nullptr;
@@ -153,23 +153,22 @@ struct Runner {
     if (!labels) return labels.error();
     // The remeshing target is the tet size of a tetgen stage that follows.
     const auto* tp = st.recipe->find<volmesh::TetParams>();
-    auto r = surface::runSurfaceRecipe(**labels, p, ctx, tp ? tp->sizeMm : 0.0);
+    surface::BodiesReport bodies;
+    auto r = surface::runSurfaceRecipes(**labels, p, ctx, tp ? tp->sizeMm : 0.0, &bodies);
     if (!r) return r.error();
-    st.surface = std::move(r).value();
-    return surface::toJson(*st.surface);
+    st.surfaces = std::move(r).value();
+    return surface::toJson(*st.surfaces, bodies);
   }
   StageOutcome operator()(const volmesh::TetParams& p) {
-    if (!st.surface) return badInput("tetgen needs a surface stage before it");
-    int region = st.recipe->label.value;
-    if (const auto* sp = st.recipe->find<surface::SurfaceParams>()) region = sp->label;
+    if (!st.surfaces) return badInput("tetgen needs a surface stage before it");
     nlohmann::json rep;
-    auto r = meshVolume(st.surface->final, p, region, st.options->tetgenWorker, ctx, rep);
+    auto r = meshBodies(*st.surfaces, p, st.options->tetgenWorker, ctx, rep);
     if (!r) return r.error();
     st.tets = std::move(r).value();
     return rep;
   }
   StageOutcome operator()(const ExportParams& p) {
-    if (!st.surface) return badInput("export needs a surface stage before it");
+    if (!st.surfaces) return badInput("export needs a surface stage before it");
     const image::ScanVolume* scan = nullptr;
     if (p.materials.mode == exporter::MaterialMode::Hu) {
       if (st.scan.volume.empty()) {  // released after cropping, or never read: read it (again)
@@ -181,7 +180,7 @@ struct Runner {
       scan = &st.scan.volume;
     }
     exporter::Provenance prov{recipeToJson(*st.recipe).dump()};
-    auto files = exportMeshes(st.surface->final, st.tets ? &*st.tets : nullptr, st.table, scan, p, prov);
+    auto files = exportMeshes(surface::mergedSurface(*st.surfaces), st.tets ? &*st.tets : nullptr, st.table, scan, p, prov);
     if (!files) return files.error();
     return nlohmann::json{{"files", *files}};
   }
@@ -275,7 +274,7 @@ Result<SegmentResult> runRecipe(const Recipe& recipe, const RunOptions& options,
     rec["result"] = std::move(outcome).value();
     stages.push_back(std::move(rec));
   }
-  if (!st.mask && !st.surface)
+  if (!st.mask && !st.surfaces)
     return badInput("the recipe has neither a region_competition nor a surface stage: it produces nothing");
   SegmentResult out;
   if (st.mask) {

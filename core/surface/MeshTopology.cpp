@@ -84,4 +84,30 @@ std::vector<std::pair<int32_t, std::vector<std::vector<int32_t>>>> nonManifoldVe
   return out;
 }
 
+Surface largestComponent(const Surface& s, int64_t* removed) {
+  std::vector<int32_t> comp;
+  const int n = connectedTriangleComponents(s, edgeUses(s), comp);
+  if (removed) *removed = 0;
+  if (n <= 1) return s;
+  std::vector<int64_t> size(size_t(n), 0);
+  for (int32_t c : comp) ++size[size_t(c)];
+  const auto best = int32_t(std::max_element(size.begin(), size.end()) - size.begin());
+  Surface out;
+  std::vector<int32_t> remap(s.points.size(), -1);
+  for (size_t t = 0; t < s.triangles.size(); ++t) {
+    if (comp[t] != best) continue;
+    Triangle x = s.triangles[t];
+    for (auto& v : x) {
+      if (remap[size_t(v)] < 0) {
+        remap[size_t(v)] = int32_t(out.points.size());
+        out.points.push_back(s.points[size_t(v)]);
+      }
+      v = remap[size_t(v)];
+    }
+    out.triangles.push_back(x);
+  }
+  if (removed) *removed = int64_t(s.triangles.size() - out.triangles.size());
+  return out;
+}
+
 }  // namespace osteo::surface

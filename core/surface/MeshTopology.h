@@ -31,6 +31,10 @@ std::vector<std::vector<int32_t>> vertexTriangles(const Surface& s);
 int connectedTriangleComponents(const Surface& s, const std::unordered_map<uint64_t, EdgeUse>& edges,
                                 std::vector<int32_t>& component);
 
+// The triangles of the largest component (through manifold edges) with their nodes renumbered;
+// `removed` gets the number of triangles left out.
+Surface largestComponent(const Surface& s, int64_t* removed = nullptr);
+
 // Vertices whose triangles form more than one fan (bow-ties); each entry lists the fans' triangles.
 std::vector<std::pair<int32_t, std::vector<std::vector<int32_t>>>> nonManifoldVertices(const Surface& s);
 

@@ -8,6 +8,7 @@
 #include "pipeline/ParamsJson.h"
 #include "surface/HalfEdgeMesh.h"
 #include "surface/Smoothing.h"
+#include "surface/Validation.h"
 #include "surface/SurfaceDistance.h"
 
 namespace osteo::surface {
@@ -55,16 +56,38 @@ double rayHit(const Surface& s, const TriangleGrid& grid, const Vec3& p, const V
   return best;
 }
 
-// Target edge per input node: the tet size, shortened by curvature and wall thickness, graded.
-std::vector<double> sizing(const Surface& s, const SurfaceDistance& dist, const RemeshParams& p, double voxelMm,
-                           double target) {
-  const auto normals = nodeNormals(s);
+// Each node's neighbours on the input surface, for grading the size field.
+std::vector<std::vector<int32_t>> neighbours(const Surface& s) {
   std::vector<std::vector<int32_t>> nbr(s.points.size());
   for (const auto& t : s.triangles)
     for (int e = 0; e < 3; ++e) {
       nbr[t[e]].push_back(t[(e + 1) % 3]);
       nbr[t[(e + 1) % 3]].push_back(t[e]);
     }
+  return nbr;
+}
+
+// No target may exceed a neighbour's by more than gradation x their distance.
+void grade(const Surface& s, const std::vector<std::vector<int32_t>>& nbr, double gradation, std::vector<double>& h) {
+  for (int pass = 0; pass < 100; ++pass) {
+    bool changed = false;
+    for (size_t v = 0; v < s.points.size(); ++v)
+      for (int32_t u : nbr[v]) {
+        const double lim = h[u] + gradation * norm(sub(s.points[u], s.points[v]));
+        if (lim < h[v] - 1e-12) {
+          h[v] = lim;
+          changed = true;
+        }
+      }
+    if (!changed) break;
+  }
+}
+
+// Target edge per input node: the tet size, shortened by curvature, by the wall's thickness (a ray
+// inwards) and by the gap to the next wall outside (a ray outwards), then graded.
+std::vector<double> sizing(const Surface& s, const SurfaceDistance& dist, const std::vector<std::vector<int32_t>>& nbr,
+                           const RemeshParams& p, double voxelMm, double target) {
+  const auto normals = nodeNormals(s);
   const double hMin = std::min(target, p.minEdge * voxelMm), eps = p.approximation * voxelMm;
   std::vector<double> h(s.points.size(), target);
   for (size_t v = 0; v < s.points.size(); ++v) {
@@ -77,20 +100,10 @@ std::vector<double> sizing(const Surface& s, const SurfaceDistance& dist, const 
     double hv = kappa > 0 ? std::sqrt(8 * eps / kappa) : target;
     const Vec3 in{-normals[v][0], -normals[v][1], -normals[v][2]};
     hv = std::min(hv, rayHit(s, dist.grid(), s.points[v], in, target, int32_t(v)));
+    hv = std::min(hv, rayHit(s, dist.grid(), s.points[v], normals[v], target, int32_t(v)));
     h[v] = std::clamp(hv, hMin, target);
   }
-  for (int pass = 0; pass < 50; ++pass) {
-    bool changed = false;
-    for (size_t v = 0; v < s.points.size(); ++v)
-      for (int32_t u : nbr[v]) {
-        const double lim = h[u] + p.gradation * norm(sub(s.points[u], s.points[v]));
-        if (lim < h[v] - 1e-12) {
-          h[v] = lim;
-          changed = true;
-        }
-      }
-    if (!changed) break;
-  }
+  grade(s, nbr, p.gradation, h);
   return h;
 }
 
@@ -99,18 +112,25 @@ class Remesher {
   Remesher(const Surface& ref, const std::vector<double>& refSize, HalfEdgeMesh& m)
       : ref_(ref), dist_(ref), refSize_(refSize), m_(m) {
     m_.add_property(size_);
-    for (auto v : m_.vertices()) project(v);
+    for (auto v : m_.vertices()) {
+      m_.property(size_, v) = std::numeric_limits<double>::infinity();
+      project(v);
+    }
   }
   ~Remesher() { m_.remove_property(size_); }
 
   void splitLong() {
     for (int pass = 0; pass < 10; ++pass) {
       bool any = false;
-      for (auto e : m_.edges()) {
+      const int ne = int(m_.n_edges());  // the edges a split makes wait for the next pass
+      for (int i = 0; i < ne; ++i) {
+        const auto e = m_.edge_handle(i);
         const auto h = m_.halfedge_handle(e, 0);
         const VH a = m_.from_vertex_handle(h), b = m_.to_vertex_handle(h);
-        if (m_.calc_edge_length(e) <= 4.0 / 3.0 * target(a, b)) continue;
+        const double hab = target(a, b);
+        if (m_.calc_edge_length(e) <= 4.0 / 3.0 * hab) continue;
         const VH v = m_.split(e, 0.5 * (m_.point(a) + m_.point(b)));
+        m_.property(size_, v) = hab;  // until the projection finds its own
         project(v);
         any = true;
       }
@@ -134,6 +154,30 @@ class Remesher {
       const VH kept = m_.to_vertex_handle(h);
       m_.set_point(kept, mid);
       m_.collapse(h);
+      project(kept);
+    }
+    m_.garbage_collection();
+  }
+
+  // Collapses the shortest collapsible edge of each given face (indices as fromHalfEdge numbers
+  // them: the mesh holds no garbage between rounds).
+  void collapseShortestEdges(const std::vector<int32_t>& faces) {
+    for (int32_t fi : faces) {
+      const auto f = m_.face_handle(fi);
+      if (!f.is_valid() || m_.status(f).deleted()) continue;
+      HalfEdgeMesh::HalfedgeHandle best;
+      double shortest = std::numeric_limits<double>::infinity();
+      for (auto h : m_.fh_range(f)) {
+        const double len = m_.calc_edge_length(h);
+        if (len < shortest && (m_.is_collapse_ok(h) || m_.is_collapse_ok(m_.opposite_halfedge_handle(h)))) {
+          shortest = len;
+          best = m_.is_collapse_ok(h) ? h : m_.opposite_halfedge_handle(h);
+        }
+      }
+      if (!best.is_valid()) continue;
+      const VH kept = m_.to_vertex_handle(best);
+      m_.set_point(kept, 0.5 * (m_.point(kept) + m_.point(m_.from_vertex_handle(best))));
+      m_.collapse(best);
       project(kept);
     }
     m_.garbage_collection();
@@ -188,17 +232,20 @@ class Remesher {
  private:
   double target(VH a, VH b) const { return std::min(m_.property(size_, a), m_.property(size_, b)); }
 
+  // Onto the input's nearest triangle that faces the same way (never onto the other side of a thin
+  // wall or across a narrow gap).
   void project(VH v) {
-    const Vec3 x = toVec(m_.point(v));
+    const Vec3 x = toVec(m_.point(v)), n = normal(v);
+    const bool oriented = norm(n) > 0;
     double limit = 2 * dist_.grid().cell();
-    SurfaceDistance::Nearest n;
-    for (int tries = 0; tries < 8; ++tries, limit *= 2) {
-      n = dist_.nearest(x, limit);
-      if (n.triangle >= 0) break;
-    }
-    if (n.triangle < 0) return;
-    m_.set_point(v, toPoint(n.point));
-    const auto& t = ref_.triangles[n.triangle];
+    SurfaceDistance::Nearest hit;
+    for (int tries = 0; tries < 3 && hit.triangle < 0; ++tries, limit *= 2)
+      hit = dist_.nearest(x, limit, oriented ? &n : nullptr, 0.3);
+    if (hit.triangle < 0) hit = dist_.nearest(x, limit);  // a fold: its normal is no guide
+    if (hit.triangle < 0) return;
+    if (hit.distance > m_.property(size_, v)) return;  // a jump, not a projection: stay
+    m_.set_point(v, toPoint(hit.point));
+    const auto& t = ref_.triangles[hit.triangle];
     m_.property(size_, v) = std::min({refSize_[t[0]], refSize_[t[1]], refSize_[t[2]]});
   }
 
@@ -295,7 +342,8 @@ Result<Surface> remesh(const Surface& in, const RemeshParams& p, double voxelMm,
   if (!p.enabled) return in;
   const double target = p.edgeMm > 0 ? p.edgeMm : edgeMm > 0 ? edgeMm : 3 * voxelMm;
   const SurfaceDistance refDist(in);
-  const auto refSize = sizing(in, refDist, p, voxelMm, target);
+  const auto nbr = neighbours(in);
+  auto refSize = sizing(in, refDist, nbr, p, voxelMm, target);
   HalfEdgeMesh m;
   if (!toHalfEdge(in, m)) return badInput("remesh: the surface is not an oriented 2-manifold");
   {
@@ -308,12 +356,30 @@ Result<Surface> remesh(const Surface& in, const RemeshParams& p, double voxelMm,
       r.flipToValence();
       r.relaxTangentially();
     }
+    // A fold where the surface turns back on itself within an edge (the tip of a thin spike): the
+    // crossing triangles' shortest edges are collapsed until none crosses.
+    size_t last = std::numeric_limits<size_t>::max();
+    for (int round = 0; round < 4; ++round) {
+      const Surface now = fromHalfEdge(m);
+      const auto pairs = intersectingTriangles(now);
+      if (pairs.empty() || pairs.size() >= last) break;
+      last = pairs.size();
+      std::vector<int32_t> faces;
+      for (auto [a, b] : pairs) faces.insert(faces.end(), {a, b});
+      r.collapseShortestEdges(faces);
+    }
   }
   Surface out = fromHalfEdge(m);
   restoreVolume(out, signedVolume(in), p.approximation * voxelMm);
+  bool fellBack = false;
+  if (!intersectingTriangles(out).empty()) {  // the input does not cross itself: keep it instead
+    out = in;
+    fellBack = true;
+  }
   if (report) {
     *report = {};
     report->targetMm = target;
+    report->fellBack = fellBack;
     report->minTargetMm = refSize.empty() ? target : *std::min_element(refSize.begin(), refSize.end());
     double sum = 0, lo = std::numeric_limits<double>::infinity(), hi = 0, ang = 180;
     int64_t n = 0;

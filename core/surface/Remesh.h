@@ -37,6 +37,7 @@ struct RemeshReport {
   double targetMm = 0, minTargetMm = 0;  // the largest and smallest target edge used
   double minEdgeMm = 0, meanEdgeMm = 0, maxEdgeMm = 0;
   double minAngleDeg = 0;                // smallest triangle angle of the result
+  bool fellBack = false;                 // the remeshed surface crossed itself: the input was kept
 };
 
 // voxelMm: the label map's smallest spacing; edgeMm: the target when p.edgeMm is 0 (the tet size).

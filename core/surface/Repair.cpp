@@ -118,17 +118,9 @@ void orientConsistently(Work& w, RepairReport& r) {
 }
 
 void keepLargestComponent(Work& w, RepairReport& r) {
-  std::vector<int32_t> comp;
-  const int n = connectedTriangleComponents(w.s, edgeUses(w.s), comp);
-  if (n <= 1) return;
-  std::vector<int64_t> size(n, 0);
-  for (int32_t c : comp) ++size[c];
-  const int32_t best = int32_t(std::max_element(size.begin(), size.end()) - size.begin());
-  std::vector<Triangle> kept;
-  for (size_t t = 0; t < w.s.triangles.size(); ++t)
-    if (comp[t] == best) kept.push_back(w.s.triangles[t]);
-    else ++r.removedComponentTriangles;
-  w.s.triangles = std::move(kept);
+  int64_t removed = 0;
+  w.s = largestComponent(w.s, &removed);
+  r.removedComponentTriangles += removed;
 }
 
 Status fillHoles(Work& w, const RepairParams& p, RepairReport& r) {

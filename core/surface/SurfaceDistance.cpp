@@ -46,7 +46,7 @@ double SurfaceDistance::operator()(const Vec3& p, double limit) const { return n
 
 // Cells in growing shells around p's cell; a triangle first met in shell r + 1 is at least r cells
 // away, so the search stops once the best distance is within that.
-SurfaceDistance::Nearest SurfaceDistance::nearest(const Vec3& p, double limit) const {
+SurfaceDistance::Nearest SurfaceDistance::nearest(const Vec3& p, double limit, const Vec3* facing, double minCos) const {
   const int64_t rmax = int64_t(std::ceil(limit / grid_.cell()));
   const auto c = grid_.cellOf(p);
   Nearest best{limit, p, -1};
@@ -58,6 +58,11 @@ SurfaceDistance::Nearest SurfaceDistance::nearest(const Vec3& p, double limit) c
           if (const auto* tris = grid_.triangles(i, j, k))
             for (int32_t t : *tris) {
               const auto& tr = s_.triangles[t];
+              if (facing) {
+                const Vec3 n = triangleNormal(s_, tr);
+                const double len = norm(n);
+                if (len <= 0 || dot(n, *facing) < minCos * len) continue;
+              }
               const Vec3 q = closestPointOnTriangle(p, s_.points[tr[0]], s_.points[tr[1]], s_.points[tr[2]]);
               const double d = norm(sub(p, q));
               if (d < best.distance) best = {d, q, t};

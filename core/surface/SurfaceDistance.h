@@ -17,7 +17,9 @@ class SurfaceDistance {
     Vec3 point{0, 0, 0};
     int32_t triangle = -1;  // -1: none within the limit
   };
-  Nearest nearest(const Vec3& p, double limit) const;
+  // With `facing` (a unit normal), only triangles whose normal is within acos(minCos) of it count:
+  // a point between two close walls then finds its own wall, not the one facing it.
+  Nearest nearest(const Vec3& p, double limit, const Vec3* facing = nullptr, double minCos = 0) const;
   const TriangleGrid& grid() const { return grid_; }
 
  private:

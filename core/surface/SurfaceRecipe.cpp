@@ -5,7 +5,9 @@
 
 #include "pipeline/ParamsJson.h"
 #include "surface/IsoSurface.h"
+#include "surface/MeshTopology.h"
 #include "surface/SurfaceDistance.h"
+#include "surface/Validation.h"
 
 namespace osteo::surface {
 
@@ -58,7 +60,9 @@ Result<SurfaceResult> runSurfaceRecipe(const image::LabelVolume& labels, const S
   auto iso = isoSurface(labels, {p.label}, ctx);
   if (!iso) return iso.error();
   const double labelVolume = labelVolumeMm3(labels, p.label);
-  r.iso = std::move(iso).value();
+  // One body per label: specks and fragments apart from the bone are left out from the start (the
+  // repair would drop them at the end), as they are what remeshing and TetGen cannot shape.
+  r.iso = largestComponent(*iso, &r.droppedTriangles);
   record("isosurface", r.iso);
   SmoothParams sm;
   sm.method = p.smoothMethod;
@@ -132,13 +136,97 @@ nlohmann::json toJson(const SurfaceResult& r) {
           {"volume_error_percent", r.shape.volumeErrorPercent},
           {"p95_distance_voxels", r.shape.p95DistanceVoxels},
           {"max_distance_voxels", r.shape.maxDistanceVoxels},
+          {"dropped_fragment_triangles", r.droppedTriangles},
           {"remesh",
-           {{"target_mm", r.remesh.targetMm},
+           {{"fell_back", r.remesh.fellBack},
+            {"target_mm", r.remesh.targetMm},
             {"min_target_mm", r.remesh.minTargetMm},
             {"min_edge_mm", r.remesh.minEdgeMm},
             {"mean_edge_mm", r.remesh.meanEdgeMm},
             {"max_edge_mm", r.remesh.maxEdgeMm},
             {"min_angle_deg", r.remesh.minAngleDeg}}}};
+}
+
+Surface mergedSurface(const LabelSurfaces& r) {
+  Surface all;
+  for (const auto& [label, res] : r) {
+    const auto offset = int32_t(all.points.size());
+    all.points.insert(all.points.end(), res.final.points.begin(), res.final.points.end());
+    for (auto t : res.final.triangles) all.triangles.push_back({t[0] + offset, t[1] + offset, t[2] + offset});
+  }
+  return all;
+}
+
+Result<LabelSurfaces> runSurfaceRecipes(const image::LabelVolume& labels, const SurfaceParams& p, const TaskContext& ctx,
+                                        double tetSizeMm, BodiesReport* report) {
+  std::vector<int> wanted = p.labels.empty() ? std::vector<int>{p.label} : p.labels;
+  std::sort(wanted.begin(), wanted.end());
+  wanted.erase(std::unique(wanted.begin(), wanted.end()), wanted.end());
+  for (int l : wanted)
+    if (l < 1 || l > 255) return badInput("surface: label " + std::to_string(l) + " is outside 1..255");
+  BodiesReport rep;
+  image::LabelVolume work = labels;
+  if (wanted.size() > 1) {
+    std::array<bool, 256> meshed{};
+    for (int l : wanted) meshed[size_t(l)] = true;
+    const auto& d = labels.geom.dims;
+    std::vector<int64_t> contact;
+    for (int64_t k = 0; k < d[2]; ++k)
+      for (int64_t j = 0; j < d[1]; ++j)
+        for (int64_t i = 0; i < d[0]; ++i) {
+          const uint8_t a = labels.at(i, j, k);
+          if (!meshed[a]) continue;
+          static constexpr int64_t kSteps[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+          for (const auto& st : kSteps) {
+            const Index3 n{i + st[0], j + st[1], k + st[2]};
+            if (!labels.geom.contains(n)) continue;
+            const uint8_t b = labels.at(n[0], n[1], n[2]);
+            if (b != a && meshed[b]) {
+              contact.push_back(labels.geom.offset(i, j, k));
+              break;
+            }
+          }
+        }
+    for (int64_t v : contact) work.data[size_t(v)] = 0;
+    rep.contactVoxels = int64_t(contact.size());
+  }
+  LabelSurfaces out;
+  for (size_t n = 0; n < wanted.size(); ++n) {
+    if (ctx.cancelled()) return cancelledError();
+    SurfaceParams q = p;
+    q.label = wanted[n];
+    q.labels.clear();
+    auto r = runSurfaceRecipe(work, q, ctx, tetSizeMm);
+    if (!r) return Error{r.error().kind, "label " + std::to_string(wanted[n]) + ": " + r.error().message};
+    out.emplace_back(wanted[n], std::move(r).value());
+  }
+  if (out.size() > 1) {
+    const Surface all = mergedSurface(out);
+    std::vector<int> body;
+    for (size_t b = 0; b < out.size(); ++b) body.insert(body.end(), out[b].second.final.triangles.size(), int(b));
+    std::pair<int, int> first{-1, -1};
+    for (auto [x, y] : intersectingTriangles(all))
+      if (body[size_t(x)] != body[size_t(y)]) {
+        if (rep.crossings++ == 0) first = {out[size_t(body[size_t(x)])].first, out[size_t(body[size_t(y)])].first};
+      }
+    if (report) *report = rep;
+    if (rep.crossings > 0)
+      return badInput("the bodies of labels " + std::to_string(first.first) + " and " + std::to_string(first.second) +
+                      " overlap (" + std::to_string(rep.crossings) + " crossing triangle pairs)");
+  }
+  if (report) *report = rep;
+  return out;
+}
+
+nlohmann::json toJson(const LabelSurfaces& r, const BodiesReport& report) {
+  if (r.size() == 1) return toJson(r.front().second);
+  nlohmann::json bodies = nlohmann::json::array();
+  for (const auto& [label, res] : r) {
+    auto j = toJson(res);
+    j["label"] = label;
+    bodies.push_back(j);
+  }
+  return {{"bodies", bodies}, {"contact_voxels_left_out", report.contactVoxels}, {"crossings_between_bodies", report.crossings}};
 }
 
 }  // namespace osteo::surface

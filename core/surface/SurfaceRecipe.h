@@ -33,7 +33,8 @@ inline void from_json(const nlohmann::json& j, SurfaceRecipeKind& k) { enumFromJ
 struct SurfaceParams {
   static constexpr const char* kStage = "surface";
   static constexpr int kVersion = 1;
-  int label = 6;  // label value meshed
+  int label = 6;            // label value meshed
+  std::vector<int> labels;  // several bones, each its own body (empty: `label` alone)
   SurfaceRecipeKind recipe = SurfaceRecipeKind::Sds;
   SmoothMethod smoothMethod = SmoothMethod::WindowedSinc;
   int smoothIterations = 500;     // first smoothing (Tables 9.6, 9.7)
@@ -52,6 +53,7 @@ struct SurfaceParams {
   template <class V>
   void visit(V& v) {
     v("label", label, pipeline::Range{1, 255}, "Label value to mesh");
+    v("labels", labels, pipeline::kAny, "Several label values, each meshed as its own body (empty = label)");
     v("recipe", recipe, pipeline::kAny, "smooth, sds (smooth-decimate-smooth) or sqcs (smooth-cluster-smooth)");
     v("smooth_method", smoothMethod, pipeline::kAny, "windowed_sinc or laplacian");
     v("smooth_iterations", smoothIterations, pipeline::Range{0, 10000}, "Iterations of the first smoothing");
@@ -94,11 +96,28 @@ struct SurfaceResult {
   bool repaired = false;
   RemeshReport remesh;
   ShapeFigures shape;
+  int64_t droppedTriangles = 0;  // iso-surface triangles of components apart from the largest
 };
 
 // tetSizeMm: the TetGen size L that follows, the remeshing target when remesh_edge_mm is 0.
 Result<SurfaceResult> runSurfaceRecipe(const image::LabelVolume& labels, const SurfaceParams& p, const TaskContext& ctx,
                                        double tetSizeMm = 0);
 nlohmann::json toJson(const SurfaceResult& r);
+
+// Several bones in one run: one closed body per label of p.labels (or p.label alone). Where two of
+// them touch, each one's voxels on the contact are left out of its surface (a two-voxel gap), so
+// bounded smoothing cannot make them overlap; the final surfaces are then checked against each
+// other exactly, and a crossing is an error naming the two labels.
+using LabelSurfaces = std::vector<std::pair<int, SurfaceResult>>;
+struct BodiesReport {
+  int64_t contactVoxels = 0;  // voxels left out where bodies touch
+  int64_t crossings = 0;      // triangle pairs of different bodies that meet (0 when returned)
+};
+Result<LabelSurfaces> runSurfaceRecipes(const image::LabelVolume& labels, const SurfaceParams& p, const TaskContext& ctx,
+                                        double tetSizeMm = 0, BodiesReport* report = nullptr);
+nlohmann::json toJson(const LabelSurfaces& r, const BodiesReport& report);
+
+// All bodies as one surface (for STL, PLY, OBJ): the triangles of each, nodes renumbered.
+Surface mergedSurface(const LabelSurfaces& r);
 
 }  // namespace osteo::surface

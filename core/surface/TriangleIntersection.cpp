@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <mutex>
 
 #include "base/VecMath.h"
 
@@ -14,8 +13,6 @@ namespace {
 using V = Vec3;
 
 double orient(const V& a, const V& b, const V& c, const V& d) {
-  static std::once_flag once;
-  std::call_once(once, [] { exactinit(0, 0, 0, 1, 1, 1); });  // filter bounds only tune speed
   return orient3d(const_cast<double*>(a.data()), const_cast<double*>(b.data()), const_cast<double*>(c.data()),
                   const_cast<double*>(d.data()));
 }
@@ -89,6 +86,13 @@ bool apexTrianglesMeet(const V& v, const V& b, const V& c, const V& q, const V& 
 }
 
 }  // namespace
+
+void initExactPredicates() {
+  // No static filter: its error bound is computed from coordinate bounds given here, and a wrong
+  // bound returns inexact signs (seen on a skull surface 470 mm from the origin). Shewchuk's
+  // adaptive filters alone are exact for any coordinates.
+  exactinit(0, 0, 1, 1, 1, 1);
+}
 
 bool trianglesIntersect(const Surface& s, const Triangle& x, const Triangle& y) {
   int shared = 0, xi[3] = {-1, -1, -1}, yi[3] = {-1, -1, -1};

@@ -7,6 +7,9 @@
 
 namespace osteo::surface {
 
+// Sets the predicates' global state (shared with TetGen, which resets it for its own input): call
+// before a batch of trianglesIntersect calls in the same thread.
+void initExactPredicates();
 bool trianglesIntersect(const Surface& s, const Triangle& x, const Triangle& y);
 
 }  // namespace osteo::surface

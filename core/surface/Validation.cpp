@@ -16,6 +16,7 @@ namespace osteo::surface {
 std::vector<std::pair<int32_t, int32_t>> intersectingTriangles(const Surface& s) {
   std::vector<std::pair<int32_t, int32_t>> out;
   if (s.triangles.empty()) return out;
+  initExactPredicates();
   const TriangleGrid grid(s);
   std::vector<int32_t> candidates;
   for (int32_t t = 0; t < int32_t(s.triangles.size()); ++t) {

@@ -105,6 +105,28 @@ QualitySummary summarize(const TetMesh& m, const std::vector<ElementQuality>& q)
   return s;
 }
 
+void combine(QualitySummary& a, const QualitySummary& b) {
+  if (b.elements == 0) return;
+  if (a.elements == 0) {
+    a = b;
+    return;
+  }
+  const double wa = double(a.elements), wb = double(b.elements);
+  a.meanRho = (a.meanRho * wa + b.meanRho * wb) / (wa + wb);
+  a.meanDihedral = (a.meanDihedral * wa + b.meanDihedral * wb) / (wa + wb);
+  a.minRho = std::min(a.minRho, b.minRho);
+  a.minDihedral = std::min(a.minDihedral, b.minDihedral);
+  a.maxRadiusEdge = std::max(a.maxRadiusEdge, b.maxRadiusEdge);
+  a.totalVolume += b.totalVolume;
+  a.elements += b.elements;
+  a.nodes += b.nodes;
+  a.rhoBelow01 += b.rhoBelow01;
+  a.rhoBelow02 += b.rhoBelow02;
+  a.rhoBelow03 += b.rhoBelow03;
+  for (size_t i = 0; i < a.rhoHistogram.counts.size() && i < b.rhoHistogram.counts.size(); ++i)
+    a.rhoHistogram.counts[i] += b.rhoHistogram.counts[i];
+}
+
 nlohmann::json toJson(const QualitySummary& s) {
   return {{"elements", s.elements},         {"nodes", s.nodes},
           {"min_rho", s.minRho},            {"mean_rho", s.meanRho},

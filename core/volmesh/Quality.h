@@ -36,6 +36,8 @@ struct QualitySummary {
   Histogram rhoHistogram;                                  // 20 bins over [0, 1]
 };
 QualitySummary summarize(const TetMesh& m, const std::vector<ElementQuality>& q);
+// Adds the summary of another (separate) mesh: counts and histograms add, extremes and means combine.
+void combine(QualitySummary& into, const QualitySummary& other);
 nlohmann::json toJson(const QualitySummary& s);
 
 // Indices of the elements whose measure lies in [lo, hi].

@@ -123,9 +123,10 @@ void printReport(const nlohmann::json& report) {
           std::printf("%-20s %10lld %10lld %10.3f %9.2f\n", row.at("stage").get<std::string>().c_str(),
                       (long long)row.at("elements").get<int64_t>(), (long long)row.at("nodes").get<int64_t>(),
                       row.at("memory_mb").get<double>(), row.at("seconds").get<double>());
-        std::printf("volume %+.2f %% of the label's voxels; 95 %% within %.2f voxels of the iso-surface (max %.2f)\n",
-                    b.at("volume_error_percent").get<double>(), b.at("p95_distance_voxels").get<double>(),
-                    b.at("max_distance_voxels").get<double>());
+        std::printf("volume %+.2f %% of the label's voxels (%.1f %% of the label kept, fragments left out); "
+                    "95 %% within %.2f voxels of the iso-surface (max %.2f)\n",
+                    b.at("volume_error_percent").get<double>(), b.at("kept_percent").get<double>(),
+                    b.at("p95_distance_voxels").get<double>(), b.at("max_distance_voxels").get<double>());
       }
     } else if (stage == "tetgen") {
       const auto& q = s.at("result").at("quality");

@@ -246,6 +246,8 @@ void MeshPanel::showSurfaceStages(const surface::LabelSurfaces& results,
     report += tr(", %1 % of the label's voxel volume; 95 % of it within %2 voxels of the iso-surface (at most %3)")
                   .arg(r.shape.volumeErrorPercent, 0, 'f', 2).arg(r.shape.p95DistanceVoxels, 0, 'f', 2)
                   .arg(r.shape.maxDistanceVoxels, 0, 'f', 2);
+    if (r.shape.keptPercent < 99.95)
+      report += tr("; fragments apart from the bone left out: %1 % of the label kept").arg(r.shape.keptPercent, 0, 'f', 1);
     if (r.remesh.targetMm > 0)
       report += tr("; remeshed to %1 mm (down to %2 mm where thin or curved): edges %3-%4 mm, smallest angle %5 deg")
                     .arg(r.remesh.targetMm, 0, 'g', 3).arg(r.remesh.minTargetMm, 0, 'g', 3).arg(r.remesh.minEdgeMm, 0, 'f', 2)

@@ -27,10 +27,9 @@ double labelVolumeMm3(const image::LabelVolume& labels, int label) {
   return double(n) * sp[0] * sp[1] * sp[2];
 }
 
-ShapeFigures shapeFigures(const image::LabelVolume& labels, int label, const Surface& iso, const Surface& final,
-                          double voxelMm) {
+ShapeFigures shapeFigures(double labelVolume, const Surface& iso, const Surface& final, double voxelMm) {
   ShapeFigures f;
-  f.labelVolumeMm3 = labelVolumeMm3(labels, label);
+  f.labelVolumeMm3 = labelVolume;
   f.volumeMm3 = signedVolume(final);
   f.volumeErrorPercent = f.labelVolumeMm3 > 0 ? 100 * (f.volumeMm3 - f.labelVolumeMm3) / f.labelVolumeMm3 : 0;
   const double limit = 20 * voxelMm;
@@ -59,11 +58,14 @@ Result<SurfaceResult> runSurfaceRecipe(const image::LabelVolume& labels, const S
   };
   auto iso = isoSurface(labels, {p.label}, ctx);
   if (!iso) return iso.error();
-  const double labelVolume = labelVolumeMm3(labels, p.label);
   // One body per label: specks and fragments apart from the bone are left out from the start (the
   // repair would drop them at the end), as they are what remeshing and TetGen cannot shape.
   r.iso = largestComponent(*iso, &r.droppedTriangles);
   record("isosurface", r.iso);
+  // The voxel volume of the kept part: the label's, in the proportion the iso-surfaces enclose.
+  const double isoAll = signedVolume(*iso);
+  const double kept = isoAll > 0 ? std::clamp(signedVolume(r.iso) / isoAll, 0.0, 1.0) : 1.0;
+  const double labelVolume = labelVolumeMm3(labels, p.label) * kept;
   SmoothParams sm;
   sm.method = p.smoothMethod;
   sm.iterations = p.smoothIterations;
@@ -116,7 +118,8 @@ Result<SurfaceResult> runSurfaceRecipe(const image::LabelVolume& labels, const S
     r.repaired = true;
     record("repair", r.final);
   }
-  r.shape = shapeFigures(labels, p.label, r.iso, r.final, voxelMm);
+  r.shape = shapeFigures(labelVolume, r.iso, r.final, voxelMm);
+  r.shape.keptPercent = 100 * kept;
   return r;
 }
 
@@ -137,6 +140,7 @@ nlohmann::json toJson(const SurfaceResult& r) {
           {"p95_distance_voxels", r.shape.p95DistanceVoxels},
           {"max_distance_voxels", r.shape.maxDistanceVoxels},
           {"dropped_fragment_triangles", r.droppedTriangles},
+          {"kept_percent", r.shape.keptPercent},
           {"remesh",
            {{"fell_back", r.remesh.fellBack},
             {"target_mm", r.remesh.targetMm},
@@ -170,22 +174,26 @@ Result<LabelSurfaces> runSurfaceRecipes(const image::LabelVolume& labels, const 
     std::array<bool, 256> meshed{};
     for (int l : wanted) meshed[size_t(l)] = true;
     const auto& d = labels.geom.dims;
+    // A bone's voxels within `reach` voxels (in any direction) of another meshed bone are left out,
+    // on both sides: touching and nearly touching bones end at least a voxel apart. SQCS moves nodes
+    // further (clustering): a wider reach.
+    const int64_t reach = p.recipe == SurfaceRecipeKind::Sqcs ? 2 : 1;
     std::vector<int64_t> contact;
     for (int64_t k = 0; k < d[2]; ++k)
       for (int64_t j = 0; j < d[1]; ++j)
         for (int64_t i = 0; i < d[0]; ++i) {
           const uint8_t a = labels.at(i, j, k);
           if (!meshed[a]) continue;
-          static constexpr int64_t kSteps[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-          for (const auto& st : kSteps) {
-            const Index3 n{i + st[0], j + st[1], k + st[2]};
-            if (!labels.geom.contains(n)) continue;
-            const uint8_t b = labels.at(n[0], n[1], n[2]);
-            if (b != a && meshed[b]) {
-              contact.push_back(labels.geom.offset(i, j, k));
-              break;
-            }
-          }
+          bool near = false;
+          for (int64_t c = -reach; c <= reach && !near; ++c)
+            for (int64_t b = -reach; b <= reach && !near; ++b)
+              for (int64_t e = -reach; e <= reach && !near; ++e) {
+                const Index3 n{i + e, j + b, k + c};
+                if (!labels.geom.contains(n)) continue;
+                const uint8_t o = labels.at(n[0], n[1], n[2]);
+                near = o != a && meshed[o];
+              }
+          if (near) contact.push_back(labels.geom.offset(i, j, k));
         }
     for (int64_t v : contact) work.data[size_t(v)] = 0;
     rep.contactVoxels = int64_t(contact.size());

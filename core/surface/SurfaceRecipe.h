@@ -73,11 +73,14 @@ struct SurfaceParams {
   }
 };
 
-// How far the final surface is from the label: volume against the voxel count, and the distance of
-// the final surface's nodes to the iso-surface (and back), in voxels of the smallest spacing.
+// How far the final surface is from the label: volume against the voxel count (of the part kept:
+// fragments apart from the bone's largest piece are left out, keptPercent says how much remains),
+// and the distance of the final surface's nodes to the iso-surface (and back), in voxels of the
+// smallest spacing.
 struct ShapeFigures {
   double labelVolumeMm3 = 0, volumeMm3 = 0, volumeErrorPercent = 0;
   double p95DistanceVoxels = 0, maxDistanceVoxels = 0;
+  double keptPercent = 100;
 };
 
 struct SurfaceStage {
@@ -105,8 +108,8 @@ Result<SurfaceResult> runSurfaceRecipe(const image::LabelVolume& labels, const S
 nlohmann::json toJson(const SurfaceResult& r);
 
 // Several bones in one run: one closed body per label of p.labels (or p.label alone). Where two of
-// them touch, each one's voxels on the contact are left out of its surface (a two-voxel gap), so
-// bounded smoothing cannot make them overlap; the final surfaces are then checked against each
+// them touch or nearly touch, each one's voxels within a voxel of the other (two for SQCS, whose
+// clustering moves nodes further) are left out of its surface, so smoothing cannot make them overlap; the final surfaces are then checked against each
 // other exactly, and a crossing is an error naming the two labels.
 using LabelSurfaces = std::vector<std::pair<int, SurfaceResult>>;
 struct BodiesReport {

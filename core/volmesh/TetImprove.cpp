@@ -180,7 +180,8 @@ class Improver {
       mean = add(mean, normals.back());
     }
     mean = unitOf(mean);
-    const double c = std::cos(p_.flatAngle * std::numbers::pi / 180);
+    // Smooth, not a ridge or a cut face's rim: a move may turn each face by the flat angle.
+    const double c = std::cos(3 * p_.flatAngle * std::numbers::pi / 180);
     for (const auto& n : normals)
       if (dot(n, mean) < c) return false;
     return true;
@@ -398,23 +399,33 @@ class Improver {
         }
     }
     if (onBoundary.size() != 2) return false;
-    const double c = std::cos(p_.flatAngle * std::numbers::pi / 180);
     auto normalOf = [&](const Face& f) {
       return unitOf(cross(sub(m_.points[f[1]], m_.points[f[0]]), sub(m_.points[f[2]], m_.points[f[0]])));
     };
+    auto areaOf = [&](const Face& f) {
+      return 0.5 * norm(cross(sub(m_.points[f[1]], m_.points[f[0]]), sub(m_.points[f[2]], m_.points[f[0]])));
+    };
     const Face b0 = outwardFace(t, onBoundary[0]), b1 = outwardFace(t, onBoundary[1]);
     const V n0 = normalOf(b0), n1 = normalOf(b1);
-    if (dot(n0, n1) < c) return false;
-    // The faces that become boundary, facing out of the rest of the mesh (reversed).
+    // The faces that become boundary, facing out of the rest of the mesh (reversed). The surface
+    // moves by about the element's thickness, volume / area: allowed while it is a small part of
+    // the element's longest edge and no face turns by more than a right angle.
     std::vector<Face> fresh;
+    double freshArea = 0;
     for (int f = 0; f < 4; ++f)
       if (f != onBoundary[0] && f != onBoundary[1]) {
         Face g = outwardFace(t, f);
         std::swap(g[1], g[2]);
         const V n = normalOf(g);
-        if (dot(n, n0) < c || dot(n, n1) < c) return false;
+        if (dot(n, n0) <= 0 || dot(n, n1) <= 0) return false;
+        freshArea += areaOf(g);
         fresh.push_back(g);
       }
+    double longest = 0;
+    for (int a = 0; a < 4; ++a)
+      for (int b = a + 1; b < 4; ++b) longest = std::max(longest, norm(sub(m_.points[x[a]], m_.points[x[b]])));
+    const double depth = 3 * std::abs(volumeOf(t)) / std::max(freshArea, 1e-300);
+    if (depth > std::tan(p_.flatAngle * std::numbers::pi / 180) * longest) return false;
     // Their common edge (the two nodes opposite the old boundary faces) must not be a boundary edge
     // already, or the surface would become non-manifold there.
     const int32_t c0 = x[onBoundary[0]], c1 = x[onBoundary[1]];

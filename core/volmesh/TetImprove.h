@@ -8,8 +8,8 @@
 //   - flips that change no boundary face: 2-3 (a face into an edge), and edge removal, which
 //     replaces the 3..7 elements around an interior edge by the best triangulation of their ring
 //     (3-2 and 4-4 flips are its smallest cases), kept only if the worst element gets better;
-//   - exudation at the boundary: an element with two boundary faces on a flat part of the surface
-//     is removed (the surface moves by its thickness, a fraction of the bound `flat_angle` allows).
+//   - exudation at the boundary: a flat element with two boundary faces is removed, so the surface
+//     moves by its thickness, allowed up to tan(flat_angle) x its longest edge.
 // Until every element passes the goal or a round improves nothing, or the time cap is reached.
 #include <nlohmann/json.hpp>
 
@@ -27,7 +27,7 @@ struct ImproveParams {
   bool enabled = true;
   double goalDihedral = 15;   // degrees: elements below are worked on (FE-ready needs 10)
   double goalRho = 0.2;       // elements below are worked on (FE-ready needs 0.15)
-  double flatAngle = 10;      // degrees: boundary faces this close to coplanar may be exuded / slid along
+  double flatAngle = 10;      // degrees: how far a boundary move may turn a face; exudation depth
   int rounds = 12;
   double maxSeconds = 60;     // time cap
   template <class V>
@@ -36,7 +36,7 @@ struct ImproveParams {
     v("improve_dihedral", goalDihedral, pipeline::Range{0, 60}, "Minimum dihedral angle aimed at, degrees");
     v("improve_rho", goalRho, pipeline::Range{0, 1}, "Minimum rho (min edge / max edge) aimed at");
     v("improve_flat_angle", flatAngle, pipeline::Range{0, 45},
-      "Boundary nodes move and boundary slivers are removed only where the surface bends less, degrees");
+      "Largest turn of a boundary face by a node move, and exudation depth as an angle, degrees");
     v("improve_rounds", rounds, pipeline::Range{0, 1000}, "Rounds over the bad elements");
     v("improve_max_seconds", maxSeconds, pipeline::Range{0.1, 1e5}, "Time cap in seconds");
   }

@@ -1,7 +1,8 @@
 // The mesh half on a real tibia, side by side with the tools users would otherwise run:
 //  - each surface stage against the same filter in ParaView's pvpython (../shared/peers/paraview_surface.py);
-//  - tet meshing against the tetgen command line and gmsh -3 (../shared/peers/tet_peers.sh).
-// Prints times, counts, min/mean rho and the ratios.   mesh_bench [LABELS.nii.gz [LABEL]]
+//  - tet meshing at L = 2 mm on our remeshed SDS surface, TetGen plus the sliver removal, against the
+//    tetgen command line and gmsh -3 on the same surface (../shared/peers/tet_peers.sh).
+// Prints times, counts, min/mean rho, the minimum dihedral and the ratios.   mesh_bench [LABELS.nii.gz [LABEL]]
 // Without LABELS it segments the right tibia of ../shared/data/vhf-knee first (osteomesh-cli segment).
 #include <chrono>
 #include <cstdio>
@@ -17,6 +18,7 @@
 #include "surface/SurfaceRecipe.h"
 #include "volmesh/Quality.h"
 #include "volmesh/TetGenMesher.h"
+#include "volmesh/TetImprove.h"
 
 using namespace osteo;
 namespace fs = std::filesystem;
@@ -45,18 +47,26 @@ std::vector<nlohmann::json> jsonLines(const std::string& cmd) {
   return out;
 }
 
-// min/mean rho of a mesh file read by meshio (the peers' outputs).
-std::pair<double, double> peerRho(const std::string& file) {
+// min/mean rho and the minimum dihedral angle of a mesh file read by meshio (the peers' outputs).
+struct PeerQuality {
+  double minRho = 0, meanRho = 0, minDihedral = 0;
+};
+PeerQuality peerQuality(const std::string& file) {
   const std::string py =
       "import meshio,numpy as n,sys\n"
       "m=meshio.read(sys.argv[1]);t=[c.data for c in m.cells if c.type=='tetra'][0];p=m.points[t]\n"
       "e=n.stack([n.linalg.norm(p[:,a]-p[:,b],axis=1) for a,b in ((0,1),(0,2),(0,3),(1,2),(1,3),(2,3))])\n"
-      "r=e.min(0)/e.max(0);print('{\"min\":%g,\"mean\":%g}'%(r.min(),r.mean()))\n";
-  const fs::path script = fs::temp_directory_path() / "mesh_bench_rho.py";
+      "r=e.min(0)/e.max(0)\n"
+      "F=((1,2,3),(0,3,2),(0,1,3),(0,2,1));N=[n.cross(p[:,f[1]]-p[:,f[0]],p[:,f[2]]-p[:,f[0]]) for f in F]\n"
+      "N=[x/n.maximum(n.linalg.norm(x,axis=1),1e-300)[:,None] for x in N]\n"
+      "c=n.max(n.stack([-(N[a]*N[b]).sum(1) for a in range(4) for b in range(a+1,4)]),0)\n"
+      "d=n.degrees(n.arccos(n.clip(c,-1,1)))\n"
+      "print('{\"min\":%g,\"mean\":%g,\"dihedral\":%g}'%(r.min(),r.mean(),d.min()))\n";
+  const fs::path script = fs::temp_directory_path() / "mesh_bench_quality.py";
   std::ofstream(script) << py;
   auto j = jsonLines("/usr/bin/python3 " + script.string() + " " + file + " 2>/dev/null");
-  if (j.empty()) return {0, 0};
-  return {j[0]["min"].get<double>(), j[0]["mean"].get<double>()};
+  if (j.empty()) return {};
+  return {j[0]["min"].get<double>(), j[0]["mean"].get<double>(), j[0]["dihedral"].get<double>()};
 }
 
 }  // namespace
@@ -117,33 +127,53 @@ int main(int argc, char** argv) {
   if (pv.empty()) std::printf("(pvpython not found: run packaging/bench.sh, which installs python3-paraview for the run)\n");
   std::printf("(ours also validates and repairs: %.3f s)\n", ours["laplacian"]["repair"]);
 
-  // Tetrahedra, with the peers' switches: tetgen -pYq1.2a<V>, V = L^3 / (6 sqrt 2).
-  const double L = 4.0;
+  // Tetrahedra at L = 2 mm on the same remeshed SDS surface: ours (TetGen -pYq1.4/10 in its child
+  // process, then the sliver removal) against the tetgen command line (-pYq1.2) and gmsh -3 (with its
+  // default tetrahedron optimiser), as ../shared/peers/tet_peers.sh runs them.
+  const double L = 2.0;
+  surface::SurfaceParams sp;
+  sp.label = label;
+  auto t0 = Clock::now();
+  auto remeshed = surface::runSurfaceRecipe(map->labels, sp, ctx, L);
+  const double surfaceSeconds = since(t0);
+  if (!remeshed) {
+    std::fprintf(stderr, "mesh_bench: %s\n", remeshed.error().message.c_str());
+    return 1;
+  }
+  const std::string surfaceFile = (work / "remeshed.stl").string();
+  exporter::writeStl(remeshed->final, surfaceFile, true, {});
   volmesh::TetParams tp;
   tp.sizeMm = L;
-  tp.radiusEdge = 1.2;
-  tp.minDihedral = 0;
-  auto t0 = Clock::now();
-  auto tets = volmesh::tetrahedralizeInChild(laplacian.final, tp, OSTEO_CLI, ctx);
-  const double ourTet = since(t0);
+  t0 = Clock::now();
+  auto tets = volmesh::tetrahedralizeInChild(remeshed->final, tp, OSTEO_CLI, ctx);
+  const double tetgenSeconds = since(t0);
   if (!tets) {
     std::fprintf(stderr, "mesh_bench: %s\n", tets.error().message.c_str());
     return 1;
   }
-  const auto sum = volmesh::summarize(*tets, volmesh::meshQuality(*tets));
-  std::printf("%-10s %8s %9s %9s %8s %9s\n", "tet mesher", "seconds", "tets", "nodes", "min rho", "mean rho");
-  std::printf("%-10s %8.2f %9lld %9lld %8.3f %9.3f\n", "osteomesh", ourTet, (long long)sum.elements, (long long)sum.nodes,
-              sum.minRho, sum.meanRho);
-  const auto peers = jsonLines(std::string(OSTEO_PEERS) + "/tet_peers.sh " + sds + " " + std::to_string(L) + " " +
+  volmesh::ImproveReport ir;
+  if (auto st = volmesh::improveMesh(*tets, tp.improve, ctx, ir); !st) return 1;
+  const double ourTet = tetgenSeconds + ir.seconds;
+  std::printf("\nL = %.1f mm on the remeshed SDS surface (%lld triangles); SDS + remesh %.2f s, TetGen %.2f s, "
+              "sliver removal %.2f s: %.2f s in all (goal 10 s)\n",
+              L, (long long)remeshed->final.triangles.size(), surfaceSeconds, tetgenSeconds, ir.seconds,
+              surfaceSeconds + ourTet);
+  std::printf("%-18s %8s %9s %9s %8s %9s %10s\n", "tet mesher", "seconds", "tets", "nodes", "min rho", "mean rho",
+              "min dih.");
+  std::printf("%-18s %8.2f %9lld %9lld %8.3f %9.3f %10.2f\n", "tetgen (in ours)", tetgenSeconds,
+              (long long)ir.before.elements, (long long)ir.before.nodes, ir.before.minRho, ir.before.meanRho,
+              ir.before.minDihedral);
+  std::printf("%-18s %8.2f %9lld %9lld %8.3f %9.3f %10.2f\n", "osteomesh", ourTet, (long long)ir.after.elements,
+              (long long)ir.after.nodes, ir.after.minRho, ir.after.meanRho, ir.after.minDihedral);
+  const auto peers = jsonLines(std::string(OSTEO_PEERS) + "/tet_peers.sh " + surfaceFile + " " + std::to_string(L) + " " +
                                (work / "peers").string() + " 2>/dev/null");
   for (const auto& j : peers) {
     const std::string tool = j.value("tool", "?");
     const std::string file = (work / "peers" / (tool == "tetgen" ? "surface.1.ele" : "gmsh.msh")).string();
-    const auto rho = fs::exists(file) ? peerRho(tool == "tetgen" ? (work / "peers" / "surface.1.ele").string() : file)
-                                      : std::pair<double, double>{0, 0};
+    const auto q = fs::exists(file) ? peerQuality(file) : PeerQuality{};
     const double secs = j.value("seconds", 0.0);
-    std::printf("%-10s %8.2f %9lld %9lld %8.3f %9.3f   ours/theirs time %.2fx (status %s)\n", tool.c_str(), secs,
-                (long long)j.value("tets", 0), (long long)j.value("nodes", 0), rho.first, rho.second,
+    std::printf("%-18s %8.2f %9lld %9lld %8.3f %9.3f %10.2f   ours/theirs time %.2fx (status %s)\n", tool.c_str(), secs,
+                (long long)j.value("tets", 0), (long long)j.value("nodes", 0), q.minRho, q.meanRho, q.minDihedral,
                 secs > 0 ? ourTet / secs : 0.0, j["status"].dump().c_str());
   }
   return 0;

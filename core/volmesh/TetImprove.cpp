@@ -132,24 +132,7 @@ class Improver {
   }
 
   // Drops removed elements and unused nodes.
-  void compact() {
-    TetMesh out;
-    std::vector<int32_t> remap(m_.points.size(), -1);
-    for (int32_t t = 0; t < int32_t(m_.tets.size()); ++t) {
-      if (!alive_[t]) continue;
-      Tet x = m_.tets[t];
-      for (auto& v : x) {
-        if (remap[v] < 0) {
-          remap[v] = int32_t(out.points.size());
-          out.points.push_back(m_.points[v]);
-        }
-        v = remap[v];
-      }
-      out.tets.push_back(x);
-      out.region.push_back(m_.region[t]);
-    }
-    m_ = std::move(out);
-  }
+  void compact() { m_ = subMesh(m_, aliveTets()); }
 
  private:
   Face outwardFace(int32_t t, int f) const {

@@ -6,7 +6,7 @@ mode=${1:-test}
 build=(cmake ninja-build g++ ccache pkg-config git
        libinsighttoolkit5-dev libvtk9-dev libgdcm-dev
        qt6-base-dev libqt6opengl6-dev libgl-dev
-       libtet1.5-dev libopenmesh-dev libgtest-dev nlohmann-json3-dev dpkg-dev)  # dpkg-dev: the .deb's Depends
+       libtet1.5-dev libopenmesh-dev libgtest-dev nlohmann-json3-dev zlib1g-dev dpkg-dev)  # dpkg-dev: the .deb's Depends
 run=(xvfb xauth libgl1-mesa-dri fonts-dejavu-core libqt6svg6)  # software GL (llvmpipe), a UI font, SVG icons
 test=(calculix-ccx gmsh tetgen python3-meshio python3-numpy bc desktop-file-utils)
 wanted=("${build[@]}" "${run[@]}")

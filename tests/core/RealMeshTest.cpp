@@ -31,11 +31,9 @@ const std::string kSeg = kData + "/totalseg-neck-shoulder";
 // Bones whose tetrahedra stay below FE-ready after the sliver removal (issue 11 is open for them):
 // slivers whose four nodes all lie on the surface across walls one voxel thick (1.5 mm), where no
 // node may move. Measured 2026-12-15 at L = 2 mm; these are checked to be valid and improved only.
-// Measured minimum dihedral after the pass: s0002 C1 (label 8) 5.7 / 3.3 / 5.1 deg (SMOOTH / SDS /
-// SQCS), skull (7) 2.9 deg (SDS), right scapula (4) 4.3 deg (SQCS); s0003 C6 (13) 9.4 deg and T2
-// (16) 0.2 deg (SDS), skull (7) 8.1 deg (SQCS).
-const std::set<std::string> kNotYetFeReady{"s0002:8:smooth", "s0002:8:sds", "s0002:8:sqcs", "s0002:7:sds",
-                                           "s0002:4:sqcs", "s0003:13:sds", "s0003:16:sds", "s0003:7:sqcs"};
+// Measured minimum dihedral after the pass (2026-12-15): s0002 right scapula (label 4) 4.3 deg with
+// SQCS, skull (7) 7.4 deg with SDS; s0003 T2 (16) 0.2 deg with SDS, skull (7) 8.2 deg with SQCS.
+const std::set<std::string> kNotYetFeReady{"s0002:4:sqcs", "s0002:7:sds", "s0003:16:sds", "s0003:7:sqcs"};
 
 struct Body {
   int label = 0;

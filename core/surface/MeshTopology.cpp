@@ -110,4 +110,18 @@ Surface largestComponent(const Surface& s, int64_t* removed) {
   return out;
 }
 
+std::vector<std::vector<int32_t>> nodeNeighbours(const Surface& s) {
+  std::vector<std::vector<int32_t>> n(s.points.size());
+  for (const auto& t : s.triangles)
+    for (int e = 0; e < 3; ++e) {
+      n[size_t(t[e])].push_back(t[(e + 1) % 3]);
+      n[size_t(t[(e + 1) % 3])].push_back(t[e]);
+    }
+  for (auto& l : n) {
+    std::sort(l.begin(), l.end());
+    l.erase(std::unique(l.begin(), l.end()), l.end());
+  }
+  return n;
+}
+
 }  // namespace osteo::surface

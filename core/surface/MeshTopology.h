@@ -23,6 +23,9 @@ struct EdgeUse {
 
 std::unordered_map<uint64_t, EdgeUse> edgeUses(const Surface& s);
 
+// The nodes joined to each node by an edge, sorted, each once.
+std::vector<std::vector<int32_t>> nodeNeighbours(const Surface& s);
+
 // Triangles around each vertex.
 std::vector<std::vector<int32_t>> vertexTriangles(const Surface& s);
 

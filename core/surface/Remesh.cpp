@@ -7,6 +7,7 @@
 #include "base/VecMath.h"
 #include "pipeline/ParamsJson.h"
 #include "surface/HalfEdgeMesh.h"
+#include "surface/MeshTopology.h"
 #include "surface/Smoothing.h"
 #include "surface/Validation.h"
 #include "surface/SurfaceDistance.h"
@@ -19,10 +20,6 @@ using VH = HalfEdgeMesh::VertexHandle;
 
 Vec3 toVec(const P& p) { return {p[0], p[1], p[2]}; }
 P toPoint(const Vec3& v) { return {v[0], v[1], v[2]}; }
-Vec3 unit(const Vec3& v) {
-  const double n = norm(v);
-  return n > 0 ? Vec3{v[0] / n, v[1] / n, v[2] / n} : Vec3{0, 0, 0};
-}
 
 // Distance from p along d to the first triangle of the grid's surface, or `limit`.
 double rayHit(const Surface& s, const TriangleGrid& grid, const Vec3& p, const Vec3& d, double limit, int32_t skipNode) {
@@ -54,17 +51,6 @@ double rayHit(const Surface& s, const TriangleGrid& grid, const Vec3& p, const V
     }
   }
   return best;
-}
-
-// Each node's neighbours on the input surface, for grading the size field.
-std::vector<std::vector<int32_t>> neighbours(const Surface& s) {
-  std::vector<std::vector<int32_t>> nbr(s.points.size());
-  for (const auto& t : s.triangles)
-    for (int e = 0; e < 3; ++e) {
-      nbr[t[e]].push_back(t[(e + 1) % 3]);
-      nbr[t[(e + 1) % 3]].push_back(t[e]);
-    }
-  return nbr;
 }
 
 // No target may exceed a neighbour's by more than gradation x their distance.
@@ -342,7 +328,7 @@ Result<Surface> remesh(const Surface& in, const RemeshParams& p, double voxelMm,
   if (!p.enabled) return in;
   const double target = p.edgeMm > 0 ? p.edgeMm : edgeMm > 0 ? edgeMm : 3 * voxelMm;
   const SurfaceDistance refDist(in);
-  const auto nbr = neighbours(in);
+  const auto nbr = nodeNeighbours(in);
   auto refSize = sizing(in, refDist, nbr, p, voxelMm, target);
   HalfEdgeMesh m;
   if (!toHalfEdge(in, m)) return badInput("remesh: the surface is not an oriented 2-manifold");

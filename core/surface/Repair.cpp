@@ -162,6 +162,7 @@ Status fillHoles(Work& w, const RepairParams& p, RepairReport& r) {
 
 // Relaxes the nodes of crossing triangles and their neighbours towards their neighbours' mean.
 void relaxIntersections(Work& w, RepairReport& r) {
+  const auto nbr = nodeNeighbours(w.s);  // the triangles stay as they are
   for (int round = 0; round < 30; ++round) {
     const auto pairs = intersectingTriangles(w.s);
     if (pairs.empty()) return;
@@ -169,12 +170,6 @@ void relaxIntersections(Work& w, RepairReport& r) {
     for (auto [a, b] : pairs)
       for (int32_t t : {a, b})
         for (int32_t v : w.s.triangles[t]) nodes.insert(v);
-    std::vector<std::set<int32_t>> nbr(w.s.points.size());
-    for (const auto& t : w.s.triangles)
-      for (int e = 0; e < 3; ++e) {
-        nbr[t[e]].insert(t[(e + 1) % 3]);
-        nbr[t[(e + 1) % 3]].insert(t[e]);
-      }
     std::set<int32_t> ring = nodes;
     for (int32_t v : nodes) ring.insert(nbr[v].begin(), nbr[v].end());
     std::vector<std::pair<int32_t, Vec3>> moves;

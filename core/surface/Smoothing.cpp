@@ -10,6 +10,7 @@
 #include "base/Parallel.h"
 #include "base/VecMath.h"
 #include "pipeline/ParamsJson.h"
+#include "surface/MeshTopology.h"
 #include "surface/SurfaceVtk.h"
 #include "surface/Untangle.h"
 #include "surface/VtkTask.h"
@@ -21,16 +22,8 @@ namespace {
 struct Neighbours {
   std::vector<int32_t> first, nbr;
   explicit Neighbours(const Surface& s) {
-    std::vector<std::vector<int32_t>> n(s.points.size());
-    for (const auto& t : s.triangles)
-      for (int e = 0; e < 3; ++e) {
-        n[t[e]].push_back(t[(e + 1) % 3]);
-        n[t[(e + 1) % 3]].push_back(t[e]);
-      }
     first.push_back(0);
-    for (auto& l : n) {
-      std::sort(l.begin(), l.end());
-      l.erase(std::unique(l.begin(), l.end()), l.end());
+    for (const auto& l : nodeNeighbours(s)) {
       nbr.insert(nbr.end(), l.begin(), l.end());
       first.push_back(int32_t(nbr.size()));
     }

@@ -56,11 +56,7 @@ std::vector<Vec3> nodeNormals(const Surface& s) {
     for (int32_t v : t)
       for (int a = 0; a < 3; ++a) n[v][a] += f[a];
   }
-  for (auto& v : n) {
-    const double len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-    if (len > 0)
-      for (double& x : v) x /= len;
-  }
+  for (auto& v : n) v = unit(v);
   return n;
 }
 

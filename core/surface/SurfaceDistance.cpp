@@ -6,10 +6,6 @@
 #include "base/VecMath.h"
 
 namespace osteo::surface {
-namespace {
-Vec3 along(const Vec3& a, const Vec3& d, double t) { return {a[0] + t * d[0], a[1] + t * d[1], a[2] + t * d[2]}; }
-}  // namespace
-
 // Closest point on a triangle by its Voronoi regions (Ericson, Real-Time Collision Detection 5.1.5).
 Vec3 closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
   const Vec3 ab = sub(b, a), ac = sub(c, a), ap = sub(p, a);

@@ -208,21 +208,20 @@ Result<LabelSurfaces> runSurfaceRecipes(const image::LabelVolume& labels, const 
     if (!r) return Error{r.error().kind, "label " + std::to_string(wanted[n]) + ": " + r.error().message};
     out.emplace_back(wanted[n], std::move(r).value());
   }
+  std::pair<int, int> first{-1, -1};  // the first two labels whose bodies cross
   if (out.size() > 1) {
     const Surface all = mergedSurface(out);
     std::vector<int> body;
     for (size_t b = 0; b < out.size(); ++b) body.insert(body.end(), out[b].second.final.triangles.size(), int(b));
-    std::pair<int, int> first{-1, -1};
     for (auto [x, y] : intersectingTriangles(all))
       if (body[size_t(x)] != body[size_t(y)]) {
         if (rep.crossings++ == 0) first = {out[size_t(body[size_t(x)])].first, out[size_t(body[size_t(y)])].first};
       }
-    if (report) *report = rep;
-    if (rep.crossings > 0)
-      return badInput("the bodies of labels " + std::to_string(first.first) + " and " + std::to_string(first.second) +
-                      " overlap (" + std::to_string(rep.crossings) + " crossing triangle pairs)");
   }
   if (report) *report = rep;
+  if (rep.crossings > 0)
+    return badInput("the bodies of labels " + std::to_string(first.first) + " and " + std::to_string(first.second) +
+                    " overlap (" + std::to_string(rep.crossings) + " crossing triangle pairs)");
   return out;
 }
 

@@ -3,13 +3,14 @@
 #include <algorithm>
 #include <set>
 
+#include "surface/MeshTopology.h"
 #include "surface/Validation.h"
 
 namespace osteo::surface {
 
 UntangleReport untangle(Surface& s, const Surface& reference, int rounds) {
   UntangleReport r;
-  std::vector<std::vector<int32_t>> nbr;
+  std::vector<std::vector<int32_t>> nbr;  // made on the first crossing found
   std::set<std::pair<int32_t, int32_t>> inherent;  // crossings of the reference itself
   for (int round = 0;; ++round) {
     auto pairs = intersectingTriangles(s);
@@ -18,14 +19,7 @@ UntangleReport untangle(Surface& s, const Surface& reference, int rounds) {
     std::erase_if(pairs, [&](auto pr) { return inherent.count(pr) > 0; });
     r.remainingPairs = int64_t(pairs.size());
     if (pairs.empty() || round > rounds) break;
-    if (nbr.empty()) {
-      nbr.resize(s.points.size());
-      for (const auto& t : s.triangles)
-        for (int e = 0; e < 3; ++e) {
-          nbr[t[e]].push_back(t[(e + 1) % 3]);
-          nbr[t[(e + 1) % 3]].push_back(t[e]);
-        }
-    }
+    if (nbr.empty()) nbr = nodeNeighbours(s);
     std::vector<int32_t> region;
     for (auto [a, b] : pairs)
       for (int32_t t : {a, b})

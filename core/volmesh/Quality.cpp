@@ -26,12 +26,11 @@ ElementQuality elementQuality(const Vec3& p0, const Vec3& p1, const Vec3& p2, co
   }
   ElementQuality q;
   q.rho = hi > 0 ? lo / hi : 0;
-  q.volume = dot(sub(p[1], p[0]), cross(sub(p[2], p[0]), sub(p[3], p[0]))) / 6.0;
+  q.volume = tetVolume(p0, p1, p2, p3);
   // Dihedral angle along edge (i, j): the angle between the normals of the two faces sharing it.
-  const int faces[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};  // face f is opposite node f
   V n[4];
   for (int f = 0; f < 4; ++f) {
-    n[f] = cross(sub(p[faces[f][1]], p[faces[f][0]]), sub(p[faces[f][2]], p[faces[f][0]]));
+    n[f] = cross(sub(p[kTetFaces[f][1]], p[kTetFaces[f][0]]), sub(p[kTetFaces[f][2]], p[kTetFaces[f][0]]));
     const double l = norm(n[f]);
     if (l > 0)
       for (double& x : n[f]) x /= l;

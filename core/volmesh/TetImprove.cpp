@@ -16,17 +16,7 @@ namespace {
 using V = Vec3;
 using Face = std::array<int32_t, 3>;
 constexpr double kRegularDihedral = 70.528779;
-// Outward faces of a positive tetrahedron: face f is opposite node f.
-constexpr int kFaces[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
 
-V unitOf(const V& v) {
-  const double n = norm(v);
-  return n > 0 ? V{v[0] / n, v[1] / n, v[2] / n} : V{0, 0, 0};
-}
-V add(const V& a, const V& b, double s = 1) { return {a[0] + s * b[0], a[1] + s * b[1], a[2] + s * b[2]}; }
-double signedVolume(const V& a, const V& b, const V& c, const V& d) {
-  return dot(sub(b, a), cross(sub(c, a), sub(d, a))) / 6.0;
-}
 Face sortedFace(Face f) {
   std::sort(f.begin(), f.end());
   return f;
@@ -137,7 +127,7 @@ class Improver {
  private:
   Face outwardFace(int32_t t, int f) const {
     const Tet& x = m_.tets[t];
-    return {x[kFaces[f][0]], x[kFaces[f][1]], x[kFaces[f][2]]};
+    return {x[kTetFaces[f][0]], x[kTetFaces[f][1]], x[kTetFaces[f][2]]};
   }
 
   // Q of t with node `moved` (if >= 0) at position at; -1 if it inverts.
@@ -154,15 +144,20 @@ class Improver {
     return w;
   }
 
+  // Not normalised: length = 2 x the face's area.
+  V faceNormal(const Face& f) const {
+    return cross(sub(m_.points[f[1]], m_.points[f[0]]), sub(m_.points[f[2]], m_.points[f[0]]));
+  }
+
   // Boundary nodes slide only where their boundary faces are nearly coplanar.
   bool slidable(int32_t v) const {
     V mean{0, 0, 0};
     std::vector<V> normals;
     for (const auto& f : nodeFaces_[v]) {
-      normals.push_back(unitOf(cross(sub(m_.points[f[1]], m_.points[f[0]]), sub(m_.points[f[2]], m_.points[f[0]]))));
-      mean = add(mean, normals.back());
+      normals.push_back(unit(faceNormal(f)));
+      mean = along(mean, normals.back(), 1);
     }
-    mean = unitOf(mean);
+    mean = unit(mean);
     // Smooth, not a ridge or a cut face's rim: a move may turn each face by the flat angle.
     const double c = std::cos(3 * p_.flatAngle * std::numbers::pi / 180);
     for (const auto& n : normals)
@@ -179,9 +174,9 @@ class Improver {
     for (const auto& f : nodeFaces_[v]) {
       V q[3];
       for (int i = 0; i < 3; ++i) q[i] = f[i] == v ? at : m_.points[f[i]];
-      const V before = unitOf(cross(sub(m_.points[f[1]], m_.points[f[0]]), sub(m_.points[f[2]], m_.points[f[0]])));
+      const V before = unit(faceNormal(f));
       const V after = cross(sub(q[1], q[0]), sub(q[2], q[0]));
-      if (norm(after) <= 0 || dot(before, unitOf(after)) < c) return false;
+      if (norm(after) <= 0 || dot(before, unit(after)) < c) return false;
     }
     return true;
   }
@@ -210,7 +205,7 @@ class Improver {
     for (int32_t t : vt_[v])
       for (int32_t u : m_.tets[t])
         if (u != v) {
-          mean = add(mean, m_.points[u]);
+          mean = along(mean, m_.points[u], 1);
           edge += norm(sub(m_.points[u], start));
           ++n;
         }
@@ -231,17 +226,17 @@ class Improver {
     if (worst >= 0) {
       const Tet& x = m_.tets[worst];
       const int i = int(std::find(x.begin(), x.end(), v) - x.begin());
-      const V& a = m_.points[x[kFaces[i][0]]];
-      const V dir = unitOf(cross(sub(m_.points[x[kFaces[i][1]]], a), sub(m_.points[x[kFaces[i][2]]], a)));
+      const V& a = m_.points[x[kTetFaces[i][0]]];
+      const V dir = unit(cross(sub(m_.points[x[kTetFaces[i][1]]], a), sub(m_.points[x[kTetFaces[i][2]]], a)));
       // The outward normal of the opposite face points away from v: go against it.
-      for (double s : {0.05, 0.1, 0.2, 0.4}) tryAt(add(bestAt, dir, -s * edge));
+      for (double s : {0.05, 0.1, 0.2, 0.4}) tryAt(along(bestAt, dir, -s * edge));
     }
     // Compass search around the best so far.
     static const V kDirs[6] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
     for (double s = 0.1 * edge; s > 0.005 * edge; s *= 0.5)
       for (int rep = 0; rep < 3; ++rep) {
         bool any = false;
-        for (const V& d : kDirs) any |= tryAt(add(bestAt, d, s));
+        for (const V& d : kDirs) any |= tryAt(along(bestAt, d, s));
         if (!any) break;
       }
     if (best <= q0 + 1e-9) return false;
@@ -255,13 +250,9 @@ class Improver {
       if (std::find(m_.tets[t].begin(), m_.tets[t].end(), b) != m_.tets[t].end()) out.push_back(t);
     return out;
   }
-  double volumeOf(int32_t t) const {
-    const Tet& x = m_.tets[t];
-    return signedVolume(m_.points[x[0]], m_.points[x[1]], m_.points[x[2]], m_.points[x[3]]);
-  }
   // A candidate element, turned positive; its |volume| is added to `vol`.
   Tet oriented(Tet t, double& vol) const {
-    const double v = signedVolume(m_.points[t[0]], m_.points[t[1]], m_.points[t[2]], m_.points[t[3]]);
+    const double v = tetVolume(m_, t);
     if (v < 0) std::swap(t[0], t[1]);
     vol += std::abs(v);
     return t;
@@ -271,7 +262,7 @@ class Improver {
   bool replace(const std::vector<int32_t>& old, const std::vector<Tet>& fresh, double freshVolume) {
     double oldVolume = 0, oldQ = 2, newQ = 2;
     for (int32_t t : old) {
-      oldVolume += volumeOf(t);
+      oldVolume += tetVolume(m_, m_.tets[t]);
       oldQ = std::min(oldQ, quality(t));
     }
     if (std::abs(freshVolume - oldVolume) > 1e-9 * std::max(oldVolume, 1e-30)) return false;
@@ -382,14 +373,8 @@ class Improver {
         }
     }
     if (onBoundary.size() != 2) return false;
-    auto normalOf = [&](const Face& f) {
-      return unitOf(cross(sub(m_.points[f[1]], m_.points[f[0]]), sub(m_.points[f[2]], m_.points[f[0]])));
-    };
-    auto areaOf = [&](const Face& f) {
-      return 0.5 * norm(cross(sub(m_.points[f[1]], m_.points[f[0]]), sub(m_.points[f[2]], m_.points[f[0]])));
-    };
     const Face b0 = outwardFace(t, onBoundary[0]), b1 = outwardFace(t, onBoundary[1]);
-    const V n0 = normalOf(b0), n1 = normalOf(b1);
+    const V n0 = unit(faceNormal(b0)), n1 = unit(faceNormal(b1));
     // The faces that become boundary, facing out of the rest of the mesh (reversed). The surface
     // moves by about the element's thickness, volume / area: allowed while it is a small part of
     // the element's longest edge and no face turns by more than a right angle.
@@ -399,15 +384,15 @@ class Improver {
       if (f != onBoundary[0] && f != onBoundary[1]) {
         Face g = outwardFace(t, f);
         std::swap(g[1], g[2]);
-        const V n = normalOf(g);
+        const V n = unit(faceNormal(g));
         if (dot(n, n0) <= 0 || dot(n, n1) <= 0) return false;
-        freshArea += areaOf(g);
+        freshArea += 0.5 * norm(faceNormal(g));
         fresh.push_back(g);
       }
     double longest = 0;
     for (int a = 0; a < 4; ++a)
       for (int b = a + 1; b < 4; ++b) longest = std::max(longest, norm(sub(m_.points[x[a]], m_.points[x[b]])));
-    const double depth = 3 * std::abs(volumeOf(t)) / std::max(freshArea, 1e-300);
+    const double depth = 3 * std::abs(tetVolume(m_, m_.tets[t])) / std::max(freshArea, 1e-300);
     if (depth > std::tan(p_.flatAngle * std::numbers::pi / 180) * longest) return false;
     // Their common edge (the two nodes opposite the old boundary faces) must not be a boundary edge
     // already, or the surface would become non-manifold there.

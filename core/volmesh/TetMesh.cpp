@@ -41,8 +41,11 @@ std::vector<BoundaryFace> boundaryFaces(const TetMesh& m, const std::vector<int3
 }
 
 double tetVolume(const TetMesh& m, const Tet& t) {
-  const Vec3& a = m.points[t[0]];
-  return dot(sub(m.points[t[1]], a), cross(sub(m.points[t[2]], a), sub(m.points[t[3]], a))) / 6.0;
+  return tetVolume(m.points[t[0]], m.points[t[1]], m.points[t[2]], m.points[t[3]]);
+}
+
+double tetVolume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+  return dot(sub(b, a), cross(sub(c, a), sub(d, a))) / 6.0;
 }
 
 }  // namespace osteo::volmesh

@@ -10,6 +10,9 @@ namespace osteo::volmesh {
 
 using Tet = std::array<int32_t, 4>;
 
+// The faces of a positive tetrahedron, facing outwards: face f is opposite node f.
+inline constexpr int kTetFaces[4][3] = {{1, 2, 3}, {0, 3, 2}, {0, 1, 3}, {0, 2, 1}};
+
 struct TetMesh {
   std::vector<Vec3> points;
   std::vector<Tet> tets;
@@ -27,5 +30,6 @@ struct BoundaryFace {
 std::vector<BoundaryFace> boundaryFaces(const TetMesh& m, const std::vector<int32_t>* elements = nullptr);
 
 double tetVolume(const TetMesh& m, const Tet& t);  // signed, positive for TetGen's orientation
+double tetVolume(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
 
 }  // namespace osteo::volmesh

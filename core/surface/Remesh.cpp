@@ -8,6 +8,7 @@
 #include "pipeline/ParamsJson.h"
 #include "surface/HalfEdgeMesh.h"
 #include "surface/MeshTopology.h"
+#include "surface/Separation.h"
 #include "surface/Smoothing.h"
 #include "surface/Validation.h"
 #include "surface/SurfaceDistance.h"
@@ -20,38 +21,6 @@ using VH = HalfEdgeMesh::VertexHandle;
 
 Vec3 toVec(const P& p) { return {p[0], p[1], p[2]}; }
 P toPoint(const Vec3& v) { return {v[0], v[1], v[2]}; }
-
-// Distance from p along d to the first triangle of the grid's surface, or `limit`.
-double rayHit(const Surface& s, const TriangleGrid& grid, const Vec3& p, const Vec3& d, double limit, int32_t skipNode) {
-  double best = limit;
-  std::vector<int32_t> seen;
-  const double stepLen = 0.5 * grid.cell();
-  for (double t = 0; t <= best + grid.cell(); t += stepLen) {
-    const Vec3 q{p[0] + t * d[0], p[1] + t * d[1], p[2] + t * d[2]};
-    const auto c = grid.cellOf(q);
-    const auto* tris = grid.triangles(c[0], c[1], c[2]);
-    if (!tris) continue;
-    for (int32_t tri : *tris) {
-      const auto& T = s.triangles[tri];
-      if (T[0] == skipNode || T[1] == skipNode || T[2] == skipNode) continue;
-      if (std::find(seen.begin(), seen.end(), tri) != seen.end()) continue;
-      seen.push_back(tri);
-      const Vec3 &a = s.points[T[0]], e1 = sub(s.points[T[1]], a), e2 = sub(s.points[T[2]], a);
-      const Vec3 h = cross(d, e2);
-      const double det = dot(e1, h);
-      if (std::abs(det) < 1e-14) continue;
-      const Vec3 sv = sub(p, a);
-      const double u = dot(sv, h) / det;
-      if (u < 0 || u > 1) continue;
-      const Vec3 qv = cross(sv, e1);
-      const double v = dot(d, qv) / det;
-      if (v < 0 || u + v > 1) continue;
-      const double dist = dot(e2, qv) / det;
-      if (dist > 1e-9 && dist < best) best = dist;
-    }
-  }
-  return best;
-}
 
 // No target may exceed a neighbour's by more than gradation x their distance.
 void grade(const Surface& s, const std::vector<std::vector<int32_t>>& nbr, double gradation, std::vector<double>& h) {
@@ -85,8 +54,8 @@ std::vector<double> sizing(const Surface& s, const SurfaceDistance& dist, const 
     }
     double hv = kappa > 0 ? std::sqrt(8 * eps / kappa) : target;
     const Vec3 in{-normals[v][0], -normals[v][1], -normals[v][2]};
-    hv = std::min(hv, rayHit(s, dist.grid(), s.points[v], in, target, int32_t(v)));
-    hv = std::min(hv, rayHit(s, dist.grid(), s.points[v], normals[v], target, int32_t(v)));
+    hv = std::min(hv, rayDistance(s, dist.grid(), s.points[v], in, target, int32_t(v)));
+    hv = std::min(hv, rayDistance(s, dist.grid(), s.points[v], normals[v], target, int32_t(v)));
     h[v] = std::clamp(hv, hMin, target);
   }
   grade(s, nbr, p.gradation, h);
@@ -362,10 +331,12 @@ Result<Surface> remesh(const Surface& in, const RemeshParams& p, double voxelMm,
     out = in;
     fellBack = true;
   }
+  const int64_t separated = p.minGap > 0 ? separateSheets(out, p.minGap * voxelMm, 0.75 * p.minGap * voxelMm) : 0;
   if (report) {
     *report = {};
     report->targetMm = target;
     report->fellBack = fellBack;
+    report->separatedNodes = separated;
     report->minTargetMm = refSize.empty() ? target : *std::min_element(refSize.begin(), refSize.end());
     double sum = 0, lo = std::numeric_limits<double>::infinity(), hi = 0, ang = 180;
     int64_t n = 0;

@@ -5,7 +5,8 @@
 // edge is the tet size L, finer where the bone is curved (chord error below `approximation`) or
 // thin (no longer than the wall thickness, measured along the inward normal), never below
 // min_edge; it grades by at most `gradation` mm per mm. TetGen (switch Y) keeps these triangles as
-// the boundary of its tetrahedra, so their shape bounds the tetrahedra's.
+// the boundary of its tetrahedra, so their shape bounds the tetrahedra's. Last, walls and gaps
+// thinner than min_gap are opened to it (surface/Separation.h).
 #include "base/Result.h"
 #include "base/TaskContext.h"
 #include "pipeline/Params.h"
@@ -21,6 +22,7 @@ struct RemeshParams {
   double minEdge = 1.0;        // voxels: the finest edge near thin walls and sharp bends
   double approximation = 0.1;  // voxels: largest chord distance to the input on curved parts
   double gradation = 0.5;      // how fast the edge length may grow, mm per mm
+  double minGap = 0.4;         // voxels: thinnest wall and narrowest gap left for TetGen (0 = as they are)
   int iterations = 6;
   template <class V>
   void visit(V& v) {
@@ -29,6 +31,7 @@ struct RemeshParams {
     v("remesh_min_edge", minEdge, pipeline::Range{0.05, 100}, "Finest edge on thin or curved parts, in voxels");
     v("remesh_approximation", approximation, pipeline::Range{0.001, 10}, "Largest chord error, in voxels");
     v("remesh_gradation", gradation, pipeline::Range{0.05, 10}, "Edge length growth, mm per mm");
+    v("remesh_min_gap", minGap, pipeline::Range{0, 2}, "Thinnest wall or gap kept, in voxels (0 = off)");
     v("remesh_iterations", iterations, pipeline::Range{1, 100}, "Split/collapse/flip/relax rounds");
   }
 };
@@ -38,6 +41,7 @@ struct RemeshReport {
   double minEdgeMm = 0, meanEdgeMm = 0, maxEdgeMm = 0;
   double minAngleDeg = 0;                // smallest triangle angle of the result
   bool fellBack = false;                 // the remeshed surface crossed itself: the input was kept
+  int64_t separatedNodes = 0;            // nodes moved apart where walls or gaps were thinner than min_gap
 };
 
 // voxelMm: the label map's smallest spacing; edgeMm: the target when p.edgeMm is 0 (the tet size).

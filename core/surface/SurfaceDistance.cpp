@@ -69,4 +69,35 @@ SurfaceDistance::Nearest SurfaceDistance::nearest(const Vec3& p, double limit, c
   return best;
 }
 
+double rayDistance(const Surface& s, const TriangleGrid& grid, const Vec3& p, const Vec3& d, double limit, int32_t skipNode) {
+  double best = limit;
+  std::vector<int32_t> seen;
+  const double stepLen = 0.5 * grid.cell();
+  for (double t = 0; t <= best + grid.cell(); t += stepLen) {
+    const Vec3 q{p[0] + t * d[0], p[1] + t * d[1], p[2] + t * d[2]};
+    const auto c = grid.cellOf(q);
+    const auto* tris = grid.triangles(c[0], c[1], c[2]);
+    if (!tris) continue;
+    for (int32_t tri : *tris) {
+      const auto& T = s.triangles[tri];
+      if (T[0] == skipNode || T[1] == skipNode || T[2] == skipNode) continue;
+      if (std::find(seen.begin(), seen.end(), tri) != seen.end()) continue;
+      seen.push_back(tri);
+      const Vec3 &a = s.points[T[0]], e1 = sub(s.points[T[1]], a), e2 = sub(s.points[T[2]], a);
+      const Vec3 h = cross(d, e2);
+      const double det = dot(e1, h);
+      if (std::abs(det) < 1e-14) continue;
+      const Vec3 sv = sub(p, a);
+      const double u = dot(sv, h) / det;
+      if (u < 0 || u > 1) continue;
+      const Vec3 qv = cross(sv, e1);
+      const double v = dot(d, qv) / det;
+      if (v < 0 || u + v > 1) continue;
+      const double dist = dot(e2, qv) / det;
+      if (dist > 1e-9 && dist < best) best = dist;
+    }
+  }
+  return best;
+}
+
 }  // namespace osteo::surface

@@ -30,4 +30,10 @@ class SurfaceDistance {
 Vec3 closestPointOnTriangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
 double pointTriangleDistance(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c);
 
+// Distance from p along the unit direction d to the first triangle of s (through its grid) that
+// does not use node skipNode, or `limit` if none is nearer: the wall's thickness along the inward
+// normal, the gap to the next wall along the outward one.
+double rayDistance(const Surface& s, const TriangleGrid& grid, const Vec3& p, const Vec3& d, double limit,
+                   int32_t skipNode);
+
 }  // namespace osteo::surface

@@ -143,6 +143,7 @@ nlohmann::json toJson(const SurfaceResult& r) {
           {"kept_percent", r.shape.keptPercent},
           {"remesh",
            {{"fell_back", r.remesh.fellBack},
+            {"separated_nodes", r.remesh.separatedNodes},
             {"target_mm", r.remesh.targetMm},
             {"min_target_mm", r.remesh.minTargetMm},
             {"min_edge_mm", r.remesh.minEdgeMm},

@@ -10,7 +10,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <set>
 
 #include <nlohmann/json.hpp>
 
@@ -27,13 +26,6 @@ const std::string kSeg = kData + "/totalseg-neck-shoulder";
 
 #define REQUIRE_DATA(folder) \
   if (!fs::is_directory(folder)) GTEST_SKIP() << folder << " is absent: realdata tests need ../shared/data"
-
-// Bones whose tetrahedra stay below FE-ready after the sliver removal (issue 11 is open for them):
-// slivers whose four nodes all lie on the surface across walls one voxel thick (1.5 mm), where no
-// node may move. Measured 2026-12-15 at L = 2 mm; these are checked to be valid and improved only.
-// Measured minimum dihedral after the pass (2026-12-15): s0002 right scapula (label 4) 4.3 deg with
-// SQCS, skull (7) 7.4 deg with SDS; s0003 T2 (16) 0.2 deg with SDS, skull (7) 8.2 deg with SQCS.
-const std::set<std::string> kNotYetFeReady{"s0002:4:sqcs", "s0002:7:sds", "s0003:16:sds", "s0003:7:sqcs"};
 
 struct Body {
   int label = 0;
@@ -71,13 +63,8 @@ void checkBodies(const std::string& scan, const std::string& recipe, const nlohm
                 s.at("kept_percent").get<double>(), s.at("p95_distance_voxels").get<double>(),
                 (long long)im.at("after").at("elements").get<int64_t>(), im.at("before").at("min_dihedral_deg").get<double>(),
                 dih, im.at("before").at("min_rho").get<double>(), rho, im.at("seconds").get<double>());
-    if (kNotYetFeReady.count(scan + ":" + std::to_string(b.label) + ":" + recipe)) {
-      EXPECT_GE(dih, im.at("before").at("min_dihedral_deg").get<double>() - 1e-9);
-      EXPECT_GT(dih, 0.0);  // no inverted or flat element
-    } else {
-      EXPECT_GE(dih, 10.0);
-      EXPECT_GE(rho, 0.15);
-    }
+    EXPECT_GE(dih, 10.0);
+    EXPECT_GE(rho, 0.15);
   }
 }
 

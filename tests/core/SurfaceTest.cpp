@@ -7,6 +7,8 @@
 
 #include "surface/IsoSurface.h"
 #include "surface/Repair.h"
+#include "surface/Separation.h"
+#include "surface/SurfaceDistance.h"
 #include "surface/SurfaceRecipe.h"
 #include "surface/Validation.h"
 
@@ -173,4 +175,54 @@ TEST(Repair, RefusesToCloseAHugeHole) {
   auto fixed = repairSurface(s, {}, r);
   ASSERT_FALSE(fixed);
   EXPECT_NE(fixed.error().message.find("diagonal"), std::string::npos) << fixed.error().message;
+}
+
+namespace {
+
+// The sphere of radius 8 mm moved to the origin and flattened to `thickness` there, raised by dz.
+Surface pancake(double thickness, double dz) {
+  Surface s = sphereSurface();
+  Vec3 c{0, 0, 0};
+  for (const auto& p : s.points)
+    for (int a = 0; a < 3; ++a) c[a] += p[a] / double(s.points.size());
+  for (auto& p : s.points) p = {p[0] - c[0], p[1] - c[1], (p[2] - c[2]) * thickness / 16 + dz};
+  return s;
+}
+
+// The least wall thickness (inwards) or gap (outwards) over the nodes within 4 mm of the axis.
+double thinnest(const Surface& s, bool outwards) {
+  const TriangleGrid grid(s);
+  const auto normals = nodeNormals(s);
+  double least = 10;
+  for (size_t v = 0; v < s.points.size(); ++v) {
+    if (std::hypot(s.points[v][0], s.points[v][1]) > 4) continue;
+    const double sign = outwards ? 1 : -1;
+    const Vec3 d{sign * normals[v][0], sign * normals[v][1], sign * normals[v][2]};
+    least = std::min(least, rayDistance(s, grid, s.points[v], d, 10, int32_t(v)));
+  }
+  return least;
+}
+
+}  // namespace
+
+TEST(Separation, OpensAWallSqueezedThinnerThanTheMinimum) {
+  Surface s = pancake(0.1, 0);
+  ASSERT_LT(thinnest(s, false), 0.15);
+  const int64_t moved = separateSheets(s, 0.6, 0.45);
+  EXPECT_GT(moved, 0);
+  EXPECT_GE(thinnest(s, false), 0.5);
+  EXPECT_TRUE(validateSurface(s).watertight());
+}
+
+TEST(Separation, OpensANarrowGapAndLeavesWideOnesAlone) {
+  Surface a = pancake(4, 0), b = pancake(4, 4.1);
+  const auto n = int32_t(a.points.size());
+  a.points.insert(a.points.end(), b.points.begin(), b.points.end());
+  for (auto t : b.triangles) a.triangles.push_back({t[0] + n, t[1] + n, t[2] + n});
+  ASSERT_LT(thinnest(a, true), 0.15);
+  Surface wide = pancake(4, 0);
+  EXPECT_EQ(separateSheets(wide, 0.6, 0.45), 0);
+  separateSheets(a, 0.6, 0.45);
+  EXPECT_GE(thinnest(a, true), 0.5);
+  EXPECT_TRUE(intersectingTriangles(a).empty());
 }

@@ -15,7 +15,8 @@ gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core TIME
 # Tests on ../shared/data (CTest label realdata); they skip with a message when the folder is absent.
 add_executable(realdata_tests core/RealDataTest.cpp core/RealMeshTest.cpp core/DicomFixtures.cpp core/TempDir.cpp)
 target_link_libraries(realdata_tests PRIVATE osteo_core GTest::gtest_main)
-target_compile_definitions(realdata_tests PRIVATE OSTEO_DATA="${OSTEO_SHARED_DATA}" OSTEO_CLI="$<TARGET_FILE:osteomesh-cli>")
+target_compile_definitions(realdata_tests PRIVATE OSTEO_DATA="${OSTEO_SHARED_DATA}" OSTEO_CLI="$<TARGET_FILE:osteomesh-cli>"
+                           OSTEO_PRESETS="${PROJECT_SOURCE_DIR}/resources/presets")
 add_dependencies(realdata_tests osteomesh-cli)
 gtest_discover_tests(realdata_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS realdata TIMEOUT 600)
 

@@ -106,10 +106,11 @@ void printReport(const nlohmann::json& report) {
     std::printf("%-20s %9.2f %10.1f  %s\n", stage.c_str(), s.at("seconds").get<double>(),
                 s.at("peak_rss_mb").get<double>(), result.c_str());
   }
-  std::printf("total %.2f s, peak memory %.1f MB (%.2f x the grid as int16), %lld label voxels\n",
-              report.at("total_seconds").get<double>(), report.at("peak_rss_mb").get<double>(),
-              report.at("peak_rss_mb").get<double>() / report.at("scan_int16_mb").get<double>(),
-              (long long)report.at("label_voxels").get<int64_t>());
+  std::printf("total %.2f s, peak memory %.1f MB (%.2f x the grid as int16)", report.at("total_seconds").get<double>(),
+              report.at("peak_rss_mb").get<double>(),
+              report.at("peak_rss_mb").get<double>() / report.at("scan_int16_mb").get<double>());
+  if (report.contains("label_voxels")) std::printf(", %lld label voxels", (long long)report.at("label_voxels").get<int64_t>());
+  std::printf("\n");
   if (report.contains("dice")) std::printf("Dice against the truth: %.4f\n", report.at("dice").get<double>());
   for (const auto& s : report.at("stages")) {
     const std::string stage = s.at("stage");

@@ -286,11 +286,11 @@ Result<SegmentResult> runRecipe(const Recipe& recipe, const RunOptions& options,
                 {"scan", scanJson},
                 {"stages", stages},
                 {"label", recipe.label},
-                {"label_voxels", out.labels.empty() ? 0 : countValue<uint8_t>(out.labels, recipe.label.value)},
                 {"total_seconds", std::chrono::duration<double>(Clock::now() - t0).count()},
                 {"peak_rss_mb", mb(peakResidentBytes())},
                 {"scan_int16_mb", mb(st.fullGrid.voxelCount() * 2)},
                 {"osteomesh_version", OSTEO_VERSION}};
+  if (!out.labels.empty()) out.report["label_voxels"] = countValue<uint8_t>(out.labels, recipe.label.value);
   return out;
 }
 

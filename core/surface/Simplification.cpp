@@ -1,5 +1,8 @@
 #include "surface/Simplification.h"
 
+#include <algorithm>
+#include <cmath>
+
 #include <OpenMesh/Tools/Decimater/DecimaterT.hh>
 #include <OpenMesh/Tools/Decimater/ModAspectRatioT.hh>
 #include <OpenMesh/Tools/Decimater/ModHausdorffT.hh>
@@ -54,13 +57,22 @@ Result<Surface> decimate(const Surface& in, const DecimateParams& p, const TaskC
   return fromHalfEdge(m);
 }
 
-Result<Surface> quadricCluster(const Surface& in, const ClusterParams& p, const TaskContext& ctx) {
+Result<Surface> quadricCluster(const Surface& in, const ClusterParams& p, const TaskContext& ctx, double voxelMm) {
   for (int d : p.divisions)
     if (d < 2 || d > 2048) return badInput("quadric_clustering: divisions must be 2..2048");
   if (in.empty()) return badInput("quadric_clustering: the surface is empty");
   auto f = vtkSmartPointer<vtkQuadricClustering>::New();
   f->SetInputData(toPolyData(in));
-  f->SetNumberOfDivisions(p.divisions[0], p.divisions[1], p.divisions[2]);
+  Vec3 lo = in.points.front(), hi = lo;
+  for (const auto& q : in.points)
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], q[a]);
+      hi[a] = std::max(hi[a], q[a]);
+    }
+  std::array<int, 3> div;
+  for (int a = 0; a < 3; ++a)
+    div[a] = std::clamp(int(std::ceil((hi[a] - lo[a]) / (0.5 * voxelMm))), 2, p.divisions[a]);
+  f->SetNumberOfDivisions(div[0], div[1], div[2]);
   f->UseInputPointsOff();
   f->AutoAdjustNumberOfDivisionsOff();
   if (auto s = runVtk(f, ctx, "quadric clustering"); !s) return s.error();

@@ -6,7 +6,10 @@
 //    node further than max_distance voxels from the result (OpenMesh's normal-flip, aspect-ratio and
 //    Hausdorff modules). The target is a goal: it stops early rather than break one of these;
 //  - quadric clustering: one vertex per cell of a divisions^3 grid, placed by the quadric error
-//    (vtkQuadricClustering); its output is not always manifold, so SQCS repairs it afterwards.
+//    (vtkQuadricClustering); its output is not always manifold, so SQCS repairs it afterwards. The
+//    grid spans the surface's bounding box and its cells are kept at least half a voxel wide: finer
+//    cells merge nothing, and vtkQuadricClustering stores every cell (250^3 of them cost 1.4 GB and
+//    6 s on a 1,000-triangle patella).
 #include <array>
 
 #include "base/Result.h"
@@ -44,6 +47,6 @@ struct ClusterParams {
 
 // voxelMm: the label map's smallest spacing, the unit of maxDistance.
 Result<Surface> decimate(const Surface& in, const DecimateParams& p, const TaskContext& ctx, double voxelMm = 1.0);
-Result<Surface> quadricCluster(const Surface& in, const ClusterParams& p, const TaskContext& ctx);
+Result<Surface> quadricCluster(const Surface& in, const ClusterParams& p, const TaskContext& ctx, double voxelMm);
 
 }  // namespace osteo::surface

@@ -83,7 +83,7 @@ Result<SurfaceResult> runSurfaceRecipe(const image::LabelVolume& labels, const S
   if (p.recipe != SurfaceRecipeKind::Smooth) {
     Result<Surface> reduced = p.recipe == SurfaceRecipeKind::Sds
                                   ? decimate(r.smoothed, {p.reduction, p.featureAngle, p.maxAspect, p.maxDistance}, ctx, voxelMm)
-                                  : quadricCluster(r.smoothed, {p.divisions}, ctx);
+                                  : quadricCluster(r.smoothed, {p.divisions}, ctx, voxelMm);
     if (!reduced) return reduced.error();
     record(p.recipe == SurfaceRecipeKind::Sds ? "decimate" : "quadric_clustering", *reduced);
     base = std::move(reduced).value();

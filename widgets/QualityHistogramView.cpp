@@ -12,8 +12,9 @@ QualityHistogramView::QualityHistogramView(QWidget* parent) : QWidget(parent) {
   setToolTip(tr("Click a bin or drag over bins to show those elements in the 3D view; right-click clears"));
 }
 
-void QualityHistogramView::setHistogram(const volmesh::Histogram& h, const QString& measure) {
+void QualityHistogramView::setHistogram(const volmesh::Histogram& h, const QString& measure, const volmesh::Histogram& before) {
   hist_ = h;
+  before_ = before.counts.size() == h.counts.size() ? before : volmesh::Histogram{};
   measure_ = measure;
   first_ = last_ = -1;
   update();
@@ -82,7 +83,8 @@ void QualityHistogramView::paintEvent(QPaintEvent*) {
     return;
   }
   const int n = int(hist_.counts.size());
-  const int64_t top = std::max<int64_t>(1, *std::max_element(hist_.counts.begin(), hist_.counts.end()));
+  int64_t top = std::max<int64_t>(1, *std::max_element(hist_.counts.begin(), hist_.counts.end()));
+  for (int64_t c : before_.counts) top = std::max(top, c);
   const double maxLog = std::log10(double(top) + 1);
   const int a = std::min(first_, last_), b = std::max(first_, last_);
   for (int i = 0; i < n; ++i) {
@@ -91,6 +93,14 @@ void QualityHistogramView::paintEvent(QPaintEvent*) {
     const QRectF bar(r.left() + i * r.width() / n + 1, r.bottom() - h, r.width() / n - 2, h);
     const bool selected = first_ >= 0 && i >= a && i <= b;
     p.fillRect(bar, selected ? QColor(255, 200, 0) : QColor(120, 170, 230));
+  }
+  if (!before_.counts.empty()) {
+    p.setPen(QPen(QColor(240, 110, 90), 1.5));
+    for (int i = 0; i < n; ++i) {
+      const double h = std::log10(double(before_.counts[size_t(i)]) + 1) / maxLog * r.height();
+      p.drawRect(QRectF(r.left() + i * r.width() / n + 1, r.bottom() - h, r.width() / n - 2, h));
+    }
+    p.drawText(QPointF(r.right() - 150, 12), tr("outline: TetGen alone"));
   }
   p.setPen(Qt::gray);
   p.drawText(QPointF(4, r.top() + 10), QString("1e%1").arg(maxLog, 0, 'f', 1));

@@ -137,6 +137,7 @@ void printReport(const nlohmann::json& report) {
                   s.at("result").at("switches").get<std::string>().c_str());
       const auto& r = s.at("result");
       const auto bodies = r.contains("bodies") ? r.at("bodies") : nlohmann::json::array({r});
+      std::vector<int64_t> dihedrals[2];  // before and after the sliver removal, over all bodies
       for (const auto& b : bodies)
         if (b.contains("improvement")) {
           const auto& im = b.at("improvement");
@@ -145,7 +146,18 @@ void printReport(const nlohmann::json& report) {
                       im.at("seconds").get<double>(), im.at("before").at("min_dihedral_deg").get<double>(),
                       im.at("after").at("min_dihedral_deg").get<double>(), im.at("before").at("min_rho").get<double>(),
                       im.at("after").at("min_rho").get<double>());
+          for (int k = 0; k < 2; ++k) {
+            const auto& counts = im.at(k ? "after" : "before").at("min_dihedral_histogram_0_75_20_bins");
+            auto& sum = dihedrals[k];
+            sum.resize(counts.size(), 0);
+            for (size_t i = 0; i < counts.size(); ++i) sum[i] += counts[i].get<int64_t>();
+          }
         }
+      for (int k = 0; k < 2 && !dihedrals[0].empty(); ++k) {
+        std::printf("elements by min dihedral, 3.75 deg bins from 0, %s:", k ? "after " : "before");
+        for (int64_t c : dihedrals[k]) std::printf(" %lld", (long long)c);
+        std::printf("\n");
+      }
     } else if (stage == "export") {
       for (const auto& f : s.at("result").at("files"))
         std::printf("wrote %s (%lld bytes)\n", f.at("file").get<std::string>().c_str(), (long long)f.at("bytes").get<int64_t>());

@@ -201,7 +201,10 @@ void MainWindow::updateQualityHistogram() {
   const auto m = meshPanel_->histogramMeasure();
   const double hi = m == volmesh::QualityMeasure::Rho ? 1 : m == volmesh::QualityMeasure::MinDihedral ? 75 : 3;
   const double lo = m == volmesh::QualityMeasure::RadiusEdge ? 0.5 : 0;
-  meshPanel_->histogram()->setHistogram(volmesh::histogram(*quality_, m, 20, lo, hi), kMeasureNames[int(m)]);
+  volmesh::Histogram before;  // the summary keeps these two measures' bins from before the sliver removal
+  if (tets_ && m == volmesh::QualityMeasure::Rho) before = tets_->improvement.before.rhoHistogram;
+  if (tets_ && m == volmesh::QualityMeasure::MinDihedral) before = tets_->improvement.before.dihedralHistogram;
+  meshPanel_->histogram()->setHistogram(volmesh::histogram(*quality_, m, 20, lo, hi), kMeasureNames[int(m)], before);
   view3d_->scene().setSelection(std::nullopt);
 }
 

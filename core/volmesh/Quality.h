@@ -34,6 +34,7 @@ struct QualitySummary {
   double minRho = 0, meanRho = 0, minDihedral = 0, meanDihedral = 0, maxRadiusEdge = 0, totalVolume = 0;
   int64_t rhoBelow01 = 0, rhoBelow02 = 0, rhoBelow03 = 0;  // counts below thresholds
   Histogram rhoHistogram;                                  // 20 bins over [0, 1]
+  Histogram dihedralHistogram;                             // 20 bins over [0, 75] degrees
 };
 QualitySummary summarize(const TetMesh& m, const std::vector<ElementQuality>& q);
 // Adds the summary of another (separate) mesh: counts and histograms add, extremes and means combine.

@@ -210,6 +210,12 @@ class MeshGuiTest : public QObject {
     screenshot(window_.get(), "mesh-colour-by-rho");
     panel->colourBox()->setCurrentIndex(2);
     screenshot(window_.get(), "mesh-colour-by-dihedral");
+    // The histogram shows the dihedral angles before the sliver removal as outlines beside the bars.
+    QCOMPARE(hist->before().counts, window_->tets()->improvement.before.dihedralHistogram.counts);
+    int64_t beforeTotal = 0;
+    for (int64_t c : hist->before().counts) beforeTotal += c;
+    QCOMPARE(beforeTotal, window_->tets()->improvement.before.elements);
+    screenshot(hist, "mesh-histogram-before-after");
 
     // A clipping plane through the middle, then moved by Ctrl + drag: fields and kept cells follow.
     click(panel->button("add-plane"));

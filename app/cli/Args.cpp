@@ -1,6 +1,5 @@
 #include "Args.h"
 
-#include <sstream>
 
 namespace osteo::cli {
 
@@ -35,23 +34,6 @@ std::vector<std::string> Args::all(const std::string& name) const {
   std::vector<std::string> out;
   auto [b, e] = values_.equal_range(name);
   for (auto it = b; it != e; ++it) out.push_back(it->second);
-  return out;
-}
-
-Result<std::vector<double>> parseNumbers(const std::string& text, size_t count, const std::string& what) {
-  std::vector<double> out;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    try {
-      size_t used = 0;
-      out.push_back(std::stod(item, &used));
-      if (used != item.size()) throw std::invalid_argument(item);
-    } catch (...) {
-      return badInput(what + ": '" + item + "' is not a number");
-    }
-  }
-  if (out.size() != count) return badInput(what + " needs " + std::to_string(count) + " comma-separated numbers, got '" + text + "'");
   return out;
 }
 

@@ -26,7 +26,4 @@ class Args {
   std::set<std::string> switches_;
 };
 
-// "1,2,3" -> numbers; fails with a message naming `what`.
-Result<std::vector<double>> parseNumbers(const std::string& text, size_t count, const std::string& what);
-
 }  // namespace osteo::cli

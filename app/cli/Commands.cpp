@@ -1,13 +1,18 @@
 #include "Commands.h"
 
+#include <cmath>
 #include <cstdio>
+#include <limits>
+#include <optional>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
 
 #include "Args.h"
 #include "base/AtomicFile.h"
+#include "base/JsonText.h"
 #include "base/Memory.h"
+#include "base/Numbers.h"
 #include "io/ImageFile.h"
 #include "io/LabelMapFile.h"
 #include "io/Scan.h"
@@ -102,7 +107,7 @@ void printReport(const nlohmann::json& report) {
   for (const auto& s : report.at("stages")) {
     const std::string stage = s.at("stage");
     const bool mesh = stage == "surface" || stage == "tetgen" || stage == "export";  // tabulated below
-    const std::string result = s.contains("result") && !mesh ? s.at("result").dump() : "";
+    const std::string result = s.contains("result") && !mesh ? jsonText(s.at("result")) : "";
     std::printf("%-20s %9.2f %10.1f  %s\n", stage.c_str(), s.at("seconds").get<double>(),
                 s.at("peak_rss_mb").get<double>(), result.c_str());
   }
@@ -170,26 +175,62 @@ pipeline::RunOptions runOptions() {
   return {fs::read_symlink("/proc/self/exe", ec).string()};
 }
 
-// Runs a recipe, compares with a truth if given, writes the label map and the report.
-int execute(const pipeline::Recipe& recipe, const Args& a, int bits) {
+// Voxel indices or sizes typed as "i,j,k,...": whole numbers, none beyond what a grid can hold.
+Result<std::vector<int64_t>> wholeNumbers(const std::string& text, size_t count, const std::string& what) {
+  auto v = parseNumberList(text, count, what);
+  if (!v) return v.error();
+  std::vector<int64_t> out;
+  for (double x : *v) {
+    if (x != std::floor(x) || std::abs(x) > 1e9) return badInput(what + ": " + std::to_string(x) + " is not a voxel index");
+    out.push_back(int64_t(x));
+  }
+  return out;
+}
+
+Result<uint8_t> labelValue(const Args& a, const std::string& name, const std::string& fallback) {
+  auto v = parseInteger(a.get(name, fallback), "--" + name, 1, 255);
+  if (!v) return v.error();
+  return uint8_t(*v);
+}
+
+// Runs a recipe, compares with a truth if given, writes the label map, the report and the recipe
+// (--save-recipe). Every option, output folder and the truth are checked before the run, so a typo
+// never costs a whole segmentation and a failed run writes nothing.
+int execute(const pipeline::Recipe& recipe, const Args& a) {
   const bool segments = recipe.find<segmentation::SnakeParams>() != nullptr;
   if (segments && recipe.output.empty()) return fail(badInput("no output label map given (--out)"));
-  if (bits != 8 && bits != 16) return fail(badInput("--bits must be 8 or 16"));
+  auto bits = parseInteger(a.get("bits", "8"), "--bits", 8, 16);
+  if (!bits) return fail(bits.error());
+  if (*bits != 8 && *bits != 16) return fail(badInput("--bits must be 8 or 16"));
+  for (const std::string& out : {recipe.output, a.get("report"), a.get("save-recipe")}) {
+    const fs::path folder = fs::path(out).parent_path();
+    if (!out.empty() && !folder.empty() && !fs::is_directory(folder))
+      return fail(badInput("cannot write " + out + ": folder " + folder.string() + " does not exist"));
+  }
+  std::optional<io::LabelMap> truth;
+  uint8_t truthLabel = 0;
+  if (a.has("truth")) {
+    auto tl = labelValue(a, "truth-label", std::to_string(recipe.label.value));
+    if (!tl) return fail(tl.error());
+    truthLabel = *tl;
+    auto t = io::readLabelMap(a.get("truth"));
+    if (!t) return fail(t.error());
+    truth = std::move(t).value();
+  }
   TaskContext ctx;
   auto result = pipeline::runRecipe(recipe, runOptions(), ctx);
   if (!result) return fail(result.error());
-  if (a.has("truth") && !result->labels.empty()) {
-    auto truth = io::readLabelMap(a.get("truth"));
-    if (!truth) return fail(truth.error());
-    const int tl = std::stoi(a.get("truth-label", std::to_string(recipe.label.value)));
-    auto d = pipeline::dice(result->labels, recipe.label.value, truth->labels, uint8_t(tl));
+  if (truth && !result->labels.empty()) {
+    auto d = pipeline::dice(result->labels, recipe.label.value, truth->labels, truthLabel);
     if (!d) return fail(d.error());
     result->report["dice"] = *d;
   }
   if (!result->labels.empty() && !recipe.output.empty())
-    if (auto s = io::writeLabelMap({result->labels, {{recipe.label}}}, recipe.output, bits); !s) return fail(s.error());
+    if (auto s = io::writeLabelMap({result->labels, {{recipe.label}}}, recipe.output, int(*bits)); !s) return fail(s.error());
   if (a.has("report"))
-    if (auto s = writeTextFile(a.get("report"), result->report.dump(2) + "\n"); !s) return fail(s.error());
+    if (auto s = writeTextFile(a.get("report"), jsonText(result->report, 2) + "\n"); !s) return fail(s.error());
+  if (a.has("save-recipe"))
+    if (auto s = pipeline::saveRecipe(recipe, a.get("save-recipe")); !s) return fail(s.error());
   printReport(result->report);
   if (!result->labels.empty()) std::printf("wrote %s\n", recipe.output.c_str());
   return 0;
@@ -198,10 +239,10 @@ int execute(const pipeline::Recipe& recipe, const Args& a, int bits) {
 Status applyOverrides(pipeline::Recipe& r, const Args& a) {
   using namespace segmentation;
   if (a.has("roi")) {
-    auto v = parseNumbers(a.get("roi"), 6, "--roi");
+    auto v = wholeNumbers(a.get("roi"), 6, "--roi");
     if (!v) return v.error();
     image::CropParams c;
-    for (int i = 0; i < 6; ++i) c.roi[i] = int64_t((*v)[i]);
+    for (int i = 0; i < 6; ++i) c.roi[i] = (*v)[i];
     if (auto* existing = r.find<image::CropParams>()) {
       *existing = c;
     } else {
@@ -219,14 +260,17 @@ Status applyOverrides(pipeline::Recipe& r, const Args& a) {
     if (!snake) return badInput("the recipe has no region_competition stage for --bubble/--iterations");
     if (a.has("bubble")) snake->bubbles.clear();
     for (const auto& b : a.all("bubble")) {
-      auto v = parseNumbers(b, 4, "--bubble");
-      if (!v) return v.error();
-      snake->bubbles.push_back({{int64_t((*v)[0]), int64_t((*v)[1]), int64_t((*v)[2])}, (*v)[3]});
+      const size_t comma = b.rfind(',');
+      auto ijk = wholeNumbers(b.substr(0, comma == std::string::npos ? 0 : comma), 3, "--bubble i,j,k");
+      if (!ijk) return ijk.error();
+      auto radius = parseNumber(comma == std::string::npos ? b : b.substr(comma + 1), "--bubble radius (mm)", 1e-3, 1e4);
+      if (!radius) return radius.error();
+      snake->bubbles.push_back({{(*ijk)[0], (*ijk)[1], (*ijk)[2]}, *radius});
     }
     if (a.has("iterations")) {
-      auto v = parseNumbers(a.get("iterations"), 1, "--iterations");
+      auto v = parseInteger(a.get("iterations"), "--iterations", 0, 100000000);
       if (!v) return v.error();
-      snake->iterations = int((*v)[0]);
+      snake->iterations = int(*v);
     }
   }
   if (a.has("lower") || a.has("upper") || a.has("smoothness")) {
@@ -234,17 +278,15 @@ Status applyOverrides(pipeline::Recipe& r, const Args& a) {
     if (!ir) return badInput("the recipe has no intensity_region stage for --lower/--upper/--smoothness");
     for (auto [flag, field] : {std::pair{"lower", &ir->lower}, {"upper", &ir->upper}, {"smoothness", &ir->smoothness}})
       if (a.has(flag)) {
-        auto v = parseNumbers(a.get(flag), 1, std::string("--") + flag);
+        auto v = parseNumber(a.get(flag), std::string("--") + flag);
         if (!v) return v.error();
-        *field = (*v)[0];
+        *field = *v;
       }
   }
   if (a.has("label")) {
-    auto v = parseNumbers(a.get("label"), 1, "--label");
-    if (!v) return v.error();
-    const double n = (*v)[0];
-    if (n < 1 || n > 255 || n != double(int(n))) return badInput("--label must be an integer 1..255");
-    r.label = LabelTable::bones().find(uint8_t(n)).value_or(Label{uint8_t(n), "label " + std::to_string(int(n))});
+    auto n = labelValue(a, "label", "");
+    if (!n) return n.error();
+    r.label = LabelTable::bones().find(*n).value_or(Label{*n, "label " + std::to_string(int(*n))});
   }
   return ok();
 }
@@ -257,7 +299,7 @@ int infoCommand(const Argv& argv) {
   auto scan = loadScan(a->positional()[0], a->get("series"), false);
   if (!scan) return fail(scan.error());
   if (a->has("json"))
-    std::cout << pipeline::scanInfoToJson(scan->info).dump(2) << "\n";
+    std::cout << jsonText(pipeline::scanInfoToJson(scan->info), 2) << "\n";
   else
     printInfo(scan->info);
   return 0;
@@ -281,6 +323,7 @@ int convertCommand(const Argv& argv) {
   if (!a->has("out")) return fail(badInput("convert needs --out FILE"));
   auto scan = loadScan(a->positional()[0], a->get("series"), a->has("replace-defective"));
   if (!scan) return fail(scan.error());
+  if (auto gaps = io::refuseGaps(scan->info); !gaps) return fail(gaps.error());
   if (auto s = io::writeImage(scan->volume, a->get("out")); !s) return fail(s.error());
   std::printf("wrote %s\n", a->get("out").c_str());
   return 0;
@@ -291,13 +334,17 @@ int phantomCommand(const Argv& argv) {
   if (!a) return fail(a.error());
   if (!a->has("out")) return fail(badInput("phantom needs --out DIR"));
   phantom::LimbPhantomParams p;
-  if (a->has("seed")) p.seed = std::stoull(a->get("seed"));
+  if (a->has("seed")) {
+    auto seed = parseInteger(a->get("seed"), "--seed", 0, std::numeric_limits<int64_t>::max());
+    if (!seed) return fail(seed.error());
+    p.seed = uint64_t(*seed);
+  }
   if (a->has("size")) {
-    auto v = parseNumbers(a->get("size"), 3, "--size");
+    auto v = wholeNumbers(a->get("size"), 3, "--size");
     if (!v) return fail(v.error());
-    p.nx = int64_t((*v)[0]);
-    p.ny = int64_t((*v)[1]);
-    p.nz = int64_t((*v)[2]);
+    p.nx = (*v)[0];
+    p.ny = (*v)[1];
+    p.nz = (*v)[2];
   }
   if (auto s = pipeline::validate(p); !s) return fail(s.error());
   const fs::path dir = fs::absolute(a->get("out"));
@@ -340,9 +387,7 @@ int segmentCommand(const Argv& argv) {
   recipe->seriesUid = a->get("series", recipe->seriesUid);
   recipe->output = a->get("out");
   if (auto s = applyOverrides(*recipe, *a); !s) return fail(s.error());
-  if (a->has("save-recipe"))
-    if (auto s = pipeline::saveRecipe(*recipe, a->get("save-recipe")); !s) return fail(s.error());
-  return execute(*recipe, *a, std::stoi(a->get("bits", "8")));
+  return execute(*recipe, *a);
 }
 
 int meshCommand(const Argv& argv) {
@@ -368,11 +413,9 @@ int meshCommand(const Argv& argv) {
   } else if (a->has("label")) {
     std::stringstream in(a->get("label"));
     for (std::string item; std::getline(in, item, ',');) {
-      char* end = nullptr;
-      const long v = std::strtol(item.c_str(), &end, 10);
-      if (item.empty() || *end != '\0' || v < 1 || v > 255)
-        return fail(badInput("--label: '" + item + "' is not a label value 1..255 (give N or N,M,...)"));
-      sp.labels.push_back(int(v));
+      auto v = parseInteger(item, "--label (a label value, or N,M,...)", 1, 255);
+      if (!v) return fail(v.error());
+      sp.labels.push_back(int(*v));
     }
   } else if (map->table.labels.size() == 1) {
     sp.labels = {map->table.labels[0].value};
@@ -407,8 +450,12 @@ int meshCommand(const Argv& argv) {
   r.stages.push_back(sp);
   if (!a->has("no-tets")) {
     volmesh::TetParams tp;
-    if (a->has("tet-size")) tp.sizeMm = std::stod(a->get("tet-size"));
-    if (a->has("quality")) tp.radiusEdge = std::stod(a->get("quality"));
+    for (auto [flag, field] : {std::pair{"tet-size", &tp.sizeMm}, {"quality", &tp.radiusEdge}})
+      if (a->has(flag)) {
+        auto v = parseNumber(a->get(flag), std::string("--") + flag);
+        if (!v) return fail(v.error());
+        *field = *v;
+      }
     r.stages.push_back(tp);
   }
   pipeline::ExportParams ep;
@@ -431,13 +478,15 @@ int meshCommand(const Argv& argv) {
   r.stages.push_back(ep);
   for (const auto& st : r.stages)
     if (auto s = std::visit([](const auto& p) { return pipeline::validate(p); }, st); !s) return fail(s.error());
-  return execute(r, *a, 8);
+  return execute(r, *a);
 }
 
 int tetgenWorkerCommand(const Argv& argv) {
   if (argv.size() != 2 && argv.size() != 3)
     return fail(badInput("usage: osteomesh-cli tetgen-worker IN OUT [PARENT_PID] (internal)"));
-  return volmesh::tetgenWorkerMain(argv[0], argv[1], argv.size() == 3 ? std::atol(argv[2].c_str()) : 0);
+  auto parent = argv.size() == 3 ? parseInteger(argv[2], "PARENT_PID", 1, std::numeric_limits<int32_t>::max()) : Result<int64_t>(0);
+  if (!parent) return fail(parent.error());
+  return volmesh::tetgenWorkerMain(argv[0], argv[1], long(*parent));
 }
 
 int runCommand(const Argv& argv) {
@@ -446,18 +495,21 @@ int runCommand(const Argv& argv) {
   auto recipe = pipeline::loadRecipe(a->positional()[0]);
   if (!recipe) return fail(recipe.error());
   if (recipe->scan.empty() && recipe->labels.empty()) return fail(badInput("the recipe names neither a scan nor a label map"));
-  return execute(*recipe, *a, 8);
+  return execute(*recipe, *a);
 }
 
 int diceCommand(const Argv& argv) {
   auto a = parseOr(argv, {"label", "label-b"}, {}, 2, "dice A B [--label N] [--label-b M]");
   if (!a) return fail(a.error());
+  auto la = labelValue(*a, "label", "1");
+  if (!la) return fail(la.error());
+  auto lb = labelValue(*a, "label-b", a->get("label", "1"));
+  if (!lb) return fail(lb.error());
   auto x = io::readLabelMap(a->positional()[0]);
   if (!x) return fail(x.error());
   auto y = io::readLabelMap(a->positional()[1]);
   if (!y) return fail(y.error());
-  const int la = std::stoi(a->get("label", "1")), lb = std::stoi(a->get("label-b", a->get("label", "1")));
-  auto d = pipeline::dice(x->labels, uint8_t(la), y->labels, uint8_t(lb));
+  auto d = pipeline::dice(x->labels, *la, y->labels, *lb);
   if (!d) return fail(d.error());
   std::printf("%.6f\n", *d);
   return 0;

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "Commands.h"
+#include "base/Guard.h"
 
 namespace {
 
@@ -54,5 +55,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "osteomesh-cli: unknown command '%s' (try --help)\n", argv[1]);
     return 2;
   }
-  return it->second(Argv(argv + 2, argv + argc));
+  try {
+    return it->second(Argv(argv + 2, argv + argc));
+  } catch (...) {  // the promise holds for what a library throws too: one line, exit 2
+    std::fprintf(stderr, "osteomesh-cli: error: %s\n", osteo::currentExceptionMessage().c_str());
+    return 2;
+  }
 }

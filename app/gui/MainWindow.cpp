@@ -36,6 +36,7 @@
 #include <QtConcurrent/QtConcurrentRun>
 
 #include "EditCommands.h"
+#include "Guarded.h"
 #include "HelpDialogs.h"
 #include "WelcomePage.h"
 #include "HistogramView.h"
@@ -739,7 +740,7 @@ bool MainWindow::startJob(const QString& what, std::function<QString(TaskContext
     done();
   });
   auto ctx = jobContext_;
-  jobWatcher_->setFuture(QtConcurrent::run([ctx, work] { return work(*ctx); }));
+  jobWatcher_->setFuture(QtConcurrent::run([ctx, work] { return guarded([&] { return work(*ctx); }); }));
   return true;
 }
 
@@ -775,7 +776,12 @@ void MainWindow::openScan(const QString& path, const std::string& seriesUid) {
   const bool folder = QFileInfo(path).isDir();
   watcher_->setFuture(QtConcurrent::run([job, p, seriesUid, folder] {
     auto out = std::make_shared<ScanJobResult>();
-    out->scan = io::readScan(p, seriesUid, *job);
+    try {
+      out->scan = io::readScan(p, seriesUid, *job);
+    } catch (...) {
+      out->scan = ioError(p + ": " + currentExceptionMessage());
+      return out;
+    }
     if (!out->scan && folder && seriesUid.empty()) {  // several series? then the GUI asks which
       auto list = io::listDicomSeries(p);
       if (list && list->size() > 1) out->series = std::move(list).value();

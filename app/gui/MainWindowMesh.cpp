@@ -19,6 +19,7 @@
 #include "MeshPanel.h"
 #include "QualityHistogramView.h"
 #include "VolumeView3D.h"
+#include "base/JsonText.h"
 #include "export/Materials.h"
 #include "pipeline/ParamsJson.h"
 #include "surface/Validation.h"
@@ -254,7 +255,7 @@ bool MainWindow::exportMeshesTo(const pipeline::ExportParams& params) {
   auto volume = volume_;
   const segmentation::LabelTable table = labelPanel_->table();
   exporter::Provenance prov;
-  prov.recipeJson = currentSettings().dump();
+  prov.recipeJson = jsonText(currentSettings());
   auto written = std::make_shared<nlohmann::json>();
   return startJob(
       tr("Exporting..."),

@@ -3,6 +3,7 @@
 #include <QtConcurrent/QtConcurrentRun>
 #include <chrono>
 
+#include "Guarded.h"
 #include "surface/IsoSurface.h"
 
 namespace osteo::app {
@@ -42,8 +43,12 @@ void SnakeRunner::publish(const segmentation::RegionCompetition& rc, const float
   if (!withSurface || surfacing_.exchange(true)) return;
   surfaceJob_ = QtConcurrent::run([this, mask = f.mask, source] {
     TaskContext ctx;
-    auto s = surface::isoSurface(*mask, {1}, ctx);
-    std::shared_ptr<const surface::Surface> made = s ? std::make_shared<const surface::Surface>(std::move(s).value()) : nullptr;
+    std::shared_ptr<const surface::Surface> made;
+    try {  // a failed surface only leaves the last one shown
+      auto s = surface::isoSurface(*mask, {1}, ctx);
+      if (s) made = std::make_shared<const surface::Surface>(std::move(s).value());
+    } catch (...) {
+    }
     QMetaObject::invokeMethod(this, [this, made, source] {
       surfacing_ = false;
       if (!made || session_.get() != source) return;
@@ -67,7 +72,7 @@ void SnakeRunner::start(std::shared_ptr<const image::ScanVolume> scan, const ima
   starting_ = true;
   watcher_ = new QFutureWatcher<QString>(this);
   connect(watcher_, &QFutureWatcher<QString>::finished, this, &SnakeRunner::finished);
-  watcher_->setFuture(QtConcurrent::run([this, scan, box, region, params]() -> QString {
+  watcher_->setFuture(QtConcurrent::run([this, scan, box, region, params] { return guarded([&]() -> QString {
     auto speed = segmentation::intensityRegion(image::convertVolume<float>(image::crop(*scan, box)), region);
     if (!speed) return QString::fromStdString(speed.error().message);
     auto rc = segmentation::RegionCompetition::create(std::move(speed).value(), params, box.lo);
@@ -76,7 +81,7 @@ void SnakeRunner::start(std::shared_ptr<const image::ScanVolume> scan, const ima
     QMetaObject::invokeMethod(this, [this, s] { session_ = s; }, Qt::QueuedConnection);  // before its first frame
     publish(*s, s->levelSet().data.data(), true, s->status());
     return {};
-  }));
+  }); }));
 }
 
 void SnakeRunner::launch(int iterations) {
@@ -89,7 +94,7 @@ void SnakeRunner::launch(int iterations) {
   watcher_ = new QFutureWatcher<QString>(this);
   connect(watcher_, &QFutureWatcher<QString>::finished, this, &SnakeRunner::finished);
   auto rc = session_;
-  watcher_->setFuture(QtConcurrent::run([this, rc, iterations]() -> QString {
+  watcher_->setFuture(QtConcurrent::run([this, rc, iterations] { return guarded([&]() -> QString {
     TaskContext ctx;
     auto lastFrame = Clock::now(), lastSurface = Clock::now();
     auto r = rc->run(iterations, ctx, [&](int done, double rms, const float* phi) {
@@ -108,7 +113,7 @@ void SnakeRunner::launch(int iterations) {
     if (!r) return QString::fromStdString(r.error().message);
     publish(*rc, rc->levelSet().data.data(), true, rc->status());
     return {};
-  }));
+  }); }));
 }
 
 void SnakeRunner::finished() {

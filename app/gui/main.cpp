@@ -7,11 +7,31 @@
 #include <QMessageBox>
 
 #include "MainWindow.h"
+#include "base/Guard.h"
 #include "VtkRenderWidget.h"
+
+namespace {
+
+// An exception escaping an event handler would end the session: it is shown, and the document,
+// autosaved and journalled, stays open.
+class GuardedApplication : public QApplication {
+ public:
+  using QApplication::QApplication;
+  bool notify(QObject* receiver, QEvent* event) override {
+    try {
+      return QApplication::notify(receiver, event);
+    } catch (...) {
+      QMessageBox::critical(activeWindow(), QObject::tr("OsteoMesh"), QString::fromStdString(osteo::currentExceptionMessage()));
+      return false;
+    }
+  }
+};
+
+}  // namespace
 
 int main(int argc, char** argv) {
   osteo::widgets::VtkRenderWidget::setDefaultSurfaceFormat();  // before QApplication (VTK's GL needs)
-  QApplication app(argc, argv);
+  GuardedApplication app(argc, argv);
   QApplication::setOrganizationName("OsteoMesh");
   QApplication::setApplicationName("OsteoMesh");
   osteo::app::MainWindow w;  // registers the icons

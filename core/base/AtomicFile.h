@@ -3,6 +3,8 @@
 // interrupted write never leaves a partial file under the final name.
 #include <functional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "base/Result.h"
 
@@ -13,5 +15,24 @@ namespace osteo {
 Status writeAtomically(const std::string& path, const std::function<Status(const std::string& tmp)>& write);
 
 Status writeTextFile(const std::string& path, const std::string& text);
+
+// Files that appear together or not at all (an export's formats, a label map and its sidecar):
+// each is written under a temporary sibling name; commit() renames them all into place once every
+// one was written, so a failed run changes no existing file. A set never committed removes its
+// temporaries.
+class FileSet {
+ public:
+  FileSet() = default;
+  FileSet(const FileSet&) = delete;
+  FileSet& operator=(const FileSet&) = delete;
+  ~FileSet();
+  // The temporary path to write `path` to (same folder, same ending); its folder must exist.
+  Result<std::string> stage(const std::string& path);
+  Status commit();
+
+ private:
+  std::vector<std::pair<std::string, std::string>> files_;  // temporary, final
+  bool committed_ = false;
+};
 
 }  // namespace osteo

@@ -5,8 +5,8 @@
 
 namespace osteo {
 namespace {
-int64_t statusField(const char* key) {
-  std::ifstream in("/proc/self/status");
+int64_t statusField(const char* key, const char* file = "/proc/self/status") {
+  std::ifstream in(file);
   std::string line;
   const std::string prefix = std::string(key) + ":";
   while (std::getline(in, line))
@@ -17,4 +17,5 @@ int64_t statusField(const char* key) {
 
 int64_t peakResidentBytes() { return statusField("VmHWM"); }
 int64_t currentResidentBytes() { return statusField("VmRSS"); }
+int64_t availableBytes() { return statusField("MemAvailable", "/proc/meminfo"); }
 }  // namespace osteo

@@ -5,4 +5,5 @@
 namespace osteo {
 int64_t peakResidentBytes();     // VmHWM: the high-water mark of resident memory
 int64_t currentResidentBytes();  // VmRSS
+int64_t availableBytes();        // MemAvailable of /proc/meminfo: what a new allocation may take
 }  // namespace osteo

@@ -1,4 +1,5 @@
 #include "document/Journal.h"
+#include "base/JsonText.h"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -9,7 +10,7 @@
 namespace osteo::document {
 
 Status Journal::append(const nlohmann::json& record) {
-  const std::string line = record.dump() + "\n";
+  const std::string line = jsonText(record) + "\n";
   const int fd = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd < 0) return ioError("cannot write the journal " + path_);
   const bool written = ::write(fd, line.data(), line.size()) == ssize_t(line.size()) && ::fsync(fd) == 0;

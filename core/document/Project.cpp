@@ -6,6 +6,7 @@
 #include <algorithm>
 
 #include "base/AtomicFile.h"
+#include "base/JsonText.h"
 
 namespace osteo::document {
 namespace {
@@ -58,11 +59,11 @@ Result<ProjectState> projectFromJson(const nlohmann::json& j) {
     s.replaceDefective = j.value("replace_defective", false);
     if (j.contains("roi") && !j.at("roi").is_null()) s.roi = boxFrom(j.at("roi"));
     for (const auto& e : j.value("edits", nlohmann::json::array())) {
-      if (!isEdit(e)) return badInput("project: '" + e.dump() + "' is not an edit");
+      if (!isEdit(e)) return badInput("project: '" + jsonText(e) + "' is not an edit");
       s.edits.push_back(e);
     }
     for (const auto& e : j.value("redo", nlohmann::json::array())) {
-      if (!isEdit(e)) return badInput("project: '" + e.dump() + "' is not an edit");
+      if (!isEdit(e)) return badInput("project: '" + jsonText(e) + "' is not an edit");
       s.redo.push_back(e);
     }
     s.settings = j.value("settings", nlohmann::json::object());
@@ -125,7 +126,7 @@ Status saveProject(const ProjectState& s, const std::string& folder) {
   std::error_code ec;
   std::filesystem::create_directories(folder, ec);
   if (ec) return ioError("cannot create " + folder + ": " + ec.message());
-  return writeTextFile((std::filesystem::path(folder) / "project.json").string(), toJson(s).dump(2) + "\n");
+  return writeTextFile((std::filesystem::path(folder) / "project.json").string(), jsonText(toJson(s), 2) + "\n");
 }
 
 Result<ProjectState> loadProject(const std::string& folder) {

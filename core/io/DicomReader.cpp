@@ -15,6 +15,7 @@
 
 #include "base/Parallel.h"
 #include "io/DicomParser.h"
+#include "io/HeaderCheck.h"
 
 namespace osteo::io {
 namespace {
@@ -198,8 +199,20 @@ Result<Scan> readDicomFiles(const std::vector<std::string>& files, const std::st
     return badInput(source + " holds " + std::to_string(series.size()) + " series; pick one by SeriesInstanceUID:" + list);
   }
   if (headers.empty()) return badInput("series " + seriesUid + " is not in " + source);
-  for (const auto& h : headers)
+  for (const auto& h : headers) {
     if (h.rows <= 0 || h.columns <= 0) return badInput(h.name + " has no image (Rows/Columns missing)");
+    if (!std::isfinite(h.slope) || !std::isfinite(h.intercept) || h.slope == 0)
+      return badInput(h.name + ": RescaleSlope or RescaleIntercept is not a usable number");
+    for (double v : h.position)
+      if (!std::isfinite(v)) return badInput(h.name + ": ImagePositionPatient is not finite");
+    for (double v : h.orientation)
+      if (!std::isfinite(v)) return badInput(h.name + ": ImageOrientationPatient is not finite");
+    // Checked before the volume is allocated: Rows = Columns = 65535 in a small file is a lie.
+    const int64_t need = h.rows * h.columns * (h.dicom.unsignedShort(kBitsAllocated, 16) / 8);
+    if (h.dicom.nativePixels() && h.dicom.pixelLength < need)
+      return badInput(h.name + ": pixel data is truncated (" + std::to_string(h.dicom.pixelLength) + " of " +
+                      std::to_string(need) + " bytes for " + std::to_string(h.columns) + " x " + std::to_string(h.rows) + ")");
+  }
   std::sort(headers.begin(), headers.end(), [](const auto& a, const auto& b) { return a.name < b.name; });
   const FileHeader& first = headers.front();
   for (const auto& h : headers) {
@@ -245,6 +258,8 @@ Result<Scan> readDicomFiles(const std::vector<std::string>& files, const std::st
   info.exposureMas = f0.number(kExposure, 0);
   info.sliceThicknessMm = f0.number(kThickness, 0);
   const auto ps = f0.numbers(kPixelSpacing);  // DICOM order: row spacing (y), column spacing (x)
+  if (!f0.text(kPixelSpacing).empty() && ps.size() != 2)
+    return badInput(first.name + ": PixelSpacing '" + f0.text(kPixelSpacing) + "' is not two numbers");
   info.pixelSpacingMm[0] = ps.size() == 2 ? ps[1] : 1.0;
   info.pixelSpacingMm[1] = ps.size() == 2 ? ps[0] : 1.0;
   info.rows = first.rows;
@@ -277,6 +292,8 @@ Result<Scan> readDicomFiles(const std::vector<std::string>& files, const std::st
     g.direction[r][1] = col[r];
     g.direction[r][2] = normal[r];
   }
+  if (auto st = checkGeometry(g, source); !st) return st.error();
+  if (auto st = checkDataSize(source, g.voxelCount(), 2); !st) return st.error();
   if (ctx.cancelled()) return cancelledError();
   scan.volume.data.resize(size_t(g.voxelCount()));
   const int64_t sliceVoxels = g.dims[0] * g.dims[1];

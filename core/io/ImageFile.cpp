@@ -1,6 +1,7 @@
 #include "io/ImageFile.h"
 
 #include "base/AtomicFile.h"
+#include "io/HeaderCheck.h"
 #include "io/ObliqueNifti.h"
 
 // itkImageFileReader.h pulls in the IO factory registration that ITK_USE_FILE configures.
@@ -38,9 +39,25 @@ IOComponentEnum componentOf() {
   else return IOComponentEnum::FLOAT;
 }
 
+Geometry geometryOf(const itk::ImageIOBase& io) {
+  Geometry g;
+  const unsigned n = std::min(3u, io.GetNumberOfDimensions());
+  for (unsigned a = 0; a < n; ++a) {
+    g.dims[a] = io.GetDimensions(a);
+    g.spacing[a] = io.GetSpacing(a);
+    g.origin[a] = io.GetOrigin(a);
+    const auto dir = io.GetDirection(a);
+    for (unsigned r = 0; r < n; ++r) g.direction[r][a] = dir[r];
+  }
+  for (unsigned a = n; a < 3; ++a) g.dims[a] = 1;
+  return g;
+}
+
 Result<itk::ImageIOBase::Pointer> openForRead(const std::string& path) {
-  if (!fs::exists(path)) return badInput("no such file: " + path);
+  if (auto s = checkRegularFile(path); !s) return s.error();
   if (formatName(path).empty()) return badInput("unknown image format: " + path);
+  if (endsWith(path, ".nii") || endsWith(path, ".nii.gz") || endsWith(path, ".hdr"))
+    if (auto s = checkNiftiHeader(path); !s) return s.error();
   itk::ImageIOBase::Pointer io =
       itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::ImageIOFactory::IOFileModeEnum::ReadMode);
   if (!io) return badInput("cannot read " + path + ": not a valid " + formatName(path) + " file");
@@ -54,21 +71,10 @@ Result<itk::ImageIOBase::Pointer> openForRead(const std::string& path) {
   if (io->GetNumberOfDimensions() < 2 || io->GetNumberOfDimensions() > 4 ||
       (io->GetNumberOfDimensions() == 4 && io->GetDimensions(3) > 1))
     return badInput(path + " is not a 2D or 3D image");
+  const Geometry g = geometryOf(*io);
+  if (auto s = checkGeometry(g, path); !s) return s.error();
+  if (auto s = checkDataSize(path, g.voxelCount(), int(io->GetComponentSize())); !s) return s.error();
   return io;
-}
-
-Geometry geometryOf(const itk::ImageIOBase& io) {
-  Geometry g;
-  const unsigned n = std::min(3u, io.GetNumberOfDimensions());
-  for (unsigned a = 0; a < n; ++a) {
-    g.dims[a] = io.GetDimensions(a);
-    g.spacing[a] = io.GetSpacing(a);
-    g.origin[a] = io.GetOrigin(a);
-    const auto dir = io.GetDirection(a);
-    for (unsigned r = 0; r < n; ++r) g.direction[r][a] = dir[r];
-  }
-  for (unsigned a = n; a < 3; ++a) g.dims[a] = 1;
-  return g;
 }
 
 itk::ImageIORegion wholeRegion(const Geometry& g) {

@@ -4,8 +4,9 @@
 #include <fstream>
 #include <set>
 
-#include "io/ImageFile.h"
 #include "base/AtomicFile.h"
+#include "base/JsonText.h"
+#include "io/ImageFile.h"
 
 namespace osteo::io {
 
@@ -22,11 +23,16 @@ std::string labelSidecarPath(const std::string& imagePath) {
 }
 
 Status writeLabelMap(const LabelMap& map, const std::string& path, int bits) {
-  Status st = bits == 16 ? writeImage(image::convertVolume<uint16_t>(map.labels), path)
-              : bits == 8 ? writeImage(map.labels, path)
-                          : Status(badInput("label maps are written with 8 or 16 bits"));
+  if (bits != 8 && bits != 16) return badInput("label maps are written with 8 or 16 bits");
+  FileSet both;  // the image and its label table appear together or not at all
+  auto image = both.stage(path);
+  if (!image) return image.error();
+  auto table = both.stage(labelSidecarPath(path));
+  if (!table) return table.error();
+  Status st = bits == 16 ? writeImage(image::convertVolume<uint16_t>(map.labels), *image) : writeImage(map.labels, *image);
   if (!st) return st;
-  return writeTextFile(labelSidecarPath(path), nlohmann::json(map.table).dump(2) + "\n");
+  if (st = writeTextFile(*table, jsonText(nlohmann::json(map.table), 2) + "\n"); !st) return st;
+  return both.commit();
 }
 
 Result<LabelMap> readLabelMap(const std::string& path) {

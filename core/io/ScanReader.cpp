@@ -1,6 +1,7 @@
 #include <filesystem>
 
 #include "io/DicomReader.h"
+#include "io/HeaderCheck.h"
 #include "io/ImageFile.h"
 #include "io/Scan.h"
 #include "io/SliceCheck.h"
@@ -35,6 +36,8 @@ Result<Scan> readScan(const std::string& path, const std::string& seriesUid, Tas
     scan = readDicomFiles(files, seriesUid, path, ctx);
   } else if (!fs::exists(path)) {
     return badInput("no such file or folder: " + path);
+  } else if (auto regular = checkRegularFile(path); !regular) {
+    return regular.error();  // a FIFO would block the first read forever
   } else if (isImageFileName(path)) {
     auto vol = readImage<int16_t>(path);
     if (!vol) return vol.error();

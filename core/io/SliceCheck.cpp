@@ -114,4 +114,11 @@ Status replaceSlices(image::ScanVolume& vol, const std::vector<int64_t>& slices)
   return ok();
 }
 
+Status refuseGaps(const ScanInfo& info) {
+  for (const auto& issue : info.issues)
+    if (issue.kind == SliceIssueKind::Gap)
+      return badInput("the series has a gap at " + issue.file + " (" + issue.detail + "); it cannot be placed on a regular grid");
+  return ok();
+}
+
 }  // namespace osteo::io

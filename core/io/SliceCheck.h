@@ -42,4 +42,7 @@ Status replaceSlices(image::ScanVolume& vol, const std::vector<int64_t>& slices)
 // Indices of the slices reported defective.
 std::vector<int64_t> defectiveSlices(const ScanInfo& info);
 
+// A series with a gap cannot be placed on a regular grid: refused wherever one is built from it.
+Status refuseGaps(const ScanInfo& info);
+
 }  // namespace osteo::io

@@ -1,7 +1,9 @@
 #include "pipeline/MeshStages.h"
 
 #include <filesystem>
+#include <set>
 
+#include "base/AtomicFile.h"
 #include "export/SurfaceWriters.h"
 #include "export/VolumeWriters.h"
 #include "pipeline/ParamsJson.h"
@@ -93,17 +95,25 @@ Result<nlohmann::json> exportMeshes(const surface::Surface& s, const TetResult* 
     if (ec) return ioError("cannot create " + p.directory + ": " + ec.message());
   }
   nlohmann::json files = nlohmann::json::array();
-  auto path = [&](const std::string& ext) { return (fs::path(p.directory) / (p.name + ext)).string(); };
-  auto needTets = [&](const std::string& f) -> Status {
-    if (!tets) return badInput("format " + f + " needs a volume mesh: add a tetgen stage");
-    return ok();
+  // Every format is checked before any file is written; all are written, then renamed into place.
+  static const std::set<std::string> kSurfaceFormats{"stl", "stl_ascii", "ply", "obj"}, kVolumeFormats{"inp", "msh", "msh22", "vtu"};
+  for (const std::string& f : p.formats) {
+    if (!kSurfaceFormats.count(f) && !kVolumeFormats.count(f))
+      return badInput("unknown export format '" + f + "' (inp, msh, msh22, vtu, stl, stl_ascii, ply, obj)");
+    if (kVolumeFormats.count(f) && !tets) return badInput("format " + f + " needs a volume mesh: add a tetgen stage");
+  }
+  FileSet staged;
+  std::string finalPath;
+  auto path = [&](const std::string& ext) {
+    finalPath = (fs::path(p.directory) / (p.name + ext)).string();
+    auto tmp = staged.stage(finalPath);
+    return tmp ? *tmp : finalPath;  // the folder exists: made above
   };
   for (const std::string& f : p.formats) {
     Status st = ok();
     std::string file;
     nlohmann::json extra = nlohmann::json::object();
     if (f == "inp") {
-      if (st = needTets(f); !st) return st.error();
       auto mats = exporter::assignMaterials(tets->mesh, p.materials, scan);
       if (!mats) return mats.error();
       file = path(".inp");
@@ -112,11 +122,9 @@ Result<nlohmann::json> exportMeshes(const surface::Surface& s, const TetResult* 
       extra = {{"materials", sum->materials}, {"fixed_nodes", sum->fixedNodes}, {"loaded_nodes", sum->loadedNodes},
                {"elements", sum->elements}, {"nodes", sum->nodes}};
     } else if (f == "msh" || f == "msh22") {
-      if (st = needTets(f); !st) return st.error();
       file = path(f == "msh" ? ".msh" : "-v22.msh");
       st = exporter::writeMsh(tets->mesh, labels, file, f == "msh", prov);
     } else if (f == "vtu") {
-      if (st = needTets(f); !st) return st.error();
       auto mats = exporter::assignMaterials(tets->mesh, p.materials, scan);
       if (!mats) return mats.error();
       std::vector<double> rho;
@@ -129,18 +137,17 @@ Result<nlohmann::json> exportMeshes(const surface::Surface& s, const TetResult* 
     } else if (f == "ply") {
       file = path(".ply");
       st = exporter::writePly(s, file, prov);
-    } else if (f == "obj") {
+    } else {  // obj
       file = path(".obj");
       st = exporter::writeObj(s, file, prov);
-    } else {
-      return badInput("unknown export format '" + f + "' (inp, msh, msh22, vtu, stl, stl_ascii, ply, obj)");
     }
     if (!st) return st.error();
     extra["format"] = f;
-    extra["file"] = file;
+    extra["file"] = finalPath;
     extra["bytes"] = int64_t(fs::file_size(file));
     files.push_back(extra);
   }
+  if (auto st = staged.commit(); !st) return st.error();
   return files;
 }
 

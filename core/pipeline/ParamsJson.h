@@ -1,5 +1,7 @@
 #pragma once
 // JSON save/load and range validation of any params struct that has visit().
+#include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <type_traits>
@@ -15,6 +17,28 @@ struct JsonWriter {
   void operator()(const char* name, const T& field, Range, const char*) { j[name] = field; }
 };
 
+// The range problem of one field, or "": NaN and infinities are never a parameter's value.
+template <class T>
+std::string rangeProblem(const char* name, const T& field, Range r) {
+  if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
+    const double v = double(field);
+    if (!std::isfinite(v)) return std::string("parameter '") + name + "' is not a finite number";
+    if (!(v >= r.lo && v <= r.hi))
+      return std::string("parameter '") + name + "' = " + std::to_string(v) + " is outside [" + std::to_string(r.lo) + ", " +
+             std::to_string(r.hi) + "]";
+  }
+  return {};
+}
+
+// True if j holds a number that is not finite anywhere inside (a 1e999 in a file reads as infinity).
+inline bool holdsNonFinite(const nlohmann::json& j) {
+  if (j.is_number_float()) return !std::isfinite(j.get<double>());
+  if (j.is_structured())
+    for (const auto& v : j)
+      if (holdsNonFinite(v)) return true;
+  return false;
+}
+
 // Reads the fields present in j (absent ones keep their defaults) and checks ranges; the first
 // problem is kept in `error` with the field's name.
 struct JsonReader {
@@ -23,17 +47,26 @@ struct JsonReader {
   template <class T>
   void operator()(const char* name, T& field, Range r, const char*) {
     if (!error.empty() || !j.contains(name)) return;
+    if (holdsNonFinite(j.at(name))) {
+      error = std::string("parameter '") + name + "' is not a finite number";
+      return;
+    }
+    if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
+      const auto& v = j.at(name);  // a float cast to an integer out of its range is undefined
+      if (v.is_number_float() && !(v.get<double>() == std::floor(v.get<double>()) &&
+                                   v.get<double>() >= double(std::numeric_limits<T>::min()) &&
+                                   v.get<double>() <= double(std::numeric_limits<T>::max()))) {
+        error = std::string("parameter '") + name + "' must be a whole number in range";
+        return;
+      }
+    }
     try {
       field = j.at(name).get<T>();
     } catch (const std::exception& e) {
       error = std::string("parameter '") + name + "': " + e.what();
       return;
     }
-    if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
-      if (double(field) < r.lo || double(field) > r.hi)
-        error = std::string("parameter '") + name + "' = " + std::to_string(double(field)) + " is outside [" +
-                std::to_string(r.lo) + ", " + std::to_string(r.hi) + "]";
-    }
+    error = rangeProblem(name, field, r);
   }
 };
 
@@ -41,11 +74,7 @@ struct RangeChecker {
   std::string error;
   template <class T>
   void operator()(const char* name, const T& field, Range r, const char*) {
-    if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
-      if (error.empty() && (double(field) < r.lo || double(field) > r.hi))
-        error = std::string("parameter '") + name + "' = " + std::to_string(double(field)) + " is outside [" +
-                std::to_string(r.lo) + ", " + std::to_string(r.hi) + "]";
-    }
+    if (error.empty()) error = rangeProblem(name, field, r);
   }
 };
 

@@ -3,6 +3,7 @@
 #include <fstream>
 
 #include "base/AtomicFile.h"
+#include "base/JsonText.h"
 #include "pipeline/ParamsJson.h"
 
 namespace osteo::pipeline {
@@ -91,6 +92,6 @@ Result<Recipe> loadRecipe(const std::string& path) {
   return recipeFromJson(j);
 }
 
-Status saveRecipe(const Recipe& r, const std::string& path) { return writeTextFile(path, recipeToJson(r).dump(2) + "\n"); }
+Status saveRecipe(const Recipe& r, const std::string& path) { return writeTextFile(path, jsonText(recipeToJson(r), 2) + "\n"); }
 
 }  // namespace osteo::pipeline

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <optional>
 
+#include "base/JsonText.h"
 #include "base/Memory.h"
 #include "io/LabelMapFile.h"
 #include "pipeline/FilterChain.h"
@@ -179,7 +180,7 @@ struct Runner {
       }
       scan = &st.scan.volume;
     }
-    exporter::Provenance prov{recipeToJson(*st.recipe).dump()};
+    exporter::Provenance prov{jsonText(recipeToJson(*st.recipe))};
     auto files = exportMeshes(surface::mergedSurface(*st.surfaces), st.tets ? &*st.tets : nullptr, st.table, scan, p, prov);
     if (!files) return files.error();
     return nlohmann::json{{"files", *files}};
@@ -253,10 +254,7 @@ Result<SegmentResult> runRecipe(const Recipe& recipe, const RunOptions& options,
                       {"seconds", std::chrono::duration<double>(Clock::now() - t0).count()},
                       {"peak_rss_mb", mb(peakResidentBytes())},
                       {"voxels", st.scan.volume.geom.voxelCount()}});
-    for (const auto& issue : st.scan.info.issues)
-      if (issue.kind == io::SliceIssueKind::Gap)
-        return badInput("the series has a gap at " + issue.file + " (" + issue.detail +
-                        "); it cannot be placed on a regular grid");
+    if (auto gaps = io::refuseGaps(st.scan.info); !gaps) return gaps.error();
     st.fullGrid = st.scan.volume.geom;
   }
   const nlohmann::json scanJson = scanInfoToJson(st.scan.info);

@@ -71,7 +71,7 @@ Result<Surface> quadricCluster(const Surface& in, const ClusterParams& p, const 
     }
   std::array<int, 3> div;
   for (int a = 0; a < 3; ++a)
-    div[a] = std::clamp(int(std::ceil((hi[a] - lo[a]) / (0.5 * voxelMm))), 2, p.divisions[a]);
+    div[a] = std::clamp(int(std::ceil((hi[a] - lo[a]) / (0.2 * voxelMm))), 2, p.divisions[a]);
   f->SetNumberOfDivisions(div[0], div[1], div[2]);
   f->UseInputPointsOff();
   f->AutoAdjustNumberOfDivisionsOff();

@@ -7,7 +7,7 @@
 //    Hausdorff modules). The target is a goal: it stops early rather than break one of these;
 //  - quadric clustering: one vertex per cell of a divisions^3 grid, placed by the quadric error
 //    (vtkQuadricClustering); its output is not always manifold, so SQCS repairs it afterwards. The
-//    grid spans the surface's bounding box and its cells are kept at least half a voxel wide: finer
+//    grid spans the surface's bounding box and its cells are kept at least 0.2 voxel wide: finer
 //    cells merge nothing, and vtkQuadricClustering stores every cell (250^3 of them cost 1.4 GB and
 //    6 s on a 1,000-triangle patella).
 #include <array>

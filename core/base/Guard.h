@@ -1,0 +1,10 @@
+#pragma once
+// The top-level guards' words for an exception that escaped a library (ITK, VTK, GDCM, nlohmann,
+// std::bad_alloc): one line for the user instead of a terminated program. Call inside a catch.
+#include <string>
+
+namespace osteo {
+
+std::string currentExceptionMessage();
+
+}  // namespace osteo

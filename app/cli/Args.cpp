@@ -4,7 +4,7 @@
 namespace osteo::cli {
 
 Result<Args> Args::parse(const std::vector<std::string>& argv, const std::set<std::string>& options,
-                         const std::set<std::string>& switches) {
+                         const std::set<std::string>& switches, const std::set<std::string>& repeatable) {
   Args a;
   for (size_t i = 0; i < argv.size(); ++i) {
     const std::string& s = argv[i];
@@ -17,6 +17,7 @@ Result<Args> Args::parse(const std::vector<std::string>& argv, const std::set<st
       a.switches_.insert(name);
     } else if (options.count(name)) {
       if (i + 1 >= argv.size()) return badInput("option --" + name + " needs a value");
+      if (a.values_.count(name) && !repeatable.count(name)) return badInput("option --" + name + " is given twice");
       a.values_.emplace(name, argv[++i]);
     } else {
       return badInput("unknown option --" + name);

@@ -1,5 +1,6 @@
 #include "Commands.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -28,7 +29,9 @@ namespace {
 namespace fs = std::filesystem;
 
 int fail(const Error& e) {
-  std::fprintf(stderr, "osteomesh-cli: error: %s\n", e.message.c_str());
+  std::string line = e.message;  // one line, though a library's message (ITK's) has several
+  std::replace(line.begin(), line.end(), '\n', ' ');
+  std::fprintf(stderr, "osteomesh-cli: error: %s\n", line.c_str());
   switch (e.kind) {
     case ErrorKind::BadInput:
     case ErrorKind::Io: return 2;
@@ -467,6 +470,7 @@ int meshCommand(const Argv& argv) {
     std::stringstream in(a->get("formats"));
     for (std::string f; std::getline(in, f, ',');) ep.formats.push_back(f);
   }
+  if (auto f = pipeline::checkExportFormats(ep.formats, !a->has("no-tets")); !f) return fail(f.error());
   ep.load.quadratic = a->has("quadratic");
   if (a->has("materials")) {
     try {

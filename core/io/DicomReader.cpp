@@ -12,6 +12,7 @@
 #include <map>
 #include <mutex>
 #include <optional>
+#include <tuple>
 
 #include "base/Parallel.h"
 #include "io/DicomParser.h"
@@ -53,6 +54,14 @@ Result<FileHeader> readHeader(const std::string& path) {
   auto parsed = parseDicom(bytes, h.name);
   if (!parsed) return parsed.error();
   h.dicom = std::move(parsed).value();
+  // A field that is present must hold its numbers: text there is an error, not the default.
+  for (auto [tag, count, name] : {std::tuple{kPosition, size_t(3), "ImagePositionPatient"},
+                                  {kOrientation, size_t(6), "ImageOrientationPatient"},
+                                  {kSlope, size_t(1), "RescaleSlope"},
+                                  {kIntercept, size_t(1), "RescaleIntercept"}})
+    if (!h.dicom.text(tag).empty() && h.dicom.numbers(tag).size() != count)
+      return badInput(h.name + ": " + name + " '" + h.dicom.text(tag) + "' is not " + std::to_string(count) +
+                      (count == 1 ? " number" : " numbers"));
   const auto pos = h.dicom.numbers(kPosition);
   h.hasPosition = pos.size() == 3;
   if (h.hasPosition) h.position = {pos[0], pos[1], pos[2]};

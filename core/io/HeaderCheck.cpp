@@ -2,13 +2,17 @@
 
 #include <zlib.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
+#include <vector>
 #include <memory>
 
 #include "base/Memory.h"
+#include "base/Numbers.h"
 
 namespace osteo::io {
 namespace {
@@ -46,6 +50,25 @@ bool gzipLength(const std::string& path, uint32_t& length) {
   length = uint32_t(t[0]) | uint32_t(t[1]) << 8 | uint32_t(t[2]) << 16 | uint32_t(t[3]) << 24;
   return true;
 }
+
+// The voxels' bytes against what the file can hold: only formats whose voxels follow the header in
+// the same file (detached data is ITK's to check).
+Status checkAgainstFile(const std::string& path, double bytes) {
+  const bool nrrd = endsWith(path, ".nrrd"), mha = endsWith(path, ".mha");
+  if (!nrrd && !mha) return ok();
+  const std::string head = headStart(path);
+  if (head.find("ElementDataFile = LOCAL") == std::string::npos && mha) return ok();
+  if (nrrd && head.find("data file:") != std::string::npos) return ok();
+  const bool compressed = mha ? head.find("CompressedData = True") != std::string::npos
+                              : head.find("encoding: gzip") != std::string::npos || head.find("encoding: gz") != std::string::npos;
+  std::error_code ec;
+  const double fileBytes = double(fs::file_size(path, ec));
+  if (bytes > (compressed ? kMaxInflation : 1.0) * fileBytes)
+    return badInput(path + ": the header claims " + mb(bytes) + " of voxels but the file is only " + mb(fileBytes) +
+                    " long (truncated, or a header that lies)");
+  return ok();
+}
+
 
 }  // namespace
 
@@ -118,6 +141,34 @@ Status checkNiftiHeader(const std::string& path) {
   return ok();
 }
 
+Status checkTextHeader(const std::string& path) {
+  const bool nrrd = endsWith(path, ".nrrd") || endsWith(path, ".nhdr");
+  const std::string sep = nrrd ? ":" : "=";
+  const std::vector<std::string> keys = nrrd ? std::vector<std::string>{"sizes", "spacings", "space origin", "space directions"}
+                                             : std::vector<std::string>{"DimSize", "ElementSpacing", "Offset", "Position", "Origin",
+                                                                        "TransformMatrix", "Rotation", "Orientation"};
+  std::istringstream in(headStart(path));
+  for (std::string line; std::getline(in, line) && !(nrrd && line.empty());) {
+    const size_t at = line.find(sep);
+    if (at == std::string::npos) continue;
+    std::string key = line.substr(0, at);
+    while (!key.empty() && key.back() == ' ') key.pop_back();
+    if (std::find(keys.begin(), keys.end(), key) == keys.end()) continue;
+    std::string values = line.substr(at + 1);
+    for (char& c : values)
+      if (c == '(' || c == ')' || c == ',') c = ' ';
+    std::istringstream words(values);
+    for (std::string w; words >> w;) {
+      if (nrrd && key == "space directions" && w == "none") continue;
+      auto v = parseNumber(w, path + ": " + key);
+      if (!v) return v.error();
+      if ((key == "spacings" || key == "ElementSpacing") && *v <= 0)
+        return badInput(path + ": " + key + " " + w + " is not a spacing > 0");
+    }
+  }
+  return ok();
+}
+
 Status checkGeometry(const Geometry& g, const std::string& path) {
   for (int a = 0; a < 3; ++a) {
     if (!std::isfinite(g.spacing[a]) || g.spacing[a] <= 0)
@@ -140,23 +191,11 @@ Status checkGeometry(const Geometry& g, const std::string& path) {
 
 Status checkDataSize(const std::string& path, int64_t voxels, int componentBytes) {
   const double bytes = double(voxels) * double(componentBytes);
+  if (auto s = checkAgainstFile(path, bytes); !s) return s;
   const int64_t free = availableBytes();
   if (free > 0 && bytes > double(free))
     return badInput(path + ": the scan needs " + mb(bytes) + " and this machine has " + mb(double(free)) +
                     " free; crop it or use a machine with more memory");
-  // Only formats whose voxels follow the header in the same file (detached data is ITK's to check).
-  const bool nrrd = endsWith(path, ".nrrd"), mha = endsWith(path, ".mha");
-  if (!nrrd && !mha) return ok();
-  const std::string head = headStart(path);
-  if (head.find("ElementDataFile = LOCAL") == std::string::npos && mha) return ok();
-  if (nrrd && head.find("data file:") != std::string::npos) return ok();
-  const bool compressed = mha ? head.find("CompressedData = True") != std::string::npos
-                              : head.find("encoding: gzip") != std::string::npos || head.find("encoding: gz") != std::string::npos;
-  std::error_code ec;
-  const double fileBytes = double(fs::file_size(path, ec));
-  if (bytes > (compressed ? kMaxInflation : 1.0) * fileBytes)
-    return badInput(path + ": the header claims " + mb(bytes) + " of voxels but the file is only " + mb(fileBytes) +
-                    " long (truncated, or a header that lies)");
   return ok();
 }
 

@@ -18,6 +18,11 @@ Status checkRegularFile(const std::string& path);
 // end of the file would be zero-filled.
 Status checkNiftiHeader(const std::string& path);
 
+// MetaImage (.mha, .mhd) and NRRD (.nrrd, .nhdr) text headers: every number of the size, spacing,
+// origin and direction fields finite (NRRD's "nan" spacing means unknown, which ITK turns into
+// 1 mm) and spacings > 0; read before ITK, whose MetaIO prints its own complaints.
+Status checkTextHeader(const std::string& path);
+
 // Spacing finite and > 0, origin finite, direction finite with orthonormal columns.
 Status checkGeometry(const Geometry& g, const std::string& path);
 

@@ -58,6 +58,8 @@ Result<itk::ImageIOBase::Pointer> openForRead(const std::string& path) {
   if (formatName(path).empty()) return badInput("unknown image format: " + path);
   if (endsWith(path, ".nii") || endsWith(path, ".nii.gz") || endsWith(path, ".hdr"))
     if (auto s = checkNiftiHeader(path); !s) return s.error();
+  if (formatName(path) == "MetaImage" || formatName(path) == "NRRD")
+    if (auto s = checkTextHeader(path); !s) return s.error();
   itk::ImageIOBase::Pointer io =
       itk::ImageIOFactory::CreateImageIO(path.c_str(), itk::ImageIOFactory::IOFileModeEnum::ReadMode);
   if (!io) return badInput("cannot read " + path + ": not a valid " + formatName(path) + " file");

@@ -85,24 +85,28 @@ Result<TetResult> meshBodies(const surface::LabelSurfaces& bodies, const volmesh
   return merged;
 }
 
+Status checkExportFormats(const std::vector<std::string>& formats, bool withTets) {
+  static const std::set<std::string> kSurface{"stl", "stl_ascii", "ply", "obj"}, kVolume{"inp", "msh", "msh22", "vtu"};
+  for (const std::string& f : formats) {
+    if (!kSurface.count(f) && !kVolume.count(f))
+      return badInput("unknown export format '" + f + "' (inp, msh, msh22, vtu, stl, stl_ascii, ply, obj)");
+    if (kVolume.count(f) && !withTets) return badInput("format " + f + " needs a volume mesh: add a tetgen stage");
+  }
+  return ok();
+}
+
 Result<nlohmann::json> exportMeshes(const surface::Surface& s, const TetResult* tets, const segmentation::LabelTable& labels,
                                     const image::ScanVolume* scan, const ExportParams& p,
                                     const exporter::Provenance& prov) {
   if (auto v = validate(p.materials); !v) return v.error();
+  if (auto f = checkExportFormats(p.formats, tets != nullptr); !f) return f.error();
   if (!fs::is_directory(p.directory)) {
     std::error_code ec;
     fs::create_directories(p.directory, ec);
     if (ec) return ioError("cannot create " + p.directory + ": " + ec.message());
   }
   nlohmann::json files = nlohmann::json::array();
-  // Every format is checked before any file is written; all are written, then renamed into place.
-  static const std::set<std::string> kSurfaceFormats{"stl", "stl_ascii", "ply", "obj"}, kVolumeFormats{"inp", "msh", "msh22", "vtu"};
-  for (const std::string& f : p.formats) {
-    if (!kSurfaceFormats.count(f) && !kVolumeFormats.count(f))
-      return badInput("unknown export format '" + f + "' (inp, msh, msh22, vtu, stl, stl_ascii, ply, obj)");
-    if (kVolumeFormats.count(f) && !tets) return badInput("format " + f + " needs a volume mesh: add a tetgen stage");
-  }
-  FileSet staged;
+  FileSet staged;  // all formats are written, then renamed into place together
   std::string finalPath;
   auto path = [&](const std::string& ext) {
     finalPath = (fs::path(p.directory) / (p.name + ext)).string();

@@ -59,6 +59,10 @@ Result<TetResult> meshVolume(const surface::Surface& s, const volmesh::TetParams
 Result<TetResult> meshBodies(const surface::LabelSurfaces& bodies, const volmesh::TetParams& p,
                              const std::string& workerExe, const TaskContext& ctx, nlohmann::json& report);
 
+// Every format known, and those that need tetrahedra given them: checked before anything is
+// computed or written.
+Status checkExportFormats(const std::vector<std::string>& formats, bool withTets);
+
 Result<nlohmann::json> exportMeshes(const surface::Surface& s, const TetResult* tets, const segmentation::LabelTable& labels,
                                     const image::ScanVolume* scan, const ExportParams& p,
                                     const exporter::Provenance& prov);

@@ -154,6 +154,14 @@ struct Runner {
     if (!labels) return labels.error();
     // The remeshing target is the tet size of a tetgen stage that follows.
     const auto* tp = st.recipe->find<volmesh::TetParams>();
+    if (tp) {  // the labels' voxel volume bounds the element count before the surfaces are made
+      const auto& g = (*labels)->geom;
+      std::array<bool, 256> meshed{};
+      for (int l : p.labels.empty() ? std::vector<int>{p.label} : p.labels) meshed[size_t(std::clamp(l, 0, 255))] = true;
+      int64_t n = 0;
+      for (uint8_t v : (*labels)->data) n += meshed[v];
+      if (auto c = volmesh::checkElementCount(*tp, double(n) * g.spacing[0] * g.spacing[1] * g.spacing[2]); !c) return c.error();
+    }
     surface::BodiesReport bodies;
     auto r = surface::runSurfaceRecipes(**labels, p, ctx, tp ? tp->sizeMm : 0.0, &bodies);
     if (!r) return r.error();

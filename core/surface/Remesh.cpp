@@ -295,7 +295,8 @@ Result<Surface> remesh(const Surface& in, const RemeshParams& p, double voxelMm,
   if (auto s = pipeline::validate(p); !s) return s.error();
   if (in.empty()) return badInput("remesh: the surface is empty");
   if (!p.enabled) return in;
-  const double target = p.edgeMm > 0 ? p.edgeMm : edgeMm > 0 ? edgeMm : 3 * voxelMm;
+  // Never finer than min_edge: a tiny tet size must not split the surface without end.
+  const double target = std::max(p.edgeMm > 0 ? p.edgeMm : edgeMm > 0 ? edgeMm : 3 * voxelMm, p.minEdge * voxelMm);
   const SurfaceDistance refDist(in);
   const auto nbr = nodeNeighbours(in);
   auto refSize = sizing(in, refDist, nbr, p, voxelMm, target);

@@ -131,18 +131,20 @@ int tetgenWorkerMain(const std::string& inPath, const std::string& outPath, long
   return out.flush() ? 0 : 2;
 }
 
+Status checkElementCount(const TetParams& p, double volumeMm3) {
+  if (p.sizeMm <= 0) return ok();
+  const double atLeast = volumeMm3 / volumeBound(p);
+  if (atLeast <= p.maxElements) return ok();
+  char b[200];
+  std::snprintf(b, sizeof b, "a tet size of %g mm would make at least %.3g elements, more than the cap of %.3g: "
+                "choose a larger size (or raise max_elements)", p.sizeMm, atLeast, p.maxElements);
+  return badInput(b);
+}
+
 Result<TetMesh> tetrahedralizeInChild(const surface::Surface& s, const TetParams& p, const std::string& workerExe,
                                       const TaskContext& ctx) {
   if (auto v = pipeline::validate(p); !v) return v.error();
-  if (p.sizeMm > 0) {
-    const double atLeast = surface::signedVolume(s) / volumeBound(p);
-    if (atLeast > p.maxElements) {
-      char b[200];
-      std::snprintf(b, sizeof b, "a tet size of %g mm would make at least %.3g elements, more than the cap of %.3g: "
-                    "choose a larger size (or raise max_elements)", p.sizeMm, atLeast, p.maxElements);
-      return badInput(b);
-    }
-  }
+  if (auto c = checkElementCount(p, surface::signedVolume(s)); !c) return c.error();
   // Anonymous files: gone with the last descriptor, whichever process ends first and however.
   struct Fd {
     int fd;

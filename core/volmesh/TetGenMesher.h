@@ -41,6 +41,10 @@ struct TetParams {
 
 std::string tetgenSwitches(const TetParams& p);
 
+// Refuses a size whose volume bound alone gives more than max_elements elements for this volume,
+// before any work: a size typed a thousand times too small must not run for hours.
+Status checkElementCount(const TetParams& p, double volumeMm3);
+
 // In this process. TetGen's failures (it throws int) become errors.
 Result<TetMesh> tetrahedralize(const surface::Surface& s, const TetParams& p);
 

@@ -624,11 +624,19 @@ Status MainWindow::openProject(const QString& folder) {
 
 std::optional<document::ProjectState> MainWindow::pendingRecovery() const {
   if (journal_.empty()) return std::nullopt;
-  auto records = journal_.read();
-  if (!records || records->empty()) return std::nullopt;
+  auto read = journal_.read();
+  if (!read || read->records.empty()) return std::nullopt;
   document::ProjectState s;
-  for (const auto& r : *records)
-    if (!document::applyRecord(s, r)) break;  // keep what replays cleanly
+  recoveryWarning_.clear();
+  if (read->damagedLine > 0)
+    recoveryWarning_ = tr("The journal is damaged at line %1: the edits before it can be recovered, the %2 line(s) from "
+                          "there on cannot.").arg(read->damagedLine).arg(read->linesLost);
+  for (const auto& r : read->records)
+    if (auto st = document::applyRecord(s, r); !st) {  // keep what replays cleanly, and say where it stopped
+      recoveryWarning_ = tr("Replay stopped at an edit that does not apply (%1): the edits before it can be recovered.")
+                             .arg(QString::fromStdString(st.error().message));
+      break;
+    }
   if (s.scan.empty()) return std::nullopt;
   return s;
 }
@@ -652,8 +660,9 @@ bool MainWindow::offerRecovery() {
   if (!s) return false;
   const auto answer = QMessageBox::question(
       this, tr("Recover the last session?"),
-      tr("OsteoMesh did not close normally. Recover the last session (%1, %2 edit(s))?")
-          .arg(QString::fromStdString(s->scan)).arg(s->edits.size()),
+      tr("OsteoMesh did not close normally. Recover the last session (%1, %2 edit(s))?%3")
+          .arg(QString::fromStdString(s->scan)).arg(s->edits.size())
+          .arg(recoveryWarning_.isEmpty() ? QString() : "\n\n" + recoveryWarning_),
       QMessageBox::Yes | QMessageBox::No, QMessageBox::Yes);
   if (answer == QMessageBox::Yes) {
     restoreState(*s);

@@ -219,6 +219,7 @@ class MainWindow : public QMainWindow {
   QTimer* settingsTimer_ = nullptr;
   MeshPanel* meshPanel_ = nullptr;
   surface::LabelSurfaces surfaces_;
+  mutable QString recoveryWarning_;  // why a recovery is partial, shown when it is offered
   std::shared_ptr<const pipeline::TetResult> tets_;
   std::shared_ptr<const volmesh::TetMesh> tetMesh_;
   std::shared_ptr<const std::vector<volmesh::ElementQuality>> quality_;

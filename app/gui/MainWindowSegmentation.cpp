@@ -307,6 +307,7 @@ Status MainWindow::applyEdit(const nlohmann::json& e) {
   if (op == "crop") {
     auto box = document::boxFromJson(e.at("box"));
     if (!box) return box.error();
+    if (auto s = image::checkBox(*box, volume_->geom); !s) return s.error();
     setRoi(*box);
     cropToRoi();
     return ok();

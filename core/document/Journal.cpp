@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 namespace osteo::document {
 
@@ -18,19 +19,30 @@ Status Journal::append(const nlohmann::json& record) {
   return written ? ok() : ioError("cannot write the journal " + path_);
 }
 
-Result<std::vector<nlohmann::json>> Journal::read() const {
-  std::vector<nlohmann::json> records;
-  std::ifstream in(path_);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
+Result<JournalContents> Journal::read() const {
+  std::ifstream in(path_, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), {});
+  JournalContents c;
+  std::vector<std::string> lines;
+  for (size_t start = 0; start < text.size();) {
+    const size_t end = text.find('\n', start);
+    lines.push_back(text.substr(start, end == std::string::npos ? std::string::npos : end - start));
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  const bool torn = !text.empty() && text.back() != '\n';
+  for (size_t i = 0; i < lines.size(); ++i) {
+    if (lines[i].empty()) continue;
     try {
-      records.push_back(nlohmann::json::parse(line));
+      c.records.push_back(nlohmann::json::parse(lines[i]));
     } catch (const std::exception&) {
-      break;  // the last line of a process killed mid-write; everything before it is whole
+      if (torn && i + 1 == lines.size()) break;  // the last write of a killed process
+      c.damagedLine = int64_t(i) + 1;
+      c.linesLost = int64_t(lines.size() - i);
+      break;
     }
   }
-  return records;
+  return c;
 }
 
 Status Journal::reset(const nlohmann::json& record) {

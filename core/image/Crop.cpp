@@ -16,6 +16,13 @@ Result<Box> resolveBox(const CropParams& p, const Geometry& g) {
   return b;
 }
 
+Status checkBox(const Box& b, const Geometry& g) {
+  for (int a = 0; a < 3; ++a)
+    if (b.hi[a] < 0) return badInput("the box's last voxel is negative");  // -1 means "last" only in a CropParams
+  auto r = resolveBox({{b.lo[0], b.lo[1], b.lo[2], b.hi[0], b.hi[1], b.hi[2]}}, g);
+  return r ? ok() : Status(r.error());
+}
+
 Geometry cropGeometry(const Geometry& g, const Box& b) {
   Geometry out = g;
   out.dims = b.size();

@@ -30,6 +30,8 @@ struct CropParams {
 
 // Resolves -1 bounds against `g` and checks the box lies inside it.
 Result<Box> resolveBox(const CropParams& p, const Geometry& g);
+// A box inside g with lo <= hi on every axis: checked wherever a box comes from a file or a user.
+Status checkBox(const Box& b, const Geometry& g);
 Geometry cropGeometry(const Geometry& g, const Box& b);
 
 template <class T>

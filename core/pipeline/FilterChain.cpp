@@ -57,6 +57,7 @@ Result<image::ScanVolume> filterScan(const image::ScanVolume& scan, const Filter
                                      const std::optional<image::Box>& box, TaskContext& ctx) {
   const image::Box b = box ? *box
                            : image::Box{{0, 0, 0}, {scan.geom.dims[0] - 1, scan.geom.dims[1] - 1, scan.geom.dims[2] - 1}};
+  if (auto s = image::checkBox(b, scan.geom); !s) return s.error();
   auto out = applyChain(image::convertVolume<float>(image::crop(scan, b)), chain, ctx);
   if (!out) return out.error();
   image::ScanVolume part;

@@ -20,6 +20,8 @@
 #include <QStandardPaths>
 #include <QTest>
 #include <QWheelEvent>
+#include <fstream>
+#include <limits>
 
 #include "GuiTestUtil.h"
 #include "WelcomePage.h"
@@ -30,6 +32,7 @@
 #include "HistogramView.h"
 #include "VolumeView3D.h"
 #include "VtkRenderWidget.h"
+#include "io/ImageFile.h"
 #include "phantom/LimbPhantom.h"
 
 using namespace osteo;
@@ -265,6 +268,42 @@ class WorkstationTest : public QObject {
     QDropEvent drop(QPointF(50, 50), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
     QApplication::sendEvent(window_.get(), &drop);
     QTRY_COMPARE_WITH_TIMEOUT(window_->sliceView(0)->sliceCount(), 4, 5000);
+  }
+
+  // A malformed file dropped on the open phantom (a NIfTI whose sform holds NaN, which would abort
+  // inside ITK): one message naming the problem, and the phantom stays open as it was.
+  void droppingAMalformedFileKeepsTheDocument() {
+    window_->openPhantom();
+    const auto before = window_->volume();
+    QVERIFY(before);
+    test::TempDir dir;
+    image::Volume<int16_t> v;
+    v.geom.dims = {12, 10, 8};
+    v.data.assign(size_t(v.geom.voxelCount()), 100);
+    const std::string path = dir.file("bad.nii");
+    QVERIFY(io::writeImage(v, path));
+    {
+      std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+      const int16_t sformCode = 2;
+      const float nan = std::numeric_limits<float>::quiet_NaN();
+      f.seekp(254);
+      f.write(reinterpret_cast<const char*>(&sformCode), 2);
+      f.seekp(280);
+      f.write(reinterpret_cast<const char*>(&nan), 4);
+    }
+    test::MessageBoxWatch boxes;
+    QMimeData mime;
+    mime.setUrls({QUrl::fromLocalFile(QString::fromStdString(path))});
+    QDragEnterEvent enter(QPoint(50, 50), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
+    QApplication::sendEvent(window_.get(), &enter);
+    QDropEvent drop(QPointF(50, 50), Qt::CopyAction, &mime, Qt::LeftButton, Qt::NoModifier);
+    QApplication::sendEvent(window_.get(), &drop);
+    QTRY_VERIFY_WITH_TIMEOUT(!boxes.text().isEmpty(), 5000);
+    QTest::qWait(300);
+    QCOMPARE(boxes.text().count('\n'), 1);
+    QVERIFY2(boxes.text().contains("sform"), qPrintable(boxes.text()));
+    QCOMPARE(window_->volume(), before);
+    screenshot(window_.get(), "malformed-drop-keeps-the-document");
   }
 
   // The Qt6/VTK bridge: a second instance in a floating dock, resized, hidden and shown again,

@@ -19,11 +19,13 @@ TEST(Journal, ReplaysEditsAndDropsATornLastLine) {
   ASSERT_TRUE(j.append({{"op", "undo"}}));
   ASSERT_TRUE(j.append({{"op", "window_level"}, {"window", 400}, {"level", 40}}));
   std::ofstream(dir.file("journal.jsonl"), std::ios::app) << R"({"op": "crop", "bo)";  // killed mid-write
-  auto records = j.read();
-  ASSERT_TRUE(records);
-  ASSERT_EQ(records->size(), 5u);
+  auto read = j.read();
+  ASSERT_TRUE(read);
+  EXPECT_EQ(read->damagedLine, 0);  // a torn last line is expected after a kill: no warning
+  const auto& records = read->records;
+  ASSERT_EQ(records.size(), 5u);
   document::ProjectState s;
-  for (const auto& r : *records) ASSERT_TRUE(document::applyRecord(s, r));
+  for (const auto& r : records) ASSERT_TRUE(document::applyRecord(s, r));
   EXPECT_EQ(s.scan, "phantom");
   ASSERT_EQ(s.edits.size(), 1u);
   EXPECT_EQ(s.edits[0]["box"][5], 60);
@@ -42,10 +44,10 @@ TEST(Journal, ResetKeepsOneStateRecordAndProjectsRoundTrip) {
   document::Journal j(dir.file("journal.jsonl"));
   ASSERT_TRUE(j.append({{"op", "open"}, {"scan", "x"}}));
   ASSERT_TRUE(j.reset({{"op", "state"}, {"project", document::toJson(s)}}));
-  auto records = j.read();
-  ASSERT_EQ(records->size(), 1u);
+  auto read = j.read();
+  ASSERT_EQ(read->records.size(), 1u);
   document::ProjectState back;
-  ASSERT_TRUE(document::applyRecord(back, records->front()));
+  ASSERT_TRUE(document::applyRecord(back, read->records.front()));
   EXPECT_TRUE(back == s);
   ASSERT_TRUE(document::saveProject(s, dir.file("p.osteo")));
   auto loaded = document::loadProject(dir.file("p.osteo"));
@@ -72,4 +74,19 @@ TEST(Journal, LabelEditsUndoAndSettingsReplay) {
   EXPECT_TRUE(document::applyRecord(s, {{"op", "replace_defective"}}));
   ASSERT_TRUE(document::applyRecord(s, document::cropRecord({{0, 0, 0}, {3, 3, 3}})));
   EXPECT_FALSE(document::applyRecord(s, {{"op", "replace_defective"}}));
+}
+
+TEST(Journal, ADamagedLineBeforeTheEndIsReportedWithWhatPrecedesIt) {
+  test::TempDir dir;
+  document::Journal j(dir.file("journal.jsonl"));
+  ASSERT_TRUE(j.append({{"op", "open"}, {"scan", "phantom"}}));
+  ASSERT_TRUE(j.append({{"op", "window_level"}, {"window", 400}, {"level", 40}}));
+  std::ofstream(dir.file("journal.jsonl"), std::ios::app) << "{\"op\": garbage\n";
+  ASSERT_TRUE(j.append({{"op", "undo"}}));
+  ASSERT_TRUE(j.append({{"op", "window_level"}, {"window", 10}, {"level", 4}}));
+  auto read = j.read();
+  ASSERT_TRUE(read);
+  EXPECT_EQ(read->records.size(), 2u);
+  EXPECT_EQ(read->damagedLine, 3);
+  EXPECT_EQ(read->linesLost, 3);
 }

@@ -6,6 +6,7 @@
 
 #include "Commands.h"
 #include "base/Guard.h"
+#include "io/QuietLibraries.h"
 
 namespace {
 
@@ -50,6 +51,7 @@ int main(int argc, char** argv) {
     std::fputs(kUsage, argc < 2 ? stderr : stdout);
     return argc < 2 ? 2 : 0;
   }
+  osteo::io::quietLibraries();
   auto it = commands.find(argv[1]);
   if (it == commands.end()) {
     std::fprintf(stderr, "osteomesh-cli: unknown command '%s' (try --help)\n", argv[1]);

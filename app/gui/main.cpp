@@ -8,6 +8,7 @@
 
 #include "MainWindow.h"
 #include "base/Guard.h"
+#include "io/QuietLibraries.h"
 #include "VtkRenderWidget.h"
 
 namespace {
@@ -32,6 +33,7 @@ class GuardedApplication : public QApplication {
 int main(int argc, char** argv) {
   osteo::widgets::VtkRenderWidget::setDefaultSurfaceFormat();  // before QApplication (VTK's GL needs)
   GuardedApplication app(argc, argv);
+  osteo::io::quietLibraries();
   QApplication::setOrganizationName("OsteoMesh");
   QApplication::setApplicationName("OsteoMesh");
   osteo::app::MainWindow w;  // registers the icons

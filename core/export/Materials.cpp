@@ -48,13 +48,22 @@ Result<MaterialAssignment> assignMaterials(const volmesh::TetMesh& m, const Mate
   }
   if (!scan || scan->empty()) return badInput("HU-mapped materials need the scan (--scan)");
   std::vector<double> e(m.tets.size());
+  int64_t outside = 0;  // centroids off the scan's grid by more than a voxel
   for (size_t t = 0; t < m.tets.size(); ++t) {
     Vec3 c{0, 0, 0};
     for (int32_t v : m.tets[t])
       for (int k = 0; k < 3; ++k) c[k] += m.points[v][k] / 4;
+    const Vec3 ix = scan->geom.toIndex(c);
+    bool off = false;
+    for (int a = 0; a < 3; ++a) off |= !(ix[a] >= -1 && ix[a] <= double(scan->geom.dims[a]));
+    outside += off;
     const double rho = p.densityA + p.densityB * sampleHu(*scan, c);
     e[t] = std::max(p.minYoungMpa, rho > 0 ? p.modulusC * std::pow(rho, p.modulusD) : 0.0);
   }
+  // Sampling a scan the mesh does not lie in would give every element the HU of the scan's edge.
+  if (double(outside) > 0.01 * double(m.tets.size()))
+    return badInput("HU-mapped materials: " + std::to_string(outside) + " of " + std::to_string(m.tets.size()) +
+                    " elements lie outside the scan; the scan and the label map are not of the same patient position");
   const auto [lo, hi] = std::minmax_element(e.begin(), e.end());
   const double width = (*hi - *lo) / p.bins;
   std::vector<double> sum(p.bins, 0);

@@ -1,7 +1,6 @@
 #include "io/DicomReader.h"
 
 #include <gdcmImageReader.h>
-#include <gdcmTrace.h>
 
 #include <algorithm>
 #include <atomic>
@@ -17,6 +16,7 @@
 #include "base/Parallel.h"
 #include "io/DicomParser.h"
 #include "io/HeaderCheck.h"
+#include "io/QuietLibraries.h"
 
 namespace osteo::io {
 namespace {
@@ -189,9 +189,7 @@ Result<std::vector<DicomSeriesSummary>> listDicomSeries(const std::string& folde
 
 Result<Scan> readDicomFiles(const std::vector<std::string>& files, const std::string& seriesUid,
                             const std::string& source, TaskContext& ctx) {
-  // Debian's GDCM prints warnings on stderr; our own messages say what matters.
-  gdcm::Trace::SetWarning(false);
-  gdcm::Trace::SetDebug(false);
+  quietLibraries();  // Debian's GDCM prints warnings on stderr; our own messages say what matters
   auto all = readHeaders(files, ctx);
   if (!all) return all.error();
   std::vector<FileHeader> headers;

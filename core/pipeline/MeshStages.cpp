@@ -100,10 +100,20 @@ Result<nlohmann::json> exportMeshes(const surface::Surface& s, const TetResult* 
                                     const exporter::Provenance& prov) {
   if (auto v = validate(p.materials); !v) return v.error();
   if (auto f = checkExportFormats(p.formats, tets != nullptr); !f) return f.error();
+  // A folder made here for a failed export goes again (after the staged files, declared below).
+  struct MadeFolder {
+    fs::path path;
+    bool keep = false;
+    ~MadeFolder() {
+      std::error_code ec;
+      if (!path.empty() && !keep) fs::remove(path, ec);
+    }
+  } made;
   if (!fs::is_directory(p.directory)) {
     std::error_code ec;
     fs::create_directories(p.directory, ec);
     if (ec) return ioError("cannot create " + p.directory + ": " + ec.message());
+    made.path = p.directory;
   }
   nlohmann::json files = nlohmann::json::array();
   FileSet staged;  // all formats are written, then renamed into place together
@@ -152,6 +162,7 @@ Result<nlohmann::json> exportMeshes(const surface::Surface& s, const TetResult* 
     files.push_back(extra);
   }
   if (auto st = staged.commit(); !st) return st.error();
+  made.keep = true;
   return files;
 }
 

@@ -286,6 +286,16 @@ const std::vector<Case> kCases = {
           "stages": [{"stage": "sharpen", "version": 1, "params": {}}]})");
      },
      "sharpen"},
+    {"hu_materials_from_a_scan_elsewhere",
+     [](auto& d) {
+       image::Volume<int16_t> far;
+       far.geom.dims = {24, 24, 16};
+       far.geom.origin = {10000, 0, 0};
+       far.data.assign(size_t(far.geom.voxelCount()), 1000);
+       EXPECT_TRUE(io::writeImage(far, d.file("far.nii.gz")));
+       return mesh(d, "--tet-size 3 --formats inp --materials hu --scan " + d.file("far.nii.gz"));
+     },
+     "outside the scan"},
     {"label_map_value_262",
      [](auto& d) {
        image::Volume<uint16_t> v;

@@ -27,6 +27,10 @@ set_tests_properties(core_has_no_qt PROPERTIES LABELS core)
 
 add_subdirectory(bench)
 
+# The parsers of untrusted input under libFuzzer, ASan and UBSan (a build of their own with clang).
+add_test(NAME fuzz_parsers COMMAND ${PROJECT_SOURCE_DIR}/packaging/fuzz.sh 30)
+set_tests_properties(fuzz_parsers PROPERTIES LABELS fuzz TIMEOUT 900)
+
 # GUI tests: QtTest under Xvfb (QOpenGLWidget needs the xcb platform, not offscreen).
 add_executable(workstation_tests app/WorkstationTest.cpp core/DicomFixtures.cpp core/TempDir.cpp)
 set_target_properties(workstation_tests PROPERTIES AUTOMOC ON)

@@ -40,6 +40,13 @@ find_package(Threads REQUIRED)
 find_package(ZLIB REQUIRED)  # oblique NIfTI files ITK refuses (core/io/ObliqueNifti.h)
 find_package(Qt6 6.4 REQUIRED COMPONENTS Widgets OpenGL OpenGLWidgets Concurrent Test)
 
+# The core tests under AddressSanitizer and UBSan: packaging/sanitize.sh builds build-asan with it.
+option(OSTEO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(OSTEO_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 enable_testing()
 add_subdirectory(core)
 add_subdirectory(widgets)

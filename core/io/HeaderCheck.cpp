@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -23,7 +24,12 @@ bool endsWith(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-std::string mb(double bytes) { return std::to_string(int64_t(bytes / (1024.0 * 1024.0))) + " MB"; }
+// In MB; a header may claim more bytes than any integer holds.
+std::string mb(double bytes) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.0f MB", bytes / (1024.0 * 1024.0));
+  return b;
+}
 
 // The start of a text header (MetaImage, NRRD), to learn whether its data is compressed.
 std::string headStart(const std::string& path) {

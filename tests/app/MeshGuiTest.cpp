@@ -70,7 +70,8 @@ class MeshGuiTest : public QObject {
     window_->findChild<QDockWidget*>("filters")->raise();
     for (auto* b : window_->filterPanel()->findChildren<QPushButton*>())
       if (b->text() == "Apply to volume") click(b);
-    QTRY_VERIFY_WITH_TIMEOUT(!window_->busy(), 60000);
+    // A bound, not a figure: on vhf-knee the diffusion takes 20-40 s alone, more beside other tests.
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->busy(), 180000);
     QCOMPARE(window_->state().edits.back()["op"].get<std::string>(), std::string("filter"));
     auto* lowerBox = window_->findChild<QDoubleSpinBox*>("region-lower");
     lowerBox->setValue(lower);

@@ -92,26 +92,20 @@ struct Case {
   const char* needle;  // part of the one stderr line
 };
 
-std::string phantomScan(const test::TempDir& d) {
-  image::Volume<int16_t> v;
+// A 24 x 24 x 16 volume holding `value` in a box around its axis, over slices k0..k1-1.
+template <class T>
+std::string boxVolume(const test::TempDir& d, const std::string& name, T value, int64_t k0, int64_t k1) {
+  image::Volume<T> v;
   v.geom.dims = {24, 24, 16};
   v.data.assign(size_t(v.geom.voxelCount()), 0);
-  for (int64_t k = 0; k < 16; ++k)
+  for (int64_t k = k0; k < k1; ++k)
     for (int64_t j = 8; j < 16; ++j)
-      for (int64_t i = 8; i < 16; ++i) v.at(i, j, k) = 1200;
-  EXPECT_TRUE(io::writeImage(v, d.file("scan.nii.gz")));
-  return d.file("scan.nii.gz");
+      for (int64_t i = 8; i < 16; ++i) v.at(i, j, k) = value;
+  EXPECT_TRUE(io::writeImage(v, d.file(name)));
+  return d.file(name);
 }
-std::string labels(const test::TempDir& d) {
-  image::LabelVolume l;
-  l.geom.dims = {24, 24, 16};
-  l.data.assign(size_t(l.geom.voxelCount()), 0);
-  for (int64_t k = 2; k < 14; ++k)
-    for (int64_t j = 8; j < 16; ++j)
-      for (int64_t i = 8; i < 16; ++i) l.at(i, j, k) = 6;
-  EXPECT_TRUE(io::writeImage(l, d.file("labels.nii.gz")));
-  return d.file("labels.nii.gz");
-}
+std::string phantomScan(const test::TempDir& d) { return boxVolume<int16_t>(d, "scan.nii.gz", 1200, 0, 16); }
+std::string labels(const test::TempDir& d) { return boxVolume<uint8_t>(d, "labels.nii.gz", 6, 2, 14); }
 std::string seg(const test::TempDir& d, const std::string& extra) {
   return "segment " + phantomScan(d) + " --out {out}.nii.gz --bubble 12,12,8,2 " + extra;
 }

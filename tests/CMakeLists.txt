@@ -40,7 +40,7 @@ target_compile_definitions(workstation_tests PRIVATE OSTEO_DATA="${OSTEO_SHARED_
 set(OSTEO_XVFB xvfb-run -a -s "-screen 0 1600x1200x24")
 add_test(NAME workstation COMMAND ${OSTEO_XVFB} $<TARGET_FILE:workstation_tests> clickInOneViewMovesTheOthers
          wheelAndKeysScrollSlices rightDragChangesWindowLevelAndPixels drawRoiThenCropUndoRedo histogramCoversTheVolume
-         folderWithTwoSeriesAsksWhichToOpen dropAFileToOpenIt droppingAMalformedFileKeepsTheDocument saveAndReopenGivesTheSameDocument killedSessionIsRecovered
+         folderWithTwoSeriesAsksWhichToOpen dropAFileToOpenIt droppingAMalformedFileKeepsTheDocument seriesWithAGapIsRefusedAndKeepsTheDocument saveAndReopenGivesTheSameDocument killedSessionIsRecovered
          bridgeSurvivesDockResizeHideShowAndTwoInstances intensityRegionOverlayFollowsTheThresholds
          choosingAPresetLoadsItsParameters welcomePageOffersThePhantomAndRecentProjects helpShowsShortcutsAndAbout
          everyParameterHasATooltip

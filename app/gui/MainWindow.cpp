@@ -768,6 +768,8 @@ void MainWindow::openScan(const QString& path, const std::string& seriesUid) {
       return;
     }
     Result<io::Scan> r = std::move(job->scan);
+    if (r)  // as segment and convert do: a series with a gap cannot be placed on a regular grid
+      if (auto gaps = io::refuseGaps(r->info); !gaps) r = gaps.error();
     if (!r) {
       if (r.error().kind != ErrorKind::Cancelled)
         QMessageBox::warning(this, tr("Cannot open scan"), QString::fromStdString(r.error().message));

@@ -20,6 +20,8 @@
 #include <QStandardPaths>
 #include <QTest>
 #include <QWheelEvent>
+#include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 
@@ -304,6 +306,24 @@ class WorkstationTest : public QObject {
     QVERIFY2(boxes.text().contains("sform"), qPrintable(boxes.text()));
     QCOMPARE(window_->volume(), before);
     screenshot(window_.get(), "malformed-drop-keeps-the-document");
+  }
+
+  // A DICOM series with a slice missing in the middle: refused with one message (it cannot be placed
+  // on a regular grid, as segment and convert say too), and the open phantom stays.
+  void seriesWithAGapIsRefusedAndKeepsTheDocument() {
+    window_->openPhantom();
+    const auto before = window_->volume();
+    test::TempDir dir;
+    test::writeDicomSeries(test::rampSeries(6, 1.0), dir.path().string());
+    std::vector<std::filesystem::path> files;
+    for (const auto& e : std::filesystem::directory_iterator(dir.path())) files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+    std::filesystem::remove(files[3]);
+    test::MessageBoxWatch boxes;
+    window_->openScan(QString::fromStdString(dir.path().string()));
+    QTRY_VERIFY_WITH_TIMEOUT(!boxes.text().isEmpty(), 5000);
+    QVERIFY2(boxes.text().contains("gap"), qPrintable(boxes.text()));
+    QCOMPARE(window_->volume(), before);
   }
 
   // The Qt6/VTK bridge: a second instance in a floating dock, resized, hidden and shown again,

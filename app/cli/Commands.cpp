@@ -11,6 +11,7 @@
 
 #include "Args.h"
 #include "base/AtomicFile.h"
+#include "base/JsonInteger.h"
 #include "base/JsonText.h"
 #include "base/Memory.h"
 #include "base/Numbers.h"
@@ -447,7 +448,8 @@ int meshCommand(const Argv& argv) {
       sp.smooth2Iterations = t.value("smooth2_iterations", sp.smooth2Iterations);
       sp.reduction = t.value("reduction", sp.reduction);
       sp.featureAngle = t.value("feature_angle", sp.featureAngle);
-      if (t.contains("divisions")) sp.divisions = t["divisions"].get<std::array<int, 3>>();
+      if (t.contains("divisions"))
+        for (size_t a = 0; a < 3; ++a) sp.divisions[a] = jsonInteger<int>(t["divisions"].at(a));
     }
   }
   r.stages.push_back(sp);

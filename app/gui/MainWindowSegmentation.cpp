@@ -27,6 +27,7 @@
 #include "SnakeRunner.h"
 #include "ToolPanel.h"
 #include "VolumeView3D.h"
+#include "base/JsonInteger.h"
 #include "document/Project.h"
 #include "pipeline/ParamsJson.h"
 #include "segmentation/Brush.h"
@@ -251,9 +252,9 @@ void MainWindow::restoreSettings(const nlohmann::json& s) {
   }
   try {
     if (s.contains("labels")) labelPanel_->setTable(s["labels"].get<segmentation::LabelTable>());
-    if (s.contains("active_label")) labelPanel_->setActiveLabel(s["active_label"].get<uint8_t>());
+    if (s.contains("active_label")) labelPanel_->setActiveLabel(jsonInteger<uint8_t>(s["active_label"]));
     if (s.contains("draw_over"))
-      labelPanel_->setDrawRule({s["draw_over"].at("mode").get<segmentation::DrawOver>(), s["draw_over"].at("label").get<uint8_t>()});
+      labelPanel_->setDrawRule({s["draw_over"].at("mode").get<segmentation::DrawOver>(), jsonInteger<uint8_t>(s["draw_over"].at("label"))});
   } catch (const std::exception& e) {
     warn(e.what());
   }

@@ -6,13 +6,16 @@
 #include <algorithm>
 
 #include "base/AtomicFile.h"
+#include "base/JsonInteger.h"
 #include "base/JsonText.h"
 
 namespace osteo::document {
 namespace {
 
 image::Box boxFrom(const nlohmann::json& j) {
-  const auto v = j.get<std::array<int64_t, 6>>();
+  if (!j.is_array() || j.size() != 6) throw std::invalid_argument("a box is six voxel indices");
+  std::array<int64_t, 6> v;
+  for (size_t i = 0; i < 6; ++i) v[i] = jsonInteger<int64_t>(j[i]);
   return {{v[0], v[1], v[2]}, {v[3], v[4], v[5]}};
 }
 

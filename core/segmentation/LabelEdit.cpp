@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "base/JsonInteger.h"
+
 namespace osteo::segmentation {
 
 LabelDelta LabelDelta::between(const image::LabelVolume& before, const image::LabelVolume& after) {
@@ -71,7 +73,7 @@ Result<LabelDelta> LabelDelta::fromJson(const nlohmann::json& j, int64_t voxelCo
   int64_t end = 0;
   try {
     for (size_t i = 0; i < j.size(); i += 4) {
-      LabelRun r{j[i].get<int64_t>(), j[i + 1].get<int32_t>(), j[i + 2].get<uint8_t>(), j[i + 3].get<uint8_t>()};
+      LabelRun r{jsonInteger<int64_t>(j[i]), jsonInteger<int32_t>(j[i + 1]), jsonInteger<uint8_t>(j[i + 2]), jsonInteger<uint8_t>(j[i + 3])};
       if (r.start < end || r.length <= 0 || r.start + r.length > voxelCount)
         return badInput("label edit: run " + std::to_string(i / 4) + " is outside the label map or out of order");
       end = r.start + r.length;

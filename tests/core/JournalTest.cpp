@@ -90,3 +90,15 @@ TEST(Journal, ADamagedLineBeforeTheEndIsReportedWithWhatPrecedesIt) {
   EXPECT_EQ(read->damagedLine, 3);
   EXPECT_EQ(read->linesLost, 3);
 }
+
+// Found by fuzz_journal: a box coordinate beyond int64 (nlohmann parses it as a float) was cast to an
+// integer. It is an error now, as a fraction is.
+TEST(Journal, BoxCoordinatesMustBeWholeNumbersInRange) {
+  document::ProjectState s;
+  ASSERT_TRUE(document::applyRecord(s, {{"op", "open"}, {"scan", "phantom"}}));
+  const auto huge = nlohmann::json::parse(R"({"op": "crop", "box": [5, 2, 3, 401111111111111111111111111111111, 50, 60]})");
+  EXPECT_FALSE(document::applyRecord(s, huge));
+  EXPECT_FALSE(document::applyRecord(s, {{"op", "crop"}, {"box", {1, 2, 3, 4.5, 5, 6}}}));
+  EXPECT_FALSE(document::boxFromJson(nlohmann::json::array({1, 2, 3})));
+  EXPECT_TRUE(document::boxFromJson(nlohmann::json::array({1, 2, 3, 4, 5, 6})));
+}

@@ -28,7 +28,7 @@ set_tests_properties(core_has_no_qt PROPERTIES LABELS core)
 add_subdirectory(bench)
 
 # The parsers of untrusted input under libFuzzer, ASan and UBSan (a build of their own with clang).
-add_test(NAME fuzz_parsers COMMAND ${PROJECT_SOURCE_DIR}/packaging/fuzz.sh 30)
+add_test(NAME fuzz_parsers COMMAND ${PROJECT_SOURCE_DIR}/packaging/fuzz.sh)
 set_tests_properties(fuzz_parsers PROPERTIES LABELS fuzz TIMEOUT 900)
 
 # GUI tests: QtTest under Xvfb (QOpenGLWidget needs the xcb platform, not offscreen).

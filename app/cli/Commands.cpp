@@ -1,6 +1,5 @@
 #include "Commands.h"
 
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -11,6 +10,7 @@
 
 #include "Args.h"
 #include "base/AtomicFile.h"
+#include "base/Guard.h"
 #include "base/JsonInteger.h"
 #include "base/JsonText.h"
 #include "base/Memory.h"
@@ -30,9 +30,7 @@ namespace {
 namespace fs = std::filesystem;
 
 int fail(const Error& e) {
-  std::string line = e.message;  // one line, though a library's message (ITK's) has several
-  std::replace(line.begin(), line.end(), '\n', ' ');
-  std::fprintf(stderr, "osteomesh-cli: error: %s\n", line.c_str());
+  std::fprintf(stderr, "osteomesh-cli: error: %s\n", oneLine(e.message).c_str());
   switch (e.kind) {
     case ErrorKind::BadInput:
     case ErrorKind::Io: return 2;
@@ -472,7 +470,6 @@ int meshCommand(const Argv& argv) {
     std::stringstream in(a->get("formats"));
     for (std::string f; std::getline(in, f, ',');) ep.formats.push_back(f);
   }
-  if (auto f = pipeline::checkExportFormats(ep.formats, !a->has("no-tets")); !f) return fail(f.error());
   ep.load.quadratic = a->has("quadratic");
   if (a->has("materials")) {
     try {

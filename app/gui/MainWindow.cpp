@@ -622,23 +622,22 @@ Status MainWindow::openProject(const QString& folder) {
   return ok();
 }
 
-std::optional<document::ProjectState> MainWindow::pendingRecovery() const {
+std::optional<MainWindow::Recovery> MainWindow::pendingRecovery() const {
   if (journal_.empty()) return std::nullopt;
   auto read = journal_.read();
   if (!read || read->records.empty()) return std::nullopt;
-  document::ProjectState s;
-  recoveryWarning_.clear();
+  Recovery r;
   if (read->damagedLine > 0)
-    recoveryWarning_ = tr("The journal is damaged at line %1: the edits before it can be recovered, the %2 line(s) from "
+    r.warning = tr("The journal is damaged at line %1: the edits before it can be recovered, the %2 line(s) from "
                           "there on cannot.").arg(read->damagedLine).arg(read->linesLost);
-  for (const auto& r : read->records)
-    if (auto st = document::applyRecord(s, r); !st) {  // keep what replays cleanly, and say where it stopped
-      recoveryWarning_ = tr("Replay stopped at an edit that does not apply (%1): the edits before it can be recovered.")
-                             .arg(QString::fromStdString(st.error().message));
+  for (const auto& record : read->records)
+    if (auto st = document::applyRecord(r.state, record); !st) {  // keep what replays cleanly, and say where it stopped
+      r.warning = tr("Replay stopped at an edit that does not apply (%1): the edits before it can be recovered.")
+                      .arg(QString::fromStdString(st.error().message));
       break;
     }
-  if (s.scan.empty()) return std::nullopt;
-  return s;
+  if (r.state.scan.empty()) return std::nullopt;
+  return r;
 }
 
 void MainWindow::restoreState(const document::ProjectState& s, bool saved) {
@@ -656,16 +655,17 @@ void MainWindow::restoreState(const document::ProjectState& s, bool saved) {
 }
 
 bool MainWindow::offerRecovery() {
-  auto s = pendingRecovery();
-  if (!s) return false;
+  auto pending = pendingRecovery();
+  if (!pending) return false;
+  const document::ProjectState& s = pending->state;
   const auto answer = QMessageBox::question(
       this, tr("Recover the last session?"),
       tr("OsteoMesh did not close normally. Recover the last session (%1, %2 edit(s))?%3")
-          .arg(QString::fromStdString(s->scan)).arg(s->edits.size())
-          .arg(recoveryWarning_.isEmpty() ? QString() : "\n\n" + recoveryWarning_),
+          .arg(QString::fromStdString(s.scan)).arg(s.edits.size())
+          .arg(pending->warning.isEmpty() ? QString() : "\n\n" + pending->warning),
       QMessageBox::Yes | QMessageBox::No, QMessageBox::Yes);
   if (answer == QMessageBox::Yes) {
-    restoreState(*s);
+    restoreState(s);
     return true;
   }
   journal_.clear();

@@ -137,8 +137,13 @@ class MainWindow : public QMainWindow {
   const document::ProjectState& state() const { return state_; }
   Status saveProjectAs(const QString& folder);
   Status openProject(const QString& folder);
-  // The state a killed session left in its journal, if any; restoreState rebuilds it.
-  std::optional<document::ProjectState> pendingRecovery() const;
+  // The state a killed session left in its journal, if any, and why it is partial (a damaged line,
+  // an edit that does not replay), if it is; restoreState rebuilds it.
+  struct Recovery {
+    document::ProjectState state;
+    QString warning;
+  };
+  std::optional<Recovery> pendingRecovery() const;
   void restoreState(const document::ProjectState& s, bool saved = false);  // saved: from a project on disk
   bool offerRecovery();  // at start-up: asks the user; true if a session was restored
   void journal(const nlohmann::json& record);  // append, then apply to the state
@@ -219,7 +224,6 @@ class MainWindow : public QMainWindow {
   QTimer* settingsTimer_ = nullptr;
   MeshPanel* meshPanel_ = nullptr;
   surface::LabelSurfaces surfaces_;
-  mutable QString recoveryWarning_;  // why a recovery is partial, shown when it is offered
   std::shared_ptr<const pipeline::TetResult> tets_;
   std::shared_ptr<const volmesh::TetMesh> tetMesh_;
   std::shared_ptr<const std::vector<volmesh::ElementQuality>> quality_;

@@ -11,13 +11,16 @@ std::string currentExceptionMessage() {
   } catch (const std::bad_alloc&) {
     return "out of memory: the data needs more memory than this machine has free";
   } catch (const std::exception& e) {
-    std::string s = e.what();
-    for (char& c : s)
-      if (c == '\n' || c == '\r') c = ' ';
-    return "unexpected failure: " + s;
+    return "unexpected failure: " + oneLine(e.what());
   } catch (...) {
     return "unexpected failure of unknown kind";
   }
+}
+
+std::string oneLine(std::string message) {
+  for (char& c : message)
+    if (c == '\n' || c == '\r') c = ' ';
+  return message;
 }
 
 }  // namespace osteo

@@ -7,4 +7,7 @@ namespace osteo {
 
 std::string currentExceptionMessage();
 
+// The message with its line breaks made spaces: a library's message (ITK's) has several lines.
+std::string oneLine(std::string message);
+
 }  // namespace osteo

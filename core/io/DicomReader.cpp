@@ -138,10 +138,7 @@ Status readPixels(const FileHeader& h, int16_t* dst) {
   if (bits != 8 && bits != 16 && bits != 32) return badInput(h.name + ": unsupported BitsAllocated " + std::to_string(bits));
   const int64_t n = h.rows * h.columns, need = n * bits / 8;
   thread_local std::vector<char> raw;  // reused: see readFileBytes
-  if (d.nativePixels()) {
-    if (d.pixelLength < need)
-      return badInput(h.name + ": pixel data is truncated (" + std::to_string(d.pixelLength) + " of " +
-                      std::to_string(need) + " bytes)");
+  if (d.nativePixels()) {  // its length was checked against `need` before the volume was allocated
     std::ifstream in(h.path, std::ios::binary);
     raw.resize(size_t(need));
     in.seekg(d.pixelOffset);

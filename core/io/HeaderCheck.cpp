@@ -8,9 +8,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <vector>
-#include <memory>
 
 #include "base/Memory.h"
 #include "base/Numbers.h"
@@ -19,10 +19,6 @@ namespace osteo::io {
 namespace {
 
 namespace fs = std::filesystem;
-
-bool endsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
 
 // In MB; a header may claim more bytes than any integer holds.
 std::string mb(double bytes) {
@@ -38,6 +34,13 @@ std::string headStart(const std::string& path) {
   in.read(text.data(), std::streamsize(text.size()));
   text.resize(size_t(in.gcount()));
   return text;
+}
+
+// A spacing must be a finite number > 0; the problem, or "".
+std::string spacingProblem(const std::string& path, int axis, double s) {
+  if (std::isfinite(s) && s > 0) return {};
+  return path + ": voxel spacing along axis " + std::to_string(axis) + " is " + std::to_string(s) +
+         " (it must be a finite number > 0)";
 }
 
 // Deflate expands at most about 1032:1; the margin covers the container's own headers.
@@ -60,7 +63,7 @@ bool gzipLength(const std::string& path, uint32_t& length) {
 // The voxels' bytes against what the file can hold: only formats whose voxels follow the header in
 // the same file (detached data is ITK's to check).
 Status checkAgainstFile(const std::string& path, double bytes) {
-  const bool nrrd = endsWith(path, ".nrrd"), mha = endsWith(path, ".mha");
+  const bool nrrd = path.ends_with(".nrrd"), mha = path.ends_with(".mha");
   if (!nrrd && !mha) return ok();
   const std::string head = headStart(path);
   if (head.find("ElementDataFile = LOCAL") == std::string::npos && mha) return ok();
@@ -74,7 +77,6 @@ Status checkAgainstFile(const std::string& path, double bytes) {
                     " long (truncated, or a header that lies)");
   return ok();
 }
-
 
 }  // namespace
 
@@ -113,12 +115,8 @@ Status checkNiftiHeader(const std::string& path) {
     if (d < 1) return badInput(path + ": dimension " + std::to_string(a) + " is " + std::to_string(d));
     voxels *= d;
   }
-  for (int a = 1; a <= std::min<int>(ndim, 3); ++a) {
-    const double s = f32(76 + 4 * size_t(a));
-    if (!std::isfinite(s) || s <= 0)
-      return badInput(path + ": voxel spacing along axis " + std::to_string(a - 1) + " is " + std::to_string(s) +
-                      " (it must be a finite number > 0)");
-  }
+  for (int a = 1; a <= std::min<int>(ndim, 3); ++a)
+    if (auto p = spacingProblem(path, a - 1, f32(76 + 4 * size_t(a))); !p.empty()) return badInput(p);
   const double voxOffset = f32(108), slope = f32(112), inter = f32(116);
   if (!std::isfinite(slope) || !std::isfinite(inter)) return badInput(path + ": scl_slope or scl_inter is not finite");
   const bool single = std::memcmp(h + 344, "n+1", 4) == 0, nifti = single || std::memcmp(h + 344, "ni1", 4) == 0;
@@ -148,7 +146,7 @@ Status checkNiftiHeader(const std::string& path) {
 }
 
 Status checkTextHeader(const std::string& path) {
-  const bool nrrd = endsWith(path, ".nrrd") || endsWith(path, ".nhdr");
+  const bool nrrd = path.ends_with(".nrrd") || path.ends_with(".nhdr");
   const std::string sep = nrrd ? ":" : "=";
   const std::vector<std::string> keys = nrrd ? std::vector<std::string>{"sizes", "spacings", "space origin", "space directions"}
                                              : std::vector<std::string>{"DimSize", "ElementSpacing", "Offset", "Position", "Origin",
@@ -177,9 +175,7 @@ Status checkTextHeader(const std::string& path) {
 
 Status checkGeometry(const Geometry& g, const std::string& path) {
   for (int a = 0; a < 3; ++a) {
-    if (!std::isfinite(g.spacing[a]) || g.spacing[a] <= 0)
-      return badInput(path + ": voxel spacing along axis " + std::to_string(a) + " is " + std::to_string(g.spacing[a]) +
-                      " (it must be a finite number > 0)");
+    if (auto p = spacingProblem(path, a, g.spacing[a]); !p.empty()) return badInput(p);
     if (!std::isfinite(g.origin[a])) return badInput(path + ": the origin is not finite");
   }
   for (int c = 0; c < 3; ++c)

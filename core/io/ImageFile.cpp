@@ -19,15 +19,11 @@ namespace {
 namespace fs = std::filesystem;
 using itk::IOComponentEnum;
 
-bool endsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
 std::string formatName(const std::string& path) {
-  if (endsWith(path, ".nii") || endsWith(path, ".nii.gz")) return "NIfTI";
-  if (endsWith(path, ".hdr") || endsWith(path, ".img")) return "Analyze";
-  if (endsWith(path, ".nrrd") || endsWith(path, ".nhdr")) return "NRRD";
-  if (endsWith(path, ".mha") || endsWith(path, ".mhd")) return "MetaImage";
+  if (path.ends_with(".nii") || path.ends_with(".nii.gz")) return "NIfTI";
+  if (path.ends_with(".hdr") || path.ends_with(".img")) return "Analyze";
+  if (path.ends_with(".nrrd") || path.ends_with(".nhdr")) return "NRRD";
+  if (path.ends_with(".mha") || path.ends_with(".mhd")) return "MetaImage";
   return "";
 }
 
@@ -56,7 +52,7 @@ Geometry geometryOf(const itk::ImageIOBase& io) {
 Result<itk::ImageIOBase::Pointer> openForRead(const std::string& path) {
   if (auto s = checkRegularFile(path); !s) return s.error();
   if (formatName(path).empty()) return badInput("unknown image format: " + path);
-  if (endsWith(path, ".nii") || endsWith(path, ".nii.gz") || endsWith(path, ".hdr"))
+  if (path.ends_with(".nii") || path.ends_with(".nii.gz") || path.ends_with(".hdr"))
     if (auto s = checkNiftiHeader(path); !s) return s.error();
   if (formatName(path) == "MetaImage" || formatName(path) == "NRRD")
     if (auto s = checkTextHeader(path); !s) return s.error();
@@ -172,7 +168,7 @@ Result<image::Volume<T>> readImage(const std::string& path) {
 
 template <class T>
 Status writeImage(const image::Volume<T>& vol, const std::string& path) {
-  if (!(endsWith(path, ".nii") || endsWith(path, ".nii.gz") || endsWith(path, ".nrrd") || endsWith(path, ".mha")))
+  if (!(path.ends_with(".nii") || path.ends_with(".nii.gz") || path.ends_with(".nrrd") || path.ends_with(".mha")))
     return badInput("cannot write " + path + ": use .nii, .nii.gz, .nrrd or .mha");
   return writeAtomically(path, [&](const std::string& tmp) -> Status {
     itk::ImageIOBase::Pointer io =
@@ -190,7 +186,7 @@ Status writeImage(const image::Volume<T>& vol, const std::string& path) {
     io->SetPixelType(itk::IOPixelEnum::SCALAR);
     io->SetComponentType(componentOf<T>());
     io->SetNumberOfComponents(1);
-    io->SetUseCompression(!endsWith(path, ".nii"));
+    io->SetUseCompression(!path.ends_with(".nii"));
     io->SetFileName(tmp);
     try {
       io->WriteImageInformation();

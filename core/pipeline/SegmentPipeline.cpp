@@ -239,6 +239,8 @@ Result<SegmentResult> runRecipe(const Recipe& recipe, const RunOptions& options,
   st.recipe = &recipe;
   st.options = &options;
   if (recipe.label.value == 0) return badInput("the output label must be 1..255");
+  if (const auto* ep = recipe.find<ExportParams>())  // before any work: a bad format must not cost a run
+    if (auto f = checkExportFormats(ep->formats, recipe.find<volmesh::TetParams>() != nullptr); !f) return f.error();
   if (!recipe.labels.empty()) {
     auto map = io::readLabelMap(recipe.labels);
     if (!map) return map.error();

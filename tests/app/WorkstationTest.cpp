@@ -124,9 +124,10 @@ class WorkstationTest : public QObject {
     window_->show();
     const auto pending = window_->pendingRecovery();
     QVERIFY(pending.has_value());
-    QCOMPARE(pending->scan, std::string("phantom"));
-    QCOMPARE(pending->cropCount(), 1);
-    window_->restoreState(*pending);
+    QCOMPARE(pending->state.scan, std::string("phantom"));
+    QCOMPARE(pending->state.cropCount(), 1);
+    QVERIFY(pending->warning.isEmpty());
+    window_->restoreState(pending->state);
     QTRY_VERIFY(window_->volume());
     QCOMPARE(window_->volume()->geom.dims, (Index3{81, 81, 96}));
     // The brush stroke made after the crop is back, voxel for voxel as the child reported it.

@@ -6,6 +6,7 @@
 #include <algorithm>
 
 #include "base/AtomicFile.h"
+#include "base/JsonFormat.h"
 #include "base/JsonInteger.h"
 #include "base/JsonText.h"
 
@@ -52,7 +53,7 @@ nlohmann::json toJson(const ProjectState& s) {
 }
 
 Result<ProjectState> projectFromJson(const nlohmann::json& j) {
-  if (!j.is_object() || j.value("format", "") != "osteomesh-project") return badInput("not an OsteoMesh project");
+  if (!isFormat(j, "osteomesh-project")) return badInput("not an OsteoMesh project");
   ProjectState s;
   try {
     s.scan = j.at("scan").get<std::string>();

@@ -3,6 +3,7 @@
 #include <fstream>
 
 #include "base/AtomicFile.h"
+#include "base/JsonFormat.h"
 #include "base/JsonText.h"
 #include "pipeline/ParamsJson.h"
 
@@ -57,7 +58,7 @@ nlohmann::json recipeToJson(const Recipe& r) {
 }
 
 Result<Recipe> recipeFromJson(const nlohmann::json& j) {
-  if (!j.is_object() || j.value("format", "") != "osteomesh-recipe")
+  if (!isFormat(j, "osteomesh-recipe"))
     return badInput("not an OsteoMesh recipe (\"format\": \"osteomesh-recipe\" missing)");
   Recipe r;
   try {

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "TempDir.h"
+#include "document/Project.h"
 #include "pipeline/ParamsJson.h"
 #include "pipeline/Presets.h"
 #include "pipeline/Recipe.h"
@@ -55,6 +56,10 @@ TEST(Recipe, JsonRoundTripOfEveryStage) {
 TEST(Recipe, RejectsUnknownStagesBadValuesAndOutOfRangeParameters) {
   auto parse = [](const char* text) { return pipeline::recipeFromJson(nlohmann::json::parse(text)); };
   EXPECT_FALSE(parse(R"({"stages": []})"));
+  // Found by fuzz_recipe: a "format" that is not a string threw a type error out of the reader.
+  EXPECT_FALSE(parse(R"({"format": 1})"));
+  EXPECT_FALSE(parse(R"({"format": ["osteomesh-recipe"]})"));
+  EXPECT_FALSE(document::projectFromJson(nlohmann::json::parse(R"({"format": {}, "scan": "x"})")));
   auto unknown = parse(R"({"format": "osteomesh-recipe", "stages": [{"stage": "sharpen"}]})");
   ASSERT_FALSE(unknown);
   EXPECT_NE(unknown.error().message.find("sharpen"), std::string::npos);

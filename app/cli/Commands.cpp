@@ -198,7 +198,7 @@ Result<uint8_t> labelValue(const Args& a, const std::string& name, const std::st
 // Runs a recipe, compares with a truth if given, writes the label map, the report and the recipe
 // (--save-recipe). Every option, output folder and the truth are checked before the run, so a typo
 // never costs a whole segmentation and a failed run writes nothing.
-int execute(const pipeline::Recipe& recipe, const Args& a) {
+int execute(const pipeline::Recipe& recipe, const Args& a, io::LabelMap* labels = nullptr) {
   const bool segments = recipe.find<segmentation::SnakeParams>() != nullptr;
   if (segments && recipe.output.empty()) return fail(badInput("no output label map given (--out)"));
   auto bits = parseInteger(a.get("bits", "8"), "--bits", 8, 16);
@@ -219,8 +219,11 @@ int execute(const pipeline::Recipe& recipe, const Args& a) {
     if (!t) return fail(t.error());
     truth = std::move(t).value();
   }
+  FileSet outputs;  // exports, the label map, its report and its recipe appear together or not at all
+  auto options = runOptions();
+  options.outputs = &outputs;
   TaskContext ctx;
-  auto result = pipeline::runRecipe(recipe, runOptions(), ctx);
+  auto result = pipeline::runRecipe(recipe, options, ctx, nullptr, labels);
   if (!result) return fail(result.error());
   if (truth && !result->labels.empty()) {
     auto d = pipeline::dice(result->labels, recipe.label.value, truth->labels, truthLabel);
@@ -228,11 +231,13 @@ int execute(const pipeline::Recipe& recipe, const Args& a) {
     result->report["dice"] = *d;
   }
   if (!result->labels.empty() && !recipe.output.empty())
-    if (auto s = io::writeLabelMap({result->labels, {{recipe.label}}}, recipe.output, int(*bits)); !s) return fail(s.error());
+    if (auto s = io::stageLabelMap(outputs, {result->labels, {{recipe.label}}}, recipe.output, int(*bits)); !s)
+      return fail(s.error());
   if (a.has("report"))
-    if (auto s = writeTextFile(a.get("report"), jsonText(result->report, 2) + "\n"); !s) return fail(s.error());
+    if (auto s = outputs.stageText(a.get("report"), jsonText(result->report, 2) + "\n"); !s) return fail(s.error());
   if (a.has("save-recipe"))
-    if (auto s = pipeline::saveRecipe(recipe, a.get("save-recipe")); !s) return fail(s.error());
+    if (auto s = outputs.stageText(a.get("save-recipe"), pipeline::recipeText(recipe)); !s) return fail(s.error());
+  if (auto s = outputs.commit(); !s) return fail(s.error());
   printReport(result->report);
   if (!result->labels.empty()) std::printf("wrote %s\n", recipe.output.c_str());
   return 0;
@@ -350,14 +355,17 @@ int phantomCommand(const Argv& argv) {
   }
   if (auto s = pipeline::validate(p); !s) return fail(s.error());
   const fs::path dir = fs::absolute(a->get("out"));
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) return fail(ioError("cannot create " + dir.string() + ": " + ec.message()));
+  FileSet outputs;  // the folder, the scan, its truth and its recipe appear together or not at all
+  if (auto s = outputs.makeFolder(dir.string()); !s) return fail(s.error());
   const auto ph = phantom::makeLimbPhantom(p);
   const auto bones = segmentation::LabelTable::bones();
   const std::string scanPath = (dir / "phantom.nii.gz").string(), truthPath = (dir / "phantom-truth.nii.gz").string();
-  if (auto s = io::writeImage(ph.scan, scanPath); !s) return fail(s.error());
-  if (auto s = io::writeLabelMap({ph.truth, {{*bones.find(phantom::kTibiaLabel), *bones.find(phantom::kFibulaLabel)}}}, truthPath); !s)
+  auto scanTmp = outputs.stage(scanPath);
+  if (!scanTmp) return fail(scanTmp.error());
+  if (auto s = io::writeImage(ph.scan, *scanTmp); !s) return fail(s.error());
+  if (auto s = io::stageLabelMap(outputs, {ph.truth, {{*bones.find(phantom::kTibiaLabel), *bones.find(phantom::kFibulaLabel)}}},
+                                 truthPath);
+      !s)
     return fail(s.error());
   auto recipe = pipeline::loadPreset("tibia");
   if (!recipe) return fail(recipe.error());
@@ -370,7 +378,8 @@ int phantomCommand(const Argv& argv) {
   // about one voxel outside it).
   recipe->find<segmentation::IntensityRegionParams>()->lower = 650;
   const std::string recipePath = (dir / "phantom-recipe.json").string();
-  if (auto s = pipeline::saveRecipe(*recipe, recipePath); !s) return fail(s.error());
+  if (auto s = outputs.stageText(recipePath, pipeline::recipeText(*recipe)); !s) return fail(s.error());
+  if (auto s = outputs.commit(); !s) return fail(s.error());
   std::printf("wrote %s\nwrote %s (tibia = %d, fibula = %d)\nwrote %s\n", scanPath.c_str(), truthPath.c_str(),
               phantom::kTibiaLabel, phantom::kFibulaLabel, recipePath.c_str());
   return 0;
@@ -481,7 +490,7 @@ int meshCommand(const Argv& argv) {
   r.stages.push_back(ep);
   for (const auto& st : r.stages)
     if (auto s = std::visit([](const auto& p) { return pipeline::validate(p); }, st); !s) return fail(s.error());
-  return execute(r, *a);
+  return execute(r, *a, &*map);
 }
 
 int tetgenWorkerCommand(const Argv& argv) {

@@ -260,14 +260,16 @@ bool MainWindow::exportMeshesTo(const pipeline::ExportParams& params) {
   return startJob(
       tr("Exporting..."),
       [surfaces, tets, volume, table, params, prov, written](TaskContext&) -> QString {
-        // Volume formats once for all labels; surface formats once per label (NAME_label.stl when several).
+        // Volume formats once for all labels; surface formats once per label (NAME_label.stl when several),
+        // all committed together.
+        FileSet staged;
         static const std::vector<std::string> kSurfaceFormats{"stl", "stl_ascii", "ply", "obj"};
         pipeline::ExportParams volumeOnly = params;
         std::erase_if(volumeOnly.formats, [](const std::string& f) {
           return std::find(kSurfaceFormats.begin(), kSurfaceFormats.end(), f) != kSurfaceFormats.end();
         });
         if (!volumeOnly.formats.empty()) {
-          auto r = pipeline::exportMeshes(surfaces->front().second.final, tets.get(), table, volume.get(), volumeOnly, prov);
+          auto r = pipeline::exportMeshes(surfaces->front().second.final, tets.get(), table, volume.get(), volumeOnly, prov, staged);
           if (!r) return QString::fromStdString(r.error().message);
           (*written)["volume"] = *r;
         }
@@ -278,10 +280,11 @@ bool MainWindow::exportMeshesTo(const pipeline::ExportParams& params) {
           });
           if (p.formats.empty()) break;
           if (surfaces->size() > 1) p.name += "_" + std::to_string(label);
-          auto r = pipeline::exportMeshes(s.final, nullptr, table, nullptr, p, prov);
+          auto r = pipeline::exportMeshes(s.final, nullptr, table, nullptr, p, prov, staged);
           if (!r) return QString::fromStdString(r.error().message);
           (*written)[std::to_string(label)] = *r;
         }
+        if (auto c = staged.commit(); !c) return QString::fromStdString(c.error().message);
         return {};
       },
       [this, params] {

@@ -16,7 +16,7 @@ Status writeAtomically(const std::string& path, const std::function<Status(const
 
 Status writeTextFile(const std::string& path, const std::string& text);
 
-// Files that appear together or not at all (an export's formats, a label map and its sidecar):
+// Files that appear together or not at all (an export's formats, a label map, its sidecar and report):
 // each is written under a temporary sibling name; commit() renames them all into place once every
 // one was written, so a failed run changes no existing file. A set never committed removes its
 // temporaries.
@@ -28,10 +28,15 @@ class FileSet {
   ~FileSet();
   // The temporary path to write `path` to (same folder, same ending); its folder must exist.
   Result<std::string> stage(const std::string& path);
+  // Stages `path` and writes `text` to its temporary.
+  Status stageText(const std::string& path, const std::string& text);
+  // Creates `folder` (and missing parents) for the set; a set never committed removes them again.
+  Status makeFolder(const std::string& folder);
   Status commit();
 
  private:
   std::vector<std::pair<std::string, std::string>> files_;  // temporary, final
+  std::vector<std::string> folders_;                        // made by the set, parents first
   bool committed_ = false;
 };
 

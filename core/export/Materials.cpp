@@ -28,7 +28,37 @@ double sampleHu(const image::ScanVolume& scan, const Vec3& world) {
   return v;
 }
 
+// More than a voxel off the scan's grid: sampling there would give the HU of the scan's edge.
+bool offScan(const image::ScanVolume& scan, const Vec3& world) {
+  const Vec3 ix = scan.geom.toIndex(world);
+  bool off = false;
+  for (int a = 0; a < 3; ++a) off |= !(ix[a] >= -1 && ix[a] <= double(scan.geom.dims[a]));
+  return off;
+}
+
+Status refuseOffScan(int64_t outside, int64_t total, const char* what) {
+  // Sampling a scan the mesh does not lie in would give every element the HU of the scan's edge.
+  if (double(outside) > 0.01 * double(total))
+    return badInput("HU-mapped materials: " + std::to_string(outside) + " of " + std::to_string(total) + " " + what +
+                    " lie outside the scan; the scan and the label map are not of the same patient position");
+  return ok();
+}
+
 }  // namespace
+
+Status checkScanCovers(const image::ScanVolume& scan, const image::LabelVolume& labels, uint8_t label) {
+  int64_t outside = 0, total = 0;
+  const Index3& d = labels.geom.dims;
+  for (int64_t k = 0; k < d[2]; ++k)
+    for (int64_t j = 0; j < d[1]; ++j)
+      for (int64_t i = 0; i < d[0]; ++i) {
+        const uint8_t v = labels.at(i, j, k);
+        if (v == 0 || (label != 0 && v != label)) continue;
+        ++total;
+        outside += offScan(scan, labels.geom.toWorld({double(i), double(j), double(k)}));
+      }
+  return refuseOffScan(outside, total, "labelled voxels");
+}
 
 Result<MaterialAssignment> assignMaterials(const volmesh::TetMesh& m, const MaterialParams& p,
                                            const image::ScanVolume* scan) {
@@ -53,17 +83,11 @@ Result<MaterialAssignment> assignMaterials(const volmesh::TetMesh& m, const Mate
     Vec3 c{0, 0, 0};
     for (int32_t v : m.tets[t])
       for (int k = 0; k < 3; ++k) c[k] += m.points[v][k] / 4;
-    const Vec3 ix = scan->geom.toIndex(c);
-    bool off = false;
-    for (int a = 0; a < 3; ++a) off |= !(ix[a] >= -1 && ix[a] <= double(scan->geom.dims[a]));
-    outside += off;
+    outside += offScan(*scan, c);
     const double rho = p.densityA + p.densityB * sampleHu(*scan, c);
     e[t] = std::max(p.minYoungMpa, rho > 0 ? p.modulusC * std::pow(rho, p.modulusD) : 0.0);
   }
-  // Sampling a scan the mesh does not lie in would give every element the HU of the scan's edge.
-  if (double(outside) > 0.01 * double(m.tets.size()))
-    return badInput("HU-mapped materials: " + std::to_string(outside) + " of " + std::to_string(m.tets.size()) +
-                    " elements lie outside the scan; the scan and the label map are not of the same patient position");
+  if (auto st = refuseOffScan(outside, int64_t(m.tets.size()), "elements"); !st) return st.error();
   const auto [lo, hi] = std::minmax_element(e.begin(), e.end());
   const double width = (*hi - *lo) / p.bins;
   std::vector<double> sum(p.bins, 0);

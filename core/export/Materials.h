@@ -52,6 +52,10 @@ struct MaterialAssignment {
   double poisson = 0.3;
 };
 
+// Refuses a scan that more than 1 % of the labelled voxels (of `label`, or of any label if 0) lie
+// outside: checked before meshing, so a scan of another patient position never costs a mesh run.
+Status checkScanCovers(const image::ScanVolume& scan, const image::LabelVolume& labels, uint8_t label = 0);
+
 // `scan` is required for hu mode (HU sampled at each element's centroid, trilinear).
 Result<MaterialAssignment> assignMaterials(const volmesh::TetMesh& m, const MaterialParams& p,
                                            const image::ScanVolume* scan);

@@ -22,16 +22,18 @@ std::string labelSidecarPath(const std::string& imagePath) {
   return base + ".labels.json";
 }
 
-Status writeLabelMap(const LabelMap& map, const std::string& path, int bits) {
+Status stageLabelMap(FileSet& files, const LabelMap& map, const std::string& path, int bits) {
   if (bits != 8 && bits != 16) return badInput("label maps are written with 8 or 16 bits");
-  FileSet both;  // the image and its label table appear together or not at all
-  auto image = both.stage(path);
+  auto image = files.stage(path);
   if (!image) return image.error();
-  auto table = both.stage(labelSidecarPath(path));
-  if (!table) return table.error();
   Status st = bits == 16 ? writeImage(image::convertVolume<uint16_t>(map.labels), *image) : writeImage(map.labels, *image);
   if (!st) return st;
-  if (st = writeTextFile(*table, jsonText(nlohmann::json(map.table), 2) + "\n"); !st) return st;
+  return files.stageText(labelSidecarPath(path), jsonText(nlohmann::json(map.table), 2) + "\n");
+}
+
+Status writeLabelMap(const LabelMap& map, const std::string& path, int bits) {
+  FileSet both;  // the image and its label table appear together or not at all
+  if (Status st = stageLabelMap(both, map, path, bits); !st) return st;
   return both.commit();
 }
 

@@ -3,6 +3,7 @@
 // label names, colours, visibility and opacity (NIfTI/NRRD/MHA cannot hold them).
 #include <string>
 
+#include "base/AtomicFile.h"
 #include "base/Result.h"
 #include "image/Volume.h"
 #include "segmentation/LabelTable.h"
@@ -16,6 +17,8 @@ struct LabelMap {
 
 std::string labelSidecarPath(const std::string& imagePath);
 Status writeLabelMap(const LabelMap& map, const std::string& path, int bits = 8);
+// Writes the image and its sidecar as part of `files`, which the caller commits with its other outputs.
+Status stageLabelMap(FileSet& files, const LabelMap& map, const std::string& path, int bits = 8);
 // Labels above 255 are refused. Without a sidecar the table lists the bone names of the values present.
 Result<LabelMap> readLabelMap(const std::string& path);
 

@@ -97,26 +97,11 @@ Status checkExportFormats(const std::vector<std::string>& formats, bool withTets
 
 Result<nlohmann::json> exportMeshes(const surface::Surface& s, const TetResult* tets, const segmentation::LabelTable& labels,
                                     const image::ScanVolume* scan, const ExportParams& p,
-                                    const exporter::Provenance& prov) {
+                                    const exporter::Provenance& prov, FileSet& staged) {
   if (auto v = validate(p.materials); !v) return v.error();
   if (auto f = checkExportFormats(p.formats, tets != nullptr); !f) return f.error();
-  // A folder made here for a failed export goes again (after the staged files, declared below).
-  struct MadeFolder {
-    fs::path path;
-    bool keep = false;
-    ~MadeFolder() {
-      std::error_code ec;
-      if (!path.empty() && !keep) fs::remove(path, ec);
-    }
-  } made;
-  if (!fs::is_directory(p.directory)) {
-    std::error_code ec;
-    fs::create_directories(p.directory, ec);
-    if (ec) return ioError("cannot create " + p.directory + ": " + ec.message());
-    made.path = p.directory;
-  }
+  if (auto st = staged.makeFolder(p.directory); !st) return st.error();
   nlohmann::json files = nlohmann::json::array();
-  FileSet staged;  // all formats are written, then renamed into place together
   std::string finalPath;
   auto path = [&](const std::string& ext) {
     finalPath = (fs::path(p.directory) / (p.name + ext)).string();
@@ -161,8 +146,6 @@ Result<nlohmann::json> exportMeshes(const surface::Surface& s, const TetResult* 
     extra["bytes"] = int64_t(fs::file_size(file));
     files.push_back(extra);
   }
-  if (auto st = staged.commit(); !st) return st.error();
-  made.keep = true;
   return files;
 }
 

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "base/AtomicFile.h"
 #include "base/Result.h"
 #include "base/TaskContext.h"
 #include "export/InpWriter.h"
@@ -63,8 +64,10 @@ Result<TetResult> meshBodies(const surface::LabelSurfaces& bodies, const volmesh
 // computed or written.
 Status checkExportFormats(const std::vector<std::string>& formats, bool withTets);
 
+// Writes every format of `p` into `staged` (the folder too, if missing); the caller commits the set
+// with its other outputs, so a failure anywhere leaves no export behind.
 Result<nlohmann::json> exportMeshes(const surface::Surface& s, const TetResult* tets, const segmentation::LabelTable& labels,
                                     const image::ScanVolume* scan, const ExportParams& p,
-                                    const exporter::Provenance& prov);
+                                    const exporter::Provenance& prov, FileSet& staged);
 
 }  // namespace osteo::pipeline

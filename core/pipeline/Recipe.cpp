@@ -93,6 +93,8 @@ Result<Recipe> loadRecipe(const std::string& path) {
   return recipeFromJson(j);
 }
 
-Status saveRecipe(const Recipe& r, const std::string& path) { return writeTextFile(path, jsonText(recipeToJson(r), 2) + "\n"); }
+std::string recipeText(const Recipe& r) { return jsonText(recipeToJson(r), 2) + "\n"; }
+
+Status saveRecipe(const Recipe& r, const std::string& path) { return writeTextFile(path, recipeText(r)); }
 
 }  // namespace osteo::pipeline

@@ -61,6 +61,8 @@ Result<Stage> stageFromJson(const nlohmann::json& j);
 nlohmann::json recipeToJson(const Recipe& r);
 Result<Recipe> recipeFromJson(const nlohmann::json& j);
 Result<Recipe> loadRecipe(const std::string& path);
+// The recipe as saved (indented JSON and a final newline), for callers that stage it with other files.
+std::string recipeText(const Recipe& r);
 Status saveRecipe(const Recipe& r, const std::string& path);
 
 }  // namespace osteo::pipeline

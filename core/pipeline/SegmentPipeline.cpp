@@ -189,8 +189,13 @@ struct Runner {
       scan = &st.scan.volume;
     }
     exporter::Provenance prov{jsonText(recipeToJson(*st.recipe))};
-    auto files = exportMeshes(surface::mergedSurface(*st.surfaces), st.tets ? &*st.tets : nullptr, st.table, scan, p, prov);
+    FileSet own;
+    FileSet& staged = st.options->outputs ? *st.options->outputs : own;
+    auto files =
+        exportMeshes(surface::mergedSurface(*st.surfaces), st.tets ? &*st.tets : nullptr, st.table, scan, p, prov, staged);
     if (!files) return files.error();
+    if (!st.options->outputs)
+      if (auto c = own.commit(); !c) return c.error();
     return nlohmann::json{{"files", *files}};
   }
   StageOutcome operator()(const segmentation::ComponentsParams& p) {
@@ -232,17 +237,19 @@ nlohmann::json scanInfoToJson(const io::ScanInfo& i) {
           {"issues", issues}};
 }
 
-Result<SegmentResult> runRecipe(const Recipe& recipe, const RunOptions& options, TaskContext& ctx, io::Scan* preloaded) {
+Result<SegmentResult> runRecipe(const Recipe& recipe, const RunOptions& options, TaskContext& ctx, io::Scan* preloaded,
+                                io::LabelMap* preloadedLabels) {
   const auto t0 = Clock::now();
   nlohmann::json stages = nlohmann::json::array();
   State st;
   st.recipe = &recipe;
   st.options = &options;
   if (recipe.label.value == 0) return badInput("the output label must be 1..255");
-  if (const auto* ep = recipe.find<ExportParams>())  // before any work: a bad format must not cost a run
+  const auto* ep = recipe.find<ExportParams>();
+  if (ep)  // before any work: a bad format must not cost a run
     if (auto f = checkExportFormats(ep->formats, recipe.find<volmesh::TetParams>() != nullptr); !f) return f.error();
   if (!recipe.labels.empty()) {
-    auto map = io::readLabelMap(recipe.labels);
+    auto map = preloadedLabels ? Result<io::LabelMap>(std::move(*preloadedLabels)) : io::readLabelMap(recipe.labels);
     if (!map) return map.error();
     st.labels = std::move(map->labels);
     st.table = std::move(map->table);
@@ -251,6 +258,13 @@ Result<SegmentResult> runRecipe(const Recipe& recipe, const RunOptions& options,
                       {"seconds", std::chrono::duration<double>(Clock::now() - t0).count()},
                       {"peak_rss_mb", mb(peakResidentBytes())},
                       {"voxels", st.fullGrid.voxelCount()}});
+    if (ep && ep->materials.mode == exporter::MaterialMode::Hu && !recipe.scan.empty()) {
+      // Read now, not at export: a scan the bones do not lie in must not cost a mesh run.
+      auto scan = io::readScan(recipe.scan, recipe.seriesUid, ctx);
+      if (!scan) return scan.error();
+      st.scan = std::move(scan).value();
+      if (auto c = exporter::checkScanCovers(st.scan.volume, *st.labels); !c) return c.error();
+    }
   } else if (preloaded) {
     st.scan = std::move(*preloaded);
   } else {

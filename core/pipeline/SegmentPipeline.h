@@ -6,9 +6,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "base/AtomicFile.h"
 #include "base/Result.h"
 #include "base/TaskContext.h"
 #include "image/Volume.h"
+#include "io/LabelMapFile.h"
 #include "io/Scan.h"
 #include "pipeline/Recipe.h"
 
@@ -16,6 +18,9 @@ namespace osteo::pipeline {
 
 struct RunOptions {
   std::string tetgenWorker;  // executable with the tetgen-worker command (osteomesh-cli)
+  // Where export stages stage their files, for the caller to commit with its own outputs; without
+  // it each export is committed when its stage ends.
+  FileSet* outputs = nullptr;
 };
 
 struct SegmentResult {
@@ -23,9 +28,10 @@ struct SegmentResult {
   nlohmann::json report;      // {"recipe", "scan", "stages": [...], "total_seconds", "peak_rss_mb", ...}
 };
 
-// `scan`: an already loaded scan to use instead of reading recipe.scan (it is consumed).
+// `scan`: an already loaded scan to use instead of reading recipe.scan; `labels`: recipe.labels
+// already read (the caller looked at its labels); both are consumed.
 Result<SegmentResult> runRecipe(const Recipe& recipe, const RunOptions& options, TaskContext& ctx,
-                                io::Scan* scan = nullptr);
+                                io::Scan* scan = nullptr, io::LabelMap* labels = nullptr);
 
 // Dice overlap 2|A∩B| / (|A| + |B|) of label a in `x` and label b in `y` (same grid).
 Result<double> dice(const image::LabelVolume& x, uint8_t a, const image::LabelVolume& y, uint8_t b);

@@ -145,6 +145,26 @@ const std::vector<Case> kCases = {
     {"truth_label_300", [](auto& d) { return seg(d, "--truth " + labels(d) + " --truth-label 300"); }, "--truth-label"},
     {"truth_missing", [](auto& d) { return seg(d, "--truth " + d.file("none.nii.gz")); }, "no such file"},
     {"report_folder_missing", [](auto& d) { return seg(d, "--report " + d.file("no/such/r.json")); }, "does not exist"},
+    // All or nothing: the label map, report and recipe are committed together, so a report that cannot
+    // be put in place (a folder of its name) leaves no label map either; a mesh run leaves no export.
+    {"report_is_a_folder",
+     [](auto& d) {
+       fs::create_directory(d.file("r.json"));
+       return seg(d, "--report " + d.file("r.json"));
+     },
+     "a folder of that name exists"},
+    {"mesh_report_is_a_folder",
+     [](auto& d) {
+       fs::create_directory(d.file("r.json"));
+       return mesh(d, "--no-tets --formats stl,ply --report " + d.file("r.json"));
+     },
+     "a folder of that name exists"},
+    {"phantom_recipe_is_a_folder",
+     [](auto& d) {
+       fs::create_directories(d.file("ph/phantom-recipe.json"));
+       return "phantom --out " + d.file("ph") + " --size 32,32,32";
+     },
+     "a folder of that name exists"},
     {"save_recipe_folder_missing", [](auto& d) { return seg(d, "--save-recipe " + d.file("no/r.json")); }, "does not exist"},
     {"out_folder_missing", [](auto& d) { return "segment " + phantomScan(d) + " --out " + d.file("no/l.nii.gz") + " --bubble 12,12,8,2"; },
      "does not exist"},
@@ -317,6 +337,8 @@ TEST_P(Malformed, ExitsTwoWithOneLineAndWritesNothing) {
   EXPECT_NE(r.err.find(GetParam().needle), std::string::npos) << "expected '" << GetParam().needle << "' in: " << r.err;
   EXPECT_FALSE(fs::exists(out)) << "written despite the error: " << out;
   EXPECT_EQ(std::distance(fs::directory_iterator(d.path()), fs::directory_iterator()), before) << "a file was left behind";
+  if (fs::is_directory(d.file("ph")))  // the phantom's folder holds only what the case put there
+    EXPECT_EQ(std::distance(fs::directory_iterator(d.file("ph")), fs::directory_iterator()), 1) << "a file was left behind";
 }
 
 INSTANTIATE_TEST_SUITE_P(Cli, Malformed, testing::ValuesIn(kCases),

@@ -14,7 +14,7 @@ class Args {
  public:
   // `options` take a value, `switches` do not; only `repeatable` options may be given twice.
   static Result<Args> parse(const std::vector<std::string>& argv, const std::set<std::string>& options,
-                            const std::set<std::string>& switches, const std::set<std::string>& repeatable = {"bubble"});
+                            const std::set<std::string>& switches, const std::set<std::string>& repeatable = {"bubble", "set"});
   const std::vector<std::string>& positional() const { return positional_; }
   bool has(const std::string& name) const { return values_.count(name) || switches_.count(name); }
   std::string get(const std::string& name, const std::string& fallback = "") const;

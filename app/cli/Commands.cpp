@@ -20,7 +20,7 @@
 #include "io/Scan.h"
 #include "io/SliceCheck.h"
 #include "phantom/LimbPhantom.h"
-#include "pipeline/ParamsJson.h"
+#include "base/ParamsJson.h"
 #include "pipeline/Presets.h"
 #include "pipeline/SegmentPipeline.h"
 
@@ -195,10 +195,12 @@ Result<uint8_t> labelValue(const Args& a, const std::string& name, const std::st
   return uint8_t(*v);
 }
 
-// Runs a recipe, compares with a truth if given, writes the label map, the report and the recipe
-// (--save-recipe). Every option, output folder and the truth are checked before the run, so a typo
+// Applies --set, runs the recipe, compares with a truth if given, writes the label map, the report
+// and the recipe (--save-recipe). Every option, output folder and the truth are checked before the run, so a typo
 // never costs a whole segmentation and a failed run writes nothing.
-int execute(const pipeline::Recipe& recipe, const Args& a, io::LabelMap* labels = nullptr) {
+int execute(pipeline::Recipe recipe, const Args& a, io::LabelMap* labels = nullptr) {
+  for (const std::string& assignment : a.all("set"))
+    if (auto s = pipeline::setParameter(recipe, assignment); !s) return fail(s.error());
   const bool segments = recipe.find<segmentation::SnakeParams>() != nullptr;
   if (segments && recipe.output.empty()) return fail(badInput("no output label map given (--out)"));
   auto bits = parseInteger(a.get("bits", "8"), "--bits", 8, 16);
@@ -353,7 +355,7 @@ int phantomCommand(const Argv& argv) {
     p.ny = (*v)[1];
     p.nz = (*v)[2];
   }
-  if (auto s = pipeline::validate(p); !s) return fail(s.error());
+  if (auto s = osteo::validate(p); !s) return fail(s.error());
   const fs::path dir = fs::absolute(a->get("out"));
   FileSet outputs;  // the folder, the scan, its truth and its recipe appear together or not at all
   if (auto s = outputs.makeFolder(dir.string()); !s) return fail(s.error());
@@ -388,7 +390,7 @@ int phantomCommand(const Argv& argv) {
 int segmentCommand(const Argv& argv) {
   auto a = parseOr(argv,
                    {"out", "preset", "recipe", "roi", "bubble", "iterations", "lower", "upper", "smoothness", "label",
-                    "report", "series", "truth", "truth-label", "save-recipe", "bits"},
+                    "report", "series", "truth", "truth-label", "save-recipe", "bits", "set"},
                    {"replace-defective"}, 1, "segment SCAN --out LABELS [options] (see --help)");
   if (!a) return fail(a.error());
   if (a->has("preset") && a->has("recipe")) return fail(badInput("give --preset or --recipe, not both"));
@@ -404,7 +406,7 @@ int segmentCommand(const Argv& argv) {
 int meshCommand(const Argv& argv) {
   auto a = parseOr(argv,
                    {"out", "label", "surface", "tet-size", "quality", "formats", "materials", "scan", "report", "preset",
-                    "name"},
+                    "name", "set"},
                    {"no-tets", "quadratic", "all-labels"}, 1, "mesh LABELS --out DIR [options] (see --help)");
   if (!a) return fail(a.error());
   if (!a->has("out")) return fail(badInput("mesh needs --out DIR"));
@@ -446,18 +448,9 @@ int meshCommand(const Argv& argv) {
     }
   }
   if (a->has("preset")) {  // the bone's surface tables (reference Tables 9.6, 9.7)
-    auto pj = pipeline::loadPresetJson(a->get("preset"));
-    if (!pj) return fail(pj.error());
-    const char* key = sp.recipe == surface::SurfaceRecipeKind::Sqcs ? "sqcs" : "sds";
-    if (pj->contains("surface") && (*pj)["surface"].contains(key)) {
-      const auto& t = (*pj)["surface"][key];
-      sp.smoothIterations = t.value("smooth_iterations", sp.smoothIterations);
-      sp.smooth2Iterations = t.value("smooth2_iterations", sp.smooth2Iterations);
-      sp.reduction = t.value("reduction", sp.reduction);
-      sp.featureAngle = t.value("feature_angle", sp.featureAngle);
-      if (t.contains("divisions"))
-        for (size_t a = 0; a < 3; ++a) sp.divisions[a] = jsonInteger<int>(t["divisions"].at(a));
-    }
+    auto preset = pipeline::loadPresetFile(a->get("preset"));
+    if (!preset) return fail(preset.error());
+    sp = preset->surfaceFor(sp);
   }
   r.stages.push_back(sp);
   if (!a->has("no-tets")) {
@@ -489,7 +482,7 @@ int meshCommand(const Argv& argv) {
   }
   r.stages.push_back(ep);
   for (const auto& st : r.stages)
-    if (auto s = std::visit([](const auto& p) { return pipeline::validate(p); }, st); !s) return fail(s.error());
+    if (auto s = std::visit([](const auto& p) { return osteo::validate(p); }, st); !s) return fail(s.error());
   return execute(r, *a, &*map);
 }
 
@@ -502,7 +495,7 @@ int tetgenWorkerCommand(const Argv& argv) {
 }
 
 int runCommand(const Argv& argv) {
-  auto a = parseOr(argv, {"report", "truth", "truth-label"}, {}, 1, "run RECIPE.json [--report REPORT.json]");
+  auto a = parseOr(argv, {"report", "truth", "truth-label", "set"}, {}, 1, "run RECIPE.json [--report REPORT.json]");
   if (!a) return fail(a.error());
   auto recipe = pipeline::loadRecipe(a->positional()[0]);
   if (!recipe) return fail(recipe.error());
@@ -532,9 +525,9 @@ int presetsCommand(const Argv& argv) {
   if (!a) return fail(a.error());
   std::printf("presets in %s\n", pipeline::presetDirectory().c_str());
   for (const auto& name : pipeline::presetNames()) {
-    auto j = pipeline::loadPresetJson(name);
-    if (!j) return fail(j.error());
-    std::printf("  %-8s %s\n", name.c_str(), j->value("description", "").c_str());
+    auto p = pipeline::loadPresetFile(name);
+    if (!p) return fail(p.error());
+    std::printf("  %-8s %s\n", name.c_str(), p->description.c_str());
   }
   return 0;
 }

@@ -6,6 +6,7 @@
 
 #include "Commands.h"
 #include "base/Guard.h"
+#include "export/Formats.h"
 #include "io/QuietLibraries.h"
 
 namespace {
@@ -24,16 +25,18 @@ const char* kUsage = R"(usage: osteomesh-cli COMMAND [ARGS]
   segment SCAN --out LABELS.nii.gz [--preset NAME] [--recipe FILE] [--roi i0,j0,k0,i1,j1,k1]
           [--bubble i,j,k,r_mm]... [--iterations N] [--lower HU --upper HU --smoothness S] [--label N]
           [--report REPORT.json] [--series UID] [--replace-defective] [--truth LABELS --truth-label N]
-          [--save-recipe FILE] [--bits 8|16]
+          [--save-recipe FILE] [--bits 8|16] [--set STAGE.FIELD=VALUE]...
       Scan -> filters -> intensity region -> region competition -> hole filling -> largest component.
   mesh LABELS --out DIR [--label N[,M...] | --all-labels] [--surface smooth|sds|sqcs] [--preset BONE] [--tet-size MM]
-          [--quality Q] [--formats inp,msh,msh22,vtu,stl,stl_ascii,ply,obj] [--materials homogeneous|hu
+          [--quality Q] [--formats {formats}] [--materials homogeneous|hu
           --scan SCAN] [--name NAME] [--quadratic] [--no-tets] [--report REPORT.json]
+          [--set STAGE.FIELD=VALUE]...
       Label map -> surface (SMOOTH/SDS/SQCS, remeshed, validated and repaired) -> TetGen -> sliver
       removal -> exported files. Several labels: one body (ELSET, material) each, kept apart where they touch.
-  run RECIPE.json [--report REPORT.json] [--truth LABELS --truth-label N]
+  run RECIPE.json [--report REPORT.json] [--truth LABELS --truth-label N] [--set STAGE.FIELD=VALUE]...
       Replay a recipe (as saved by segment --save-recipe or written by phantom); a recipe may run
-      from the scan to the deck.
+      from the scan to the deck. --set (segment, mesh, run) sets any parameter of the recipe's first
+      stage of that id, e.g. --set aniso.iterations=10 --set tetgen.size_mm=3 --set 'export.formats=["inp","vtu"]'.
   dice A B [--label N] [--label-b M]
       Dice overlap of label N in A and label M (default N) in B.
   presets
@@ -48,7 +51,9 @@ int main(int argc, char** argv) {
       {"info", infoCommand},       {"series", seriesCommand}, {"convert", convertCommand}, {"phantom", phantomCommand},
       {"segment", segmentCommand}, {"run", runCommand},       {"mesh", meshCommand}, {"tetgen-worker", tetgenWorkerCommand},       {"dice", diceCommand},       {"presets", presetsCommand}};
   if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
-    std::fputs(kUsage, argc < 2 ? stderr : stdout);
+    std::string usage = kUsage;
+    usage.replace(usage.find("{formats}"), 9, osteo::exporter::exportFormatIds());
+    std::fputs(usage.c_str(), argc < 2 ? stderr : stdout);
     return argc < 2 ? 2 : 0;
   }
   osteo::io::quietLibraries();

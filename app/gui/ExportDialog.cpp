@@ -15,13 +15,6 @@
 
 namespace osteo::app {
 
-namespace {
-const char* kFormats[][2] = {{"inp", "Abaqus/CalculiX deck (.inp)"}, {"msh", "Gmsh 4.1 (.msh)"},
-                             {"msh22", "Gmsh 2.2 (.msh)"},            {"vtu", "VTK unstructured grid (.vtu)"},
-                             {"stl", "STL, binary"},                 {"stl_ascii", "STL, ASCII"},
-                             {"ply", "PLY"},                         {"obj", "Wavefront OBJ"}};
-}  // namespace
-
 ExportDialog::ExportDialog(const pipeline::ExportParams& p, QWidget* parent) : QDialog(parent) {
   setWindowTitle(tr("Export meshes"));
   auto* layout = new QVBoxLayout(this);
@@ -46,10 +39,11 @@ ExportDialog::ExportDialog(const pipeline::ExportParams& p, QWidget* parent) : Q
 
   auto* formatBox = new QGroupBox(tr("Formats"));
   auto* grid = new QGridLayout(formatBox);
-  for (size_t i = 0; i < std::size(kFormats); ++i) {
-    auto* box = new QCheckBox(tr(kFormats[i][1]));
-    box->setObjectName(QString("format-") + kFormats[i][0]);
-    box->setChecked(std::find(p.formats.begin(), p.formats.end(), kFormats[i][0]) != p.formats.end());
+  for (size_t i = 0; i < exporter::kExportFormats.size(); ++i) {
+    const auto& f = exporter::kExportFormats[i];
+    auto* box = new QCheckBox(tr(f.title));
+    box->setObjectName(QString("format-") + f.id);
+    box->setChecked(std::find(p.formats.begin(), p.formats.end(), f.id) != p.formats.end());
     grid->addWidget(box, int(i / 2), int(i % 2));
     formats_.push_back(box);
   }
@@ -82,7 +76,7 @@ pipeline::ExportParams ExportDialog::params() const {
   p.name = name_->text().toStdString();
   p.formats.clear();
   for (size_t i = 0; i < formats_.size(); ++i)
-    if (formats_[i]->isChecked()) p.formats.push_back(kFormats[i][0]);
+    if (formats_[i]->isChecked()) p.formats.push_back(exporter::kExportFormats[i].id);
   p.materials = materials_->value<exporter::MaterialParams>();
   p.load = load_->value<exporter::LoadParams>();
   return p;

@@ -401,10 +401,9 @@ void MainWindow::setRegionPanel(const segmentation::IntensityRegionParams& p, bo
 }
 
 Status MainWindow::applyPreset(const QString& bone) {
-  auto j = pipeline::loadPresetJson(bone.toStdString());
-  if (!j) return j.error();
-  auto recipe = pipeline::recipeFromJson(*j);
-  if (!recipe) return recipe.error();
+  auto preset = pipeline::loadPresetFile(bone.toStdString());
+  if (!preset) return preset.error();
+  const pipeline::Recipe* recipe = &preset->recipe;
   // Table 9.5's filter chain, Table 9.7's snake forces (the bubbles stay: they belong to this scan).
   pipeline::FilterChain chain;
   for (const auto& stage : recipe->stages)
@@ -425,11 +424,8 @@ Status MainWindow::applyPreset(const QString& bone) {
   settingsTimer_->start();
   const auto* ir = recipe->find<segmentation::IntensityRegionParams>();
   setRegionPanel(ir ? *ir : regionParams(), true);
-  // Table 9.6's contrast: "level" is the lower end of the stretched interval, "window" its width.
-  if (j->contains("contrast")) {
-    const double window = (*j)["contrast"].value("window", 2000.0), low = (*j)["contrast"].value("level", 0.0);
-    stretchWindow(low, low + window);
-  }
+  meshPanel_->setSurfaceParams(preset->surfaceFor(meshPanel_->surfaceParams()));  // Tables 9.6, 9.7
+  if (preset->contrast) stretchWindow(preset->contrast->level, preset->contrast->level + preset->contrast->window);
   return ok();
 }
 

@@ -21,7 +21,7 @@
 #include "VolumeView3D.h"
 #include "base/JsonText.h"
 #include "export/Materials.h"
-#include "pipeline/ParamsJson.h"
+#include "base/ParamsJson.h"
 #include "surface/Validation.h"
 
 namespace osteo::app {
@@ -263,11 +263,12 @@ bool MainWindow::exportMeshesTo(const pipeline::ExportParams& params) {
         // Volume formats once for all labels; surface formats once per label (NAME_label.stl when several),
         // all committed together.
         FileSet staged;
-        static const std::vector<std::string> kSurfaceFormats{"stl", "stl_ascii", "ply", "obj"};
+        const auto surfaceFormat = [](const std::string& f) {
+          const auto* format = exporter::findExportFormat(f);
+          return format && !format->volume;
+        };
         pipeline::ExportParams volumeOnly = params;
-        std::erase_if(volumeOnly.formats, [](const std::string& f) {
-          return std::find(kSurfaceFormats.begin(), kSurfaceFormats.end(), f) != kSurfaceFormats.end();
-        });
+        std::erase_if(volumeOnly.formats, surfaceFormat);
         if (!volumeOnly.formats.empty()) {
           auto r = pipeline::exportMeshes(surfaces->front().second.final, tets.get(), table, volume.get(), volumeOnly, prov, staged);
           if (!r) return QString::fromStdString(r.error().message);
@@ -275,9 +276,7 @@ bool MainWindow::exportMeshesTo(const pipeline::ExportParams& params) {
         }
         for (const auto& [label, s] : *surfaces) {
           pipeline::ExportParams p = params;
-          std::erase_if(p.formats, [](const std::string& f) {
-            return std::find(kSurfaceFormats.begin(), kSurfaceFormats.end(), f) == kSurfaceFormats.end();
-          });
+          std::erase_if(p.formats, [&](const std::string& f) { return !surfaceFormat(f); });
           if (p.formats.empty()) break;
           if (surfaces->size() > 1) p.name += "_" + std::to_string(label);
           auto r = pipeline::exportMeshes(s.final, nullptr, table, nullptr, p, prov, staged);

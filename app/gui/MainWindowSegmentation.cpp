@@ -29,7 +29,7 @@
 #include "VolumeView3D.h"
 #include "base/JsonInteger.h"
 #include "document/Project.h"
-#include "pipeline/ParamsJson.h"
+#include "base/ParamsJson.h"
 #include "segmentation/Brush.h"
 #include "segmentation/ConnectedComponents.h"
 #include "segmentation/HoleFill.h"
@@ -214,18 +214,18 @@ nlohmann::json MainWindow::currentSettings() const {
   const segmentation::DrawRule rule = labelPanel_->drawRule();
   segmentation::SnakeParams snake = snakePanel_->params();
   snake.bubbles = bubbles_;
-  nlohmann::json region = pipeline::paramsToJson(regionParams());
+  nlohmann::json region = osteo::paramsToJson(regionParams());
   region["shown"] = showRegion_->isChecked();
   return {{"filters", pipeline::chainToJson(filterPanel_->chain())},
-          {"stretch", pipeline::paramsToJson(stretch_)},
+          {"stretch", osteo::paramsToJson(stretch_)},
           {"region", region},
-          {"snake", pipeline::paramsToJson(snake)},
+          {"snake", osteo::paramsToJson(snake)},
           {"labels", labelPanel_->table()},
           {"active_label", labelPanel_->activeLabel()},
           {"draw_over", {{"mode", rule.mode}, {"label", rule.only}}},
-          {"surface", pipeline::paramsToJson(meshPanel_->surfaceParams())},
-          {"tetgen", pipeline::paramsToJson(meshPanel_->tetParams())},
-          {"export", pipeline::paramsToJson(exportParams_)}};
+          {"surface", osteo::paramsToJson(meshPanel_->surfaceParams())},
+          {"tetgen", osteo::paramsToJson(meshPanel_->tetParams())},
+          {"export", osteo::paramsToJson(exportParams_)}};
 }
 
 void MainWindow::journalSettings() {
@@ -242,7 +242,7 @@ void MainWindow::restoreSettings(const nlohmann::json& s) {
     else warn(chain.error().message);
   }
   if (s.contains("stretch")) {
-    if (auto st = pipeline::paramsFromJson<image::StretchParams>(s["stretch"]); st && image::validateStretch(*st)) setStretch(*st);
+    if (auto st = osteo::paramsFromJson<image::StretchParams>(s["stretch"]); st && image::validateStretch(*st)) setStretch(*st);
   }
   if (s.contains("region")) {
     const auto& r = s["region"];
@@ -259,7 +259,7 @@ void MainWindow::restoreSettings(const nlohmann::json& s) {
     warn(e.what());
   }
   if (s.contains("snake")) {
-    if (auto p = pipeline::paramsFromJson<segmentation::SnakeParams>(s["snake"])) {
+    if (auto p = osteo::paramsFromJson<segmentation::SnakeParams>(s["snake"])) {
       snakePanel_->setParams(*p);
       setBubbles(p->bubbles, p->bubbles.empty() ? -1 : 0);
     } else {
@@ -267,15 +267,15 @@ void MainWindow::restoreSettings(const nlohmann::json& s) {
     }
   }
   if (s.contains("surface")) {
-    if (auto p = pipeline::paramsFromJson<surface::SurfaceParams>(s["surface"])) meshPanel_->setSurfaceParams(*p);
+    if (auto p = osteo::paramsFromJson<surface::SurfaceParams>(s["surface"])) meshPanel_->setSurfaceParams(*p);
     else warn(p.error().message);
   }
   if (s.contains("tetgen")) {
-    if (auto p = pipeline::paramsFromJson<volmesh::TetParams>(s["tetgen"])) meshPanel_->setTetParams(*p);
+    if (auto p = osteo::paramsFromJson<volmesh::TetParams>(s["tetgen"])) meshPanel_->setTetParams(*p);
     else warn(p.error().message);
   }
   if (s.contains("export")) {
-    if (auto p = pipeline::paramsFromJson<pipeline::ExportParams>(s["export"])) exportParams_ = *p;
+    if (auto p = osteo::paramsFromJson<pipeline::ExportParams>(s["export"])) exportParams_ = *p;
     else warn(p.error().message);
   }
   updateLabelColours();

@@ -21,7 +21,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "pipeline/Params.h"
+#include "base/Params.h"
 
 namespace osteo::app {
 
@@ -61,7 +61,7 @@ class ParamForm : public QWidget {
     ParamForm* form;
     std::vector<std::string> skip;
     template <class T>
-    void operator()(const char* name, T& field, pipeline::Range r, const char* help) {
+    void operator()(const char* name, T& field, Range r, const char* help) {
       if (std::find(skip.begin(), skip.end(), name) != skip.end()) return;
       const double lo = std::isfinite(r.lo) ? r.lo : -1e9, hi = std::isfinite(r.hi) ? r.hi : 1e9;
       QString tip = QString::fromUtf8(help);

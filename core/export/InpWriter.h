@@ -8,7 +8,7 @@
 #include "base/Result.h"
 #include "export/Materials.h"
 #include "export/Provenance.h"
-#include "pipeline/Params.h"
+#include "base/Params.h"
 #include "segmentation/LabelTable.h"
 #include "volmesh/TetMesh.h"
 
@@ -25,10 +25,10 @@ struct LoadParams {
   bool quadratic = false;                     // C3D10 instead of C3D4
   template <class V>
   void visit(V& v) {
-    v("fixed_plane", fixedPlane, pipeline::kAny, "A,B,C,D: nodes with Ax+By+Cz+D <= 0 are fixed (0,0,0,0 = auto)");
-    v("load_plane", loadPlane, pipeline::kAny, "A,B,C,D: nodes with Ax+By+Cz+D >= 0 carry the force (0,0,0,0 = auto)");
-    v("force_n", forceN, pipeline::kAny, "Total force vector in N");
-    v("quadratic", quadratic, pipeline::kAny, "Write C3D10 elements (midside nodes) instead of C3D4");
+    v("fixed_plane", fixedPlane, kAny, "A,B,C,D: nodes with Ax+By+Cz+D <= 0 are fixed (0,0,0,0 = auto)");
+    v("load_plane", loadPlane, kAny, "A,B,C,D: nodes with Ax+By+Cz+D >= 0 carry the force (0,0,0,0 = auto)");
+    v("force_n", forceN, kAny, "Total force vector in N");
+    v("quadratic", quadratic, kAny, "Write C3D10 elements (midside nodes) instead of C3D4");
   }
 };
 

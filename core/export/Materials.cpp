@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "pipeline/ParamsJson.h"
+#include "base/ParamsJson.h"
 
 namespace osteo::exporter {
 namespace {
@@ -62,7 +62,7 @@ Status checkScanCovers(const image::ScanVolume& scan, const image::LabelVolume& 
 
 Result<MaterialAssignment> assignMaterials(const volmesh::TetMesh& m, const MaterialParams& p,
                                            const image::ScanVolume* scan) {
-  if (auto s = pipeline::validate(p); !s) return s.error();
+  if (auto s = osteo::validate(p); !s) return s.error();
   MaterialAssignment a;
   a.poisson = p.poisson;
   if (p.mode == MaterialMode::Homogeneous) {  // one card per bone (region), all with the same E

@@ -9,7 +9,7 @@
 #include "base/EnumJson.h"
 #include "base/Result.h"
 #include "image/Volume.h"
-#include "pipeline/Params.h"
+#include "base/Params.h"
 #include "volmesh/TetMesh.h"
 
 namespace osteo::exporter {
@@ -34,15 +34,15 @@ struct MaterialParams {
   int bins = 10;
   template <class V>
   void visit(V& v) {
-    v("materials", mode, pipeline::kAny, "homogeneous or hu (Bonemat-style from the scan)");
-    v("young_mpa", youngMpa, pipeline::Range{1e-3, 1e7}, "Young's modulus E of the homogeneous material (MPa)");
-    v("poisson", poisson, pipeline::Range{0, 0.499}, "Poisson's ratio");
-    v("density_a", densityA, pipeline::Range{-10, 10}, "Calibration rho = a + b HU: a (g/cm^3)");
-    v("density_b", densityB, pipeline::Range{-1, 1}, "Calibration rho = a + b HU: b (g/cm^3 per HU)");
-    v("modulus_c", modulusC, pipeline::Range{0, 1e7}, "E = c rho^d: c (MPa)");
-    v("modulus_d", modulusD, pipeline::Range{0, 10}, "E = c rho^d: d");
-    v("min_young_mpa", minYoungMpa, pipeline::Range{1e-3, 1e7}, "Smallest E assigned (MPa)");
-    v("bins", bins, pipeline::Range{1, 1000}, "Number of material cards (hu)");
+    v("materials", mode, kAny, "homogeneous or hu (Bonemat-style from the scan)");
+    v("young_mpa", youngMpa, Range{1e-3, 1e7}, "Young's modulus E of the homogeneous material (MPa)");
+    v("poisson", poisson, Range{0, 0.499}, "Poisson's ratio");
+    v("density_a", densityA, Range{-10, 10}, "Calibration rho = a + b HU: a (g/cm^3)");
+    v("density_b", densityB, Range{-1, 1}, "Calibration rho = a + b HU: b (g/cm^3 per HU)");
+    v("modulus_c", modulusC, Range{0, 1e7}, "E = c rho^d: c (MPa)");
+    v("modulus_d", modulusD, Range{0, 10}, "E = c rho^d: d");
+    v("min_young_mpa", minYoungMpa, Range{1e-3, 1e7}, "Smallest E assigned (MPa)");
+    v("bins", bins, Range{1, 1000}, "Number of material cards (hu)");
   }
 };
 

@@ -5,7 +5,7 @@
 
 #include "base/Parallel.h"
 #include "image/SliceWise.h"
-#include "pipeline/ParamsJson.h"
+#include "base/ParamsJson.h"
 
 namespace osteo::image {
 namespace {
@@ -47,7 +47,7 @@ FloatVolume diffuse(const FloatVolume& in, const AnisoParams& p, bool threaded, 
 }  // namespace
 
 Result<FloatVolume> anisotropicDiffusion(const FloatVolume& in, const AnisoParams& p, TaskContext& ctx) {
-  if (auto s = pipeline::validate(p); !s) return s.error();
+  if (auto s = osteo::validate(p); !s) return s.error();
   if (p.plane == Plane::Volume3D && p.step > 1.0 / 6.0 + 1e-12)
     return badInput("aniso: step " + std::to_string(p.step) +
                     " is unstable in 3D (6 neighbours): use a step of at most 1/6 = 0.1667");

@@ -6,7 +6,7 @@
 #include "base/TaskContext.h"
 #include "image/Plane.h"
 #include "image/Volume.h"
-#include "pipeline/Params.h"
+#include "base/Params.h"
 
 namespace osteo::image {
 
@@ -19,10 +19,10 @@ struct AnisoParams {
   Plane plane = Plane::Sagittal;  // the reference filters each sagittal slice
   template <class V>
   void visit(V& v) {
-    v("iterations", iterations, pipeline::Range{0, 1000}, "Number of diffusion iterations N");
-    v("conductance", conductance, pipeline::Range{1e-3, 1e6}, "Conductance kappa of eq. 5.5 (HU)");
-    v("step", step, pipeline::Range{1e-4, 0.25}, "Diffusion step lambda of eq. 5.4");
-    v("plane", plane, pipeline::kAny, "Plane of the slice-wise filter, or 3d");
+    v("iterations", iterations, Range{0, 1000}, "Number of diffusion iterations N");
+    v("conductance", conductance, Range{1e-3, 1e6}, "Conductance kappa of eq. 5.5 (HU)");
+    v("step", step, Range{1e-4, 0.25}, "Diffusion step lambda of eq. 5.4");
+    v("plane", plane, kAny, "Plane of the slice-wise filter, or 3d");
   }
 };
 

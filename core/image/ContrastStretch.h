@@ -6,7 +6,7 @@
 
 #include "base/Result.h"
 #include "image/Volume.h"
-#include "pipeline/Params.h"
+#include "base/Params.h"
 
 namespace osteo::image {
 
@@ -16,7 +16,7 @@ struct StretchParams {
   std::vector<std::array<double, 2>> points{{-1024, -1024}, {3071, 3071}};  // identity over CT range
   template <class V>
   void visit(V& v) {
-    v("points", points, pipeline::kAny, "Control points [input HU, output value], increasing input");
+    v("points", points, kAny, "Control points [input HU, output value], increasing input");
   }
   // The reference's Table 9.6 form: map [level, level + window] linearly onto [outLow, outHigh].
   static StretchParams fromLevelWindow(double level, double window, double outLow, double outHigh);

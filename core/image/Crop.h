@@ -7,7 +7,7 @@
 
 #include "base/Result.h"
 #include "image/Volume.h"
-#include "pipeline/Params.h"
+#include "base/Params.h"
 
 namespace osteo::image {
 
@@ -24,7 +24,7 @@ struct CropParams {
   std::array<int64_t, 6> roi{0, 0, 0, -1, -1, -1};  // i0, j0, k0, i1, j1, k1 inclusive; -1 = last voxel
   template <class V>
   void visit(V& v) {
-    v("roi", roi, pipeline::kAny, "Box i0,j0,k0,i1,j1,k1 in voxels, inclusive (-1 = last voxel)");
+    v("roi", roi, kAny, "Box i0,j0,k0,i1,j1,k1 in voxels, inclusive (-1 = last voxel)");
   }
 };
 

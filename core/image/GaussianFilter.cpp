@@ -5,7 +5,7 @@
 #include "base/Parallel.h"
 #include "image/Neighbourhood.h"
 #include "image/SliceWise.h"
-#include "pipeline/ParamsJson.h"
+#include "base/ParamsJson.h"
 
 namespace osteo::image {
 
@@ -38,7 +38,7 @@ FloatVolume convolveAxis(const FloatVolume& in, int axis, const std::vector<doub
 }
 
 Result<FloatVolume> gaussianFilter(const FloatVolume& in, const GaussianParams& p, TaskContext& ctx) {
-  if (auto s = pipeline::validate(p); !s) return s.error();
+  if (auto s = osteo::validate(p); !s) return s.error();
   if (p.size % 2 == 0) return badInput("gaussian: size must be odd, got " + std::to_string(p.size));
   std::vector<double> k(p.size);
   double sum = 0;

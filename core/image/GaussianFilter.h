@@ -5,7 +5,7 @@
 #include "base/TaskContext.h"
 #include "image/Plane.h"
 #include "image/Volume.h"
-#include "pipeline/Params.h"
+#include "base/Params.h"
 
 namespace osteo::image {
 
@@ -17,9 +17,9 @@ struct GaussianParams {
   Plane plane = Plane::Sagittal;
   template <class V>
   void visit(V& v) {
-    v("size", size, pipeline::Range{1, 63}, "Mask size in voxels (odd)");
-    v("sigma", sigma, pipeline::Range{1e-3, 100}, "Standard deviation sigma in voxels (eq. 5.1)");
-    v("plane", plane, pipeline::kAny, "Plane of the slice-wise filter, or 3d");
+    v("size", size, Range{1, 63}, "Mask size in voxels (odd)");
+    v("sigma", sigma, Range{1e-3, 100}, "Standard deviation sigma in voxels (eq. 5.1)");
+    v("plane", plane, kAny, "Plane of the slice-wise filter, or 3d");
   }
 };
 

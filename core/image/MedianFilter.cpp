@@ -6,7 +6,7 @@
 #include "base/Parallel.h"
 #include "image/Neighbourhood.h"
 #include "image/SliceWise.h"
-#include "pipeline/ParamsJson.h"
+#include "base/ParamsJson.h"
 
 namespace osteo::image {
 namespace {
@@ -41,7 +41,7 @@ FloatVolume median(const FloatVolume& in, int size, bool threaded, const TaskCon
 }  // namespace
 
 Result<FloatVolume> medianFilter(const FloatVolume& in, const MedianParams& p, TaskContext& ctx) {
-  if (auto s = pipeline::validate(p); !s) return s.error();
+  if (auto s = osteo::validate(p); !s) return s.error();
   if (p.size % 2 == 0) return badInput("median: size must be odd, got " + std::to_string(p.size));
   return applyInPlane(in, p.plane,
                       [&p](const FloatVolume& b, bool threaded, const TaskContext& c) { return median(b, p.size, threaded, c); },

@@ -4,7 +4,7 @@
 #include "base/TaskContext.h"
 #include "image/Plane.h"
 #include "image/Volume.h"
-#include "pipeline/Params.h"
+#include "base/Params.h"
 
 namespace osteo::image {
 
@@ -15,8 +15,8 @@ struct MedianParams {
   Plane plane = Plane::Sagittal;
   template <class V>
   void visit(V& v) {
-    v("size", size, pipeline::Range{1, 31}, "Window size in voxels (odd)");
-    v("plane", plane, pipeline::kAny, "Plane of the slice-wise filter, or 3d");
+    v("size", size, Range{1, 31}, "Window size in voxels (odd)");
+    v("plane", plane, kAny, "Plane of the slice-wise filter, or 3d");
   }
 };
 

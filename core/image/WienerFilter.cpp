@@ -4,7 +4,7 @@
 
 #include "image/GaussianFilter.h"
 #include "image/SliceWise.h"
-#include "pipeline/ParamsJson.h"
+#include "base/ParamsJson.h"
 
 namespace osteo::image {
 namespace {
@@ -36,7 +36,7 @@ FloatVolume wiener(const FloatVolume& in, const WienerParams& p, bool threaded) 
 }  // namespace
 
 Result<FloatVolume> wienerFilter(const FloatVolume& in, const WienerParams& p, TaskContext& ctx) {
-  if (auto s = pipeline::validate(p); !s) return s.error();
+  if (auto s = osteo::validate(p); !s) return s.error();
   if (p.size % 2 == 0) return badInput("wiener: size must be odd, got " + std::to_string(p.size));
   return applyInPlane(in, p.plane,
                       [&p](const FloatVolume& b, bool threaded, const TaskContext&) { return wiener(b, p, threaded); }, ctx);

@@ -7,7 +7,7 @@
 #include "base/TaskContext.h"
 #include "image/Plane.h"
 #include "image/Volume.h"
-#include "pipeline/Params.h"
+#include "base/Params.h"
 
 namespace osteo::image {
 
@@ -19,9 +19,9 @@ struct WienerParams {
   Plane plane = Plane::Sagittal;
   template <class V>
   void visit(V& v) {
-    v("size", size, pipeline::Range{1, 31}, "Window size in voxels (odd)");
-    v("noise", noise, pipeline::Range{-1, 1e12}, "Noise variance n in HU^2; -1 estimates it (eq. 5.3)");
-    v("plane", plane, pipeline::kAny, "Plane of the slice-wise filter, or 3d");
+    v("size", size, Range{1, 31}, "Window size in voxels (odd)");
+    v("noise", noise, Range{-1, 1e12}, "Noise variance n in HU^2; -1 estimates it (eq. 5.3)");
+    v("plane", plane, kAny, "Plane of the slice-wise filter, or 3d");
   }
 };
 

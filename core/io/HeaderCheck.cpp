@@ -20,10 +20,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// In MB; a header may claim more bytes than any integer holds.
-std::string mb(double bytes) {
+// In bytes below a megabyte, else in MB; a header may claim more bytes than any integer holds.
+std::string sizeText(double bytes) {
   char b[64];
-  std::snprintf(b, sizeof b, "%.0f MB", bytes / (1024.0 * 1024.0));
+  if (bytes < 1024.0 * 1024.0)
+    std::snprintf(b, sizeof b, "%.0f bytes", bytes);
+  else
+    std::snprintf(b, sizeof b, "%.0f MB", bytes / (1024.0 * 1024.0));
   return b;
 }
 
@@ -73,7 +76,7 @@ Status checkAgainstFile(const std::string& path, double bytes) {
   std::error_code ec;
   const double fileBytes = double(fs::file_size(path, ec));
   if (bytes > (compressed ? kMaxInflation : 1.0) * fileBytes)
-    return badInput(path + ": the header claims " + mb(bytes) + " of voxels but the file is only " + mb(fileBytes) +
+    return badInput(path + ": the header claims " + sizeText(bytes) + " of voxels but the file is only " + sizeText(fileBytes) +
                     " long (truncated, or a header that lies)");
   return ok();
 }
@@ -136,10 +139,10 @@ Status checkNiftiHeader(const std::string& path) {
   const double fileBytes = double(fs::file_size(path, ec));
   if (gzipLength(path, recorded)) {
     if (total > kMaxInflation * fileBytes || (total < 4294967296.0 && double(recorded) != total))
-      return badInput(path + ": the header claims " + mb(total) + " of data but the compressed file holds " +
-                      mb(double(recorded)) + " (truncated, corrupt or a header that lies)");
+      return badInput(path + ": the header claims " + sizeText(total) + " of data but the compressed file holds " +
+                      sizeText(double(recorded)) + " (truncated, corrupt or a header that lies)");
   } else if (total > fileBytes) {
-    return badInput(path + ": the header claims " + mb(total) + " but the file is only " + mb(fileBytes) +
+    return badInput(path + ": the header claims " + sizeText(total) + " but the file is only " + sizeText(fileBytes) +
                     " long (truncated, or a header that lies)");
   }
   return ok();
@@ -196,7 +199,7 @@ Status checkDataSize(const std::string& path, int64_t voxels, int componentBytes
   if (auto s = checkAgainstFile(path, bytes); !s) return s;
   const int64_t free = availableBytes();
   if (free > 0 && bytes > double(free))
-    return badInput(path + ": the scan needs " + mb(bytes) + " and this machine has " + mb(double(free)) +
+    return badInput(path + ": the scan needs " + sizeText(bytes) + " and this machine has " + sizeText(double(free)) +
                     " free; crop it or use a machine with more memory");
   return ok();
 }

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "io/Scan.h"
-#include "pipeline/Params.h"
+#include "base/Params.h"
 
 namespace osteo::io {
 
@@ -27,8 +27,8 @@ struct ReplaceSlicesParams {
   std::vector<int64_t> slices;
   template <class V>
   void visit(V& v) {
-    v("defective", defective, pipeline::kAny, "Replace every slice reported defective");
-    v("slices", slices, pipeline::kAny, "Further slice indices to replace");
+    v("defective", defective, kAny, "Replace every slice reported defective");
+    v("slices", slices, kAny, "Further slice indices to replace");
   }
 };
 

@@ -8,7 +8,7 @@
 
 #include "image/Volume.h"
 #include "io/Scan.h"
-#include "pipeline/Params.h"
+#include "base/Params.h"
 #include "segmentation/Bubble.h"
 
 namespace osteo::phantom {
@@ -23,14 +23,14 @@ struct LimbPhantomParams {
   bool streaks = true;                  // radial streaks in every 12th slice
   template <class V>
   void visit(V& v) {
-    v("seed", seed, pipeline::Range{0, 1e18}, "Random seed");
-    v("nx", nx, pipeline::Range{32, 1024}, "Columns");
-    v("ny", ny, pipeline::Range{32, 1024}, "Rows");
-    v("nz", nz, pipeline::Range{8, 2048}, "Slices");
-    v("pixel_mm", pixelMm, pipeline::Range{0.1, 5}, "Pixel spacing (mm)");
-    v("slice_mm", sliceMm, pipeline::Range{0.1, 10}, "Slice spacing (mm)");
-    v("noise_hu", noiseHu, pipeline::Range{0, 500}, "Noise standard deviation (HU)");
-    v("streaks", streaks, pipeline::kAny, "Add streak artefacts");
+    v("seed", seed, Range{0, 1e18}, "Random seed");
+    v("nx", nx, Range{32, 1024}, "Columns");
+    v("ny", ny, Range{32, 1024}, "Rows");
+    v("nz", nz, Range{8, 2048}, "Slices");
+    v("pixel_mm", pixelMm, Range{0.1, 5}, "Pixel spacing (mm)");
+    v("slice_mm", sliceMm, Range{0.1, 10}, "Slice spacing (mm)");
+    v("noise_hu", noiseHu, Range{0, 500}, "Noise standard deviation (HU)");
+    v("streaks", streaks, kAny, "Add streak artefacts");
   }
 };
 

@@ -6,7 +6,7 @@
 #include "base/AtomicFile.h"
 #include "export/SurfaceWriters.h"
 #include "export/VolumeWriters.h"
-#include "pipeline/ParamsJson.h"
+#include "base/ParamsJson.h"
 
 namespace osteo::pipeline {
 
@@ -86,11 +86,10 @@ Result<TetResult> meshBodies(const surface::LabelSurfaces& bodies, const volmesh
 }
 
 Status checkExportFormats(const std::vector<std::string>& formats, bool withTets) {
-  static const std::set<std::string> kSurface{"stl", "stl_ascii", "ply", "obj"}, kVolume{"inp", "msh", "msh22", "vtu"};
   for (const std::string& f : formats) {
-    if (!kSurface.count(f) && !kVolume.count(f))
-      return badInput("unknown export format '" + f + "' (inp, msh, msh22, vtu, stl, stl_ascii, ply, obj)");
-    if (kVolume.count(f) && !withTets) return badInput("format " + f + " needs a volume mesh: add a tetgen stage");
+    const auto* format = exporter::findExportFormat(f);
+    if (!format) return badInput("unknown export format '" + f + "' (" + exporter::exportFormatIds(", ") + ")");
+    if (format->volume && !withTets) return badInput("format " + f + " needs a volume mesh: add a tetgen stage");
   }
   return ok();
 }
@@ -102,42 +101,33 @@ Result<nlohmann::json> exportMeshes(const surface::Surface& s, const TetResult* 
   if (auto f = checkExportFormats(p.formats, tets != nullptr); !f) return f.error();
   if (auto st = staged.makeFolder(p.directory); !st) return st.error();
   nlohmann::json files = nlohmann::json::array();
-  std::string finalPath;
-  auto path = [&](const std::string& ext) {
-    finalPath = (fs::path(p.directory) / (p.name + ext)).string();
-    auto tmp = staged.stage(finalPath);
-    return tmp ? *tmp : finalPath;  // the folder exists: made above
-  };
   for (const std::string& f : p.formats) {
+    const std::string finalPath = (fs::path(p.directory) / (p.name + exporter::findExportFormat(f)->ending)).string();
+    auto staging = staged.stage(finalPath);
+    if (!staging) return staging.error();
+    const std::string& file = *staging;
     Status st = ok();
-    std::string file;
     nlohmann::json extra = nlohmann::json::object();
     if (f == "inp") {
       auto mats = exporter::assignMaterials(tets->mesh, p.materials, scan);
       if (!mats) return mats.error();
-      file = path(".inp");
       auto sum = exporter::writeInp(tets->mesh, labels, *mats, p.load, file, prov);
       if (!sum) return sum.error();
       extra = {{"materials", sum->materials}, {"fixed_nodes", sum->fixedNodes}, {"loaded_nodes", sum->loadedNodes},
                {"elements", sum->elements}, {"nodes", sum->nodes}};
     } else if (f == "msh" || f == "msh22") {
-      file = path(f == "msh" ? ".msh" : "-v22.msh");
       st = exporter::writeMsh(tets->mesh, labels, file, f == "msh", prov);
     } else if (f == "vtu") {
       auto mats = exporter::assignMaterials(tets->mesh, p.materials, scan);
       if (!mats) return mats.error();
       std::vector<double> rho;
       for (const auto& q : tets->quality) rho.push_back(q.rho);
-      file = path(".vtu");
       st = exporter::writeVtu(tets->mesh, rho, mats->material, file, prov);
     } else if (f == "stl" || f == "stl_ascii") {
-      file = path(f == "stl" ? ".stl" : "-ascii.stl");
       st = exporter::writeStl(s, file, f == "stl", prov);
     } else if (f == "ply") {
-      file = path(".ply");
       st = exporter::writePly(s, file, prov);
     } else {  // obj
-      file = path(".obj");
       st = exporter::writeObj(s, file, prov);
     }
     if (!st) return st.error();

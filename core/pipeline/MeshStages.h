@@ -9,11 +9,12 @@
 #include "base/AtomicFile.h"
 #include "base/Result.h"
 #include "base/TaskContext.h"
+#include "export/Formats.h"
 #include "export/InpWriter.h"
 #include "export/Materials.h"
 #include "export/Provenance.h"
 #include "image/Volume.h"
-#include "pipeline/Params.h"
+#include "base/Params.h"
 #include "segmentation/LabelTable.h"
 #include "surface/SurfaceRecipe.h"
 #include "volmesh/Quality.h"
@@ -26,15 +27,14 @@ struct ExportParams {
   static constexpr int kVersion = 1;
   std::string directory = ".";
   std::string name = "bone";  // file names: <name>.inp, <name>.msh, ...
-  // inp, msh (4.1), msh22, vtu, stl (binary), stl_ascii, ply, obj
-  std::vector<std::string> formats{"inp", "msh", "vtu", "stl"};
+  std::vector<std::string> formats{"inp", "msh", "vtu", "stl"};  // ids of exporter::kExportFormats
   exporter::MaterialParams materials;
   exporter::LoadParams load;
   template <class V>
   void visit(V& v) {
     v("directory", directory, kAny, "Folder the files are written to");
     v("name", name, kAny, "Base name of the files");
-    v("formats", formats, kAny, "inp, msh, msh22, vtu, stl, stl_ascii, ply, obj");
+    v("formats", formats, kAny, "Formats (see osteomesh-cli --help): inp, msh, vtu, stl, ...");
     materials.visit(v);
     load.visit(v);
   }

@@ -5,7 +5,7 @@
 #include "base/AtomicFile.h"
 #include "base/JsonFormat.h"
 #include "base/JsonText.h"
-#include "pipeline/ParamsJson.h"
+#include "base/ParamsJson.h"
 
 namespace osteo::pipeline {
 namespace {
@@ -79,6 +79,32 @@ Result<Recipe> recipeFromJson(const nlohmann::json& j) {
     }
   }
   return r;
+}
+
+Status setParameter(Recipe& r, const std::string& assignment) {
+  const size_t dot = assignment.find('.'), eq = assignment.find('=');
+  if (dot == std::string::npos || eq == std::string::npos || dot == 0 || eq < dot + 2)
+    return badInput("--set " + assignment + ": expected STAGE.FIELD=VALUE (for example aniso.iterations=10)");
+  const std::string id = assignment.substr(0, dot), field = assignment.substr(dot + 1, eq - dot - 1),
+                    text = assignment.substr(eq + 1);
+  auto value = nlohmann::json::parse(text, nullptr, false);
+  if (value.is_discarded()) value = text;
+  std::string present;
+  for (Stage& s : r.stages) {
+    if (id != stageId(s)) {
+      present += std::string(present.empty() ? "" : ", ") + stageId(s);
+      continue;
+    }
+    return std::visit(
+        [&](auto& p) -> Status {
+          auto set = paramsFromJson(nlohmann::json{{field, value}}, p);
+          if (!set) return badInput("--set " + assignment + ": " + set.error().message);
+          p = std::move(set).value();
+          return ok();
+        },
+        s);
+  }
+  return badInput("--set " + assignment + ": the recipe has no " + id + " stage (it has: " + present + ")");
 }
 
 Result<Recipe> loadRecipe(const std::string& path) {

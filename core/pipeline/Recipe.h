@@ -61,6 +61,10 @@ Result<Stage> stageFromJson(const nlohmann::json& j);
 nlohmann::json recipeToJson(const Recipe& r);
 Result<Recipe> recipeFromJson(const nlohmann::json& j);
 Result<Recipe> loadRecipe(const std::string& path);
+// "stage.field=value" (the command line's --set): sets one parameter of the recipe's first stage of
+// that id, checked as a recipe file's would be. The value is read as JSON (5, 0.25, true, [1,2,3],
+// "text") or else taken as text (sagittal).
+Status setParameter(Recipe& r, const std::string& assignment);
 // The recipe as saved (indented JSON and a final newline), for callers that stage it with other files.
 std::string recipeText(const Recipe& r);
 Status saveRecipe(const Recipe& r, const std::string& path);

@@ -7,7 +7,7 @@
 #include "base/Memory.h"
 #include "io/LabelMapFile.h"
 #include "pipeline/FilterChain.h"
-#include "pipeline/ParamsJson.h"
+#include "base/ParamsJson.h"
 #include "segmentation/RegionCompetition.h"
 
 namespace osteo::pipeline {

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "image/Volume.h"
-#include "pipeline/Params.h"
+#include "base/Params.h"
 
 namespace osteo::segmentation {
 
@@ -16,8 +16,8 @@ struct ComponentsParams {
   int64_t minVoxels = 0;     // otherwise: remove components smaller than this
   template <class V>
   void visit(V& v) {
-    v("keep_largest", keepLargest, pipeline::kAny, "Keep only the largest connected component");
-    v("min_voxels", minVoxels, pipeline::Range{0, 1e12}, "Remove components with fewer voxels (if not keep_largest)");
+    v("keep_largest", keepLargest, kAny, "Keep only the largest connected component");
+    v("min_voxels", minVoxels, Range{0, 1e12}, "Remove components with fewer voxels (if not keep_largest)");
   }
 };
 

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "base/Parallel.h"
-#include "pipeline/ParamsJson.h"
+#include "base/ParamsJson.h"
 
 namespace osteo::segmentation {
 
@@ -12,7 +12,7 @@ double intensityRegionValue(const IntensityRegionParams& p, double x) {
 }
 
 Result<image::FloatVolume> intensityRegion(const image::FloatVolume& in, const IntensityRegionParams& p) {
-  if (auto s = pipeline::validate(p); !s) return s.error();
+  if (auto s = osteo::validate(p); !s) return s.error();
   if (!(p.lower < p.upper)) return badInput("intensity_region: lower threshold must be below the upper one");
   image::FloatVolume out(in.geom);
   parallelFor(0, int64_t(in.data.size()), [&](int64_t i) { out.data[i] = float(intensityRegionValue(p, in.data[i])); });

@@ -4,7 +4,7 @@
 // P is +1 well inside [lower, upper] (bone), -1 well outside and 0 at either threshold.
 #include "base/Result.h"
 #include "image/Volume.h"
-#include "pipeline/Params.h"
+#include "base/Params.h"
 
 namespace osteo::segmentation {
 
@@ -16,9 +16,9 @@ struct IntensityRegionParams {
   double smoothness = 10;   // HU: width of the sigmoid transitions at both thresholds
   template <class V>
   void visit(V& v) {
-    v("lower", lower, pipeline::Range{-4096, 65535}, "Lower threshold (HU)");
-    v("upper", upper, pipeline::Range{-4096, 65535}, "Upper threshold (HU)");
-    v("smoothness", smoothness, pipeline::Range{1e-3, 10000}, "Width of the threshold transitions (HU)");
+    v("lower", lower, Range{-4096, 65535}, "Lower threshold (HU)");
+    v("upper", upper, Range{-4096, 65535}, "Upper threshold (HU)");
+    v("smoothness", smoothness, Range{1e-3, 10000}, "Width of the threshold transitions (HU)");
   }
 };
 

@@ -13,7 +13,7 @@
 #include "base/Result.h"
 #include "base/TaskContext.h"
 #include "image/Volume.h"
-#include "pipeline/Params.h"
+#include "base/Params.h"
 #include "segmentation/Bubble.h"
 
 namespace osteo::segmentation {
@@ -38,17 +38,17 @@ struct SnakeParams {
   LevelSetSolver solver = LevelSetSolver::SparseField;
   template <class V>
   void visit(V& v) {
-    v("bubbles", bubbles, pipeline::kAny, "Spherical seeds: centre voxel index and radius (mm)");
-    v("propagation", propagation, pipeline::Range{-100, 100}, "Propagation (balloon) weight alpha");
-    v("curvature", curvature, pipeline::Range{0, 100}, "Curvature (smoothing) weight beta");
-    v("advection", advection, pipeline::Range{0, 100}, "Advection weight gamma");
-    v("propagation_exponent", propagationExponent, pipeline::Range{0, 10}, "Exponent n of |P|^n weighting the propagation");
-    v("curvature_exponent", curvatureExponent, pipeline::Range{0, 10}, "Exponent n of |P|^n weighting the curvature (0 = unweighted)");
-    v("advection_exponent", advectionExponent, pipeline::Range{0, 10}, "Exponent n of |P|^n in the advected field");
-    v("iterations", iterations, pipeline::Range{0, 100000}, "Maximum number of iterations");
-    v("convergence", convergence, pipeline::Range{0, 1e9},
+    v("bubbles", bubbles, kAny, "Spherical seeds: centre voxel index and radius (mm)");
+    v("propagation", propagation, Range{-100, 100}, "Propagation (balloon) weight alpha");
+    v("curvature", curvature, Range{0, 100}, "Curvature (smoothing) weight beta");
+    v("advection", advection, Range{0, 100}, "Advection weight gamma");
+    v("propagation_exponent", propagationExponent, Range{0, 10}, "Exponent n of |P|^n weighting the propagation");
+    v("curvature_exponent", curvatureExponent, Range{0, 10}, "Exponent n of |P|^n weighting the curvature (0 = unweighted)");
+    v("advection_exponent", advectionExponent, Range{0, 10}, "Exponent n of |P|^n in the advected field");
+    v("iterations", iterations, Range{0, 100000}, "Maximum number of iterations");
+    v("convergence", convergence, Range{0, 1e9},
       "Voxels crossing the contour per iteration below which evolution stops (0 = never)");
-    v("solver", solver, pipeline::kAny, "ITK level-set solver: sparse_field or parallel_sparse_field");
+    v("solver", solver, kAny, "ITK level-set solver: sparse_field or parallel_sparse_field");
   }
 };
 

@@ -6,7 +6,7 @@
 // every voxel outside to `fill`.
 #include "base/Result.h"
 #include "image/Volume.h"
-#include "pipeline/Params.h"
+#include "base/Params.h"
 
 namespace osteo::segmentation {
 
@@ -19,10 +19,10 @@ struct TableRemovalParams {
   double fill = -1024;          // HU written outside the body
   template <class V>
   void visit(V& v) {
-    v("body_threshold", bodyThreshold, pipeline::Range{-2000, 2000}, "HU above which a voxel may be body");
-    v("opening_mm", openingMm, pipeline::Range{0, 100}, "Opening radius in mm; thinner objects are removed");
-    v("keep_fraction", keepFraction, pipeline::Range{0, 1}, "Keep components of at least this fraction of the largest");
-    v("fill", fill, pipeline::Range{-32768, 32767}, "Value written outside the body (HU)");
+    v("body_threshold", bodyThreshold, Range{-2000, 2000}, "HU above which a voxel may be body");
+    v("opening_mm", openingMm, Range{0, 100}, "Opening radius in mm; thinner objects are removed");
+    v("keep_fraction", keepFraction, Range{0, 1}, "Keep components of at least this fraction of the largest");
+    v("fill", fill, Range{-32768, 32767}, "Value written outside the body (HU)");
   }
 };
 

@@ -7,7 +7,7 @@
 #include "base/Result.h"
 #include "base/TaskContext.h"
 #include "image/Volume.h"
-#include "pipeline/Params.h"
+#include "base/Params.h"
 #include "surface/Surface.h"
 
 namespace osteo::surface {
@@ -18,7 +18,7 @@ struct IsoSurfaceParams {
   int label = 6;  // label value to extract
   template <class V>
   void visit(V& v) {
-    v("label", label, pipeline::Range{1, 255}, "Label value whose boundary becomes the surface");
+    v("label", label, Range{1, 255}, "Label value whose boundary becomes the surface");
   }
 };
 

@@ -5,7 +5,7 @@
 #include <limits>
 
 #include "base/VecMath.h"
-#include "pipeline/ParamsJson.h"
+#include "base/ParamsJson.h"
 #include "surface/HalfEdgeMesh.h"
 #include "surface/MeshTopology.h"
 #include "surface/Separation.h"
@@ -292,7 +292,7 @@ class Remesher {
 
 Result<Surface> remesh(const Surface& in, const RemeshParams& p, double voxelMm, double edgeMm, const TaskContext& ctx,
                        RemeshReport* report) {
-  if (auto s = pipeline::validate(p); !s) return s.error();
+  if (auto s = osteo::validate(p); !s) return s.error();
   if (in.empty()) return badInput("remesh: the surface is empty");
   if (!p.enabled) return in;
   // Never finer than min_edge: a tiny tet size must not split the surface without end.

@@ -9,7 +9,7 @@
 // thinner than min_gap are opened to it (surface/Separation.h).
 #include "base/Result.h"
 #include "base/TaskContext.h"
-#include "pipeline/Params.h"
+#include "base/Params.h"
 #include "surface/Surface.h"
 
 namespace osteo::surface {
@@ -26,13 +26,13 @@ struct RemeshParams {
   int iterations = 6;
   template <class V>
   void visit(V& v) {
-    v("remesh", enabled, pipeline::kAny, "Isotropic remeshing before TetGen");
-    v("remesh_edge_mm", edgeMm, pipeline::Range{0, 1000}, "Target edge in mm (0 = the TetGen size)");
-    v("remesh_min_edge", minEdge, pipeline::Range{0.05, 100}, "Finest edge on thin or curved parts, in voxels");
-    v("remesh_approximation", approximation, pipeline::Range{0.001, 10}, "Largest chord error, in voxels");
-    v("remesh_gradation", gradation, pipeline::Range{0.05, 10}, "Edge length growth, mm per mm");
-    v("remesh_min_gap", minGap, pipeline::Range{0, 2}, "Thinnest wall or gap kept, in voxels (0 = off)");
-    v("remesh_iterations", iterations, pipeline::Range{1, 100}, "Split/collapse/flip/relax rounds");
+    v("remesh", enabled, kAny, "Isotropic remeshing before TetGen");
+    v("remesh_edge_mm", edgeMm, Range{0, 1000}, "Target edge in mm (0 = the TetGen size)");
+    v("remesh_min_edge", minEdge, Range{0.05, 100}, "Finest edge on thin or curved parts, in voxels");
+    v("remesh_approximation", approximation, Range{0.001, 10}, "Largest chord error, in voxels");
+    v("remesh_gradation", gradation, Range{0.05, 10}, "Edge length growth, mm per mm");
+    v("remesh_min_gap", minGap, Range{0, 2}, "Thinnest wall or gap kept, in voxels (0 = off)");
+    v("remesh_iterations", iterations, Range{1, 100}, "Split/collapse/flip/relax rounds");
   }
 };
 

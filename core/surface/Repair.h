@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "base/Result.h"
-#include "pipeline/Params.h"
+#include "base/Params.h"
 #include "surface/Surface.h"
 #include "surface/Validation.h"
 
@@ -23,8 +23,8 @@ struct RepairParams {
   int maxHoleEdges = 2000;        // larger holes are not filled (the surface is not closable)
   template <class V>
   void visit(V& v) {
-    v("max_displacement", maxDisplacement, pipeline::Range{0, 1}, "Largest node move, fraction of the diagonal");
-    v("max_hole_edges", maxHoleEdges, pipeline::Range{3, 1e7}, "Largest hole filled, in boundary edges");
+    v("max_displacement", maxDisplacement, Range{0, 1}, "Largest node move, fraction of the diagonal");
+    v("max_hole_edges", maxHoleEdges, Range{3, 1e7}, "Largest hole filled, in boundary edges");
   }
 };
 

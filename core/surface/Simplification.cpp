@@ -12,7 +12,7 @@
 #include <vtkPolyData.h>
 #include <vtkQuadricClustering.h>
 
-#include "pipeline/ParamsJson.h"
+#include "base/ParamsJson.h"
 #include "surface/HalfEdgeMesh.h"
 #include "surface/SurfaceVtk.h"
 #include "surface/VtkTask.h"
@@ -22,7 +22,7 @@ namespace osteo::surface {
 namespace dec = OpenMesh::Decimater;
 
 Result<Surface> decimate(const Surface& in, const DecimateParams& p, const TaskContext& ctx, double voxelMm) {
-  if (auto s = pipeline::validate(p); !s) return s.error();
+  if (auto s = osteo::validate(p); !s) return s.error();
   if (in.empty()) return badInput("decimate: the surface is empty");
   HalfEdgeMesh m;
   if (!toHalfEdge(in, m)) return badInput("decimate: the surface is not an oriented 2-manifold");

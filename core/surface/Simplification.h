@@ -14,7 +14,7 @@
 
 #include "base/Result.h"
 #include "base/TaskContext.h"
-#include "pipeline/Params.h"
+#include "base/Params.h"
 #include "surface/Surface.h"
 
 namespace osteo::surface {
@@ -28,10 +28,10 @@ struct DecimateParams {
   double maxDistance = 0.5;   // voxels: Hausdorff bound of the removed nodes to the result
   template <class V>
   void visit(V& v) {
-    v("reduction", reduction, pipeline::Range{0, 0.99}, "Target reduction (fraction of triangles removed)");
-    v("feature_angle", featureAngle, pipeline::Range{1, 180}, "Largest triangle normal change per collapse, degrees");
-    v("max_aspect", maxAspect, pipeline::Range{1.5, 1000}, "Largest triangle aspect ratio (edge / height) made");
-    v("max_distance", maxDistance, pipeline::Range{0.01, 100}, "Largest distance of a removed node, in voxels");
+    v("reduction", reduction, Range{0, 0.99}, "Target reduction (fraction of triangles removed)");
+    v("feature_angle", featureAngle, Range{1, 180}, "Largest triangle normal change per collapse, degrees");
+    v("max_aspect", maxAspect, Range{1.5, 1000}, "Largest triangle aspect ratio (edge / height) made");
+    v("max_distance", maxDistance, Range{0.01, 100}, "Largest distance of a removed node, in voxels");
   }
 };
 
@@ -41,7 +41,7 @@ struct ClusterParams {
   std::array<int, 3> divisions{250, 250, 250};  // reference Table 9.7
   template <class V>
   void visit(V& v) {
-    v("divisions", divisions, pipeline::kAny, "Grid divisions along x, y, z");
+    v("divisions", divisions, kAny, "Grid divisions along x, y, z");
   }
 };
 

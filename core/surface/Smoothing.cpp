@@ -9,7 +9,7 @@
 
 #include "base/Parallel.h"
 #include "base/VecMath.h"
-#include "pipeline/ParamsJson.h"
+#include "base/ParamsJson.h"
 #include "surface/MeshTopology.h"
 #include "surface/SurfaceVtk.h"
 #include "surface/Untangle.h"
@@ -96,7 +96,7 @@ void restoreVolume(Surface& s, double target, double bound) {
 
 Result<Surface> smooth(const Surface& in, const SmoothParams& p, const TaskContext& ctx, double voxelMm,
                        double targetVolumeMm3) {
-  if (auto s = pipeline::validate(p); !s) return s.error();
+  if (auto s = osteo::validate(p); !s) return s.error();
   if (in.empty()) return badInput("smooth: the surface is empty");
   if (p.iterations == 0) return in;
   if (p.maxDisplacement > 0) return boundedSmooth(in, p, ctx, p.maxDisplacement * voxelMm, targetVolumeMm3);

@@ -11,7 +11,7 @@
 #include "base/EnumJson.h"
 #include "base/Result.h"
 #include "base/TaskContext.h"
-#include "pipeline/Params.h"
+#include "base/Params.h"
 #include "surface/Surface.h"
 
 namespace osteo::surface {
@@ -33,12 +33,12 @@ struct SmoothParams {
   double maxDisplacement = 0.5;  // voxels (of the smallest spacing); 0 = unbounded (the reference's filters)
   template <class V>
   void visit(V& v) {
-    v("method", method, pipeline::kAny, "windowed_sinc (keeps volume) or laplacian (eq. 7.1)");
-    v("iterations", iterations, pipeline::Range{0, 10000}, "Number of smoothing iterations");
-    v("relaxation", relaxation, pipeline::Range{0, 1}, "Laplacian step lambda of eq. 7.1");
-    v("convergence", convergence, pipeline::Range{0, 1}, "Laplacian convergence, fraction of the diagonal");
-    v("pass_band", passBand, pipeline::Range{1e-4, 2}, "Windowed-sinc pass band");
-    v("max_displacement", maxDisplacement, pipeline::Range{0, 100},
+    v("method", method, kAny, "windowed_sinc (keeps volume) or laplacian (eq. 7.1)");
+    v("iterations", iterations, Range{0, 10000}, "Number of smoothing iterations");
+    v("relaxation", relaxation, Range{0, 1}, "Laplacian step lambda of eq. 7.1");
+    v("convergence", convergence, Range{0, 1}, "Laplacian convergence, fraction of the diagonal");
+    v("pass_band", passBand, Range{1e-4, 2}, "Windowed-sinc pass band");
+    v("max_displacement", maxDisplacement, Range{0, 100},
       "Largest distance a node may move, in voxels (0 = unbounded)");
   }
 };

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
-#include "pipeline/ParamsJson.h"
+#include "base/ParamsJson.h"
 #include "surface/IsoSurface.h"
 #include "surface/MeshTopology.h"
 #include "surface/SurfaceDistance.h"
@@ -46,7 +46,7 @@ ShapeFigures shapeFigures(double labelVolume, const Surface& iso, const Surface&
 
 Result<SurfaceResult> runSurfaceRecipe(const image::LabelVolume& labels, const SurfaceParams& p, const TaskContext& ctx,
                                        double tetSizeMm) {
-  if (auto s = pipeline::validate(p); !s) return s.error();
+  if (auto s = osteo::validate(p); !s) return s.error();
   SurfaceResult r;
   const auto& sp = labels.geom.spacing;
   const double voxelMm = std::min({sp[0], sp[1], sp[2]});

@@ -16,7 +16,7 @@
 #include "base/Result.h"
 #include "base/TaskContext.h"
 #include "image/Volume.h"
-#include "pipeline/Params.h"
+#include "base/Params.h"
 #include "surface/Remesh.h"
 #include "surface/Repair.h"
 #include "surface/Simplification.h"
@@ -52,23 +52,23 @@ struct SurfaceParams {
   RemeshParams remesh;
   template <class V>
   void visit(V& v) {
-    v("label", label, pipeline::Range{1, 255}, "Label value to mesh");
-    v("labels", labels, pipeline::kAny, "Several label values, each meshed as its own body (empty = label)");
-    v("recipe", recipe, pipeline::kAny, "smooth, sds (smooth-decimate-smooth) or sqcs (smooth-cluster-smooth)");
-    v("smooth_method", smoothMethod, pipeline::kAny, "windowed_sinc or laplacian");
-    v("smooth_iterations", smoothIterations, pipeline::Range{0, 10000}, "Iterations of the first smoothing");
-    v("smooth2_iterations", smooth2Iterations, pipeline::Range{0, 10000}, "Iterations of the second smoothing");
-    v("relaxation", relaxation, pipeline::Range{0, 1}, "Laplacian step lambda (eq. 7.1)");
-    v("convergence", convergence, pipeline::Range{0, 1}, "Laplacian convergence");
-    v("pass_band", passBand, pipeline::Range{1e-4, 2}, "Windowed-sinc pass band");
-    v("max_displacement", maxDisplacement, pipeline::Range{0, 100},
+    v("label", label, Range{1, 255}, "Label value to mesh");
+    v("labels", labels, kAny, "Several label values, each meshed as its own body (empty = label)");
+    v("recipe", recipe, kAny, "smooth, sds (smooth-decimate-smooth) or sqcs (smooth-cluster-smooth)");
+    v("smooth_method", smoothMethod, kAny, "windowed_sinc or laplacian");
+    v("smooth_iterations", smoothIterations, Range{0, 10000}, "Iterations of the first smoothing");
+    v("smooth2_iterations", smooth2Iterations, Range{0, 10000}, "Iterations of the second smoothing");
+    v("relaxation", relaxation, Range{0, 1}, "Laplacian step lambda (eq. 7.1)");
+    v("convergence", convergence, Range{0, 1}, "Laplacian convergence");
+    v("pass_band", passBand, Range{1e-4, 2}, "Windowed-sinc pass band");
+    v("max_displacement", maxDisplacement, Range{0, 100},
       "Largest distance smoothing may move a node, in voxels (0 = unbounded)");
-    v("reduction", reduction, pipeline::Range{0, 0.99}, "Decimation target reduction (SDS)");
-    v("feature_angle", featureAngle, pipeline::Range{1, 180}, "Largest normal change per collapse in degrees (SDS)");
-    v("max_aspect", maxAspect, pipeline::Range{1.5, 1000}, "Largest triangle aspect ratio a collapse makes (SDS)");
-    v("max_distance", maxDistance, pipeline::Range{0.01, 100}, "Decimation distance bound in voxels (SDS)");
-    v("divisions", divisions, pipeline::kAny, "Quadric clustering divisions x, y, z (SQCS)");
-    v("max_repair_displacement", maxRepairDisplacement, pipeline::Range{0, 1}, "Repair bound, fraction of the diagonal");
+    v("reduction", reduction, Range{0, 0.99}, "Decimation target reduction (SDS)");
+    v("feature_angle", featureAngle, Range{1, 180}, "Largest normal change per collapse in degrees (SDS)");
+    v("max_aspect", maxAspect, Range{1.5, 1000}, "Largest triangle aspect ratio a collapse makes (SDS)");
+    v("max_distance", maxDistance, Range{0.01, 100}, "Decimation distance bound in voxels (SDS)");
+    v("divisions", divisions, kAny, "Quadric clustering divisions x, y, z (SQCS)");
+    v("max_repair_displacement", maxRepairDisplacement, Range{0, 1}, "Repair bound, fraction of the diagonal");
     remesh.visit(v);
   }
 };

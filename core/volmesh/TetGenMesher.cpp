@@ -15,7 +15,7 @@
 #include <thread>
 #include <unistd.h>
 
-#include "pipeline/ParamsJson.h"
+#include "base/ParamsJson.h"
 
 extern char** environ;
 
@@ -61,7 +61,7 @@ std::string tetgenSwitches(const TetParams& p) {
 }
 
 Result<TetMesh> tetrahedralize(const surface::Surface& s, const TetParams& p) {
-  if (auto v = pipeline::validate(p); !v) return v.error();
+  if (auto v = osteo::validate(p); !v) return v.error();
   if (s.triangles.size() < 4) return badInput("TetGen: the surface has fewer than 4 triangles");
   tetgenio in, out;
   in.firstnumber = 0;
@@ -143,7 +143,7 @@ Status checkElementCount(const TetParams& p, double volumeMm3) {
 
 Result<TetMesh> tetrahedralizeInChild(const surface::Surface& s, const TetParams& p, const std::string& workerExe,
                                       const TaskContext& ctx) {
-  if (auto v = pipeline::validate(p); !v) return v.error();
+  if (auto v = osteo::validate(p); !v) return v.error();
   if (auto c = checkElementCount(p, surface::signedVolume(s)); !c) return c.error();
   // Anonymous files: gone with the last descriptor, whichever process ends first and however.
   struct Fd {

@@ -12,7 +12,7 @@
 
 #include "base/Result.h"
 #include "base/TaskContext.h"
-#include "pipeline/Params.h"
+#include "base/Params.h"
 #include "surface/Surface.h"
 #include "volmesh/TetImprove.h"
 #include "volmesh/TetMesh.h"
@@ -30,11 +30,11 @@ struct TetParams {
   ImproveParams improve;      // sliver removal after TetGen (in this process)
   template <class V>
   void visit(V& v) {
-    v("size_mm", sizeMm, pipeline::Range{0, 1000}, "Characteristic element edge length L in mm (0 = none)");
-    v("radius_edge", radiusEdge, pipeline::Range{1.0, 10}, "Radius-edge ratio bound");
-    v("min_dihedral", minDihedral, pipeline::Range{0, 30}, "Minimum dihedral angle bound in degrees");
-    v("max_seconds", maxSeconds, pipeline::Range{0.1, 1e6}, "TetGen is stopped after this many seconds");
-    v("max_elements", maxElements, pipeline::Range{1, 1e10}, "Largest number of elements a size may ask for");
+    v("size_mm", sizeMm, Range{0, 1000}, "Characteristic element edge length L in mm (0 = none)");
+    v("radius_edge", radiusEdge, Range{1.0, 10}, "Radius-edge ratio bound");
+    v("min_dihedral", minDihedral, Range{0, 30}, "Minimum dihedral angle bound in degrees");
+    v("max_seconds", maxSeconds, Range{0.1, 1e6}, "TetGen is stopped after this many seconds");
+    v("max_elements", maxElements, Range{1, 1e10}, "Largest number of elements a size may ask for");
     improve.visit(v);
   }
 };

@@ -7,7 +7,7 @@
 #include <numbers>
 
 #include "base/VecMath.h"
-#include "pipeline/ParamsJson.h"
+#include "base/ParamsJson.h"
 #include "surface/SurfaceDistance.h"
 
 namespace osteo::volmesh {
@@ -426,7 +426,7 @@ nlohmann::json toJson(const ImproveReport& r) {
 }
 
 Status improveMesh(TetMesh& m, const ImproveParams& p, const TaskContext& ctx, ImproveReport& r) {
-  if (auto s = pipeline::validate(p); !s) return s.error();
+  if (auto s = osteo::validate(p); !s) return s.error();
   const auto t0 = std::chrono::steady_clock::now();
   r = {};
   r.before = summarize(m, meshQuality(m));

@@ -15,7 +15,7 @@
 
 #include "base/Result.h"
 #include "base/TaskContext.h"
-#include "pipeline/Params.h"
+#include "base/Params.h"
 #include "volmesh/Quality.h"
 #include "volmesh/TetMesh.h"
 
@@ -32,13 +32,13 @@ struct ImproveParams {
   double maxSeconds = 60;     // time cap
   template <class V>
   void visit(V& v) {
-    v("improve", enabled, pipeline::kAny, "Sliver removal after TetGen");
-    v("improve_dihedral", goalDihedral, pipeline::Range{0, 60}, "Minimum dihedral angle aimed at, degrees");
-    v("improve_rho", goalRho, pipeline::Range{0, 1}, "Minimum rho (min edge / max edge) aimed at");
-    v("improve_flat_angle", flatAngle, pipeline::Range{0, 45},
+    v("improve", enabled, kAny, "Sliver removal after TetGen");
+    v("improve_dihedral", goalDihedral, Range{0, 60}, "Minimum dihedral angle aimed at, degrees");
+    v("improve_rho", goalRho, Range{0, 1}, "Minimum rho (min edge / max edge) aimed at");
+    v("improve_flat_angle", flatAngle, Range{0, 45},
       "Largest turn of a boundary face by a node move, and exudation depth as an angle, degrees");
-    v("improve_rounds", rounds, pipeline::Range{0, 1000}, "Rounds over the bad elements");
-    v("improve_max_seconds", maxSeconds, pipeline::Range{0.1, 1e5}, "Time cap in seconds");
+    v("improve_rounds", rounds, Range{0, 1000}, "Rounds over the bad elements");
+    v("improve_max_seconds", maxSeconds, Range{0.1, 1e5}, "Time cap in seconds");
   }
 };
 

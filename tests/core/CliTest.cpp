@@ -91,6 +91,20 @@ TEST_F(CliPhantom, SegmentWithRoiAndFlagsKeepsTheFullGridAndReplays) {
   EXPECT_EQ(io::readLabelMap(file("replay.nii.gz"))->labels.data, labels->labels.data);
 }
 
+TEST_F(CliPhantom, SetChangesAnyParameterOfTheRecipe) {
+  const std::string out = file("set-out");
+  auto r = cli("mesh " + file("phantom-truth.nii.gz") + " --label 6 --no-tets --out " + out +
+               " --set export.name=shin --set surface.smooth_iterations=20 --set 'export.formats=[\"stl\",\"ply\"]'" +
+               " --report " + file("set.json"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(out + "/shin.stl"));
+  EXPECT_TRUE(fs::exists(out + "/shin.ply"));
+  const auto report = readJson(file("set.json"));
+  EXPECT_EQ(report["recipe"]["stages"][0]["params"]["smooth_iterations"], 20);
+  expectBadInput(cli("mesh " + file("phantom-truth.nii.gz") + " --label 6 --no-tets --out " + out + " --set tetgen.size_mm=3"),
+                 "no tetgen stage (it has: surface, export)");
+}
+
 TEST_F(CliPhantom, InfoPrintsTheMetadataTables) {
   auto r = cli("info " + file("phantom.nii.gz"));
   ASSERT_EQ(r.status, 0) << r.err;

@@ -1,9 +1,12 @@
 // Recipe JSON round trips, parameter validation and the per-bone presets.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <fstream>
+
 #include "TempDir.h"
 #include "document/Project.h"
-#include "pipeline/ParamsJson.h"
+#include "base/ParamsJson.h"
 #include "pipeline/Presets.h"
 #include "pipeline/Recipe.h"
 
@@ -70,6 +73,65 @@ TEST(Recipe, RejectsUnknownStagesBadValuesAndOutOfRangeParameters) {
   ASSERT_FALSE(type);
   auto plane = parse(R"({"format": "osteomesh-recipe", "stages": [{"stage": "gaussian", "params": {"plane": "oblique"}}]})");
   EXPECT_FALSE(plane);
+  // A misspelt field is refused by name, not silently left at its default.
+  auto typo = parse(R"({"format": "osteomesh-recipe", "stages": [{"stage": "aniso", "params": {"itesations": 10}}]})");
+  ASSERT_FALSE(typo);
+  EXPECT_NE(typo.error().message.find("unknown parameter 'itesations'"), std::string::npos) << typo.error().message;
+}
+
+TEST(Recipe, SetParameterChangesOneFieldOfTheFirstStageOfItsId) {
+  pipeline::Recipe r;
+  r.stages = {image::AnisoParams{}, image::GaussianParams{}};
+  ASSERT_TRUE(pipeline::setParameter(r, "aniso.iterations=12"));
+  ASSERT_TRUE(pipeline::setParameter(r, "gaussian.plane=coronal"));  // not JSON: taken as text
+  EXPECT_EQ(r.find<image::AnisoParams>()->iterations, 12);
+  EXPECT_EQ(r.find<image::GaussianParams>()->plane, image::Plane::Coronal);
+  for (const char* bad : {"aniso", "aniso.iterations", ".iterations=3", "aniso.=3", "aniso.iterations=many",
+                          "aniso.iterations=2.5", "aniso.step=nan", "aniso.itesations=3", "median.size=3"}) {
+    const auto before = pipeline::recipeToJson(r);
+    auto s = pipeline::setParameter(r, bad);
+    EXPECT_FALSE(s) << bad;
+    if (!s) EXPECT_NE(s.error().message.find("--set"), std::string::npos) << s.error().message;
+    EXPECT_EQ(pipeline::recipeToJson(r), before) << bad << " changed the recipe";
+  }
+}
+
+TEST(Presets, EveryBlockIsTypedAndCheckedWhenLoaded) {
+  test::TempDir d;
+  const std::string recipe = R"("format": "osteomesh-recipe", "stages": [])";
+  auto write = [&](const std::string& name, const std::string& extra) {
+    std::ofstream(d.file(name + ".json")) << "{" << recipe << extra << "}";
+  };
+  write("good", R"(, "description": "ok", "contrast": {"level": 100, "window": 300},
+                   "surface": {"sqcs": {"divisions": [40, 40, 40], "smooth_iterations": 20}})");
+  write("contrast_text", R"(, "contrast": {"level": "high"})");
+  write("contrast_zero_window", R"(, "contrast": {"window": 0})");
+  write("surface_typo", R"(, "surface": {"sds": {"smooth_iteration": 20}})");
+  write("surface_unknown_recipe", R"(, "surface": {"marching": {}})");
+  write("surface_not_object", R"(, "surface": [1])");
+  write("description_number", R"(, "description": 5)");
+  const char* old = std::getenv("OSTEO_PRESETS");
+  const std::string saved = old ? old : "";
+  setenv("OSTEO_PRESETS", d.path().c_str(), 1);
+  auto good = pipeline::loadPresetFile("good");
+  ASSERT_TRUE(good) << good.error().message;
+  EXPECT_EQ(good->description, "ok");
+  EXPECT_EQ(good->contrast->window, 300);
+  surface::SurfaceParams sqcs;
+  sqcs.recipe = surface::SurfaceRecipeKind::Sqcs;
+  EXPECT_EQ(good->surfaceFor(sqcs).divisions[1], 40);
+  EXPECT_EQ(good->surfaceFor(sqcs).smoothIterations, 20);
+  EXPECT_EQ(good->surfaceFor({}).smoothIterations, 500);  // no SDS block: the defaults
+  for (const char* bad : {"contrast_text", "contrast_zero_window", "surface_typo", "surface_unknown_recipe",
+                          "surface_not_object", "description_number"}) {
+    auto p = pipeline::loadPresetFile(bad);
+    ASSERT_FALSE(p) << bad;
+    EXPECT_NE(p.error().message.find(bad + std::string(".json")), std::string::npos) << p.error().message;
+  }
+  if (old)
+    setenv("OSTEO_PRESETS", saved.c_str(), 1);
+  else
+    unsetenv("OSTEO_PRESETS");
 }
 
 TEST(Presets, TheSevenBonesCarryTheReferenceParameters) {
@@ -98,11 +160,23 @@ TEST(Presets, TheSevenBonesCarryTheReferenceParameters) {
   ASSERT_TRUE(humerus);
   EXPECT_EQ(humerus->find<image::WienerParams>()->size, 7);
   EXPECT_EQ(humerus->find<segmentation::SnakeParams>()->curvature, 0.2);
-  auto patella = pipeline::loadPresetJson("patella");
+  auto patella = pipeline::loadPresetFile("patella");
   ASSERT_TRUE(patella);
-  EXPECT_EQ((*patella)["contrast"]["level"], 109);
-  EXPECT_EQ((*patella)["surface"]["sqcs"]["divisions"][0], 50);  // SQCS Table 9.7
-  auto ulna = pipeline::loadPresetJson("ulna");
-  EXPECT_EQ((*ulna)["surface"]["sds"]["reduction"], 0.9);  // SDS Table 9.6
+  ASSERT_TRUE(patella->contrast);
+  EXPECT_EQ(patella->contrast->level, 109);
+  surface::SurfaceParams sqcs;
+  sqcs.recipe = surface::SurfaceRecipeKind::Sqcs;
+  sqcs.label = 9;
+  const auto patellaSqcs = patella->surfaceFor(sqcs);
+  EXPECT_EQ(patellaSqcs.divisions[0], 50);  // SQCS Table 9.7
+  EXPECT_EQ(patellaSqcs.label, 9);          // what the preset does not set is kept
+  auto ulna = pipeline::loadPresetFile("ulna");
+  ASSERT_TRUE(ulna);
+  EXPECT_EQ(ulna->surfaceFor({}).reduction, 0.9);  // SDS Table 9.6
+  auto fibula = pipeline::loadPresetFile("fibula");
+  ASSERT_TRUE(fibula);
+  surface::SurfaceParams smooth;
+  smooth.recipe = surface::SurfaceRecipeKind::Smooth;
+  EXPECT_EQ(fibula->surfaceFor(smooth).smooth2Iterations, 100);  // SMOOTH takes SDS's table
   EXPECT_FALSE(pipeline::loadPreset("skull"));
 }

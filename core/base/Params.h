@@ -4,7 +4,7 @@
 // JSON save/load, range checks, CLI flags, the GUI's generated forms and the provenance record.
 #include <limits>
 
-namespace osteo::pipeline {
+namespace osteo {
 
 struct Range {
   double lo = -std::numeric_limits<double>::infinity();
@@ -13,4 +13,4 @@ struct Range {
 
 inline constexpr Range kAny{};
 
-}  // namespace osteo::pipeline
+}  // namespace osteo

@@ -1,15 +1,17 @@
 #pragma once
 // JSON save/load and range validation of any params struct that has visit().
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 #include "base/Result.h"
-#include "pipeline/Params.h"
+#include "base/Params.h"
 
-namespace osteo::pipeline {
+namespace osteo {
 
 struct JsonWriter {
   nlohmann::json& j;
@@ -40,13 +42,16 @@ inline bool holdsNonFinite(const nlohmann::json& j) {
 }
 
 // Reads the fields present in j (absent ones keep their defaults) and checks ranges; the first
-// problem is kept in `error` with the field's name.
+// problem is kept in `error` with the field's name. `known` counts the fields of j it knew.
 struct JsonReader {
   const nlohmann::json& j;
   std::string error;
+  size_t known = 0;
   template <class T>
   void operator()(const char* name, T& field, Range r, const char*) {
-    if (!error.empty() || !j.contains(name)) return;
+    if (!j.contains(name)) return;
+    ++known;
+    if (!error.empty()) return;
     if (holdsNonFinite(j.at(name))) {
       error = std::string("parameter '") + name + "' is not a finite number";
       return;
@@ -87,12 +92,24 @@ nlohmann::json paramsToJson(const P& p) {
   return j;
 }
 
+// The first field of j that P does not declare (a typo must not be silently ignored).
+template <class P>
+std::string unknownField(P p, const nlohmann::json& j) {
+  std::vector<std::string> names;
+  auto collect = [&](const char* name, auto&, Range, const char*) { names.emplace_back(name); };
+  p.visit(collect);
+  for (const auto& [key, value] : j.items())
+    if (std::find(names.begin(), names.end(), key) == names.end()) return key;
+  return {};
+}
+
 template <class P>
 Result<P> paramsFromJson(const nlohmann::json& j, P p = {}) {
   if (!j.is_object()) return badInput(std::string(P::kStage) + ": parameters must be a JSON object");
   JsonReader r{j, {}};
   p.visit(r);
   if (!r.error.empty()) return badInput(std::string(P::kStage) + ": " + r.error);
+  if (r.known != j.size()) return badInput(std::string(P::kStage) + ": unknown parameter '" + unknownField(p, j) + "'");
   return p;
 }
 
@@ -105,4 +122,4 @@ Status validate(const P& p) {
   return ok();
 }
 
-}  // namespace osteo::pipeline
+}  // namespace osteo

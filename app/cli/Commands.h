@@ -18,5 +18,6 @@ int meshCommand(const Argv& args);
 int tetgenWorkerCommand(const Argv& args);  // internal: TetGen in a child process
 int diceCommand(const Argv& args);
 int presetsCommand(const Argv& args);
+int replayCommand(const Argv& args);
 
 }  // namespace osteo::cli

@@ -37,6 +37,11 @@ const char* kUsage = R"(usage: osteomesh-cli COMMAND [ARGS]
       Replay a recipe (as saved by segment --save-recipe or written by phantom); a recipe may run
       from the scan to the deck. --set (segment, mesh, run) sets any parameter of the recipe's first
       stage of that id, e.g. --set aniso.iterations=10 --set tetgen.size_mm=3 --set 'export.formats=["inp","vtu"]'.
+  replay PROJECT.osteo --out DIR [--mesh [--formats {formats}]] [--report REPORT.json] [--bits 8|16]
+          [--set STAGE.FIELD=VALUE]...
+      Rebuild a workstation project headless: its scan read, every crop, filter and label edit
+      applied in order; writes DIR/labels.nii.gz, the label map the session left, voxel for voxel.
+      --mesh: its surfaces, tetrahedra and exports with the project's own settings, into DIR.
   dice A B [--label N] [--label-b M]
       Dice overlap of label N in A and label M (default N) in B.
   presets
@@ -49,10 +54,11 @@ int main(int argc, char** argv) {
   using namespace osteo::cli;
   const std::map<std::string, std::function<int(const Argv&)>> commands{
       {"info", infoCommand},       {"series", seriesCommand}, {"convert", convertCommand}, {"phantom", phantomCommand},
-      {"segment", segmentCommand}, {"run", runCommand},       {"mesh", meshCommand}, {"tetgen-worker", tetgenWorkerCommand},       {"dice", diceCommand},       {"presets", presetsCommand}};
+      {"segment", segmentCommand}, {"run", runCommand},       {"mesh", meshCommand}, {"tetgen-worker", tetgenWorkerCommand},       {"dice", diceCommand},       {"presets", presetsCommand}, {"replay", replayCommand}};
   if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
     std::string usage = kUsage;
-    usage.replace(usage.find("{formats}"), 9, osteo::exporter::exportFormatIds());
+    for (size_t at; (at = usage.find("{formats}")) != std::string::npos;)
+      usage.replace(at, 9, osteo::exporter::exportFormatIds());
     std::fputs(usage.c_str(), argc < 2 ? stderr : stdout);
     return argc < 2 ? 2 : 0;
   }

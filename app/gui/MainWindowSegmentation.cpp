@@ -216,6 +216,11 @@ nlohmann::json MainWindow::currentSettings() const {
   snake.bubbles = bubbles_;
   nlohmann::json region = osteo::paramsToJson(regionParams());
   region["shown"] = showRegion_->isChecked();
+  // The labels ticked in the mesh panel are what a replay meshes.
+  surface::SurfaceParams surface = meshPanel_->surfaceParams();
+  const std::vector<uint8_t> meshed = meshPanel_->checkedLabels();
+  if (!meshed.empty()) surface.label = meshed.front();
+  surface.labels.assign(meshed.size() > 1 ? meshed.begin() : meshed.end(), meshed.end());
   return {{"filters", pipeline::chainToJson(filterPanel_->chain())},
           {"stretch", osteo::paramsToJson(stretch_)},
           {"region", region},
@@ -223,7 +228,7 @@ nlohmann::json MainWindow::currentSettings() const {
           {"labels", labelPanel_->table()},
           {"active_label", labelPanel_->activeLabel()},
           {"draw_over", {{"mode", rule.mode}, {"label", rule.only}}},
-          {"surface", osteo::paramsToJson(meshPanel_->surfaceParams())},
+          {"surface", osteo::paramsToJson(surface)},
           {"tetgen", osteo::paramsToJson(meshPanel_->tetParams())},
           {"export", osteo::paramsToJson(exportParams_)}};
 }

@@ -34,7 +34,11 @@
 #include "VtkRenderWidget.h"
 #include <vtkCamera.h>
 #include <vtkRenderer.h>
+#include "io/LabelMapFile.h"
 #include "phantom/LimbPhantom.h"
+
+#include <fstream>
+#include <nlohmann/json.hpp>
 
 using namespace osteo;
 using namespace osteo::test;
@@ -266,6 +270,25 @@ class MeshGuiTest : public QObject {
     exportAndSolve(QString::fromStdString(out.path().string()));
   }
 
+  // The session of the test before, plus a brush stroke across the tibia and the mesh made again,
+  // saved as a project: `osteomesh-cli replay` rebuilds it headless to the same label map, voxel for
+  // voxel, and with --mesh to the same number of elements.
+  void replayOfThePhantomSessionGivesTheSameLabelsAndMesh() {
+    const auto ph = phantom::makeLimbPhantom({});
+    const auto& b = ph.tibiaBubbles[0];
+    window_->findChild<QDockWidget*>("labels")->raise();
+    click(window_->toolPanel()->button("tool-brush"));
+    widgets::SliceView* axial = window_->sliceView(0);
+    wheel(axial, axial->rect().center(), int(b.center[2] - axial->slice()));
+    const int64_t before = std::count(window_->labels()->data.begin(), window_->labels()->data.end(), 6);
+    drag(axial, {axial->widgetPoint(double(b.center[0]) - 20, double(b.center[1])),
+                 axial->widgetPoint(double(b.center[0]) + 20, double(b.center[1]))});
+    click(window_->toolPanel()->button("tool-navigate"));
+    QVERIFY(std::count(window_->labels()->data.begin(), window_->labels()->data.end(), 6) > before);
+    mesh(3.0);
+    replayMatchesTheSession();
+  }
+
   void cancellingTetGenStopsTheJob() {
     QVERIFY(!window_->surfaces().empty());
     window_->meshPanel()->findChild<QDoubleSpinBox*>("size_mm")->setValue(0.6);  // a long run
@@ -300,9 +323,35 @@ class MeshGuiTest : public QObject {
     screenshot(window_.get(), "vhf-knee-tibia-mesh");
     test::TempDir out;
     exportAndSolve(QString::fromStdString(out.path().string()));
+    replayMatchesTheSession();
   }
 
  private:
+  // Saves the session as a project and replays it with the command line: the same label map and,
+  // meshed with the project's settings, the same number of tetrahedra as the workstation shows.
+  void replayMatchesTheSession() {
+    QTest::qWait(600);  // settings are journalled once they settle
+    test::TempDir projects;
+    const std::string project = projects.file("session.osteo"), out = projects.file("replayed");
+    QVERIFY(window_->saveProjectAs(QString::fromStdString(project)));
+    QElapsedTimer t;
+    t.start();
+    const auto r = test::runCommand(std::string(OSTEO_CLI) + " replay " + project + " --out " + out +
+                                    " --mesh --formats inp --report " + projects.file("replay.json"));
+    QVERIFY2(r.status == 0, (r.out + r.err).c_str());
+    auto labels = io::readLabelMap(out + "/labels.nii.gz");
+    QVERIFY(labels);
+    QVERIFY(labels->labels.geom.dims == window_->labels()->geom.dims);
+    QVERIFY(labels->labels.data == window_->labels()->data);
+    std::ifstream in(projects.file("replay.json"));
+    const auto report = nlohmann::json::parse(in);
+    int64_t elements = -1;
+    for (const auto& stage : report["stages"])
+      if (stage["stage"] == "export") elements = stage["result"]["files"][0]["elements"].get<int64_t>();
+    QCOMPARE(elements, window_->tets()->summary.elements);
+    qInfo("replay: the same label map and %lld elements headless in %.1f s", (long long)elements, double(t.elapsed()) / 1000);
+  }
+
   std::unique_ptr<test::TempDir> session_;
   std::unique_ptr<app::MainWindow> window_;
   MessageBoxWatch boxes_;

@@ -1,0 +1,178 @@
+#include "CommandSupport.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+
+#include "base/Guard.h"
+#include "base/JsonText.h"
+#include "base/Numbers.h"
+#include "pipeline/SegmentPipeline.h"
+
+namespace osteo::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+void printReport(const nlohmann::json& report) {
+  std::printf("%-20s %9s %10s  %s\n", "stage", "seconds", "peak MB", "result");
+  for (const auto& s : report.at("stages")) {
+    const std::string stage = s.at("stage");
+    const bool mesh = stage == "surface" || stage == "tetgen" || stage == "export";  // tabulated below
+    const std::string result = s.contains("result") && !mesh ? jsonText(s.at("result")) : "";
+    std::printf("%-20s %9.2f %10.1f  %s\n", stage.c_str(), s.at("seconds").get<double>(),
+                s.at("peak_rss_mb").get<double>(), result.c_str());
+  }
+  std::printf("total %.2f s, peak memory %.1f MB (%.2f x the grid as int16)", report.at("total_seconds").get<double>(),
+              report.at("peak_rss_mb").get<double>(),
+              report.at("peak_rss_mb").get<double>() / report.at("scan_int16_mb").get<double>());
+  if (report.contains("label_voxels")) std::printf(", %lld label voxels", (long long)report.at("label_voxels").get<int64_t>());
+  std::printf("\n");
+  if (report.contains("dice")) std::printf("Dice against the truth: %.4f\n", report.at("dice").get<double>());
+  for (const auto& s : report.at("stages")) {
+    const std::string stage = s.at("stage");
+    if (stage == "surface") {
+      const auto& res = s.at("result");
+      const auto bodies = res.contains("bodies") ? res.at("bodies") : nlohmann::json::array({res});
+      for (const auto& b : bodies) {
+        if (b.contains("label")) std::printf("label %d\n", b.at("label").get<int>());
+        std::printf("%-20s %10s %10s %10s %9s\n", "surface stage", "elements", "nodes", "memory MB", "seconds");
+        for (const auto& row : b.at("stages"))
+          std::printf("%-20s %10lld %10lld %10.3f %9.2f\n", row.at("stage").get<std::string>().c_str(),
+                      (long long)row.at("elements").get<int64_t>(), (long long)row.at("nodes").get<int64_t>(),
+                      row.at("memory_mb").get<double>(), row.at("seconds").get<double>());
+        std::printf("volume %+.2f %% of the label's voxels (%.1f %% of the label kept, fragments left out); "
+                    "95 %% within %.2f voxels of the iso-surface (max %.2f)\n",
+                    b.at("volume_error_percent").get<double>(), b.at("kept_percent").get<double>(),
+                    b.at("p95_distance_voxels").get<double>(), b.at("max_distance_voxels").get<double>());
+      }
+    } else if (stage == "tetgen") {
+      const auto& q = s.at("result").at("quality");
+      std::printf("tetrahedra %lld, nodes %lld, rho min %.3f mean %.3f, min dihedral %.2f deg (%s)\n",
+                  (long long)q.at("elements").get<int64_t>(), (long long)q.at("nodes").get<int64_t>(),
+                  q.at("min_rho").get<double>(), q.at("mean_rho").get<double>(), q.at("min_dihedral_deg").get<double>(),
+                  s.at("result").at("switches").get<std::string>().c_str());
+      const auto& r = s.at("result");
+      const auto bodies = r.contains("bodies") ? r.at("bodies") : nlohmann::json::array({r});
+      std::vector<int64_t> dihedrals[2];  // before and after the sliver removal, over all bodies
+      for (const auto& b : bodies)
+        if (b.contains("improvement")) {
+          const auto& im = b.at("improvement");
+          std::printf("%ssliver removal %.2f s: min dihedral %.2f -> %.2f deg, rho min %.3f -> %.3f\n",
+                      b.contains("label") ? ("label " + std::to_string(b.at("label").get<int>()) + ": ").c_str() : "",
+                      im.at("seconds").get<double>(), im.at("before").at("min_dihedral_deg").get<double>(),
+                      im.at("after").at("min_dihedral_deg").get<double>(), im.at("before").at("min_rho").get<double>(),
+                      im.at("after").at("min_rho").get<double>());
+          for (int k = 0; k < 2; ++k) {
+            const auto& counts = im.at(k ? "after" : "before").at("min_dihedral_histogram_0_75_20_bins");
+            auto& sum = dihedrals[k];
+            sum.resize(counts.size(), 0);
+            for (size_t i = 0; i < counts.size(); ++i) sum[i] += counts[i].get<int64_t>();
+          }
+        }
+      for (int k = 0; k < 2 && !dihedrals[0].empty(); ++k) {
+        std::printf("elements by min dihedral, 3.75 deg bins from 0, %s:", k ? "after " : "before");
+        for (int64_t c : dihedrals[k]) std::printf(" %lld", (long long)c);
+        std::printf("\n");
+      }
+    } else if (stage == "export") {
+      for (const auto& f : s.at("result").at("files"))
+        std::printf("wrote %s (%lld bytes)\n", f.at("file").get<std::string>().c_str(), (long long)f.at("bytes").get<int64_t>());
+    }
+  }
+}
+
+pipeline::RunOptions runOptions() {
+  std::error_code ec;
+  return {fs::read_symlink("/proc/self/exe", ec).string()};
+}
+
+}  // namespace
+
+int fail(const Error& e) {
+  std::fprintf(stderr, "osteomesh-cli: error: %s\n", oneLine(e.message).c_str());
+  switch (e.kind) {
+    case ErrorKind::BadInput:
+    case ErrorKind::Io: return 2;
+    case ErrorKind::Cancelled: return 130;
+    case ErrorKind::Internal: return 1;
+  }
+  return 1;
+}
+
+Result<Args> parseOr(const Argv& argv, const std::set<std::string>& options, const std::set<std::string>& switches,
+                     size_t positional, const char* usage) {
+  auto a = Args::parse(argv, options, switches);
+  if (!a) return a;
+  if (a->positional().size() != positional) return badInput(std::string("usage: osteomesh-cli ") + usage);
+  return a;
+}
+
+Result<std::vector<int64_t>> wholeNumbers(const std::string& text, size_t count, const std::string& what) {
+  auto v = parseNumberList(text, count, what);
+  if (!v) return v.error();
+  std::vector<int64_t> out;
+  for (double x : *v) {
+    if (x != std::floor(x) || std::abs(x) > 1e9) return badInput(what + ": " + std::to_string(x) + " is not a voxel index");
+    out.push_back(int64_t(x));
+  }
+  return out;
+}
+
+Result<uint8_t> labelValue(const Args& a, const std::string& name, const std::string& fallback) {
+  auto v = parseInteger(a.get(name, fallback), "--" + name, 1, 255);
+  if (!v) return v.error();
+  return uint8_t(*v);
+}
+
+int execute(pipeline::Recipe recipe, const Args& a, io::LabelMap* labels, FileSet* staged) {
+  for (const std::string& assignment : a.all("set"))
+    if (auto s = pipeline::setParameter(recipe, assignment); !s) return fail(s.error());
+  const bool segments = recipe.find<segmentation::SnakeParams>() != nullptr;
+  if (segments && recipe.output.empty()) return fail(badInput("no output label map given (--out)"));
+  auto bits = parseInteger(a.get("bits", "8"), "--bits", 8, 16);
+  if (!bits) return fail(bits.error());
+  if (*bits != 8 && *bits != 16) return fail(badInput("--bits must be 8 or 16"));
+  for (const std::string& out : {recipe.output, a.get("report"), a.get("save-recipe")}) {
+    const fs::path folder = fs::path(out).parent_path();
+    if (!out.empty() && !folder.empty() && !fs::is_directory(folder))
+      return fail(badInput("cannot write " + out + ": folder " + folder.string() + " does not exist"));
+  }
+  std::optional<io::LabelMap> truth;
+  uint8_t truthLabel = 0;
+  if (a.has("truth")) {
+    auto tl = labelValue(a, "truth-label", std::to_string(recipe.label.value));
+    if (!tl) return fail(tl.error());
+    truthLabel = *tl;
+    auto t = io::readLabelMap(a.get("truth"));
+    if (!t) return fail(t.error());
+    truth = std::move(t).value();
+  }
+  FileSet own;  // exports, the label map, its report and its recipe appear together or not at all
+  FileSet& outputs = staged ? *staged : own;
+  auto options = runOptions();
+  options.outputs = &outputs;
+  TaskContext ctx;
+  auto result = pipeline::runRecipe(recipe, options, ctx, nullptr, labels);
+  if (!result) return fail(result.error());
+  if (truth && !result->labels.empty()) {
+    auto d = pipeline::dice(result->labels, recipe.label.value, truth->labels, truthLabel);
+    if (!d) return fail(d.error());
+    result->report["dice"] = *d;
+  }
+  if (!result->labels.empty() && !recipe.output.empty())
+    if (auto s = io::stageLabelMap(outputs, {result->labels, {{recipe.label}}}, recipe.output, int(*bits)); !s)
+      return fail(s.error());
+  if (a.has("report"))
+    if (auto s = outputs.stageText(a.get("report"), jsonText(result->report, 2) + "\n"); !s) return fail(s.error());
+  if (a.has("save-recipe"))
+    if (auto s = outputs.stageText(a.get("save-recipe"), pipeline::recipeText(recipe)); !s) return fail(s.error());
+  if (auto s = outputs.commit(); !s) return fail(s.error());
+  printReport(result->report);
+  if (!result->labels.empty()) std::printf("wrote %s\n", recipe.output.c_str());
+  return 0;
+}
+
+}  // namespace osteo::cli

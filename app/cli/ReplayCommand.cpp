@@ -1,0 +1,83 @@
+// osteomesh-cli replay: a workstation project rebuilt headless, its label map written, and with
+// --mesh its surfaces, tetrahedra and exports made with the project's own settings.
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include "CommandSupport.h"
+#include "base/Numbers.h"
+#include "base/ParamsJson.h"
+#include "document/Replay.h"
+#include "pipeline/MeshStages.h"
+
+namespace osteo::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// The stage's parameters as the project saved them (its panel's settings), else the defaults.
+template <class P>
+Result<P> savedParams(const document::ProjectState& project, const char* key) {
+  if (!project.settings.contains(key)) return P{};
+  auto p = osteo::paramsFromJson<P>(project.settings.at(key));
+  if (!p) return badInput("the project's " + std::string(key) + " settings: " + p.error().message);
+  return p;
+}
+
+}  // namespace
+
+int replayCommand(const Argv& argv) {
+  auto a = parseOr(argv, {"out", "formats", "report", "set", "bits"}, {"mesh"}, 1,
+                   "replay PROJECT.osteo --out DIR [--mesh [--formats inp,...]] [--report REPORT.json]");
+  if (!a) return fail(a.error());
+  if (!a->has("out")) return fail(badInput("replay needs --out DIR"));
+  if (a->has("formats") && !a->has("mesh")) return fail(badInput("--formats needs --mesh"));
+  auto project = document::loadProject(a->positional()[0]);
+  if (!project) return fail(project.error());
+  pipeline::Recipe r;
+  if (a->has("mesh")) {
+    auto surface = savedParams<surface::SurfaceParams>(*project, "surface");
+    if (!surface) return fail(surface.error());
+    auto tetgen = savedParams<volmesh::TetParams>(*project, "tetgen");
+    if (!tetgen) return fail(tetgen.error());
+    auto exports = savedParams<pipeline::ExportParams>(*project, "export");
+    if (!exports) return fail(exports.error());
+    exports->directory = a->get("out");
+    if (a->has("formats")) {
+      exports->formats.clear();
+      std::stringstream in(a->get("formats"));
+      for (std::string f; std::getline(in, f, ',');) exports->formats.push_back(f);
+    }
+    bool volume = false;
+    for (const auto& f : exports->formats)
+      if (const auto* format = exporter::findExportFormat(f)) volume |= format->volume;
+    if (auto f = pipeline::checkExportFormats(exports->formats, volume); !f) return fail(f.error());
+    r.stages.push_back(*surface);
+    if (volume) r.stages.push_back(*tetgen);
+    r.stages.push_back(*exports);
+  }
+  TaskContext ctx;
+  auto replayed = document::replayProject(*project, ctx);
+  if (!replayed) return fail(replayed.error());
+  std::printf("replayed %d edit(s) on %s\n", replayed->edits, project->scan.c_str());
+  const std::string labelsPath = (fs::path(a->get("out")) / "labels.nii.gz").string();
+  io::LabelMap map{std::move(replayed->labels), std::move(replayed->table)};
+  FileSet outputs;  // the label map with the meshes and the report, or nothing
+  if (auto s = outputs.makeFolder(a->get("out")); !s) return fail(s.error());
+  auto bits = parseInteger(a->get("bits", "8"), "--bits", 8, 16);
+  if (!bits) return fail(bits.error());
+  if (auto s = io::stageLabelMap(outputs, map, labelsPath, int(*bits)); !s) return fail(s.error());
+  if (!a->has("mesh")) {
+    if (auto s = outputs.commit(); !s) return fail(s.error());
+    std::printf("wrote %s\n", labelsPath.c_str());
+    return 0;
+  }
+  r.labels = labelsPath;
+  if (auto l = map.table.find(uint8_t(r.find<surface::SurfaceParams>()->label))) r.label = *l;
+  const int status = execute(std::move(r), *a, &map, &outputs);
+  if (status == 0) std::printf("wrote %s\n", labelsPath.c_str());
+  return status;
+}
+
+}  // namespace osteo::cli

@@ -1,0 +1,90 @@
+#include "document/Replay.h"
+
+#include <array>
+
+#include "image/Crop.h"
+#include "io/SliceCheck.h"
+#include "phantom/LimbPhantom.h"
+#include "pipeline/FilterChain.h"
+#include "segmentation/LabelEdit.h"
+
+namespace osteo::document {
+namespace {
+
+Status applyEdit(ReplayedProject& d, const nlohmann::json& e, TaskContext& ctx) {
+  const std::string op = e.at("op").get<std::string>();
+  if (op == "crop") {
+    auto box = boxFromJson(e.at("box"));
+    if (!box) return box.error();
+    if (auto s = image::checkBox(*box, d.scan.volume.geom); !s) return s.error();
+    d.scan.volume = image::crop(d.scan.volume, *box);
+    d.labels = image::crop(d.labels, *box);
+    return ok();
+  }
+  if (op == "filter") {  // recomputed: the chain is deterministic
+    auto chain = pipeline::chainFromJson(e.contains("chain") ? e.at("chain") : nlohmann::json());
+    if (!chain) return chain.error();
+    std::optional<image::Box> box;
+    if (e.contains("box") && !e.at("box").is_null()) {
+      auto b = boxFromJson(e.at("box"));
+      if (!b) return b.error();
+      if (auto s = image::checkBox(*b, d.scan.volume.geom); !s) return s.error();
+      box = *b;
+    }
+    auto out = pipeline::filterScan(d.scan.volume, *chain, box, ctx);
+    if (!out) return out.error();
+    d.scan.volume = std::move(out).value();
+    return ok();
+  }
+  if (op == "label") {
+    auto delta = segmentation::LabelDelta::fromJson(e.contains("runs") ? e.at("runs") : nlohmann::json(),
+                                                    d.labels.geom.voxelCount());
+    if (!delta) return delta.error();
+    delta->apply(d.labels);
+    return ok();
+  }
+  return badInput("unknown edit '" + op + "'");
+}
+
+}  // namespace
+
+Result<ReplayedProject> replayProject(const ProjectState& project, TaskContext& ctx) {
+  if (project.scan.empty()) return badInput("the project names no scan");
+  ReplayedProject d;
+  if (project.scan == "phantom") {
+    d.scan = phantom::phantomScan();
+  } else {
+    auto scan = io::readScan(project.scan, project.seriesUid, ctx);
+    if (!scan) return scan.error();
+    d.scan = std::move(scan).value();
+  }
+  if (project.replaceDefective)
+    if (auto s = io::replaceSlices(d.scan.volume, io::defectiveSlices(d.scan.info)); !s) return s.error();
+  d.labels.geom = d.scan.volume.geom;
+  d.labels.data.assign(size_t(d.labels.geom.voxelCount()), 0);
+  for (const auto& e : project.edits) {
+    if (ctx.cancelled()) return cancelledError();
+    Status s = ok();
+    try {
+      s = applyEdit(d, e, ctx);
+    } catch (const std::exception& ex) {
+      s = badInput(ex.what());
+    }
+    if (!s) return badInput("edit " + std::to_string(d.edits + 1) + " (" + e.value("op", "?") + ") does not apply: " + s.error().message);
+    ++d.edits;
+  }
+  try {
+    if (project.settings.contains("labels")) d.table = project.settings.at("labels").get<segmentation::LabelTable>();
+  } catch (const std::exception& e) {
+    return badInput(std::string("the project's label table: ") + e.what());
+  }
+  std::array<bool, 256> present{};
+  for (uint8_t v : d.labels.data) present[v] = true;
+  const auto bones = segmentation::LabelTable::bones();
+  for (int v = 1; v < 256; ++v)
+    if (present[size_t(v)] && !d.table.find(uint8_t(v)))
+      d.table.labels.push_back(bones.find(uint8_t(v)).value_or(segmentation::Label{uint8_t(v), "label " + std::to_string(v)}));
+  return d;
+}
+
+}  // namespace osteo::document

@@ -1,0 +1,27 @@
+#pragma once
+// A project's document rebuilt without a display, as the workstation rebuilds it on reopening: the
+// scan read again (or the bundled phantom), defective slices replaced if the project did, then every
+// edit in order (crops, filter chains, label-map changes as runs of voxels), each checked against the
+// volume before it is applied. Undone edits are not applied. The result is the label map the session
+// left, voxel for voxel, on the grid the session left it (cropped if it was).
+#include <string>
+
+#include "base/Result.h"
+#include "base/TaskContext.h"
+#include "document/Project.h"
+#include "image/Volume.h"
+#include "io/Scan.h"
+#include "segmentation/LabelTable.h"
+
+namespace osteo::document {
+
+struct ReplayedProject {
+  io::Scan scan;                   // after every crop and filter
+  image::LabelVolume labels;       // on the scan's grid
+  segmentation::LabelTable table;  // the project's, else the bones of the values present
+  int edits = 0;                   // edits applied
+};
+
+Result<ReplayedProject> replayProject(const ProjectState& project, TaskContext& ctx);
+
+}  // namespace osteo::document

@@ -16,11 +16,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The stage's parameters as the project saved them (its panel's settings), else the defaults.
+// The stage's parameters as the project saved them: those the session's meshes were made with
+// ("meshed"), else its panel's, else the defaults.
 template <class P>
 Result<P> savedParams(const document::ProjectState& project, const char* key) {
-  if (!project.settings.contains(key)) return P{};
-  auto p = osteo::paramsFromJson<P>(project.settings.at(key));
+  const auto& s = project.settings;
+  const bool meshed = s.contains("meshed") && s.at("meshed").is_object() && s.at("meshed").contains(key);
+  if (!meshed && !s.contains(key)) return P{};
+  auto p = osteo::paramsFromJson<P>(meshed ? s.at("meshed").at(key) : s.at(key));
   if (!p) return badInput("the project's " + std::string(key) + " settings: " + p.error().message);
   return p;
 }

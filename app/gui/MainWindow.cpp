@@ -599,6 +599,7 @@ void MainWindow::rememberProject(const QString& folder) {
 }
 
 Status MainWindow::saveProjectAs(const QString& folder) {
+  journalSettings();  // settings changed within the settle delay are saved too
   if (auto st = document::saveProject(state_, folder.toStdString()); !st) return st;
   projectPath_ = folder;
   rememberProject(folder);

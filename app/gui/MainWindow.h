@@ -225,6 +225,9 @@ class MainWindow : public QMainWindow {
   MeshPanel* meshPanel_ = nullptr;
   surface::LabelSurfaces surfaces_;
   std::shared_ptr<const pipeline::TetResult> tets_;
+  // The parameters the shown surfaces and tetrahedra were made with ({"surface", "tetgen"}), which
+  // the panels may since have left: saved with the settings so a replay makes the same meshes.
+  nlohmann::json meshedWith_ = nlohmann::json::object();
   std::shared_ptr<const volmesh::TetMesh> tetMesh_;
   std::shared_ptr<const std::vector<volmesh::ElementQuality>> quality_;
   pipeline::ExportParams exportParams_;

@@ -118,7 +118,12 @@ void MainWindow::makeSurfaces() {
         *out = std::move(r).value();
         return {};
       },
-      [this, out] {
+      [this, out, params, tetSize, chosen] {
+        surface::SurfaceParams made = params;
+        made.labels.assign(chosen.begin(), chosen.end());
+        if (made.remesh.edgeMm == 0) made.remesh.edgeMm = tetSize;  // what 0 stood for when it was made
+        meshedWith_ = {{"surface", osteo::paramsToJson(made)}};
+        settingsTimer_->start();
         surfaces_ = std::move(*out);
         tetMesh_.reset();
         quality_.reset();
@@ -176,7 +181,9 @@ void MainWindow::makeTets() {
         *merged = std::move(t).value();
         return {};
       },
-      [this, merged] {
+      [this, merged, params] {
+        meshedWith_["tetgen"] = osteo::paramsToJson(params);
+        settingsTimer_->start();
         tets_ = merged;
         tetMesh_ = std::shared_ptr<const volmesh::TetMesh>(merged, &merged->mesh);
         quality_ = std::shared_ptr<const std::vector<volmesh::ElementQuality>>(merged, &merged->quality);

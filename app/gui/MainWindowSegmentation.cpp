@@ -230,7 +230,8 @@ nlohmann::json MainWindow::currentSettings() const {
           {"draw_over", {{"mode", rule.mode}, {"label", rule.only}}},
           {"surface", osteo::paramsToJson(surface)},
           {"tetgen", osteo::paramsToJson(meshPanel_->tetParams())},
-          {"export", osteo::paramsToJson(exportParams_)}};
+          {"export", osteo::paramsToJson(exportParams_)},
+          {"meshed", meshedWith_}};
 }
 
 void MainWindow::journalSettings() {

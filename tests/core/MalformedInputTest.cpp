@@ -169,6 +169,30 @@ const std::vector<Case> kCases = {
     {"out_folder_missing", [](auto& d) { return "segment " + phantomScan(d) + " --out " + d.file("no/l.nii.gz") + " --bubble 12,12,8,2"; },
      "does not exist"},
     {"unknown_option", [](auto& d) { return seg(d, "--iteration 5"); }, "unknown option"},
+    // Projects given to replay.
+    {"replay_no_project", [](auto& d) { return "replay " + d.file("none.osteo") + " --out {out}"; }, "no project"},
+    {"replay_formats_without_mesh",
+     [](auto& d) {
+       fs::create_directories(d.file("p.osteo"));
+       textFile(d, "p.osteo/project.json", R"({"format": "osteomesh-project", "scan": "phantom"})");
+       return "replay " + d.file("p.osteo") + " --out {out} --formats inp";
+     },
+     "--formats needs --mesh"},
+    {"replay_edit_beyond_the_scan",
+     [](auto& d) {
+       fs::create_directories(d.file("p.osteo"));
+       textFile(d, "p.osteo/project.json",
+                R"({"format": "osteomesh-project", "scan": "phantom", "edits": [{"op": "crop", "box": [0, 0, 0, 500, 10, 10]}]})");
+       return "replay " + d.file("p.osteo") + " --out {out}";
+     },
+     "edit 1 (crop) does not apply"},
+    {"replay_scan_missing",
+     [](auto& d) {
+       fs::create_directories(d.file("p.osteo"));
+       textFile(d, "p.osteo/project.json", R"({"format": "osteomesh-project", "scan": ")" + d.file("gone.nii.gz") + R"("})");
+       return "replay " + d.file("p.osteo") + " --out {out}";
+     },
+     "gone.nii.gz"},
     {"set_without_value", [](auto& d) { return seg(d, "--set aniso.iterations"); }, "STAGE.FIELD=VALUE"},
     {"set_unknown_stage", [](auto& d) { return seg(d, "--set sharpen.amount=2"); }, "no sharpen stage"},
     {"set_misspelt_field", [](auto& d) { return seg(d, "--set aniso.iteration=2"); }, "unknown parameter 'iteration'"},

@@ -335,10 +335,17 @@ int tetgenWorkerCommand(const Argv& argv) {
 }
 
 int runCommand(const Argv& argv) {
-  auto a = parseOr(argv, {"report", "truth", "truth-label", "set"}, {}, 1, "run RECIPE.json [--report REPORT.json]");
+  auto a = parseOr(argv, {"report", "truth", "truth-label", "set", "scan", "series", "out"}, {}, 1,
+                   "run RECIPE.json [--scan SCAN [--series UID]] [--out LABELS] [--report REPORT.json]");
   if (!a) return fail(a.error());
   auto recipe = pipeline::loadRecipe(a->positional()[0]);
   if (!recipe) return fail(recipe.error());
+  if (a->has("scan")) {  // the recipe on another scan (its positions in world mm transfer)
+    recipe->scan = a->get("scan");
+    recipe->seriesUid = a->get("series");
+    recipe->labels.clear();
+  }
+  if (a->has("out")) recipe->output = a->get("out");
   if (recipe->scan.empty() && recipe->labels.empty()) return fail(badInput("the recipe names neither a scan nor a label map"));
   return execute(*recipe, *a);
 }

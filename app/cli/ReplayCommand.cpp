@@ -8,6 +8,9 @@
 #include "base/Numbers.h"
 #include "base/ParamsJson.h"
 #include "document/Replay.h"
+#include "document/SessionRecipe.h"
+#include "io/Scan.h"
+#include "phantom/LimbPhantom.h"
 #include "pipeline/MeshStages.h"
 
 namespace osteo::cli {
@@ -28,11 +31,39 @@ Result<P> savedParams(const document::ProjectState& project, const char* key) {
   return p;
 }
 
+// The project's own scan's grid as read (the session's voxel positions become world mm on it).
+Result<Geometry> projectScanGrid(const document::ProjectState& project) {
+  if (project.scan == "phantom") return phantom::phantomScan().volume.geom;
+  TaskContext ctx;
+  auto scan = io::readScan(project.scan, project.seriesUid, ctx);
+  if (!scan) return badInput("the project's own scan is needed to place its ROI and bubbles: " + scan.error().message);
+  return scan->volume.geom;
+}
+
+// The session's recipe (document::recipeFromProject) run on another scan.
+int replayOnOtherScan(const document::ProjectState& project, const Args& a, std::vector<pipeline::Stage> meshStages) {
+  auto grid = projectScanGrid(project);
+  if (!grid) return fail(grid.error());
+  auto session = document::recipeFromProject(project, *grid);
+  if (!session) return fail(session.error());
+  pipeline::Recipe r = std::move(session->recipe);
+  r.scan = a.get("scan");
+  r.seriesUid = a.get("series");
+  r.output = (fs::path(a.get("out")) / "labels.nii.gz").string();
+  r.stages.insert(r.stages.end(), meshStages.begin(), meshStages.end());
+  if (session->handEdits)
+    std::printf("the session's %d hand edit(s) of the labels do not transfer to another scan\n", session->handEdits);
+  FileSet outputs;
+  if (auto s = outputs.makeFolder(a.get("out")); !s) return fail(s.error());
+  return execute(std::move(r), a, nullptr, &outputs);
+}
+
 }  // namespace
 
 int replayCommand(const Argv& argv) {
-  auto a = parseOr(argv, {"out", "formats", "report", "set", "bits"}, {"mesh"}, 1,
-                   "replay PROJECT.osteo --out DIR [--mesh [--formats inp,...]] [--report REPORT.json]");
+  auto a = parseOr(argv, {"out", "formats", "report", "set", "bits", "scan", "series", "truth", "truth-label"}, {"mesh"}, 1,
+                   "replay PROJECT.osteo --out DIR [--scan OTHER [--series UID] [--truth LABELS]] "
+                   "[--mesh [--formats inp,...]] [--report REPORT.json]");
   if (!a) return fail(a.error());
   if (!a->has("out")) return fail(badInput("replay needs --out DIR"));
   if (a->has("formats") && !a->has("mesh")) return fail(badInput("--formats needs --mesh"));
@@ -60,6 +91,9 @@ int replayCommand(const Argv& argv) {
     if (volume) r.stages.push_back(*tetgen);
     r.stages.push_back(*exports);
   }
+  for (const char* option : {"series", "truth", "truth-label"})
+    if (a->has(option) && !a->has("scan")) return fail(badInput(std::string("--") + option + " needs --scan"));
+  if (a->has("scan")) return replayOnOtherScan(*project, *a, r.stages);
   TaskContext ctx;
   auto replayed = document::replayProject(*project, ctx);
   if (!replayed) return fail(replayed.error());

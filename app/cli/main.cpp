@@ -33,15 +33,19 @@ const char* kUsage = R"(usage: osteomesh-cli COMMAND [ARGS]
           [--set STAGE.FIELD=VALUE]...
       Label map -> surface (SMOOTH/SDS/SQCS, remeshed, validated and repaired) -> TetGen -> sliver
       removal -> exported files. Several labels: one body (ELSET, material) each, kept apart where they touch.
-  run RECIPE.json [--report REPORT.json] [--truth LABELS --truth-label N] [--set STAGE.FIELD=VALUE]...
+  run RECIPE.json [--scan SCAN [--series UID]] [--out LABELS] [--report REPORT.json]
+          [--truth LABELS --truth-label N] [--set STAGE.FIELD=VALUE]...
       Replay a recipe (as saved by segment --save-recipe or written by phantom); a recipe may run
       from the scan to the deck. --set (segment, mesh, run) sets any parameter of the recipe's first
       stage of that id, e.g. --set aniso.iterations=10 --set tetgen.size_mm=3 --set 'export.formats=["inp","vtu"]'.
-  replay PROJECT.osteo --out DIR [--mesh [--formats {formats}]] [--report REPORT.json] [--bits 8|16]
-          [--set STAGE.FIELD=VALUE]...
+  replay PROJECT.osteo --out DIR [--scan OTHER [--series UID] [--truth LABELS --truth-label N]]
+          [--mesh [--formats {formats}]]
+          [--report REPORT.json] [--bits 8|16] [--set STAGE.FIELD=VALUE]...
       Rebuild a workstation project headless: its scan read, every crop, filter and label edit
       applied in order; writes DIR/labels.nii.gz, the label map the session left, voxel for voxel.
       --mesh: its surfaces, tetrahedra and exports with the project's own settings, into DIR.
+      --scan OTHER: the session's recipe (filters, the snake as it ran, clean-up; ROI and bubbles in
+      world mm) run on another scan of the same patient position; hand edits do not transfer.
   dice A B [--label N] [--label-b M]
       Dice overlap of label N in A and label M (default N) in B.
   presets

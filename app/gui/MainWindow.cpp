@@ -35,6 +35,7 @@
 #include <QVBoxLayout>
 #include <QtConcurrent/QtConcurrentRun>
 
+#include "base/ParamsJson.h"
 #include "EditCommands.h"
 #include "Guarded.h"
 #include "HelpDialogs.h"
@@ -252,6 +253,11 @@ void MainWindow::buildMenus() {
   file->addAction(tr("&Open scan file..."), QKeySequence::Open, this, &MainWindow::openScanFileDialog);
   file->addAction(tr("Open &project..."), QKeySequence("Ctrl+Alt+O"), this, &MainWindow::openProjectDialog);
   file->addAction(tr("&Save project"), QKeySequence::Save, this, [this] { saveInteractively(); });
+  file->addAction(tr("Save r&ecipe..."), QKeySequence("Ctrl+Alt+S"), this, [this] {
+    const QString path = QFileDialog::getSaveFileName(this, tr("Save the session as a recipe"), "recipe.json", tr("Recipes (*.json)"));
+    if (path.isEmpty()) return;
+    if (auto st = saveRecipe(path); !st) QMessageBox::warning(this, tr("Cannot save the recipe"), QString::fromStdString(st.error().message));
+  });
   file->addAction(tr("Open the bundled &phantom"), this, &MainWindow::openPhantom);
   QMenu* recent = file->addMenu(tr("Open &recent"));
   connect(recent, &QMenu::aboutToShow, this, [this, recent] {
@@ -513,6 +519,7 @@ void MainWindow::onCursorMoved(const Index3& voxel) {
 
 void MainWindow::setScan(io::Scan scan) {
   info_ = scan.info;
+  scanGrid_ = scan.volume.geom;
   if (!replaying_) journal({{"op", "open"}, {"scan", info_.source}, {"series_uid", info_.seriesUid}});
   undo_->clear();
   surfaces_.clear();  // meshes belong to the scan they were made from
@@ -607,6 +614,30 @@ Status MainWindow::saveProjectAs(const QString& folder) {
   journal_.reset({{"op", "state"}, {"project", document::toJson(state_)}});
   setWindowModified(false);
   updateTitle();
+  return ok();
+}
+
+Result<document::SessionRecipe> MainWindow::sessionRecipe() const {
+  auto r = document::recipeFromProject(state_, scanGrid_);
+  if (!r) return r.error();
+  auto param = [this](const char* key) { return meshedWith_.contains(key) ? meshedWith_.at(key) : currentSettings().at(key); };
+  auto surface = osteo::paramsFromJson<surface::SurfaceParams>(param("surface"));
+  auto tetgen = osteo::paramsFromJson<volmesh::TetParams>(param("tetgen"));
+  if (!surface || !tetgen) return badInput("the mesh settings: " + (surface ? tetgen.error() : surface.error()).message);
+  r->recipe.stages.push_back(*surface);
+  r->recipe.stages.push_back(*tetgen);
+  r->recipe.stages.push_back(exportParams_);
+  return r;
+}
+
+Status MainWindow::saveRecipe(const QString& path) {
+  journalSettings();
+  auto r = sessionRecipe();
+  if (!r) return r.error();
+  if (auto st = pipeline::saveRecipe(r->recipe, path.toStdString()); !st) return st;
+  statusBar()->showMessage(r->handEdits ? tr("Recipe saved; %1 hand edit(s) of the labels are not part of it").arg(r->handEdits)
+                                        : tr("Recipe saved"),
+                           6000);
   return ok();
 }
 

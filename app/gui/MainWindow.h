@@ -19,6 +19,8 @@
 #include "image/ContrastStretch.h"
 #include "pipeline/FilterChain.h"
 #include "pipeline/MeshStages.h"
+#include "pipeline/Recipe.h"
+#include "document/SessionRecipe.h"
 #include "segmentation/Bubble.h"
 #include "segmentation/IntensityRegion.h"
 #include "segmentation/LabelEdit.h"
@@ -107,7 +109,9 @@ class MainWindow : public QMainWindow {
   // the window then shows.
   void stretchWindow(double lo, double hi);
   // An edit made by a tool, already applied to the label map: journalled and pushed as undoable.
-  void commitLabelEdit(segmentation::LabelDelta delta, const QString& what);
+  // `from`: the recipe stages that made it ({"label", "roi", "stages"}), for Save recipe and
+  // provenance; null for a hand edit.
+  void commitLabelEdit(segmentation::LabelDelta delta, const QString& what, const nlohmann::json& from = nullptr);
   void applyFilterChain(bool roiOnly);  // a job; undoable once done
   void finishSnake();                   // the newest contour into the active label
   void fillHolesOfActiveLabel();
@@ -136,6 +140,10 @@ class MainWindow : public QMainWindow {
 
   const document::ProjectState& state() const { return state_; }
   Status saveProjectAs(const QString& folder);
+  // The session as a recipe from the scan to the deck (document::recipeFromProject, then the mesh
+  // stages as the shown meshes were made); File > Save recipe writes it, exports carry it.
+  Result<document::SessionRecipe> sessionRecipe() const;
+  Status saveRecipe(const QString& path);
   Status openProject(const QString& folder);
   // The state a killed session left in its journal, if any, and why it is partial (a damaged line,
   // an edit that does not replay), if it is; restoreState rebuilds it.
@@ -185,7 +193,7 @@ class MainWindow : public QMainWindow {
   void paintBrush(int view, const Index3& voxel);
   // A label-map operation on a copy (returns the voxels it changed), committed as one undoable edit.
   void editActiveLabel(const QString& what, const std::function<int64_t(image::LabelVolume&, uint8_t)>& edit,
-                       const QString& done);
+                       const QString& done, const pipeline::Stage& stage);
   std::shared_ptr<TaskContext> startProgress();  // a job's context reporting to the status-bar progress
   void showPolygon();
   void buildMeshDock();
@@ -200,6 +208,8 @@ class MainWindow : public QMainWindow {
   std::shared_ptr<const image::ScanVolume> volume_;
   std::shared_ptr<image::LabelVolume> labels_;
   io::ScanInfo info_;
+  Geometry scanGrid_;           // the scan's grid as read, before any crop (Save recipe works in world mm)
+  nlohmann::json snakeFrom_;    // what the running snake started from: {"roi", "stages"}
   FilterPanel* filterPanel_ = nullptr;
   SnakePanel* snakePanel_ = nullptr;
   LabelPanel* labelPanel_ = nullptr;

@@ -262,7 +262,10 @@ bool MainWindow::exportMeshesTo(const pipeline::ExportParams& params) {
   auto volume = volume_;
   const segmentation::LabelTable table = labelPanel_->table();
   exporter::Provenance prov;
-  prov.recipeJson = jsonText(currentSettings());
+  // The recipe that remakes these meshes from the scan; a session without a snake result has none,
+  // and its settings stand in.
+  const auto recipe = sessionRecipe();
+  prov.recipeJson = recipe ? jsonText(pipeline::recipeToJson(recipe->recipe)) : jsonText(currentSettings());
   auto written = std::make_shared<nlohmann::json>();
   return startJob(
       tr("Exporting..."),

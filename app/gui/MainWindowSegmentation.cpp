@@ -302,9 +302,13 @@ void MainWindow::updateLabelColours() {
   for (SliceView* v : views_) v->setLabels(labels_, c);
 }
 
-void MainWindow::commitLabelEdit(segmentation::LabelDelta delta, const QString& what) {
+void MainWindow::commitLabelEdit(segmentation::LabelDelta delta, const QString& what, const nlohmann::json& from) {
   if (delta.empty()) return;
-  if (!replaying_) journal({{"op", "label"}, {"what", what.toStdString()}, {"runs", delta.toJson()}});
+  if (!replaying_) {
+    nlohmann::json record{{"op", "label"}, {"what", what.toStdString()}, {"runs", delta.toJson()}};
+    if (!from.is_null()) record["from"] = from;
+    journal(record);
+  }
   undo_->push(new LabelCommand(this, what, std::move(delta)));
   labelsEdited();
 }
@@ -323,7 +327,8 @@ Status MainWindow::applyEdit(const nlohmann::json& e) {
     auto d = segmentation::LabelDelta::fromJson(e.value("runs", nlohmann::json()), labels_->geom.voxelCount());
     if (!d) return d.error();
     d->apply(*labels_);
-    commitLabelEdit(std::move(d).value(), QString::fromStdString(e.value("what", "label edit")));
+    commitLabelEdit(std::move(d).value(), QString::fromStdString(e.value("what", "label edit")),
+                    e.contains("from") ? e.at("from") : nlohmann::json());
     return ok();
   }
   if (op == "filter") {  // recomputed: the chain is deterministic
@@ -465,6 +470,7 @@ void MainWindow::ensureSnakeSession() {
   const image::Box box = roi_ ? *roi_ : image::Box{{0, 0, 0}, {d[0] - 1, d[1] - 1, d[2] - 1}};
   segmentation::SnakeParams p = snakePanel_->params();
   p.bubbles = bubbles_;
+  snakeFrom_ = {{"roi", document::boxJson(box)}, {"stages", {pipeline::stageToJson(regionParams()), pipeline::stageToJson(p)}}};
   runner_->start(volume_, box, regionParams(), p);
 }
 
@@ -490,7 +496,10 @@ void MainWindow::finishSnake() {
       for (int64_t i = 0; i < d[0]; ++i)
         if (f.mask->at(i, j, k)) stroke.paint(i + f.shift[0], j + f.shift[1], k + f.shift[2]);
   const int64_t n = stroke.changed();
-  commitLabelEdit(stroke.finish(), tr("Snake result"));
+  nlohmann::json from = snakeFrom_;  // the snake as it ran: its parameters and the iterations it made
+  from["label"] = label;
+  from["stages"][1]["params"]["iterations"] = f.status.iterations;
+  commitLabelEdit(stroke.finish(), tr("Snake result"), from);
   // The contour is now the label: its overlay and surface go (the bubbles stay for another run).
   snakeSettingsChanged();
   statusBar()->showMessage(tr("The contour set %1 voxels of the active label").arg(n), 4000);
@@ -499,25 +508,25 @@ void MainWindow::finishSnake() {
 // ---- label clean-up ----
 
 void MainWindow::editActiveLabel(const QString& what, const std::function<int64_t(image::LabelVolume&, uint8_t)>& edit,
-                                 const QString& done) {
+                                 const QString& done, const pipeline::Stage& stage) {
   if (!labels_) return;
   image::LabelVolume after = *labels_;
   const int64_t n = edit(after, labelPanel_->activeLabel());
   auto delta = segmentation::LabelDelta::between(*labels_, after);
   delta.apply(*labels_);
-  commitLabelEdit(std::move(delta), what);
+  commitLabelEdit(std::move(delta), what, {{"label", labelPanel_->activeLabel()}, {"stages", {pipeline::stageToJson(stage)}}});
   statusBar()->showMessage(done.arg(n), 4000);
 }
 
 void MainWindow::fillHolesOfActiveLabel() {
-  editActiveLabel(tr("Fill holes"), segmentation::fillHolesAxial, tr("Filled %1 voxels"));
+  editActiveLabel(tr("Fill holes"), segmentation::fillHolesAxial, tr("Filled %1 voxels"), segmentation::HoleFillParams{});
 }
 
 void MainWindow::keepLargestOfActiveLabel() {
   editActiveLabel(
       tr("Keep largest component"),
       [](image::LabelVolume& l, uint8_t label) { return segmentation::cleanComponents(l, label, {}); },
-      tr("Removed %1 voxels of smaller components"));
+      tr("Removed %1 voxels of smaller components"), segmentation::ComponentsParams{});
 }
 
 // ---- tools ----

@@ -1,8 +1,38 @@
 #include "image/Crop.h"
 
+#include <algorithm>
+#include <cmath>
+
 namespace osteo::image {
 
+namespace {
+
+Result<Box> worldBox(const std::vector<double>& mm, const Geometry& g) {
+  if (mm.size() != 6) return badInput("crop: roi_mm needs six numbers x0,y0,z0,x1,y1,z1");
+  for (double v : mm)
+    if (!std::isfinite(v)) return badInput("crop: roi_mm holds a number that is not finite");
+  // The box's eight corners in voxel coordinates: an oblique grid turns the world box.
+  Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
+  for (int c = 0; c < 8; ++c) {
+    const Vec3 ix = g.toIndex({mm[(c & 1) ? 3 : 0], mm[(c & 2) ? 4 : 1], mm[(c & 4) ? 5 : 2]});
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], ix[a]);
+      hi[a] = std::max(hi[a], ix[a]);
+    }
+  }
+  Box b;
+  for (int a = 0; a < 3; ++a) {
+    b.lo[a] = std::max<int64_t>(0, int64_t(std::ceil(lo[a] - 1e-6)));
+    b.hi[a] = std::min<int64_t>(g.dims[a] - 1, int64_t(std::floor(hi[a] + 1e-6)));
+    if (b.lo[a] > b.hi[a]) return badInput("crop: the world box roi_mm does not overlap the image");
+  }
+  return b;
+}
+
+}  // namespace
+
 Result<Box> resolveBox(const CropParams& p, const Geometry& g) {
+  if (!p.roiMm.empty()) return worldBox(p.roiMm, g);
   Box b;
   for (int a = 0; a < 3; ++a) {
     b.lo[a] = p.roi[a];

@@ -2,6 +2,7 @@
 // Crop to a box region of interest given by inclusive voxel bounds; the cropped geometry keeps
 // world positions (its origin is the world position of the box's first voxel).
 #include <array>
+#include <vector>
 #include <cstdint>
 #include <string>
 
@@ -22,13 +23,18 @@ struct CropParams {
   static constexpr const char* kStage = "crop";
   static constexpr int kVersion = 1;
   std::array<int64_t, 6> roi{0, 0, 0, -1, -1, -1};  // i0, j0, k0, i1, j1, k1 inclusive; -1 = last voxel
+  // Or the box in world millimetres (x0, y0, z0, x1, y1, z1, two opposite corners), which transfers
+  // to another scan of the same patient position: the voxels whose centres lie inside, clipped to
+  // the image. Empty: `roi`.
+  std::vector<double> roiMm;
   template <class V>
   void visit(V& v) {
     v("roi", roi, kAny, "Box i0,j0,k0,i1,j1,k1 in voxels, inclusive (-1 = last voxel)");
+    v("roi_mm", roiMm, kAny, "Or the box x0,y0,z0,x1,y1,z1 in world mm (empty = roi)");
   }
 };
 
-// Resolves -1 bounds against `g` and checks the box lies inside it.
+// Resolves -1 bounds (or the world box) against `g` and checks the box lies inside it.
 Result<Box> resolveBox(const CropParams& p, const Geometry& g);
 // A box inside g with lo <= hi on every axis: checked wherever a box comes from a file or a user.
 Status checkBox(const Box& b, const Geometry& g);

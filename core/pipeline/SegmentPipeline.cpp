@@ -1,6 +1,7 @@
 #include "pipeline/SegmentPipeline.h"
 
 #include <chrono>
+#include <cmath>
 #include <optional>
 
 #include "base/JsonText.h"
@@ -129,9 +130,21 @@ struct Runner {
     for (float v : st.speed->data) bone += v > 0;
     return nlohmann::json{{"voxels", st.speed->geom.voxelCount()}, {"positive_voxels", bone}};
   }
-  StageOutcome operator()(const segmentation::SnakeParams& p) {
+  StageOutcome operator()(const segmentation::SnakeParams& given) {
     if (!st.speed) return badInput("region_competition needs intensity_region before it");
-    if (auto s = validate(p); !s) return s.error();
+    if (auto s = validate(given); !s) return s.error();
+    segmentation::SnakeParams p = given;
+    for (const auto& b : given.bubblesMm) {  // world seeds onto this scan's grid
+      for (double v : b)
+        if (!std::isfinite(v)) return badInput("region_competition: bubbles_mm holds a number that is not finite");
+      const Vec3 ix = st.fullGrid.toIndex({b[0], b[1], b[2]});
+      segmentation::Bubble bubble{{}, b[3]};
+      for (int a = 0; a < 3; ++a) {
+        if (!(std::abs(ix[a]) < 1e9)) return badInput("region_competition: a bubble_mm lies far outside the scan");
+        bubble.center[size_t(a)] = std::llround(ix[a]);
+      }
+      p.bubbles.push_back(bubble);
+    }
     auto rc = segmentation::RegionCompetition::create(std::move(*st.speed), p, st.roi.lo);
     st.speed.reset();
     if (!rc) return rc.error();

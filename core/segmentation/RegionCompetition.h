@@ -28,6 +28,9 @@ struct SnakeParams {
   static constexpr const char* kStage = "region_competition";
   static constexpr int kVersion = 1;
   std::vector<Bubble> bubbles;  // seeds, voxel indices of the full scan
+  // And seeds in world millimetres {x, y, z, radius}, which transfer to another scan of the same
+  // patient position: placed at the nearest voxel of the scan the recipe runs on.
+  std::vector<std::array<double, 4>> bubblesMm;
   double propagation = 1.0;     // alpha, balloon weight (reference Table 9.7: 1; femur, patella: 3)
   double curvature = 0.2;       // beta, smoothing weight (Table 9.7)
   double advection = 0.0;       // gamma, pull along grad P (Table 9.7: 0)
@@ -39,6 +42,7 @@ struct SnakeParams {
   template <class V>
   void visit(V& v) {
     v("bubbles", bubbles, kAny, "Spherical seeds: centre voxel index and radius (mm)");
+    v("bubbles_mm", bubblesMm, kAny, "Spherical seeds in world mm: x, y, z, radius");
     v("propagation", propagation, Range{-100, 100}, "Propagation (balloon) weight alpha");
     v("curvature", curvature, Range{0, 100}, "Curvature (smoothing) weight beta");
     v("advection", advection, Range{0, 100}, "Advection weight gamma");

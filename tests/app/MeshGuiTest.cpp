@@ -8,6 +8,10 @@
 #include <QDialog>
 #include <QDir>
 #include <QDockWidget>
+#include <QFileDialog>
+#include <QMenu>
+#include <QMenuBar>
+#include <QStatusBar>
 #include <QDoubleSpinBox>
 #include <QLabel>
 #include <QLineEdit>
@@ -287,6 +291,44 @@ class MeshGuiTest : public QObject {
     QVERIFY(std::count(window_->labels()->data.begin(), window_->labels()->data.end(), 6) > before);
     mesh(3.0);
     replayMatchesTheSession();
+    // File > Save recipe (Ctrl+Alt+S), run on a phantom of another seed: a plausible tibia.
+    test::TempDir d;
+    const std::string recipe = d.file("session-recipe.json");
+    bool saved = false;
+    QTimer::singleShot(300, [&] {
+      auto* dialog = qobject_cast<QFileDialog*>(QApplication::activeModalWidget());
+      QVERIFY(dialog);
+      auto* name = dialog->findChild<QLineEdit*>("fileNameEdit");  // Qt's own dialog under Xvfb
+      QVERIFY(name);
+      name->selectAll();
+      QTest::keyClicks(name, QString::fromStdString(recipe));  // typed, as a user would
+      screenshot(dialog, "save-recipe-dialog");
+      QTest::keyClick(name, Qt::Key_Return);
+      saved = true;
+    });
+    QMenuBar* bar = window_->menuBar();
+    QAction* fileMenu = bar->actions().front();
+    QTest::mouseClick(bar, Qt::LeftButton, {}, bar->actionGeometry(fileMenu).center());
+    QTRY_VERIFY(fileMenu->menu()->isVisible());
+    QAction* saveRecipe = nullptr;
+    for (QAction* action : fileMenu->menu()->actions())
+      if (action->text().startsWith("Save r")) saveRecipe = action;
+    QVERIFY(saveRecipe);
+    QTest::mouseClick(fileMenu->menu(), Qt::LeftButton, {}, fileMenu->menu()->actionGeometry(saveRecipe).center());
+    QTRY_VERIFY(saved);
+    QTRY_VERIFY2(QFile::exists(QString::fromStdString(recipe)), qPrintable(boxes_.text() + " / " + window_->statusBar()->currentMessage()));
+    QVERIFY(window_->statusBar()->currentMessage().contains("1 hand edit"));
+    QCOMPARE(test::runCommand(std::string(OSTEO_CLI) + " phantom --seed 7 --out " + d.file("other")).status, 0);
+    const auto r = test::runCommand(std::string(OSTEO_CLI) + " run " + recipe + " --scan " + d.file("other/phantom.nii.gz") +
+                                    " --out " + d.file("labels.nii.gz") + " --set export.directory=" + d.file("deck") +
+                                    " --truth " + d.file("other/phantom-truth.nii.gz") + " --truth-label 6 --report " +
+                                    d.file("run.json"));
+    QVERIFY2(r.status == 0, (r.out + r.err).c_str());
+    std::ifstream in(d.file("run.json"));
+    const double dice = nlohmann::json::parse(in)["dice"].get<double>();
+    qInfo("the session's recipe on the phantom of seed 7: Dice %.3f against its truth", dice);
+    QVERIFY(dice >= 0.9);
+    QVERIFY(QFile::exists(QString::fromStdString(d.file("deck/" + window_->lastExport()->name + ".inp"))));
   }
 
   void cancellingTetGenStopsTheJob() {

@@ -9,11 +9,13 @@
 #include "TempDir.h"
 #include "base/ParamsJson.h"
 #include "document/Replay.h"
+#include "document/SessionRecipe.h"
 #include "image/Crop.h"
 #include "image/GaussianFilter.h"
 #include "io/LabelMapFile.h"
 #include "phantom/LimbPhantom.h"
 #include "pipeline/FilterChain.h"
+#include "pipeline/Presets.h"
 #include "segmentation/LabelEdit.h"
 #include "surface/SurfaceRecipe.h"
 
@@ -22,7 +24,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const image::Box kCrop{{20, 15, 10}, {100, 95, 80}};
+const image::Box kCrop{{20, 15, 0}, {100, 95, 95}};
 
 // A block of label 6 inside the tibia's bounding box of the cropped grid, as a brush stroke journals it.
 segmentation::LabelDelta stroke(const Geometry& g) {
@@ -37,7 +39,7 @@ document::ProjectState session() {
   document::ProjectState p;
   p.scan = "phantom";
   Geometry cropped = phantom::phantomScan().volume.geom;
-  cropped.dims = {81, 81, 71};
+  cropped.dims = {81, 81, 96};
   pipeline::FilterChain chain{image::GaussianParams{}};
   p.edits = {document::cropRecord(kCrop),
              {{"op", "filter"}, {"chain", pipeline::chainToJson(chain)}, {"box", nullptr}},
@@ -60,7 +62,7 @@ TEST(Replay, ProjectGivesTheSessionsScanAndLabelMap) {
   auto scan = image::crop(phantom::phantomScan().volume, kCrop);
   auto filtered = pipeline::filterScan(scan, {image::GaussianParams{}}, std::nullopt, ctx);
   ASSERT_TRUE(filtered);
-  EXPECT_EQ(r->scan.volume.geom.dims, (Index3{81, 81, 71}));
+  EXPECT_EQ(r->scan.volume.geom.dims, (Index3{81, 81, 96}));
   EXPECT_EQ(r->scan.volume.data, filtered->data);
   image::LabelVolume labels;
   labels.geom = scan.geom;
@@ -74,12 +76,12 @@ TEST(Replay, ProjectGivesTheSessionsScanAndLabelMap) {
 TEST(Replay, AnEditThatDoesNotFitStopsTheReplayAndNamesIt) {
   TaskContext ctx;
   auto p = session();
-  p.edits.insert(p.edits.begin() + 1, document::cropRecord({{0, 0, 0}, {90, 90, 90}}));  // beyond the cropped grid
+  p.edits.insert(p.edits.begin() + 1, document::cropRecord({{0, 0, 0}, {90, 90, 120}}));  // beyond the cropped grid
   auto r = document::replayProject(p, ctx);
   ASSERT_FALSE(r);
   EXPECT_NE(r.error().message.find("edit 2 (crop)"), std::string::npos) << r.error().message;
   p = session();
-  p.edits.push_back({{"op", "label"}, {"runs", {81 * 81 * 71 - 2, 5, 0, 6}}});  // runs past the last voxel
+  p.edits.push_back({{"op", "label"}, {"runs", {81 * 81 * 96 - 2, 5, 0, 6}}});  // runs past the last voxel
   r = document::replayProject(p, ctx);
   ASSERT_FALSE(r);
   EXPECT_NE(r.error().message.find("edit 4 (label)"), std::string::npos) << r.error().message;
@@ -108,4 +110,96 @@ TEST(Replay, CommandLineWritesTheLabelMapAndMeshesWithTheProjectsSettings) {
   r = test::cli("replay " + project + " --out " + d.file("bad") + " --mesh --formats stl,bogus");
   EXPECT_EQ(r.status, 2);
   EXPECT_FALSE(fs::exists(d.file("bad")));
+}
+
+namespace {
+
+// A session as the workstation journals it on the phantom: the preset's filters applied, a crop, the
+// snake run from the phantom's tibia bubbles and finished into label 6, its holes filled and its
+// largest part kept, and one brush stroke. Label runs are left empty: the recipe is made from what
+// each edit came from, not from the voxels it changed.
+document::ProjectState snakeSession(const std::vector<segmentation::Bubble>& fullGridBubbles) {
+  auto preset = pipeline::loadPreset("tibia");
+  EXPECT_TRUE(preset);
+  pipeline::FilterChain chain;
+  segmentation::IntensityRegionParams region;
+  segmentation::SnakeParams snake;
+  for (const auto& s : preset->stages)
+    std::visit(
+        [&](const auto& p) {
+          using P = std::decay_t<decltype(p)>;
+          if constexpr (std::is_constructible_v<pipeline::FilterStage, P>) chain.push_back(p);
+          if constexpr (std::is_same_v<P, segmentation::IntensityRegionParams>) region = p;
+          if constexpr (std::is_same_v<P, segmentation::SnakeParams>) snake = p;
+        },
+        s);
+  region.lower = 650;  // as the phantom's own recipe: the midpoint of its blurred cortex edge
+  for (auto b : fullGridBubbles) {  // the workstation's bubbles live on the cropped grid
+    for (size_t a = 0; a < 3; ++a) b.center[a] -= kCrop.lo[a];
+    snake.bubbles.push_back(b);
+  }
+  const nlohmann::json none = nlohmann::json::array();
+  document::ProjectState p;
+  p.scan = "phantom";
+  p.edits = {{{"op", "filter"}, {"chain", pipeline::chainToJson(chain)}, {"box", nullptr}},
+             document::cropRecord(kCrop),
+             {{"op", "label"}, {"what", "Snake result"}, {"runs", none},
+              {"from", {{"label", 6}, {"roi", document::boxJson({{0, 0, 0}, {80, 80, 95}})},
+                        {"stages", {pipeline::stageToJson(region), pipeline::stageToJson(snake)}}}}},
+             {{"op", "label"}, {"what", "Fill holes"}, {"runs", none},
+              {"from", {{"label", 6}, {"stages", {pipeline::stageToJson(segmentation::HoleFillParams{})}}}}},
+             {{"op", "label"}, {"what", "Keep largest component"}, {"runs", none},
+              {"from", {{"label", 6}, {"stages", {pipeline::stageToJson(segmentation::ComponentsParams{})}}}}},
+             {{"op", "label"}, {"what", "Brush stroke"}, {"runs", none}}};
+  return p;
+}
+
+}  // namespace
+
+TEST(SessionRecipe, PositionsInWorldMillimetresAndTheSnakeAsItRan) {
+  const auto ph = phantom::makeLimbPhantom({});
+  const Geometry grid = phantom::phantomScan().volume.geom;
+  auto r = document::recipeFromProject(snakeSession(ph.tibiaBubbles), grid);
+  ASSERT_TRUE(r) << r.error().message;
+  EXPECT_EQ(r->handEdits, 1);
+  std::vector<std::string> ids;
+  for (const auto& s : r->recipe.stages) ids.push_back(pipeline::stageId(s));
+  EXPECT_EQ(ids, (std::vector<std::string>{"crop", "aniso", "intensity_region", "region_competition", "fill_holes",
+                                           "components"}));
+  EXPECT_EQ(r->recipe.label.value, 6);
+  // The crop is the snake's ROI, the whole cropped grid here: its world corners are kCrop's.
+  const auto* crop = r->recipe.find<image::CropParams>();
+  const Vec3 lo = grid.toWorld({double(kCrop.lo[0]), double(kCrop.lo[1]), double(kCrop.lo[2])});
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(crop->roiMm[size_t(a)], lo[a], 1e-9);
+  auto box = image::resolveBox(*crop, grid);
+  ASSERT_TRUE(box);
+  EXPECT_EQ(box->lo, kCrop.lo);
+  EXPECT_EQ(box->hi, kCrop.hi);
+  // The bubbles, in world mm, land on the voxels they were placed on.
+  const auto* snake = r->recipe.find<segmentation::SnakeParams>();
+  EXPECT_TRUE(snake->bubbles.empty());
+  ASSERT_EQ(snake->bubblesMm.size(), ph.tibiaBubbles.size());
+  for (size_t i = 0; i < ph.tibiaBubbles.size(); ++i) {
+    const Vec3 ix = grid.toIndex({snake->bubblesMm[i][0], snake->bubblesMm[i][1], snake->bubblesMm[i][2]});
+    for (size_t a = 0; a < 3; ++a) EXPECT_NEAR(ix[a], double(ph.tibiaBubbles[i].center[a]), 1e-6);
+  }
+  // Without a snake result there is nothing to make a recipe of.
+  auto p = snakeSession(ph.tibiaBubbles);
+  p.edits.erase(p.edits.begin() + 2);
+  EXPECT_FALSE(document::recipeFromProject(p, grid));
+}
+
+TEST(SessionRecipe, RunsOnAnotherPhantomToAPlausibleTibia) {
+  test::TempDir d;
+  const std::string project = d.file("leg.osteo");
+  ASSERT_TRUE(document::saveProject(snakeSession(phantom::makeLimbPhantom({}).tibiaBubbles), project));
+  ASSERT_EQ(test::cli("phantom --seed 7 --out " + d.file("other")).status, 0);
+  auto r = test::cli("replay " + project + " --scan " + d.file("other/phantom.nii.gz") + " --out " + d.file("out") +
+                     " --truth " + d.file("other/phantom-truth.nii.gz") + " --truth-label 6 --report " + d.file("r.json"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("1 hand edit(s)"), std::string::npos) << r.out;
+  std::ifstream in(d.file("r.json"));
+  const double dice = nlohmann::json::parse(in)["dice"].get<double>();
+  EXPECT_GE(dice, 0.9);
+  std::printf("the session's recipe on the phantom of seed 7: Dice %.3f against its truth\n", dice);
 }

@@ -534,27 +534,55 @@ void MainWindow::setScan(io::Scan scan) {
   if (afterLoad_) {  // a project or a recovered session: replay its edits on the scan
     const document::ProjectState s = *afterLoad_;
     afterLoad_.reset();
-    replaying_ = true;
-    if (s.replaceDefective) replaceDefectiveSlices();
-    // Every edit, then the undone ones (most recent last) redone and undone again: the undo stack
-    // is as it was.
-    std::vector<nlohmann::json> all = s.edits;
-    all.insert(all.end(), s.redo.rbegin(), s.redo.rend());
-    for (const auto& e : all)
-      if (auto st = applyEdit(e); !st) {
-        QMessageBox::warning(this, tr("Cannot replay an edit"), QString::fromStdString(st.error().message));
-        break;
-      }
-    for (size_t i = 0; i < s.redo.size(); ++i) undo_->undo();
-    setRoi(s.roi);
-    setWindowLevel(s.window, s.level);
-    restoreSettings(s.settings);
-    replaying_ = false;
-    state_ = s;
-    journal_.reset({{"op", "state"}, {"project", document::toJson(state_)}});
-    setWindowModified(!afterLoadIsSaved_);  // a recovered session still has to be saved
+    restoreProject(s);
   }
   updateTitle();
+}
+
+void MainWindow::restoreProject(const document::ProjectState& s) {
+  replaying_ = true;
+  if (s.replaceDefective) replaceDefectiveSlices();
+  replaying_ = false;
+  // Every edit, then the undone ones (most recent last) redone and undone again: the undo stack
+  // is as it was. The filters are recomputed off the GUI thread first; the rest is quick.
+  std::vector<nlohmann::json> all = s.edits;
+  all.insert(all.end(), s.redo.rbegin(), s.redo.rend());
+  auto results = std::make_shared<document::FilterResults>();
+  auto scan = volume_;
+  setInputEnabled(false);
+  startJob(
+      tr("Replaying the project..."),
+      [scan, all, results](TaskContext& ctx) -> QString {
+        *results = document::replayFilters(*scan, all, ctx);
+        return {};  // an edit that does not apply is told when the edits are applied, after those before it
+      },
+      [this, s, all, results] {
+        replaying_ = true;
+        size_t nextFilter = 0;
+        for (const auto& e : all)
+          if (auto st = applyEdit(e, *results, nextFilter); !st) {
+            QMessageBox::warning(this, tr("Cannot replay an edit"), QString::fromStdString(st.error().message));
+            break;
+          }
+        for (size_t i = 0; i < s.redo.size(); ++i) undo_->undo();
+        setRoi(s.roi);
+        setWindowLevel(s.window, s.level);
+        restoreSettings(s.settings);
+        replaying_ = false;
+        state_ = s;
+        journal_.reset({{"op", "state"}, {"project", document::toJson(state_)}});
+        setWindowModified(!afterLoadIsSaved_);  // a recovered session still has to be saved
+        updateTitle();
+        remakeMeshes(s.settings);
+      },
+      [this] { setInputEnabled(true); });
+}
+
+void MainWindow::setInputEnabled(bool enabled) {
+  // While a project replays, an edit made by hand would land among the replayed ones.
+  for (QDockWidget* d : findChildren<QDockWidget*>()) d->setEnabled(enabled);
+  centralWidget()->setEnabled(enabled);
+  menuBar()->setEnabled(enabled);
 }
 
 void MainWindow::dragEnterEvent(QDragEnterEvent* e) {
@@ -750,14 +778,18 @@ std::shared_ptr<TaskContext> MainWindow::startProgress() {
   return ctx;
 }
 
-bool MainWindow::startJob(const QString& what, std::function<QString(TaskContext&)> work, std::function<void()> done) {
-  if (jobWatcher_ || !volume_) return false;
+bool MainWindow::startJob(const QString& what, std::function<QString(TaskContext&)> work, std::function<void()> done,
+                          std::function<void()> always) {
+  if (jobWatcher_ || !volume_) {
+    if (always) always();
+    return false;
+  }
   jobContext_ = startProgress();
   meshPanel_->setBusy(true);
   filterPanel_->setBusy(true);
   statusBar()->showMessage(what);
   jobWatcher_ = new QFutureWatcher<QString>(this);
-  connect(jobWatcher_, &QFutureWatcher<QString>::finished, this, [this, done, what] {
+  connect(jobWatcher_, &QFutureWatcher<QString>::finished, this, [this, done, what, always] {
     const QString error = jobWatcher_->result();
     jobWatcher_->deleteLater();
     jobWatcher_ = nullptr;
@@ -765,6 +797,7 @@ bool MainWindow::startJob(const QString& what, std::function<QString(TaskContext
     cancel_->hide();
     meshPanel_->setBusy(false);
     filterPanel_->setBusy(false);
+    if (always) always();
     if (jobContext_->cancelled()) {
       statusBar()->showMessage(tr("Cancelled"), 4000);
       return;

@@ -20,6 +20,7 @@
 #include "pipeline/FilterChain.h"
 #include "pipeline/MeshStages.h"
 #include "pipeline/Recipe.h"
+#include "document/Replay.h"
 #include "document/SessionRecipe.h"
 #include "segmentation/Bubble.h"
 #include "segmentation/IntensityRegion.h"
@@ -128,8 +129,12 @@ class MainWindow : public QMainWindow {
 
   // Meshing (MainWindowMesh.cpp).
   MeshPanel* meshPanel() const { return meshPanel_; }
-  void makeSurfaces();  // jobs
+  void makeSurfaces();  // jobs, with the mesh panel's parameters
   void makeTets();
+  // `then` runs once the surfaces are made.
+  void makeSurfacesWith(const std::vector<uint8_t>& labels, const surface::SurfaceParams& params, double tetSizeMm,
+                        std::function<void()> then = {});
+  void makeTetsWith(const volmesh::TetParams& params);
   bool exportMeshesTo(const pipeline::ExportParams& params);
   void exportMeshesInteractively();  // the export dialog, then the job
   const surface::LabelSurfaces& surfaces() const { return surfaces_; }
@@ -173,7 +178,8 @@ class MainWindow : public QMainWindow {
   void showInfo(const io::ScanInfo& info);
   void updateHistogram();
   void buildSegmentationDocks();
-  Status applyEdit(const nlohmann::json& edit);  // replays a journalled edit record
+  // Replays a journalled edit record; a filter's result is the next of `filters` (computed off the GUI thread).
+  Status applyEdit(const nlohmann::json& edit, const document::FilterResults& filters, size_t& nextFilter);
   void restoreSettings(const nlohmann::json& settings);
   void journalSettings();  // the parameters that changed since the last record
   void schedulePreview();
@@ -199,7 +205,12 @@ class MainWindow : public QMainWindow {
   void buildMeshDock();
   // One job at a time beside the scan loading: `work` runs off the GUI thread (its result: an error
   // message or ""), `done` on it afterwards; progress and Cancel in the status bar.
-  bool startJob(const QString& what, std::function<QString(TaskContext&)> work, std::function<void()> done);
+  // `always` runs when the job ends however it ends (done only when it succeeded).
+  bool startJob(const QString& what, std::function<QString(TaskContext&)> work, std::function<void()> done,
+                std::function<void()> always = {});
+  void restoreProject(const document::ProjectState& s);  // on the scan just opened; a job
+  void setInputEnabled(bool enabled);
+  void remakeMeshes(const nlohmann::json& settings);     // the meshes a project was saved with, as jobs
   void showMeshSurfaces();
   void updateQualityHistogram();
   void selectElementsByQuality(double lo, double hi);

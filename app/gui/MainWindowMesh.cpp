@@ -102,8 +102,11 @@ void MainWindow::makeSurfaces() {
       statusBar()->showMessage(tr("Label %1 has no voxels: segment it first").arg(l), 5000);
       return;
     }
-  const surface::SurfaceParams params = meshPanel_->surfaceParams();
-  const double tetSize = meshPanel_->tetParams().sizeMm;  // the remeshing target
+  makeSurfacesWith(chosen, meshPanel_->surfaceParams(), meshPanel_->tetParams().sizeMm);  // the tet size: the remeshing target
+}
+
+void MainWindow::makeSurfacesWith(const std::vector<uint8_t>& chosen, const surface::SurfaceParams& params,
+                                  double tetSize, std::function<void()> then) {
   auto labels = std::make_shared<const image::LabelVolume>(*labels_);  // the job reads a snapshot
   auto out = std::make_shared<surface::LabelSurfaces>();
   settingsTimer_->start();
@@ -118,7 +121,7 @@ void MainWindow::makeSurfaces() {
         *out = std::move(r).value();
         return {};
       },
-      [this, out, params, tetSize, chosen] {
+      [this, out, params, tetSize, chosen, then] {
         surface::SurfaceParams made = params;
         made.labels.assign(chosen.begin(), chosen.end());
         if (made.remesh.edgeMm == 0) made.remesh.edgeMm = tetSize;  // what 0 stood for when it was made
@@ -132,7 +135,31 @@ void MainWindow::makeSurfaces() {
         showMeshSurfaces();
         view3d_->viewFrom(widgets::VolumeView3D::Direction::Anterior);
         statusBar()->showMessage(tr("Surfaces made"), 4000);
+        if (then) then();
       });
+}
+
+void MainWindow::remakeMeshes(const nlohmann::json& settings) {
+  if (!settings.contains("meshed") || !settings.at("meshed").is_object()) return;
+  const auto& meshed = settings.at("meshed");
+  if (!meshed.contains("surface")) return;
+  auto surface = osteo::paramsFromJson<surface::SurfaceParams>(meshed.at("surface"));
+  std::optional<volmesh::TetParams> tets;
+  if (meshed.contains("tetgen"))
+    if (auto t = osteo::paramsFromJson<volmesh::TetParams>(meshed.at("tetgen"))) tets = *t;
+  if (!surface) {
+    statusBar()->showMessage(tr("The project's meshes cannot be remade: ") + QString::fromStdString(surface.error().message), 6000);
+    return;
+  }
+  std::vector<uint8_t> chosen;
+  for (int l : surface->labels.empty() ? std::vector<int>{surface->label} : surface->labels)
+    if (l >= 1 && l <= 255 && std::find(labels_->data.begin(), labels_->data.end(), uint8_t(l)) != labels_->data.end())
+      chosen.push_back(uint8_t(l));
+  if (chosen.empty()) return;
+  // The remeshing target was resolved when they were made: the tet size passed here is not used.
+  makeSurfacesWith(chosen, *surface, surface->remesh.edgeMm, [this, tets] {
+    if (tets) makeTetsWith(*tets);
+  });
 }
 
 void MainWindow::showMeshSurfaces() {
@@ -167,7 +194,10 @@ void MainWindow::makeTets() {
     statusBar()->showMessage(tr("Make the surfaces first"), 4000);
     return;
   }
-  const volmesh::TetParams params = meshPanel_->tetParams();
+  makeTetsWith(meshPanel_->tetParams());
+}
+
+void MainWindow::makeTetsWith(const volmesh::TetParams& params) {
   auto surfaces = std::make_shared<const surface::LabelSurfaces>(surfaces_);
   auto merged = std::make_shared<pipeline::TetResult>();
   const std::string worker = tetgenWorker().toStdString();

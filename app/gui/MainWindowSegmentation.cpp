@@ -313,7 +313,7 @@ void MainWindow::commitLabelEdit(segmentation::LabelDelta delta, const QString& 
   labelsEdited();
 }
 
-Status MainWindow::applyEdit(const nlohmann::json& e) {
+Status MainWindow::applyEdit(const nlohmann::json& e, const document::FilterResults& filters, size_t& nextFilter) {
   const std::string op = e.value("op", "");
   if (op == "crop") {
     auto box = document::boxFromJson(e.at("box"));
@@ -331,20 +331,10 @@ Status MainWindow::applyEdit(const nlohmann::json& e) {
                     e.contains("from") ? e.at("from") : nlohmann::json());
     return ok();
   }
-  if (op == "filter") {  // recomputed: the chain is deterministic
-    auto chain = pipeline::chainFromJson(e.value("chain", nlohmann::json()));
-    if (!chain) return chain.error();
-    std::optional<image::Box> box;
-    if (e.contains("box") && !e["box"].is_null()) {
-      auto b = document::boxFromJson(e["box"]);
-      if (!b) return b.error();
-      box = *b;
-    }
-    TaskContext ctx;
-    auto out = pipeline::filterScan(*volume_, *chain, box, ctx);
-    if (!out) return out.error();
+  if (op == "filter") {  // recomputed off the GUI thread (document::replayFilters)
+    if (nextFilter >= filters.volumes.size()) return filters.error.value_or(badInput("a filter edit was not recomputed"));
     undo_->push(new SwapCommand(this, tr("Filter"), {volume_, labels_},
-                                {std::make_shared<const image::ScanVolume>(std::move(out).value()), labels_}));
+                                {std::make_shared<const image::ScanVolume>(filters.volumes[nextFilter++]), labels_}));
     return ok();
   }
   return badInput("unknown edit '" + op + "'");

@@ -11,27 +11,42 @@
 namespace osteo::document {
 namespace {
 
+// A crop edit's box, checked against the grid it crops.
+Result<image::Box> cropBox(const nlohmann::json& e, const Geometry& g) {
+  auto box = boxFromJson(e.at("box"));
+  if (!box) return box.error();
+  if (auto s = image::checkBox(*box, g); !s) return s.error();
+  return box;
+}
+
+// A filter edit recomputed on `scan`: the chain is deterministic.
+Result<image::ScanVolume> filtered(const image::ScanVolume& scan, const nlohmann::json& e, TaskContext& ctx) {
+  auto chain = pipeline::chainFromJson(e.contains("chain") ? e.at("chain") : nlohmann::json());
+  if (!chain) return chain.error();
+  std::optional<image::Box> box;
+  if (e.contains("box") && !e.at("box").is_null()) {
+    auto b = cropBox(e, scan.geom);
+    if (!b) return b.error();
+    box = *b;
+  }
+  return pipeline::filterScan(scan, *chain, box, ctx);
+}
+
+Error namedError(int index, const nlohmann::json& e, const std::string& message) {
+  return {ErrorKind::BadInput, "edit " + std::to_string(index + 1) + " (" + e.value("op", "?") + ") does not apply: " + message};
+}
+
 Status applyEdit(ReplayedProject& d, const nlohmann::json& e, TaskContext& ctx) {
   const std::string op = e.at("op").get<std::string>();
   if (op == "crop") {
-    auto box = boxFromJson(e.at("box"));
+    auto box = cropBox(e, d.scan.volume.geom);
     if (!box) return box.error();
-    if (auto s = image::checkBox(*box, d.scan.volume.geom); !s) return s.error();
     d.scan.volume = image::crop(d.scan.volume, *box);
     d.labels = image::crop(d.labels, *box);
     return ok();
   }
-  if (op == "filter") {  // recomputed: the chain is deterministic
-    auto chain = pipeline::chainFromJson(e.contains("chain") ? e.at("chain") : nlohmann::json());
-    if (!chain) return chain.error();
-    std::optional<image::Box> box;
-    if (e.contains("box") && !e.at("box").is_null()) {
-      auto b = boxFromJson(e.at("box"));
-      if (!b) return b.error();
-      if (auto s = image::checkBox(*b, d.scan.volume.geom); !s) return s.error();
-      box = *b;
-    }
-    auto out = pipeline::filterScan(d.scan.volume, *chain, box, ctx);
+  if (op == "filter") {
+    auto out = filtered(d.scan.volume, e, ctx);
     if (!out) return out.error();
     d.scan.volume = std::move(out).value();
     return ok();
@@ -70,7 +85,7 @@ Result<ReplayedProject> replayProject(const ProjectState& project, TaskContext& 
     } catch (const std::exception& ex) {
       s = badInput(ex.what());
     }
-    if (!s) return badInput("edit " + std::to_string(d.edits + 1) + " (" + e.value("op", "?") + ") does not apply: " + s.error().message);
+    if (!s) return namedError(d.edits, e, s.error().message);
     ++d.edits;
   }
   try {
@@ -85,6 +100,32 @@ Result<ReplayedProject> replayProject(const ProjectState& project, TaskContext& 
     if (present[size_t(v)] && !d.table.find(uint8_t(v)))
       d.table.labels.push_back(bones.find(uint8_t(v)).value_or(segmentation::Label{uint8_t(v), "label " + std::to_string(v)}));
   return d;
+}
+
+FilterResults replayFilters(image::ScanVolume scan, const std::vector<nlohmann::json>& edits, TaskContext& ctx) {
+  FilterResults out;
+  for (size_t i = 0; i < edits.size() && !out.error; ++i) {
+    const auto& e = edits[i];
+    try {
+      const std::string op = e.at("op").get<std::string>();
+      if (op == "crop") {
+        auto box = cropBox(e, scan.geom);
+        if (!box) out.error = namedError(int(i), e, box.error().message);
+        else scan = image::crop(scan, *box);
+      } else if (op == "filter") {
+        auto f = filtered(scan, e, ctx);
+        if (!f) {
+          out.error = f.error().kind == ErrorKind::Cancelled ? f.error() : namedError(int(i), e, f.error().message);
+        } else {
+          scan = *f;
+          out.volumes.push_back(std::move(f).value());
+        }
+      }
+    } catch (const std::exception& ex) {
+      out.error = namedError(int(i), e, ex.what());
+    }
+  }
+  return out;
 }
 
 }  // namespace osteo::document

@@ -4,7 +4,9 @@
 // edit in order (crops, filter chains, label-map changes as runs of voxels), each checked against the
 // volume before it is applied. Undone edits are not applied. The result is the label map the session
 // left, voxel for voxel, on the grid the session left it (cropped if it was).
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "base/Result.h"
 #include "base/TaskContext.h"
@@ -23,5 +25,14 @@ struct ReplayedProject {
 };
 
 Result<ReplayedProject> replayProject(const ProjectState& project, TaskContext& ctx);
+
+// The scan after each filter edit of `edits`, computed in order with the crops between them (label
+// edits skipped): the costly part of a replay, for a caller that applies the edits itself (the
+// workstation, off its GUI thread). On an edit that does not apply: the volumes before it and the error.
+struct FilterResults {
+  std::vector<image::ScanVolume> volumes;  // one per filter edit, in order
+  std::optional<Error> error;              // the first edit that does not apply, named
+};
+FilterResults replayFilters(image::ScanVolume scan, const std::vector<nlohmann::json>& edits, TaskContext& ctx);
 
 }  // namespace osteo::document

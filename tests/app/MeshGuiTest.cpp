@@ -290,7 +290,17 @@ class MeshGuiTest : public QObject {
     click(window_->toolPanel()->button("tool-navigate"));
     QVERIFY(std::count(window_->labels()->data.begin(), window_->labels()->data.end(), 6) > before);
     mesh(3.0);
-    replayMatchesTheSession();
+    test::TempDir projects;
+    replayMatchesTheSession(projects);
+    // Reopened, the project is as it was left, meshes included: remade in jobs after the replay.
+    const auto shown = window_->tets();
+    const image::LabelVolume labels = *window_->labels();
+    QVERIFY(window_->openProject(QString::fromStdString(projects.file("session.osteo"))));
+    QTRY_VERIFY_WITH_TIMEOUT(window_->tets() && window_->tets() != shown && !window_->busy(), 60000);
+    QVERIFY(window_->labels()->data == labels.data);
+    QCOMPARE(window_->tets()->summary.elements, shown->summary.elements);
+    QCOMPARE(window_->surfaces().size(), size_t(1));
+    screenshot(window_.get(), "project-reopened-with-meshes");
     // File > Save recipe (Ctrl+Alt+S), run on a phantom of another seed: a plausible tibia.
     test::TempDir d;
     const std::string recipe = d.file("session-recipe.json");
@@ -365,15 +375,14 @@ class MeshGuiTest : public QObject {
     screenshot(window_.get(), "vhf-knee-tibia-mesh");
     test::TempDir out;
     exportAndSolve(QString::fromStdString(out.path().string()));
-    replayMatchesTheSession();
+    replayMatchesTheSession(out);
   }
 
  private:
   // Saves the session as a project and replays it with the command line: the same label map and,
   // meshed with the project's settings, the same number of tetrahedra as the workstation shows.
-  void replayMatchesTheSession() {
+  void replayMatchesTheSession(const test::TempDir& projects) {
     QTest::qWait(600);  // settings are journalled once they settle
-    test::TempDir projects;
     const std::string project = projects.file("session.osteo"), out = projects.file("replayed");
     QVERIFY(window_->saveProjectAs(QString::fromStdString(project)));
     QElapsedTimer t;

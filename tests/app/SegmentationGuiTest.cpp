@@ -425,7 +425,7 @@ class SegmentationGuiTest : public QObject {
     window_ = std::make_unique<app::MainWindow>();
     window_->show();
     QVERIFY(window_->openProject(folder));
-    QTRY_VERIFY(window_->volume());
+    QTRY_VERIFY(window_->volume() && !window_->busy());  // the project replays in a job
     QCOMPARE(window_->bubbles().size(), size_t(2));
     QCOMPARE(window_->bubbles()[1], ph.tibiaBubbles[5]);
     QVERIFY(window_->labels()->data == labels.data);

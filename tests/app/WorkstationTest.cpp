@@ -73,7 +73,7 @@ class WorkstationTest : public QObject {
     window_ = std::make_unique<app::MainWindow>();
     window_->show();
     QVERIFY(window_->openProject(folder));
-    QTRY_VERIFY(window_->volume());
+    QTRY_VERIFY(window_->volume() && !window_->busy());  // the project replays in a job
     QVERIFY(window_->state() == saved);
     QVERIFY(!window_->isWindowModified());  // just opened: nothing to save
     QCOMPARE(window_->volume()->geom.dims, volume.geom.dims);
@@ -128,7 +128,7 @@ class WorkstationTest : public QObject {
     QCOMPARE(pending->state.cropCount(), 1);
     QVERIFY(pending->warning.isEmpty());
     window_->restoreState(pending->state);
-    QTRY_VERIFY(window_->volume());
+    QTRY_VERIFY(window_->volume() && !window_->busy());  // the project replays in a job
     QCOMPARE(window_->volume()->geom.dims, (Index3{81, 81, 96}));
     // The brush stroke made after the crop is back, voxel for voxel as the child reported it.
     const QByteArray painted = out.mid(out.indexOf("EDITS DONE") + 11).split('\n').front();
@@ -443,7 +443,7 @@ class WorkstationTest : public QObject {
     recent->setCurrentRow(0);
     recent->setFocus();
     QTest::keyClick(recent, Qt::Key_Return);  // opens it
-    QTRY_VERIFY(window_->volume());
+    QTRY_VERIFY(window_->volume() && !window_->busy());  // the project replays in a job
     QVERIFY(window_->windowTitle().contains("welcome.osteo"));
   }
 

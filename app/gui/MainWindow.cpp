@@ -1,61 +1,54 @@
+// The icons are compiled into the static osteo_gui library: its resources need registering by hand
+// (Q_INIT_RESOURCE must be called outside any namespace).
 #include "MainWindow.h"
 
 #include <QAction>
-#include <atomic>
 #include <QApplication>
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDir>
 #include <QDockWidget>
+#include <QDoubleSpinBox>
 #include <QFileDialog>
+#include <QFormLayout>
 #include <QGridLayout>
 #include <QHeaderView>
 #include <QLabel>
+#include <QMenu>
 #include <QMenuBar>
 #include <QMessageBox>
 #include <QProgressBar>
 #include <QPushButton>
 #include <QSettings>
 #include <QStackedWidget>
+#include <QStandardPaths>
 #include <QStatusBar>
 #include <QTableWidget>
-#include <QCloseEvent>
-#include <QCheckBox>
-#include <QComboBox>
-#include <QDoubleSpinBox>
-#include <QFormLayout>
-#include <QDateTime>
-#include <QDir>
-#include <QStandardPaths>
 #include <QTimer>
-#include <QDragEnterEvent>
-#include <QDropEvent>
-#include <QFileInfo>
-#include <QInputDialog>
-#include <QMimeData>
-#include <QUndoCommand>
 #include <QUndoStack>
 #include <QVBoxLayout>
 #include <QtConcurrent/QtConcurrentRun>
+#include <atomic>
 
-#include "base/ParamsJson.h"
 #include "EditCommands.h"
+#include "FilterPanel.h"
 #include "Guarded.h"
 #include "HelpDialogs.h"
-#include "WelcomePage.h"
 #include "HistogramView.h"
+#include "LabelPanel.h"
+#include "MeshPanel.h"
 #include "SliceView.h"
+#include "SnakePanel.h"
 #include "VolumeView3D.h"
+#include "WelcomePage.h"
 #include "base/Parallel.h"
+#include "base/ParamsJson.h"
 #include "image/Histogram.h"
 #include "io/SliceCheck.h"
 #include "phantom/LimbPhantom.h"
-#include "FilterPanel.h"
-#include "LabelPanel.h"
-#include "MeshPanel.h"
-#include "SnakePanel.h"
 #include "pipeline/Presets.h"
 #include "pipeline/Recipe.h"
 
-// The icons are compiled into the static osteo_gui library: its resources need registering by hand
-// (Q_INIT_RESOURCE must be called outside any namespace).
 static void initResources() { Q_INIT_RESOURCE(osteomesh); }
 
 namespace osteo::app {
@@ -308,23 +301,6 @@ void MainWindow::buildMenus() {
   help->addAction(tr("&About OsteoMesh"), this, [this] { QMessageBox::about(this, tr("About OsteoMesh"), aboutText()); });
 }
 
-void MainWindow::openDicomFolderDialog() {
-  const QString dir = QFileDialog::getExistingDirectory(this, tr("Open DICOM folder"));
-  if (!dir.isEmpty()) openScan(dir);
-}
-
-void MainWindow::openScanFileDialog() {
-  const QString f = QFileDialog::getOpenFileName(this, tr("Open scan"), {},
-                                                 tr("Scans (*.dcm *.nii *.nii.gz *.nrrd *.nhdr *.mha *.mhd *.hdr);;All files (*)"));
-  if (!f.isEmpty()) openScan(f);
-}
-
-void MainWindow::openProjectDialog() {
-  const QString dir = QFileDialog::getExistingDirectory(this, tr("Open project (.osteo folder)"));
-  if (dir.isEmpty()) return;
-  if (auto st = openProject(dir); !st) QMessageBox::warning(this, tr("Cannot open project"), QString::fromStdString(st.error().message));
-}
-
 bool MainWindow::showsWelcome() const { return stack_->currentIndex() == 0; }
 
 bool MainWindow::eventFilter(QObject* watched, QEvent* e) {
@@ -517,252 +493,6 @@ void MainWindow::onCursorMoved(const Index3& voxel) {
   view3d_->setCursor3(voxel);
 }
 
-void MainWindow::setScan(io::Scan scan) {
-  info_ = scan.info;
-  scanGrid_ = scan.volume.geom;
-  if (!replaying_) journal({{"op", "open"}, {"scan", info_.source}, {"series_uid", info_.seriesUid}});
-  undo_->clear();
-  surfaces_.clear();  // meshes belong to the scan they were made from
-  tets_.reset();
-  tetMesh_.reset();
-  quality_.reset();
-  view3d_->scene().setMesh(nullptr, nullptr, {});
-  view3d_->scene().setSurfaces({});
-  auto labels = std::make_shared<image::LabelVolume>(scan.volume.geom);
-  showVolume(std::make_shared<const image::ScanVolume>(std::move(scan.volume)), std::move(labels));
-  showInfo(info_);
-  if (afterLoad_) {  // a project or a recovered session: replay its edits on the scan
-    const document::ProjectState s = *afterLoad_;
-    afterLoad_.reset();
-    restoreProject(s);
-  }
-  updateTitle();
-}
-
-void MainWindow::restoreProject(const document::ProjectState& s) {
-  replaying_ = true;
-  if (s.replaceDefective) replaceDefectiveSlices();
-  replaying_ = false;
-  // Every edit, then the undone ones (most recent last) redone and undone again: the undo stack
-  // is as it was. The filters are recomputed off the GUI thread first; the rest is quick.
-  std::vector<nlohmann::json> all = s.edits;
-  all.insert(all.end(), s.redo.rbegin(), s.redo.rend());
-  auto results = std::make_shared<document::FilterResults>();
-  auto scan = volume_;
-  setInputEnabled(false);
-  startJob(
-      tr("Replaying the project..."),
-      [scan, all, results](TaskContext& ctx) -> QString {
-        *results = document::replayFilters(*scan, all, ctx);
-        return {};  // an edit that does not apply is told when the edits are applied, after those before it
-      },
-      [this, s, all, results] {
-        replaying_ = true;
-        size_t nextFilter = 0;
-        for (const auto& e : all)
-          if (auto st = applyEdit(e, *results, nextFilter); !st) {
-            QMessageBox::warning(this, tr("Cannot replay an edit"), QString::fromStdString(st.error().message));
-            break;
-          }
-        for (size_t i = 0; i < s.redo.size(); ++i) undo_->undo();
-        setRoi(s.roi);
-        setWindowLevel(s.window, s.level);
-        restoreSettings(s.settings);
-        replaying_ = false;
-        state_ = s;
-        journal_.reset({{"op", "state"}, {"project", document::toJson(state_)}});
-        setWindowModified(!afterLoadIsSaved_);  // a recovered session still has to be saved
-        updateTitle();
-        remakeMeshes(s.settings);
-      },
-      [this] { setInputEnabled(true); });
-}
-
-void MainWindow::setInputEnabled(bool enabled) {
-  // While a project replays, an edit made by hand would land among the replayed ones.
-  for (QDockWidget* d : findChildren<QDockWidget*>()) d->setEnabled(enabled);
-  centralWidget()->setEnabled(enabled);
-  menuBar()->setEnabled(enabled);
-}
-
-void MainWindow::dragEnterEvent(QDragEnterEvent* e) {
-  if (e->mimeData()->hasUrls()) e->acceptProposedAction();
-}
-
-void MainWindow::dropEvent(QDropEvent* e) {
-  const auto urls = e->mimeData()->urls();
-  if (!urls.isEmpty() && urls.front().isLocalFile()) openScan(urls.front().toLocalFile());
-}
-
-std::optional<std::string> MainWindow::chooseSeries(const std::vector<io::DicomSeriesSummary>& list) {
-  QStringList items;
-  for (const auto& s : list)
-    items << QString("%1 - %2 files - %3 %4").arg(QString::fromStdString(s.uid)).arg(s.files)
-                 .arg(QString::fromStdString(s.modality), QString::fromStdString(s.description));
-  bool ok = false;
-  const QString picked = QInputDialog::getItem(this, tr("Choose a series"), tr("The folder holds several series:"),
-                                               items, 0, false, &ok);
-  if (!ok) return std::nullopt;
-  return list[size_t(items.indexOf(picked))].uid;
-}
-
-void MainWindow::openPhantom() {
-  io::Scan s = phantom::phantomScan();
-  s.info.source = "phantom";
-  setScan(std::move(s));
-}
-
-void MainWindow::journal(const nlohmann::json& record) {
-  if (auto st = journal_.append(record); !st)
-    statusBar()->showMessage(tr("Warning: the edit journal cannot be written: ") + QString::fromStdString(st.error().message));
-  document::applyRecord(state_, record);
-  setWindowModified(true);
-}
-
-void MainWindow::updateTitle() {
-  const QString doc = projectPath_.isEmpty() ? QString::fromStdString(state_.scan) : QFileInfo(projectPath_).fileName();
-  setWindowTitle("OsteoMesh - " + doc + "[*]");
-}
-
-void MainWindow::rememberProject(const QString& folder) {
-  QSettings s;
-  QStringList recent = s.value("recentProjects").toStringList();
-  recent.removeAll(folder);
-  recent.prepend(folder);
-  s.setValue("recentProjects", recent.mid(0, 10));
-  welcome_->refreshRecent();
-}
-
-Status MainWindow::saveProjectAs(const QString& folder) {
-  journalSettings();  // settings changed within the settle delay are saved too
-  if (auto st = document::saveProject(state_, folder.toStdString()); !st) return st;
-  projectPath_ = folder;
-  rememberProject(folder);
-  // The journal restarts from the saved state: recovery replays only what came after the save.
-  journal_.reset({{"op", "state"}, {"project", document::toJson(state_)}});
-  setWindowModified(false);
-  updateTitle();
-  return ok();
-}
-
-Result<document::SessionRecipe> MainWindow::sessionRecipe() const {
-  auto r = document::recipeFromProject(state_, scanGrid_);
-  if (!r) return r.error();
-  auto param = [this](const char* key) { return meshedWith_.contains(key) ? meshedWith_.at(key) : currentSettings().at(key); };
-  auto surface = osteo::paramsFromJson<surface::SurfaceParams>(param("surface"));
-  auto tetgen = osteo::paramsFromJson<volmesh::TetParams>(param("tetgen"));
-  if (!surface || !tetgen) return badInput("the mesh settings: " + (surface ? tetgen.error() : surface.error()).message);
-  r->recipe.stages.push_back(*surface);
-  r->recipe.stages.push_back(*tetgen);
-  r->recipe.stages.push_back(exportParams_);
-  return r;
-}
-
-Status MainWindow::saveRecipe(const QString& path) {
-  journalSettings();
-  auto r = sessionRecipe();
-  if (!r) return r.error();
-  if (auto st = pipeline::saveRecipe(r->recipe, path.toStdString()); !st) return st;
-  statusBar()->showMessage(r->handEdits ? tr("Recipe saved; %1 hand edit(s) of the labels are not part of it").arg(r->handEdits)
-                                        : tr("Recipe saved"),
-                           6000);
-  return ok();
-}
-
-Status MainWindow::openProject(const QString& folder) {
-  auto p = document::loadProject(folder.toStdString());
-  if (!p) return p.error();
-  projectPath_ = folder;
-  rememberProject(folder);
-  restoreState(*p, true);
-  return ok();
-}
-
-std::optional<MainWindow::Recovery> MainWindow::pendingRecovery() const {
-  if (journal_.empty()) return std::nullopt;
-  auto read = journal_.read();
-  if (!read || read->records.empty()) return std::nullopt;
-  Recovery r;
-  if (read->damagedLine > 0)
-    r.warning = tr("The journal is damaged at line %1: the edits before it can be recovered, the %2 line(s) from "
-                          "there on cannot.").arg(read->damagedLine).arg(read->linesLost);
-  for (const auto& record : read->records)
-    if (auto st = document::applyRecord(r.state, record); !st) {  // keep what replays cleanly, and say where it stopped
-      r.warning = tr("Replay stopped at an edit that does not apply (%1): the edits before it can be recovered.")
-                      .arg(QString::fromStdString(st.error().message));
-      break;
-    }
-  if (r.state.scan.empty()) return std::nullopt;
-  return r;
-}
-
-void MainWindow::restoreState(const document::ProjectState& s, bool saved) {
-  afterLoad_ = s;
-  afterLoadIsSaved_ = saved;
-  replaying_ = true;
-  if (s.scan == "phantom") {
-    openPhantom();
-  } else {
-    replaying_ = false;  // the load is asynchronous; setScan replays afterLoad_ when it arrives
-    openScan(QString::fromStdString(s.scan), s.seriesUid);
-    return;
-  }
-  replaying_ = false;
-}
-
-bool MainWindow::offerRecovery() {
-  auto pending = pendingRecovery();
-  if (!pending) return false;
-  const document::ProjectState& s = pending->state;
-  const auto answer = QMessageBox::question(
-      this, tr("Recover the last session?"),
-      tr("OsteoMesh did not close normally. Recover the last session (%1, %2 edit(s))?%3")
-          .arg(QString::fromStdString(s.scan)).arg(s.edits.size())
-          .arg(pending->warning.isEmpty() ? QString() : "\n\n" + pending->warning),
-      QMessageBox::Yes | QMessageBox::No, QMessageBox::Yes);
-  if (answer == QMessageBox::Yes) {
-    restoreState(s);
-    return true;
-  }
-  journal_.clear();
-  return false;
-}
-
-void MainWindow::autosave() {
-  if (!isWindowModified() || state_.scan.empty()) return;
-  // Compact the journal to one state record, atomically: recovery stays quick however long the session.
-  journal_.reset({{"op", "state"}, {"project", document::toJson(state_)}});
-}
-
-bool MainWindow::saveInteractively() {
-  QString dir = projectPath_;
-  if (dir.isEmpty()) dir = QFileDialog::getSaveFileName(this, tr("Save project"), "untitled.osteo");
-  if (dir.isEmpty()) return false;
-  if (!dir.endsWith(".osteo")) dir += ".osteo";
-  if (auto st = saveProjectAs(dir); !st) {
-    QMessageBox::warning(this, tr("Cannot save"), QString::fromStdString(st.error().message));
-    return false;
-  }
-  return true;
-}
-
-void MainWindow::closeEvent(QCloseEvent* e) {
-  if (isWindowModified()) {
-    const auto answer = QMessageBox::question(this, tr("Unsaved changes"), tr("Save the project before closing?"),
-                                              QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel);
-    if (answer == QMessageBox::Cancel) {
-      e->ignore();
-      return;
-    }
-    if (answer == QMessageBox::Save && !saveInteractively()) {
-      e->ignore();
-      return;
-    }
-  }
-  journal_.clear();  // a clean end: nothing to recover
-  e->accept();
-}
-
 std::shared_ptr<TaskContext> MainWindow::startProgress() {
   // Workers report often; the bar is told only in 10% steps. Under a QOpenGLWidget every repaint
   // recomposes the whole window through OpenGL, which on software GL costs tens of milliseconds.
@@ -812,80 +542,6 @@ bool MainWindow::startJob(const QString& what, std::function<QString(TaskContext
   auto ctx = jobContext_;
   jobWatcher_->setFuture(QtConcurrent::run([ctx, work] { return guarded([&] { return work(*ctx); }); }));
   return true;
-}
-
-void MainWindow::openScan(const QString& path, const std::string& seriesUid) {
-  if (watcher_) return;
-  job_ = startProgress();
-  watcher_ = new QFutureWatcher<ScanJob>(this);
-  connect(watcher_, &QFutureWatcher<ScanJob>::finished, this, [this, path] {
-    ScanJob job = watcher_->result();
-    watcher_->deleteLater();
-    watcher_ = nullptr;
-    progress_->hide();
-    cancel_->hide();
-    if (!job->series.empty()) {
-      if (auto uid = chooseSeries(job->series)) openScan(path, *uid);
-      return;
-    }
-    Result<io::Scan> r = std::move(job->scan);
-    if (r)  // as segment and convert do: a series with a gap cannot be placed on a regular grid
-      if (auto gaps = io::refuseGaps(r->info); !gaps) r = gaps.error();
-    if (!r) {
-      if (r.error().kind != ErrorKind::Cancelled)
-        QMessageBox::warning(this, tr("Cannot open scan"), QString::fromStdString(r.error().message));
-      return;
-    }
-    QSettings s;
-    QStringList recent = s.value("recent").toStringList();
-    recent.removeAll(path);
-    recent.prepend(path);
-    s.setValue("recent", recent.mid(0, 10));
-    setScan(std::move(r).value());
-  });
-  auto job = job_;
-  const std::string p = path.toStdString();
-  const bool folder = QFileInfo(path).isDir();
-  watcher_->setFuture(QtConcurrent::run([job, p, seriesUid, folder] {
-    auto out = std::make_shared<ScanJobResult>();
-    try {
-      out->scan = io::readScan(p, seriesUid, *job);
-    } catch (...) {
-      out->scan = ioError(p + ": " + currentExceptionMessage());
-      return out;
-    }
-    if (!out->scan && folder && seriesUid.empty()) {  // several series? then the GUI asks which
-      auto list = io::listDicomSeries(p);
-      if (list && list->size() > 1) out->series = std::move(list).value();
-    }
-    return out;
-  }));
-}
-
-void MainWindow::showInfo(const io::ScanInfo& i) {
-  std::vector<std::pair<QString, QString>> rows{
-      {"Format", QString::fromStdString(i.format)},
-      {"Modality", QString::fromStdString(i.modality)},
-      {"Manufacturer", QString::fromStdString(i.manufacturer)},
-      {"Model", QString::fromStdString(i.model)},
-      {"KVP", i.kvp ? QString::number(i.kvp) : QString()},
-      {"Tube current (mA)", i.tubeCurrentMa ? QString::number(i.tubeCurrentMa) : QString()},
-      {"Exposure (mAs)", i.exposureMas ? QString::number(i.exposureMas) : QString()},
-      {"Scan options", QString::fromStdString(i.scanOptions)},
-      {"Slice spacing (mm)", QString::number(i.sliceSpacingMm)},
-      {"Slice thickness (mm)", QString::number(i.sliceThicknessMm)},
-      {"Pixel spacing (mm)", QString("%1 x %2").arg(i.pixelSpacingMm[0]).arg(i.pixelSpacingMm[1])},
-      {"Rows x columns x slices", QString("%1 x %2 x %3").arg(i.rows).arg(i.columns).arg(i.slices)},
-      {"Bits stored", QString::number(i.bitsStored)},
-      {"Memory (MB)", QString::number(double(i.memoryBytes) / 1048576.0, 'f', 1)}};
-  for (const auto& issue : i.issues)
-    rows.push_back({QString("Warning: ") + io::toString(issue.kind),
-                    QString::fromStdString(issue.file + " " + issue.detail)});
-  infoTable_->setRowCount(int(rows.size()));
-  for (int r = 0; r < int(rows.size()); ++r) {
-    infoTable_->setItem(r, 0, new QTableWidgetItem(rows[r].first));
-    infoTable_->setItem(r, 1, new QTableWidgetItem(rows[r].second.isEmpty() ? tr("(not recorded)") : rows[r].second));
-  }
 }
 
 }  // namespace osteo::app

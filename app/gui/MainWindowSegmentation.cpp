@@ -1,17 +1,15 @@
 // The workstation's interactive segmentation: the filter chain and its live preview, the stretch
 // curve, bubbles and the snake, the brush and polygon tools, label clean-up, and how all of it is
 // journalled and restored. The computing is the core's; this file wires panels, views and jobs.
+#include "MainWindow.h"
+
 #include <QAction>
-#include <QCheckBox>
 #include <QDockWidget>
-#include <QDoubleSpinBox>
 #include <QHBoxLayout>
 #include <QMessageBox>
-#include <QProgressBar>
 #include <QPushButton>
 #include <QStatusBar>
 #include <QTimer>
-#include <QUndoStack>
 #include <QVBoxLayout>
 #include <QtConcurrent/QtConcurrentRun>
 #include <algorithm>
@@ -22,14 +20,13 @@
 #include "HistogramView.h"
 #include "LabelPanel.h"
 #include "MeshPanel.h"
-#include "MainWindow.h"
 #include "SnakePanel.h"
 #include "SnakeRunner.h"
 #include "ToolPanel.h"
 #include "VolumeView3D.h"
 #include "base/JsonInteger.h"
-#include "document/Project.h"
 #include "base/ParamsJson.h"
+#include "document/Project.h"
 #include "segmentation/Brush.h"
 #include "segmentation/ConnectedComponents.h"
 #include "segmentation/HoleFill.h"
@@ -206,85 +203,6 @@ int MainWindow::viewIndex(const QObject* view) const {
   for (int i = 0; i < 3; ++i)
     if (view == views_[i]) return i;
   return -1;
-}
-
-// ---- settings: journalled when they settle, restored from a project ----
-
-nlohmann::json MainWindow::currentSettings() const {
-  const segmentation::DrawRule rule = labelPanel_->drawRule();
-  segmentation::SnakeParams snake = snakePanel_->params();
-  snake.bubbles = bubbles_;
-  nlohmann::json region = osteo::paramsToJson(regionParams());
-  region["shown"] = showRegion_->isChecked();
-  // The labels ticked in the mesh panel are what a replay meshes.
-  surface::SurfaceParams surface = meshPanel_->surfaceParams();
-  const std::vector<uint8_t> meshed = meshPanel_->checkedLabels();
-  if (!meshed.empty()) surface.label = meshed.front();
-  surface.labels.assign(meshed.size() > 1 ? meshed.begin() : meshed.end(), meshed.end());
-  return {{"filters", pipeline::chainToJson(filterPanel_->chain())},
-          {"stretch", osteo::paramsToJson(stretch_)},
-          {"region", region},
-          {"snake", osteo::paramsToJson(snake)},
-          {"labels", labelPanel_->table()},
-          {"active_label", labelPanel_->activeLabel()},
-          {"draw_over", {{"mode", rule.mode}, {"label", rule.only}}},
-          {"surface", osteo::paramsToJson(surface)},
-          {"tetgen", osteo::paramsToJson(meshPanel_->tetParams())},
-          {"export", osteo::paramsToJson(exportParams_)},
-          {"meshed", meshedWith_}};
-}
-
-void MainWindow::journalSettings() {
-  if (!volume_ || replaying_) return;
-  const nlohmann::json now = currentSettings();
-  for (const auto& [key, value] : now.items())
-    if (!state_.settings.contains(key) || state_.settings[key] != value) journal({{"op", "set"}, {"key", key}, {"value", value}});
-}
-
-void MainWindow::restoreSettings(const nlohmann::json& s) {
-  auto warn = [this](const std::string& m) { statusBar()->showMessage(tr("Project settings: ") + QString::fromStdString(m), 6000); };
-  if (s.contains("filters")) {
-    if (auto chain = pipeline::chainFromJson(s["filters"])) filterPanel_->setChain(*chain);
-    else warn(chain.error().message);
-  }
-  if (s.contains("stretch")) {
-    if (auto st = osteo::paramsFromJson<image::StretchParams>(s["stretch"]); st && image::validateStretch(*st)) setStretch(*st);
-  }
-  if (s.contains("region")) {
-    const auto& r = s["region"];
-    const auto now = regionParams();
-    setRegionPanel({r.value("lower", now.lower), r.value("upper", now.upper), r.value("smoothness", now.smoothness)},
-                   r.value("shown", false));
-  }
-  try {
-    if (s.contains("labels")) labelPanel_->setTable(s["labels"].get<segmentation::LabelTable>());
-    if (s.contains("active_label")) labelPanel_->setActiveLabel(jsonInteger<uint8_t>(s["active_label"]));
-    if (s.contains("draw_over"))
-      labelPanel_->setDrawRule({s["draw_over"].at("mode").get<segmentation::DrawOver>(), jsonInteger<uint8_t>(s["draw_over"].at("label"))});
-  } catch (const std::exception& e) {
-    warn(e.what());
-  }
-  if (s.contains("snake")) {
-    if (auto p = osteo::paramsFromJson<segmentation::SnakeParams>(s["snake"])) {
-      snakePanel_->setParams(*p);
-      setBubbles(p->bubbles, p->bubbles.empty() ? -1 : 0);
-    } else {
-      warn(p.error().message);
-    }
-  }
-  if (s.contains("surface")) {
-    if (auto p = osteo::paramsFromJson<surface::SurfaceParams>(s["surface"])) meshPanel_->setSurfaceParams(*p);
-    else warn(p.error().message);
-  }
-  if (s.contains("tetgen")) {
-    if (auto p = osteo::paramsFromJson<volmesh::TetParams>(s["tetgen"])) meshPanel_->setTetParams(*p);
-    else warn(p.error().message);
-  }
-  if (s.contains("export")) {
-    if (auto p = osteo::paramsFromJson<pipeline::ExportParams>(s["export"])) exportParams_ = *p;
-    else warn(p.error().message);
-  }
-  updateLabelColours();
 }
 
 // ---- edits ----
@@ -519,202 +437,5 @@ void MainWindow::keepLargestOfActiveLabel() {
       tr("Removed %1 voxels of smaller components"), segmentation::ComponentsParams{});
 }
 
-// ---- tools ----
-
-void MainWindow::updateBrushOutline() {
-  if (!volume_) return;
-  const auto b = toolPanel_->brush();
-  for (SliceView* v : views_) {
-    // The footprint's extent: whole voxels, as brushVoxels covers them.
-    auto extent = [&](int axis) {
-      const double sp = volume_->geom.spacing[axis];
-      return double(std::max<int64_t>(1, std::llround(b.inMm ? b.size / sp : b.size))) * sp;
-    };
-    v->setBrushOutline(extent(v->axisU()), extent(v->axisV()), b.round);
-  }
-}
-
-void MainWindow::paintBrush(int view, const Index3& voxel) {
-  // From the last voxel of the stroke to this one, so that a fast drag leaves no gaps.
-  const Index3 from = lastBrushVoxel_;
-  int64_t steps = 0;
-  for (int a = 0; a < 3; ++a) steps = std::max<int64_t>(steps, std::abs(voxel[a] - from[a]));
-  const auto shape = toolPanel_->brush();
-  for (int64_t s = steps > 0 ? 1 : 0; s <= steps; ++s) {
-    Index3 at;
-    for (int a = 0; a < 3; ++a) at[a] = from[a] + (steps ? std::llround(double(voxel[a] - from[a]) * double(s) / double(steps)) : 0);
-    for (const Index3& v : segmentation::brushVoxels(labels_->geom, at, views_[view]->normal(), shape)) stroke_->paint(v[0], v[1], v[2]);
-  }
-  lastBrushVoxel_ = voxel;
-  labelsEdited();
-}
-
-void MainWindow::showPolygon() {
-  for (int i = 0; i < 3; ++i)
-    views_[i]->setPolygon(i == polygon_.view ? polygon_.uv : std::vector<QPointF>{}, polygon_.closed, polygon_.slice);
-}
-
-void MainWindow::onToolPressed(int view, const Index3& voxel, const QPointF& uv, Qt::KeyboardModifiers) {
-  if (!labels_) return;
-  SliceView* v = views_[view];
-  switch (v->tool()) {
-    case SliceTool::Brush: {
-      const uint8_t value = toolPanel_->erasing() ? 0 : labelPanel_->activeLabel();
-      stroke_.emplace(*labels_, value, labelPanel_->drawRule());
-      lastBrushVoxel_ = voxel;
-      paintBrush(view, voxel);
-      break;
-    }
-    case SliceTool::Polygon: {
-      if (polygon_.view != view || polygon_.slice != v->slice()) polygon_ = {{}, view, v->slice(), false};
-      // A press on a vertex (within 6 px) moves it; on the first vertex of an open polygon, closes it.
-      polygonDrag_ = -1;
-      const QPointF at = v->widgetPoint(uv.x(), uv.y());
-      for (size_t i = 0; i < polygon_.uv.size(); ++i)
-        if (QLineF(v->widgetPoint(polygon_.uv[i].x(), polygon_.uv[i].y()), at).length() < 6) polygonDrag_ = int(i);
-      if (polygonDrag_ == 0 && !polygon_.closed && polygon_.uv.size() >= 3) {
-        polygon_.closed = true;
-        polygonDrag_ = -1;
-      } else if (polygonDrag_ < 0 && !polygon_.closed) {
-        polygon_.uv.push_back(uv);
-      }
-      showPolygon();
-      break;
-    }
-    case SliceTool::Bubble: {
-      // A press inside a bubble's circle selects it and starts moving it; elsewhere places a new one.
-      const auto& g = volume_->geom;
-      int hit = -1;
-      for (size_t i = 0; i < bubbles_.size(); ++i) {
-        const auto& b = bubbles_[i];
-        double d2 = 0;
-        for (int a = 0; a < 3; ++a) {
-          const double d = double(voxel[a] - b.center[a]) * g.spacing[a];
-          d2 += d * d;
-        }
-        if (d2 <= b.radiusMm * b.radiusMm) hit = int(i);
-      }
-      if (hit >= 0) {
-        movingBubble_ = true;
-        setBubbles(bubbles_, hit);
-      } else {
-        auto b = bubbles_;
-        b.push_back({voxel, snakePanel_->radius()});
-        setBubbles(std::move(b), int(bubbles_.size()));
-        movingBubble_ = false;
-      }
-      break;
-    }
-    case SliceTool::Navigate: break;
-  }
-}
-
-void MainWindow::onToolMoved(int view, const Index3& voxel, const QPointF& uv) {
-  SliceView* v = views_[view];
-  if (v->tool() == SliceTool::Brush && stroke_) paintBrush(view, voxel);
-  if (v->tool() == SliceTool::Polygon && polygonDrag_ >= 0 && polygon_.view == view) {
-    polygon_.uv[size_t(polygonDrag_)] = uv;
-    showPolygon();
-  }
-  if (v->tool() == SliceTool::Bubble && movingBubble_ && selectedBubble_ >= 0) {
-    auto b = bubbles_;
-    Index3& c = b[size_t(selectedBubble_)].center;
-    c[v->axisU()] = voxel[v->axisU()];
-    c[v->axisV()] = voxel[v->axisV()];
-    setBubbles(std::move(b), selectedBubble_);
-  }
-}
-
-void MainWindow::onToolReleased(int) {
-  if (stroke_) {
-    const bool erase = toolPanel_->erasing();
-    commitLabelEdit(stroke_->finish(), erase ? tr("Erase stroke") : tr("Brush stroke"));
-    stroke_.reset();
-  }
-  polygonDrag_ = -1;
-  movingBubble_ = false;
-}
-
-void MainWindow::onToolDoubleClicked(int view, const QPointF&) {
-  if (views_[view]->tool() == SliceTool::Polygon && polygon_.view == view && polygon_.uv.size() >= 3) {
-    // The double-click's first press added a vertex on top of the last one: drop the duplicate.
-    if (polygon_.uv.size() > 3 && QLineF(polygon_.uv.back(), polygon_.uv[polygon_.uv.size() - 2]).length() < 1)
-      polygon_.uv.pop_back();
-    polygon_.closed = true;
-    showPolygon();
-  }
-}
-
-void MainWindow::onToolWheel(int view, int steps) {
-  const SliceTool t = views_[view]->tool();
-  if (t == SliceTool::Bubble && selectedBubble_ >= 0) {
-    auto b = bubbles_;
-    double& r = b[size_t(selectedBubble_)].radiusMm;
-    r = std::clamp(r * std::pow(1.1, steps), 0.5, 100.0);
-    setBubbles(std::move(b), selectedBubble_);
-  } else if (t == SliceTool::Brush) {
-    toolPanel_->sizeBox()->setValue(toolPanel_->sizeBox()->value() + steps);
-  }
-}
-
-void MainWindow::onToolKey(int view, int key) {
-  const SliceTool t = views_[view]->tool();
-  if (t == SliceTool::Polygon) {
-    if (key == Qt::Key_Return || key == Qt::Key_Enter) fillPolygon(false);
-    else if (key == Qt::Key_Escape) {
-      polygon_ = {};
-      showPolygon();
-    } else if ((key == Qt::Key_Backspace || key == Qt::Key_Delete) && !polygon_.uv.empty() && !polygon_.closed) {
-      polygon_.uv.pop_back();
-      showPolygon();
-    }
-  } else if (t == SliceTool::Bubble && (key == Qt::Key_Delete || key == Qt::Key_Backspace) && selectedBubble_ >= 0) {
-    auto b = bubbles_;
-    b.erase(b.begin() + selectedBubble_);
-    setBubbles(std::move(b), std::min(selectedBubble_, int(b.size()) - 1));
-  }
-}
-
-void MainWindow::fillPolygon(bool erase) {
-  if (!labels_ || polygon_.view < 0 || polygon_.uv.size() < 3) {
-    statusBar()->showMessage(tr("Draw a polygon of three or more vertices first (polygon tool)"), 4000);
-    return;
-  }
-  SliceView* v = views_[polygon_.view];
-  const auto& d = labels_->geom.dims;
-  std::vector<std::array<double, 2>> poly;
-  for (const QPointF& p : polygon_.uv) poly.push_back({p.x(), p.y()});
-  segmentation::LabelStroke stroke(*labels_, erase ? 0 : labelPanel_->activeLabel(), labelPanel_->drawRule());
-  Index3 ix{0, 0, 0};
-  ix[v->normal()] = polygon_.slice;
-  for (const auto& [u, w] : segmentation::polygonPixels(poly, d[v->axisU()], d[v->axisV()])) {
-    ix[v->axisU()] = u;
-    ix[v->axisV()] = w;
-    stroke.paint(ix[0], ix[1], ix[2]);
-  }
-  const int64_t n = stroke.changed();
-  commitLabelEdit(stroke.finish(), erase ? tr("Polygon erase") : tr("Polygon fill"));
-  lastPolygon_ = polygon_;
-  polygon_ = {};
-  showPolygon();
-  statusBar()->showMessage(tr("The polygon changed %1 voxels").arg(n), 4000);
-}
-
-void MainWindow::pastePolygonOnNextSlice() {
-  if (lastPolygon_.view < 0) {
-    statusBar()->showMessage(tr("No polygon filled yet"), 4000);
-    return;
-  }
-  SliceView* v = views_[lastPolygon_.view];
-  const int64_t next = std::min(lastPolygon_.slice + 1, v->sliceCount() - 1);
-  Index3 c = v->cursor3();
-  c[v->normal()] = next;
-  onCursorMoved(c);
-  polygon_ = lastPolygon_;
-  polygon_.slice = next;
-  polygon_.closed = true;
-  lastPolygon_.slice = next;
-  showPolygon();
-}
 
 }  // namespace osteo::app

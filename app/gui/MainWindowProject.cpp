@@ -1,0 +1,234 @@
+// The workstation's document on disk: projects, the journal, recovery and autosave, replaying a project on its scan (off the GUI thread), and the session as a recipe.
+#include "MainWindow.h"
+
+#include <QCloseEvent>
+#include <QDockWidget>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QMenuBar>
+#include <QMessageBox>
+#include <QSettings>
+#include <QStatusBar>
+#include <atomic>
+
+#include "EditCommands.h"
+#include "FilterPanel.h"
+#include "Guarded.h"
+#include "HelpDialogs.h"
+#include "HistogramView.h"
+#include "LabelPanel.h"
+#include "MeshPanel.h"
+#include "SliceView.h"
+#include "SnakePanel.h"
+#include "VolumeView3D.h"
+#include "WelcomePage.h"
+#include "base/Parallel.h"
+#include "base/ParamsJson.h"
+#include "image/Histogram.h"
+#include "io/SliceCheck.h"
+#include "phantom/LimbPhantom.h"
+#include "pipeline/Presets.h"
+#include "pipeline/Recipe.h"
+
+namespace osteo::app {
+
+using widgets::SliceView;
+
+void MainWindow::restoreProject(const document::ProjectState& s) {
+  replaying_ = true;
+  if (s.replaceDefective) replaceDefectiveSlices();
+  replaying_ = false;
+  // Every edit, then the undone ones (most recent last) redone and undone again: the undo stack
+  // is as it was. The filters are recomputed off the GUI thread first; the rest is quick.
+  std::vector<nlohmann::json> all = s.edits;
+  all.insert(all.end(), s.redo.rbegin(), s.redo.rend());
+  auto results = std::make_shared<document::FilterResults>();
+  auto scan = volume_;
+  setInputEnabled(false);
+  startJob(
+      tr("Replaying the project..."),
+      [scan, all, results](TaskContext& ctx) -> QString {
+        *results = document::replayFilters(*scan, all, ctx);
+        return {};  // an edit that does not apply is told when the edits are applied, after those before it
+      },
+      [this, s, all, results] {
+        replaying_ = true;
+        size_t nextFilter = 0;
+        for (const auto& e : all)
+          if (auto st = applyEdit(e, *results, nextFilter); !st) {
+            QMessageBox::warning(this, tr("Cannot replay an edit"), QString::fromStdString(st.error().message));
+            break;
+          }
+        for (size_t i = 0; i < s.redo.size(); ++i) undo_->undo();
+        setRoi(s.roi);
+        setWindowLevel(s.window, s.level);
+        restoreSettings(s.settings);
+        replaying_ = false;
+        state_ = s;
+        journal_.reset({{"op", "state"}, {"project", document::toJson(state_)}});
+        setWindowModified(!afterLoadIsSaved_);  // a recovered session still has to be saved
+        updateTitle();
+        remakeMeshes(s.settings);
+      },
+      [this] { setInputEnabled(true); });
+}
+
+void MainWindow::setInputEnabled(bool enabled) {
+  // While a project replays, an edit made by hand would land among the replayed ones.
+  for (QDockWidget* d : findChildren<QDockWidget*>()) d->setEnabled(enabled);
+  centralWidget()->setEnabled(enabled);
+  menuBar()->setEnabled(enabled);
+}
+
+void MainWindow::journal(const nlohmann::json& record) {
+  if (auto st = journal_.append(record); !st)
+    statusBar()->showMessage(tr("Warning: the edit journal cannot be written: ") + QString::fromStdString(st.error().message));
+  document::applyRecord(state_, record);
+  setWindowModified(true);
+}
+
+void MainWindow::updateTitle() {
+  const QString doc = projectPath_.isEmpty() ? QString::fromStdString(state_.scan) : QFileInfo(projectPath_).fileName();
+  setWindowTitle("OsteoMesh - " + doc + "[*]");
+}
+
+void MainWindow::rememberProject(const QString& folder) {
+  QSettings s;
+  QStringList recent = s.value("recentProjects").toStringList();
+  recent.removeAll(folder);
+  recent.prepend(folder);
+  s.setValue("recentProjects", recent.mid(0, 10));
+  welcome_->refreshRecent();
+}
+
+Status MainWindow::saveProjectAs(const QString& folder) {
+  journalSettings();  // settings changed within the settle delay are saved too
+  if (auto st = document::saveProject(state_, folder.toStdString()); !st) return st;
+  projectPath_ = folder;
+  rememberProject(folder);
+  // The journal restarts from the saved state: recovery replays only what came after the save.
+  journal_.reset({{"op", "state"}, {"project", document::toJson(state_)}});
+  setWindowModified(false);
+  updateTitle();
+  return ok();
+}
+
+Result<document::SessionRecipe> MainWindow::sessionRecipe() const {
+  auto r = document::recipeFromProject(state_, scanGrid_);
+  if (!r) return r.error();
+  auto param = [this](const char* key) { return meshedWith_.contains(key) ? meshedWith_.at(key) : currentSettings().at(key); };
+  auto surface = osteo::paramsFromJson<surface::SurfaceParams>(param("surface"));
+  auto tetgen = osteo::paramsFromJson<volmesh::TetParams>(param("tetgen"));
+  if (!surface || !tetgen) return badInput("the mesh settings: " + (surface ? tetgen.error() : surface.error()).message);
+  r->recipe.stages.push_back(*surface);
+  r->recipe.stages.push_back(*tetgen);
+  r->recipe.stages.push_back(exportParams_);
+  return r;
+}
+
+Status MainWindow::saveRecipe(const QString& path) {
+  journalSettings();
+  auto r = sessionRecipe();
+  if (!r) return r.error();
+  if (auto st = pipeline::saveRecipe(r->recipe, path.toStdString()); !st) return st;
+  statusBar()->showMessage(r->handEdits ? tr("Recipe saved; %1 hand edit(s) of the labels are not part of it").arg(r->handEdits)
+                                        : tr("Recipe saved"),
+                           6000);
+  return ok();
+}
+
+Status MainWindow::openProject(const QString& folder) {
+  auto p = document::loadProject(folder.toStdString());
+  if (!p) return p.error();
+  projectPath_ = folder;
+  rememberProject(folder);
+  restoreState(*p, true);
+  return ok();
+}
+
+std::optional<MainWindow::Recovery> MainWindow::pendingRecovery() const {
+  if (journal_.empty()) return std::nullopt;
+  auto read = journal_.read();
+  if (!read || read->records.empty()) return std::nullopt;
+  Recovery r;
+  if (read->damagedLine > 0)
+    r.warning = tr("The journal is damaged at line %1: the edits before it can be recovered, the %2 line(s) from "
+                          "there on cannot.").arg(read->damagedLine).arg(read->linesLost);
+  for (const auto& record : read->records)
+    if (auto st = document::applyRecord(r.state, record); !st) {  // keep what replays cleanly, and say where it stopped
+      r.warning = tr("Replay stopped at an edit that does not apply (%1): the edits before it can be recovered.")
+                      .arg(QString::fromStdString(st.error().message));
+      break;
+    }
+  if (r.state.scan.empty()) return std::nullopt;
+  return r;
+}
+
+void MainWindow::restoreState(const document::ProjectState& s, bool saved) {
+  afterLoad_ = s;
+  afterLoadIsSaved_ = saved;
+  replaying_ = true;
+  if (s.scan == "phantom") {
+    openPhantom();
+  } else {
+    replaying_ = false;  // the load is asynchronous; setScan replays afterLoad_ when it arrives
+    openScan(QString::fromStdString(s.scan), s.seriesUid);
+    return;
+  }
+  replaying_ = false;
+}
+
+bool MainWindow::offerRecovery() {
+  auto pending = pendingRecovery();
+  if (!pending) return false;
+  const document::ProjectState& s = pending->state;
+  const auto answer = QMessageBox::question(
+      this, tr("Recover the last session?"),
+      tr("OsteoMesh did not close normally. Recover the last session (%1, %2 edit(s))?%3")
+          .arg(QString::fromStdString(s.scan)).arg(s.edits.size())
+          .arg(pending->warning.isEmpty() ? QString() : "\n\n" + pending->warning),
+      QMessageBox::Yes | QMessageBox::No, QMessageBox::Yes);
+  if (answer == QMessageBox::Yes) {
+    restoreState(s);
+    return true;
+  }
+  journal_.clear();
+  return false;
+}
+
+void MainWindow::autosave() {
+  if (!isWindowModified() || state_.scan.empty()) return;
+  // Compact the journal to one state record, atomically: recovery stays quick however long the session.
+  journal_.reset({{"op", "state"}, {"project", document::toJson(state_)}});
+}
+
+bool MainWindow::saveInteractively() {
+  QString dir = projectPath_;
+  if (dir.isEmpty()) dir = QFileDialog::getSaveFileName(this, tr("Save project"), "untitled.osteo");
+  if (dir.isEmpty()) return false;
+  if (!dir.endsWith(".osteo")) dir += ".osteo";
+  if (auto st = saveProjectAs(dir); !st) {
+    QMessageBox::warning(this, tr("Cannot save"), QString::fromStdString(st.error().message));
+    return false;
+  }
+  return true;
+}
+
+void MainWindow::closeEvent(QCloseEvent* e) {
+  if (isWindowModified()) {
+    const auto answer = QMessageBox::question(this, tr("Unsaved changes"), tr("Save the project before closing?"),
+                                              QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel);
+    if (answer == QMessageBox::Cancel) {
+      e->ignore();
+      return;
+    }
+    if (answer == QMessageBox::Save && !saveInteractively()) {
+      e->ignore();
+      return;
+    }
+  }
+  journal_.clear();  // a clean end: nothing to recover
+  e->accept();
+}
+
+}  // namespace osteo::app

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <optional>
+#include <sstream>
 
 #include "base/Guard.h"
 #include "base/JsonText.h"
@@ -119,6 +120,13 @@ Result<std::vector<int64_t>> wholeNumbers(const std::string& text, size_t count,
     out.push_back(int64_t(x));
   }
   return out;
+}
+
+std::vector<std::string> formatList(const std::string& text) {
+  std::vector<std::string> formats;
+  std::stringstream in(text);
+  for (std::string f; std::getline(in, f, ',');) formats.push_back(f);
+  return formats;
 }
 
 Result<uint8_t> labelValue(const Args& a, const std::string& name, const std::string& fallback) {

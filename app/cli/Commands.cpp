@@ -307,11 +307,7 @@ int meshCommand(const Argv& argv) {
   ep.directory = a->get("out");
   ep.name = a->get("name", !sp.labels.empty() ? "bones" : r.label.name.empty() ? "bone" : r.label.name);
   if (a->has("no-tets")) ep.formats = {"stl"};
-  if (a->has("formats")) {
-    ep.formats.clear();
-    std::stringstream in(a->get("formats"));
-    for (std::string f; std::getline(in, f, ',');) ep.formats.push_back(f);
-  }
+  if (a->has("formats")) ep.formats = formatList(a->get("formats"));
   ep.load.quadratic = a->has("quadratic");
   if (a->has("materials")) {
     try {

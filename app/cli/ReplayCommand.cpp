@@ -2,7 +2,6 @@
 // --mesh its surfaces, tetrahedra and exports made with the project's own settings.
 #include <cstdio>
 #include <filesystem>
-#include <sstream>
 
 #include "CommandSupport.h"
 #include "base/Numbers.h"
@@ -78,11 +77,7 @@ int replayCommand(const Argv& argv) {
     auto exports = savedParams<pipeline::ExportParams>(*project, "export");
     if (!exports) return fail(exports.error());
     exports->directory = a->get("out");
-    if (a->has("formats")) {
-      exports->formats.clear();
-      std::stringstream in(a->get("formats"));
-      for (std::string f; std::getline(in, f, ',');) exports->formats.push_back(f);
-    }
+    if (a->has("formats")) exports->formats = formatList(a->get("formats"));
     bool volume = false;
     for (const auto& f : exports->formats)
       if (const auto* format = exporter::findExportFormat(f)) volume |= format->volume;

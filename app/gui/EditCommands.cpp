@@ -24,7 +24,7 @@ LabelCommand::LabelCommand(MainWindow* w, const QString& text, segmentation::Lab
 void LabelCommand::undo() {
   if (!w_->replaying()) w_->journal({{"op", "undo"}});
   delta_.revert(*w_->labels());
-  w_->labelsEdited();
+  w_->labelsChanged(delta_);
 }
 
 void LabelCommand::redo() {
@@ -34,7 +34,7 @@ void LabelCommand::redo() {
   }
   if (!w_->replaying()) w_->journal({{"op", "redo"}});
   delta_.apply(*w_->labels());
-  w_->labelsEdited();
+  w_->labelsChanged(delta_);
 }
 
 }  // namespace osteo::app

@@ -456,6 +456,7 @@ void MainWindow::replaceDefectiveSlices() {
 
 void MainWindow::showVolume(std::shared_ptr<const image::ScanVolume> v, std::shared_ptr<image::LabelVolume> labels) {
   volume_ = std::move(v);
+  if (labels != labels_ && derived_.gridReplaced()) meshPanel_->setStale(true);  // a crop, or its undo
   labels_ = std::move(labels);
   stack_->setCurrentIndex(volume_ ? 1 : 0);
   for (SliceView* view : views_) view->setVolume(volume_);

@@ -20,6 +20,7 @@
 #include "pipeline/FilterChain.h"
 #include "pipeline/MeshStages.h"
 #include "pipeline/Recipe.h"
+#include "document/DerivedMeshes.h"
 #include "document/Replay.h"
 #include "document/SessionRecipe.h"
 #include "segmentation/Bubble.h"
@@ -101,6 +102,8 @@ class MainWindow : public QMainWindow {
   // Segmentation.
   image::LabelVolume* labels() const { return labels_.get(); }
   void labelsEdited();  // the label map changed in place: redraw
+  // A label edit applied, undone or redone: redraw, and mark the meshes stale if it touched their labels.
+  void labelsChanged(const segmentation::LabelDelta& delta);
   const std::vector<segmentation::Bubble>& bubbles() const { return bubbles_; }
   int selectedBubble() const { return selectedBubble_; }
   void setBubbles(std::vector<segmentation::Bubble> bubbles, int selected);
@@ -249,6 +252,7 @@ class MainWindow : public QMainWindow {
   // The parameters the shown surfaces and tetrahedra were made with ({"surface", "tetgen"}), which
   // the panels may since have left: saved with the settings so a replay makes the same meshes.
   nlohmann::json meshedWith_ = nlohmann::json::object();
+  document::DerivedMeshes derived_;  // whether the shown meshes still show the label map
   std::shared_ptr<const volmesh::TetMesh> tetMesh_;
   std::shared_ptr<const std::vector<volmesh::ElementQuality>> quality_;
   pipeline::ExportParams exportParams_;

@@ -57,6 +57,10 @@ void MainWindow::buildMeshDock() {
   scroll->setWidgetResizable(true);
   scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
   d->setWidget(scroll);
+  connect(meshPanel_, &MeshPanel::becameStale, this, [this, scroll] {
+    statusBar()->showMessage(tr("The meshes no longer show the labels: Make surfaces again (Mesh panel)"), 6000);
+    scroll->ensureWidgetVisible(meshPanel_->staleNotice());
+  });
   addDockWidget(Qt::LeftDockWidgetArea, d);
   tabifyDockWidget(findChild<QDockWidget*>("labels"), d);
   findChild<QDockWidget*>("filters")->raise();
@@ -126,6 +130,8 @@ void MainWindow::makeSurfacesWith(const std::vector<uint8_t>& chosen, const surf
         made.labels.assign(chosen.begin(), chosen.end());
         if (made.remesh.edgeMm == 0) made.remesh.edgeMm = tetSize;  // what 0 stood for when it was made
         meshedWith_ = {{"surface", osteo::paramsToJson(made)}};
+        derived_.madeFrom(chosen);
+        meshPanel_->setStale(false);
         settingsTimer_->start();
         surfaces_ = std::move(*out);
         tetMesh_.reset();
@@ -275,6 +281,11 @@ void MainWindow::showPickedElement(int32_t e) {
 }
 
 void MainWindow::exportMeshesInteractively() {
+  if (derived_.stale() &&
+      QMessageBox::question(this, tr("Export stale meshes?"),
+                            tr("The labels changed since these meshes were made: the files would not show the label "
+                               "map as it is now. Export them anyway?")) != QMessageBox::Yes)
+    return;
   if (surfaces_.empty()) {
     statusBar()->showMessage(tr("Make the surfaces (and the tetrahedra for volume formats) first"), 4000);
     return;

@@ -61,6 +61,8 @@ void MainWindow::setScan(io::Scan scan) {
   if (!replaying_) journal({{"op", "open"}, {"scan", info_.source}, {"series_uid", info_.seriesUid}});
   undo_->clear();
   surfaces_.clear();  // meshes belong to the scan they were made from
+  derived_.clear();
+  meshPanel_->setStale(false);
   tets_.reset();
   tetMesh_.reset();
   quality_.reset();

@@ -211,6 +211,11 @@ void MainWindow::labelsEdited() {
   for (SliceView* v : views_) v->labelsEdited();
 }
 
+void MainWindow::labelsChanged(const segmentation::LabelDelta& delta) {
+  labelsEdited();
+  if (derived_.labelsEdited(delta)) meshPanel_->setStale(true);
+}
+
 void MainWindow::updateLabelColours() {
   widgets::LabelColours c;
   for (const auto& l : labelPanel_->table().labels) {
@@ -227,8 +232,9 @@ void MainWindow::commitLabelEdit(segmentation::LabelDelta delta, const QString& 
     if (!from.is_null()) record["from"] = from;
     journal(record);
   }
-  undo_->push(new LabelCommand(this, what, std::move(delta)));
-  labelsEdited();
+  auto* command = new LabelCommand(this, what, std::move(delta));
+  undo_->push(command);
+  labelsChanged(command->delta());
 }
 
 Status MainWindow::applyEdit(const nlohmann::json& e, const document::FilterResults& filters, size_t& nextFilter) {

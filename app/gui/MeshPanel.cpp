@@ -57,6 +57,13 @@ MeshPanel::MeshPanel(QWidget* parent) : QWidget(parent) {
   });
   auto* surfaceButton = makeButton("run-surface", tr("Make surfaces"), tr("Run the recipe on each chosen label (a job)"));
   sl->addWidget(surfaceButton);
+  stale_ = new QLabel(tr("Stale: the labels changed since these meshes were made. Make surfaces again."));
+  stale_->setObjectName("mesh-stale");
+  stale_->setWordWrap(true);
+  stale_->setStyleSheet("color: #d04020; font-weight: bold");
+  stale_->setToolTip(tr("The meshes shown and exported are those of the label map before the latest edits"));
+  stale_->hide();
+  sl->addWidget(stale_);
   stages_ = new QTableWidget(0, 6);
   stages_->setObjectName("surface-stages");
   stages_->setHorizontalHeaderLabels({tr("Label"), tr("Stage"), tr("Elements"), tr("Nodes"), tr("MB"), tr("s")});
@@ -304,6 +311,13 @@ void MeshPanel::showPlane(int row) {
 }
 
 QPushButton* MeshPanel::button(const QString& name) const { return findChild<QPushButton*>(name); }
+
+void MeshPanel::setStale(bool stale) {
+  stale_->setVisible(stale);
+  if (stale) emit becameStale();
+}
+bool MeshPanel::showsStale() const { return !stale_->isHidden(); }
+QWidget* MeshPanel::staleNotice() const { return stale_; }
 
 void MeshPanel::setBusy(bool busy) {
   for (QPushButton* b : jobButtons_) b->setEnabled(!busy);

@@ -67,8 +67,13 @@ class MeshPanel : public QWidget {
   QComboBox* colourBox() const { return colourBy_; }
   QComboBox* shownBox() const { return shown_; }
   void setBusy(bool busy);
+  // The labels changed since the shown meshes were made: said above them until they are made again.
+  void setStale(bool stale);
+  bool showsStale() const;
+  QWidget* staleNotice() const;
 
  signals:
+  void becameStale();
   void runSurface();
   void runTets();
   void exportRequested();
@@ -89,6 +94,7 @@ class MeshPanel : public QWidget {
   QComboBox* shown_ = nullptr;
   QPlainTextEdit* report_ = nullptr;
   QLabel* summary_ = nullptr;
+  QLabel* stale_ = nullptr;
   QComboBox* colourBy_ = nullptr;
   widgets::QualityHistogramView* histogram_ = nullptr;
   QListWidget* planeList_ = nullptr;

@@ -287,9 +287,14 @@ class MeshGuiTest : public QObject {
     const int64_t before = std::count(window_->labels()->data.begin(), window_->labels()->data.end(), 6);
     drag(axial, {axial->widgetPoint(double(b.center[0]) - 20, double(b.center[1])),
                  axial->widgetPoint(double(b.center[0]) + 20, double(b.center[1]))});
+    QVERIFY(window_->statusBar()->currentMessage().contains("no longer show the labels"));
     click(window_->toolPanel()->button("tool-navigate"));
     QVERIFY(std::count(window_->labels()->data.begin(), window_->labels()->data.end(), 6) > before);
+    QVERIFY(window_->meshPanel()->showsStale());  // the tibia's meshes no longer show its label
+    window_->findChild<QDockWidget*>("mesh")->raise();
+    screenshot(window_.get(), "mesh-stale-after-a-stroke");
     mesh(3.0);
+    QVERIFY(!window_->meshPanel()->showsStale());
     test::TempDir projects;
     replayMatchesTheSession(projects);
     // Reopened, the project is as it was left, meshes included: remade in jobs after the replay.
@@ -316,15 +321,7 @@ class MeshGuiTest : public QObject {
       QTest::keyClick(name, Qt::Key_Return);
       saved = true;
     });
-    QMenuBar* bar = window_->menuBar();
-    QAction* fileMenu = bar->actions().front();
-    QTest::mouseClick(bar, Qt::LeftButton, {}, bar->actionGeometry(fileMenu).center());
-    QTRY_VERIFY(fileMenu->menu()->isVisible());
-    QAction* saveRecipe = nullptr;
-    for (QAction* action : fileMenu->menu()->actions())
-      if (action->text().startsWith("Save r")) saveRecipe = action;
-    QVERIFY(saveRecipe);
-    QTest::mouseClick(fileMenu->menu(), Qt::LeftButton, {}, fileMenu->menu()->actionGeometry(saveRecipe).center());
+    chooseFromMenu("File", "Save recipe");
     QTRY_VERIFY(saved);
     QTRY_VERIFY2(QFile::exists(QString::fromStdString(recipe)), qPrintable(boxes_.text() + " / " + window_->statusBar()->currentMessage()));
     QVERIFY(window_->statusBar()->currentMessage().contains("1 hand edit"));
@@ -339,6 +336,13 @@ class MeshGuiTest : public QObject {
     qInfo("the session's recipe on the phantom of seed 7: Dice %.3f against its truth", dice);
     QVERIFY(dice >= 0.9);
     QVERIFY(QFile::exists(QString::fromStdString(d.file("deck/" + window_->lastExport()->name + ".inp"))));
+    // Undoing the stroke makes the meshes stale again; so does redoing it.
+    chooseFromMenu("Edit", "Undo");
+    QVERIFY(window_->meshPanel()->showsStale());
+    mesh(3.0);
+    chooseFromMenu("Edit", "Redo");
+    QVERIFY(window_->meshPanel()->showsStale());
+    mesh(3.0);
   }
 
   void cancellingTetGenStopsTheJob() {
@@ -379,6 +383,22 @@ class MeshGuiTest : public QObject {
   }
 
  private:
+  // Clicks a menu of the menu bar, then its action whose text starts with `action`.
+  void chooseFromMenu(const QString& menu, const QString& action) {
+    QMenuBar* bar = window_->menuBar();
+    QAction* title = nullptr;
+    for (QAction* a : bar->actions())
+      if (QString(a->text()).remove('&') == QString(menu).remove('&')) title = a;
+    QVERIFY2(title, qPrintable(menu));
+    QTest::mouseClick(bar, Qt::LeftButton, {}, bar->actionGeometry(title).center());
+    QTRY_VERIFY(title->menu()->isVisible());
+    QAction* chosen = nullptr;
+    for (QAction* a : title->menu()->actions())
+      if (QString(a->text()).remove('&').startsWith(QString(action).remove('&'))) chosen = a;
+    QVERIFY2(chosen && chosen->isEnabled(), qPrintable(action));
+    QTest::mouseClick(title->menu(), Qt::LeftButton, {}, title->menu()->actionGeometry(chosen).center());
+  }
+
   // Saves the session as a project and replays it with the command line: the same label map and,
   // meshed with the project's settings, the same number of tetrahedra as the workstation shows.
   void replayMatchesTheSession(const test::TempDir& projects) {

@@ -8,6 +8,7 @@
 
 #include "TempDir.h"
 #include "base/ParamsJson.h"
+#include "document/DerivedMeshes.h"
 #include "document/Replay.h"
 #include "document/SessionRecipe.h"
 #include "image/Crop.h"
@@ -202,4 +203,34 @@ TEST(SessionRecipe, RunsOnAnotherPhantomToAPlausibleTibia) {
   const double dice = nlohmann::json::parse(in)["dice"].get<double>();
   EXPECT_GE(dice, 0.9);
   std::printf("the session's recipe on the phantom of seed 7: Dice %.3f against its truth\n", dice);
+}
+
+TEST(DerivedMeshes, StaleOnceAnEditTouchesTheirLabelsOrTheGrid) {
+  image::LabelVolume labels;
+  labels.geom.dims = {10, 10, 10};
+  labels.data.assign(1000, 0);
+  auto paint = [&](uint8_t value, int64_t from) {
+    std::vector<segmentation::LabelDelta::Change> c;
+    for (int64_t o = from; o < from + 5; ++o) c.push_back({o, labels.data[size_t(o)], value});
+    auto d = segmentation::LabelDelta::fromChanges(std::move(c));
+    d.apply(labels);
+    return d;
+  };
+  document::DerivedMeshes m;
+  EXPECT_FALSE(m.labelsEdited(paint(6, 0)));  // no meshes: nothing to make stale
+  m.madeFrom({6});
+  EXPECT_TRUE(m.exist());
+  EXPECT_FALSE(m.stale());
+  EXPECT_FALSE(m.labelsEdited(paint(7, 100)));  // another bone
+  EXPECT_FALSE(m.stale());
+  EXPECT_TRUE(m.labelsEdited(paint(7, 2)));  // voxels of label 6 become 7: 6 changed
+  EXPECT_TRUE(m.stale());
+  EXPECT_FALSE(m.labelsEdited(paint(6, 200)));  // already stale: reported once
+  m.madeFrom({6, 7});
+  EXPECT_TRUE(m.labelsEdited(paint(0, 100)));  // erasing label 7
+  m.madeFrom({6});
+  EXPECT_TRUE(m.gridReplaced());
+  m.clear();
+  EXPECT_FALSE(m.exist());
+  EXPECT_FALSE(m.gridReplaced());
 }

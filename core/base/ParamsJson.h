@@ -1,7 +1,9 @@
 #pragma once
 // JSON save/load and range validation of any params struct that has visit().
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -41,6 +43,30 @@ inline bool holdsNonFinite(const nlohmann::json& j) {
   return false;
 }
 
+// Whether v can be read as a U without an out-of-range cast (undefined for a float): a whole number
+// inside U's range. Anything not a number passes: get<U>() refuses it with a type error.
+template <class U>
+bool wholeIn(const nlohmann::json& v) {
+  constexpr double below = std::is_signed_v<U> ? double(std::numeric_limits<U>::min()) : 0.0;
+  constexpr double beyond = std::is_signed_v<U> ? -double(std::numeric_limits<U>::min())  // 2^(bits-1), exact
+                                                : 2.0 * (double(std::numeric_limits<U>::max() / 2) + 1.0);
+  if (v.is_number_float()) {
+    const double d = v.get<double>();
+    return d == std::floor(d) && d >= below && d < beyond;
+  }
+  if (v.is_number_unsigned()) return double(v.get<uint64_t>()) < beyond;
+  if (v.is_number_integer()) return double(v.get<int64_t>()) >= below && double(v.get<int64_t>()) < beyond;
+  return true;
+}
+
+// Lists of whole numbers (a box, grid divisions, label values): each element is checked as a scalar is.
+template <class T>
+struct WholeElements : std::false_type {};
+template <class U, size_t N>
+struct WholeElements<std::array<U, N>> : std::bool_constant<std::is_integral_v<U> && !std::is_same_v<U, bool>> {};
+template <class U>
+struct WholeElements<std::vector<U>> : std::bool_constant<std::is_integral_v<U> && !std::is_same_v<U, bool>> {};
+
 // Reads the fields present in j (absent ones keep their defaults) and checks ranges; the first
 // problem is kept in `error` with the field's name. `known` counts the fields of j it knew.
 struct JsonReader {
@@ -57,13 +83,19 @@ struct JsonReader {
       return;
     }
     if constexpr (std::is_integral_v<T> && !std::is_same_v<T, bool>) {
-      const auto& v = j.at(name);  // a float cast to an integer out of its range is undefined
-      if (v.is_number_float() && !(v.get<double>() == std::floor(v.get<double>()) &&
-                                   v.get<double>() >= double(std::numeric_limits<T>::min()) &&
-                                   v.get<double>() <= double(std::numeric_limits<T>::max()))) {
+      if (!wholeIn<T>(j.at(name))) {  // a float cast to an integer out of its range is undefined
         error = std::string("parameter '") + name + "' must be a whole number in range";
         return;
       }
+    }
+    if constexpr (WholeElements<T>::value) {
+      const auto& v = j.at(name);
+      if (v.is_array())
+        for (const auto& x : v)
+          if (!wholeIn<typename T::value_type>(x)) {
+            error = std::string("parameter '") + name + "' must hold whole numbers in range";
+            return;
+          }
     }
     try {
       field = j.at(name).get<T>();

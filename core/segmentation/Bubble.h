@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "base/Geometry.h"
+#include "base/JsonInteger.h"
 #include "image/Volume.h"
 
 namespace osteo::segmentation {
@@ -19,7 +20,9 @@ struct Bubble {
 
 inline void to_json(nlohmann::json& j, const Bubble& b) { j = {{"center", b.center}, {"radius_mm", b.radiusMm}}; }
 inline void from_json(const nlohmann::json& j, Bubble& b) {
-  j.at("center").get_to(b.center);
+  const auto& c = j.at("center");
+  if (!c.is_array() || c.size() != 3) throw std::invalid_argument("a bubble's center is three voxel indices");
+  for (size_t a = 0; a < 3; ++a) b.center[a] = jsonInteger<int64_t>(c[a]);
   j.at("radius_mm").get_to(b.radiusMm);
 }
 

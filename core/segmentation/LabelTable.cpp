@@ -1,5 +1,7 @@
 #include "segmentation/LabelTable.h"
 
+#include "base/JsonInteger.h"
+
 namespace osteo::segmentation {
 
 void to_json(nlohmann::json& j, const Label& l) {
@@ -7,9 +9,13 @@ void to_json(nlohmann::json& j, const Label& l) {
 }
 
 void from_json(const nlohmann::json& j, Label& l) {
-  j.at("value").get_to(l.value);
+  l.value = jsonInteger<uint8_t>(j.at("value"));
   j.at("name").get_to(l.name);
-  if (j.contains("color")) j.at("color").get_to(l.color);
+  if (j.contains("color")) {
+    const auto& c = j.at("color");
+    if (!c.is_array() || c.size() != 3) throw std::invalid_argument("a label's color is three values 0..255");
+    for (size_t a = 0; a < 3; ++a) l.color[a] = jsonInteger<uint8_t>(c[a]);
+  }
   if (j.contains("visible")) j.at("visible").get_to(l.visible);
   if (j.contains("opacity")) j.at("opacity").get_to(l.opacity);
 }

@@ -73,6 +73,15 @@ TEST(Recipe, RejectsUnknownStagesBadValuesAndOutOfRangeParameters) {
   ASSERT_FALSE(type);
   auto plane = parse(R"({"format": "osteomesh-recipe", "stages": [{"stage": "gaussian", "params": {"plane": "oblique"}}]})");
   EXPECT_FALSE(plane);
+  // Found by fuzz_recipe: a float beyond int64 in a list of whole numbers was cast (undefined behaviour).
+  for (const char* bad : {R"({"stage": "crop", "params": {"roi": [0, 0, 0, 3.3e101, 1, 1]}})",
+                          R"({"stage": "surface", "params": {"divisions": [1e300, 10, 10]}})",
+                          R"({"stage": "crop", "params": {"roi": [0, 0, 0.5, 3, 1, 1]}})",
+                          R"({"stage": "region_competition", "params": {"bubbles": [{"center": [1e30, 2, 3], "radius_mm": 2}]}})"}) {
+    auto r = parse((std::string(R"({"format": "osteomesh-recipe", "stages": [)") + bad + "]}").c_str());
+    EXPECT_FALSE(r) << bad;
+  }
+  EXPECT_FALSE(parse(R"({"format": "osteomesh-recipe", "label": {"value": 6, "name": "t", "color": [1e10, 0, 0]}})"));
   // A misspelt field is refused by name, not silently left at its default.
   auto typo = parse(R"({"format": "osteomesh-recipe", "stages": [{"stage": "aniso", "params": {"itesations": 10}}]})");
   ASSERT_FALSE(typo);

@@ -22,9 +22,11 @@ Result<Box> worldBox(const std::vector<double>& mm, const Geometry& g) {
   }
   Box b;
   for (int a = 0; a < 3; ++a) {
-    b.lo[a] = std::max<int64_t>(0, int64_t(std::ceil(lo[a] - 1e-6)));
-    b.hi[a] = std::min<int64_t>(g.dims[a] - 1, int64_t(std::floor(hi[a] + 1e-6)));
-    if (b.lo[a] > b.hi[a]) return badInput("crop: the world box roi_mm does not overlap the image");
+    // Clipped to the image while still floating point: a far-away corner must not be cast (undefined).
+    const double first = std::max(0.0, std::ceil(lo[a] - 1e-6)), last = std::min(double(g.dims[a] - 1), std::floor(hi[a] + 1e-6));
+    if (!(first <= last)) return badInput("crop: the world box roi_mm does not overlap the image");
+    b.lo[a] = int64_t(first);
+    b.hi[a] = int64_t(last);
   }
   return b;
 }

@@ -276,3 +276,25 @@ TEST(Crop, KeepsWorldPositionsAndPastesBack) {
   p.roi = {0, 0, 0, 10, 7, 5};
   EXPECT_FALSE(image::resolveBox(p, g));
 }
+
+TEST(Crop, AWorldBoxIsClippedToTheImage) {
+  Geometry g;
+  g.dims = {10, 8, 6};
+  g.spacing = {0.5, 0.5, 2};
+  g.origin = {10, 20, 30};
+  image::CropParams p;
+  p.roiMm = {11, 20.4, 33, 12, 21, 38};  // voxel centres 2..4, 1..2, 2..4 (z ends at the image's last slice)
+  auto box = image::resolveBox(p, g);
+  ASSERT_TRUE(box);
+  EXPECT_EQ(box->lo, (Index3{2, 1, 2}));
+  EXPECT_EQ(box->hi, (Index3{4, 2, 4}));
+  p.roiMm = {-1e300, 20, 30, 1e300, 20, 30};  // corners far beyond the image: clipped, never cast
+  box = image::resolveBox(p, g);
+  ASSERT_TRUE(box);
+  EXPECT_EQ(box->lo, (Index3{0, 0, 0}));
+  EXPECT_EQ(box->hi, (Index3{9, 0, 0}));
+  p.roiMm = {1e300, 20, 30, 2e300, 21, 31};  // nowhere near it
+  EXPECT_FALSE(image::resolveBox(p, g));
+  p.roiMm = {11, 20, 30};
+  EXPECT_FALSE(image::resolveBox(p, g));
+}

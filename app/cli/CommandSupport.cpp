@@ -122,6 +122,13 @@ Result<std::vector<int64_t>> wholeNumbers(const std::string& text, size_t count,
   return out;
 }
 
+Result<int> labelBits(const Args& a) {
+  auto bits = parseInteger(a.get("bits", "8"), "--bits", 8, 16);
+  if (!bits) return bits.error();
+  if (*bits != 8 && *bits != 16) return badInput("--bits must be 8 or 16");
+  return int(*bits);
+}
+
 std::vector<std::string> formatList(const std::string& text) {
   std::vector<std::string> formats;
   std::stringstream in(text);
@@ -140,9 +147,8 @@ int execute(pipeline::Recipe recipe, const Args& a, io::LabelMap* labels, FileSe
     if (auto s = pipeline::setParameter(recipe, assignment); !s) return fail(s.error());
   const bool segments = recipe.find<segmentation::SnakeParams>() != nullptr;
   if (segments && recipe.output.empty()) return fail(badInput("no output label map given (--out)"));
-  auto bits = parseInteger(a.get("bits", "8"), "--bits", 8, 16);
+  auto bits = labelBits(a);
   if (!bits) return fail(bits.error());
-  if (*bits != 8 && *bits != 16) return fail(badInput("--bits must be 8 or 16"));
   for (const std::string& out : {recipe.output, a.get("report"), a.get("save-recipe")}) {
     const fs::path folder = fs::path(out).parent_path();
     if (!out.empty() && !folder.empty() && !fs::is_directory(folder))
@@ -171,7 +177,7 @@ int execute(pipeline::Recipe recipe, const Args& a, io::LabelMap* labels, FileSe
     result->report["dice"] = *d;
   }
   if (!result->labels.empty() && !recipe.output.empty())
-    if (auto s = io::stageLabelMap(outputs, {result->labels, {{recipe.label}}}, recipe.output, int(*bits)); !s)
+    if (auto s = io::stageLabelMap(outputs, {result->labels, {{recipe.label}}}, recipe.output, *bits); !s)
       return fail(s.error());
   if (a.has("report"))
     if (auto s = outputs.stageText(a.get("report"), jsonText(result->report, 2) + "\n"); !s) return fail(s.error());

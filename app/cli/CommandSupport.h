@@ -24,6 +24,8 @@ Result<Args> parseOr(const Argv& argv, const std::set<std::string>& options, con
 
 // Voxel indices or sizes typed as "i,j,k,...": whole numbers, none beyond what a grid can hold.
 Result<std::vector<int64_t>> wholeNumbers(const std::string& text, size_t count, const std::string& what);
+// --bits of a label map written: 8 (default) or 16.
+Result<int> labelBits(const Args& a);
 // --formats inp,msh,...: the ids as given (checked against the export table when the run starts).
 std::vector<std::string> formatList(const std::string& text);
 // --NAME as a label value 1..255 (`fallback` when not given).

@@ -4,7 +4,6 @@
 #include <filesystem>
 
 #include "CommandSupport.h"
-#include "base/Numbers.h"
 #include "base/ParamsJson.h"
 #include "document/Replay.h"
 #include "document/SessionRecipe.h"
@@ -66,6 +65,8 @@ int replayCommand(const Argv& argv) {
   if (!a) return fail(a.error());
   if (!a->has("out")) return fail(badInput("replay needs --out DIR"));
   if (a->has("formats") && !a->has("mesh")) return fail(badInput("--formats needs --mesh"));
+  auto bits = labelBits(*a);  // checked before the replay, not after
+  if (!bits) return fail(bits.error());
   auto project = document::loadProject(a->positional()[0]);
   if (!project) return fail(project.error());
   pipeline::Recipe r;
@@ -97,9 +98,7 @@ int replayCommand(const Argv& argv) {
   io::LabelMap map{std::move(replayed->labels), std::move(replayed->table)};
   FileSet outputs;  // the label map with the meshes and the report, or nothing
   if (auto s = outputs.makeFolder(a->get("out")); !s) return fail(s.error());
-  auto bits = parseInteger(a->get("bits", "8"), "--bits", 8, 16);
-  if (!bits) return fail(bits.error());
-  if (auto s = io::stageLabelMap(outputs, map, labelsPath, int(*bits)); !s) return fail(s.error());
+  if (auto s = io::stageLabelMap(outputs, map, labelsPath, *bits); !s) return fail(s.error());
   if (!a->has("mesh")) {
     if (auto s = outputs.commit(); !s) return fail(s.error());
     std::printf("wrote %s\n", labelsPath.c_str());

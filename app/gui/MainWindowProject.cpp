@@ -48,7 +48,7 @@ void MainWindow::restoreProject(const document::ProjectState& s) {
   startJob(
       tr("Replaying the project..."),
       [scan, all, results](TaskContext& ctx) -> QString {
-        *results = document::replayFilters(*scan, all, ctx);
+        *results = document::replayFilters(scan, all, ctx);
         return {};  // an edit that does not apply is told when the edits are applied, after those before it
       },
       [this, s, all, results] {
@@ -116,7 +116,11 @@ Status MainWindow::saveProjectAs(const QString& folder) {
 Result<document::SessionRecipe> MainWindow::sessionRecipe() const {
   auto r = document::recipeFromProject(state_, scanGrid_);
   if (!r) return r.error();
-  auto param = [this](const char* key) { return meshedWith_.contains(key) ? meshedWith_.at(key) : currentSettings().at(key); };
+  // As the shown meshes were made, else as the panels say (the settings are built once).
+  const nlohmann::json panels = currentSettings();
+  auto param = [&](const char* key) -> const nlohmann::json& {
+    return meshedWith_.contains(key) ? meshedWith_.at(key) : panels.at(key);
+  };
   auto surface = osteo::paramsFromJson<surface::SurfaceParams>(param("surface"));
   auto tetgen = osteo::paramsFromJson<volmesh::TetParams>(param("tetgen"));
   if (!surface || !tetgen) return badInput("the mesh settings: " + (surface ? tetgen.error() : surface.error()).message);

@@ -240,9 +240,8 @@ void MainWindow::commitLabelEdit(segmentation::LabelDelta delta, const QString& 
 Status MainWindow::applyEdit(const nlohmann::json& e, const document::FilterResults& filters, size_t& nextFilter) {
   const std::string op = e.value("op", "");
   if (op == "crop") {
-    auto box = document::boxFromJson(e.at("box"));
+    auto box = document::boxInGrid(e.at("box"), volume_->geom);
     if (!box) return box.error();
-    if (auto s = image::checkBox(*box, volume_->geom); !s) return s.error();
     setRoi(*box);
     cropToRoi();
     return ok();
@@ -257,8 +256,7 @@ Status MainWindow::applyEdit(const nlohmann::json& e, const document::FilterResu
   }
   if (op == "filter") {  // recomputed off the GUI thread (document::replayFilters)
     if (nextFilter >= filters.volumes.size()) return filters.error.value_or(badInput("a filter edit was not recomputed"));
-    undo_->push(new SwapCommand(this, tr("Filter"), {volume_, labels_},
-                                {std::make_shared<const image::ScanVolume>(filters.volumes[nextFilter++]), labels_}));
+    undo_->push(new SwapCommand(this, tr("Filter"), {volume_, labels_}, {filters.volumes[nextFilter++], labels_}));
     return ok();
   }
   return badInput("unknown edit '" + op + "'");

@@ -31,6 +31,13 @@ Result<image::Box> boxFromJson(const nlohmann::json& j) {
   }
 }
 
+Result<image::Box> boxInGrid(const nlohmann::json& j, const Geometry& g) {
+  auto box = boxFromJson(j);
+  if (!box) return box.error();
+  if (auto s = image::checkBox(*box, g); !s) return s.error();
+  return box;
+}
+
 bool isEdit(const nlohmann::json& r) {
   const std::string op = r.value("op", "");
   return op == "crop" || op == "filter" || op == "label";

@@ -42,6 +42,8 @@ nlohmann::json cropRecord(const image::Box& b);
 nlohmann::json roiRecord(const std::optional<image::Box>& b);
 nlohmann::json boxJson(const image::Box& b);
 Result<image::Box> boxFromJson(const nlohmann::json& j);
+// A box read from a record and checked to lie inside `g` (a crop or filter box replayed on its grid).
+Result<image::Box> boxInGrid(const nlohmann::json& j, const Geometry& g);
 bool isEdit(const nlohmann::json& record);  // crop, filter or label
 
 Status saveProject(const ProjectState& s, const std::string& folder);  // NAME.osteo/project.json

@@ -11,21 +11,13 @@
 namespace osteo::document {
 namespace {
 
-// A crop edit's box, checked against the grid it crops.
-Result<image::Box> cropBox(const nlohmann::json& e, const Geometry& g) {
-  auto box = boxFromJson(e.at("box"));
-  if (!box) return box.error();
-  if (auto s = image::checkBox(*box, g); !s) return s.error();
-  return box;
-}
-
 // A filter edit recomputed on `scan`: the chain is deterministic.
 Result<image::ScanVolume> filtered(const image::ScanVolume& scan, const nlohmann::json& e, TaskContext& ctx) {
   auto chain = pipeline::chainFromJson(e.contains("chain") ? e.at("chain") : nlohmann::json());
   if (!chain) return chain.error();
   std::optional<image::Box> box;
   if (e.contains("box") && !e.at("box").is_null()) {
-    auto b = cropBox(e, scan.geom);
+    auto b = boxInGrid(e.at("box"), scan.geom);
     if (!b) return b.error();
     box = *b;
   }
@@ -39,7 +31,7 @@ Error namedError(int index, const nlohmann::json& e, const std::string& message)
 Status applyEdit(ReplayedProject& d, const nlohmann::json& e, TaskContext& ctx) {
   const std::string op = e.at("op").get<std::string>();
   if (op == "crop") {
-    auto box = cropBox(e, d.scan.volume.geom);
+    auto box = boxInGrid(e.at("box"), d.scan.volume.geom);
     if (!box) return box.error();
     d.scan.volume = image::crop(d.scan.volume, *box);
     d.labels = image::crop(d.labels, *box);
@@ -102,23 +94,24 @@ Result<ReplayedProject> replayProject(const ProjectState& project, TaskContext& 
   return d;
 }
 
-FilterResults replayFilters(image::ScanVolume scan, const std::vector<nlohmann::json>& edits, TaskContext& ctx) {
+FilterResults replayFilters(std::shared_ptr<const image::ScanVolume> scan, const std::vector<nlohmann::json>& edits,
+                            TaskContext& ctx) {
   FilterResults out;
   for (size_t i = 0; i < edits.size() && !out.error; ++i) {
     const auto& e = edits[i];
     try {
       const std::string op = e.at("op").get<std::string>();
       if (op == "crop") {
-        auto box = cropBox(e, scan.geom);
+        auto box = boxInGrid(e.at("box"), scan->geom);
         if (!box) out.error = namedError(int(i), e, box.error().message);
-        else scan = image::crop(scan, *box);
+        else scan = std::make_shared<const image::ScanVolume>(image::crop(*scan, *box));
       } else if (op == "filter") {
-        auto f = filtered(scan, e, ctx);
+        auto f = filtered(*scan, e, ctx);
         if (!f) {
           out.error = f.error().kind == ErrorKind::Cancelled ? f.error() : namedError(int(i), e, f.error().message);
-        } else {
-          scan = *f;
-          out.volumes.push_back(std::move(f).value());
+        } else {  // shared with the caller: each result is held once
+          scan = std::make_shared<const image::ScanVolume>(std::move(f).value());
+          out.volumes.push_back(scan);
         }
       }
     } catch (const std::exception& ex) {

@@ -4,6 +4,7 @@
 // edit in order (crops, filter chains, label-map changes as runs of voxels), each checked against the
 // volume before it is applied. Undone edits are not applied. The result is the label map the session
 // left, voxel for voxel, on the grid the session left it (cropped if it was).
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -30,9 +31,10 @@ Result<ReplayedProject> replayProject(const ProjectState& project, TaskContext& 
 // edits skipped): the costly part of a replay, for a caller that applies the edits itself (the
 // workstation, off its GUI thread). On an edit that does not apply: the volumes before it and the error.
 struct FilterResults {
-  std::vector<image::ScanVolume> volumes;  // one per filter edit, in order
-  std::optional<Error> error;              // the first edit that does not apply, named
+  std::vector<std::shared_ptr<const image::ScanVolume>> volumes;  // one per filter edit, in order
+  std::optional<Error> error;  // the first edit that does not apply, named
 };
-FilterResults replayFilters(image::ScanVolume scan, const std::vector<nlohmann::json>& edits, TaskContext& ctx);
+FilterResults replayFilters(std::shared_ptr<const image::ScanVolume> scan, const std::vector<nlohmann::json>& edits,
+                            TaskContext& ctx);
 
 }  // namespace osteo::document

@@ -65,9 +65,8 @@ Result<SessionRecipe> recipeFromProject(const ProjectState& project, const Geome
     for (const auto& e : project.edits) {
       const std::string op = e.at("op").get<std::string>();
       if (op == "crop") {
-        auto box = boxFromJson(e.at("box"));
+        auto box = boxInGrid(e.at("box"), w.grid);
         if (!box) return box.error();
-        if (auto s = image::checkBox(*box, w.grid); !s) return s.error();
         w.grid = image::cropGeometry(w.grid, *box);
       } else if (op == "filter") {
         auto chain = pipeline::chainFromJson(e.at("chain"));

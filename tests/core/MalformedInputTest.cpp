@@ -186,6 +186,13 @@ const std::vector<Case> kCases = {
        return "replay " + d.file("p.osteo") + " --out {out}";
      },
      "edit 1 (crop) does not apply"},
+    {"replay_bits_12",
+     [](auto& d) {
+       fs::create_directories(d.file("p.osteo"));
+       textFile(d, "p.osteo/project.json", R"({"format": "osteomesh-project", "scan": "phantom"})");
+       return "replay " + d.file("p.osteo") + " --out {out} --bits 12";
+     },
+     "--bits must be 8 or 16"},
     {"replay_scan_missing",
      [](auto& d) {
        fs::create_directories(d.file("p.osteo"));

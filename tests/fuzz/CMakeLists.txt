@@ -17,7 +17,7 @@ add_executable(fuzz_dicom fuzz_dicom.cpp ${CORE}/io/DicomParser.cpp)
 add_executable(fuzz_volume_header fuzz_volume_header.cpp ${CORE}/io/HeaderCheck.cpp ${CORE}/base/Numbers.cpp
                ${CORE}/base/Memory.cpp ${CORE}/base/Geometry.cpp)
 add_executable(fuzz_journal fuzz_journal.cpp ${CORE}/document/Journal.cpp ${CORE}/document/Project.cpp
-               ${CORE}/base/AtomicFile.cpp ${CORE}/base/Geometry.cpp)
+               ${CORE}/image/Crop.cpp ${CORE}/base/AtomicFile.cpp ${CORE}/base/Geometry.cpp)
 add_executable(fuzz_numbers fuzz_numbers.cpp ${CORE}/base/Numbers.cpp)
 add_executable(fuzz_recipe fuzz_recipe.cpp ${CORE}/pipeline/Recipe.cpp ${CORE}/segmentation/LabelTable.cpp
                ${CORE}/base/AtomicFile.cpp ${CORE}/base/Geometry.cpp)

@@ -95,7 +95,7 @@ int replayCommand(const Argv& argv) {
   if (!replayed) return fail(replayed.error());
   std::printf("replayed %d edit(s) on %s\n", replayed->edits, project->scan.c_str());
   const std::string labelsPath = (fs::path(a->get("out")) / "labels.nii.gz").string();
-  io::LabelMap map{std::move(replayed->labels), std::move(replayed->table)};
+  io::LabelMap map{std::move(*replayed->labels), std::move(replayed->table)};
   FileSet outputs;  // the label map with the meshes and the report, or nothing
   if (auto s = outputs.makeFolder(a->get("out")); !s) return fail(s.error());
   if (auto s = io::stageLabelMap(outputs, map, labelsPath, *bits); !s) return fail(s.error());

@@ -30,7 +30,6 @@
 #include <QtConcurrent/QtConcurrentRun>
 #include <atomic>
 
-#include "EditCommands.h"
 #include "FilterPanel.h"
 #include "Guarded.h"
 #include "HelpDialogs.h"
@@ -68,7 +67,8 @@ using widgets::SliceOrientation;
 using widgets::SliceView;
 
 MainWindow::MainWindow(QWidget* parent)
-    : QMainWindow(parent), journal_((sessionFolder() + "/journal.jsonl").toStdString()) {
+    : QMainWindow(parent), doc_((sessionFolder() + "/journal.jsonl").toStdString()) {
+  doc_.setListener([this](const document::Change& c) { documentChanged(c); });
   initResources();
   setWindowTitle("OsteoMesh[*]");  // [*]: Qt shows the unsaved-changes mark there
   setWorkerNiceness(5);  // jobs yield to the GUI thread and the GL compositor (2-core machines)
@@ -85,8 +85,8 @@ MainWindow::MainWindow(QWidget* parent)
     connect(v, &SliceView::windowLevelChanged, this, &MainWindow::setWindowLevel);
     connect(v, &SliceView::roiChanged, this, [this](const image::Box& b) { setRoi(b); });
     connect(v, &SliceView::hovered, this, [this](const Index3& ix, int hu) {
-      if (!volume_) return;
-      const Vec3 w = volume_->geom.toWorld({double(ix[0]), double(ix[1]), double(ix[2])});
+      if (!doc_.volume()) return;
+      const Vec3 w = doc_.volume()->geom.toWorld({double(ix[0]), double(ix[1]), double(ix[2])});
       readout_->setText(QString("voxel %1, %2, %3   %4 HU   (%5, %6, %7) mm")
                             .arg(ix[0]).arg(ix[1]).arg(ix[2]).arg(hu)
                             .arg(w[0], 0, 'f', 1).arg(w[1], 0, 'f', 1).arg(w[2], 0, 'f', 1));
@@ -214,9 +214,9 @@ MainWindow::MainWindow(QWidget* parent)
   viewStateTimer_->setSingleShot(true);
   viewStateTimer_->setInterval(300);
   connect(viewStateTimer_, &QTimer::timeout, this, [this] {
-    if (!volume_) return;
-    if (roi_ != state_.roi) journal(document::roiRecord(roi_));
-    if (views_[0]->window() != state_.window || views_[0]->level() != state_.level)
+    if (!doc_.volume()) return;
+    if (roi_ != doc_.state().roi) journal(document::roiRecord(roi_));
+    if (views_[0]->window() != doc_.state().window || views_[0]->level() != doc_.state().level)
       journal({{"op", "window_level"}, {"window", views_[0]->window()}, {"level", views_[0]->level()}});
   });
   auto* autosaveTimer = new QTimer(this);
@@ -289,8 +289,8 @@ void MainWindow::buildMenus() {
   wl->addAction(tr("Bone (W 2000, L 300)"), this, [this] { setWindowLevel(2000, 300); });
   wl->addAction(tr("Soft tissue (W 400, L 40)"), this, [this] { setWindowLevel(400, 40); });
   wl->addAction(tr("Full range"), this, [this] {
-    if (!volume_) return;
-    const auto [lo, hi] = std::minmax_element(volume_->data.begin(), volume_->data.end());
+    if (!doc_.volume()) return;
+    const auto [lo, hi] = std::minmax_element(doc_.volume()->data.begin(), doc_.volume()->data.end());
     setWindowLevel(double(*hi - *lo), (double(*hi) + double(*lo)) / 2);
   });
   QMenu* help = menuBar()->addMenu(tr("&Help"));
@@ -352,7 +352,7 @@ void MainWindow::setLayoutMode(Layout l, int single) {
 }
 
 void MainWindow::setWindowLevel(double window, double level) {
-  if (!replaying_ && volume_) viewStateTimer_->start();
+  if (!replaying_ && doc_.volume()) viewStateTimer_->start();
   for (SliceView* v : views_) v->setWindowLevel(window, level);
   view3d_->setDisplay(stretch_, window, level);
   histogram_->setWindowLevel(window, level);
@@ -419,48 +419,48 @@ void MainWindow::setRoi(const std::optional<image::Box>& roi) {
 }
 
 void MainWindow::cropToRoi() {
-  if (!volume_ || !roi_) {
+  if (!doc_.volume() || !roi_) {
     statusBar()->showMessage(tr("Draw a box ROI first (Shift + drag in a slice view)"), 4000);
     return;
   }
   const image::Box box = *roi_;
   for (int a = 0; a < 3; ++a)
-    if (box.lo[a] < 0 || box.hi[a] >= volume_->geom.dims[a] || box.lo[a] > box.hi[a]) {
+    if (box.lo[a] < 0 || box.hi[a] >= doc_.volume()->geom.dims[a] || box.lo[a] > box.hi[a]) {
       statusBar()->showMessage(tr("The ROI does not fit the volume"), 4000);
       return;
     }
-  if (!replaying_) journal(document::cropRecord(box));
-  auto cropped = std::make_shared<const image::ScanVolume>(image::crop(*volume_, box));
-  auto croppedLabels = std::make_shared<image::LabelVolume>(image::crop(*labels_, box));
-  undo_->push(new SwapCommand(this, tr("Crop to ROI"), {volume_, labels_}, {std::move(cropped), std::move(croppedLabels)}));
+  document::Layers cropped{std::make_shared<const image::ScanVolume>(image::crop(*doc_.volume(), box)),
+                           std::make_shared<image::LabelVolume>(image::crop(*doc_.labels(), box))};
+  perform(std::make_unique<document::LayersEdit>(doc_.layers(), std::move(cropped), document::cropRecord(box),
+                                                 tr("Crop to ROI").toStdString()));
 }
 
 void MainWindow::replaceDefectiveSlices() {
   const auto slices = io::defectiveSlices(info_);
-  if (!volume_ || slices.empty()) {
+  if (!doc_.volume() || slices.empty()) {
     statusBar()->showMessage(tr("The slice check found no defective slice"), 4000);
     return;
   }
-  if (state_.cropCount() > 0) {
+  if (doc_.state().cropCount() > 0) {
     statusBar()->showMessage(tr("Replace defective slices before cropping (undo the crops first)"), 5000);
     return;
   }
-  if (!replaying_) journal({{"op", "replace_defective"}});
-  image::ScanVolume repaired = *volume_;
-  io::replaceSlices(repaired, slices);
+  image::ScanVolume repaired = *doc_.volume();
+  if (auto st = io::replaceSlices(repaired, slices); !st) return refused(st);
+  const nlohmann::json record = replaying_ ? nlohmann::json() : nlohmann::json{{"op", "replace_defective"}};
+  if (auto st = doc_.replaceVolume(std::make_shared<const image::ScanVolume>(std::move(repaired)), record); !st)
+    return refused(st);
+  setWindowModified(true);
   std::erase_if(info_.issues, [](const io::SliceIssue& i) { return i.kind == io::SliceIssueKind::Defective; });
-  showVolume(std::make_shared<const image::ScanVolume>(std::move(repaired)), labels_);
+  showLayers();
   showInfo(info_);
   statusBar()->showMessage(tr("Replaced %1 defective slice(s) by interpolation").arg(slices.size()), 4000);
 }
 
-void MainWindow::showVolume(std::shared_ptr<const image::ScanVolume> v, std::shared_ptr<image::LabelVolume> labels) {
-  volume_ = std::move(v);
-  if (labels != labels_ && derived_.gridReplaced()) meshPanel_->setStale(true);  // a crop, or its undo
-  labels_ = std::move(labels);
-  stack_->setCurrentIndex(volume_ ? 1 : 0);
-  for (SliceView* view : views_) view->setVolume(volume_);
-  view3d_->setVolume(volume_);
+void MainWindow::showLayers() {
+  stack_->setCurrentIndex(doc_.volume() ? 1 : 0);
+  for (SliceView* view : views_) view->setVolume(doc_.volume());
+  view3d_->setVolume(doc_.volume());
   updateLabelColours();
   updateBrushOutline();
   snakeSettingsChanged();  // a snake session belongs to the grid it started on
@@ -471,10 +471,10 @@ void MainWindow::showVolume(std::shared_ptr<const image::ScanVolume> v, std::sha
 }
 
 void MainWindow::updateHistogram() {
-  if (!volume_) return;
+  if (!doc_.volume()) return;
   const bool ofRoi = histogramScope_->currentIndex() == 1 && roi_;
   // Whole-volume histograms of large scans take ~0.1 s: computed off the GUI thread.
-  auto volume = volume_;
+  auto volume = doc_.volume();
   const std::optional<image::Box> box = ofRoi ? roi_ : std::nullopt;
   histogram_->setHistogram({}, tr("Computing the histogram..."));
   // Only the newest request is shown: an older one finishing later (after an undo, say) is stale.
@@ -511,7 +511,7 @@ std::shared_ptr<TaskContext> MainWindow::startProgress() {
 
 bool MainWindow::startJob(const QString& what, std::function<QString(TaskContext&)> work, std::function<void()> done,
                           std::function<void()> always) {
-  if (jobWatcher_ || !volume_) {
+  if (jobWatcher_ || !doc_.volume()) {
     if (always) always();
     return false;
   }

@@ -11,7 +11,7 @@
 #include <optional>
 
 #include "base/TaskContext.h"
-#include "document/Journal.h"
+#include "document/Document.h"
 #include "document/Project.h"
 #include "image/Crop.h"
 #include "io/Scan.h"
@@ -89,21 +89,23 @@ class MainWindow : public QMainWindow {
   widgets::VolumeView3D* view3D() const { return view3d_; }
   bool loading() const { return watcher_ != nullptr; }
   QString statusText() const;
-  const image::ScanVolume* volume() const { return volume_.get(); }
+  const image::ScanVolume* volume() const { return doc_.volume().get(); }
   const std::optional<image::Box>& roi() const { return roi_; }
   void setRoi(const std::optional<image::Box>& roi);
   void cropToRoi();  // an undoable edit
   void replaceDefectiveSlices();  // interpolates the slices the check reported (before any crop)
   QUndoStack* undoStack() const { return undo_; }
   widgets::HistogramView* histogramView() const { return histogram_; }
-  // Shows a volume and its label map (edits and their undo swap them through here).
-  void showVolume(std::shared_ptr<const image::ScanVolume> v, std::shared_ptr<image::LabelVolume> labels);
+  // The document (scan, label map, undo history, journal): every change goes through it.
+  const document::Document& document() const { return doc_; }
+  // The undo stack's commands undo and redo the document's edits through here.
+  void undoEdit();
+  void redoEdit();
+  bool mirroringHistory() const { return mirroring_; }
 
   // Segmentation.
-  image::LabelVolume* labels() const { return labels_.get(); }
+  image::LabelVolume* labels() const { return doc_.labels().get(); }
   void labelsEdited();  // the label map changed in place: redraw
-  // A label edit applied, undone or redone: redraw, and mark the meshes stale if it touched their labels.
-  void labelsChanged(const segmentation::LabelDelta& delta);
   const std::vector<segmentation::Bubble>& bubbles() const { return bubbles_; }
   int selectedBubble() const { return selectedBubble_; }
   void setBubbles(std::vector<segmentation::Bubble> bubbles, int selected);
@@ -112,10 +114,10 @@ class MainWindow : public QMainWindow {
   // The stretch curve of reference Fig. 5.1: [lo, hi] stretched over the scan's whole range, which
   // the window then shows.
   void stretchWindow(double lo, double hi);
-  // An edit made by a tool, already applied to the label map: journalled and pushed as undoable.
-  // `from`: the recipe stages that made it ({"label", "roi", "stages"}), for Save recipe and
-  // provenance; null for a hand edit.
-  void commitLabelEdit(segmentation::LabelDelta delta, const QString& what, const nlohmann::json& from = nullptr);
+  // A label-map change made by a tool, journalled, applied and pushed as undoable; `painted`: the
+  // tool already painted it as a preview (document::Document::performPainted). `from`: the recipe
+  // stages that made it ({"label", "roi", "stages"}), for Save recipe and provenance; null for a hand edit.
+  void commitLabelEdit(segmentation::LabelDelta delta, bool painted, const QString& what, const nlohmann::json& from = nullptr);
   void applyFilterChain(bool roiOnly);  // a job; undoable once done
   void finishSnake();                   // the newest contour into the active label
   void fillHolesOfActiveLabel();
@@ -146,7 +148,7 @@ class MainWindow : public QMainWindow {
   int32_t pickedElement() const { return pickedElement_; }
   QString tetgenWorker() const;
 
-  const document::ProjectState& state() const { return state_; }
+  const document::ProjectState& state() const { return doc_.state(); }
   Status saveProjectAs(const QString& folder);
   // The session as a recipe from the scan to the deck (document::recipeFromProject, then the mesh
   // stages as the shown meshes were made); File > Save recipe writes it, exports carry it.
@@ -162,8 +164,7 @@ class MainWindow : public QMainWindow {
   std::optional<Recovery> pendingRecovery() const;
   void restoreState(const document::ProjectState& s, bool saved = false);  // saved: from a project on disk
   bool offerRecovery();  // at start-up: asks the user; true if a session was restored
-  void journal(const nlohmann::json& record);  // append, then apply to the state
-  bool replaying() const { return replaying_; }
+  void journal(const nlohmann::json& record);  // a record that is not an undoable edit (document::Document::note)
 
  private:
   void buildMenus();
@@ -181,8 +182,12 @@ class MainWindow : public QMainWindow {
   void showInfo(const io::ScanInfo& info);
   void updateHistogram();
   void buildSegmentationDocks();
-  // Replays a journalled edit record; a filter's result is the next of `filters` (computed off the GUI thread).
-  Status applyEdit(const nlohmann::json& edit, const document::FilterResults& filters, size_t& nextFilter);
+  // An edit journalled and applied, then pushed on the undo stack; false (and said) when refused.
+  bool perform(std::unique_ptr<document::Edit> edit);
+  void documentChanged(const document::Change& c);  // the document's listener: redraw, stale meshes
+  void showLayers();           // the document's volume and label map in every view
+  void mirrorHistory();        // the undo stack rebuilt from the document's history (after a replay)
+  void refused(const Status& s);  // an edit the document refused, told in the status bar
   void restoreSettings(const nlohmann::json& settings);
   void journalSettings();  // the parameters that changed since the last record
   void schedulePreview();
@@ -219,8 +224,7 @@ class MainWindow : public QMainWindow {
   void selectElementsByQuality(double lo, double hi);
   void showPickedElement(int32_t element);
 
-  std::shared_ptr<const image::ScanVolume> volume_;
-  std::shared_ptr<image::LabelVolume> labels_;
+  document::Document doc_;
   io::ScanInfo info_;
   Geometry scanGrid_;           // the scan's grid as read, before any crop (Save recipe works in world mm)
   nlohmann::json snakeFrom_;    // what the running snake started from: {"roi", "stages"}
@@ -252,7 +256,6 @@ class MainWindow : public QMainWindow {
   // The parameters the shown surfaces and tetrahedra were made with ({"surface", "tetgen"}), which
   // the panels may since have left: saved with the settings so a replay makes the same meshes.
   nlohmann::json meshedWith_ = nlohmann::json::object();
-  document::DerivedMeshes derived_;  // whether the shown meshes still show the label map
   std::shared_ptr<const volmesh::TetMesh> tetMesh_;
   std::shared_ptr<const std::vector<volmesh::ElementQuality>> quality_;
   pipeline::ExportParams exportParams_;
@@ -279,10 +282,9 @@ class MainWindow : public QMainWindow {
   QComboBox* preset_ = nullptr;
   QUndoStack* undo_ = nullptr;
   std::optional<image::Box> roi_;
-  document::ProjectState state_;
-  document::Journal journal_;
   QString projectPath_;
-  bool replaying_ = false;
+  bool replaying_ = false;   // a project is being rebuilt: view and panel changes are not journalled
+  bool mirroring_ = false;   // the undo stack is being rebuilt: its commands leave the document alone
   std::optional<document::ProjectState> afterLoad_;  // crops etc. to apply once the scan is loaded
   bool afterLoadIsSaved_ = false;                     // it came from a saved project (not a recovery)
   QTimer* viewStateTimer_ = nullptr;                  // journals ROI and window/level once they settle

@@ -102,7 +102,7 @@ void MainWindow::makeSurfaces() {
     return;
   }
   for (uint8_t l : chosen)
-    if (std::find(labels_->data.begin(), labels_->data.end(), l) == labels_->data.end()) {
+    if (std::find(doc_.labels()->data.begin(), doc_.labels()->data.end(), l) == doc_.labels()->data.end()) {
       statusBar()->showMessage(tr("Label %1 has no voxels: segment it first").arg(l), 5000);
       return;
     }
@@ -111,7 +111,7 @@ void MainWindow::makeSurfaces() {
 
 void MainWindow::makeSurfacesWith(const std::vector<uint8_t>& chosen, const surface::SurfaceParams& params,
                                   double tetSize, std::function<void()> then) {
-  auto labels = std::make_shared<const image::LabelVolume>(*labels_);  // the job reads a snapshot
+  auto labels = std::make_shared<const image::LabelVolume>(*doc_.labels());  // the job reads a snapshot
   auto out = std::make_shared<surface::LabelSurfaces>();
   settingsTimer_->start();
   startJob(
@@ -130,7 +130,7 @@ void MainWindow::makeSurfacesWith(const std::vector<uint8_t>& chosen, const surf
         made.labels.assign(chosen.begin(), chosen.end());
         if (made.remesh.edgeMm == 0) made.remesh.edgeMm = tetSize;  // what 0 stood for when it was made
         meshedWith_ = {{"surface", osteo::paramsToJson(made)}};
-        derived_.madeFrom(chosen);
+        doc_.meshes().madeFrom(chosen);
         meshPanel_->setStale(false);
         settingsTimer_->start();
         surfaces_ = std::move(*out);
@@ -159,7 +159,7 @@ void MainWindow::remakeMeshes(const nlohmann::json& settings) {
   }
   std::vector<uint8_t> chosen;
   for (int l : surface->labels.empty() ? std::vector<int>{surface->label} : surface->labels)
-    if (l >= 1 && l <= 255 && std::find(labels_->data.begin(), labels_->data.end(), uint8_t(l)) != labels_->data.end())
+    if (l >= 1 && l <= 255 && std::find(doc_.labels()->data.begin(), doc_.labels()->data.end(), uint8_t(l)) != doc_.labels()->data.end())
       chosen.push_back(uint8_t(l));
   if (chosen.empty()) return;
   // The remeshing target was resolved when they were made: the tet size passed here is not used.
@@ -186,7 +186,7 @@ void MainWindow::showMeshSurfaces() {
         for (Vec3& p : shifted->points) p[0] += 1.2 * (hi - lo) * stage;
         s = shifted;
       }
-      shown.push_back({label, s, l ? l->color : std::array<uint8_t, 3>{230, 230, 230}, l ? l->opacity : 1.0,
+      shown.push_back({uint8_t(label), s, l ? l->color : std::array<uint8_t, 3>{230, 230, 230}, l ? l->opacity : 1.0,
                        l ? l->visible : true});
     }
   }
@@ -271,7 +271,7 @@ void MainWindow::showPickedElement(int32_t e) {
   const auto l = labelPanel_->table().find(uint8_t(region));
   // The material the deck would give it, with the export settings.
   QString material;
-  auto mats = exporter::assignMaterials(*tetMesh_, exportParams_.materials, volume_.get());
+  auto mats = exporter::assignMaterials(*tetMesh_, exportParams_.materials, doc_.volume().get());
   if (mats) material = tr("E = %1 MPa").arg(mats->youngMpa[size_t(mats->material[size_t(e)])], 0, 'f', 0);
   else material = QString::fromStdString(mats.error().message);
   meshPanel_->showPicked(tr("Element %1 (%2): rho %3, minimum dihedral %4 deg, radius-edge %5; %6")
@@ -281,7 +281,7 @@ void MainWindow::showPickedElement(int32_t e) {
 }
 
 void MainWindow::exportMeshesInteractively() {
-  if (derived_.stale() &&
+  if (doc_.meshes().stale() &&
       QMessageBox::question(this, tr("Export stale meshes?"),
                             tr("The labels changed since these meshes were made: the files would not show the label "
                                "map as it is now. Export them anyway?")) != QMessageBox::Yes)
@@ -300,7 +300,7 @@ void MainWindow::exportMeshesInteractively() {
 bool MainWindow::exportMeshesTo(const pipeline::ExportParams& params) {
   auto surfaces = std::make_shared<const surface::LabelSurfaces>(surfaces_);
   auto tets = tets_;
-  auto volume = volume_;
+  auto volume = doc_.volume();
   const segmentation::LabelTable table = labelPanel_->table();
   exporter::Provenance prov;
   // The recipe that remakes these meshes from the scan; a session without a snake result has none,

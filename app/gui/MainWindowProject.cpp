@@ -38,12 +38,11 @@ void MainWindow::restoreProject(const document::ProjectState& s) {
   replaying_ = true;
   if (s.replaceDefective) replaceDefectiveSlices();
   replaying_ = false;
-  // Every edit, then the undone ones (most recent last) redone and undone again: the undo stack
-  // is as it was. The filters are recomputed off the GUI thread first; the rest is quick.
-  std::vector<nlohmann::json> all = s.edits;
-  all.insert(all.end(), s.redo.rbegin(), s.redo.rend());
+  // The filters are recomputed off the GUI thread first; the document then replays every edit and
+  // the undone ones, so the undo stack is as it was (the rest is quick).
   auto results = std::make_shared<document::FilterResults>();
-  auto scan = volume_;
+  auto scan = doc_.volume();
+  const std::vector<nlohmann::json> all = document::replayedRecords(s, true);
   setInputEnabled(false);
   startJob(
       tr("Replaying the project..."),
@@ -51,26 +50,62 @@ void MainWindow::restoreProject(const document::ProjectState& s) {
         *results = document::replayFilters(scan, all, ctx);
         return {};  // an edit that does not apply is told when the edits are applied, after those before it
       },
-      [this, s, all, results] {
+      [this, s, results] {
         replaying_ = true;
-        size_t nextFilter = 0;
-        for (const auto& e : all)
-          if (auto st = applyEdit(e, *results, nextFilter); !st) {
-            QMessageBox::warning(this, tr("Cannot replay an edit"), QString::fromStdString(st.error().message));
-            break;
-          }
-        for (size_t i = 0; i < s.redo.size(); ++i) undo_->undo();
+        if (auto st = doc_.replay(s, *results, true); !st)
+          QMessageBox::warning(this, tr("Cannot replay an edit"), QString::fromStdString(st.error().message));
+        mirrorHistory();
         setRoi(s.roi);
         setWindowLevel(s.window, s.level);
         restoreSettings(s.settings);
         replaying_ = false;
-        state_ = s;
-        journal_.reset({{"op", "state"}, {"project", document::toJson(state_)}});
         setWindowModified(!afterLoadIsSaved_);  // a recovered session still has to be saved
         updateTitle();
         remakeMeshes(s.settings);
       },
       [this] { setInputEnabled(true); });
+}
+
+void MainWindow::mirrorHistory() {
+  mirroring_ = true;
+  undo_->clear();
+  const auto& done = doc_.done();
+  const auto& undone = doc_.undone();
+  for (const auto& e : done) undo_->push(new DocumentCommand(this, QString::fromStdString(e->what())));
+  for (auto e = undone.rbegin(); e != undone.rend(); ++e) undo_->push(new DocumentCommand(this, QString::fromStdString((*e)->what())));
+  for (size_t i = 0; i < undone.size(); ++i) undo_->undo();
+  mirroring_ = false;
+}
+
+bool MainWindow::perform(std::unique_ptr<document::Edit> edit) {
+  const QString what = QString::fromStdString(edit->what());
+  if (auto st = doc_.perform(std::move(edit)); !st) {
+    refused(st);
+    return false;
+  }
+  setWindowModified(true);
+  undo_->push(new DocumentCommand(this, what));
+  return true;
+}
+
+void MainWindow::undoEdit() {
+  if (auto st = doc_.undo(); !st) return refused(st);
+  setWindowModified(true);
+}
+
+void MainWindow::redoEdit() {
+  if (auto st = doc_.redo(); !st) return refused(st);
+  setWindowModified(true);
+}
+
+void MainWindow::refused(const Status& s) {
+  statusBar()->showMessage(tr("Not done: ") + QString::fromStdString(s.error().message), 10000);
+}
+
+void MainWindow::documentChanged(const document::Change& c) {
+  if (c.layersReplaced) showLayers();
+  else labelsEdited();
+  if (c.meshesBecameStale) meshPanel_->setStale(true);
 }
 
 void MainWindow::setInputEnabled(bool enabled) {
@@ -81,14 +116,12 @@ void MainWindow::setInputEnabled(bool enabled) {
 }
 
 void MainWindow::journal(const nlohmann::json& record) {
-  if (auto st = journal_.append(record); !st)
-    statusBar()->showMessage(tr("Warning: the edit journal cannot be written: ") + QString::fromStdString(st.error().message));
-  document::applyRecord(state_, record);
+  if (auto st = doc_.note(record); !st) return refused(st);
   setWindowModified(true);
 }
 
 void MainWindow::updateTitle() {
-  const QString doc = projectPath_.isEmpty() ? QString::fromStdString(state_.scan) : QFileInfo(projectPath_).fileName();
+  const QString doc = projectPath_.isEmpty() ? QString::fromStdString(doc_.state().scan) : QFileInfo(projectPath_).fileName();
   setWindowTitle("OsteoMesh - " + doc + "[*]");
 }
 
@@ -103,18 +136,18 @@ void MainWindow::rememberProject(const QString& folder) {
 
 Status MainWindow::saveProjectAs(const QString& folder) {
   journalSettings();  // settings changed within the settle delay are saved too
-  if (auto st = document::saveProject(state_, folder.toStdString()); !st) return st;
+  if (auto st = document::saveProject(doc_.state(), folder.toStdString()); !st) return st;
   projectPath_ = folder;
   rememberProject(folder);
   // The journal restarts from the saved state: recovery replays only what came after the save.
-  journal_.reset({{"op", "state"}, {"project", document::toJson(state_)}});
+  if (auto st = doc_.restartJournal(); !st) refused(st);
   setWindowModified(false);
   updateTitle();
   return ok();
 }
 
 Result<document::SessionRecipe> MainWindow::sessionRecipe() const {
-  auto r = document::recipeFromProject(state_, scanGrid_);
+  auto r = document::recipeFromProject(doc_.state(), scanGrid_);
   if (!r) return r.error();
   // As the shown meshes were made, else as the panels say (the settings are built once).
   const nlohmann::json panels = currentSettings();
@@ -151,21 +184,9 @@ Status MainWindow::openProject(const QString& folder) {
 }
 
 std::optional<MainWindow::Recovery> MainWindow::pendingRecovery() const {
-  if (journal_.empty()) return std::nullopt;
-  auto read = journal_.read();
-  if (!read || read->records.empty()) return std::nullopt;
-  Recovery r;
-  if (read->damagedLine > 0)
-    r.warning = tr("The journal is damaged at line %1: the edits before it can be recovered, the %2 line(s) from "
-                          "there on cannot.").arg(read->damagedLine).arg(read->linesLost);
-  for (const auto& record : read->records)
-    if (auto st = document::applyRecord(r.state, record); !st) {  // keep what replays cleanly, and say where it stopped
-      r.warning = tr("Replay stopped at an edit that does not apply (%1): the edits before it can be recovered.")
-                      .arg(QString::fromStdString(st.error().message));
-      break;
-    }
-  if (r.state.scan.empty()) return std::nullopt;
-  return r;
+  auto r = document::recover(doc_.journal());
+  if (!r) return std::nullopt;
+  return Recovery{std::move(r->state), QString::fromStdString(r->warning)};
 }
 
 void MainWindow::restoreState(const document::ProjectState& s, bool saved) {
@@ -196,14 +217,14 @@ bool MainWindow::offerRecovery() {
     restoreState(s);
     return true;
   }
-  journal_.clear();
+  if (auto st = doc_.clearJournal(); !st) refused(st);
   return false;
 }
 
 void MainWindow::autosave() {
-  if (!isWindowModified() || state_.scan.empty()) return;
+  if (!isWindowModified() || doc_.state().scan.empty()) return;
   // Compact the journal to one state record, atomically: recovery stays quick however long the session.
-  journal_.reset({{"op", "state"}, {"project", document::toJson(state_)}});
+  if (auto st = doc_.restartJournal(); !st) refused(st);
 }
 
 bool MainWindow::saveInteractively() {
@@ -231,7 +252,8 @@ void MainWindow::closeEvent(QCloseEvent* e) {
       return;
     }
   }
-  journal_.clear();  // a clean end: nothing to recover
+  // A clean end: nothing to recover (a journal that cannot be removed is offered once more, harmlessly).
+  static_cast<void>(doc_.clearJournal());
   e->accept();
 }
 

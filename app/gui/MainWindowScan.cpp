@@ -7,6 +7,8 @@
 #include <QFileInfo>
 #include <QInputDialog>
 #include <QMessageBox>
+#include <QStatusBar>
+#include <QUndoStack>
 #include <QMimeData>
 #include <QProgressBar>
 #include <QPushButton>
@@ -15,7 +17,6 @@
 #include <QtConcurrent/QtConcurrentRun>
 #include <atomic>
 
-#include "EditCommands.h"
 #include "FilterPanel.h"
 #include "Guarded.h"
 #include "HelpDialogs.h"
@@ -58,18 +59,19 @@ void MainWindow::openProjectDialog() {
 void MainWindow::setScan(io::Scan scan) {
   info_ = scan.info;
   scanGrid_ = scan.volume.geom;
-  if (!replaying_) journal({{"op", "open"}, {"scan", info_.source}, {"series_uid", info_.seriesUid}});
+  const nlohmann::json record =
+      replaying_ ? nlohmann::json() : nlohmann::json{{"op", "open"}, {"scan", info_.source}, {"series_uid", info_.seriesUid}};
+  if (auto st = doc_.open(std::make_shared<const image::ScanVolume>(std::move(scan.volume)), record); !st)
+    statusBar()->showMessage(tr("Crash recovery is off: ") + QString::fromStdString(st.error().message));
   undo_->clear();
   surfaces_.clear();  // meshes belong to the scan they were made from
-  derived_.clear();
   meshPanel_->setStale(false);
   tets_.reset();
   tetMesh_.reset();
   quality_.reset();
   view3d_->scene().setMesh(nullptr, nullptr, {});
   view3d_->scene().setSurfaces({});
-  auto labels = std::make_shared<image::LabelVolume>(scan.volume.geom);
-  showVolume(std::make_shared<const image::ScanVolume>(std::move(scan.volume)), std::move(labels));
+  showLayers();
   showInfo(info_);
   if (afterLoad_) {  // a project or a recovered session: replay its edits on the scan
     const document::ProjectState s = *afterLoad_;

@@ -127,7 +127,7 @@ void MainWindow::buildSegmentationDocks() {
     setBubbles(std::move(b), selectedBubble_);
   });
   connect(snakePanel_, &SnakePanel::addBubbleRequested, this, [this] {
-    if (!volume_) return;
+    if (!doc_.volume()) return;
     auto b = bubbles_;
     b.push_back({views_[0]->cursor3(), snakePanel_->radius()});
     setBubbles(std::move(b), int(bubbles_.size()));
@@ -211,59 +211,27 @@ void MainWindow::labelsEdited() {
   for (SliceView* v : views_) v->labelsEdited();
 }
 
-void MainWindow::labelsChanged(const segmentation::LabelDelta& delta) {
-  labelsEdited();
-  if (derived_.labelsEdited(delta)) meshPanel_->setStale(true);
-}
-
 void MainWindow::updateLabelColours() {
   widgets::LabelColours c;
   for (const auto& l : labelPanel_->table().labels) {
     c.rgb[l.value] = qRgb(l.color[0], l.color[1], l.color[2]);
     c.alpha[l.value] = l.visible ? float(std::clamp(l.opacity, 0.0, 1.0)) * 0.6f : 0.0f;
   }
-  for (SliceView* v : views_) v->setLabels(labels_, c);
+  for (SliceView* v : views_) v->setLabels(doc_.labels(), c);
 }
 
-void MainWindow::commitLabelEdit(segmentation::LabelDelta delta, const QString& what, const nlohmann::json& from) {
+void MainWindow::commitLabelEdit(segmentation::LabelDelta delta, bool painted, const QString& what,
+                                 const nlohmann::json& from) {
   if (delta.empty()) return;
-  if (!replaying_) {
-    nlohmann::json record{{"op", "label"}, {"what", what.toStdString()}, {"runs", delta.toJson()}};
-    if (!from.is_null()) record["from"] = from;
-    journal(record);
-  }
-  auto* command = new LabelCommand(this, what, std::move(delta));
-  undo_->push(command);
-  labelsChanged(command->delta());
-}
-
-Status MainWindow::applyEdit(const nlohmann::json& e, const document::FilterResults& filters, size_t& nextFilter) {
-  const std::string op = e.value("op", "");
-  if (op == "crop") {
-    auto box = document::boxInGrid(e.at("box"), volume_->geom);
-    if (!box) return box.error();
-    setRoi(*box);
-    cropToRoi();
-    return ok();
-  }
-  if (op == "label") {
-    auto d = segmentation::LabelDelta::fromJson(e.value("runs", nlohmann::json()), labels_->geom.voxelCount());
-    if (!d) return d.error();
-    d->apply(*labels_);
-    commitLabelEdit(std::move(d).value(), QString::fromStdString(e.value("what", "label edit")),
-                    e.contains("from") ? e.at("from") : nlohmann::json());
-    return ok();
-  }
-  if (op == "filter") {  // recomputed off the GUI thread (document::replayFilters)
-    if (nextFilter >= filters.volumes.size()) return filters.error.value_or(badInput("a filter edit was not recomputed"));
-    undo_->push(new SwapCommand(this, tr("Filter"), {volume_, labels_}, {filters.volumes[nextFilter++], labels_}));
-    return ok();
-  }
-  return badInput("unknown edit '" + op + "'");
+  const Status st = painted ? doc_.performPainted(std::move(delta), what.toStdString(), from)
+                            : doc_.perform(std::make_unique<document::LabelMapEdit>(std::move(delta), what.toStdString(), from));
+  if (!st) return refused(st);
+  setWindowModified(true);
+  undo_->push(new DocumentCommand(this, what));
 }
 
 void MainWindow::applyFilterChain(bool roiOnly) {
-  if (!volume_ || busy()) return;
+  if (!doc_.volume() || busy()) return;
   const pipeline::FilterChain chain = filterPanel_->chain();
   if (chain.empty()) {
     statusBar()->showMessage(tr("Add a filter to the chain first"), 4000);
@@ -277,7 +245,7 @@ void MainWindow::applyFilterChain(bool roiOnly) {
   const nlohmann::json record = {{"op", "filter"}, {"chain", pipeline::chainToJson(chain)},
                                  {"box", box ? document::boxJson(*box) : nlohmann::json()}};
   auto out = std::make_shared<image::ScanVolume>();
-  auto volume = volume_;
+  auto volume = doc_.volume();
   startJob(
       tr("Filtering..."),
       [volume, chain, box, out](TaskContext& ctx) -> QString {
@@ -287,23 +255,22 @@ void MainWindow::applyFilterChain(bool roiOnly) {
         return {};
       },
       [this, record, out] {
-        journal(record);
-        undo_->push(new SwapCommand(this, tr("Filter"), {volume_, labels_},
-                                    {std::make_shared<const image::ScanVolume>(std::move(*out)), labels_}));
-        statusBar()->showMessage(tr("Filtered"), 3000);
+        document::Layers filtered{std::make_shared<const image::ScanVolume>(std::move(*out)), doc_.labels()};
+        if (perform(std::make_unique<document::LayersEdit>(doc_.layers(), std::move(filtered), record, tr("Filter").toStdString())))
+          statusBar()->showMessage(tr("Filtered"), 3000);
       });
 }
 
 // ---- live filter preview ----
 
 void MainWindow::schedulePreview() {
-  if (previewTimer_ && volume_) previewTimer_->start();
+  if (previewTimer_ && doc_.volume()) previewTimer_->start();
 }
 
 void MainWindow::updatePreview() {
   const widgets::PreviewMode mode = filterPanel_->previewMode();
   const pipeline::FilterChain chain = filterPanel_->chain();
-  if (!volume_ || mode == widgets::PreviewMode::Off || chain.empty()) {
+  if (!doc_.volume() || mode == widgets::PreviewMode::Off || chain.empty()) {
     ++previewGeneration_;
     for (SliceView* v : views_) v->setPreview(nullptr, -1, widgets::PreviewMode::Off);
     return;
@@ -313,7 +280,7 @@ void MainWindow::updatePreview() {
   const int shown = viewOfAxis(previewAxis);
   const int64_t index = views_[shown]->slice();
   const int generation = ++previewGeneration_;
-  auto volume = volume_;
+  auto volume = doc_.volume();
   using Slice = std::shared_ptr<const image::FloatVolume>;
   auto* watcher = new QFutureWatcher<Slice>(this);
   connect(watcher, &QFutureWatcher<Slice>::finished, this, [this, watcher, generation, shown, index] {
@@ -341,8 +308,8 @@ void MainWindow::setStretch(const image::StretchParams& s) {
 }
 
 void MainWindow::stretchWindow(double lo, double hi) {
-  if (!volume_) return;
-  const auto [mn, mx] = std::minmax_element(volume_->data.begin(), volume_->data.end());
+  if (!doc_.volume()) return;
+  const auto [mn, mx] = std::minmax_element(doc_.volume()->data.begin(), doc_.volume()->data.end());
   const double a = std::min<double>(*mn, lo - 1), b = std::max<double>(*mx, hi + 1);
   if (!(lo < hi)) return;
   setStretch({{{a, a}, {lo, a}, {hi, b}, {b, b}}});
@@ -373,17 +340,17 @@ void MainWindow::snakeSettingsChanged() {
 }
 
 void MainWindow::ensureSnakeSession() {
-  if (!volume_ || runner_->hasSession()) return;
+  if (!doc_.volume() || runner_->hasSession()) return;
   if (bubbles_.empty()) {
     statusBar()->showMessage(tr("Place at least one bubble first (bubble tool, or Add at cursor)"), 5000);
     return;
   }
-  const auto& d = volume_->geom.dims;
+  const auto& d = doc_.volume()->geom.dims;
   const image::Box box = roi_ ? *roi_ : image::Box{{0, 0, 0}, {d[0] - 1, d[1] - 1, d[2] - 1}};
   segmentation::SnakeParams p = snakePanel_->params();
   p.bubbles = bubbles_;
   snakeFrom_ = {{"roi", document::boxJson(box)}, {"stages", {pipeline::stageToJson(regionParams()), pipeline::stageToJson(p)}}};
-  runner_->start(volume_, box, regionParams(), p);
+  runner_->start(doc_.volume(), box, regionParams(), p);
 }
 
 void MainWindow::showSnakeFrame(const SnakeFrame& f) {
@@ -394,14 +361,14 @@ void MainWindow::showSnakeFrame(const SnakeFrame& f) {
 
 void MainWindow::finishSnake() {
   const SnakeFrame f = runner_->latest();
-  if (!f.mask || !labels_) {
+  if (!f.mask || !doc_.labels()) {
     statusBar()->showMessage(tr("No contour to finish: Step or Play the snake first"), 4000);
     return;
   }
   const uint8_t label = labelPanel_->activeLabel();
   if (label == 0) return;
   runner_->pause();
-  segmentation::LabelStroke stroke(*labels_, label, labelPanel_->drawRule());
+  segmentation::LabelStroke stroke(*doc_.labels(), label, labelPanel_->drawRule());
   const Index3 d = f.mask->geom.dims;
   for (int64_t k = 0; k < d[2]; ++k)
     for (int64_t j = 0; j < d[1]; ++j)
@@ -411,7 +378,7 @@ void MainWindow::finishSnake() {
   nlohmann::json from = snakeFrom_;  // the snake as it ran: its parameters and the iterations it made
   from["label"] = label;
   from["stages"][1]["params"]["iterations"] = f.status.iterations;
-  commitLabelEdit(stroke.finish(), tr("Snake result"), from);
+  commitLabelEdit(stroke.finish(), true, tr("Snake result"), from);
   // The contour is now the label: its overlay and surface go (the bubbles stay for another run).
   snakeSettingsChanged();
   statusBar()->showMessage(tr("The contour set %1 voxels of the active label").arg(n), 4000);
@@ -421,12 +388,10 @@ void MainWindow::finishSnake() {
 
 void MainWindow::editActiveLabel(const QString& what, const std::function<int64_t(image::LabelVolume&, uint8_t)>& edit,
                                  const QString& done, const pipeline::Stage& stage) {
-  if (!labels_) return;
-  image::LabelVolume after = *labels_;
+  if (!doc_.labels()) return;
+  image::LabelVolume after = *doc_.labels();
   const int64_t n = edit(after, labelPanel_->activeLabel());
-  auto delta = segmentation::LabelDelta::between(*labels_, after);
-  delta.apply(*labels_);
-  commitLabelEdit(std::move(delta), what, {{"label", labelPanel_->activeLabel()}, {"stages", {pipeline::stageToJson(stage)}}});
+  commitLabelEdit(segmentation::LabelDelta::between(*doc_.labels(), after), false, what, {{"label", labelPanel_->activeLabel()}, {"stages", {pipeline::stageToJson(stage)}}});
   statusBar()->showMessage(done.arg(n), 4000);
 }
 

@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "EditCommands.h"
 #include "FilterPanel.h"
 #include "HistogramView.h"
 #include "LabelPanel.h"
@@ -49,10 +48,10 @@ nlohmann::json MainWindow::currentSettings() const {
 }
 
 void MainWindow::journalSettings() {
-  if (!volume_ || replaying_) return;
+  if (!doc_.volume() || replaying_) return;
   const nlohmann::json now = currentSettings();
   for (const auto& [key, value] : now.items())
-    if (!state_.settings.contains(key) || state_.settings[key] != value) journal({{"op", "set"}, {"key", key}, {"value", value}});
+    if (!doc_.state().settings.contains(key) || doc_.state().settings[key] != value) journal({{"op", "set"}, {"key", key}, {"value", value}});
 }
 
 void MainWindow::restoreSettings(const nlohmann::json& s) {

@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 
-#include "EditCommands.h"
 #include "FilterPanel.h"
 #include "HistogramView.h"
 #include "LabelPanel.h"
@@ -28,12 +27,12 @@ using widgets::SliceTool;
 using widgets::SliceView;
 
 void MainWindow::updateBrushOutline() {
-  if (!volume_) return;
+  if (!doc_.volume()) return;
   const auto b = toolPanel_->brush();
   for (SliceView* v : views_) {
     // The footprint's extent: whole voxels, as brushVoxels covers them.
     auto extent = [&](int axis) {
-      const double sp = volume_->geom.spacing[axis];
+      const double sp = doc_.volume()->geom.spacing[axis];
       return double(std::max<int64_t>(1, std::llround(b.inMm ? b.size / sp : b.size))) * sp;
     };
     v->setBrushOutline(extent(v->axisU()), extent(v->axisV()), b.round);
@@ -49,7 +48,7 @@ void MainWindow::paintBrush(int view, const Index3& voxel) {
   for (int64_t s = steps > 0 ? 1 : 0; s <= steps; ++s) {
     Index3 at;
     for (int a = 0; a < 3; ++a) at[a] = from[a] + (steps ? std::llround(double(voxel[a] - from[a]) * double(s) / double(steps)) : 0);
-    for (const Index3& v : segmentation::brushVoxels(labels_->geom, at, views_[view]->normal(), shape)) stroke_->paint(v[0], v[1], v[2]);
+    for (const Index3& v : segmentation::brushVoxels(doc_.labels()->geom, at, views_[view]->normal(), shape)) stroke_->paint(v[0], v[1], v[2]);
   }
   lastBrushVoxel_ = voxel;
   labelsEdited();
@@ -61,12 +60,12 @@ void MainWindow::showPolygon() {
 }
 
 void MainWindow::onToolPressed(int view, const Index3& voxel, const QPointF& uv, Qt::KeyboardModifiers) {
-  if (!labels_) return;
+  if (!doc_.labels()) return;
   SliceView* v = views_[view];
   switch (v->tool()) {
     case SliceTool::Brush: {
       const uint8_t value = toolPanel_->erasing() ? 0 : labelPanel_->activeLabel();
-      stroke_.emplace(*labels_, value, labelPanel_->drawRule());
+      stroke_.emplace(*doc_.labels(), value, labelPanel_->drawRule());
       lastBrushVoxel_ = voxel;
       paintBrush(view, voxel);
       break;
@@ -89,7 +88,7 @@ void MainWindow::onToolPressed(int view, const Index3& voxel, const QPointF& uv,
     }
     case SliceTool::Bubble: {
       // A press inside a bubble's circle selects it and starts moving it; elsewhere places a new one.
-      const auto& g = volume_->geom;
+      const auto& g = doc_.volume()->geom;
       int hit = -1;
       for (size_t i = 0; i < bubbles_.size(); ++i) {
         const auto& b = bubbles_[i];
@@ -134,7 +133,7 @@ void MainWindow::onToolMoved(int view, const Index3& voxel, const QPointF& uv) {
 void MainWindow::onToolReleased(int) {
   if (stroke_) {
     const bool erase = toolPanel_->erasing();
-    commitLabelEdit(stroke_->finish(), erase ? tr("Erase stroke") : tr("Brush stroke"));
+    commitLabelEdit(stroke_->finish(), true, erase ? tr("Erase stroke") : tr("Brush stroke"));
     stroke_.reset();
   }
   polygonDrag_ = -1;
@@ -182,15 +181,15 @@ void MainWindow::onToolKey(int view, int key) {
 }
 
 void MainWindow::fillPolygon(bool erase) {
-  if (!labels_ || polygon_.view < 0 || polygon_.uv.size() < 3) {
+  if (!doc_.labels() || polygon_.view < 0 || polygon_.uv.size() < 3) {
     statusBar()->showMessage(tr("Draw a polygon of three or more vertices first (polygon tool)"), 4000);
     return;
   }
   SliceView* v = views_[polygon_.view];
-  const auto& d = labels_->geom.dims;
+  const auto& d = doc_.labels()->geom.dims;
   std::vector<std::array<double, 2>> poly;
   for (const QPointF& p : polygon_.uv) poly.push_back({p.x(), p.y()});
-  segmentation::LabelStroke stroke(*labels_, erase ? 0 : labelPanel_->activeLabel(), labelPanel_->drawRule());
+  segmentation::LabelStroke stroke(*doc_.labels(), erase ? 0 : labelPanel_->activeLabel(), labelPanel_->drawRule());
   Index3 ix{0, 0, 0};
   ix[v->normal()] = polygon_.slice;
   for (const auto& [u, w] : segmentation::polygonPixels(poly, d[v->axisU()], d[v->axisV()])) {
@@ -199,7 +198,7 @@ void MainWindow::fillPolygon(bool erase) {
     stroke.paint(ix[0], ix[1], ix[2]);
   }
   const int64_t n = stroke.changed();
-  commitLabelEdit(stroke.finish(), erase ? tr("Polygon erase") : tr("Polygon fill"));
+  commitLabelEdit(stroke.finish(), true, erase ? tr("Polygon erase") : tr("Polygon fill"));
   lastPolygon_ = polygon_;
   polygon_ = {};
   showPolygon();

@@ -6,7 +6,7 @@
 #include "io/SliceCheck.h"
 #include "phantom/LimbPhantom.h"
 #include "pipeline/FilterChain.h"
-#include "segmentation/LabelEdit.h"
+#include "document/Document.h"
 
 namespace osteo::document {
 namespace {
@@ -28,65 +28,38 @@ Error namedError(int index, const nlohmann::json& e, const std::string& message)
   return {ErrorKind::BadInput, "edit " + std::to_string(index + 1) + " (" + e.value("op", "?") + ") does not apply: " + message};
 }
 
-Status applyEdit(ReplayedProject& d, const nlohmann::json& e, TaskContext& ctx) {
-  const std::string op = e.at("op").get<std::string>();
-  if (op == "crop") {
-    auto box = boxInGrid(e.at("box"), d.scan.volume.geom);
-    if (!box) return box.error();
-    d.scan.volume = image::crop(d.scan.volume, *box);
-    d.labels = image::crop(d.labels, *box);
-    return ok();
-  }
-  if (op == "filter") {
-    auto out = filtered(d.scan.volume, e, ctx);
-    if (!out) return out.error();
-    d.scan.volume = std::move(out).value();
-    return ok();
-  }
-  if (op == "label") {
-    auto delta = segmentation::LabelDelta::fromJson(e.contains("runs") ? e.at("runs") : nlohmann::json(),
-                                                    d.labels.geom.voxelCount());
-    if (!delta) return delta.error();
-    delta->apply(d.labels);
-    return ok();
-  }
-  return badInput("unknown edit '" + op + "'");
-}
-
 }  // namespace
 
 Result<ReplayedProject> replayProject(const ProjectState& project, TaskContext& ctx) {
   if (project.scan.empty()) return badInput("the project names no scan");
-  ReplayedProject d;
+  io::Scan scan;
   if (project.scan == "phantom") {
-    d.scan = phantom::phantomScan();
+    scan = phantom::phantomScan();
   } else {
-    auto scan = io::readScan(project.scan, project.seriesUid, ctx);
-    if (!scan) return scan.error();
-    d.scan = std::move(scan).value();
+    auto read = io::readScan(project.scan, project.seriesUid, ctx);
+    if (!read) return read.error();
+    scan = std::move(read).value();
   }
   if (project.replaceDefective)
-    if (auto s = io::replaceSlices(d.scan.volume, io::defectiveSlices(d.scan.info)); !s) return s.error();
-  d.labels.geom = d.scan.volume.geom;
-  d.labels.data.assign(size_t(d.labels.geom.voxelCount()), 0);
-  for (const auto& e : project.edits) {
-    if (ctx.cancelled()) return cancelledError();
-    Status s = ok();
-    try {
-      s = applyEdit(d, e, ctx);
-    } catch (const std::exception& ex) {
-      s = badInput(ex.what());
-    }
-    if (!s) return namedError(d.edits, e, s.error().message);
-    ++d.edits;
-  }
+    if (auto s = io::replaceSlices(scan.volume, io::defectiveSlices(scan.info)); !s) return s.error();
+  ReplayedProject d;
+  d.info = std::move(scan.info);
+  auto volume = std::make_shared<const image::ScanVolume>(std::move(scan.volume));
+  Document doc;
+  if (auto s = doc.open(volume, nullptr); !s) return s.error();
+  const FilterResults filters = replayFilters(std::move(volume), project.edits, ctx);
+  if (filters.error && filters.error->kind == ErrorKind::Cancelled) return *filters.error;
+  if (auto s = doc.replay(project, filters, false); !s) return s.error();
+  d.edits = int(doc.done().size());
+  d.volume = doc.volume();
+  d.labels = doc.labels();
   try {
     if (project.settings.contains("labels")) d.table = project.settings.at("labels").get<segmentation::LabelTable>();
   } catch (const std::exception& e) {
     return badInput(std::string("the project's label table: ") + e.what());
   }
   std::array<bool, 256> present{};
-  for (uint8_t v : d.labels.data) present[v] = true;
+  for (uint8_t v : d.labels->data) present[v] = true;
   const auto bones = segmentation::LabelTable::bones();
   for (int v = 1; v < 256; ++v)
     if (present[size_t(v)] && !d.table.find(uint8_t(v)))

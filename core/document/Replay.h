@@ -19,8 +19,9 @@
 namespace osteo::document {
 
 struct ReplayedProject {
-  io::Scan scan;                   // after every crop and filter
-  image::LabelVolume labels;       // on the scan's grid
+  io::ScanInfo info;               // of the scan as read
+  std::shared_ptr<const image::ScanVolume> volume;  // after every crop and filter
+  std::shared_ptr<image::LabelVolume> labels;       // on that grid
   segmentation::LabelTable table;  // the project's, else the bones of the values present
   int edits = 0;                   // edits applied
 };

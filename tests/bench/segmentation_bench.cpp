@@ -12,7 +12,6 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "EditCommands.h"
 #include "FilterPanel.h"
 #include "BenchEventLoop.h"
 #include "MainWindow.h"
@@ -72,9 +71,7 @@ int main(int argc, char** argv) {
     }
     send(axial, QEvent::MouseButtonRelease, axial->widgetPoint(350, v), Qt::NoButton);
   }
-  int64_t undoBytes = 0;
-  for (int i = 0; i < w.undoStack()->count(); ++i)
-    if (const auto* c = dynamic_cast<const app::LabelCommand*>(w.undoStack()->command(i))) undoBytes += c->delta().bytes();
+  const int64_t undoBytes = w.document().undoBytes();
   std::printf("brush stroke to screen (9-voxel disc, %dx%d axial view of a %lldx%lld slice): mean %.2f ms, max %.2f ms "
               "per mouse move over %d moves (goal <= 16)\n",
               axial->width(), axial->height(), (long long)dims[0], (long long)dims[1], total / moves, worst, moves);

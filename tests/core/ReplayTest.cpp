@@ -63,13 +63,13 @@ TEST(Replay, ProjectGivesTheSessionsScanAndLabelMap) {
   auto scan = image::crop(phantom::phantomScan().volume, kCrop);
   auto filtered = pipeline::filterScan(scan, {image::GaussianParams{}}, std::nullopt, ctx);
   ASSERT_TRUE(filtered);
-  EXPECT_EQ(r->scan.volume.geom.dims, (Index3{81, 81, 96}));
-  EXPECT_EQ(r->scan.volume.data, filtered->data);
+  EXPECT_EQ(r->volume->geom.dims, (Index3{81, 81, 96}));
+  EXPECT_EQ(r->volume->data, filtered->data);
   image::LabelVolume labels;
   labels.geom = scan.geom;
   labels.data.assign(size_t(labels.geom.voxelCount()), 0);
   stroke(labels.geom).apply(labels);
-  EXPECT_EQ(r->labels.data, labels.data);
+  EXPECT_EQ(r->labels->data, labels.data);
   ASSERT_TRUE(r->table.find(6));
   EXPECT_EQ(r->table.find(6)->name, "tibia");
 }
@@ -99,8 +99,8 @@ TEST(Replay, CommandLineWritesTheLabelMapAndMeshesWithTheProjectsSettings) {
   ASSERT_EQ(r.status, 0) << r.err;
   auto labels = io::readLabelMap(d.file("out/labels.nii.gz"));
   ASSERT_TRUE(labels);
-  EXPECT_EQ(labels->labels.data, expected->labels.data);
-  EXPECT_EQ(labels->labels.geom.dims, expected->labels.geom.dims);
+  EXPECT_EQ(labels->labels.data, expected->labels->data);
+  EXPECT_EQ(labels->labels.geom.dims, expected->labels->geom.dims);
   r = test::cli("replay " + project + " --out " + d.file("mesh") + " --mesh --formats stl --report " + d.file("r.json"));
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_TRUE(fs::exists(d.file("mesh/labels.nii.gz")));

@@ -45,7 +45,7 @@ add_test(NAME workstation COMMAND ${OSTEO_XVFB} $<TARGET_FILE:workstation_tests>
          folderWithTwoSeriesAsksWhichToOpen dropAFileToOpenIt droppingAMalformedFileKeepsTheDocument seriesWithAGapIsRefusedAndKeepsTheDocument saveAndReopenGivesTheSameDocument killedSessionIsRecovered
          bridgeSurvivesDockResizeHideShowAndTwoInstances intensityRegionOverlayFollowsTheThresholds
          choosingAPresetLoadsItsParameters welcomePageOffersThePhantomAndRecentProjects helpShowsShortcutsAndAbout
-         everyParameterHasATooltip
+         everyParameterHasATooltip jobsRunInOrderAndOneCancelDropsThemAll
          layoutsAndScreenshots)
 set_tests_properties(workstation PROPERTIES LABELS gui ENVIRONMENT "QT_QPA_PLATFORM=xcb" TIMEOUT 300)
 # High-DPI: the same interactions at a device pixel ratio of 2.

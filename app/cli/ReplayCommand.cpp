@@ -4,8 +4,8 @@
 #include <filesystem>
 
 #include "CommandSupport.h"
-#include "base/ParamsJson.h"
 #include "document/Replay.h"
+#include "document/Settings.h"
 #include "document/SessionRecipe.h"
 #include "io/Scan.h"
 #include "phantom/LimbPhantom.h"
@@ -16,18 +16,6 @@ namespace osteo::cli {
 namespace fs = std::filesystem;
 
 namespace {
-
-// The stage's parameters as the project saved them: those the session's meshes were made with
-// ("meshed"), else its panel's, else the defaults.
-template <class P>
-Result<P> savedParams(const document::ProjectState& project, const char* key) {
-  const auto& s = project.settings;
-  const bool meshed = s.contains("meshed") && s.at("meshed").is_object() && s.at("meshed").contains(key);
-  if (!meshed && !s.contains(key)) return P{};
-  auto p = osteo::paramsFromJson<P>(meshed ? s.at("meshed").at(key) : s.at(key));
-  if (!p) return badInput("the project's " + std::string(key) + " settings: " + p.error().message);
-  return p;
-}
 
 // The project's own scan's grid as read (the session's voxel positions become world mm on it).
 Result<Geometry> projectScanGrid(const document::ProjectState& project) {
@@ -71,21 +59,19 @@ int replayCommand(const Argv& argv) {
   if (!project) return fail(project.error());
   pipeline::Recipe r;
   if (a->has("mesh")) {
-    auto surface = savedParams<surface::SurfaceParams>(*project, "surface");
-    if (!surface) return fail(surface.error());
-    auto tetgen = savedParams<volmesh::TetParams>(*project, "tetgen");
-    if (!tetgen) return fail(tetgen.error());
-    auto exports = savedParams<pipeline::ExportParams>(*project, "export");
-    if (!exports) return fail(exports.error());
-    exports->directory = a->get("out");
-    if (a->has("formats")) exports->formats = formatList(a->get("formats"));
+    // As the session's meshes were made, else as its panels were left, else the defaults.
+    const auto saved = document::settingsFromJson(project->settings);
+    if (!saved.problems.empty()) return fail(badInput("the project's settings: " + saved.problems));
+    pipeline::ExportParams exports = saved.settings.exports;
+    exports.directory = a->get("out");
+    if (a->has("formats")) exports.formats = formatList(a->get("formats"));
     bool volume = false;
-    for (const auto& f : exports->formats)
+    for (const auto& f : exports.formats)
       if (const auto* format = exporter::findExportFormat(f)) volume |= format->volume;
-    if (auto f = pipeline::checkExportFormats(exports->formats, volume); !f) return fail(f.error());
-    r.stages.push_back(*surface);
-    if (volume) r.stages.push_back(*tetgen);
-    r.stages.push_back(*exports);
+    if (auto f = pipeline::checkExportFormats(exports.formats, volume); !f) return fail(f.error());
+    r.stages.push_back(saved.settings.surfaceToMake());
+    if (volume) r.stages.push_back(saved.settings.tetgenToMake());
+    r.stages.push_back(exports);
   }
   for (const char* option : {"series", "truth", "truth-label"})
     if (a->has(option) && !a->has("scan")) return fail(badInput(std::string("--") + option + " needs --scan"));

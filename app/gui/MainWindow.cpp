@@ -192,20 +192,12 @@ MainWindow::MainWindow(QWidget* parent)
   statusBar()->addWidget(readout_, 1);
   statusBar()->addPermanentWidget(progress_);
   statusBar()->addPermanentWidget(cancel_);
-  // Cancel returns the window to idle at once; the job stops at its next check and its result,
-  // if any, is dropped.
-  connect(cancel_, &QPushButton::clicked, this, [this] {
-    if (!watcher_) return;  // a scan load; filter jobs are cancelled below
-    job_->cancel();
-    disconnect(watcher_, nullptr, this, nullptr);
-    connect(watcher_, &QFutureWatcherBase::finished, watcher_, &QObject::deleteLater);
-    watcher_ = nullptr;
-    progress_->hide();
-    cancel_->hide();
-    statusBar()->showMessage(tr("Cancelled"), 3000);
-  });
-  connect(cancel_, &QPushButton::clicked, this, [this] {
-    if (jobWatcher_) jobContext_->cancel();
+  jobs_ = new JobRunner(progress_, cancel_, this);
+  connect(jobs_, &JobRunner::started, this, [this](const QString& what) { statusBar()->showMessage(what); });
+  connect(jobs_, &JobRunner::cancelled, this, [this] { statusBar()->showMessage(tr("Cancelled"), 3000); });
+  connect(jobs_, &JobRunner::busyChanged, this, [this](bool busy) {
+    meshPanel_->setBusy(busy);
+    filterPanel_->setBusy(busy);
   });
   buildSegmentationDocks();
   buildMeshDock();
@@ -227,16 +219,7 @@ MainWindow::MainWindow(QWidget* parent)
   resize(1400, 950);
 }
 
-MainWindow::~MainWindow() {
-  if (watcher_) {
-    job_->cancel();
-    watcher_->waitForFinished();
-  }
-  if (jobWatcher_) {
-    jobContext_->cancel();
-    jobWatcher_->waitForFinished();
-  }
-}
+MainWindow::~MainWindow() { jobs_->cancelAndWait(); }
 
 QString MainWindow::statusText() const { return readout_->text(); }
 
@@ -494,54 +477,23 @@ void MainWindow::onCursorMoved(const Index3& voxel) {
   view3d_->setCursor3(voxel);
 }
 
-std::shared_ptr<TaskContext> MainWindow::startProgress() {
-  // Workers report often; the bar is told only in 10% steps. Under a QOpenGLWidget every repaint
-  // recomposes the whole window through OpenGL, which on software GL costs tens of milliseconds.
-  auto shown = std::make_shared<std::atomic<int>>(-1);
-  auto ctx = std::make_shared<TaskContext>([this, shown](double f, const std::string&) {
-    const int percent = int(f * 10) * 10;
-    if (f < 0 || shown->exchange(percent) == percent) return;
-    QMetaObject::invokeMethod(progress_, [this, percent] { progress_->setValue(percent); }, Qt::QueuedConnection);
-  });
-  progress_->setValue(0);
-  progress_->show();
-  cancel_->show();
-  return ctx;
-}
-
 bool MainWindow::startJob(const QString& what, std::function<QString(TaskContext&)> work, std::function<void()> done,
                           std::function<void()> always) {
-  if (jobWatcher_ || !doc_.volume()) {
+  if (!doc_.volume()) {
     if (always) always();
     return false;
   }
-  jobContext_ = startProgress();
-  meshPanel_->setBusy(true);
-  filterPanel_->setBusy(true);
-  statusBar()->showMessage(what);
-  jobWatcher_ = new QFutureWatcher<QString>(this);
-  connect(jobWatcher_, &QFutureWatcher<QString>::finished, this, [this, done, what, always] {
-    const QString error = jobWatcher_->result();
-    jobWatcher_->deleteLater();
-    jobWatcher_ = nullptr;
-    progress_->hide();
-    cancel_->hide();
-    meshPanel_->setBusy(false);
-    filterPanel_->setBusy(false);
-    if (always) always();
-    if (jobContext_->cancelled()) {
-      statusBar()->showMessage(tr("Cancelled"), 4000);
-      return;
-    }
-    if (!error.isEmpty()) {
-      statusBar()->showMessage(error, 8000);
-      QMessageBox::warning(this, what, error);
-      return;
-    }
-    done();
-  });
-  auto ctx = jobContext_;
-  jobWatcher_->setFuture(QtConcurrent::run([ctx, work] { return guarded([&] { return work(*ctx); }); }));
+  jobs_->enqueue(
+      what, std::move(work),
+      [this, what, done](const QString& error) {
+        if (!error.isEmpty()) {
+          statusBar()->showMessage(error, 8000);
+          QMessageBox::warning(this, what, error);
+          return;
+        }
+        done();
+      },
+      std::move(always));
   return true;
 }
 

@@ -15,6 +15,7 @@
 #include "document/Project.h"
 #include "image/Crop.h"
 #include "io/Scan.h"
+#include "JobRunner.h"
 #include "SliceView.h"
 #include "image/ContrastStretch.h"
 #include "pipeline/FilterChain.h"
@@ -23,6 +24,7 @@
 #include "document/DerivedMeshes.h"
 #include "document/Replay.h"
 #include "document/SessionRecipe.h"
+#include "document/Settings.h"
 #include "segmentation/Bubble.h"
 #include "segmentation/IntensityRegion.h"
 #include "segmentation/LabelEdit.h"
@@ -87,7 +89,7 @@ class MainWindow : public QMainWindow {
   Status applyPreset(const QString& bone);
   widgets::SliceView* sliceView(int i) const { return views_[i]; }  // 0 axial, 1 sagittal, 2 coronal
   widgets::VolumeView3D* view3D() const { return view3d_; }
-  bool loading() const { return watcher_ != nullptr; }
+  bool loading() const { return loadingScan_; }
   QString statusText() const;
   const image::ScanVolume* volume() const { return doc_.volume().get(); }
   const std::optional<image::Box>& roi() const { return roi_; }
@@ -129,8 +131,8 @@ class MainWindow : public QMainWindow {
   LabelPanel* labelPanel() const { return labelPanel_; }
   ToolPanel* toolPanel() const { return toolPanel_; }
   SnakeRunner* snakeRunner() const { return runner_; }
-  bool busy() const { return jobWatcher_ != nullptr; }  // a filter, surface, TetGen or export job runs
-  nlohmann::json currentSettings() const;  // the panels' parameters, as the project stores them
+  bool busy() const { return jobs_->busy(); }  // a scan load, filter, surface, TetGen or export job runs or waits
+  document::Settings currentSettings() const;  // the panels' parameters, as the project stores them
 
   // Meshing (MainWindowMesh.cpp).
   MeshPanel* meshPanel() const { return meshPanel_; }
@@ -188,7 +190,8 @@ class MainWindow : public QMainWindow {
   void showLayers();           // the document's volume and label map in every view
   void mirrorHistory();        // the undo stack rebuilt from the document's history (after a replay)
   void refused(const Status& s);  // an edit the document refused, told in the status bar
-  void restoreSettings(const nlohmann::json& settings);
+  // The panels set from a project's settings (keys it does not hold stay as they are); returns them.
+  document::Settings restoreSettings(const nlohmann::json& settings);
   void journalSettings();  // the parameters that changed since the last record
   void schedulePreview();
   void updatePreview();
@@ -208,17 +211,15 @@ class MainWindow : public QMainWindow {
   // A label-map operation on a copy (returns the voxels it changed), committed as one undoable edit.
   void editActiveLabel(const QString& what, const std::function<int64_t(image::LabelVolume&, uint8_t)>& edit,
                        const QString& done, const pipeline::Stage& stage);
-  std::shared_ptr<TaskContext> startProgress();  // a job's context reporting to the status-bar progress
   void showPolygon();
   void buildMeshDock();
-  // One job at a time beside the scan loading: `work` runs off the GUI thread (its result: an error
-  // message or ""), `done` on it afterwards; progress and Cancel in the status bar.
-  // `always` runs when the job ends however it ends (done only when it succeeded).
+  // A job of the one queue (JobRunner): `work` runs off the GUI thread (its result: an error message
+  // or ""), `done` on it afterwards, only when it succeeded; `always` however it ends.
   bool startJob(const QString& what, std::function<QString(TaskContext&)> work, std::function<void()> done,
                 std::function<void()> always = {});
   void restoreProject(const document::ProjectState& s);  // on the scan just opened; a job
   void setInputEnabled(bool enabled);
-  void remakeMeshes(const nlohmann::json& settings);     // the meshes a project was saved with, as jobs
+  void remakeMeshes(const document::Meshed& meshed);     // the meshes a project was saved with, as jobs
   void showMeshSurfaces();
   void updateQualityHistogram();
   void selectElementsByQuality(double lo, double hi);
@@ -255,14 +256,14 @@ class MainWindow : public QMainWindow {
   std::shared_ptr<const pipeline::TetResult> tets_;
   // The parameters the shown surfaces and tetrahedra were made with ({"surface", "tetgen"}), which
   // the panels may since have left: saved with the settings so a replay makes the same meshes.
-  nlohmann::json meshedWith_ = nlohmann::json::object();
+  document::Meshed meshedWith_;
   std::shared_ptr<const volmesh::TetMesh> tetMesh_;
   std::shared_ptr<const std::vector<volmesh::ElementQuality>> quality_;
   pipeline::ExportParams exportParams_;
   std::optional<pipeline::ExportParams> lastExport_;
   int32_t pickedElement_ = -1;
-  std::shared_ptr<TaskContext> jobContext_;
-  QFutureWatcher<QString>* jobWatcher_ = nullptr;
+  JobRunner* jobs_ = nullptr;
+  bool loadingScan_ = false;
   widgets::SliceView* views_[3] = {};
   widgets::VolumeView3D* view3d_ = nullptr;
   QGridLayout* grid_ = nullptr;
@@ -291,15 +292,11 @@ class MainWindow : public QMainWindow {
   QLabel* readout_ = nullptr;
   QProgressBar* progress_ = nullptr;
   QPushButton* cancel_ = nullptr;
-  std::shared_ptr<TaskContext> job_;
-  // The job hands over a pointer: a scan-sized result copied inside QFuture's locked result store
-  // would block the GUI thread that polls the future.
+  // A scan load's result, handed over by pointer.
   struct ScanJobResult {
     Result<io::Scan> scan = badInput("");
     std::vector<io::DicomSeriesSummary> series;  // set instead when a folder holds several series
   };
-  using ScanJob = std::shared_ptr<ScanJobResult>;
-  QFutureWatcher<ScanJob>* watcher_ = nullptr;
 };
 
 }  // namespace osteo::app

@@ -129,7 +129,7 @@ void MainWindow::makeSurfacesWith(const std::vector<uint8_t>& chosen, const surf
         surface::SurfaceParams made = params;
         made.labels.assign(chosen.begin(), chosen.end());
         if (made.remesh.edgeMm == 0) made.remesh.edgeMm = tetSize;  // what 0 stood for when it was made
-        meshedWith_ = {{"surface", osteo::paramsToJson(made)}};
+        meshedWith_ = {made, std::nullopt};
         doc_.meshes().madeFrom(chosen);
         meshPanel_->setStale(false);
         settingsTimer_->start();
@@ -145,25 +145,16 @@ void MainWindow::makeSurfacesWith(const std::vector<uint8_t>& chosen, const surf
       });
 }
 
-void MainWindow::remakeMeshes(const nlohmann::json& settings) {
-  if (!settings.contains("meshed") || !settings.at("meshed").is_object()) return;
-  const auto& meshed = settings.at("meshed");
-  if (!meshed.contains("surface")) return;
-  auto surface = osteo::paramsFromJson<surface::SurfaceParams>(meshed.at("surface"));
-  std::optional<volmesh::TetParams> tets;
-  if (meshed.contains("tetgen"))
-    if (auto t = osteo::paramsFromJson<volmesh::TetParams>(meshed.at("tetgen"))) tets = *t;
-  if (!surface) {
-    statusBar()->showMessage(tr("The project's meshes cannot be remade: ") + QString::fromStdString(surface.error().message), 6000);
-    return;
-  }
+void MainWindow::remakeMeshes(const document::Meshed& meshed) {
+  if (!meshed.surface) return;
+  const surface::SurfaceParams& surface = *meshed.surface;
   std::vector<uint8_t> chosen;
-  for (int l : surface->labels.empty() ? std::vector<int>{surface->label} : surface->labels)
+  for (int l : surface.labels.empty() ? std::vector<int>{surface.label} : surface.labels)
     if (l >= 1 && l <= 255 && std::find(doc_.labels()->data.begin(), doc_.labels()->data.end(), uint8_t(l)) != doc_.labels()->data.end())
       chosen.push_back(uint8_t(l));
   if (chosen.empty()) return;
   // The remeshing target was resolved when they were made: the tet size passed here is not used.
-  makeSurfacesWith(chosen, *surface, surface->remesh.edgeMm, [this, tets] {
+  makeSurfacesWith(chosen, surface, surface.remesh.edgeMm, [this, tets = meshed.tetgen] {
     if (tets) makeTetsWith(*tets);
   });
 }
@@ -218,7 +209,7 @@ void MainWindow::makeTetsWith(const volmesh::TetParams& params) {
         return {};
       },
       [this, merged, params] {
-        meshedWith_["tetgen"] = osteo::paramsToJson(params);
+        meshedWith_.tetgen = params;
         settingsTimer_->start();
         tets_ = merged;
         tetMesh_ = std::shared_ptr<const volmesh::TetMesh>(merged, &merged->mesh);
@@ -306,7 +297,7 @@ bool MainWindow::exportMeshesTo(const pipeline::ExportParams& params) {
   // The recipe that remakes these meshes from the scan; a session without a snake result has none,
   // and its settings stand in.
   const auto recipe = sessionRecipe();
-  prov.recipeJson = recipe ? jsonText(pipeline::recipeToJson(recipe->recipe)) : jsonText(currentSettings());
+  prov.recipeJson = recipe ? jsonText(pipeline::recipeToJson(recipe->recipe)) : jsonText(document::settingsToJson(currentSettings()));
   auto written = std::make_shared<nlohmann::json>();
   return startJob(
       tr("Exporting..."),

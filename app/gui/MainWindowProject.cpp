@@ -57,11 +57,11 @@ void MainWindow::restoreProject(const document::ProjectState& s) {
         mirrorHistory();
         setRoi(s.roi);
         setWindowLevel(s.window, s.level);
-        restoreSettings(s.settings);
+        const document::Settings settings = restoreSettings(s.settings);
         replaying_ = false;
         setWindowModified(!afterLoadIsSaved_);  // a recovered session still has to be saved
         updateTitle();
-        remakeMeshes(s.settings);
+        remakeMeshes(settings.meshed);
       },
       [this] { setInputEnabled(true); });
 }
@@ -149,16 +149,10 @@ Status MainWindow::saveProjectAs(const QString& folder) {
 Result<document::SessionRecipe> MainWindow::sessionRecipe() const {
   auto r = document::recipeFromProject(doc_.state(), scanGrid_);
   if (!r) return r.error();
-  // As the shown meshes were made, else as the panels say (the settings are built once).
-  const nlohmann::json panels = currentSettings();
-  auto param = [&](const char* key) -> const nlohmann::json& {
-    return meshedWith_.contains(key) ? meshedWith_.at(key) : panels.at(key);
-  };
-  auto surface = osteo::paramsFromJson<surface::SurfaceParams>(param("surface"));
-  auto tetgen = osteo::paramsFromJson<volmesh::TetParams>(param("tetgen"));
-  if (!surface || !tetgen) return badInput("the mesh settings: " + (surface ? tetgen.error() : surface.error()).message);
-  r->recipe.stages.push_back(*surface);
-  r->recipe.stages.push_back(*tetgen);
+  // As the shown meshes were made, else as the panels say.
+  const document::Settings settings = currentSettings();
+  r->recipe.stages.push_back(settings.surfaceToMake());
+  r->recipe.stages.push_back(settings.tetgenToMake());
   r->recipe.stages.push_back(exportParams_);
   return r;
 }

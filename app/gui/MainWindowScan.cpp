@@ -65,6 +65,7 @@ void MainWindow::setScan(io::Scan scan) {
     statusBar()->showMessage(tr("Crash recovery is off: ") + QString::fromStdString(st.error().message));
   undo_->clear();
   surfaces_.clear();  // meshes belong to the scan they were made from
+  meshedWith_ = {};
   meshPanel_->setStale(false);
   tets_.reset();
   tetMesh_.reset();
@@ -109,51 +110,48 @@ void MainWindow::openPhantom() {
 }
 
 void MainWindow::openScan(const QString& path, const std::string& seriesUid) {
-  if (watcher_) return;
-  job_ = startProgress();
-  watcher_ = new QFutureWatcher<ScanJob>(this);
-  connect(watcher_, &QFutureWatcher<ScanJob>::finished, this, [this, path] {
-    ScanJob job = watcher_->result();
-    watcher_->deleteLater();
-    watcher_ = nullptr;
-    progress_->hide();
-    cancel_->hide();
-    if (!job->series.empty()) {
-      if (auto uid = chooseSeries(job->series)) openScan(path, *uid);
-      return;
-    }
-    Result<io::Scan> r = std::move(job->scan);
-    if (r)  // as segment and convert do: a series with a gap cannot be placed on a regular grid
-      if (auto gaps = io::refuseGaps(r->info); !gaps) r = gaps.error();
-    if (!r) {
-      if (r.error().kind != ErrorKind::Cancelled)
-        QMessageBox::warning(this, tr("Cannot open scan"), QString::fromStdString(r.error().message));
-      return;
-    }
-    QSettings s;
-    QStringList recent = s.value("recent").toStringList();
-    recent.removeAll(path);
-    recent.prepend(path);
-    s.setValue("recent", recent.mid(0, 10));
-    setScan(std::move(r).value());
-  });
-  auto job = job_;
+  if (loadingScan_) return;
+  loadingScan_ = true;
+  auto out = std::make_shared<ScanJobResult>();
   const std::string p = path.toStdString();
   const bool folder = QFileInfo(path).isDir();
-  watcher_->setFuture(QtConcurrent::run([job, p, seriesUid, folder] {
-    auto out = std::make_shared<ScanJobResult>();
-    try {
-      out->scan = io::readScan(p, seriesUid, *job);
-    } catch (...) {
-      out->scan = ioError(p + ": " + currentExceptionMessage());
-      return out;
-    }
-    if (!out->scan && folder && seriesUid.empty()) {  // several series? then the GUI asks which
-      auto list = io::listDicomSeries(p);
-      if (list && list->size() > 1) out->series = std::move(list).value();
-    }
-    return out;
-  }));
+  jobs_->enqueue(
+      tr("Opening %1...").arg(QFileInfo(path).fileName()),
+      [out, p, seriesUid, folder](TaskContext& ctx) -> QString {
+        try {
+          out->scan = io::readScan(p, seriesUid, ctx);
+        } catch (...) {
+          out->scan = ioError(p + ": " + currentExceptionMessage());
+          return {};
+        }
+        if (!out->scan && folder && seriesUid.empty()) {  // several series? then the GUI asks which
+          auto list = io::listDicomSeries(p);
+          if (list && list->size() > 1) out->series = std::move(list).value();
+        }
+        return {};
+      },
+      [this, path, out](const QString&) {
+        loadingScan_ = false;
+        if (!out->series.empty()) {
+          if (auto uid = chooseSeries(out->series)) openScan(path, *uid);
+          return;
+        }
+        Result<io::Scan> r = std::move(out->scan);
+        if (r)  // as segment and convert do: a series with a gap cannot be placed on a regular grid
+          if (auto gaps = io::refuseGaps(r->info); !gaps) r = gaps.error();
+        if (!r) {
+          if (r.error().kind != ErrorKind::Cancelled)
+            QMessageBox::warning(this, tr("Cannot open scan"), QString::fromStdString(r.error().message));
+          return;
+        }
+        QSettings s;
+        QStringList recent = s.value("recent").toStringList();
+        recent.removeAll(path);
+        recent.prepend(path);
+        s.setValue("recent", recent.mid(0, 10));
+        setScan(std::move(r).value());
+      },
+      [this] { loadingScan_ = false; });
 }
 
 void MainWindow::showInfo(const io::ScanInfo& i) {

@@ -15,17 +15,21 @@
 #include <QUndoStack>
 #include <QDir>
 #include <QProcess>
+#include <QProgressBar>
+#include <QThread>
 #include <QPushButton>
 #include <QTableWidget>
 #include <QStandardPaths>
 #include <QTest>
 #include <QWheelEvent>
 #include <algorithm>
+#include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <limits>
 
 #include "GuiTestUtil.h"
+#include "JobRunner.h"
 #include "WelcomePage.h"
 #include "MainWindow.h"
 #include "SliceView.h"
@@ -553,6 +557,53 @@ class WorkstationTest : public QObject {
     tick.stop();
     QVERIFY2(worst <= 100, qPrintable(QString("the event loop stalled %1 ms while loading").arg(worst)));
     QCOMPARE(window_->sliceView(0)->sliceCount(), 350);
+  }
+
+  // The one job queue: jobs run one at a time in the order asked; the one Cancel button stops the
+  // running job at once (its result dropped) and drops the queued ones; `always` runs for each.
+  void jobsRunInOrderAndOneCancelDropsThemAll() {
+    QWidget bar;
+    auto* progress = new QProgressBar(&bar);
+    auto* cancel = new QPushButton("Cancel", &bar);
+    cancel->move(220, 0);
+    bar.resize(320, 40);
+    bar.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&bar));
+    app::JobRunner jobs(progress, cancel, nullptr);
+    std::vector<QString> order;
+    int always = 0;
+    auto quick = [](TaskContext& ctx) -> QString {
+      ctx.progress(0.5);
+      return {};
+    };
+    jobs.enqueue("first", quick, [&](const QString& e) { order.push_back("first" + e); }, [&] { ++always; });
+    jobs.enqueue("second", [](TaskContext&) -> QString { return "went wrong"; },
+                 [&](const QString& e) { order.push_back("second: " + e); }, [&] { ++always; });
+    QVERIFY(jobs.busy());
+    QTRY_VERIFY(!jobs.busy());
+    QCOMPARE(order, (std::vector<QString>{"first", "second: went wrong"}));
+    QCOMPARE(always, 2);
+    QVERIFY(!cancel->isVisible());
+    // A job that runs until it is cancelled, and one queued behind it.
+    std::atomic<bool> stopped{false};
+    jobs.enqueue("long", [&](TaskContext& ctx) -> QString {
+      while (!ctx.cancelled()) QThread::msleep(5);
+      stopped = true;
+      return {};
+    }, [&](const QString&) { order.push_back("long"); }, [&] { ++always; });
+    jobs.enqueue("queued", quick, [&](const QString&) { order.push_back("queued"); }, [&] { ++always; });
+    QTRY_VERIFY(cancel->isVisible());
+    QElapsedTimer clock;
+    clock.start();
+    QTest::mouseClick(cancel, Qt::LeftButton);
+    QVERIFY(!jobs.busy());
+    QVERIFY(clock.elapsed() < 1000);
+    QCOMPARE(always, 4);
+    QTRY_VERIFY(stopped.load());
+    QTest::qWait(50);
+    QCOMPARE(order.size(), size_t(2));  // neither the cancelled job's result nor the dropped one
+    QVERIFY(!cancel->isVisible());
+    QVERIFY(!progress->isVisible());
   }
 
   void cancelStopsLoadingWithinASecond() {

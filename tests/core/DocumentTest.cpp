@@ -1,4 +1,4 @@
-// The document without Qt: every edit is journalled before it is applied (an edit that cannot be
+// The document without Qt: its settings read back typed, every edit is journalled before it is applied (an edit that cannot be
 // journalled is refused and changes nothing, a painted preview included), undo and redo revert and
 // apply it and are journalled too, derived meshes go stale, and a killed session's journal recovers
 // and replays to the same label map and the same undo history.
@@ -9,6 +9,8 @@
 #include "TempDir.h"
 #include "document/Document.h"
 #include "document/Replay.h"
+#include "document/Settings.h"
+#include "image/GaussianFilter.h"
 #include "image/Crop.h"
 #include "segmentation/LabelEdit.h"
 
@@ -175,4 +177,34 @@ TEST(Document, AReplayStopsAtAnEditThatDoesNotApplyAndKeepsTheEditsBeforeIt) {
   EXPECT_EQ(count(*doc.labels(), 6), 10);
   EXPECT_EQ(doc.done().size(), 1u);
   EXPECT_EQ(doc.state().edits.size(), 1u);
+}
+
+TEST(Settings, RoundTripAndKeysAProjectDoesNotHoldOrCannotReadKeepTheirValues) {
+  document::Settings s;
+  s.filters = {image::GaussianParams{}};
+  s.region.lower = 250;
+  s.regionShown = true;
+  s.snake.bubbles = {{{10, 12, 14}, 3.5}};
+  s.activeLabel = 8;
+  s.drawOver = {segmentation::DrawOver::OneLabel, 6};
+  s.surface.recipe = surface::SurfaceRecipeKind::Smooth;
+  s.meshed.surface = s.surface;
+  s.meshed.surface->smoothIterations = 40;
+  const nlohmann::json j = document::settingsToJson(s);
+  auto back = document::settingsFromJson(j);
+  EXPECT_TRUE(back.problems.empty()) << back.problems;
+  EXPECT_EQ(document::settingsToJson(back.settings), j);
+  EXPECT_EQ(back.settings.surfaceToMake().smoothIterations, 40);  // as the shown meshes were made
+  EXPECT_EQ(back.settings.tetgenToMake().sizeMm, s.tetgen.sizeMm);  // no tetrahedra made: as the panel says
+
+  document::Settings base;
+  base.region.upper = 1800;
+  nlohmann::json partial = {{"region", {{"lower", 300}, {"upper", 1500}, {"smoothness", 5}, {"shown", true}}},
+                            {"snake", {{"itesations", 10}}}};
+  auto read = document::settingsFromJson(partial, base);
+  EXPECT_EQ(read.settings.region.upper, 1500);
+  EXPECT_TRUE(read.settings.regionShown);
+  EXPECT_EQ(read.settings.surface.recipe, base.surface.recipe);  // absent: the base's
+  EXPECT_NE(read.problems.find("snake: "), std::string::npos) << read.problems;
+  EXPECT_NE(read.problems.find("itesations"), std::string::npos) << read.problems;
 }

@@ -17,8 +17,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The project's own scan's grid as read (the session's voxel positions become world mm on it).
+// The project's own scan's grid as read (the session's voxel positions become world mm on it); a
+// project saved before the grid was stored reads its scan again.
 Result<Geometry> projectScanGrid(const document::ProjectState& project) {
+  if (project.scanGrid) return *project.scanGrid;  // stored by the workstation: the scan itself is not needed
   if (project.scan == "phantom") return phantom::phantomScan().volume.geom;
   TaskContext ctx;
   auto scan = io::readScan(project.scan, project.seriesUid, ctx);

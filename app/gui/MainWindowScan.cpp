@@ -60,7 +60,7 @@ void MainWindow::setScan(io::Scan scan) {
   info_ = scan.info;
   scanGrid_ = scan.volume.geom;
   const nlohmann::json record =
-      replaying_ ? nlohmann::json() : nlohmann::json{{"op", "open"}, {"scan", info_.source}, {"series_uid", info_.seriesUid}};
+      replaying_ ? nlohmann::json() : document::openRecord(info_.source, info_.seriesUid, scan.volume.geom);
   if (auto st = doc_.open(std::make_shared<const image::ScanVolume>(std::move(scan.volume)), record); !st)
     statusBar()->showMessage(tr("Crash recovery is off: ") + QString::fromStdString(st.error().message));
   undo_->clear();

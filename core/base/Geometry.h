@@ -18,6 +18,7 @@ struct Geometry {
   Vec3 origin{0, 0, 0};
   Mat3 direction = identity3();
 
+  bool operator==(const Geometry&) const = default;
   int64_t voxelCount() const { return dims[0] * dims[1] * dims[2]; }
   int64_t offset(int64_t i, int64_t j, int64_t k) const { return i + dims[0] * (j + dims[1] * k); }
   bool contains(const Index3& ix) const {

@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include <algorithm>
+#include <cmath>
 
 #include "base/AtomicFile.h"
 #include "base/JsonFormat.h"
@@ -20,7 +21,48 @@ image::Box boxFrom(const nlohmann::json& j) {
   return {{v[0], v[1], v[2]}, {v[3], v[4], v[5]}};
 }
 
+Geometry gridFrom(const nlohmann::json& j) {
+  Geometry g;
+  const auto& dims = j.at("dims");
+  const auto& spacing = j.at("spacing");
+  const auto& origin = j.at("origin");
+  const auto& direction = j.at("direction");
+  if (dims.size() != 3 || spacing.size() != 3 || origin.size() != 3 || direction.size() != 9)
+    throw std::invalid_argument("a grid is three dims, spacings and origin coordinates and nine direction cosines");
+  for (size_t a = 0; a < 3; ++a) {
+    g.dims[a] = jsonInteger<int64_t>(dims[a]);
+    g.spacing[a] = spacing[a].get<double>();
+    g.origin[a] = origin[a].get<double>();
+    if (g.dims[a] < 1 || !(g.spacing[a] > 0) || !std::isfinite(g.spacing[a]) || !std::isfinite(g.origin[a]))
+      throw std::invalid_argument("a grid needs positive dims and spacings and a finite origin");
+    for (size_t b = 0; b < 3; ++b) {
+      g.direction[a][b] = direction[3 * a + b].get<double>();
+      if (!std::isfinite(g.direction[a][b])) throw std::invalid_argument("a grid's direction cosines must be finite");
+    }
+  }
+  return g;
+}
+
 }  // namespace
+
+nlohmann::json gridJson(const Geometry& g) {
+  nlohmann::json direction = nlohmann::json::array();
+  for (const auto& row : g.direction)
+    for (double v : row) direction.push_back(v);
+  return {{"dims", g.dims}, {"spacing", g.spacing}, {"origin", g.origin}, {"direction", direction}};
+}
+
+Result<Geometry> gridFromJson(const nlohmann::json& j) {
+  try {
+    return gridFrom(j);
+  } catch (const std::exception& e) {
+    return badInput(std::string("grid: ") + e.what());
+  }
+}
+
+nlohmann::json openRecord(const std::string& scan, const std::string& seriesUid, const Geometry& grid) {
+  return {{"op", "open"}, {"scan", scan}, {"series_uid", seriesUid}, {"grid", gridJson(grid)}};
+}
 
 nlohmann::json boxJson(const image::Box& b) { return {b.lo[0], b.lo[1], b.lo[2], b.hi[0], b.hi[1], b.hi[2]}; }
 Result<image::Box> boxFromJson(const nlohmann::json& j) {
@@ -54,7 +96,7 @@ nlohmann::json roiRecord(const std::optional<image::Box>& b) {
 
 nlohmann::json toJson(const ProjectState& s) {
   return {{"format", "osteomesh-project"}, {"version", 2},     {"scan", s.scan},
-          {"series_uid", s.seriesUid},     {"window", s.window}, {"level", s.level}, {"replace_defective", s.replaceDefective},
+          {"series_uid", s.seriesUid},     {"scan_grid", s.scanGrid ? gridJson(*s.scanGrid) : nlohmann::json()},     {"window", s.window}, {"level", s.level}, {"replace_defective", s.replaceDefective},
           {"roi", s.roi ? boxJson(*s.roi) : nlohmann::json()},  {"edits", s.edits}, {"redo", s.redo},
           {"settings", s.settings}};
 }
@@ -65,6 +107,7 @@ Result<ProjectState> projectFromJson(const nlohmann::json& j) {
   try {
     s.scan = j.at("scan").get<std::string>();
     s.seriesUid = j.value("series_uid", "");
+    if (j.contains("scan_grid") && !j.at("scan_grid").is_null()) s.scanGrid = gridFrom(j.at("scan_grid"));
     s.window = j.value("window", s.window);
     s.level = j.value("level", s.level);
     s.replaceDefective = j.value("replace_defective", false);
@@ -92,6 +135,7 @@ Status applyRecord(ProjectState& s, const nlohmann::json& r) {
       s = ProjectState{};
       s.scan = r.at("scan").get<std::string>();
       s.seriesUid = r.value("series_uid", "");
+      if (r.contains("grid")) s.scanGrid = gridFrom(r.at("grid"));
     } else if (op == "state") {
       auto p = projectFromJson(r.at("project"));
       if (!p) return p.error();

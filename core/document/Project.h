@@ -20,6 +20,9 @@ namespace osteo::document {
 struct ProjectState {
   std::string scan;       // path of the scan, or "phantom" for the bundled phantom
   std::string seriesUid;
+  // The scan's grid as read, before any crop: the session's voxel positions (ROI, bubbles) become
+  // world millimetres on it, so a replay on another scan does not need this one.
+  std::optional<Geometry> scanGrid;
   bool replaceDefective = false;  // defective slices interpolated before any crop
   double window = 2000, level = 300;
   std::optional<image::Box> roi;
@@ -33,12 +36,15 @@ struct ProjectState {
 nlohmann::json toJson(const ProjectState& s);
 Result<ProjectState> projectFromJson(const nlohmann::json& j);
 
-// Journal records: {"op": "open", "scan", "series_uid"} | the edits {"op": "crop", "box"},
+// Journal records: {"op": "open", "scan", "series_uid", "grid"} | the edits {"op": "crop", "box"},
 // {"op": "filter", "chain": [stages], "box" (or null)}, {"op": "label", "what", "runs"} | {"op": "undo"} |
 // {"op": "redo"} | {"op": "replace_defective"} | {"op": "roi", "box" (or null)} | {"op": "window_level", "window", "level"} |
 // {"op": "set", "key", "value"} (a panel's parameters) | {"op": "state", "project"} (a whole state, e.g. a project opened from disk).
 Status applyRecord(ProjectState& s, const nlohmann::json& record);
+nlohmann::json openRecord(const std::string& scan, const std::string& seriesUid, const Geometry& grid);
 nlohmann::json cropRecord(const image::Box& b);
+nlohmann::json gridJson(const Geometry& g);  // {"dims", "spacing", "origin", "direction"}
+Result<Geometry> gridFromJson(const nlohmann::json& j);
 nlohmann::json roiRecord(const std::optional<image::Box>& b);
 nlohmann::json boxJson(const image::Box& b);
 Result<image::Box> boxFromJson(const nlohmann::json& j);

@@ -60,7 +60,8 @@ Status walkLabelEdit(Walk& w, const nlohmann::json& e) {
 }  // namespace
 
 Result<SessionRecipe> recipeFromProject(const ProjectState& project, const Geometry& scanGrid) {
-  Walk w{scanGrid};
+  Walk w;
+  w.grid = scanGrid;
   try {
     for (const auto& e : project.edits) {
       const std::string op = e.at("op").get<std::string>();

@@ -20,7 +20,8 @@ Vec3 unitNormal(const surface::Surface& s, const surface::Triangle& t) {
 
 }  // namespace
 
-Status writeStl(const surface::Surface& s, const std::string& path, bool binary, const Provenance& p) {
+// STL has no room for the provenance record: the binary header names the program and libraries.
+Status writeStl(const surface::Surface& s, const std::string& path, bool binary, const Provenance&) {
   if (s.empty()) return badInput("cannot write an empty surface to " + path);
   return writeAtomically(path, [&](const std::string& tmp) -> Status {
     std::ofstream out(tmp, std::ios::binary);

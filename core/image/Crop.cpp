@@ -51,7 +51,9 @@ Result<Box> resolveBox(const CropParams& p, const Geometry& g) {
 Status checkBox(const Box& b, const Geometry& g) {
   for (int a = 0; a < 3; ++a)
     if (b.hi[a] < 0) return badInput("the box's last voxel is negative");  // -1 means "last" only in a CropParams
-  auto r = resolveBox({{b.lo[0], b.lo[1], b.lo[2], b.hi[0], b.hi[1], b.hi[2]}}, g);
+  CropParams p;
+  p.roi = {b.lo[0], b.lo[1], b.lo[2], b.hi[0], b.hi[1], b.hi[2]};
+  auto r = resolveBox(p, g);
   return r ? ok() : Status(r.error());
 }
 

@@ -110,8 +110,10 @@ int main(int argc, char** argv) {
     if (method == surface::SmoothMethod::Laplacian) laplacian = std::move(r).value();
   }
   const std::string iso = (work / "iso.stl").string(), sds = (work / "sds.stl").string();
-  exporter::writeStl(laplacian.iso, iso, true, {});
-  exporter::writeStl(laplacian.final, sds, true, {});
+  if (!exporter::writeStl(laplacian.iso, iso, true, {}) || !exporter::writeStl(laplacian.final, sds, true, {})) {
+    std::fprintf(stderr, "mesh_bench: cannot write the surfaces to %s\n", work.string().c_str());
+    return 1;
+  }
   std::printf("surface: iso-surface %lld triangles; SDS result %lld triangles\n", (long long)laplacian.iso.triangles.size(),
               (long long)laplacian.final.triangles.size());
   const auto pv = jsonLines("pvpython " + std::string(OSTEO_PEERS) + "/paraview_surface.py " + iso + " sds " +
@@ -141,7 +143,10 @@ int main(int argc, char** argv) {
     return 1;
   }
   const std::string surfaceFile = (work / "remeshed.stl").string();
-  exporter::writeStl(remeshed->final, surfaceFile, true, {});
+  if (!exporter::writeStl(remeshed->final, surfaceFile, true, {})) {
+    std::fprintf(stderr, "mesh_bench: cannot write %s\n", surfaceFile.c_str());
+    return 1;
+  }
   volmesh::TetParams tp;
   tp.sizeMm = L;
   t0 = Clock::now();

@@ -103,7 +103,10 @@ int main(int argc, char** argv) {
   std::printf("load   %.2f s (%lld x %lld x %lld int16, %.0f MB)\n", load, (long long)scan->volume.geom.dims[0],
               (long long)scan->volume.geom.dims[1], (long long)scan->volume.geom.dims[2], volMb);
   std::printf("info   %.2f s (load + slice check %.2f s), %zu finding(s)\n", load + check, check, scan->info.issues.size());
-  io::replaceSlices(scan->volume, io::defectiveSlices(scan->info));
+  if (auto st = io::replaceSlices(scan->volume, io::defectiveSlices(scan->info)); !st) {
+    std::fprintf(stderr, "segment_bench: cannot replace the defective slices: %s\n", st.error().message.c_str());
+    return 1;
+  }
 
   auto box = image::resolveBox(kRoi, scan->volume.geom);
   auto roi = image::convertVolume<float>(image::crop(scan->volume, *box));

@@ -205,6 +205,37 @@ TEST(SessionRecipe, RunsOnAnotherPhantomToAPlausibleTibia) {
   std::printf("the session's recipe on the phantom of seed 7: Dice %.3f against its truth\n", dice);
 }
 
+TEST(SessionRecipe, AProjectStoresItsScanGridSoReplayOnAnotherScanDoesNotNeedItsOwn) {
+  test::TempDir d;
+  auto session = snakeSession(phantom::makeLimbPhantom({}).tibiaBubbles);
+  session.scan = d.file("moved-away/scan.nii.gz");  // the project's own scan is gone
+  auto j = document::toJson(session);
+  EXPECT_TRUE(j.at("scan_grid").is_null());
+  session.scanGrid = phantom::phantomScan().volume.geom;
+  auto back = document::projectFromJson(document::toJson(session));
+  ASSERT_TRUE(back) << back.error().message;
+  EXPECT_EQ(back->scanGrid->dims, session.scanGrid->dims);
+  EXPECT_EQ(back->scanGrid->origin, session.scanGrid->origin);
+  const std::string project = d.file("leg.osteo");
+  ASSERT_TRUE(document::saveProject(session, project));
+  ASSERT_EQ(test::cli("phantom --seed 7 --out " + d.file("other")).status, 0);
+  auto r = test::cli("replay " + project + " --scan " + d.file("other/phantom.nii.gz") + " --out " + d.file("out") +
+                     " --truth " + d.file("other/phantom-truth.nii.gz") + " --truth-label 6 --report " + d.file("r.json"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream in(d.file("r.json"));
+  EXPECT_GE(nlohmann::json::parse(in)["dice"].get<double>(), 0.9);
+  // The journal's open record carries the grid too; a grid that lies is refused.
+  document::ProjectState s;
+  ASSERT_TRUE(document::applyRecord(s, document::openRecord("scan.nii.gz", "", *session.scanGrid)));
+  EXPECT_EQ(s.scanGrid->spacing, session.scanGrid->spacing);
+  auto bad = document::gridJson(*session.scanGrid);
+  bad["spacing"][1] = -0.5;
+  EXPECT_FALSE(document::gridFromJson(bad));
+  j = document::toJson(session);
+  j["scan_grid"]["dims"] = {512, 512};
+  EXPECT_FALSE(document::projectFromJson(j));
+}
+
 TEST(DerivedMeshes, StaleOnceAnEditTouchesTheirLabelsOrTheGrid) {
   image::LabelVolume labels;
   labels.geom.dims = {10, 10, 10};

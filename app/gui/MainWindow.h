@@ -17,6 +17,7 @@
 #include "io/Scan.h"
 #include "JobRunner.h"
 #include "SliceView.h"
+#include "tools/LabelTool.h"
 #include "image/ContrastStretch.h"
 #include "pipeline/FilterChain.h"
 #include "pipeline/MeshStages.h"
@@ -57,6 +58,7 @@ class ToolPanel;
 class SnakeRunner;
 class MeshPanel;
 class WelcomePage;
+class PolygonTool;
 struct SnakeFrame;
 
 enum class Layout { Grid2x2, OneLargeThreeSmall, Single };
@@ -126,6 +128,7 @@ class MainWindow : public QMainWindow {
   void keepLargestOfActiveLabel();
   void fillPolygon(bool erase);
   void pastePolygonOnNextSlice();
+  void moveCursor(const Index3& voxel);  // the linked crosshair to a voxel, every view following
   FilterPanel* filterPanel() const { return filterPanel_; }
   SnakePanel* snakePanel() const { return snakePanel_; }
   LabelPanel* labelPanel() const { return labelPanel_; }
@@ -201,17 +204,10 @@ class MainWindow : public QMainWindow {
   void ensureSnakeSession();
   void showSnakeFrame(const SnakeFrame& f);
   int viewIndex(const QObject* view) const;
-  void onToolPressed(int view, const Index3& voxel, const QPointF& uv, Qt::KeyboardModifiers mods);
-  void onToolMoved(int view, const Index3& voxel, const QPointF& uv);
-  void onToolReleased(int view);
-  void onToolDoubleClicked(int view, const QPointF& uv);
-  void onToolWheel(int view, int steps);
-  void onToolKey(int view, int key);
-  void paintBrush(int view, const Index3& voxel);
+  LabelTool& toolOf(int view) const;  // the tool a slice view has on
   // A label-map operation on a copy (returns the voxels it changed), committed as one undoable edit.
   void editActiveLabel(const QString& what, const std::function<int64_t(image::LabelVolume&, uint8_t)>& edit,
                        const QString& done, const pipeline::Stage& stage);
-  void showPolygon();
   void buildMeshDock();
   // A job of the one queue (JobRunner): `work` runs off the GUI thread (its result: an error message
   // or ""), `done` on it afterwards, only when it succeeded; `always` however it ends.
@@ -237,17 +233,8 @@ class MainWindow : public QMainWindow {
   image::StretchParams stretch_;
   std::vector<segmentation::Bubble> bubbles_;
   int selectedBubble_ = -1;
-  bool movingBubble_ = false;
-  std::optional<segmentation::LabelStroke> stroke_;
-  Index3 lastBrushVoxel_{0, 0, 0};
-  struct Polygon {
-    std::vector<QPointF> uv;  // in-plane voxel coordinates of view `view`, slice `slice`
-    int view = -1;
-    int64_t slice = -1;
-    bool closed = false;
-  };
-  Polygon polygon_, lastPolygon_;
-  int polygonDrag_ = -1;  // the vertex being moved
+  std::vector<std::unique_ptr<LabelTool>> tools_;  // in the order of widgets::SliceTool
+  PolygonTool* polygonTool_ = nullptr;              // one of tools_
   QTimer* previewTimer_ = nullptr;
   int previewGeneration_ = 0;
   QTimer* settingsTimer_ = nullptr;

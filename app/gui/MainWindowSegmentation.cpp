@@ -23,6 +23,7 @@
 #include "SnakePanel.h"
 #include "SnakeRunner.h"
 #include "ToolPanel.h"
+#include "tools/PolygonTool.h"
 #include "VolumeView3D.h"
 #include "base/JsonInteger.h"
 #include "base/ParamsJson.h"
@@ -70,7 +71,9 @@ void MainWindow::buildSegmentationDocks() {
   connect(filterPanel_, &FilterPanel::applyRequested, this, &MainWindow::applyFilterChain);
   filterPanel_->setChain({image::AnisoParams{}});
 
-  toolPanel_ = new ToolPanel;
+  tools_ = labelTools(*this);
+  polygonTool_ = static_cast<PolygonTool*>(tools_[size_t(SliceTool::Polygon)].get());
+  toolPanel_ = new ToolPanel(tools_);
   labelPanel_ = new LabelPanel;
   auto* labelsAndTools = new QWidget;
   auto* lt = new QVBoxLayout(labelsAndTools);
@@ -85,31 +88,21 @@ void MainWindow::buildSegmentationDocks() {
   connect(labelPanel_, &LabelPanel::drawRuleChanged, this, [this] { settingsTimer_->start(); });
   connect(toolPanel_, &ToolPanel::toolChanged, this, [this] {
     for (SliceView* v : views_) v->setTool(toolPanel_->tool());
-    static const char* kHints[] = {"Navigate: click or drag to move the crosshair",
-                                   "Brush: drag to paint the active label (erase mode clears); Shift+wheel: size",
-                                   "Polygon: click vertices, click the first or double-click to close, Return fills",
-                                   "Bubbles: click to place, drag to move, Shift+wheel resizes, Delete removes"};
-    statusBar()->showMessage(tr(kHints[int(toolPanel_->tool())]));
+    statusBar()->showMessage(tools_[size_t(toolPanel_->tool())]->hint());
   });
   connect(toolPanel_, &ToolPanel::brushChanged, this, &MainWindow::updateBrushOutline);
   // Tool keys while the pointer's view (or any view) has the focus, not while typing in a panel.
-  static const char* kToolNames[] = {"navigate", "paintbrush", "polygon", "bubbles"};
-  const std::pair<const char*, SliceTool> kToolKeys[] = {
-      {"N", SliceTool::Navigate}, {"B", SliceTool::Brush}, {"P", SliceTool::Polygon}, {"S", SliceTool::Bubble}};
-  for (const auto& [key, tool] : kToolKeys) {
+  for (const auto& tool : tools_) {
     auto* a = new QAction(this);
-    a->setShortcut(QKeySequence(key));
+    a->setShortcut(QKeySequence(tool->key()));
     a->setShortcutContext(Qt::WidgetWithChildrenShortcut);
-    a->setText(tr("Tool: %1").arg(tr(kToolNames[int(tool)])));
+    a->setText(tr("Tool: %1").arg(tool->name()));
     views_[0]->parentWidget()->addAction(a);  // the views' grid
-    connect(a, &QAction::triggered, this, [this, tool = tool] { toolPanel_->setTool(tool); });
+    connect(a, &QAction::triggered, this, [this, id = tool->id()] { toolPanel_->setTool(id); });
   }
   connect(toolPanel_, &ToolPanel::polygonFill, this, &MainWindow::fillPolygon);
   connect(toolPanel_, &ToolPanel::polygonPaste, this, &MainWindow::pastePolygonOnNextSlice);
-  connect(toolPanel_, &ToolPanel::polygonClear, this, [this] {
-    polygon_ = {};
-    showPolygon();
-  });
+  connect(toolPanel_, &ToolPanel::polygonClear, this, [this] { polygonTool_->clear(); });
   connect(toolPanel_, &ToolPanel::fillHoles, this, &MainWindow::fillHolesOfActiveLabel);
   connect(toolPanel_, &ToolPanel::keepLargest, this, &MainWindow::keepLargestOfActiveLabel);
 
@@ -187,14 +180,17 @@ void MainWindow::buildSegmentationDocks() {
 
   for (int i = 0; i < 3; ++i) {
     SliceView* v = views_[i];
-    connect(v, &SliceView::toolPressed, this, [this, i](const Index3& x, const QPointF& uv, Qt::KeyboardModifiers m) {
-      onToolPressed(i, x, uv, m);
+    // The view's events go to its tool (no scan open: there is nothing to edit).
+    connect(v, &SliceView::toolPressed, this, [this, i](const Index3& x, const QPointF& uv, Qt::KeyboardModifiers) {
+      if (doc_.labels()) toolOf(i).press({i, x, uv});
     });
-    connect(v, &SliceView::toolMoved, this, [this, i](const Index3& x, const QPointF& uv) { onToolMoved(i, x, uv); });
-    connect(v, &SliceView::toolReleased, this, [this, i] { onToolReleased(i); });
-    connect(v, &SliceView::toolDoubleClicked, this, [this, i](const QPointF& uv) { onToolDoubleClicked(i, uv); });
-    connect(v, &SliceView::toolWheel, this, [this, i](int steps) { onToolWheel(i, steps); });
-    connect(v, &SliceView::toolKey, this, [this, i](int key) { onToolKey(i, key); });
+    connect(v, &SliceView::toolMoved, this, [this, i](const Index3& x, const QPointF& uv) {
+      if (doc_.labels()) toolOf(i).move({i, x, uv});
+    });
+    connect(v, &SliceView::toolReleased, this, [this, i] { toolOf(i).release(i); });
+    connect(v, &SliceView::toolDoubleClicked, this, [this, i](const QPointF& uv) { toolOf(i).doubleClick(i, uv); });
+    connect(v, &SliceView::toolWheel, this, [this, i](int steps) { toolOf(i).wheel(i, steps); });
+    connect(v, &SliceView::toolKey, this, [this, i](int key) { toolOf(i).key(i, key); });
   }
   updateBrushOutline();
 }

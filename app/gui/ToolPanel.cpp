@@ -7,34 +7,24 @@
 #include <QFormLayout>
 #include <QGridLayout>
 #include <QGroupBox>
-#include <QIcon>
 #include <QPushButton>
 #include <QVBoxLayout>
 
 namespace osteo::app {
 
-ToolPanel::ToolPanel(QWidget* parent) : QWidget(parent) {
+ToolPanel::ToolPanel(const std::vector<std::unique_ptr<LabelTool>>& tools, QWidget* parent) : QWidget(parent) {
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(2, 2, 2, 2);
   auto* toolRow = new QGridLayout;
   tools_ = new QButtonGroup(this);
-  const struct {
-    const char* name;
-    const char* text;
-    const char* tip;
-  } kTools[] = {{"tool-navigate", "Navigate", "Click moves the crosshair (N)"},
-                {"tool-brush", "Brush", "Paint or erase the active label (B); Shift+wheel changes the size"},
-                {"tool-polygon", "Polygon", "Click vertices, click the first one or double-click to close, drag a "
-                                            "vertex to move it; Return fills, Escape clears (P)"},
-                {"tool-bubble", "Bubbles", "Click to place a bubble, drag one to move it, Shift+wheel resizes, "
-                                           "Delete removes it (S)"}};
-  for (int i = 0; i < 4; ++i) {
-    auto* b = new QPushButton(tr(kTools[i].text));
-    b->setObjectName(kTools[i].name);
-    b->setIcon(QIcon(QString(":/icons/%1.svg").arg(kTools[i].name)));  // resources/icons (SVG)
+  for (const auto& tool : tools) {
+    auto* b = new QPushButton(tool->name());
+    b->setObjectName(tool->objectName());
+    b->setIcon(tool->icon());
     b->setIconSize(QSize(20, 20));
-    b->setToolTip(tr(kTools[i].tip));
+    b->setToolTip(tool->tip());
     b->setCheckable(true);
+    const int i = int(tool->id());
     tools_->addButton(b, i);
     toolRow->addWidget(b, i / 2, i % 2);
   }

@@ -5,7 +5,11 @@
 // active label: fill holes per slice and keep the largest component.
 #include <QWidget>
 
+#include <memory>
+#include <vector>
+
 #include "SliceView.h"
+#include "tools/LabelTool.h"
 #include "segmentation/Brush.h"
 
 class QButtonGroup;
@@ -19,7 +23,8 @@ namespace osteo::app {
 class ToolPanel : public QWidget {
   Q_OBJECT
  public:
-  explicit ToolPanel(QWidget* parent = nullptr);
+  // One button per tool, in the order of widgets::SliceTool.
+  explicit ToolPanel(const std::vector<std::unique_ptr<LabelTool>>& tools, QWidget* parent = nullptr);
   widgets::SliceTool tool() const;
   void setTool(widgets::SliceTool t);
   segmentation::BrushShape brush() const;

@@ -499,7 +499,7 @@ class WorkstationTest : public QObject {
       auto* table = dialog->findChild<QTableWidget*>("shortcuts");
       rows = table->rowCount();
       for (int r = 0; r < rows; ++r)
-        brush |= table->item(r, 0)->text() == "B" && table->item(r, 1)->text().contains("paintbrush");
+        brush |= table->item(r, 0)->text() == "B" && table->item(r, 1)->text().contains("brush", Qt::CaseInsensitive);
       screenshot(dialog, "help-shortcuts");
       dialog->close();
     });

@@ -66,24 +66,17 @@ Result<SurfaceResult> runSurfaceRecipe(const image::LabelVolume& labels, const S
   const double isoAll = signedVolume(*iso);
   const double kept = isoAll > 0 ? std::clamp(signedVolume(r.iso) / isoAll, 0.0, 1.0) : 1.0;
   const double labelVolume = labelVolumeMm3(labels, p.label) * kept;
-  SmoothParams sm;
-  sm.method = p.smoothMethod;
-  sm.iterations = p.smoothIterations;
-  sm.relaxation = p.relaxation;
-  sm.convergence = p.convergence;
-  sm.passBand = p.passBand;
-  sm.maxDisplacement = p.maxDisplacement;
+  SmoothParams sm = p.smooth;
   auto smoothed = smooth(r.iso, sm, ctx, voxelMm, labelVolume);
   if (!smoothed) return smoothed.error();
   r.smoothed = std::move(smoothed).value();
   record("smooth", r.smoothed);
-  RepairParams rp;
-  rp.maxDisplacement = p.maxRepairDisplacement;
+  const RepairParams& rp = p.repair;
   Surface base = r.smoothed;
   if (p.recipe != SurfaceRecipeKind::Smooth) {
     Result<Surface> reduced = p.recipe == SurfaceRecipeKind::Sds
-                                  ? decimate(r.smoothed, {p.reduction, p.featureAngle, p.maxAspect, p.maxDistance}, ctx, voxelMm)
-                                  : quadricCluster(r.smoothed, {p.divisions}, ctx, voxelMm);
+                                  ? decimate(r.smoothed, p.decimate, ctx, voxelMm)
+                                  : quadricCluster(r.smoothed, p.cluster, ctx, voxelMm);
     if (!reduced) return reduced.error();
     record(p.recipe == SurfaceRecipeKind::Sds ? "decimate" : "quadric_clustering", *reduced);
     base = std::move(reduced).value();

@@ -36,39 +36,26 @@ struct SurfaceParams {
   int label = 6;            // label value meshed
   std::vector<int> labels;  // several bones, each its own body (empty: `label` alone)
   SurfaceRecipeKind recipe = SurfaceRecipeKind::Sds;
-  SmoothMethod smoothMethod = SmoothMethod::WindowedSinc;
-  int smoothIterations = 500;     // first smoothing (Tables 9.6, 9.7)
-  int smooth2Iterations = 500;    // second smoothing (SDS, SQCS)
-  double relaxation = 0.01;       // Laplacian lambda (eq. 7.1)
-  double convergence = 0.0;       // Laplacian convergence (Tables 9.6, 9.7: 0)
-  double passBand = 0.01;         // windowed sinc
-  double maxDisplacement = 0.5;   // voxels: how far smoothing may move a node (0 = unbounded)
-  double reduction = 0.75;        // SDS decimation target (Table 9.6)
-  double featureAngle = 15;       // SDS, degrees: largest normal change per collapse
-  double maxAspect = 5;           // SDS: largest triangle aspect ratio a collapse makes
-  double maxDistance = 0.5;       // SDS, voxels: Hausdorff bound of the decimation
-  std::array<int, 3> divisions{250, 250, 250};  // SQCS (Table 9.7)
-  double maxRepairDisplacement = 0.01;          // fraction of the diagonal
+  SmoothParams smooth;           // the first smoothing (Tables 9.6, 9.7); the second as well, but
+  int smooth2Iterations = 500;   // with this many iterations (SDS, SQCS)
+  DecimateParams decimate;       // SDS (Table 9.6)
+  ClusterParams cluster;         // SQCS (Table 9.7)
+  RepairParams repair;
   RemeshParams remesh;
   template <class V>
   void visit(V& v) {
+    // The stages' own declarations, under the recipe's names.
+    static constexpr std::array<FieldName, 2> kSmooth{{{"method", "smooth_method"}, {"iterations", "smooth_iterations"}}};
+    static constexpr std::array<FieldName, 2> kRepair{
+        {{"max_displacement", "max_repair_displacement"}, {"max_hole_edges", "max_repair_hole_edges"}}};
     v("label", label, Range{1, 255}, "Label value to mesh");
     v("labels", labels, kAny, "Several label values, each meshed as its own body (empty = label)");
     v("recipe", recipe, kAny, "smooth, sds (smooth-decimate-smooth) or sqcs (smooth-cluster-smooth)");
-    v("smooth_method", smoothMethod, kAny, "windowed_sinc or laplacian");
-    v("smooth_iterations", smoothIterations, Range{0, 10000}, "Iterations of the first smoothing");
-    v("smooth2_iterations", smooth2Iterations, Range{0, 10000}, "Iterations of the second smoothing");
-    v("relaxation", relaxation, Range{0, 1}, "Laplacian step lambda (eq. 7.1)");
-    v("convergence", convergence, Range{0, 1}, "Laplacian convergence");
-    v("pass_band", passBand, Range{1e-4, 2}, "Windowed-sinc pass band");
-    v("max_displacement", maxDisplacement, Range{0, 100},
-      "Largest distance smoothing may move a node, in voxels (0 = unbounded)");
-    v("reduction", reduction, Range{0, 0.99}, "Decimation target reduction (SDS)");
-    v("feature_angle", featureAngle, Range{1, 180}, "Largest normal change per collapse in degrees (SDS)");
-    v("max_aspect", maxAspect, Range{1.5, 1000}, "Largest triangle aspect ratio a collapse makes (SDS)");
-    v("max_distance", maxDistance, Range{0.01, 100}, "Decimation distance bound in voxels (SDS)");
-    v("divisions", divisions, kAny, "Quadric clustering divisions x, y, z (SQCS)");
-    v("max_repair_displacement", maxRepairDisplacement, Range{0, 1}, "Repair bound, fraction of the diagonal");
+    visitRenamed(smooth, v, kSmooth);
+    v("smooth2_iterations", smooth2Iterations, Range{0, 10000}, "Iterations of the second smoothing (SDS, SQCS)");
+    decimate.visit(v);
+    cluster.visit(v);
+    visitRenamed(repair, v, kRepair);
     remesh.visit(v);
   }
 };

@@ -99,7 +99,7 @@ int main(int argc, char** argv) {
   for (auto method : {surface::SmoothMethod::Laplacian, surface::SmoothMethod::WindowedSinc}) {
     surface::SurfaceParams p;
     p.label = label;
-    p.smoothMethod = method;
+    p.smooth.method = method;
     auto r = surface::runSurfaceRecipe(map->labels, p, ctx);
     if (!r) {
       std::fprintf(stderr, "mesh_bench: %s\n", r.error().message.c_str());

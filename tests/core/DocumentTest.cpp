@@ -189,12 +189,12 @@ TEST(Settings, RoundTripAndKeysAProjectDoesNotHoldOrCannotReadKeepTheirValues) {
   s.drawOver = {segmentation::DrawOver::OneLabel, 6};
   s.surface.recipe = surface::SurfaceRecipeKind::Smooth;
   s.meshed.surface = s.surface;
-  s.meshed.surface->smoothIterations = 40;
+  s.meshed.surface->smooth.iterations = 40;
   const nlohmann::json j = document::settingsToJson(s);
   auto back = document::settingsFromJson(j);
   EXPECT_TRUE(back.problems.empty()) << back.problems;
   EXPECT_EQ(document::settingsToJson(back.settings), j);
-  EXPECT_EQ(back.settings.surfaceToMake().smoothIterations, 40);  // as the shown meshes were made
+  EXPECT_EQ(back.settings.surfaceToMake().smooth.iterations, 40);  // as the shown meshes were made
   EXPECT_EQ(back.settings.tetgenToMake().sizeMm, s.tetgen.sizeMm);  // no tetrahedra made: as the panel says
 
   document::Settings base;

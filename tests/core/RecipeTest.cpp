@@ -105,6 +105,26 @@ TEST(Recipe, SetParameterChangesOneFieldOfTheFirstStageOfItsId) {
   }
 }
 
+TEST(Recipe, TheSurfaceStageIsMadeOfTheStagesOwnParametersUnderItsFlatNames) {
+  const nlohmann::json j = osteo::paramsToJson(surface::SurfaceParams{});
+  for (const char* key : {"smooth_method", "smooth_iterations", "relaxation", "convergence", "pass_band", "max_displacement",
+                          "smooth2_iterations", "reduction", "feature_angle", "max_aspect", "max_distance", "divisions",
+                          "max_repair_displacement", "max_repair_hole_edges", "remesh"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_FALSE(j.contains("iterations"));  // the smoothing stage's own name stays inside
+  auto p = osteo::paramsFromJson<surface::SurfaceParams>(
+      {{"smooth_iterations", 20}, {"reduction", 0.5}, {"divisions", {40, 40, 40}}, {"max_repair_displacement", 0.02}});
+  ASSERT_TRUE(p) << p.error().message;
+  EXPECT_EQ(p->smooth.iterations, 20);
+  EXPECT_EQ(p->decimate.reduction, 0.5);
+  EXPECT_EQ(p->cluster.divisions[2], 40);
+  EXPECT_EQ(p->repair.maxDisplacement, 0.02);
+  // The stages' ranges hold under the recipe's names.
+  auto bad = osteo::paramsFromJson<surface::SurfaceParams>({{"smooth_iterations", -1}});
+  ASSERT_FALSE(bad);
+  EXPECT_NE(bad.error().message.find("smooth_iterations"), std::string::npos) << bad.error().message;
+}
+
 TEST(Presets, EveryBlockIsTypedAndCheckedWhenLoaded) {
   test::TempDir d;
   const std::string recipe = R"("format": "osteomesh-recipe", "stages": [])";
@@ -128,9 +148,9 @@ TEST(Presets, EveryBlockIsTypedAndCheckedWhenLoaded) {
   EXPECT_EQ(good->contrast->window, 300);
   surface::SurfaceParams sqcs;
   sqcs.recipe = surface::SurfaceRecipeKind::Sqcs;
-  EXPECT_EQ(good->surfaceFor(sqcs).divisions[1], 40);
-  EXPECT_EQ(good->surfaceFor(sqcs).smoothIterations, 20);
-  EXPECT_EQ(good->surfaceFor({}).smoothIterations, 500);  // no SDS block: the defaults
+  EXPECT_EQ(good->surfaceFor(sqcs).cluster.divisions[1], 40);
+  EXPECT_EQ(good->surfaceFor(sqcs).smooth.iterations, 20);
+  EXPECT_EQ(good->surfaceFor({}).smooth.iterations, 500);  // no SDS block: the defaults
   for (const char* bad : {"contrast_text", "contrast_zero_window", "surface_typo", "surface_unknown_recipe",
                           "surface_not_object", "description_number"}) {
     auto p = pipeline::loadPresetFile(bad);
@@ -177,11 +197,11 @@ TEST(Presets, TheSevenBonesCarryTheReferenceParameters) {
   sqcs.recipe = surface::SurfaceRecipeKind::Sqcs;
   sqcs.label = 9;
   const auto patellaSqcs = patella->surfaceFor(sqcs);
-  EXPECT_EQ(patellaSqcs.divisions[0], 50);  // SQCS Table 9.7
+  EXPECT_EQ(patellaSqcs.cluster.divisions[0], 50);  // SQCS Table 9.7
   EXPECT_EQ(patellaSqcs.label, 9);          // what the preset does not set is kept
   auto ulna = pipeline::loadPresetFile("ulna");
   ASSERT_TRUE(ulna);
-  EXPECT_EQ(ulna->surfaceFor({}).reduction, 0.9);  // SDS Table 9.6
+  EXPECT_EQ(ulna->surfaceFor({}).decimate.reduction, 0.9);  // SDS Table 9.6
   auto fibula = pipeline::loadPresetFile("fibula");
   ASSERT_TRUE(fibula);
   surface::SurfaceParams smooth;

@@ -47,7 +47,7 @@ document::ProjectState session() {
              {{"op", "label"}, {"what", "brush"}, {"runs", stroke(cropped).toJson()}}};
   surface::SurfaceParams sp;
   sp.recipe = surface::SurfaceRecipeKind::Smooth;
-  sp.smoothIterations = 20;
+  sp.smooth.iterations = 20;
   p.settings["surface"] = osteo::paramsToJson(sp);
   return p;
 }

@@ -76,7 +76,7 @@ TEST(Surface, SdsAndSqcsReduceAndEndWatertightWithAStageTable) {
   for (auto kind : {SurfaceRecipeKind::Sds, SurfaceRecipeKind::Sqcs}) {
     SurfaceParams p;
     p.recipe = kind;
-    p.divisions = {20, 20, 20};
+    p.cluster.divisions = {20, 20, 20};
     auto r = runSurfaceRecipe(labels, p, TaskContext{});
     ASSERT_TRUE(r) << r.error().message;
     ASSERT_GE(r->stages.size(), 5u);

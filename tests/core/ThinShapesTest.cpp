@@ -84,7 +84,7 @@ Shape shell(int thick) {
 SurfaceParams recipe(SurfaceRecipeKind k) {
   SurfaceParams p;
   p.recipe = k;
-  p.divisions = {60, 60, 60};
+  p.cluster.divisions = {60, 60, 60};
   return p;
 }
 

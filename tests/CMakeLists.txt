@@ -85,5 +85,8 @@ set_tests_properties(mesh_gui_vhf_knee PROPERTIES LABELS "gui;realdata" TIMEOUT 
 # The README and the man page list the export formats the program has (its usage prints the table).
 add_test(NAME docs_list_every_export_format COMMAND sh -c "f=$($<TARGET_FILE:osteomesh-cli> --help | grep -o -- '--formats [a-z0-9_,]*' | head -1 | cut -d' ' -f2) && test -n \"$f\" && grep -q -- \"$f\" '${PROJECT_SOURCE_DIR}/README.md' && grep -q -- \"$f\" '${PROJECT_SOURCE_DIR}/packaging/osteomesh-cli.1' && echo \"$f in both\"")
 set_tests_properties(docs_list_every_export_format PROPERTIES LABELS docs)
+add_test(NAME docs_list_every_stage_parameter COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/docs_stages.sh $<TARGET_FILE:osteomesh-cli>
+         ${PROJECT_SOURCE_DIR}/packaging/osteomesh-cli.1)
+set_tests_properties(docs_list_every_stage_parameter PROPERTIES LABELS docs)
 add_test(NAME docs_images_exist COMMAND sh -c "cd '${PROJECT_SOURCE_DIR}' && n=0 && for i in $(grep -ohE 'images/[a-z0-9-]+[.]png' README.md docs/user-guide.md); do test -f docs/$i || { echo missing docs/$i; exit 1; }; n=$((n+1)); done && echo $n images present && test $n -gt 10")
 set_tests_properties(docs_images_exist PROPERTIES LABELS docs)

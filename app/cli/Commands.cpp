@@ -21,6 +21,7 @@
 #include "io/SliceCheck.h"
 #include "phantom/LimbPhantom.h"
 #include "base/ParamsJson.h"
+#include "pipeline/StageCatalogue.h"
 #include "pipeline/Presets.h"
 #include "pipeline/SegmentPipeline.h"
 
@@ -372,6 +373,13 @@ int presetsCommand(const Argv& argv) {
     if (!p) return fail(p.error());
     std::printf("  %-8s %s\n", name.c_str(), p->description.c_str());
   }
+  return 0;
+}
+
+int stagesCommand(const Argv& argv) {
+  auto a = parseOr(argv, {}, {}, 0, "stages");
+  if (!a) return fail(a.error());
+  std::fputs(pipeline::catalogueText().c_str(), stdout);
   return 0;
 }
 

@@ -18,6 +18,7 @@ int meshCommand(const Argv& args);
 int tetgenWorkerCommand(const Argv& args);  // internal: TetGen in a child process
 int diceCommand(const Argv& args);
 int presetsCommand(const Argv& args);
+int stagesCommand(const Argv& args);  // every recipe stage and parameter, with defaults, ranges and help
 int replayCommand(const Argv& args);
 
 }  // namespace osteo::cli

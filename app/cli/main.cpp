@@ -50,6 +50,9 @@ const char* kUsage = R"(usage: osteomesh-cli COMMAND [ARGS]
       Dice overlap of label N in A and label M (default N) in B.
   presets
       The per-bone presets and their parameters' sources.
+  stages
+      Every recipe stage and its parameters (STAGE.FIELD = default  [range]  help), as recipes,
+      --set and the workstation's panels read them.
 )";
 
 }  // namespace
@@ -58,7 +61,8 @@ int main(int argc, char** argv) {
   using namespace osteo::cli;
   const std::map<std::string, std::function<int(const Argv&)>> commands{
       {"info", infoCommand},       {"series", seriesCommand}, {"convert", convertCommand}, {"phantom", phantomCommand},
-      {"segment", segmentCommand}, {"run", runCommand},       {"mesh", meshCommand}, {"tetgen-worker", tetgenWorkerCommand},       {"dice", diceCommand},       {"presets", presetsCommand}, {"replay", replayCommand}};
+      {"segment", segmentCommand}, {"run", runCommand},       {"mesh", meshCommand}, {"tetgen-worker", tetgenWorkerCommand},       {"dice", diceCommand},       {"presets", presetsCommand}, {"replay", replayCommand},
+      {"stages", stagesCommand}};
   if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
     std::string usage = kUsage;
     for (size_t at; (at = usage.find("{formats}")) != std::string::npos;)

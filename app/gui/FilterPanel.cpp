@@ -1,6 +1,7 @@
 #include "FilterPanel.h"
 
 #include <QComboBox>
+#include <QCoreApplication>
 #include <QHBoxLayout>
 #include <QListWidget>
 #include <QMenu>
@@ -13,9 +14,8 @@
 namespace osteo::app {
 
 QString filterName(const pipeline::FilterStage& s) {
-  static const char* kNames[] = {"Anisotropic diffusion", "Gaussian", "Median", "Wiener"};
   const std::string plane = nlohmann::json(pipeline::planeOf(s)).get<std::string>();
-  return QString("%1 (%2)").arg(kNames[s.index()], QString::fromStdString(plane));
+  return QString("%1 (%2)").arg(QCoreApplication::translate("FilterPanel", pipeline::filterName(s)), QString::fromStdString(plane));
 }
 
 FilterPanel::FilterPanel(QWidget* parent) : QWidget(parent) {
@@ -31,10 +31,8 @@ FilterPanel::FilterPanel(QWidget* parent) : QWidget(parent) {
   add->setText(tr("Add"));
   add->setPopupMode(QToolButton::InstantPopup);
   auto* menu = new QMenu(add);
-  menu->addAction(tr("Anisotropic diffusion"), this, [this] { addStage(image::AnisoParams{}); });
-  menu->addAction(tr("Gaussian"), this, [this] { addStage(image::GaussianParams{}); });
-  menu->addAction(tr("Median"), this, [this] { addStage(image::MedianParams{}); });
-  menu->addAction(tr("Wiener"), this, [this] { addStage(image::WienerParams{}); });
+  for (const pipeline::FilterStage& kind : pipeline::filterKinds())
+    menu->addAction(tr(pipeline::filterName(kind)), this, [this, kind] { addStage(kind); });
   add->setMenu(menu);
   add->setToolTip(tr("Append a filter stage (reference Table 9.5 defaults)"));
   auto* remove = new QPushButton(tr("Remove"));

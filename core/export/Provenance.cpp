@@ -1,5 +1,8 @@
 #include "export/Provenance.h"
 
+#include <algorithm>
+#include <cctype>
+
 #include <gdcmVersion.h>
 #include <itkVersion.h>
 #include <nlohmann/json.hpp>
@@ -19,9 +22,21 @@ std::string provenanceComment(const Provenance& p, const std::string& prefix) {
   s += prefix + "Libraries: " + libraryVersions() + "\n";
   // Solvers limit line lengths (CalculiX rejects long lines even in comments): the recipe is split
   // over lines of at most kChunk characters; concatenating the "Recipe:" lines gives the JSON back.
+  // Loose header parsers look for keywords anywhere in a line, comments included (TetGen's PLY
+  // reader takes "...element...face..." for a face count, and "end_header" ends its header): a line
+  // is cut inside any such word, so that no line holds one whole.
   constexpr size_t kChunk = 100;
-  for (size_t at = 0; at < p.recipeJson.size(); at += kChunk)
-    s += prefix + "Recipe: " + p.recipeJson.substr(at, kChunk) + "\n";
+  static const char* kKeywords[] = {"element", "vertex", "face", "format", "end_header", "$end"};
+  const std::string& json = p.recipeJson;
+  for (size_t at = 0; at < json.size();) {
+    size_t len = std::min(kChunk, json.size() - at);
+    std::string lower = json.substr(at, len);
+    std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    for (const char* k : kKeywords)
+      if (size_t found = lower.find(k); found != std::string::npos) len = std::min(len, found + 1);
+    s += prefix + "Recipe: " + json.substr(at, len) + "\n";
+    at += len;
+  }
   return s;
 }
 

@@ -12,6 +12,7 @@ namespace osteo::image {
 
 struct AnisoParams {
   static constexpr const char* kStage = "aniso";
+  static constexpr const char* kName = "Anisotropic diffusion";  // as the filter panel names it
   static constexpr int kVersion = 1;
   int iterations = 10;       // N, reference Table 9.5
   double conductance = 40;   // kappa (HU): differences well above kappa are edges and are kept

@@ -11,6 +11,7 @@ namespace osteo::image {
 
 struct GaussianParams {
   static constexpr const char* kStage = "gaussian";
+  static constexpr const char* kName = "Gaussian";  // as the filter panel names it
   static constexpr int kVersion = 1;
   int size = 5;        // mask edge in voxels (odd), reference Table 9.5
   double sigma = 2.0;  // standard deviation in voxels

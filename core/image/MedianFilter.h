@@ -10,6 +10,7 @@ namespace osteo::image {
 
 struct MedianParams {
   static constexpr const char* kStage = "median";
+  static constexpr const char* kName = "Median";  // as the filter panel names it
   static constexpr int kVersion = 1;
   int size = 7;  // window edge in voxels (odd), reference Table 9.5
   Plane plane = Plane::Sagittal;

@@ -13,6 +13,7 @@ namespace osteo::image {
 
 struct WienerParams {
   static constexpr const char* kStage = "wiener";
+  static constexpr const char* kName = "Wiener";  // as the filter panel names it
   static constexpr int kVersion = 1;
   int size = 7;         // window edge in voxels (odd), reference Table 9.5
   double noise = -1;    // noise variance n (HU^2); negative = the mean of the local variances

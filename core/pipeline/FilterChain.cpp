@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "image/SliceWise.h"
 #include "pipeline/Recipe.h"
@@ -37,6 +38,22 @@ image::Plane planeOf(const FilterStage& s) {
 
 const char* filterId(const FilterStage& s) {
   return std::visit([](const auto& p) { return std::decay_t<decltype(p)>::kStage; }, s);
+}
+
+const char* filterName(const FilterStage& s) {
+  return std::visit([](const auto& p) { return std::decay_t<decltype(p)>::kName; }, s);
+}
+
+namespace {
+template <size_t... I>
+std::vector<FilterStage> defaultsOf(std::index_sequence<I...>) {
+  return {FilterStage(std::variant_alternative_t<I, FilterStage>{})...};
+}
+}  // namespace
+
+const std::vector<FilterStage>& filterKinds() {
+  static const std::vector<FilterStage> all = defaultsOf(std::make_index_sequence<std::variant_size_v<FilterStage>>{});
+  return all;
 }
 
 Result<image::FloatVolume> previewSlice(const image::ScanVolume& scan, const FilterChain& chain, int axis,

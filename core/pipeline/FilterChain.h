@@ -25,6 +25,10 @@ Result<image::FloatVolume> applyFilter(const image::FloatVolume& in, const Filte
 Result<image::FloatVolume> applyChain(const image::FloatVolume& in, const FilterChain& chain, TaskContext& ctx);
 image::Plane planeOf(const FilterStage& s);
 const char* filterId(const FilterStage& s);
+const char* filterName(const FilterStage& s);  // "Anisotropic diffusion"
+// Every filter stage with its defaults (reference Table 9.5), in the order of FilterStage: what the
+// filter panel offers.
+const std::vector<FilterStage>& filterKinds();
 
 // Slice `index` normal to voxel axis `axis`, filtered by the chain. Stages slice-wise in that same
 // plane need only the slice; any other stage runs on a slab of kPreviewHalfSlab slices either side,

@@ -104,7 +104,8 @@ Status setParameter(Recipe& r, const std::string& assignment) {
         },
         s);
   }
-  return badInput("--set " + assignment + ": the recipe has no " + id + " stage (it has: " + present + ")");
+  return badInput("--set " + assignment + ": the recipe has no " + id + " stage (it has: " + present +
+                  "; osteomesh-cli stages lists every stage)");
 }
 
 Result<Recipe> loadRecipe(const std::string& path) {

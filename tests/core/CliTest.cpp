@@ -102,7 +102,7 @@ TEST_F(CliPhantom, SetChangesAnyParameterOfTheRecipe) {
   const auto report = readJson(file("set.json"));
   EXPECT_EQ(report["recipe"]["stages"][0]["params"]["smooth_iterations"], 20);
   expectBadInput(cli("mesh " + file("phantom-truth.nii.gz") + " --label 6 --no-tets --out " + out + " --set tetgen.size_mm=3"),
-                 "no tetgen stage (it has: surface, export)");
+                 "no tetgen stage (it has: surface, export; osteomesh-cli stages lists every stage)");
 }
 
 TEST_F(CliPhantom, InfoPrintsTheMetadataTables) {

@@ -2,6 +2,8 @@
 // .msh, meshio reads the .vtu; plus the mesh command's bad-input cases.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -10,6 +12,8 @@
 
 #include "CalculixDat.h"
 #include "TempDir.h"
+#include "export/Provenance.h"
+#include "export/SurfaceWriters.h"
 #include "io/LabelMapFile.h"
 
 using namespace osteo;
@@ -149,4 +153,33 @@ TEST_F(MeshExport, QuadraticC3D10DeckSolves) {
   auto solved = test::runCommand("cd " + file("quad") + " && ccx -i tibia");
   ASSERT_EQ(solved.status, 0) << solved.out;
   EXPECT_GT(test::maxDisplacement(file("quad/tibia.dat")), 1e-6);
+}
+
+// Provenance comments never hold a word a loose header parser looks for: TetGen's PLY reader finds
+// "element", "vertex", "face" and "end_header" anywhere in a header line, comments included, and took a
+// recipe's "max_elements" beside "face" for a face count (it then threw). The lines still give the
+// recipe back when concatenated.
+TEST(Provenance, CommentLinesCutEveryHeaderKeywordAndGiveTheRecipeBack) {
+  exporter::Provenance p;
+  p.recipeJson = R"({"max_elements":20000000,"surface":"face","Vertex":1,"format":"End_Header","element vertex 9":"$EndComments"})";
+  for (int i = 0; i < 6; ++i) p.recipeJson += p.recipeJson.substr(0, 37);  // keywords at every offset of a line
+  const std::string text = exporter::provenanceComment(p, "comment ");
+  std::istringstream lines(text);
+  std::string line, recipe;
+  while (std::getline(lines, line)) {
+    std::string lower = line;
+    std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    for (const char* k : {"element", "vertex", "face", "format", "end_header", "$end"})
+      EXPECT_EQ(lower.find(k), std::string::npos) << k << " in: " << line;
+    EXPECT_LE(line.size(), 120u);
+    if (line.rfind("comment Recipe: ", 0) == 0) recipe += line.substr(16);
+  }
+  EXPECT_EQ(recipe, p.recipeJson);
+  // TetGen reads the PLY written with it.
+  test::TempDir d;
+  surface::Surface tet{{{0, 0, 0}, {10, 0, 0}, {0, 10, 0}, {0, 0, 10}}, {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}}};
+  ASSERT_TRUE(exporter::writePly(tet, d.file("tet.ply"), p));
+  if (test::runCommand("command -v tetgen").status != 0) GTEST_SKIP() << "tetgen is not installed";
+  auto r = test::runCommand("cd " + d.path().string() + " && tetgen -d tet.ply");
+  EXPECT_NE(r.out.find("No faces are intersecting"), std::string::npos) << r.out << r.err;
 }

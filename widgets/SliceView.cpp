@@ -10,6 +10,7 @@
 namespace osteo::widgets {
 
 SliceView::SliceView(SliceOrientation o, QWidget* parent) : QWidget(parent), orientation_(o) {
+  setViewState(new ViewState(this));  // its own until the window links the views through one
   setMouseTracking(true);
   setFocusPolicy(Qt::StrongFocus);
   setMinimumSize(120, 120);
@@ -22,6 +23,17 @@ int SliceView::normal() const {
 int SliceView::axisU() const { return orientation_ == SliceOrientation::Sagittal ? 1 : 0; }
 int SliceView::axisV() const { return orientation_ == SliceOrientation::Axial ? 1 : 2; }
 bool SliceView::flipV() const { return orientation_ != SliceOrientation::Axial; }
+
+void SliceView::setViewState(ViewState* s) {
+  if (state_) disconnect(state_, nullptr, this, nullptr);
+  state_ = s;
+  connect(s, &ViewState::cursorChanged, this, &SliceView::setCursor3);
+  connect(s, &ViewState::windowLevelChanged, this, &SliceView::setWindowLevel);
+  connect(s, &ViewState::roiChanged, this, &SliceView::setRoi);
+  setCursor3(s->cursor());
+  setWindowLevel(s->window(), s->level());
+  setRoi(s->roi());
+}
 
 void SliceView::setVolume(std::shared_ptr<const image::ScanVolume> volume) {
   volume_ = std::move(volume);
@@ -337,10 +349,7 @@ void SliceView::mousePressEvent(QMouseEvent* e) {
   }
   if (e->button() == Qt::LeftButton) {
     Index3 v;
-    if (voxelAt(e->position(), v)) {
-      setCursor3(v);
-      emit cursorMoved(v);
-    }
+    if (voxelAt(e->position(), v)) state_->setCursor(v);
   }
 }
 
@@ -375,12 +384,10 @@ void SliceView::mouseMoveEvent(QMouseEvent* e) {
     return;
   }
   if (drag_ == Drag::Cursor && voxelAt(e->position(), v)) {
-    setCursor3(v);
-    emit cursorMoved(v);
+    state_->setCursor(v);
   } else if (drag_ == Drag::WindowLevel) {
     // Window widens to the right, level rises upwards; 4 HU per pixel.
-    setWindowLevel(dragWindow_ + 4 * d.x(), dragLevel_ - 4 * d.y());
-    emit windowLevelChanged(window_, level_);
+    state_->setWindowLevel(dragWindow_ + 4 * d.x(), dragLevel_ - 4 * d.y());
   } else if (drag_ == Drag::Pan) {
     pan_ = dragPan_ + d;
     update();
@@ -410,18 +417,14 @@ void SliceView::dragRoi(const QPointF& p) {
     if (low) b.lo[a] = std::min(v[a], b.hi[a]);
     else b.hi[a] = std::max(v[a], b.lo[a]);
   }
-  roi_ = b;
-  update();
-  emit roiChanged(b);
+  state_->setRoi(b);
 }
 
 void SliceView::stepSlice(int delta) {
   if (!volume_) return;
   Index3 v = cursor_;
   v[normal()] = std::clamp<int64_t>(v[normal()] + delta, 0, sliceCount() - 1);
-  if (v == cursor_) return;
-  setCursor3(v);
-  emit cursorMoved(v);
+  state_->setCursor(v);
 }
 
 void SliceView::wheelEvent(QWheelEvent* e) {

@@ -22,6 +22,7 @@
 #include "segmentation/Bubble.h"
 #include "segmentation/IntensityRegion.h"
 #include "image/Volume.h"
+#include "ViewState.h"
 
 namespace osteo::widgets {
 
@@ -40,6 +41,10 @@ class SliceView : public QWidget {
   explicit SliceView(SliceOrientation o, QWidget* parent = nullptr);
 
   void setVolume(std::shared_ptr<const image::ScanVolume> volume);
+  // The crosshair, window/level and ROI it shows and changes: shared by linked views. The view
+  // follows it (the setters below) and writes to it when the user clicks, scrolls, drags or draws.
+  void setViewState(ViewState* state);
+  ViewState* viewState() const { return state_; }
   void setCursor3(const Index3& voxel);  // the crosshair; the slice shown is its index along the normal
   void setWindowLevel(double window, double level);
   void setRoi(const std::optional<image::Box>& roi);
@@ -76,11 +81,7 @@ class SliceView : public QWidget {
   int normal() const;
 
  signals:
-  void cursorMoved(const Index3& voxel);
-  void windowLevelChanged(double window, double level);
   void hovered(const Index3& voxel, int hu);  // the voxel under the mouse and its value
-  // The ROI drawn or adjusted here: in-plane bounds set, the normal's range kept (or the whole).
-  void roiChanged(const image::Box& roi);
   // Tools: the left button pressed, dragged and released over voxel `voxel` at in-plane `uv`.
   void toolPressed(const Index3& voxel, const QPointF& uv, Qt::KeyboardModifiers mods);
   void toolMoved(const Index3& voxel, const QPointF& uv);
@@ -105,9 +106,10 @@ class SliceView : public QWidget {
   bool voxelAt(const QPointF& p, Index3& voxel) const;
   void rebuildImage();
   void stepSlice(int delta);
-  void dragRoi(const QPointF& p);
+  void dragRoi(const QPointF& p);  // the ROI drawn or adjusted here: in-plane bounds set, the normal's range kept (or the whole)
 
   SliceOrientation orientation_;
+  ViewState* state_ = nullptr;
   std::shared_ptr<const image::ScanVolume> volume_;
   Index3 cursor_{0, 0, 0};
   double window_ = 2000, level_ = 300;  // bone preset

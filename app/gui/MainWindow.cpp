@@ -80,10 +80,22 @@ MainWindow::MainWindow(QWidget* parent)
   views_[1] = new SliceView(SliceOrientation::Sagittal);
   views_[2] = new SliceView(SliceOrientation::Coronal);
   view3d_ = new widgets::VolumeView3D;
+  // One view state links the views; what else follows it is told here.
+  viewState_ = new widgets::ViewState(this);
+  connect(viewState_, &widgets::ViewState::cursorChanged, this, [this](const Index3& voxel) {
+    schedulePreview();
+    view3d_->setCursor3(voxel);
+  });
+  connect(viewState_, &widgets::ViewState::windowLevelChanged, this, [this] {
+    if (!replaying_ && doc_.volume()) viewStateTimer_->start();
+    showWindowLevel();
+  });
+  connect(viewState_, &widgets::ViewState::roiChanged, this, [this] {
+    if (!replaying_) viewStateTimer_->start();
+    if (histogramScope_->currentIndex() == 1) updateHistogram();
+  });
   for (SliceView* v : views_) {
-    connect(v, &SliceView::cursorMoved, this, &MainWindow::onCursorMoved);
-    connect(v, &SliceView::windowLevelChanged, this, &MainWindow::setWindowLevel);
-    connect(v, &SliceView::roiChanged, this, [this](const image::Box& b) { setRoi(b); });
+    v->setViewState(viewState_);
     connect(v, &SliceView::hovered, this, [this](const Index3& ix, int hu) {
       if (!doc_.volume()) return;
       const Vec3 w = doc_.volume()->geom.toWorld({double(ix[0]), double(ix[1]), double(ix[2])});
@@ -207,9 +219,9 @@ MainWindow::MainWindow(QWidget* parent)
   viewStateTimer_->setInterval(300);
   connect(viewStateTimer_, &QTimer::timeout, this, [this] {
     if (!doc_.volume()) return;
-    if (roi_ != doc_.state().roi) journal(document::roiRecord(roi_));
-    if (views_[0]->window() != doc_.state().window || views_[0]->level() != doc_.state().level)
-      journal({{"op", "window_level"}, {"window", views_[0]->window()}, {"level", views_[0]->level()}});
+    if (viewState_->roi() != doc_.state().roi) journal(document::roiRecord(viewState_->roi()));
+    if (viewState_->window() != doc_.state().window || viewState_->level() != doc_.state().level)
+      journal({{"op", "window_level"}, {"window", viewState_->window()}, {"level", viewState_->level()}});
   });
   auto* autosaveTimer = new QTimer(this);
   connect(autosaveTimer, &QTimer::timeout, this, &MainWindow::autosave);
@@ -335,10 +347,12 @@ void MainWindow::setLayoutMode(Layout l, int single) {
 }
 
 void MainWindow::setWindowLevel(double window, double level) {
-  if (!replaying_ && doc_.volume()) viewStateTimer_->start();
-  for (SliceView* v : views_) v->setWindowLevel(window, level);
-  view3d_->setDisplay(stretch_, window, level);
-  histogram_->setWindowLevel(window, level);
+  if (!viewState_->setWindowLevel(window, level)) showWindowLevel();  // unchanged: shown again all the same
+}
+
+void MainWindow::showWindowLevel() {
+  view3d_->setDisplay(stretch_, viewState_->window(), viewState_->level());
+  histogram_->setWindowLevel(viewState_->window(), viewState_->level());
 }
 
 void MainWindow::setIntensityRegion(const std::optional<segmentation::IntensityRegionParams>& p) {
@@ -395,18 +409,15 @@ Status MainWindow::applyPreset(const QString& bone) {
 }
 
 void MainWindow::setRoi(const std::optional<image::Box>& roi) {
-  roi_ = roi;
-  if (!replaying_) viewStateTimer_->start();
-  for (SliceView* v : views_) v->setRoi(roi);
-  if (histogramScope_->currentIndex() == 1) updateHistogram();
+  viewState_->setRoi(roi);
 }
 
 void MainWindow::cropToRoi() {
-  if (!doc_.volume() || !roi_) {
+  if (!doc_.volume() || !viewState_->roi()) {
     statusBar()->showMessage(tr("Draw a box ROI first (Shift + drag in a slice view)"), 4000);
     return;
   }
-  const image::Box box = *roi_;
+  const image::Box box = *viewState_->roi();
   for (int a = 0; a < 3; ++a)
     if (box.lo[a] < 0 || box.hi[a] >= doc_.volume()->geom.dims[a] || box.lo[a] > box.hi[a]) {
       statusBar()->showMessage(tr("The ROI does not fit the volume"), 4000);
@@ -444,21 +455,22 @@ void MainWindow::showLayers() {
   stack_->setCurrentIndex(doc_.volume() ? 1 : 0);
   for (SliceView* view : views_) view->setVolume(doc_.volume());
   view3d_->setVolume(doc_.volume());
+  if (const auto& v = doc_.volume()) viewState_->setCursor({v->geom.dims[0] / 2, v->geom.dims[1] / 2, v->geom.dims[2] / 2});
   updateLabelColours();
   updateBrushOutline();
   snakeSettingsChanged();  // a snake session belongs to the grid it started on
   setRoi(std::nullopt);
-  setWindowLevel(views_[0]->window(), views_[0]->level());
+  showWindowLevel();
   updateHistogram();
   schedulePreview();
 }
 
 void MainWindow::updateHistogram() {
   if (!doc_.volume()) return;
-  const bool ofRoi = histogramScope_->currentIndex() == 1 && roi_;
+  const bool ofRoi = histogramScope_->currentIndex() == 1 && viewState_->roi();
   // Whole-volume histograms of large scans take ~0.1 s: computed off the GUI thread.
   auto volume = doc_.volume();
-  const std::optional<image::Box> box = ofRoi ? roi_ : std::nullopt;
+  const std::optional<image::Box> box = ofRoi ? viewState_->roi() : std::nullopt;
   histogram_->setHistogram({}, tr("Computing the histogram..."));
   // Only the newest request is shown: an older one finishing later (after an undo, say) is stale.
   const int generation = ++histogramGeneration_;
@@ -470,12 +482,7 @@ void MainWindow::updateHistogram() {
   watcher->setFuture(QtConcurrent::run([volume, box] { return image::intensityHistogram(*volume, 8, box ? &*box : nullptr); }));
 }
 
-void MainWindow::onCursorMoved(const Index3& voxel) {
-  const Index3 before = views_[0]->cursor3();
-  for (SliceView* v : views_) v->setCursor3(voxel);
-  if (before != voxel) schedulePreview();
-  view3d_->setCursor3(voxel);
-}
+void MainWindow::onCursorMoved(const Index3& voxel) { viewState_->setCursor(voxel); }
 
 bool MainWindow::startJob(const QString& what, std::function<QString(TaskContext&)> work, std::function<void()> done,
                           std::function<void()> always) {

@@ -94,7 +94,7 @@ class MainWindow : public QMainWindow {
   bool loading() const { return loadingScan_; }
   QString statusText() const;
   const image::ScanVolume* volume() const { return doc_.volume().get(); }
-  const std::optional<image::Box>& roi() const { return roi_; }
+  const std::optional<image::Box>& roi() const { return viewState_->roi(); }
   void setRoi(const std::optional<image::Box>& roi);
   void cropToRoi();  // an undoable edit
   void replaceDefectiveSlices();  // interpolates the slices the check reported (before any crop)
@@ -184,6 +184,7 @@ class MainWindow : public QMainWindow {
   // For a folder holding several DICOM series: asks which one (nullopt = cancelled).
   std::optional<std::string> chooseSeries(const std::vector<io::DicomSeriesSummary>& series);
   void onCursorMoved(const Index3& voxel);
+  void showWindowLevel();  // the 3D view and the histogram after the window/level changed
   void showInfo(const io::ScanInfo& info);
   void updateHistogram();
   void buildSegmentationDocks();
@@ -269,7 +270,7 @@ class MainWindow : public QMainWindow {
   QCheckBox* showRegion_ = nullptr;
   QComboBox* preset_ = nullptr;
   QUndoStack* undo_ = nullptr;
-  std::optional<image::Box> roi_;
+  widgets::ViewState* viewState_ = nullptr;  // the crosshair, window/level and ROI every slice view shows
   QString projectPath_;
   bool replaying_ = false;   // a project is being rebuilt: view and panel changes are not journalled
   bool mirroring_ = false;   // the undo stack is being rebuilt: its commands leave the document alone

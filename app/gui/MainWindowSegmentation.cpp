@@ -122,7 +122,7 @@ void MainWindow::buildSegmentationDocks() {
   connect(snakePanel_, &SnakePanel::addBubbleRequested, this, [this] {
     if (!doc_.volume()) return;
     auto b = bubbles_;
-    b.push_back({views_[0]->cursor3(), snakePanel_->radius()});
+    b.push_back({viewState_->cursor(), snakePanel_->radius()});
     setBubbles(std::move(b), int(bubbles_.size()));
   });
   connect(snakePanel_, &SnakePanel::deleteBubbleRequested, this, [this] {
@@ -175,7 +175,7 @@ void MainWindow::buildSegmentationDocks() {
   static_cast<QVBoxLayout*>(histogram_->parentWidget()->layout())->addLayout(row);
   connect(identity, &QPushButton::clicked, this, [this] { setStretch({}); });
   connect(fromWindow, &QPushButton::clicked, this, [this] {
-    stretchWindow(views_[0]->level() - views_[0]->window() / 2, views_[0]->level() + views_[0]->window() / 2);
+    stretchWindow(viewState_->level() - viewState_->window() / 2, viewState_->level() + viewState_->window() / 2);
   });
 
   for (int i = 0; i < 3; ++i) {
@@ -233,11 +233,11 @@ void MainWindow::applyFilterChain(bool roiOnly) {
     statusBar()->showMessage(tr("Add a filter to the chain first"), 4000);
     return;
   }
-  if (roiOnly && !roi_) {
+  if (roiOnly && !viewState_->roi()) {
     statusBar()->showMessage(tr("Draw a box ROI first (Shift + drag in a slice view)"), 4000);
     return;
   }
-  const std::optional<image::Box> box = roiOnly ? roi_ : std::nullopt;
+  const std::optional<image::Box> box = roiOnly ? viewState_->roi() : std::nullopt;
   const nlohmann::json record = {{"op", "filter"}, {"chain", pipeline::chainToJson(chain)},
                                  {"box", box ? document::boxJson(*box) : nlohmann::json()}};
   auto out = std::make_shared<image::ScanVolume>();
@@ -298,7 +298,7 @@ void MainWindow::updatePreview() {
 void MainWindow::setStretch(const image::StretchParams& s) {
   stretch_ = s;
   for (SliceView* v : views_) v->setStretch(s);
-  view3d_->setDisplay(s, views_[0]->window(), views_[0]->level());
+  view3d_->setDisplay(s, viewState_->window(), viewState_->level());
   if (histogram_->stretch().points != s.points) histogram_->setStretch(s);
   if (settingsTimer_) settingsTimer_->start();
 }
@@ -342,7 +342,7 @@ void MainWindow::ensureSnakeSession() {
     return;
   }
   const auto& d = doc_.volume()->geom.dims;
-  const image::Box box = roi_ ? *roi_ : image::Box{{0, 0, 0}, {d[0] - 1, d[1] - 1, d[2] - 1}};
+  const image::Box box = viewState_->roi() ? *viewState_->roi() : image::Box{{0, 0, 0}, {d[0] - 1, d[1] - 1, d[2] - 1}};
   segmentation::SnakeParams p = snakePanel_->params();
   p.bubbles = bubbles_;
   snakeFrom_ = {{"roi", document::boxJson(box)}, {"stages", {pipeline::stageToJson(regionParams()), pipeline::stageToJson(p)}}};

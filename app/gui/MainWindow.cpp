@@ -183,10 +183,9 @@ MainWindow::MainWindow(QWidget* parent)
   form->addRow(tr("Upper (HU)"), upper_);
   form->addRow(tr("Smoothness (HU)"), smoothness_);
   form->addRow(showRegion_);
+  // The thresholds are the document's: a change is journalled first, then shown.
   auto regionChanged = [this] {
-    snakeSettingsChanged();  // the snake's speed is this region
-    settingsTimer_->start();
-    setIntensityRegion(showRegion_->isChecked() ? std::optional(regionParams()) : std::nullopt);
+    setRegionPanel({lower_->value(), upper_->value(), smoothness_->value()}, showRegion_->isChecked());
   };
   for (QDoubleSpinBox* b : {lower_, upper_, smoothness_}) connect(b, &QDoubleSpinBox::valueChanged, this, regionChanged);
   connect(showRegion_, &QCheckBox::toggled, this, regionChanged);
@@ -364,19 +363,36 @@ void MainWindow::setIntensityRegion(const std::optional<segmentation::IntensityR
   histogram_->setIntensityRegion(p);
 }
 
-segmentation::IntensityRegionParams MainWindow::regionParams() const {
-  return {lower_->value(), upper_->value(), smoothness_->value()};
-}
+segmentation::IntensityRegionParams MainWindow::regionParams() const { return doc_.settings().region; }
 
 void MainWindow::setRegionPanel(const segmentation::IntensityRegionParams& p, bool shown) {
+  const bool regionMoved = !(p == doc_.settings().region);
+  changeSettings([&](document::Settings& s) {
+    s.region = p;
+    s.regionShown = shown;
+  });
+  const auto& s = doc_.settings();  // as journalled (unchanged if refused)
   {
     const QSignalBlocker b1(lower_), b2(upper_), b3(smoothness_), b4(showRegion_);
-    lower_->setValue(p.lower);
-    upper_->setValue(p.upper);
-    smoothness_->setValue(p.smoothness);
-    showRegion_->setChecked(shown);
+    lower_->setValue(s.region.lower);
+    upper_->setValue(s.region.upper);
+    smoothness_->setValue(s.region.smoothness);
+    showRegion_->setChecked(s.regionShown);
   }
-  setIntensityRegion(shown ? std::optional(regionParams()) : std::nullopt);
+  if (regionMoved) snakeSettingsChanged();  // the snake's speed is this region
+  setIntensityRegion(s.regionShown ? std::optional(s.region) : std::nullopt);
+}
+
+bool MainWindow::changeSettings(const std::function<void(document::Settings&)>& change) {
+  document::Settings s = doc_.settings();
+  change(s);
+  auto changed = doc_.changeSettings(s);
+  if (!changed) {
+    refused(Status(changed.error()));
+    return false;
+  }
+  if (*changed > 0) setWindowModified(true);
+  return true;
 }
 
 Status MainWindow::applyPreset(const QString& bone) {

@@ -196,7 +196,9 @@ class MainWindow : public QMainWindow {
   void refused(const Status& s);  // an edit the document refused, told in the status bar
   // The panels set from a project's settings (keys it does not hold stay as they are); returns them.
   document::Settings restoreSettings(const nlohmann::json& settings);
-  void journalSettings();  // the parameters that changed since the last record
+  void journalSettings();  // the panels' parameters that changed since the last record
+  // A change of the document's settings, journalled first; false (and said) when refused.
+  bool changeSettings(const std::function<void(document::Settings&)>& change);
   void schedulePreview();
   void updatePreview();
   void updateLabelColours();

@@ -88,11 +88,11 @@ void MainWindow::buildMeshDock() {
   });
   connect(view3d_, &widgets::VolumeView3D::elementPicked, this, &MainWindow::showPickedElement);
   connect(labelPanel_, &LabelPanel::tableChanged, this, [this] {
-    meshPanel_->setLabels(labelPanel_->table(), labelPanel_->activeLabel());
+    meshPanel_->setLabels(doc_.settings().labels, labelPanel_->activeLabel());
     showMeshSurfaces();
   });
-  connect(labelPanel_, &LabelPanel::activeChanged, this, [this] { meshPanel_->setLabels(labelPanel_->table(), labelPanel_->activeLabel()); });
-  meshPanel_->setLabels(labelPanel_->table(), labelPanel_->activeLabel());
+  connect(labelPanel_, &LabelPanel::activeChanged, this, [this] { meshPanel_->setLabels(doc_.settings().labels, labelPanel_->activeLabel()); });
+  meshPanel_->setLabels(doc_.settings().labels, labelPanel_->activeLabel());
 }
 
 void MainWindow::makeSurfaces() {
@@ -137,7 +137,7 @@ void MainWindow::makeSurfacesWith(const std::vector<uint8_t>& chosen, const surf
         tetMesh_.reset();
         quality_.reset();
         view3d_->scene().setMesh(nullptr, nullptr, {});
-        meshPanel_->showSurfaceStages(surfaces_, labelPanel_->table());
+        meshPanel_->showSurfaceStages(surfaces_, doc_.settings().labels);
         showMeshSurfaces();
         view3d_->viewFrom(widgets::VolumeView3D::Direction::Anterior);
         statusBar()->showMessage(tr("Surfaces made"), 4000);
@@ -164,7 +164,7 @@ void MainWindow::showMeshSurfaces() {
   const SurfaceShown mode = meshPanel_->surfaceShown();
   const bool sideBySide = mode == SurfaceShown::SideBySide;
   for (const auto& [label, r] : surfaces_) {
-    const auto l = labelPanel_->table().find(label);
+    const auto l = doc_.settings().labels.find(label);
     for (int stage = 0; stage < (sideBySide ? 3 : 1); ++stage) {
       auto s = shownSurface(r, mode, stage);
       if (sideBySide && stage > 0) {  // side by side: each stage shifted by 1.2 widths along x
@@ -216,7 +216,7 @@ void MainWindow::makeTetsWith(const volmesh::TetParams& params) {
         quality_ = std::shared_ptr<const std::vector<volmesh::ElementQuality>>(merged, &merged->quality);
         std::array<std::array<uint8_t, 3>, 256> colours{};
         for (auto& c : colours) c = {200, 200, 200};
-        for (const auto& l : labelPanel_->table().labels) colours[l.value] = l.color;
+        for (const auto& l : doc_.settings().labels.labels) colours[l.value] = l.color;
         view3d_->scene().setMesh(tetMesh_, quality_, colours);
         view3d_->scene().setColouring(meshPanel_->colouring());
         const auto b = view3d_->scene().meshBounds();
@@ -259,7 +259,7 @@ void MainWindow::showPickedElement(int32_t e) {
   }
   const auto& q = (*quality_)[size_t(e)];
   const int region = tetMesh_->region.empty() ? 0 : tetMesh_->region[size_t(e)];
-  const auto l = labelPanel_->table().find(uint8_t(region));
+  const auto l = doc_.settings().labels.find(uint8_t(region));
   // The material the deck would give it, with the export settings.
   QString material;
   auto mats = exporter::assignMaterials(*tetMesh_, exportParams_.materials, doc_.volume().get());
@@ -292,7 +292,7 @@ bool MainWindow::exportMeshesTo(const pipeline::ExportParams& params) {
   auto surfaces = std::make_shared<const surface::LabelSurfaces>(surfaces_);
   auto tets = tets_;
   auto volume = doc_.volume();
-  const segmentation::LabelTable table = labelPanel_->table();
+  const segmentation::LabelTable table = doc_.settings().labels;
   exporter::Provenance prov;
   // The recipe that remakes these meshes from the scan; a session without a snake result has none,
   // and its settings stand in.

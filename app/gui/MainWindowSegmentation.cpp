@@ -80,9 +80,11 @@ void MainWindow::buildSegmentationDocks() {
   lt->setContentsMargins(0, 0, 0, 0);
   lt->addWidget(labelPanel_, 2);
   lt->addWidget(toolPanel_, 3);
+  // The label table is the document's: the panel's edit is journalled first, or taken back.
   connect(labelPanel_, &LabelPanel::tableChanged, this, [this] {
+    if (!changeSettings([this](document::Settings& s) { s.labels = labelPanel_->table(); }))
+      labelPanel_->setTable(doc_.settings().labels);
     updateLabelColours();
-    settingsTimer_->start();
   });
   connect(labelPanel_, &LabelPanel::activeChanged, this, [this] { settingsTimer_->start(); });
   connect(labelPanel_, &LabelPanel::drawRuleChanged, this, [this] { settingsTimer_->start(); });
@@ -209,7 +211,7 @@ void MainWindow::labelsEdited() {
 
 void MainWindow::updateLabelColours() {
   widgets::LabelColours c;
-  for (const auto& l : labelPanel_->table().labels) {
+  for (const auto& l : doc_.settings().labels.labels) {
     c.rgb[l.value] = qRgb(l.color[0], l.color[1], l.color[2]);
     c.alpha[l.value] = l.visible ? float(std::clamp(l.opacity, 0.0, 1.0)) * 0.6f : 0.0f;
   }

@@ -16,14 +16,12 @@
 namespace osteo::app {
 
 document::Settings MainWindow::currentSettings() const {
-  document::Settings s;
+  // The document's own (the label table, the thresholds), with what the panels hold until it settles.
+  document::Settings s = doc_.settings();
   s.filters = filterPanel_->chain();
   s.stretch = stretch_;
-  s.region = regionParams();
-  s.regionShown = showRegion_->isChecked();
   s.snake = snakePanel_->params();
   s.snake.bubbles = bubbles_;
-  s.labels = labelPanel_->table();
   s.activeLabel = labelPanel_->activeLabel();
   s.drawOver = labelPanel_->drawRule();
   // The labels ticked in the mesh panel are what a replay meshes.
@@ -39,9 +37,8 @@ document::Settings MainWindow::currentSettings() const {
 
 void MainWindow::journalSettings() {
   if (!doc_.volume() || replaying_) return;
-  const nlohmann::json now = document::settingsToJson(currentSettings());
-  for (const auto& [key, value] : now.items())
-    if (!doc_.state().settings.contains(key) || doc_.state().settings[key] != value) journal({{"op", "set"}, {"key", key}, {"value", value}});
+  const document::Settings now = currentSettings();
+  changeSettings([&](document::Settings& s) { s = now; });
 }
 
 document::Settings MainWindow::restoreSettings(const nlohmann::json& saved) {

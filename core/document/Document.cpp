@@ -85,6 +85,21 @@ Status Document::redo() {
   return ok();
 }
 
+Result<int> Document::changeSettings(const Settings& s) {
+  int changed = 0;
+  const nlohmann::json now = settingsToJson(s);  // items() refers to it: it must outlive the loop
+  for (const auto& [key, value] : now.items()) {
+    if (state_.settings.contains(key) && state_.settings.at(key) == value) continue;
+    if (auto w = write({{"op", "set"}, {"key", key}, {"value", value}}); !w) {
+      settings_ = settingsFromJson(state_.settings, settings_).settings;  // what was journalled
+      return w.error();
+    }
+    ++changed;
+  }
+  settings_ = s;
+  return changed;
+}
+
 int64_t Document::undoBytes() const {
   int64_t b = 0;
   for (const auto& e : done_) b += e->bytes();
@@ -155,6 +170,7 @@ Status Document::replay(const ProjectState& s, const FilterResults& filters, boo
     for (size_t i = 0; i < s.redo.size() && result; ++i) result = undo();
   replaying_ = false;
   if (result) state_ = s;
+  settings_ = settingsFromJson(s.settings, settings_).settings;
   if (auto j = restartJournal(); !j && result) return j;
   return result;
 }

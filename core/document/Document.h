@@ -18,6 +18,7 @@
 #include "document/Edit.h"
 #include "document/Journal.h"
 #include "document/Project.h"
+#include "document/Settings.h"
 
 namespace osteo::document {
 
@@ -63,12 +64,21 @@ class Document {
   // filters' results taken from `filters` (replayFilters, off the GUI thread), then, with `undone`,
   // the undone edits redone and undone again so the history is as it was. Nothing is journalled; the
   // journal then restarts from `s`. An edit that does not apply stops the replay and is named
-  // ("edit 3 (crop) does not apply: ..."); the edits before it stay applied.
+  // ("edit 3 (crop) does not apply: ..."); the edits before it stay applied. The settings become
+  // the project's (settingsFromJson; a key that does not read keeps its value).
   Status replay(const ProjectState& s, const FilterResults& filters, bool undone);
   // The journal restarted from the current state (after a save or an autosave: recovery replays
   // what came after), or emptied (a clean end: nothing to recover).
   Status restartJournal();
   Status clearJournal() { return journal_.clear(); }
+
+  // The document's parameters (label table, thresholds, filter chain, bubbles, mesh settings): the
+  // panels show them and ask for changes. A change is journalled, one "set" record per key that
+  // changed, before it is kept; refused, the settings stay as journalled. Kept when another scan
+  // opens; a replay takes the project's (keys it does not hold keep their values). Returns how many
+  // keys changed.
+  const Settings& settings() const { return settings_; }
+  Result<int> changeSettings(const Settings& s);
 
   const ProjectState& state() const { return state_; }
   const Layers& layers() const { return layers_; }
@@ -86,6 +96,7 @@ class Document {
 
   Journal journal_;
   ProjectState state_;
+  Settings settings_;
   Layers layers_;
   std::vector<std::unique_ptr<Edit>> done_, undone_;
   DerivedMeshes meshes_;

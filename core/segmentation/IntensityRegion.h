@@ -14,6 +14,7 @@ struct IntensityRegionParams {
   double lower = 170;       // HU, reference Table 9.6 (tibia)
   double upper = 2156;      // HU
   double smoothness = 10;   // HU: width of the sigmoid transitions at both thresholds
+  bool operator==(const IntensityRegionParams&) const = default;
   template <class V>
   void visit(V& v) {
     v("lower", lower, Range{-4096, 65535}, "Lower threshold (HU)");

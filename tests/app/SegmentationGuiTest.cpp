@@ -8,11 +8,14 @@
 #include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QLabel>
+#include <QLineEdit>
 #include <QListWidget>
 #include <QPushButton>
 #include <QSpinBox>
 #include <QTableWidget>
+#include <QStatusBar>
 #include <QUndoStack>
+#include <filesystem>
 
 #include "../core/TempDir.h"
 #include "FilterPanel.h"
@@ -27,6 +30,7 @@
 #include "ToolPanel.h"
 #include "VolumeView3D.h"
 #include "VtkRenderWidget.h"
+#include "document/Journal.h"
 #include "phantom/LimbPhantom.h"
 #include "pipeline/SegmentPipeline.h"
 #include "segmentation/Brush.h"
@@ -291,6 +295,57 @@ class SegmentationGuiTest : public QObject {
     table->item(7, 0)->setCheckState(Qt::Unchecked);
     const QRgb hidden = axial->displayedPixel(42, 40);
     QVERIFY(qRed(hidden) == qGreen(hidden) && qGreen(hidden) == qBlue(hidden));
+  }
+
+  // The label table and the thresholds are the document's, not the panels': an edit typed in a panel
+  // is journalled at once, before the document keeps it; one the journal cannot take is taken back.
+  void labelTableAndThresholdsAreJournalledAtOnce() {
+    raise(window_.get(), "labels");
+    auto* table = window_->labelPanel()->tableWidget();
+    auto rename = [&](int row, const QString& name) {
+      QTableWidgetItem* item = table->item(row, 2);
+      const QPoint at = table->visualItemRect(item).center();
+      QTest::mouseClick(table->viewport(), Qt::LeftButton, {}, at);
+      QTest::mouseDClick(table->viewport(), Qt::LeftButton, {}, at);
+      QLineEdit* editor = nullptr;
+      QTRY_VERIFY((editor = table->viewport()->findChild<QLineEdit*>()) && editor->isVisible());
+      QTest::keyClick(editor, Qt::Key_A, Qt::ControlModifier);
+      QTest::keyClicks(editor, name);
+      QTest::keyClick(editor, Qt::Key_Return);  // the delegate commits on the next turn of the event loop
+      QTRY_VERIFY(!editor->isVisible());
+    };
+    auto journalled = [&](const std::string& key) {  // the newest "set" record of a key
+      auto read = document::Journal((fixture_->session->path() / "journal.jsonl").string()).read();
+      if (read)
+        for (auto r = read->records.rbegin(); r != read->records.rend(); ++r)
+          if (r->value("key", "") == key) return r->at("value");
+      return nlohmann::json();
+    };
+    rename(5, "left tibia");
+    QTRY_COMPARE(table->item(5, 2)->text(), QString("left tibia"));
+    QCOMPARE(window_->document().settings().labels.find(6)->name, std::string("left tibia"));
+    QVERIFY(journalled("labels").dump().find("left tibia") != std::string::npos);
+    // A threshold typed into its box.
+    raise(window_.get(), "intensity-region");
+    auto* lower = window_->findChild<QDoubleSpinBox*>("region-lower");
+    lower->setFocus();
+    QTest::keyClick(lower, Qt::Key_A, Qt::ControlModifier);
+    QTest::keyClicks(lower, "250");
+    QTest::keyClick(lower, Qt::Key_Return);
+    QCOMPARE(window_->document().settings().region.lower, 250.0);
+    QCOMPARE(window_->regionParams().lower, 250.0);
+    QCOMPARE(journalled("region").value("lower", 0.0), 250.0);
+    // The journal's place taken by a folder: the next rename cannot be journalled and is taken back.
+    const auto journal = fixture_->session->path() / "journal.jsonl";
+    std::filesystem::remove(journal);
+    std::filesystem::create_directory(journal);
+    raise(window_.get(), "labels");
+    rename(6, "left fibula");
+    QTRY_VERIFY(window_->statusBar()->currentMessage().contains("journal cannot be written"));
+    QCOMPARE(table->item(6, 2)->text(), QString("fibula"));
+    QCOMPARE(window_->document().settings().labels.find(7)->name, std::string("fibula"));
+    screenshot(window_.get(), "segmentation-label-rename-refused");
+    std::filesystem::remove(journal);
   }
 
   void sphereBrushPaintsNeighbouringSlices() {

@@ -208,3 +208,38 @@ TEST(Settings, RoundTripAndKeysAProjectDoesNotHoldOrCannotReadKeepTheirValues) {
   EXPECT_NE(read.problems.find("snake: "), std::string::npos) << read.problems;
   EXPECT_NE(read.problems.find("itesations"), std::string::npos) << read.problems;
 }
+
+TEST(Document, SettingsAreTheDocumentsJournalledPerChangedKeyBeforeTheyAreKept) {
+  test::TempDir d;
+  document::Document doc(d.file("journal.jsonl"));
+  ASSERT_TRUE(doc.open(scan(), kOpen));
+  document::Settings s = doc.settings();
+  s.region.lower = 250;
+  s.labels.labels[0].name = "left humerus";
+  auto changed = doc.changeSettings(s);
+  ASSERT_TRUE(changed);
+  EXPECT_EQ(*changed, 11);  // the first time, every key: the journal holds none yet
+  s.region.upper = 1500;
+  changed = doc.changeSettings(s);
+  ASSERT_TRUE(changed);
+  EXPECT_EQ(*changed, 1);  // only the region
+  EXPECT_EQ(doc.settings().region.upper, 1500);
+  auto read = doc.journal().read();
+  ASSERT_TRUE(read);
+  EXPECT_EQ(read->records.back().value("key", ""), "region");
+  EXPECT_EQ(*doc.changeSettings(s), 0);  // nothing changed, nothing written
+  // Recovered and replayed, the settings come back typed.
+  auto recovered = document::recover(doc.journal());
+  ASSERT_TRUE(recovered);
+  document::Document again;
+  ASSERT_TRUE(again.open(scan(), nullptr));
+  ASSERT_TRUE(again.replay(recovered->state, {}, true));
+  EXPECT_EQ(again.settings().region.lower, 250);
+  EXPECT_EQ(again.settings().labels.labels[0].name, "left humerus");
+  // A journal that cannot be written refuses the change: the settings stay as they were.
+  std::filesystem::remove(d.file("journal.jsonl"));
+  std::filesystem::create_directory(d.file("journal.jsonl"));
+  s.region.smoothness = 33;
+  EXPECT_FALSE(doc.changeSettings(s));
+  EXPECT_EQ(doc.settings().region.smoothness, 10);
+}

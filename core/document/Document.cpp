@@ -63,25 +63,20 @@ Status Document::performPainted(segmentation::LabelDelta painted, std::string wh
   return perform(std::make_unique<LabelMapEdit>(std::move(painted), std::move(what), std::move(from)));
 }
 
-Status Document::undo() {
-  if (done_.empty()) return badInput("nothing to undo");
-  if (auto s = write({{"op", "undo"}}); !s) return s;
-  const Layers before = layers_;
-  done_.back()->revert(layers_);
-  undone_.push_back(std::move(done_.back()));
-  done_.pop_back();
-  applied(*undone_.back(), true, before);
-  return ok();
-}
+Status Document::undo() { return step(true); }
+Status Document::redo() { return step(false); }
 
-Status Document::redo() {
-  if (undone_.empty()) return badInput("nothing to redo");
-  if (auto s = write({{"op", "redo"}}); !s) return s;
+Status Document::step(bool undoing) {
+  auto& from = undoing ? done_ : undone_;
+  auto& to = undoing ? undone_ : done_;
+  if (from.empty()) return badInput(undoing ? "nothing to undo" : "nothing to redo");
+  if (auto s = write({{"op", undoing ? "undo" : "redo"}}); !s) return s;
   const Layers before = layers_;
-  undone_.back()->apply(layers_);
-  done_.push_back(std::move(undone_.back()));
-  undone_.pop_back();
-  applied(*done_.back(), false, before);
+  if (undoing) from.back()->revert(layers_);
+  else from.back()->apply(layers_);
+  to.push_back(std::move(from.back()));
+  from.pop_back();
+  applied(*to.back(), undoing, before);
   return ok();
 }
 

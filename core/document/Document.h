@@ -91,6 +91,7 @@ class Document {
 
  private:
   Status write(const nlohmann::json& record);  // journal (unless replaying), then the state
+  Status step(bool undoing);                   // undo or redo the newest edit of its list
   void applied(Edit& e, bool undone, const Layers& before);
   Result<std::unique_ptr<Edit>> fromRecord(const nlohmann::json& record, const FilterResults& filters, size_t& nextFilter) const;
 

@@ -1,5 +1,6 @@
 #include "Commands.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -105,6 +106,15 @@ Status applyOverrides(pipeline::Recipe& r, const Args& a) {
     }
   }
   if (a.has("replace-defective") && !r.find<io::ReplaceSlicesParams>()) r.stages.insert(r.stages.begin(), io::ReplaceSlicesParams{});
+  if (a.has("solidify") && !r.find<SolidifyParams>()) {
+    // Right after the snake and its hole filling, before the clean-up keeps the largest piece.
+    auto it = std::find_if(r.stages.begin(), r.stages.end(), [](const pipeline::Stage& s) {
+      return std::holds_alternative<SnakeParams>(s) || std::holds_alternative<HoleFillParams>(s);
+    });
+    if (it == r.stages.end()) return badInput("--solidify needs a recipe with a region_competition stage");
+    while (it != r.stages.end() && (std::holds_alternative<SnakeParams>(*it) || std::holds_alternative<HoleFillParams>(*it))) ++it;
+    r.stages.insert(it, SolidifyParams{});
+  }
   auto* snake = r.find<SnakeParams>();
   if (a.has("bubble") || a.has("iterations")) {
     if (!snake) return badInput("the recipe has no region_competition stage for --bubble/--iterations");
@@ -232,7 +242,7 @@ int segmentCommand(const Argv& argv) {
   auto a = parseOr(argv,
                    {"out", "preset", "recipe", "roi", "bubble", "iterations", "lower", "upper", "smoothness", "label",
                     "report", "series", "truth", "truth-label", "save-recipe", "bits", "set"},
-                   {"replace-defective"}, 1, "segment SCAN --out LABELS [options] (see --help)");
+                   {"replace-defective", "solidify"}, 1, "segment SCAN --out LABELS [options] (see --help)");
   if (!a) return fail(a.error());
   if (a->has("preset") && a->has("recipe")) return fail(badInput("give --preset or --recipe, not both"));
   auto recipe = a->has("recipe") ? pipeline::loadRecipe(a->get("recipe")) : pipeline::loadPreset(a->get("preset", "tibia"));

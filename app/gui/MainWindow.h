@@ -126,6 +126,7 @@ class MainWindow : public QMainWindow {
   void finishSnake();                   // the newest contour into the active label
   void fillHolesOfActiveLabel();
   void keepLargestOfActiveLabel();
+  void solidifyActiveLabel();  // a job: the label map copied, solidified off the GUI thread
   void fillPolygon(bool erase);
   void pastePolygonOnNextSlice();
   void moveCursor(const Index3& voxel);  // the linked crosshair to a voxel, every view following

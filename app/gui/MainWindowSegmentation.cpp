@@ -107,6 +107,7 @@ void MainWindow::buildSegmentationDocks() {
   connect(toolPanel_, &ToolPanel::polygonClear, this, [this] { polygonTool_->clear(); });
   connect(toolPanel_, &ToolPanel::fillHoles, this, &MainWindow::fillHolesOfActiveLabel);
   connect(toolPanel_, &ToolPanel::keepLargest, this, &MainWindow::keepLargestOfActiveLabel);
+  connect(toolPanel_, &ToolPanel::solidify, this, &MainWindow::solidifyActiveLabel);
 
   snakePanel_ = new SnakePanel;
   runner_ = new SnakeRunner(this);
@@ -402,6 +403,32 @@ void MainWindow::keepLargestOfActiveLabel() {
       tr("Keep largest component"),
       [](image::LabelVolume& l, uint8_t label) { return segmentation::cleanComponents(l, label, {}); },
       tr("Removed %1 voxels of smaller components"), segmentation::ComponentsParams{});
+}
+
+void MainWindow::solidifyActiveLabel() {
+  if (!doc_.labels()) return;
+  auto work = std::make_shared<image::LabelVolume>(*doc_.labels());
+  const uint8_t label = labelPanel_->activeLabel();
+  const segmentation::SolidifyParams p = toolPanel_->solidifyParams();
+  startJob(
+      tr("Solidifying..."),
+      [work, label, p](TaskContext& ctx) -> QString {
+        auto r = segmentation::solidify(*work, label, p, ctx);
+        return r ? QString() : QString::fromStdString(r.error().message);
+      },
+      [this, work, label, p] {
+        // Solidify only turns background into the label: what it added, where the map (which may have
+        // been edited meanwhile) is still background.
+        const image::LabelVolume& now = *doc_.labels();
+        if (now.geom.dims != work->geom.dims) return;  // cropped meanwhile: the result is of another grid
+        std::vector<segmentation::LabelDelta::Change> added;
+        for (size_t o = 0; o < now.data.size(); ++o)
+          if (work->data[o] == label && now.data[o] == 0) added.push_back({int64_t(o), 0, label});
+        const int64_t n = int64_t(added.size());
+        commitLabelEdit(segmentation::LabelDelta::fromChanges(std::move(added)), false, tr("Solidify"),
+                        {{"label", label}, {"stages", {pipeline::stageToJson(p)}}});
+        statusBar()->showMessage(tr("Solidify filled %1 voxels of the bone").arg(n), 5000);
+      });
 }
 
 

@@ -89,10 +89,23 @@ ToolPanel::ToolPanel(const std::vector<std::unique_ptr<LabelTool>>& tools, QWidg
   auto* cleanRow = new QGridLayout(cleanBox);
   auto* holes = makeButton("fill-holes", tr("Fill holes"), tr("Fill the holes of each axial slice (the marrow), undoable"));
   auto* largest = makeButton("keep-largest", tr("Keep largest"), tr("Keep only the largest 6-connected component, undoable"));
+  auto* solidifyButton = makeButton("solidify", tr("Solidify"),
+                              tr("The whole bone from its cortex: the marrow and cancellous cavities filled in 3D inside "
+                                 "a wrap of the label (never past it, never into another label), undoable"));
+  closing_ = new QDoubleSpinBox;
+  closing_->setObjectName("solidify-closing");
+  closing_->setRange(0, 50);
+  closing_->setDecimals(1);
+  closing_->setValue(segmentation::SolidifyParams{}.closingMm);
+  closing_->setSuffix(tr(" mm"));
+  closing_->setToolTip(tr("Radius of the wrap's closing: gaps in the cortex up to twice this wide are bridged"));
   cleanRow->addWidget(holes, 0, 0);
   cleanRow->addWidget(largest, 0, 1);
+  cleanRow->addWidget(solidifyButton, 1, 0);
+  cleanRow->addWidget(closing_, 1, 1);
   connect(holes, &QPushButton::clicked, this, [this] { emit fillHoles(); });
   connect(largest, &QPushButton::clicked, this, [this] { emit keepLargest(); });
+  connect(solidifyButton, &QPushButton::clicked, this, [this] { emit solidify(); });
   layout->addWidget(cleanBox);
   layout->addStretch(1);
 }
@@ -106,6 +119,12 @@ void ToolPanel::setTool(widgets::SliceTool t) {
 
 segmentation::BrushShape ToolPanel::brush() const {
   return {size_->value(), units_->currentIndex() == 1, shape_->currentIndex() == 0, sphere_->isChecked()};
+}
+
+segmentation::SolidifyParams ToolPanel::solidifyParams() const {
+  segmentation::SolidifyParams p;
+  p.closingMm = closing_->value();
+  return p;
 }
 
 bool ToolPanel::erasing() const { return mode_->currentIndex() == 1; }

@@ -2,7 +2,7 @@
 // The manual-correction tools: navigate, paintbrush, polygon and bubble placement; the brush's
 // mode (paint or erase), shape (round or square), size (voxels or mm) and 2D disc or 3D sphere; the
 // polygon's Fill, Erase inside, Paste onto the next slice and Clear; and the clean-up actions on the
-// active label: fill holes per slice and keep the largest component.
+// active label: fill holes per slice, keep the largest component, and solidify (the whole bone).
 #include <QWidget>
 
 #include <memory>
@@ -11,6 +11,7 @@
 #include "SliceView.h"
 #include "tools/LabelTool.h"
 #include "segmentation/Brush.h"
+#include "segmentation/Solidify.h"
 
 class QButtonGroup;
 class QComboBox;
@@ -31,6 +32,7 @@ class ToolPanel : public QWidget {
   bool erasing() const;
   void setErasing(bool erase);
   QDoubleSpinBox* sizeBox() const { return size_; }
+  segmentation::SolidifyParams solidifyParams() const;
   QPushButton* button(const QString& name) const;  // by object name, for tests
 
  signals:
@@ -41,6 +43,7 @@ class ToolPanel : public QWidget {
   void polygonClear();
   void fillHoles();
   void keepLargest();
+  void solidify();
 
  private:
   QButtonGroup* tools_ = nullptr;
@@ -49,6 +52,7 @@ class ToolPanel : public QWidget {
   QDoubleSpinBox* size_ = nullptr;
   QComboBox* units_ = nullptr;
   QCheckBox* sphere_ = nullptr;
+  QDoubleSpinBox* closing_ = nullptr;
 };
 
 }  // namespace osteo::app

@@ -24,6 +24,7 @@
 #include "segmentation/IntensityRegion.h"
 #include "segmentation/LabelTable.h"
 #include "segmentation/RegionCompetition.h"
+#include "segmentation/Solidify.h"
 #include "segmentation/TableRemoval.h"
 
 namespace osteo::pipeline {
@@ -31,7 +32,8 @@ namespace osteo::pipeline {
 using Stage = std::variant<io::ReplaceSlicesParams, segmentation::TableRemovalParams, image::CropParams,
                            image::StretchParams, image::AnisoParams, image::GaussianParams, image::MedianParams,
                            image::WienerParams, segmentation::IntensityRegionParams, segmentation::SnakeParams,
-                           segmentation::HoleFillParams, segmentation::ComponentsParams, surface::SurfaceParams,
+                           segmentation::HoleFillParams, segmentation::SolidifyParams, segmentation::ComponentsParams,
+                           surface::SurfaceParams,
                            volmesh::TetParams, ExportParams>;
 
 const char* stageId(const Stage& s);

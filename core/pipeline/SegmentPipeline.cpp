@@ -162,6 +162,12 @@ struct Runner {
     const int64_t filled = segmentation::fillHolesAxial(*st.mask, 1);
     return nlohmann::json{{"voxels_filled", filled}, {"foreground_voxels", countValue<uint8_t>(*st.mask, 1)}};
   }
+  StageOutcome operator()(const segmentation::SolidifyParams& p) {
+    if (!st.mask) return needsMask("solidify");
+    auto added = segmentation::solidify(*st.mask, 1, p, ctx);
+    if (!added) return added.error();
+    return nlohmann::json{{"voxels_added", *added}, {"foreground_voxels", countValue<uint8_t>(*st.mask, 1)}};
+  }
   StageOutcome operator()(const surface::SurfaceParams& p) {
     auto labels = st.ensureLabels();
     if (!labels) return labels.error();

@@ -383,6 +383,33 @@ class SegmentationGuiTest : public QObject {
     QCOMPARE(count(*window_->labels(), 6), ringVoxels);
   }
 
+  // Solidify on a hollow shaft drawn with the brush over five slices: the shaft's inside is filled (a
+  // job off the GUI thread), the wall stays, and one undo takes it back.
+  void solidifyFillsAHollowShaftAndIsUndoable() {
+    window_->labelPanel()->setActiveLabel(6);
+    SliceView* axial = window_->sliceView(0);
+    click(window_->toolPanel()->button("tool-brush"));
+    window_->toolPanel()->sizeBox()->setValue(3);
+    std::vector<QPointF> ring;
+    for (int a = 0; a <= 72; ++a)
+      ring.push_back(axial->widgetPoint(64 + 15 * std::cos(a * M_PI / 36), 64 + 15 * std::sin(a * M_PI / 36)));
+    for (int64_t k = 40; k < 45; ++k) {
+      goToAxialSlice(k);
+      drag(axial, ring);
+    }
+    const int64_t wall = count(*window_->labels(), 6);
+    raise(window_.get(), "labels");
+    click(window_->toolPanel()->button("solidify"));
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->busy(), 10000);
+    const int64_t solid = count(*window_->labels(), 6);
+    QVERIFY2(solid > wall + 5 * 400, qPrintable(QString("%1 -> %2").arg(wall).arg(solid)));  // the inside, about pi 14^2 a slice
+    QCOMPARE(window_->labels()->at(64, 64, 42), uint8_t(6));
+    QCOMPARE(window_->labels()->at(64, 64, 46), uint8_t(0));  // not past the shaft's end
+    screenshot(window_.get(), "segmentation-solidify");
+    window_->undoStack()->undo();
+    QCOMPARE(count(*window_->labels(), 6), wall);
+  }
+
   void presetLoadsFilterChainThresholdsAndSnakeForces() {
     QVERIFY(window_->applyPreset("femur"));
     const auto& chain = window_->filterPanel()->chain();

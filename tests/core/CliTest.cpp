@@ -2,6 +2,7 @@
 // (exit status 2, one line on stderr, no output file).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -174,4 +175,26 @@ TEST(CliBadInput, UnknownOptionsAndBadNumbers) {
   expectBadInput(cli("segment x --out y --frobnicate 3"), "frobnicate");
   expectBadInput(cli("segment x --out y --bubble 1,2,three,4"), "three");
   expectBadInput(cli("run /nonexistent/recipe.json"), "recipe");
+}
+
+TEST_F(CliPhantom, SegmentSolidifyRunsAfterTheSnakeAndKeepsTheTibia) {
+  auto plain = cli("segment " + file("phantom.nii.gz") + " --recipe " + file("phantom-recipe.json") + " --out " +
+                   file("plain.nii.gz") + " --truth " + file("phantom-truth.nii.gz") + " --truth-label 6 --report " +
+                   file("plain.json"));
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  auto solid = cli("segment " + file("phantom.nii.gz") + " --recipe " + file("phantom-recipe.json") + " --solidify --out " +
+                   file("solid.nii.gz") + " --truth " + file("phantom-truth.nii.gz") + " --truth-label 6 --report " +
+                   file("solid.json") + " --set solidify.closing_mm=2");
+  ASSERT_EQ(solid.status, 0) << solid.err;
+  const auto report = readJson(file("solid.json"));
+  std::vector<std::string> ids;
+  for (const auto& s : report["recipe"]["stages"]) ids.push_back(s["stage"]);
+  const auto at = std::find(ids.begin(), ids.end(), "solidify");
+  ASSERT_NE(at, ids.end());
+  EXPECT_EQ(*(at - 1), "fill_holes");  // after the snake and its hole filling, before the clean-up
+  EXPECT_EQ(report["recipe"]["stages"][at - ids.begin()]["params"]["closing_mm"], 2.0);
+  const double before = readJson(file("plain.json"))["dice"], after = report["dice"];
+  std::printf("phantom tibia: Dice %.4f without solidify, %.4f with\n", before, after);
+  EXPECT_GE(after, before - 0.005);
+  EXPECT_GE(after, 0.95);
 }

@@ -1,0 +1,148 @@
+// Solidify: the whole bone from its cortex. A hollow shaft open at one end and cut by the scan at the
+// other, a flat bone (two cortical plates joined at a gapped rim), a porous shell, and two bones side
+// by side, against their truth; the distance transform it rests on against brute force.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "image/DistanceTransform.h"
+#include "segmentation/Solidify.h"
+
+using namespace osteo;
+
+namespace {
+
+image::LabelVolume grid(Index3 dims, Vec3 spacing) {
+  Geometry g;
+  g.dims = dims;
+  g.spacing = spacing;
+  return image::LabelVolume(g);
+}
+
+double dice(const image::LabelVolume& a, const image::LabelVolume& b, uint8_t label) {
+  int64_t both = 0, na = 0, nb = 0;
+  for (size_t i = 0; i < a.data.size(); ++i) {
+    na += a.data[i] == label;
+    nb += b.data[i] == label;
+    both += a.data[i] == label && b.data[i] == label;
+  }
+  return 2.0 * double(both) / double(na + nb);
+}
+
+int64_t count(const image::LabelVolume& l, uint8_t v) { return std::count(l.data.begin(), l.data.end(), v); }
+
+}  // namespace
+
+TEST(DistanceTransform, MatchesBruteForceOnAnAnisotropicGrid) {
+  const Index3 n{13, 9, 7};
+  const Vec3 h{0.7, 1.3, 2.1};
+  std::mt19937 rng(5);
+  std::vector<uint8_t> mask(size_t(n[0] * n[1] * n[2]));
+  for (auto& m : mask) m = rng() % 17 == 0;
+  const auto d = image::squaredDistanceMm(mask, n, h);
+  for (int64_t k = 0; k < n[2]; ++k)
+    for (int64_t j = 0; j < n[1]; ++j)
+      for (int64_t i = 0; i < n[0]; ++i) {
+        double best = INFINITY;
+        for (int64_t c = 0; c < n[2]; ++c)
+          for (int64_t b = 0; b < n[1]; ++b)
+            for (int64_t a = 0; a < n[0]; ++a)
+              if (mask[size_t(a + n[0] * (b + n[1] * c))])
+                best = std::min(best, std::pow((a - i) * h[0], 2) + std::pow((b - j) * h[1], 2) + std::pow((c - k) * h[2], 2));
+        ASSERT_NEAR(d[size_t(i + n[0] * (j + n[1] * k))], best, 1e-3 * (1 + best)) << i << " " << j << " " << k;
+      }
+  std::vector<uint8_t> none(mask.size(), 0);
+  EXPECT_TRUE(std::isinf(image::squaredDistanceMm(none, n, h)[0]));
+}
+
+TEST(Solidify, AHollowShaftOpenAtOneEndAndCutByTheScanAtTheOtherBecomesSolid) {
+  // A tube along z: outer radius 8 voxels, wall 3; from the scan's first slice (cut there) to slice
+  // 40, open at that end; the rest of the scan is soft tissue.
+  auto cortex = grid({40, 40, 50}, {0.5, 0.5, 1.0});
+  auto truth = cortex;
+  for (int64_t k = 0; k <= 40; ++k)
+    for (int64_t j = 0; j < 40; ++j)
+      for (int64_t i = 0; i < 40; ++i) {
+        const double r = std::hypot(double(i) - 20, double(j) - 20);
+        if (r <= 8) truth.at(i, j, k) = 6;
+        if (r <= 8 && r > 5) cortex.at(i, j, k) = 6;
+      }
+  EXPECT_LT(dice(cortex, truth, 6), 0.8);
+  TaskContext ctx;
+  auto solid = cortex;
+  auto added = segmentation::solidify(solid, 6, {}, ctx);
+  ASSERT_TRUE(added) << added.error().message;
+  EXPECT_GT(*added, 0);
+  const double d = dice(solid, truth, 6);
+  std::printf("hollow shaft: Dice %.3f before, %.3f after solidify\n", dice(cortex, truth, 6), d);
+  EXPECT_GE(d, 0.98);
+  // Never past the wrap: nothing beyond the outer surface, nothing past the open end.
+  for (int64_t k = 0; k < 50; ++k)
+    for (int64_t j = 0; j < 40; ++j)
+      for (int64_t i = 0; i < 40; ++i)
+        if (solid.at(i, j, k) == 6) {
+          EXPECT_LE(std::hypot(double(i) - 20, double(j) - 20), 8.0);
+          EXPECT_LE(k, 40);
+        }
+  // Without the slice fill the open end lets the marrow out in 3D: only the cut end's closing helps.
+  segmentation::SolidifyParams p;
+  p.sliceFill = false;
+  auto open = cortex;
+  ASSERT_TRUE(segmentation::solidify(open, 6, p, ctx));
+  EXPECT_LT(dice(open, truth, 6), d);
+}
+
+TEST(Solidify, AFlatBoneWithAGappedRimIsFilledBetweenItsPlates) {
+  // Two cortical plates 6 voxels apart joined by a rim, with a 2-voxel gap in the rim (1 mm here).
+  auto cortex = grid({60, 50, 30}, {0.5, 0.5, 0.5});
+  auto truth = cortex;
+  for (int64_t k = 10; k <= 17; ++k)
+    for (int64_t j = 10; j <= 40; ++j)
+      for (int64_t i = 10; i <= 50; ++i) {
+        truth.at(i, j, k) = 3;
+        const bool shell = k == 10 || k == 17 || j == 10 || j == 40 || i == 10 || i == 50;
+        const bool gap = i == 10 && j >= 20 && j <= 21;
+        if (shell && !gap) cortex.at(i, j, k) = 3;
+      }
+  TaskContext ctx;
+  auto solid = cortex;
+  ASSERT_TRUE(segmentation::solidify(solid, 3, {}, ctx));
+  const double d = dice(solid, truth, 3);
+  std::printf("flat bone: Dice %.3f before, %.3f after solidify\n", dice(cortex, truth, 3), d);
+  EXPECT_GE(d, 0.97);
+  // Without the closing the gap lets the inside out: the 3D fill cannot close it.
+  segmentation::SolidifyParams p;
+  p.closingMm = 0;
+  p.sliceFill = false;
+  auto unwrapped = cortex;
+  ASSERT_TRUE(segmentation::solidify(unwrapped, 3, p, ctx));
+  EXPECT_LT(dice(unwrapped, truth, 3), 0.9);
+}
+
+TEST(Solidify, NeverTakesOrTouchesAnotherBone) {
+  // Two hollow boxes side by side, two voxels apart, and a voxel of label 5 inside label 4's cavity.
+  auto labels = grid({50, 30, 30}, {1, 1, 1});
+  auto box = [&](int64_t i0, int64_t i1, uint8_t v) {
+    for (int64_t k = 5; k <= 24; ++k)
+      for (int64_t j = 5; j <= 24; ++j)
+        for (int64_t i = i0; i <= i1; ++i)
+          if (k == 5 || k == 24 || j == 5 || j == 24 || i == i0 || i == i1) labels.at(i, j, k) = v;
+  };
+  box(5, 22, 4);
+  box(25, 44, 5);
+  labels.at(14, 14, 14) = 5;
+  const int64_t five = count(labels, 5);
+  TaskContext ctx;
+  segmentation::SolidifyParams p;
+  p.closingMm = 3;
+  ASSERT_TRUE(segmentation::solidify(labels, 4, p, ctx));
+  EXPECT_EQ(count(labels, 5), five);
+  EXPECT_EQ(count(labels, 4), 18 * 20 * 20 - 7);  // its inside filled, but for label 5's voxel and a voxel around it
+  EXPECT_EQ(labels.at(14, 14, 14), 5);
+  EXPECT_EQ(labels.at(13, 14, 14), 0);
+  for (int64_t k = 0; k < 30; ++k)
+    for (int64_t j = 0; j < 30; ++j)
+      for (int64_t i = 23; i < 25; ++i) EXPECT_NE(labels.at(i, j, k), 4) << "bridged at " << i << "," << j << "," << k;
+  EXPECT_FALSE(segmentation::solidify(labels, 0, p, ctx));  // the background is no bone
+}

@@ -3,7 +3,7 @@ target_link_libraries(osteomesh-cli PRIVATE osteo_core)
 
 # The workstation: widgets + the main window (a library, so the GUI tests drive the same code).
 add_library(osteo_gui STATIC gui/MainWindow.cpp gui/MainWindow.h gui/MainWindowSegmentation.cpp gui/MainWindowProject.cpp
-            gui/MainWindowScan.cpp gui/MainWindowSettings.cpp gui/MainWindowTools.cpp gui/EditCommands.cpp gui/JobRunner.cpp gui/JobRunner.h
+            gui/MainWindowScan.cpp gui/MainWindowSettings.cpp gui/MainWindowTools.cpp gui/EditCommands.cpp gui/JobRunner.cpp gui/JobRunner.h gui/MainWindowReference.cpp
             gui/tools/LabelTool.h gui/tools/NavigateTool.cpp gui/tools/NavigateTool.h gui/tools/BrushTool.cpp
             gui/tools/BrushTool.h gui/tools/PolygonTool.cpp gui/tools/PolygonTool.h gui/tools/BubbleTool.cpp gui/tools/BubbleTool.h
             gui/EditCommands.h gui/FilterPanel.cpp gui/FilterPanel.h gui/LabelPanel.cpp gui/LabelPanel.h

@@ -357,9 +357,40 @@ int runCommand(const Argv& argv) {
   return execute(*recipe, *a);
 }
 
+namespace {
+
+// Without --label: every label of either map, one line each (the names are A's, else B's, else the
+// bones'), and their mean.
+int dicePerLabelCommand(const io::LabelMap& x, const io::LabelMap& y) {
+  auto all = pipeline::dicePerLabel(x.labels, y.labels);
+  if (!all) return fail(all.error());
+  std::printf("%5s  %-16s %8s %12s %12s\n", "label", "name", "dice", "voxels A", "voxels B");
+  double sum = 0;
+  const auto bones = segmentation::LabelTable::bones();
+  for (const auto& o : *all) {
+    auto l = x.table.find(o.label);
+    if (!l) l = y.table.find(o.label);
+    if (!l) l = bones.find(o.label);
+    const std::string name = l ? l->name : "label " + std::to_string(o.label);
+    std::printf("%5d  %-16s %8.4f %12lld %12lld\n", o.label, name.c_str(), o.dice(), (long long)o.voxelsA, (long long)o.voxelsB);
+    sum += o.dice();
+  }
+  std::printf("mean Dice of %zu labels: %.4f\n", all->size(), sum / double(all->size()));
+  return 0;
+}
+
+}  // namespace
+
 int diceCommand(const Argv& argv) {
   auto a = parseOr(argv, {"label", "label-b"}, {}, 2, "dice A B [--label N] [--label-b M]");
   if (!a) return fail(a.error());
+  if (!a->has("label") && !a->has("label-b")) {
+    auto x = io::readLabelMap(a->positional()[0]);
+    if (!x) return fail(x.error());
+    auto y = io::readLabelMap(a->positional()[1]);
+    if (!y) return fail(y.error());
+    return dicePerLabelCommand(*x, *y);
+  }
   auto la = labelValue(*a, "label", "1");
   if (!la) return fail(la.error());
   auto lb = labelValue(*a, "label-b", a->get("label", "1"));

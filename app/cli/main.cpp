@@ -49,7 +49,8 @@ const char* kUsage = R"(usage: osteomesh-cli COMMAND [ARGS]
       --scan OTHER: the session's recipe (filters, the snake as it ran, clean-up; ROI and bubbles in
       world mm) run on another scan of the same patient position; hand edits do not transfer.
   dice A B [--label N] [--label-b M]
-      Dice overlap of label N in A and label M (default N) in B.
+      Dice overlap of label N in A and label M (default N) in B; without --label, of every label
+      either map holds (one line each, with its name and voxel counts, and their mean).
   presets
       The per-bone presets and their parameters' sources.
   stages

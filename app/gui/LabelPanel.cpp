@@ -15,14 +15,17 @@ namespace osteo::app {
 LabelPanel::LabelPanel(QWidget* parent) : QWidget(parent), table_(segmentation::LabelTable::bones()) {
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(2, 2, 2, 2);
-  list_ = new QTableWidget(0, 4);
+  list_ = new QTableWidget(0, 5);
   list_->setObjectName("labels");
-  list_->setHorizontalHeaderLabels({tr("Show"), tr("Colour"), tr("Name"), tr("Opacity %")});
+  list_->setHorizontalHeaderLabels({tr("Show"), tr("Colour"), tr("Name"), tr("Opacity %"), tr("Dice")});
+  list_->horizontalHeaderItem(4)->setToolTip(tr("Overlap with the reference labels (File > Load reference labels)"));
+  list_->setColumnHidden(4, true);
   list_->horizontalHeader()->setSectionResizeMode(0, QHeaderView::ResizeToContents);
   list_->horizontalHeader()->setSectionResizeMode(1, QHeaderView::Fixed);
   list_->horizontalHeader()->resizeSection(1, 48);
   list_->horizontalHeader()->setSectionResizeMode(2, QHeaderView::Stretch);
   list_->horizontalHeader()->setSectionResizeMode(3, QHeaderView::ResizeToContents);
+  list_->horizontalHeader()->setSectionResizeMode(4, QHeaderView::ResizeToContents);
   list_->verticalHeader()->hide();
   list_->setSelectionBehavior(QAbstractItemView::SelectRows);
   list_->setSelectionMode(QAbstractItemView::SingleSelection);
@@ -88,6 +91,10 @@ void LabelPanel::refresh() {
       emit tableChanged();
     });
     list_->setCellWidget(r, 3, opacity);
+    const auto d = dice_.find(l.value);
+    auto* dice = new QTableWidgetItem(d == dice_.end() ? QString("-") : QString::number(d->second, 'f', 3));
+    dice->setFlags(Qt::ItemIsEnabled | Qt::ItemIsSelectable);
+    list_->setItem(r, 4, dice);
   }
   if (current >= 0 && current < list_->rowCount()) list_->setCurrentCell(current, 2);
   refreshing_ = false;
@@ -103,6 +110,12 @@ void LabelPanel::refreshDrawOver() {
   for (const auto& l : table_.labels) drawOver_->addItem(tr("Only %1").arg(QString::fromStdString(l.name)));
   drawOver_->setCurrentIndex(std::max(0, std::min(current, drawOver_->count() - 1)));
   refreshing_ = false;
+}
+
+void LabelPanel::setDice(std::map<uint8_t, double> dice) {
+  dice_ = std::move(dice);
+  list_->setColumnHidden(4, dice_.empty());
+  refresh();
 }
 
 void LabelPanel::setTable(const segmentation::LabelTable& t) {

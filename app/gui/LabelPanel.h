@@ -1,9 +1,11 @@
 #pragma once
 // The label list (the seven bones by default, in distinct colours): the active label is the
 // selected row; each has a visibility box, a colour (double-click to change it), an editable name
-// and an opacity. Add creates the next label. The draw-over rule decides which voxels painting may
-// change: all, unlabeled only, or one chosen label.
+// and an opacity, and with reference labels loaded its Dice against them. Add creates the next
+// label. The draw-over rule decides which voxels painting may change: all, unlabeled only, or one
+// chosen label.
 #include <QWidget>
+#include <map>
 
 #include "segmentation/LabelEdit.h"
 #include "segmentation/LabelTable.h"
@@ -19,6 +21,9 @@ class LabelPanel : public QWidget {
   explicit LabelPanel(QWidget* parent = nullptr);
   const segmentation::LabelTable& table() const { return table_; }
   void setTable(const segmentation::LabelTable& t);  // does not emit
+  // The Dice of each label against the reference labels, in a column of its own (empty: hidden).
+  void setDice(std::map<uint8_t, double> dice);
+  const std::map<uint8_t, double>& dice() const { return dice_; }
   uint8_t activeLabel() const;
   void setActiveLabel(uint8_t value);
   segmentation::DrawRule drawRule() const;
@@ -37,6 +42,7 @@ class LabelPanel : public QWidget {
   void refresh();
   void refreshDrawOver();
   segmentation::LabelTable table_;
+  std::map<uint8_t, double> dice_;
   QTableWidget* list_ = nullptr;
   QComboBox* drawOver_ = nullptr;
   bool refreshing_ = false;

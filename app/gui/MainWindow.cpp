@@ -245,6 +245,7 @@ void MainWindow::buildMenus() {
     if (path.isEmpty()) return;
     if (auto st = saveRecipe(path); !st) QMessageBox::warning(this, tr("Cannot save the recipe"), QString::fromStdString(st.error().message));
   });
+  file->addAction(tr("Load reference &labels..."), this, &MainWindow::loadReferenceLabelsDialog);
   file->addAction(tr("Open the bundled &phantom"), this, &MainWindow::openPhantom);
   QMenu* recent = file->addMenu(tr("Open &recent"));
   connect(recent, &QMenu::aboutToShow, this, [this, recent] {

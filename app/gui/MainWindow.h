@@ -160,6 +160,10 @@ class MainWindow : public QMainWindow {
   // stages as the shown meshes were made); File > Save recipe writes it, exports carry it.
   Result<document::SessionRecipe> sessionRecipe() const;
   Status saveRecipe(const QString& path);
+  // An expert's label map of this scan (on its grid as read, or the document's): a job; the label
+  // panel then shows each label's Dice against it, kept up to date after every edit.
+  bool loadReferenceLabels(const QString& path);
+  void loadReferenceLabelsDialog();
   Status openProject(const QString& folder);
   // The state a killed session left in its journal, if any, and why it is partial (a damaged line,
   // an edit that does not replay), if it is; restoreState rebuilds it.
@@ -186,6 +190,8 @@ class MainWindow : public QMainWindow {
   std::optional<std::string> chooseSeries(const std::vector<io::DicomSeriesSummary>& series);
   void onCursorMoved(const Index3& voxel);
   void showWindowLevel();  // the 3D view and the histogram after the window/level changed
+  Result<image::LabelVolume> referenceOnTheDocumentsGrid(image::LabelVolume reference) const;
+  void updateReferenceDice();  // off the GUI thread, on a snapshot of the label map
   void showInfo(const io::ScanInfo& info);
   void updateHistogram();
   void buildSegmentationDocks();
@@ -248,6 +254,9 @@ class MainWindow : public QMainWindow {
   // The parameters the shown surfaces and tetrahedra were made with ({"surface", "tetgen"}), which
   // the panels may since have left: saved with the settings so a replay makes the same meshes.
   document::Meshed meshedWith_;
+  std::shared_ptr<const image::LabelVolume> referenceAsRead_;  // reference labels as loaded
+  std::shared_ptr<const image::LabelVolume> reference_;        // and on the document's grid
+  int diceGeneration_ = 0;                               // only the newest Dice count is shown
   std::shared_ptr<const volmesh::TetMesh> tetMesh_;
   std::shared_ptr<const std::vector<volmesh::ElementQuality>> quality_;
   pipeline::ExportParams exportParams_;

@@ -106,6 +106,7 @@ void MainWindow::documentChanged(const document::Change& c) {
   if (c.layersReplaced) showLayers();
   else labelsEdited();
   if (c.meshesBecameStale) meshPanel_->setStale(true);
+  if (referenceAsRead_) updateReferenceDice();
 }
 
 void MainWindow::setInputEnabled(bool enabled) {

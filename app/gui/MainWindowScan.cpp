@@ -66,6 +66,9 @@ void MainWindow::setScan(io::Scan scan) {
   undo_->clear();
   surfaces_.clear();  // meshes belong to the scan they were made from
   meshedWith_ = {};
+  referenceAsRead_.reset();  // it was of the scan closed
+  reference_.reset();
+  labelPanel_->setDice({});
   meshPanel_->setStale(false);
   tets_.reset();
   tetMesh_.reset();

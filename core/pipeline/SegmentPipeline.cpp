@@ -348,4 +348,19 @@ Result<double> dice(const image::LabelVolume& x, uint8_t a, const image::LabelVo
   return 2.0 * double(both) / double(na + nb);
 }
 
+Result<std::vector<LabelOverlap>> dicePerLabel(const image::LabelVolume& x, const image::LabelVolume& y) {
+  if (!x.geom.sameGrid(y.geom)) return badInput("dice: the label maps are on different grids");
+  std::array<int64_t, 256> inA{}, inB{}, both{};
+  for (size_t i = 0; i < x.data.size(); ++i) {
+    ++inA[x.data[i]];
+    ++inB[y.data[i]];
+    if (x.data[i] == y.data[i]) ++both[x.data[i]];
+  }
+  std::vector<LabelOverlap> out;
+  for (int v = 1; v < 256; ++v)
+    if (inA[size_t(v)] || inB[size_t(v)]) out.push_back({uint8_t(v), inA[size_t(v)], inB[size_t(v)], both[size_t(v)]});
+  if (out.empty()) return badInput("dice: neither label map holds a label");
+  return out;
+}
+
 }  // namespace osteo::pipeline

@@ -36,6 +36,14 @@ Result<SegmentResult> runRecipe(const Recipe& recipe, const RunOptions& options,
 // Dice overlap 2|A∩B| / (|A| + |B|) of label a in `x` and label b in `y` (same grid).
 Result<double> dice(const image::LabelVolume& x, uint8_t a, const image::LabelVolume& y, uint8_t b);
 
+// Dice of every label present in either map (same value in both), in one pass; in label order.
+struct LabelOverlap {
+  uint8_t label = 0;
+  int64_t voxelsA = 0, voxelsB = 0, both = 0;
+  double dice() const { return voxelsA + voxelsB ? 2.0 * double(both) / double(voxelsA + voxelsB) : 0.0; }
+};
+Result<std::vector<LabelOverlap>> dicePerLabel(const image::LabelVolume& x, const image::LabelVolume& y);
+
 nlohmann::json scanInfoToJson(const io::ScanInfo& info);
 
 }  // namespace osteo::pipeline

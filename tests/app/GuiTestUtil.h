@@ -1,7 +1,10 @@
 #pragma once
-// Helpers of the GUI tests: real mouse and wheel events on widgets, and screenshots.
+// Helpers of the GUI tests: real mouse, wheel and key events on widgets, menus and file dialogs, and screenshots.
 #include <QApplication>
 #include <QDir>
+#include <QFileDialog>
+#include <QLineEdit>
+#include <QMenuBar>
 #include <QMessageBox>
 #include <QMouseEvent>
 #include <QPushButton>
@@ -64,6 +67,36 @@ inline void clickAndCheckTheOthersFollow(app::MainWindow* w, int which, int u, i
 inline void screenshot(QWidget* w, const QString& name) {
   QDir().mkpath(OSTEO_SCREENSHOTS);
   QVERIFY(w->grab().save(QString(OSTEO_SCREENSHOTS) + "/" + name + ".png"));
+}
+
+// Opens a menu of the window's menu bar and picks the action whose text starts with `action`, by mouse.
+inline void chooseFromMenu(QMainWindow* window, const QString& menu, const QString& action) {
+  QMenuBar* bar = window->menuBar();
+  QAction* title = nullptr;
+  for (QAction* a : bar->actions())
+    if (QString(a->text()).remove('&') == QString(menu).remove('&')) title = a;
+  QVERIFY2(title, qPrintable(menu));
+  QTest::mouseClick(bar, Qt::LeftButton, {}, bar->actionGeometry(title).center());
+  QTRY_VERIFY(title->menu()->isVisible());
+  QAction* chosen = nullptr;
+  for (QAction* a : title->menu()->actions())
+    if (QString(a->text()).remove('&').startsWith(QString(action).remove('&'))) chosen = a;
+  QVERIFY2(chosen && chosen->isEnabled(), qPrintable(action));
+  QTest::mouseClick(title->menu(), Qt::LeftButton, {}, title->menu()->actionGeometry(chosen).center());
+}
+
+// Types `path` into the file dialog that opens within the next moment and accepts it, by keys.
+inline void typeIntoNextFileDialog(const QString& path, const QString& shot = {}) {
+  QTimer::singleShot(300, [path, shot] {
+    auto* dialog = qobject_cast<QFileDialog*>(QApplication::activeModalWidget());
+    QVERIFY(dialog);
+    auto* name = dialog->findChild<QLineEdit*>("fileNameEdit");  // Qt's own dialog under Xvfb
+    QVERIFY(name);
+    name->selectAll();
+    QTest::keyClicks(name, path);
+    if (!shot.isEmpty()) screenshot(dialog, shot);
+    QTest::keyClick(name, Qt::Key_Return);
+  });
 }
 
 

@@ -309,20 +309,8 @@ class MeshGuiTest : public QObject {
     // File > Save recipe (Ctrl+Alt+S), run on a phantom of another seed: a plausible tibia.
     test::TempDir d;
     const std::string recipe = d.file("session-recipe.json");
-    bool saved = false;
-    QTimer::singleShot(300, [&] {
-      auto* dialog = qobject_cast<QFileDialog*>(QApplication::activeModalWidget());
-      QVERIFY(dialog);
-      auto* name = dialog->findChild<QLineEdit*>("fileNameEdit");  // Qt's own dialog under Xvfb
-      QVERIFY(name);
-      name->selectAll();
-      QTest::keyClicks(name, QString::fromStdString(recipe));  // typed, as a user would
-      screenshot(dialog, "save-recipe-dialog");
-      QTest::keyClick(name, Qt::Key_Return);
-      saved = true;
-    });
-    chooseFromMenu("File", "Save recipe");
-    QTRY_VERIFY(saved);
+    typeIntoNextFileDialog(QString::fromStdString(recipe), "save-recipe-dialog");  // typed, as a user would
+    chooseFromMenu(window_.get(), "File", "Save recipe");
     QTRY_VERIFY2(QFile::exists(QString::fromStdString(recipe)), qPrintable(boxes_.text() + " / " + window_->statusBar()->currentMessage()));
     QVERIFY(window_->statusBar()->currentMessage().contains("1 hand edit"));
     QCOMPARE(test::runCommand(std::string(OSTEO_CLI) + " phantom --seed 7 --out " + d.file("other")).status, 0);
@@ -337,10 +325,10 @@ class MeshGuiTest : public QObject {
     QVERIFY(dice >= 0.9);
     QVERIFY(QFile::exists(QString::fromStdString(d.file("deck/" + window_->lastExport()->name + ".inp"))));
     // Undoing the stroke makes the meshes stale again; so does redoing it.
-    chooseFromMenu("Edit", "Undo");
+    chooseFromMenu(window_.get(), "Edit", "Undo");
     QVERIFY(window_->meshPanel()->showsStale());
     mesh(3.0);
-    chooseFromMenu("Edit", "Redo");
+    chooseFromMenu(window_.get(), "Edit", "Redo");
     QVERIFY(window_->meshPanel()->showsStale());
     mesh(3.0);
   }
@@ -384,20 +372,6 @@ class MeshGuiTest : public QObject {
 
  private:
   // Clicks a menu of the menu bar, then its action whose text starts with `action`.
-  void chooseFromMenu(const QString& menu, const QString& action) {
-    QMenuBar* bar = window_->menuBar();
-    QAction* title = nullptr;
-    for (QAction* a : bar->actions())
-      if (QString(a->text()).remove('&') == QString(menu).remove('&')) title = a;
-    QVERIFY2(title, qPrintable(menu));
-    QTest::mouseClick(bar, Qt::LeftButton, {}, bar->actionGeometry(title).center());
-    QTRY_VERIFY(title->menu()->isVisible());
-    QAction* chosen = nullptr;
-    for (QAction* a : title->menu()->actions())
-      if (QString(a->text()).remove('&').startsWith(QString(action).remove('&'))) chosen = a;
-    QVERIFY2(chosen && chosen->isEnabled(), qPrintable(action));
-    QTest::mouseClick(title->menu(), Qt::LeftButton, {}, title->menu()->actionGeometry(chosen).center());
-  }
 
   // Saves the session as a project and replays it with the command line: the same label map and,
   // meshed with the project's settings, the same number of tetrahedra as the workstation shows.

@@ -31,6 +31,7 @@
 #include "VolumeView3D.h"
 #include "VtkRenderWidget.h"
 #include "document/Journal.h"
+#include "io/LabelMapFile.h"
 #include "phantom/LimbPhantom.h"
 #include "pipeline/SegmentPipeline.h"
 #include "segmentation/Brush.h"
@@ -408,6 +409,36 @@ class SegmentationGuiTest : public QObject {
     screenshot(window_.get(), "segmentation-solidify");
     window_->undoStack()->undo();
     QCOMPARE(count(*window_->labels(), 6), wall);
+  }
+
+  // File > Load reference labels: the phantom's truth, typed into the file dialog; the label panel
+  // shows each label's Dice against it, and a brush stroke changes it.
+  void referenceLabelsShowTheDicePerLabel() {
+    test::TempDir d;
+    const auto ph = phantom::makeLimbPhantom({});
+    const std::string truth = d.file("truth.nii.gz");
+    QVERIFY(io::writeLabelMap({ph.truth, segmentation::LabelTable::bones()}, truth));
+    window_->labelPanel()->setActiveLabel(6);
+    click(window_->toolPanel()->button("tool-brush"));
+    SliceView* axial = window_->sliceView(0);
+    const Index3 c = ph.tibiaBubbles.front().center;
+    goToAxialSlice(c[2]);
+    drag(axial, {axial->widgetPoint(double(c[0]) - 3, double(c[1])), axial->widgetPoint(double(c[0]) + 3, double(c[1]))});
+    typeIntoNextFileDialog(QString::fromStdString(truth));
+    chooseFromMenu(window_.get(), "File", "Load reference labels");
+    auto* table = window_->labelPanel()->tableWidget();
+    QTRY_VERIFY_WITH_TIMEOUT(!table->isColumnHidden(4) && window_->labelPanel()->dice().count(6), 10000);
+    const double first = window_->labelPanel()->dice().at(6);
+    QCOMPARE(first, *pipeline::dice(*window_->labels(), 6, ph.truth, 6));
+    QVERIFY(first > 0 && first < 0.2);
+    QVERIFY(window_->labelPanel()->dice().count(7));  // the fibula, in the reference only: 0
+    QCOMPARE(table->item(5, 4)->text(), QString::number(first, 'f', 3));
+    // A wider stroke inside the tibia: the overlap grows.
+    window_->toolPanel()->sizeBox()->setValue(15);
+    drag(axial, {axial->widgetPoint(double(c[0]) - 4, double(c[1])), axial->widgetPoint(double(c[0]) + 4, double(c[1]))});
+    QTRY_VERIFY(window_->labelPanel()->dice().at(6) > first);
+    raise(window_.get(), "labels");
+    screenshot(window_.get(), "segmentation-reference-dice");
   }
 
   void presetLoadsFilterChainThresholdsAndSnakeForces() {

@@ -198,3 +198,11 @@ TEST_F(CliPhantom, SegmentSolidifyRunsAfterTheSnakeAndKeepsTheTibia) {
   EXPECT_GE(after, before - 0.005);
   EXPECT_GE(after, 0.95);
 }
+
+TEST_F(CliPhantom, DiceWithoutALabelReportsEveryLabelAtOnce) {
+  auto r = cli("dice " + file("phantom-truth.nii.gz") + " " + file("phantom-truth.nii.gz"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("tibia"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("fibula"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("mean Dice of 2 labels: 1.0000"), std::string::npos) << r.out;
+}

@@ -200,3 +200,23 @@ TEST(TableRemoval, RemovesThePhantomTableAndKeepsTheLeg) {
   for (size_t i = 0; i < scan.data.size(); ++i)
     if (ph.truth.data[i]) ASSERT_EQ(scan.data[i], ph.scan.data[i]);  // no bone lost
 }
+
+TEST(Dice, EveryLabelOfEitherMapInOnePass) {
+  Geometry g;
+  g.dims = {10, 10, 10};
+  image::LabelVolume a(g), b(g);
+  for (int64_t i = 0; i < 100; ++i) a.data[size_t(i)] = 3;
+  for (int64_t i = 50; i < 150; ++i) b.data[size_t(i)] = 3;
+  for (int64_t i = 500; i < 520; ++i) b.data[size_t(i)] = 9;  // only in b
+  auto all = pipeline::dicePerLabel(a, b);
+  ASSERT_TRUE(all) << all.error().message;
+  ASSERT_EQ(all->size(), 2u);
+  EXPECT_EQ((*all)[0].label, 3);
+  EXPECT_DOUBLE_EQ((*all)[0].dice(), 0.5);
+  EXPECT_EQ((*all)[1].label, 9);
+  EXPECT_EQ((*all)[1].voxelsA, 0);
+  EXPECT_DOUBLE_EQ((*all)[1].dice(), 0.0);
+  EXPECT_DOUBLE_EQ((*all)[0].dice(), *pipeline::dice(a, 3, b, 3));
+  g.dims = {10, 10, 9};
+  EXPECT_FALSE(pipeline::dicePerLabel(a, image::LabelVolume(g)));
+}

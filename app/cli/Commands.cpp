@@ -106,6 +106,12 @@ Status applyOverrides(pipeline::Recipe& r, const Args& a) {
     }
   }
   if (a.has("replace-defective") && !r.find<io::ReplaceSlicesParams>()) r.stages.insert(r.stages.begin(), io::ReplaceSlicesParams{});
+  if (a.has("auto-bubbles") && !r.find<SuggestBubblesParams>()) {
+    auto it = std::find_if(r.stages.begin(), r.stages.end(),
+                           [](const pipeline::Stage& s) { return std::holds_alternative<SnakeParams>(s); });
+    if (it == r.stages.end()) return badInput("--auto-bubbles needs a recipe with a region_competition stage");
+    r.stages.insert(it, SuggestBubblesParams{});
+  }
   if (a.has("solidify") && !r.find<SolidifyParams>()) {
     // Right after the snake and its hole filling, before the clean-up keeps the largest piece.
     auto it = std::find_if(r.stages.begin(), r.stages.end(), [](const pipeline::Stage& s) {
@@ -242,7 +248,7 @@ int segmentCommand(const Argv& argv) {
   auto a = parseOr(argv,
                    {"out", "preset", "recipe", "roi", "bubble", "iterations", "lower", "upper", "smoothness", "label",
                     "report", "series", "truth", "truth-label", "save-recipe", "bits", "set"},
-                   {"replace-defective", "solidify"}, 1, "segment SCAN --out LABELS [options] (see --help)");
+                   {"replace-defective", "solidify", "auto-bubbles"}, 1, "segment SCAN --out LABELS [options] (see --help)");
   if (!a) return fail(a.error());
   if (a->has("preset") && a->has("recipe")) return fail(badInput("give --preset or --recipe, not both"));
   auto recipe = a->has("recipe") ? pipeline::loadRecipe(a->get("recipe")) : pipeline::loadPreset(a->get("preset", "tibia"));

@@ -127,6 +127,7 @@ class MainWindow : public QMainWindow {
   void fillHolesOfActiveLabel();
   void keepLargestOfActiveLabel();
   void solidifyActiveLabel();  // a job: the label map copied, solidified off the GUI thread
+  void suggestBubbles();       // a job: one bubble per bright component of the ROI, added to the bubbles
   void fillPolygon(bool erase);
   void pastePolygonOnNextSlice();
   void moveCursor(const Index3& voxel);  // the linked crosshair to a voxel, every view following

@@ -28,6 +28,7 @@
 #include "base/JsonInteger.h"
 #include "base/ParamsJson.h"
 #include "document/Project.h"
+#include "segmentation/BubbleSuggestions.h"
 #include "segmentation/Brush.h"
 #include "segmentation/ConnectedComponents.h"
 #include "segmentation/HoleFill.h"
@@ -128,6 +129,7 @@ void MainWindow::buildSegmentationDocks() {
     b.push_back({viewState_->cursor(), snakePanel_->radius()});
     setBubbles(std::move(b), int(bubbles_.size()));
   });
+  connect(snakePanel_, &SnakePanel::suggestBubblesRequested, this, &MainWindow::suggestBubbles);
   connect(snakePanel_, &SnakePanel::deleteBubbleRequested, this, [this] {
     if (selectedBubble_ < 0) return;
     auto b = bubbles_;
@@ -403,6 +405,32 @@ void MainWindow::keepLargestOfActiveLabel() {
       tr("Keep largest component"),
       [](image::LabelVolume& l, uint8_t label) { return segmentation::cleanComponents(l, label, {}); },
       tr("Removed %1 voxels of smaller components"), segmentation::ComponentsParams{});
+}
+
+void MainWindow::suggestBubbles() {
+  if (!doc_.volume()) return;
+  const auto& d = doc_.volume()->geom.dims;
+  const image::Box box = viewState_->roi().value_or(image::Box{{0, 0, 0}, {d[0] - 1, d[1] - 1, d[2] - 1}});
+  auto volume = doc_.volume();
+  const auto region = regionParams();
+  auto found = std::make_shared<std::vector<segmentation::Bubble>>();
+  startJob(
+      tr("Suggesting bubbles..."),
+      [volume, box, region, found](TaskContext&) -> QString {
+        auto p = segmentation::intensityRegion(image::convertVolume<float>(image::crop(*volume, box)), region);
+        if (!p) return QString::fromStdString(p.error().message);
+        *found = segmentation::suggestBubbles(*p, box.lo, {});
+        return {};
+      },
+      [this, found] {
+        auto b = bubbles_;
+        const int first = int(b.size());
+        b.insert(b.end(), found->begin(), found->end());
+        setBubbles(std::move(b), found->empty() ? selectedBubble_ : first);
+        statusBar()->showMessage(found->empty() ? tr("No bright component large enough for a bubble")
+                                                : tr("%1 bubble(s) suggested: keep them, or select one and Delete it").arg(found->size()),
+                                 6000);
+      });
 }
 
 void MainWindow::solidifyActiveLabel() {

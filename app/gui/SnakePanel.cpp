@@ -40,6 +40,12 @@ SnakePanel::SnakePanel(QWidget* parent) : QWidget(parent) {
   bubbleRow->addWidget(add);
   bubbleRow->addWidget(del);
   layout->addLayout(bubbleRow);
+  auto* suggest = new QPushButton(tr("Suggest bubbles"));
+  suggest->setObjectName("suggest-bubbles");
+  suggest->setToolTip(tr("A bubble in each bright component of the bone probability map (the thresholds), in the "
+                         "ROI: keep them, or select one and Delete it"));
+  layout->addWidget(suggest);
+  connect(suggest, &QPushButton::clicked, this, [this] { emit suggestBubblesRequested(); });
   connect(bubbles_, &QListWidget::currentRowChanged, this, [this](int row) { emit bubbleSelected(row); });
   connect(radius_, &QDoubleSpinBox::valueChanged, this, [this](double v) { emit radiusChanged(v); });
   connect(add, &QPushButton::clicked, this, [this] { emit addBubbleRequested(); });

@@ -44,6 +44,7 @@ class SnakePanel : public QWidget {
   void bubbleSelected(int index);
   void radiusChanged(double mm);  // for the selected bubble
   void addBubbleRequested();      // at the crosshair
+  void suggestBubblesRequested();  // one per bright component (segmentation::suggestBubbles)
   void deleteBubbleRequested();
   void stepRequested(int iterations);
   void playToggled(bool play);

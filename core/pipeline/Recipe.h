@@ -19,6 +19,7 @@
 #include "image/WienerFilter.h"
 #include "io/SliceCheck.h"
 #include "pipeline/MeshStages.h"
+#include "segmentation/BubbleSuggestions.h"
 #include "segmentation/ConnectedComponents.h"
 #include "segmentation/HoleFill.h"
 #include "segmentation/IntensityRegion.h"
@@ -31,7 +32,8 @@ namespace osteo::pipeline {
 
 using Stage = std::variant<io::ReplaceSlicesParams, segmentation::TableRemovalParams, image::CropParams,
                            image::StretchParams, image::AnisoParams, image::GaussianParams, image::MedianParams,
-                           image::WienerParams, segmentation::IntensityRegionParams, segmentation::SnakeParams,
+                           image::WienerParams, segmentation::IntensityRegionParams, segmentation::SuggestBubblesParams,
+                           segmentation::SnakeParams,
                            segmentation::HoleFillParams, segmentation::SolidifyParams, segmentation::ComponentsParams,
                            surface::SurfaceParams,
                            volmesh::TetParams, ExportParams>;

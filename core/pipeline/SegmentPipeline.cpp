@@ -34,6 +34,7 @@ struct State {
   image::Box roi;                 // of the working image, in scan voxels
   std::optional<FloatVolume> work;  // filtered intensities on the ROI
   std::optional<FloatVolume> speed; // bone probability map on the ROI
+  std::vector<segmentation::Bubble> suggested;  // by suggest_bubbles, for the snake
   std::optional<LabelVolume> mask;  // binary result on the ROI (1 = bone)
   std::optional<LabelVolume> labels;  // on the full grid, for the mesh stages
   segmentation::LabelTable table;
@@ -130,10 +131,18 @@ struct Runner {
     for (float v : st.speed->data) bone += v > 0;
     return nlohmann::json{{"voxels", st.speed->geom.voxelCount()}, {"positive_voxels", bone}};
   }
+  StageOutcome operator()(const segmentation::SuggestBubblesParams& p) {
+    if (!st.speed) return badInput("suggest_bubbles needs intensity_region before it");
+    st.suggested = segmentation::suggestBubbles(*st.speed, st.roi.lo, p);
+    nlohmann::json bubbles = nlohmann::json::array();
+    for (const auto& b : st.suggested) bubbles.push_back({b.center[0], b.center[1], b.center[2], b.radiusMm});
+    return nlohmann::json{{"bubbles", bubbles}};
+  }
   StageOutcome operator()(const segmentation::SnakeParams& given) {
     if (!st.speed) return badInput("region_competition needs intensity_region before it");
     if (auto s = validate(given); !s) return s.error();
     segmentation::SnakeParams p = given;
+    p.bubbles.insert(p.bubbles.end(), st.suggested.begin(), st.suggested.end());
     for (const auto& b : given.bubblesMm) {  // world seeds onto this scan's grid
       for (double v : b)
         if (!std::isfinite(v)) return badInput("region_competition: bubbles_mm holds a number that is not finite");

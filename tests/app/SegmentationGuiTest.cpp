@@ -441,6 +441,21 @@ class SegmentationGuiTest : public QObject {
     screenshot(window_.get(), "segmentation-reference-dice");
   }
 
+  // Suggest bubbles: one in each bone of the phantom, each inside its bone, added to the list.
+  void suggestBubblesPlacesOneInEachBone() {
+    raise(window_.get(), "snake");
+    const size_t before = window_->bubbles().size();
+    click(window_->snakePanel()->findChild<QPushButton*>("suggest-bubbles"));
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->busy() && window_->bubbles().size() >= before + 2, 10000);
+    const auto ph = phantom::makeLimbPhantom({});
+    const auto& b = window_->bubbles();
+    QCOMPARE(ph.truth.at(b[before].center[0], b[before].center[1], b[before].center[2]), phantom::kTibiaLabel);
+    QCOMPARE(ph.truth.at(b[before + 1].center[0], b[before + 1].center[1], b[before + 1].center[2]), phantom::kFibulaLabel);
+    QCOMPARE(window_->selectedBubble(), int(before));
+    goToAxialSlice(b[before].center[2]);
+    screenshot(window_.get(), "segmentation-suggested-bubbles");
+  }
+
   void presetLoadsFilterChainThresholdsAndSnakeForces() {
     QVERIFY(window_->applyPreset("femur"));
     const auto& chain = window_->filterPanel()->chain();

@@ -206,3 +206,21 @@ TEST_F(CliPhantom, DiceWithoutALabelReportsEveryLabelAtOnce) {
   EXPECT_NE(r.out.find("fibula"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("mean Dice of 2 labels: 1.0000"), std::string::npos) << r.out;
 }
+
+TEST_F(CliPhantom, SegmentAutoBubblesSeedsTheSnakeWithoutAnyBubbleGiven) {
+  auto r = cli("segment " + file("phantom.nii.gz") + " --recipe " + file("phantom-recipe.json") +
+               " --set 'region_competition.bubbles=[]' --auto-bubbles --set suggest_bubbles.max_bubbles=1 --out " +
+               file("auto.nii.gz") + " --report " + file("auto.json"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto report = readJson(file("auto.json"));
+  nlohmann::json bubble, snake;
+  for (const auto& s : report["stages"]) {
+    if (s["stage"] == "suggest_bubbles") bubble = s["result"]["bubbles"].at(0);
+    if (s["stage"] == "region_competition") snake = s["result"];
+  }
+  ASSERT_TRUE(bubble.is_array());
+  auto truth = io::readLabelMap(file("phantom-truth.nii.gz"));
+  ASSERT_TRUE(truth);
+  EXPECT_EQ(truth->labels.at(bubble[0].get<int64_t>(), bubble[1].get<int64_t>(), bubble[2].get<int64_t>()), 6);  // in the tibia
+  EXPECT_GT(snake["foreground_voxels"].get<int64_t>(), 1000);  // the snake grew from it
+}

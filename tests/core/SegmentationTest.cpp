@@ -6,8 +6,10 @@
 
 #include "phantom/LimbPhantom.h"
 #include "pipeline/SegmentPipeline.h"
+#include "segmentation/BubbleSuggestions.h"
 #include "segmentation/ConnectedComponents.h"
 #include "segmentation/HoleFill.h"
+#include "segmentation/IntensityRegion.h"
 #include "segmentation/RegionCompetition.h"
 #include "segmentation/TableRemoval.h"
 
@@ -219,4 +221,25 @@ TEST(Dice, EveryLabelOfEitherMapInOnePass) {
   EXPECT_DOUBLE_EQ((*all)[0].dice(), *pipeline::dice(a, 3, b, 3));
   g.dims = {10, 10, 9};
   EXPECT_FALSE(pipeline::dicePerLabel(a, image::LabelVolume(g)));
+}
+
+TEST(BubbleSuggestions, OneBubbleInEachBoneOfThePhantomAndNoneInTheTable) {
+  const auto ph = phantom::makeLimbPhantom({});
+  auto p = segmentation::intensityRegion(image::convertVolume<float>(ph.scan), segmentation::IntensityRegionParams{});
+  ASSERT_TRUE(p);
+  const auto bubbles = segmentation::suggestBubbles(*p, {0, 0, 0}, {});
+  ASSERT_GE(bubbles.size(), 2u);
+  // Largest first: the tibia, then the fibula; each seed inside its bone.
+  EXPECT_EQ(ph.truth.at(bubbles[0].center[0], bubbles[0].center[1], bubbles[0].center[2]), phantom::kTibiaLabel);
+  EXPECT_EQ(ph.truth.at(bubbles[1].center[0], bubbles[1].center[1], bubbles[1].center[2]), phantom::kFibulaLabel);
+  for (const auto& b : bubbles) {
+    EXPECT_GT(b.radiusMm, 0);
+    EXPECT_LE(b.radiusMm, 5.0);
+  }
+  // A shift moves them onto the scan's indices (an ROI's corner); a larger bound leaves only the tibia.
+  segmentation::SuggestBubblesParams one;
+  one.maxBubbles = 1;
+  const auto shifted = segmentation::suggestBubbles(*p, {10, 20, 30}, one);
+  ASSERT_EQ(shifted.size(), 1u);
+  EXPECT_EQ(shifted[0].center[2], bubbles[0].center[2] + 30);
 }

@@ -128,6 +128,8 @@ class MainWindow : public QMainWindow {
   void keepLargestOfActiveLabel();
   void solidifyActiveLabel();  // a job: the label map copied, solidified off the GUI thread
   void suggestBubbles();       // a job: one bubble per bright component of the ROI, added to the bubbles
+  // The active label's voxels above the crosshair's axial plane become a new label: one undoable edit.
+  void splitActiveLabelAbove();
   void fillPolygon(bool erase);
   void pastePolygonOnNextSlice();
   void moveCursor(const Index3& voxel);  // the linked crosshair to a voxel, every view following

@@ -109,6 +109,7 @@ void MainWindow::buildSegmentationDocks() {
   connect(toolPanel_, &ToolPanel::fillHoles, this, &MainWindow::fillHolesOfActiveLabel);
   connect(toolPanel_, &ToolPanel::keepLargest, this, &MainWindow::keepLargestOfActiveLabel);
   connect(toolPanel_, &ToolPanel::solidify, this, &MainWindow::solidifyActiveLabel);
+  connect(toolPanel_, &ToolPanel::splitAbove, this, &MainWindow::splitActiveLabelAbove);
 
   snakePanel_ = new SnakePanel;
   runner_ = new SnakeRunner(this);
@@ -405,6 +406,28 @@ void MainWindow::keepLargestOfActiveLabel() {
       tr("Keep largest component"),
       [](image::LabelVolume& l, uint8_t label) { return segmentation::cleanComponents(l, label, {}); },
       tr("Removed %1 voxels of smaller components"), segmentation::ComponentsParams{});
+}
+
+void MainWindow::splitActiveLabelAbove() {
+  if (!doc_.labels()) return;
+  const uint8_t label = labelPanel_->activeLabel();
+  const int64_t plane = viewState_->cursor()[2];
+  const image::LabelVolume& l = *doc_.labels();
+  const int64_t slice = l.geom.dims[0] * l.geom.dims[1];
+  uint8_t next = 1;  // the new label: the next value the table has not used (as Add label picks it)
+  for (const auto& t : doc_.settings().labels.labels) next = std::max<uint8_t>(next, uint8_t(t.value + 1));
+  if (next == 0) return refused(badInput("all 255 label values are used"));
+  std::vector<segmentation::LabelDelta::Change> moved;
+  for (int64_t o = (plane + 1) * slice; o < l.geom.voxelCount(); ++o)
+    if (l.data[size_t(o)] == label) moved.push_back({o, label, next});
+  if (moved.empty()) {
+    statusBar()->showMessage(tr("The active label has no voxel above the crosshair's axial plane"), 4000);
+    return;
+  }
+  labelPanel_->addLabel();  // the table gains `next` (journalled), and it becomes the active label
+  const int64_t n = int64_t(moved.size());
+  commitLabelEdit(segmentation::LabelDelta::fromChanges(std::move(moved)), false, tr("Split above slice %1").arg(plane));
+  statusBar()->showMessage(tr("%1 voxels above slice %2 are now label %3").arg(n).arg(plane).arg(next), 5000);
 }
 
 void MainWindow::suggestBubbles() {

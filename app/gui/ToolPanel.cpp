@@ -101,8 +101,13 @@ ToolPanel::ToolPanel(const std::vector<std::unique_ptr<LabelTool>>& tools, QWidg
   closing_->setToolTip(tr("Radius of the wrap's closing: gaps in the cortex up to twice this wide are bridged"));
   cleanRow->addWidget(holes, 0, 0);
   cleanRow->addWidget(largest, 0, 1);
+  auto* split = makeButton("split-above", tr("Split above the crosshair"),
+                           tr("The active label's voxels above the crosshair's axial plane become a new label (two "
+                              "bones joined at a joint), undoable"));
   cleanRow->addWidget(solidifyButton, 1, 0);
   cleanRow->addWidget(closing_, 1, 1);
+  cleanRow->addWidget(split, 2, 0, 1, 2);
+  connect(split, &QPushButton::clicked, this, [this] { emit splitAbove(); });
   connect(holes, &QPushButton::clicked, this, [this] { emit fillHoles(); });
   connect(largest, &QPushButton::clicked, this, [this] { emit keepLargest(); });
   connect(solidifyButton, &QPushButton::clicked, this, [this] { emit solidify(); });

@@ -2,7 +2,8 @@
 // The manual-correction tools: navigate, paintbrush, polygon and bubble placement; the brush's
 // mode (paint or erase), shape (round or square), size (voxels or mm) and 2D disc or 3D sphere; the
 // polygon's Fill, Erase inside, Paste onto the next slice and Clear; and the clean-up actions on the
-// active label: fill holes per slice, keep the largest component, and solidify (the whole bone).
+// active label: fill holes per slice, keep the largest component, solidify (the whole bone), and split
+// it in two at the crosshair's axial plane.
 #include <QWidget>
 
 #include <memory>
@@ -44,6 +45,7 @@ class ToolPanel : public QWidget {
   void fillHoles();
   void keepLargest();
   void solidify();
+  void splitAbove();
 
  private:
   QButtonGroup* tools_ = nullptr;

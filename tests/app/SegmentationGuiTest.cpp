@@ -441,6 +441,32 @@ class SegmentationGuiTest : public QObject {
     screenshot(window_.get(), "segmentation-reference-dice");
   }
 
+  // Split above the crosshair: a shaft painted over five slices, cut at the middle one into a new label
+  // (as a femur from a tibia at the knee); one undo joins it again.
+  void splitAboveTheCrosshairMakesANewLabel() {
+    window_->labelPanel()->setActiveLabel(6);
+    SliceView* axial = window_->sliceView(0);
+    click(window_->toolPanel()->button("tool-brush"));
+    for (int64_t k = 40; k < 45; ++k) {
+      goToAxialSlice(k);
+      drag(axial, {axial->widgetPoint(60, 64), axial->widgetPoint(68, 64)});
+    }
+    const int64_t painted = count(*window_->labels(), 6);
+    goToAxialSlice(42);
+    raise(window_.get(), "labels");
+    click(window_->toolPanel()->button("split-above"));
+    QCOMPARE(window_->labelPanel()->tableWidget()->rowCount(), 8);
+    QCOMPARE(window_->labelPanel()->activeLabel(), uint8_t(8));
+    QCOMPARE(window_->labels()->at(64, 64, 43), uint8_t(8));
+    QCOMPARE(window_->labels()->at(64, 64, 42), uint8_t(6));
+    QCOMPARE(count(*window_->labels(), 6) + count(*window_->labels(), 8), painted);
+    QCOMPARE(window_->document().settings().labels.labels.size(), size_t(8));  // the new label, journalled
+    QTest::qWait(100);  // the label list's replaced cell widgets go on the next turn of the event loop
+    screenshot(window_.get(), "segmentation-split-above");
+    window_->undoStack()->undo();
+    QCOMPARE(count(*window_->labels(), 6), painted);
+  }
+
   // Suggest bubbles: one in each bone of the phantom, each inside its bone, added to the list.
   void suggestBubblesPlacesOneInEachBone() {
     raise(window_.get(), "snake");

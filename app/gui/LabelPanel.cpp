@@ -91,11 +91,11 @@ void LabelPanel::refresh() {
       emit tableChanged();
     });
     list_->setCellWidget(r, 3, opacity);
-    const auto d = dice_.find(l.value);
-    auto* dice = new QTableWidgetItem(d == dice_.end() ? QString("-") : QString::number(d->second, 'f', 3));
+    auto* dice = new QTableWidgetItem;
     dice->setFlags(Qt::ItemIsEnabled | Qt::ItemIsSelectable);
     list_->setItem(r, 4, dice);
   }
+  showDice();
   if (current >= 0 && current < list_->rowCount()) list_->setCurrentCell(current, 2);
   refreshing_ = false;
   refreshDrawOver();
@@ -115,7 +115,17 @@ void LabelPanel::refreshDrawOver() {
 void LabelPanel::setDice(std::map<uint8_t, double> dice) {
   dice_ = std::move(dice);
   list_->setColumnHidden(4, dice_.empty());
-  refresh();
+  showDice();  // after every edit: only the column's texts, not the rows' widgets
+}
+
+void LabelPanel::showDice() {
+  const bool was = refreshing_;
+  refreshing_ = true;  // not a rename
+  for (int r = 0; r < list_->rowCount(); ++r) {
+    const auto d = dice_.find(table_.labels[size_t(r)].value);
+    list_->item(r, 4)->setText(d == dice_.end() ? QString("-") : QString::number(d->second, 'f', 3));
+  }
+  refreshing_ = was;
 }
 
 void LabelPanel::setTable(const segmentation::LabelTable& t) {
@@ -149,16 +159,17 @@ void LabelPanel::setDrawRule(const segmentation::DrawRule& r) {
   drawOver_->setCurrentIndex(index);
 }
 
-void LabelPanel::addLabel() {
+uint8_t LabelPanel::addLabel() {
   uint8_t next = 1;
   for (const auto& l : table_.labels) next = std::max<uint8_t>(next, uint8_t(l.value + 1));
-  if (next == 0) return;  // all 255 used
+  if (next == 0) return 0;  // all 255 used
   // Golden-angle hues keep new labels distinct from each other.
   const QColor c = QColor::fromHsv(int(next * 137.5) % 360, 200, 230);
   table_.labels.push_back({next, "label " + std::to_string(next), {uint8_t(c.red()), uint8_t(c.green()), uint8_t(c.blue())}});
   refresh();
   list_->setCurrentCell(list_->rowCount() - 1, 2);
   emit tableChanged();
+  return next;
 }
 
 void LabelPanel::setColour(int row, const QColor& c) {

@@ -30,7 +30,7 @@ class LabelPanel : public QWidget {
   void setDrawRule(const segmentation::DrawRule& r);
   QTableWidget* tableWidget() const { return list_; }
   QComboBox* drawOverBox() const { return drawOver_; }
-  void addLabel();
+  uint8_t addLabel();  // the value added, 0 when all 255 are used
   void setColour(int row, const QColor& c);
 
  signals:
@@ -41,6 +41,7 @@ class LabelPanel : public QWidget {
  private:
   void refresh();
   void refreshDrawOver();
+  void showDice();
   segmentation::LabelTable table_;
   std::map<uint8_t, double> dice_;
   QTableWidget* list_ = nullptr;

@@ -440,10 +440,7 @@ void MainWindow::cropToRoi() {
       statusBar()->showMessage(tr("The ROI does not fit the volume"), 4000);
       return;
     }
-  document::Layers cropped{std::make_shared<const image::ScanVolume>(image::crop(*doc_.volume(), box)),
-                           std::make_shared<image::LabelVolume>(image::crop(*doc_.labels(), box))};
-  perform(std::make_unique<document::LayersEdit>(doc_.layers(), std::move(cropped), document::cropRecord(box),
-                                                 tr("Crop to ROI").toStdString()));
+  perform(document::cropEdit(doc_.layers(), box, document::cropRecord(box)));
 }
 
 void MainWindow::replaceDefectiveSlices() {
@@ -499,7 +496,7 @@ void MainWindow::updateHistogram() {
   watcher->setFuture(QtConcurrent::run([volume, box] { return image::intensityHistogram(*volume, 8, box ? &*box : nullptr); }));
 }
 
-void MainWindow::onCursorMoved(const Index3& voxel) { viewState_->setCursor(voxel); }
+void MainWindow::moveCursor(const Index3& voxel) { viewState_->setCursor(voxel); }
 
 bool MainWindow::startJob(const QString& what, std::function<QString(TaskContext&)> work, std::function<void()> done,
                           std::function<void()> always) {

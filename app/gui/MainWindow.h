@@ -191,7 +191,6 @@ class MainWindow : public QMainWindow {
   void dropEvent(QDropEvent* e) override;
   // For a folder holding several DICOM series: asks which one (nullopt = cancelled).
   std::optional<std::string> chooseSeries(const std::vector<io::DicomSeriesSummary>& series);
-  void onCursorMoved(const Index3& voxel);
   void showWindowLevel();  // the 3D view and the histogram after the window/level changed
   Result<image::LabelVolume> referenceOnTheDocumentsGrid(image::LabelVolume reference) const;
   void updateReferenceDice();  // off the GUI thread, on a snapshot of the label map
@@ -200,6 +199,7 @@ class MainWindow : public QMainWindow {
   void buildSegmentationDocks();
   // An edit journalled and applied, then pushed on the undo stack; false (and said) when refused.
   bool perform(std::unique_ptr<document::Edit> edit);
+  bool performed(const Status& st, const QString& what);  // the document's answer: pushed, or said
   void documentChanged(const document::Change& c);  // the document's listener: redraw, stale meshes
   void showLayers();           // the document's volume and label map in every view
   void mirrorHistory();        // the undo stack rebuilt from the document's history (after a replay)

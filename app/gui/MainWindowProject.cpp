@@ -79,7 +79,11 @@ void MainWindow::mirrorHistory() {
 
 bool MainWindow::perform(std::unique_ptr<document::Edit> edit) {
   const QString what = QString::fromStdString(edit->what());
-  if (auto st = doc_.perform(std::move(edit)); !st) {
+  return performed(doc_.perform(std::move(edit)), what);
+}
+
+bool MainWindow::performed(const Status& st, const QString& what) {
+  if (!st) {
     refused(st);
     return false;
   }

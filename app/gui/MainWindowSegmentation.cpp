@@ -225,11 +225,8 @@ void MainWindow::updateLabelColours() {
 void MainWindow::commitLabelEdit(segmentation::LabelDelta delta, bool painted, const QString& what,
                                  const nlohmann::json& from) {
   if (delta.empty()) return;
-  const Status st = painted ? doc_.performPainted(std::move(delta), what.toStdString(), from)
-                            : doc_.perform(std::make_unique<document::LabelMapEdit>(std::move(delta), what.toStdString(), from));
-  if (!st) return refused(st);
-  setWindowModified(true);
-  undo_->push(new DocumentCommand(this, what));
+  if (painted) performed(doc_.performPainted(std::move(delta), what.toStdString(), from), what);
+  else perform(std::make_unique<document::LabelMapEdit>(std::move(delta), what.toStdString(), from));
 }
 
 void MainWindow::applyFilterChain(bool roiOnly) {
@@ -257,8 +254,7 @@ void MainWindow::applyFilterChain(bool roiOnly) {
         return {};
       },
       [this, record, out] {
-        document::Layers filtered{std::make_shared<const image::ScanVolume>(std::move(*out)), doc_.labels()};
-        if (perform(std::make_unique<document::LayersEdit>(doc_.layers(), std::move(filtered), record, tr("Filter").toStdString())))
+        if (perform(document::filterEdit(doc_.layers(), std::make_shared<const image::ScanVolume>(std::move(*out)), record)))
           statusBar()->showMessage(tr("Filtered"), 3000);
       });
 }
@@ -413,18 +409,17 @@ void MainWindow::splitActiveLabelAbove() {
   const uint8_t label = labelPanel_->activeLabel();
   const int64_t plane = viewState_->cursor()[2];
   const image::LabelVolume& l = *doc_.labels();
-  const int64_t slice = l.geom.dims[0] * l.geom.dims[1];
-  uint8_t next = 1;  // the new label: the next value the table has not used (as Add label picks it)
-  for (const auto& t : doc_.settings().labels.labels) next = std::max<uint8_t>(next, uint8_t(t.value + 1));
-  if (next == 0) return refused(badInput("all 255 label values are used"));
-  std::vector<segmentation::LabelDelta::Change> moved;
-  for (int64_t o = (plane + 1) * slice; o < l.geom.voxelCount(); ++o)
-    if (l.data[size_t(o)] == label) moved.push_back({o, label, next});
-  if (moved.empty()) {
+  const auto above = l.data.begin() + (plane + 1) * l.geom.dims[0] * l.geom.dims[1];
+  if (std::find(above, l.data.end(), label) == l.data.end()) {
     statusBar()->showMessage(tr("The active label has no voxel above the crosshair's axial plane"), 4000);
     return;
   }
-  labelPanel_->addLabel();  // the table gains `next` (journalled), and it becomes the active label
+  // The new label (journalled in the table), which becomes the active one.
+  const uint8_t next = labelPanel_->addLabel();
+  if (next == 0) return refused(badInput("all 255 label values are used"));
+  std::vector<segmentation::LabelDelta::Change> moved;
+  for (auto it = above; it != l.data.end(); ++it)
+    if (*it == label) moved.push_back({int64_t(it - l.data.begin()), label, next});
   const int64_t n = int64_t(moved.size());
   commitLabelEdit(segmentation::LabelDelta::fromChanges(std::move(moved)), false, tr("Split above slice %1").arg(plane));
   statusBar()->showMessage(tr("%1 voxels above slice %2 are now label %3").arg(n).arg(plane).arg(next), 5000);
@@ -440,7 +435,7 @@ void MainWindow::suggestBubbles() {
   startJob(
       tr("Suggesting bubbles..."),
       [volume, box, region, found](TaskContext&) -> QString {
-        auto p = segmentation::intensityRegion(image::convertVolume<float>(image::crop(*volume, box)), region);
+        auto p = segmentation::intensityRegionIn(*volume, box, region);
         if (!p) return QString::fromStdString(p.error().message);
         *found = segmentation::suggestBubbles(*p, box.lo, {});
         return {};

@@ -30,6 +30,5 @@ LabelTool& MainWindow::toolOf(int view) const { return *tools_[size_t(views_[vie
 
 void MainWindow::fillPolygon(bool erase) { polygonTool_->fill(erase); }
 void MainWindow::pastePolygonOnNextSlice() { polygonTool_->pasteOnNextSlice(); }
-void MainWindow::moveCursor(const Index3& voxel) { onCursorMoved(voxel); }
 
 }  // namespace osteo::app

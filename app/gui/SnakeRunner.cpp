@@ -73,7 +73,7 @@ void SnakeRunner::start(std::shared_ptr<const image::ScanVolume> scan, const ima
   watcher_ = new QFutureWatcher<QString>(this);
   connect(watcher_, &QFutureWatcher<QString>::finished, this, &SnakeRunner::finished);
   watcher_->setFuture(QtConcurrent::run([this, scan, box, region, params] { return guarded([&]() -> QString {
-    auto speed = segmentation::intensityRegion(image::convertVolume<float>(image::crop(*scan, box)), region);
+    auto speed = segmentation::intensityRegionIn(*scan, box, region);
     if (!speed) return QString::fromStdString(speed.error().message);
     auto rc = segmentation::RegionCompetition::create(std::move(speed).value(), params, box.lo);
     if (!rc) return QString::fromStdString(rc.error().message);

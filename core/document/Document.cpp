@@ -1,7 +1,6 @@
 #include "document/Document.h"
 
 #include "document/Replay.h"
-#include "image/Crop.h"
 
 namespace osteo::document {
 
@@ -108,15 +107,13 @@ Result<std::unique_ptr<Edit>> Document::fromRecord(const nlohmann::json& e, cons
   if (op == "crop") {
     auto box = boxInGrid(e.at("box"), layers_.volume->geom);
     if (!box) return box.error();
-    Layers after{std::make_shared<const image::ScanVolume>(image::crop(*layers_.volume, *box)),
-                 std::make_shared<image::LabelVolume>(image::crop(*layers_.labels, *box))};
-    return std::unique_ptr<Edit>(std::make_unique<LayersEdit>(layers_, std::move(after), e, "Crop to ROI"));
+    return cropEdit(layers_, *box, e);
   }
   if (op == "filter") {
     if (nextFilter >= filters.volumes.size()) return filters.error.value_or(badInput("a filter edit was not recomputed"));
     const auto& volume = filters.volumes[nextFilter++];
     if (volume->geom.dims != layers_.volume->geom.dims) return badInput("the filtered scan is not on the label map's grid");
-    return std::unique_ptr<Edit>(std::make_unique<LayersEdit>(layers_, Layers{volume, layers_.labels}, e, "Filter"));
+    return filterEdit(layers_, volume, e);
   }
   if (op == "label") {
     auto d = segmentation::LabelDelta::fromJson(e.contains("runs") ? e.at("runs") : nlohmann::json(),
@@ -155,7 +152,7 @@ Status Document::replay(const ProjectState& s, const FilterResults& filters, boo
       edit = badInput(ex.what());
     }
     if (!edit) {
-      result = badInput("edit " + std::to_string(i + 1) + " (" + all[i].value("op", "?") + ") does not apply: " + edit.error().message);
+      result = editError(i, all[i], edit.error().message);
       break;
     }
     result = perform(std::move(edit).value());

@@ -16,4 +16,14 @@ int64_t LayersEdit::bytes() const {
   return b;
 }
 
+std::unique_ptr<Edit> cropEdit(const Layers& now, const image::Box& box, nlohmann::json record) {
+  Layers after{std::make_shared<const image::ScanVolume>(image::crop(*now.volume, box)),
+               std::make_shared<image::LabelVolume>(image::crop(*now.labels, box))};
+  return std::make_unique<LayersEdit>(now, std::move(after), std::move(record), "Crop to ROI");
+}
+
+std::unique_ptr<Edit> filterEdit(const Layers& now, std::shared_ptr<const image::ScanVolume> filtered, nlohmann::json record) {
+  return std::make_unique<LayersEdit>(now, Layers{std::move(filtered), now.labels}, std::move(record), "Filter");
+}
+
 }  // namespace osteo::document

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "image/Crop.h"
 #include "image/Volume.h"
 #include "segmentation/LabelEdit.h"
 
@@ -66,5 +67,10 @@ class LayersEdit final : public Edit {
   nlohmann::json record_;
   std::string what_;
 };
+
+// The edits a crop to `box` and a filter chain's result `filtered` make of the layers `now`, as the
+// workstation performs them and a replay rebuilds them (`record`: their journal record).
+std::unique_ptr<Edit> cropEdit(const Layers& now, const image::Box& box, nlohmann::json record);
+std::unique_ptr<Edit> filterEdit(const Layers& now, std::shared_ptr<const image::ScanVolume> filtered, nlohmann::json record);
 
 }  // namespace osteo::document

@@ -95,9 +95,17 @@ nlohmann::json roiRecord(const std::optional<image::Box>& b) {
 }
 
 nlohmann::json toJson(const ProjectState& s) {
-  return {{"format", "osteomesh-project"}, {"version", 2},     {"scan", s.scan},
-          {"series_uid", s.seriesUid},     {"scan_grid", s.scanGrid ? gridJson(*s.scanGrid) : nlohmann::json()},     {"window", s.window}, {"level", s.level}, {"replace_defective", s.replaceDefective},
-          {"roi", s.roi ? boxJson(*s.roi) : nlohmann::json()},  {"edits", s.edits}, {"redo", s.redo},
+  return {{"format", "osteomesh-project"},
+          {"version", 2},
+          {"scan", s.scan},
+          {"series_uid", s.seriesUid},
+          {"scan_grid", s.scanGrid ? gridJson(*s.scanGrid) : nlohmann::json()},
+          {"window", s.window},
+          {"level", s.level},
+          {"replace_defective", s.replaceDefective},
+          {"roi", s.roi ? boxJson(*s.roi) : nlohmann::json()},
+          {"edits", s.edits},
+          {"redo", s.redo},
           {"settings", s.settings}};
 }
 

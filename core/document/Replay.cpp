@@ -24,11 +24,11 @@ Result<image::ScanVolume> filtered(const image::ScanVolume& scan, const nlohmann
   return pipeline::filterScan(scan, *chain, box, ctx);
 }
 
-Error namedError(int index, const nlohmann::json& e, const std::string& message) {
+}  // namespace
+
+Error editError(size_t index, const nlohmann::json& e, const std::string& message) {
   return {ErrorKind::BadInput, "edit " + std::to_string(index + 1) + " (" + e.value("op", "?") + ") does not apply: " + message};
 }
-
-}  // namespace
 
 Result<ReplayedProject> replayProject(const ProjectState& project, TaskContext& ctx) {
   if (project.scan.empty()) return badInput("the project names no scan");
@@ -76,19 +76,19 @@ FilterResults replayFilters(std::shared_ptr<const image::ScanVolume> scan, const
       const std::string op = e.at("op").get<std::string>();
       if (op == "crop") {
         auto box = boxInGrid(e.at("box"), scan->geom);
-        if (!box) out.error = namedError(int(i), e, box.error().message);
+        if (!box) out.error = editError(i, e, box.error().message);
         else scan = std::make_shared<const image::ScanVolume>(image::crop(*scan, *box));
       } else if (op == "filter") {
         auto f = filtered(*scan, e, ctx);
         if (!f) {
-          out.error = f.error().kind == ErrorKind::Cancelled ? f.error() : namedError(int(i), e, f.error().message);
+          out.error = f.error().kind == ErrorKind::Cancelled ? f.error() : editError(i, e, f.error().message);
         } else {  // shared with the caller: each result is held once
           scan = std::make_shared<const image::ScanVolume>(std::move(f).value());
           out.volumes.push_back(scan);
         }
       }
     } catch (const std::exception& ex) {
-      out.error = namedError(int(i), e, ex.what());
+      out.error = editError(i, e, ex.what());
     }
   }
   return out;

@@ -28,6 +28,9 @@ struct ReplayedProject {
 
 Result<ReplayedProject> replayProject(const ProjectState& project, TaskContext& ctx);
 
+// "edit 3 (crop) does not apply: ..." for the 0-based `index`-th edit record `e`.
+Error editError(size_t index, const nlohmann::json& e, const std::string& message);
+
 // The scan after each filter edit of `edits`, computed in order with the crops between them (label
 // edits skipped): the costly part of a replay, for a caller that applies the edits itself (the
 // workstation, off its GUI thread). On an edit that does not apply: the volumes before it and the error.

@@ -19,4 +19,8 @@ Result<image::FloatVolume> intensityRegion(const image::FloatVolume& in, const I
   return out;
 }
 
+Result<image::FloatVolume> intensityRegionIn(const image::ScanVolume& scan, const image::Box& box, const IntensityRegionParams& p) {
+  return intensityRegion(image::convertVolume<float>(image::crop(scan, box)), p);
+}
+
 }  // namespace osteo::segmentation

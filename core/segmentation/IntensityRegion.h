@@ -3,6 +3,7 @@
 //   P(x) = tanh((x - lower) / s) + tanh((upper - x) / s) - 1,   s = smoothness (HU)
 // P is +1 well inside [lower, upper] (bone), -1 well outside and 0 at either threshold.
 #include "base/Result.h"
+#include "image/Crop.h"
 #include "image/Volume.h"
 #include "base/Params.h"
 
@@ -25,5 +26,7 @@ struct IntensityRegionParams {
 
 double intensityRegionValue(const IntensityRegionParams& p, double x);
 Result<image::FloatVolume> intensityRegion(const image::FloatVolume& in, const IntensityRegionParams& p);
+// The map of the scan inside `box` (an ROI; its first voxel is the map's first).
+Result<image::FloatVolume> intensityRegionIn(const image::ScanVolume& scan, const image::Box& box, const IntensityRegionParams& p);
 
 }  // namespace osteo::segmentation

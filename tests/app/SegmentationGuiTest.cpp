@@ -57,6 +57,13 @@ image::LabelVolume snakeMask(app::MainWindow* w, uint8_t value) {
 }
 
 
+// The mouse path of a circle of radius r voxels about in-plane voxel (u, v), as a brush drag follows it.
+std::vector<QPointF> ringAround(SliceView* view, double u, double v, double r) {
+  std::vector<QPointF> path;
+  for (int a = 0; a <= 72; ++a) path.push_back(view->widgetPoint(u + r * std::cos(a * M_PI / 36), v + r * std::sin(a * M_PI / 36)));
+  return path;
+}
+
 // Brings a panel's tab to the front, as a user would before using it (and for the screenshots).
 void raise(app::MainWindow* w, const char* dock) { w->findChild<QDockWidget*>(dock)->raise(); }
 
@@ -369,9 +376,7 @@ class SegmentationGuiTest : public QObject {
     // A ring drawn with the brush, plus a speck far away.
     click(window_->toolPanel()->button("tool-brush"));
     window_->toolPanel()->sizeBox()->setValue(3);
-    std::vector<QPointF> ring;
-    for (int a = 0; a <= 72; ++a)
-      ring.push_back(axial->widgetPoint(64 + 15 * std::cos(a * M_PI / 36), 64 + 15 * std::sin(a * M_PI / 36)));
+    const std::vector<QPointF> ring = ringAround(axial, 64, 64, 15);
     drag(axial, ring);
     drag(axial, {axial->widgetPoint(10, 10)});
     const int64_t ringVoxels = count(*window_->labels(), 6);
@@ -391,9 +396,7 @@ class SegmentationGuiTest : public QObject {
     SliceView* axial = window_->sliceView(0);
     click(window_->toolPanel()->button("tool-brush"));
     window_->toolPanel()->sizeBox()->setValue(3);
-    std::vector<QPointF> ring;
-    for (int a = 0; a <= 72; ++a)
-      ring.push_back(axial->widgetPoint(64 + 15 * std::cos(a * M_PI / 36), 64 + 15 * std::sin(a * M_PI / 36)));
+    const std::vector<QPointF> ring = ringAround(axial, 64, 64, 15);
     for (int64_t k = 40; k < 45; ++k) {
       goToAxialSlice(k);
       drag(axial, ring);

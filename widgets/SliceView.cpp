@@ -269,7 +269,9 @@ void SliceView::paintEvent(QPaintEvent*) {
     if (std::abs(d) >= b.radiusMm) continue;
     const double rc = std::sqrt(b.radiusMm * b.radiusMm - d * d) * pxPerMm;
     const bool selected = int(i) == selectedBubble_;
-    p.setPen(QPen(selected ? QColor(255, 255, 0) : QColor(0, 255, 255), selected ? 2.5 : 1.5));
+    // in the colour of the label it grows, so bubbles of different bones can be told apart
+    const QColor own = b.label && colours_.alpha[b.label] > 0 ? QColor(colours_.rgb[b.label]) : QColor(0, 255, 255);
+    p.setPen(QPen(selected ? QColor(255, 255, 0) : own, selected ? 2.5 : 1.5));
     p.setBrush(Qt::NoBrush);
     p.drawEllipse(widgetPoint(double(b.center[axisU()]), double(b.center[axisV()])), rc, rc);
   }

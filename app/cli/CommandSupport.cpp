@@ -177,7 +177,7 @@ int execute(pipeline::Recipe recipe, const Args& a, io::LabelMap* labels, FileSe
     result->report["dice"] = *d;
   }
   if (!result->labels.empty() && !recipe.output.empty())
-    if (auto s = io::stageLabelMap(outputs, {result->labels, {{recipe.label}}}, recipe.output, *bits); !s)
+    if (auto s = io::stageLabelMap(outputs, {result->labels, result->table}, recipe.output, *bits); !s)
       return fail(s.error());
   if (a.has("report"))
     if (auto s = outputs.stageText(a.get("report"), jsonText(result->report, 2) + "\n"); !s) return fail(s.error());

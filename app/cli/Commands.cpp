@@ -125,13 +125,23 @@ Status applyOverrides(pipeline::Recipe& r, const Args& a) {
   if (a.has("bubble") || a.has("iterations")) {
     if (!snake) return badInput("the recipe has no region_competition stage for --bubble/--iterations");
     if (a.has("bubble")) snake->bubbles.clear();
-    for (const auto& b : a.all("bubble")) {
-      const size_t comma = b.rfind(',');
-      auto ijk = wholeNumbers(b.substr(0, comma == std::string::npos ? 0 : comma), 3, "--bubble i,j,k");
+    for (const auto& b : a.all("bubble")) {  // i,j,k,r_mm[,label]
+      std::vector<std::string> parts;
+      for (size_t from = 0;;) {
+        const size_t comma = b.find(',', from);
+        parts.push_back(b.substr(from, comma == std::string::npos ? std::string::npos : comma - from));
+        if (comma == std::string::npos) break;
+        from = comma + 1;
+      }
+      if (parts.size() != 4 && parts.size() != 5)
+        return badInput("--bubble takes i,j,k,radius_mm or i,j,k,radius_mm,label, not '" + b + "'");
+      auto ijk = wholeNumbers(parts[0] + "," + parts[1] + "," + parts[2], 3, "--bubble i,j,k");
       if (!ijk) return ijk.error();
-      auto radius = parseNumber(comma == std::string::npos ? b : b.substr(comma + 1), "--bubble radius (mm)", 1e-3, 1e4);
+      auto radius = parseNumber(parts[3], "--bubble radius (mm)", 1e-3, 1e4);
       if (!radius) return radius.error();
-      snake->bubbles.push_back({{(*ijk)[0], (*ijk)[1], (*ijk)[2]}, *radius});
+      auto label = parts.size() == 5 ? parseInteger(parts[4], "--bubble label", 1, 255) : Result<int64_t>(0);
+      if (!label) return label.error();
+      snake->bubbles.push_back({{(*ijk)[0], (*ijk)[1], (*ijk)[2]}, *radius, uint8_t(*label)});
     }
     if (a.has("iterations")) {
       auto v = parseInteger(a.get("iterations"), "--iterations", 0, 100000000);

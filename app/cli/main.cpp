@@ -23,7 +23,7 @@ const char* kUsage = R"(usage: osteomesh-cli COMMAND [ARGS]
       The procedural lower-leg phantom: DIR/phantom.nii.gz, its truth DIR/phantom-truth.nii.gz and a
       runnable tibia recipe DIR/phantom-recipe.json.
   segment SCAN --out LABELS.nii.gz [--preset NAME] [--recipe FILE] [--roi i0,j0,k0,i1,j1,k1]
-          [--bubble i,j,k,r_mm]... [--iterations N] [--lower HU --upper HU --smoothness S] [--label N]
+          [--bubble i,j,k,r_mm[,label]]... [--iterations N] [--lower HU --upper HU --smoothness S] [--label N]
           [--report REPORT.json] [--series UID] [--replace-defective] [--truth LABELS --truth-label N]
           [--save-recipe FILE] [--bits 8|16] [--auto-bubbles] [--solidify] [--set STAGE.FIELD=VALUE]...
       Scan -> filters -> intensity region -> region competition -> hole filling -> largest component.

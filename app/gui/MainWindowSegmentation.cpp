@@ -127,7 +127,7 @@ void MainWindow::buildSegmentationDocks() {
   connect(snakePanel_, &SnakePanel::addBubbleRequested, this, [this] {
     if (!doc_.volume()) return;
     auto b = bubbles_;
-    b.push_back({viewState_->cursor(), snakePanel_->radius()});
+    b.push_back({viewState_->cursor(), snakePanel_->radius(), labelPanel_->activeLabel()});
     setBubbles(std::move(b), int(bubbles_.size()));
   });
   connect(snakePanel_, &SnakePanel::suggestBubblesRequested, this, &MainWindow::suggestBubbles);
@@ -348,7 +348,7 @@ void MainWindow::ensureSnakeSession() {
   segmentation::SnakeParams p = snakePanel_->params();
   p.bubbles = bubbles_;
   snakeFrom_ = {{"roi", document::boxJson(box)}, {"stages", {pipeline::stageToJson(regionParams()), pipeline::stageToJson(p)}}};
-  runner_->start(doc_.volume(), box, regionParams(), p);
+  runner_->start(doc_.volume(), box, regionParams(), p, labelPanel_->activeLabel());
 }
 
 void MainWindow::showSnakeFrame(const SnakeFrame& f) {
@@ -366,20 +366,29 @@ void MainWindow::finishSnake() {
   const uint8_t label = labelPanel_->activeLabel();
   if (label == 0) return;
   runner_->pause();
-  segmentation::LabelStroke stroke(*doc_.labels(), label, labelPanel_->drawRule());
+  // Each bone the snake grew into its bubbles' label (the active one for bubbles of older projects).
+  image::LabelVolume& labels = *doc_.labels();
+  const segmentation::DrawRule rule = labelPanel_->drawRule();
+  std::vector<segmentation::LabelDelta::Change> painted;
   const Index3 d = f.mask->geom.dims;
   for (int64_t k = 0; k < d[2]; ++k)
     for (int64_t j = 0; j < d[1]; ++j)
-      for (int64_t i = 0; i < d[0]; ++i)
-        if (f.mask->at(i, j, k)) stroke.paint(i + f.shift[0], j + f.shift[1], k + f.shift[2]);
-  const int64_t n = stroke.changed();
+      for (int64_t i = 0; i < d[0]; ++i) {
+        const uint8_t value = f.mask->at(i, j, k);
+        const int64_t o = labels.geom.offset(i + f.shift[0], j + f.shift[1], k + f.shift[2]);
+        uint8_t& v = labels.data[size_t(o)];
+        if (!value || v == value || !rule.allows(v)) continue;
+        painted.push_back({o, v, value});
+        v = value;
+      }
+  const int64_t n = int64_t(painted.size());
   nlohmann::json from = snakeFrom_;  // the snake as it ran: its parameters and the iterations it made
   from["label"] = label;
   from["stages"][1]["params"]["iterations"] = f.status.iterations;
-  commitLabelEdit(stroke.finish(), true, tr("Snake result"), from);
+  commitLabelEdit(segmentation::LabelDelta::fromChanges(std::move(painted)), true, tr("Snake result"), from);
   // The contour is now the label: its overlay and surface go (the bubbles stay for another run).
   snakeSettingsChanged();
-  statusBar()->showMessage(tr("The contour set %1 voxels of the active label").arg(n), 4000);
+  statusBar()->showMessage(tr("The contour set %1 voxels of its bubbles' labels").arg(n), 4000);
 }
 
 // ---- label clean-up ----
@@ -432,12 +441,14 @@ void MainWindow::suggestBubbles() {
   auto volume = doc_.volume();
   const auto region = regionParams();
   auto found = std::make_shared<std::vector<segmentation::Bubble>>();
+  const uint8_t label = labelPanel_->activeLabel();
   startJob(
       tr("Suggesting bubbles..."),
-      [volume, box, region, found](TaskContext&) -> QString {
+      [volume, box, region, found, label](TaskContext&) -> QString {
         auto p = segmentation::intensityRegionIn(*volume, box, region);
         if (!p) return QString::fromStdString(p.error().message);
         *found = segmentation::suggestBubbles(*p, box.lo, {});
+        for (auto& b : *found) b.label = label;
         return {};
       },
       [this, found] {

@@ -144,8 +144,8 @@ void SnakePanel::setBubbles(const std::vector<segmentation::Bubble>& bubbles, in
   bubbles_->clear();
   for (size_t i = 0; i < bubbles.size(); ++i) {
     const auto& b = bubbles[i];
-    bubbles_->addItem(QString("%1: voxel %2, %3, %4   r %5 mm").arg(i + 1).arg(b.center[0]).arg(b.center[1]).arg(b.center[2])
-                          .arg(b.radiusMm, 0, 'f', 1));
+    bubbles_->addItem(QString("%1: voxel %2, %3, %4   r %5 mm   label %6").arg(i + 1).arg(b.center[0]).arg(b.center[1])
+                          .arg(b.center[2]).arg(b.radiusMm, 0, 'f', 1).arg(b.label));
   }
   bubbles_->setCurrentRow(selected);
   if (selected >= 0 && selected < int(bubbles.size())) {

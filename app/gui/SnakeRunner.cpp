@@ -23,14 +23,13 @@ SnakeRunner::~SnakeRunner() {
   surfaceJob_.waitForFinished();  // it reports to this object
 }
 
-void SnakeRunner::publish(const segmentation::RegionCompetition& rc, const float* phi, bool withSurface,
+void SnakeRunner::publish(const segmentation::LabelCompetition* source, image::LabelVolume mask, bool withSurface,
                           const segmentation::SnakeStatus& status) {
   SnakeFrame f;
-  f.mask = std::make_shared<const image::LabelVolume>(rc.maskOf(phi));
+  f.mask = std::make_shared<const image::LabelVolume>(std::move(mask));
   f.shift = shift_;
   f.status = status;
   // Frames of a session dropped meanwhile (new bubbles or forces) are stale: not shown.
-  const segmentation::RegionCompetition* source = &rc;
   QMetaObject::invokeMethod(this, [this, f, source] {
     if (session_.get() != source) return;
     SnakeFrame shown = f;
@@ -45,7 +44,9 @@ void SnakeRunner::publish(const segmentation::RegionCompetition& rc, const float
     TaskContext ctx;
     std::shared_ptr<const surface::Surface> made;
     try {  // a failed surface only leaves the last one shown
-      auto s = surface::isoSurface(*mask, {1}, ctx);
+      image::LabelVolume bone = *mask;  // the preview shows every bone as one surface
+      for (auto& v : bone.data) v = v != 0;
+      auto s = surface::isoSurface(bone, {1}, ctx);
       if (s) made = std::make_shared<const surface::Surface>(std::move(s).value());
     } catch (...) {
     }
@@ -59,10 +60,11 @@ void SnakeRunner::publish(const segmentation::RegionCompetition& rc, const float
 }
 
 void SnakeRunner::start(std::shared_ptr<const image::ScanVolume> scan, const image::Box& box,
-                        const segmentation::IntensityRegionParams& region, const segmentation::SnakeParams& params) {
+                        const segmentation::IntensityRegionParams& region, const segmentation::SnakeParams& params,
+                        uint8_t label) {
   if (watcher_) {  // once the current run has stopped
     pause_ = true;
-    pending_.push_back([=, this] { start(scan, box, region, params); });
+    pending_.push_back([=, this] { start(scan, box, region, params, label); });
     return;
   }
   session_.reset();
@@ -72,14 +74,14 @@ void SnakeRunner::start(std::shared_ptr<const image::ScanVolume> scan, const ima
   starting_ = true;
   watcher_ = new QFutureWatcher<QString>(this);
   connect(watcher_, &QFutureWatcher<QString>::finished, this, &SnakeRunner::finished);
-  watcher_->setFuture(QtConcurrent::run([this, scan, box, region, params] { return guarded([&]() -> QString {
+  watcher_->setFuture(QtConcurrent::run([this, scan, box, region, params, label] { return guarded([&]() -> QString {
     auto speed = segmentation::intensityRegionIn(*scan, box, region);
     if (!speed) return QString::fromStdString(speed.error().message);
-    auto rc = segmentation::RegionCompetition::create(std::move(speed).value(), params, box.lo);
+    auto rc = segmentation::LabelCompetition::create(std::move(speed).value(), params, box.lo, label);
     if (!rc) return QString::fromStdString(rc.error().message);
-    std::shared_ptr<segmentation::RegionCompetition> s(std::move(rc).value());
+    std::shared_ptr<segmentation::LabelCompetition> s(std::move(rc).value());
     QMetaObject::invokeMethod(this, [this, s] { session_ = s; }, Qt::QueuedConnection);  // before its first frame
-    publish(*s, s->levelSet().data.data(), true, s->status());
+    publish(s.get(), s->labels(), true, s->status());
     return {};
   }); }));
 }
@@ -97,21 +99,18 @@ void SnakeRunner::launch(int iterations) {
   watcher_->setFuture(QtConcurrent::run([this, rc, iterations] { return guarded([&]() -> QString {
     TaskContext ctx;
     auto lastFrame = Clock::now(), lastSurface = Clock::now();
-    auto r = rc->run(iterations, ctx, [&](int done, double rms, const float* phi) {
+    auto r = rc->run(iterations, ctx, [&](const segmentation::SnakeStatus& running, const auto& labels) {
       if (pause_) return false;
       if (msSince(lastFrame) >= kFrameMs) {
         const bool surface = msSince(lastSurface) >= kSurfaceMs;
-        segmentation::SnakeStatus running = rc->status();
-        running.iterations = done;
-        running.rmsChange = rms;
-        publish(*rc, phi, surface, running);
+        publish(rc.get(), labels(), surface, running);
         lastFrame = Clock::now();
         if (surface) lastSurface = lastFrame;
       }
       return true;
     });
     if (!r) return QString::fromStdString(r.error().message);
-    publish(*rc, rc->levelSet().data.data(), true, rc->status());
+    publish(rc.get(), rc->labels(), true, rc->status());
     return {};
   }); }));
 }
@@ -157,7 +156,7 @@ void SnakeRunner::rewind() {
   }
   if (!session_) return;
   session_->rewind();
-  publish(*session_, session_->levelSet().data.data(), true, session_->status());
+  publish(session_.get(), session_->labels(), true, session_->status());
 }
 
 void SnakeRunner::reset() {

@@ -13,13 +13,13 @@
 
 #include "image/Crop.h"
 #include "segmentation/IntensityRegion.h"
-#include "segmentation/RegionCompetition.h"
+#include "segmentation/LabelCompetition.h"
 #include "surface/Surface.h"
 
 namespace osteo::app {
 
 struct SnakeFrame {
-  std::shared_ptr<const image::LabelVolume> mask;  // on the ROI grid
+  std::shared_ptr<const image::LabelVolume> mask;  // each bone's label, on the ROI grid
   Index3 shift{0, 0, 0};                           // the ROI's first voxel in the scan
   segmentation::SnakeStatus status;
   std::shared_ptr<const surface::Surface> surface;  // set on some frames only
@@ -31,9 +31,10 @@ class SnakeRunner : public QObject {
   explicit SnakeRunner(QObject* parent = nullptr);
   ~SnakeRunner() override;
 
-  // A new session: the speed is the intensity region of the scan inside `box`.
+  // A new session: the speed is the intensity region of the scan inside `box`; bubbles without a
+  // label grow `label`.
   void start(std::shared_ptr<const image::ScanVolume> scan, const image::Box& box,
-             const segmentation::IntensityRegionParams& region, const segmentation::SnakeParams& params);
+             const segmentation::IntensityRegionParams& region, const segmentation::SnakeParams& params, uint8_t label);
   bool hasSession() const { return session_ != nullptr || starting_; }
   void step(int iterations);
   void play();  // up to the parameters' maximum iterations
@@ -53,10 +54,10 @@ class SnakeRunner : public QObject {
  private:
   void launch(int iterations);
   void finished();
-  void publish(const segmentation::RegionCompetition& rc, const float* phi, bool withSurface,
+  void publish(const segmentation::LabelCompetition* source, image::LabelVolume mask, bool withSurface,
                const segmentation::SnakeStatus& status);
 
-  std::shared_ptr<segmentation::RegionCompetition> session_;
+  std::shared_ptr<segmentation::LabelCompetition> session_;
   Index3 shift_{0, 0, 0};
   segmentation::SnakeParams params_;
   bool starting_ = false;

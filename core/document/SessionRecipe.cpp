@@ -42,7 +42,7 @@ Status walkLabelEdit(Walk& w, const nlohmann::json& e) {
     auto& snake = std::get<segmentation::SnakeParams>(stages[1]);
     for (const auto& b : snake.bubbles) {  // to world mm on the grid the snake ran on
       const Vec3 c = w.grid.toWorld({double(b.center[0]), double(b.center[1]), double(b.center[2])});
-      snake.bubblesMm.push_back({c[0], c[1], c[2], b.radiusMm});
+      snake.bubblesMm.push_back({{c[0], c[1], c[2]}, b.radiusMm, b.label});
     }
     snake.bubbles.clear();
     auto roi = boxFromJson(from.at("roi"));
@@ -89,6 +89,7 @@ Result<SessionRecipe> recipeFromProject(const ProjectState& project, const Geome
                                                           : segmentation::LabelTable::bones();
     const uint8_t value = w.label.value_or(r.label.value);
     r.label = table.find(value).value_or(segmentation::Label{value, "label " + std::to_string(int(value))});
+    r.labelTable = table;  // names the other labels the bubbles carry
   } catch (const std::exception& ex) {
     return badInput(std::string("the project's label table: ") + ex.what());
   }

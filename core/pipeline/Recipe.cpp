@@ -53,8 +53,10 @@ Result<Stage> stageFromJson(const nlohmann::json& j) {
 nlohmann::json recipeToJson(const Recipe& r) {
   nlohmann::json stages = nlohmann::json::array();
   for (const auto& s : r.stages) stages.push_back(stageToJson(s));
-  return {{"format", "osteomesh-recipe"}, {"version", 1},     {"scan", r.scan},     {"labels", r.labels},
+  nlohmann::json j = {{"format", "osteomesh-recipe"}, {"version", 1},     {"scan", r.scan},     {"labels", r.labels},
           {"series_uid", r.seriesUid},    {"output", r.output}, {"label", r.label},   {"stages", stages}};
+  if (!r.labelTable.labels.empty()) j["label_table"] = r.labelTable;
+  return j;
 }
 
 Result<Recipe> recipeFromJson(const nlohmann::json& j) {
@@ -67,6 +69,7 @@ Result<Recipe> recipeFromJson(const nlohmann::json& j) {
     r.seriesUid = j.value("series_uid", "");
     r.output = j.value("output", "");
     if (j.contains("label")) j.at("label").get_to(r.label);
+    if (j.contains("label_table")) j.at("label_table").get_to(r.labelTable);
   } catch (const std::exception& e) {
     return badInput(std::string("recipe: ") + e.what());
   }

@@ -3,7 +3,7 @@
 // and the output; segmentation stages, then optionally surface, tetgen and export.
 // It is what `osteomesh-cli run` replays, what a preset holds (without scan and output) and what the
 // report records. JSON: {"format": "osteomesh-recipe", "version": 1, "scan", "series_uid", "output",
-// "label", "stages": [{"stage": id, "version": n, "params": {...}}, ...]}.
+// "label", "label_table" (optional), "stages": [{"stage": id, "version": n, "params": {...}}, ...]}.
 #include <string>
 #include <variant>
 #include <vector>
@@ -45,7 +45,9 @@ struct Recipe {
   std::string labels;     // a label map to start from instead of segmenting (mesh-only recipes)
   std::string seriesUid;  // "" = the folder's only series
   std::string output;     // label map path (.nii.gz, .nii, .nrrd, .mha)
-  segmentation::Label label{6, "tibia", {145, 30, 180}};
+  segmentation::Label label{6, "tibia", {145, 30, 180}};  // what bubbles without a label grow
+  // Names and colours of the other labels bubbles carry (optional; else the bones' table or "label N").
+  segmentation::LabelTable labelTable;
   std::vector<Stage> stages;
 
   template <class P>

@@ -9,7 +9,7 @@
 #include "io/LabelMapFile.h"
 #include "pipeline/FilterChain.h"
 #include "base/ParamsJson.h"
-#include "segmentation/RegionCompetition.h"
+#include "segmentation/LabelCompetition.h"
 
 namespace osteo::pipeline {
 namespace {
@@ -48,11 +48,16 @@ struct State {
     if (labels) return &*labels;
     if (!mask) return badInput("the mesh stages need a label map: segment first or start from --labels");
     labels = LabelVolume(fullGrid);
-    LabelVolume part = *mask;
-    for (auto& v : part.data) v = v ? recipe->label.value : 0;
-    image::paste(*labels, part, roi);
-    table = {{recipe->label}};
+    image::paste(*labels, *mask, roi);
+    table = segmentedTable();
     return &*labels;
+  }
+
+  // The labels the snake grew: the recipe's own and those its bubbles carry.
+  segmentation::LabelTable segmentedTable() const {
+    segmentation::LabelTable given = recipe->labelTable;
+    given.labels.insert(given.labels.begin(), recipe->label);
+    return segmentation::tableFor(segmentation::labelsIn(*mask), given);
   }
 
   FloatVolume& ensureWork() {
@@ -68,6 +73,21 @@ using StageOutcome = Result<nlohmann::json>;
 
 StageOutcome needsMask(const char* id) {
   return badInput(std::string(id) + " needs the snake's result: put it after region_competition");
+}
+
+// Voxels per label of a segmentation: {"6": n, ...}.
+nlohmann::json voxelsPerLabel(const LabelVolume& m) {
+  std::array<int64_t, 256> n{};
+  for (uint8_t v : m.data) ++n[v];
+  nlohmann::json out = nlohmann::json::object();
+  for (int v = 1; v < 256; ++v)
+    if (n[size_t(v)]) out[std::to_string(v)] = n[size_t(v)];
+  return out;
+}
+
+// A clean-up stage's figures: what it changed and the bone left, per label.
+nlohmann::json cleanupFigures(const char* what, int64_t changed, const LabelVolume& m) {
+  return nlohmann::json{{what, changed}, {"voxels_per_label", voxelsPerLabel(m)}};
 }
 
 struct Runner {
@@ -144,38 +164,44 @@ struct Runner {
     segmentation::SnakeParams p = given;
     p.bubbles.insert(p.bubbles.end(), st.suggested.begin(), st.suggested.end());
     for (const auto& b : given.bubblesMm) {  // world seeds onto this scan's grid
-      for (double v : b)
+      for (double v : {b.center[0], b.center[1], b.center[2], b.radiusMm})
         if (!std::isfinite(v)) return badInput("region_competition: bubbles_mm holds a number that is not finite");
-      const Vec3 ix = st.fullGrid.toIndex({b[0], b[1], b[2]});
-      segmentation::Bubble bubble{{}, b[3]};
+      const Vec3 ix = st.fullGrid.toIndex({b.center[0], b.center[1], b.center[2]});
+      segmentation::Bubble bubble{{}, b.radiusMm, b.label};
       for (int a = 0; a < 3; ++a) {
         if (!(std::abs(ix[a]) < 1e9)) return badInput("region_competition: a bubble_mm lies far outside the scan");
         bubble.center[size_t(a)] = std::llround(ix[a]);
       }
       p.bubbles.push_back(bubble);
     }
-    auto rc = segmentation::RegionCompetition::create(std::move(*st.speed), p, st.roi.lo);
+    auto rc = segmentation::LabelCompetition::create(std::move(*st.speed), p, st.roi.lo, st.recipe->label.value);
     st.speed.reset();
     if (!rc) return rc.error();
     auto status = (*rc)->run(p.iterations, ctx);
     if (!status) return status.error();
-    st.mask = (*rc)->mask();
+    st.mask = (*rc)->labels();
     return nlohmann::json{{"iterations", status->iterations},
                           {"rms_change", status->rmsChange},
                           {"moved_voxels_per_iteration", status->movedVoxels},
                           {"converged", status->converged},
-                          {"foreground_voxels", countValue<uint8_t>(*st.mask, 1)}};
+                          {"contested_voxels", (*rc)->contested()},
+                          {"voxels_per_label", voxelsPerLabel(*st.mask)}};
   }
   StageOutcome operator()(const segmentation::HoleFillParams&) {
     if (!st.mask) return needsMask("fill_holes");
-    const int64_t filled = segmentation::fillHolesAxial(*st.mask, 1);
-    return nlohmann::json{{"voxels_filled", filled}, {"foreground_voxels", countValue<uint8_t>(*st.mask, 1)}};
+    int64_t filled = 0;
+    for (uint8_t l : segmentation::labelsIn(*st.mask)) filled += segmentation::fillHolesAxial(*st.mask, l);
+    return cleanupFigures("voxels_filled", filled, *st.mask);
   }
   StageOutcome operator()(const segmentation::SolidifyParams& p) {
     if (!st.mask) return needsMask("solidify");
-    auto added = segmentation::solidify(*st.mask, 1, p, ctx);
-    if (!added) return added.error();
-    return nlohmann::json{{"voxels_added", *added}, {"foreground_voxels", countValue<uint8_t>(*st.mask, 1)}};
+    int64_t added = 0;
+    for (uint8_t l : segmentation::labelsIn(*st.mask)) {
+      auto n = segmentation::solidify(*st.mask, l, p, ctx);
+      if (!n) return n.error();
+      added += *n;
+    }
+    return cleanupFigures("voxels_added", added, *st.mask);
   }
   StageOutcome operator()(const surface::SurfaceParams& p) {
     auto labels = st.ensureLabels();
@@ -229,8 +255,9 @@ struct Runner {
   StageOutcome operator()(const segmentation::ComponentsParams& p) {
     if (!st.mask) return needsMask("components");
     if (auto s = validate(p); !s) return s.error();
-    const int64_t removed = segmentation::cleanComponents(*st.mask, 1, p);
-    return nlohmann::json{{"voxels_removed", removed}, {"foreground_voxels", countValue<uint8_t>(*st.mask, 1)}};
+    int64_t removed = 0;  // per label: the largest component of each bone is kept
+    for (uint8_t l : segmentation::labelsIn(*st.mask)) removed += segmentation::cleanComponents(*st.mask, l, p);
+    return cleanupFigures("voxels_removed", removed, *st.mask);
   }
 };
 
@@ -340,7 +367,11 @@ Result<SegmentResult> runRecipe(const Recipe& recipe, const RunOptions& options,
                 {"peak_rss_mb", mb(peakResidentBytes())},
                 {"scan_int16_mb", mb(st.fullGrid.voxelCount() * 2)},
                 {"osteomesh_version", OSTEO_VERSION}};
-  if (!out.labels.empty()) out.report["label_voxels"] = countValue<uint8_t>(out.labels, recipe.label.value);
+  if (!out.labels.empty()) {
+    out.report["label_voxels"] = countValue<uint8_t>(out.labels, recipe.label.value);
+    out.report["voxels_per_label"] = voxelsPerLabel(out.labels);
+    out.table = st.table;
+  }
   return out;
 }
 

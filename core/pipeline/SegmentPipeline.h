@@ -24,7 +24,8 @@ struct RunOptions {
 };
 
 struct SegmentResult {
-  image::LabelVolume labels;  // on the scan's grid; recipe.label.value where bone (empty if none made)
+  image::LabelVolume labels;  // on the scan's grid: the label of each bone grown (empty if none made)
+  segmentation::LabelTable table;  // names and colours of the labels in `labels`
   nlohmann::json report;      // {"recipe", "scan", "stages": [...], "total_seconds", "peak_rss_mb", ...}
 };
 

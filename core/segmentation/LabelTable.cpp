@@ -39,4 +39,21 @@ std::optional<Label> LabelTable::find(uint8_t value) const {
   return std::nullopt;
 }
 
+std::vector<uint8_t> labelsIn(const image::LabelVolume& labels) {
+  std::array<bool, 256> seen{};
+  for (uint8_t v : labels.data) seen[v] = true;
+  std::vector<uint8_t> out;
+  for (int v = 1; v < 256; ++v)
+    if (seen[size_t(v)]) out.push_back(uint8_t(v));
+  return out;
+}
+
+LabelTable tableFor(const std::vector<uint8_t>& values, const LabelTable& given) {
+  static const LabelTable bones = LabelTable::bones();
+  LabelTable out;
+  for (uint8_t v : values)
+    out.labels.push_back(given.find(v).value_or(bones.find(v).value_or(Label{v, "label " + std::to_string(int(v)), {uint8_t(v * 97), uint8_t(255 - v * 57), uint8_t(v * 151)}})));
+  return out;
+}
+
 }  // namespace osteo::segmentation

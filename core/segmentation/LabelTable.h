@@ -9,6 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "image/Volume.h"
+
 namespace osteo::segmentation {
 
 struct Label {
@@ -29,6 +31,11 @@ struct LabelTable {
   std::optional<Label> find(uint8_t value) const;
   bool operator==(const LabelTable&) const = default;
 };
+
+// The non-zero values a label map holds, ascending.
+std::vector<uint8_t> labelsIn(const image::LabelVolume& labels);
+// A table naming `values`: each from `given` if it has it, else from the bones' table, else "label N".
+LabelTable tableFor(const std::vector<uint8_t>& values, const LabelTable& given);
 
 void to_json(nlohmann::json& j, const LabelTable& t);
 void from_json(const nlohmann::json& j, LabelTable& t);

@@ -227,14 +227,36 @@ struct RegionCompetition::Solver {
   RegionCompetitionFunction::Pointer function;
 };
 
+void RegionCompetition::buildSolver() {
+  if (solver_) return;
+  solver_.reset(new Solver{makeFunction(speed_, params_)});
+  std::vector<float>().swap(speed_.data);  // ITK holds its own copy now
+}
+
+void RegionCompetition::setBarrier(const std::vector<uint8_t>& blocked) {
+  buildSolver();
+  float* speed = solver_->function->GetSpeedImage()->GetBufferPointer();
+  const Index3 d = phi_.geom.dims, in = inner_.dims;
+  if (unblocked_.empty()) {
+    if (blocked.empty()) return;
+    unblocked_.assign(speed, speed + phi_.data.size());
+  }
+  for (int64_t k = 0; k < d[2]; ++k)
+    for (int64_t j = 0; j < d[1]; ++j)
+      for (int64_t i = 0; i < d[0]; ++i) {
+        const int64_t o = i + d[0] * (j + d[1] * k);
+        // the padding replicates the border voxel's speed, and so its barrier
+        const int64_t inner = std::clamp<int64_t>(i - kPad, 0, in[0] - 1) +
+                              in[0] * (std::clamp<int64_t>(j - kPad, 0, in[1] - 1) + in[1] * std::clamp<int64_t>(k - kPad, 0, in[2] - 1));
+        speed[o] = !blocked.empty() && blocked[size_t(inner)] ? -1.0f : unblocked_[size_t(o)];
+      }
+}
+
 Result<SnakeStatus> RegionCompetition::run(int iterations, TaskContext& ctx, const IterationHook& hook) {
   if (iterations <= 0 || status_.converged) return status_;
   using Sparse = itk::SparseFieldLevelSetImageFilter<ItkImage, ItkImage>;
   using Parallel = itk::ParallelSparseFieldLevelSetImageFilter<ItkImage, ItkImage>;
-  if (!solver_) {
-    solver_.reset(new Solver{makeFunction(speed_, params_)});
-    std::vector<float>().swap(speed_.data);  // ITK holds its own copy now
-  }
+  buildSolver();
   // Without a convergence test one solver run does all iterations; with it, chunks of
   // kConvergenceChunk iterations, stopping once the contour has (nearly) stopped moving.
   const bool testing = params_.convergence > 0;

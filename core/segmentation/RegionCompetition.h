@@ -30,7 +30,7 @@ struct SnakeParams {
   std::vector<Bubble> bubbles;  // seeds, voxel indices of the full scan
   // And seeds in world millimetres {x, y, z, radius}, which transfer to another scan of the same
   // patient position: placed at the nearest voxel of the scan the recipe runs on.
-  std::vector<std::array<double, 4>> bubblesMm;
+  std::vector<BubbleMm> bubblesMm;
   double propagation = 1.0;     // alpha, balloon weight (reference Table 9.7: 1; femur, patella: 3)
   double curvature = 0.2;       // beta, smoothing weight (Table 9.7)
   double advection = 0.0;       // gamma, pull along grad P (Table 9.7: 0)
@@ -41,8 +41,8 @@ struct SnakeParams {
   LevelSetSolver solver = LevelSetSolver::SparseField;
   template <class V>
   void visit(V& v) {
-    v("bubbles", bubbles, kAny, "Spherical seeds: centre voxel index and radius (mm)");
-    v("bubbles_mm", bubblesMm, kAny, "Spherical seeds in world mm: x, y, z, radius");
+    v("bubbles", bubbles, kAny, "Spherical seeds: centre voxel index, radius (mm) and optionally the label they grow");
+    v("bubbles_mm", bubblesMm, kAny, "Spherical seeds in world mm: x, y, z, radius and optionally the label");
     v("propagation", propagation, Range{-100, 100}, "Propagation (balloon) weight alpha");
     v("curvature", curvature, Range{0, 100}, "Curvature (smoothing) weight beta");
     v("advection", advection, Range{0, 100}, "Advection weight gamma");
@@ -78,6 +78,9 @@ class RegionCompetition {
   using IterationHook = std::function<bool(int iterations, double rmsChange, const float* phi)>;
   Result<SnakeStatus> run(int iterations, TaskContext& ctx, const IterationHook& hook = {});
   void rewind();  // back to the bubbles, exactly
+  // Where `blocked` (on the caller's grid, one byte per voxel) is non-zero the speed becomes -1 for
+  // the next runs: another label holds the voxel and pushes this front back. An empty vector lifts it.
+  void setBarrier(const std::vector<uint8_t>& blocked);
   const SnakeStatus& status() const { return status_; }
   const image::FloatVolume& levelSet() const { return phi_; }  // on the grid padded by kPad voxels
   static constexpr int64_t kPad = 2;
@@ -89,10 +92,12 @@ class RegionCompetition {
   RegionCompetition() = default;
   Geometry inner_;  // the caller's grid
   image::FloatVolume speed_, phi_, initial_;
+  std::vector<float> unblocked_;  // the solver's speed before any barrier (kept once one is set)
   SnakeParams params_;
   SnakeStatus status_;
   struct Solver;  // ITK's level-set function over the speed, built on the first run
   std::unique_ptr<Solver> solver_;
+  void buildSolver();
 };
 
 }  // namespace osteo::segmentation

@@ -222,5 +222,5 @@ TEST_F(CliPhantom, SegmentAutoBubblesSeedsTheSnakeWithoutAnyBubbleGiven) {
   auto truth = io::readLabelMap(file("phantom-truth.nii.gz"));
   ASSERT_TRUE(truth);
   EXPECT_EQ(truth->labels.at(bubble[0].get<int64_t>(), bubble[1].get<int64_t>(), bubble[2].get<int64_t>()), 6);  // in the tibia
-  EXPECT_GT(snake["foreground_voxels"].get<int64_t>(), 1000);  // the snake grew from it
+  EXPECT_GT(snake["voxels_per_label"]["6"].get<int64_t>(), 1000);  // the snake grew from it
 }

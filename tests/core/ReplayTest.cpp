@@ -181,7 +181,7 @@ TEST(SessionRecipe, PositionsInWorldMillimetresAndTheSnakeAsItRan) {
   EXPECT_TRUE(snake->bubbles.empty());
   ASSERT_EQ(snake->bubblesMm.size(), ph.tibiaBubbles.size());
   for (size_t i = 0; i < ph.tibiaBubbles.size(); ++i) {
-    const Vec3 ix = grid.toIndex({snake->bubblesMm[i][0], snake->bubblesMm[i][1], snake->bubblesMm[i][2]});
+    const Vec3 ix = grid.toIndex({snake->bubblesMm[i].center[0], snake->bubblesMm[i].center[1], snake->bubblesMm[i].center[2]});
     for (size_t a = 0; a < 3; ++a) EXPECT_NEAR(ix[a], double(ph.tibiaBubbles[i].center[a]), 1e-6);
   }
   // Without a snake result there is nothing to make a recipe of.

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "LabelPanel.h"
 #include "MainWindow.h"
 #include "SnakePanel.h"
 
@@ -37,7 +38,7 @@ void BubbleTool::press(const ToolEvent& e) {
     w_.setBubbles(bubbles, hit);
   } else {
     auto b = bubbles;
-    b.push_back({e.voxel, w_.snakePanel()->radius()});
+    b.push_back({e.voxel, w_.snakePanel()->radius(), w_.labelPanel()->activeLabel()});
     const int added = int(b.size()) - 1;
     w_.setBubbles(std::move(b), added);
     moving_ = false;

@@ -1,0 +1,46 @@
+#pragma once
+// Several bones in one snake run: the bubbles are grouped by the label they carry and each label
+// evolves its own region-competition front over the same probability map. The labels compete: a
+// voxel another label holds is a barrier (speed -1) to every other front, so one bone cannot grow
+// into its neighbour across a joint. With more than one label the fronts evolve side by side, one
+// thread each, and meet every kRound iterations, where the barriers are renewed (deterministic: each
+// front sees the others only as they were at the last meeting). A voxel two fronts still both claim
+// goes to the one it lies deeper inside.
+// With one label it is exactly one RegionCompetition.
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "segmentation/RegionCompetition.h"
+
+namespace osteo::segmentation {
+
+class LabelCompetition {
+ public:
+  // `label`: the value of bubbles that carry none (0). The map and shift as RegionCompetition's.
+  static Result<std::unique_ptr<LabelCompetition>> create(image::FloatVolume speed, const SnakeParams& p,
+                                                          const Index3& shift, uint8_t label);
+  static constexpr int kRound = 10;
+
+  // Called after every iteration (one label) or every meeting (several) with the status so far and a
+  // way to make the current label map; false pauses the run as RegionCompetition's hook does.
+  using Hook = std::function<bool(const SnakeStatus& running, const std::function<image::LabelVolume()>& labels)>;
+  Result<SnakeStatus> run(int iterations, TaskContext& ctx, const Hook& hook = {});
+  void rewind();
+  SnakeStatus status() const;
+  // Label values where bone, 0 elsewhere, on the caller's grid.
+  image::LabelVolume labels() const;
+  const std::vector<uint8_t>& values() const { return values_; }  // the competing labels, ascending
+  int64_t contested() const { return contested_; }  // voxels two fronts claimed at the last labels()
+
+ private:
+  LabelCompetition() = default;
+  // Sets each live front's barrier to the voxels the other fronts hold in `phi` (padded grids).
+  void renewBarriers(const std::vector<const float*>& phi, const std::vector<char>& alive);
+  image::LabelVolume labelsOf(const std::vector<const float*>& phi) const;
+  std::vector<uint8_t> values_;
+  std::vector<std::unique_ptr<RegionCompetition>> fronts_;  // one per value
+  mutable int64_t contested_ = 0;
+};
+
+}  // namespace osteo::segmentation

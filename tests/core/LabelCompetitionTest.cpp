@@ -1,0 +1,149 @@
+// Several bones in one snake run: bubbles carry labels, the labels compete, clean-up works per label.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "phantom/LimbPhantom.h"
+#include "pipeline/Presets.h"
+#include "pipeline/SegmentPipeline.h"
+#include "segmentation/LabelCompetition.h"
+
+using namespace osteo;
+using segmentation::SnakeParams;
+
+namespace {
+
+// Two bones end to end along z with no gap between them (a joint the threshold does not separate):
+// a cylinder of radius 6 voxels, truth label 4 below z = 32 and 5 from it up.
+struct Joint {
+  image::FloatVolume speed;
+  image::LabelVolume truth;
+};
+Joint joint() {
+  Geometry g;
+  g.dims = {24, 24, 64};
+  Joint j{image::FloatVolume(g), image::LabelVolume(g)};
+  for (int64_t k = 0; k < 64; ++k)
+    for (int64_t y = 0; y < 24; ++y)
+      for (int64_t x = 0; x < 24; ++x) {
+        const bool bone = std::hypot(x - 11.5, y - 11.5) < 6 && k >= 4 && k < 60;
+        j.speed.at(x, y, k) = bone ? 1.0f : -1.0f;
+        j.truth.at(x, y, k) = bone ? (k < 32 ? 4 : 5) : 0;
+      }
+  return j;
+}
+
+SnakeParams twoSeeds() {
+  SnakeParams p;
+  p.bubbles = {{{12, 12, 14}, 3.0, 4}, {{12, 12, 50}, 3.0, 5}};
+  return p;
+}
+
+}  // namespace
+
+TEST(LabelCompetition, TwoBonesAcrossAJointStaySeparate) {
+  const Joint j = joint();
+  auto lc = segmentation::LabelCompetition::create(j.speed, twoSeeds(), {0, 0, 0}, 6);
+  ASSERT_TRUE(lc) << lc.error().message;
+  ASSERT_EQ((*lc)->values(), (std::vector<uint8_t>{4, 5}));
+  TaskContext ctx;
+  auto st = (*lc)->run(120, ctx);
+  ASSERT_TRUE(st) << st.error().message;
+  EXPECT_EQ(st->iterations, 120);
+  const auto labels = (*lc)->labels();
+  // Each bone grew to its own end and stopped at the other: the meeting plane is within two voxels of
+  // the joint (the seeds are 18 and 20 voxels from it), whatever each bone's own extent.
+  const double d4 = *pipeline::dice(labels, 4, j.truth, 4), d5 = *pipeline::dice(labels, 5, j.truth, 5);
+  std::printf("joint: Dice lower bone %.3f, upper bone %.3f, contested voxels %lld\n", d4, d5,
+              static_cast<long long>((*lc)->contested()));
+  EXPECT_GT(d4, 0.9);
+  EXPECT_GT(d5, 0.9);
+  int64_t low4 = 0, high5 = 0;
+  for (int64_t k = 0; k < 64; ++k)
+    for (int64_t y = 0; y < 24; ++y)
+      for (int64_t x = 0; x < 24; ++x) {
+        low4 += labels.at(x, y, k) == 4 && k >= 34;
+        high5 += labels.at(x, y, k) == 5 && k < 30;
+      }
+  EXPECT_EQ(low4, 0);
+  EXPECT_EQ(high5, 0);
+  // Deterministic: the same run again gives the same labels voxel for voxel; a rewind starts over.
+  auto again = segmentation::LabelCompetition::create(j.speed, twoSeeds(), {0, 0, 0}, 6);
+  ASSERT_TRUE((*again)->run(120, ctx));
+  EXPECT_EQ((*again)->labels().data, labels.data);
+  (*again)->rewind();
+  EXPECT_EQ((*again)->status().iterations, 0);
+  ASSERT_TRUE((*again)->run(120, ctx));
+  EXPECT_EQ((*again)->labels().data, labels.data);
+}
+
+TEST(LabelCompetition, OneLabelIsPlainRegionCompetitionAndLeaksAcrossTheJoint) {
+  // Without competition the one front fills both bones: the case the labels are for.
+  const Joint j = joint();
+  SnakeParams p = twoSeeds();
+  p.bubbles.pop_back();
+  p.bubbles[0].label = 0;  // the run's own label
+  auto lc = segmentation::LabelCompetition::create(j.speed, p, {0, 0, 0}, 6);
+  ASSERT_TRUE(lc);
+  TaskContext ctx;
+  ASSERT_TRUE((*lc)->run(400, ctx));
+  const auto labels = (*lc)->labels();
+  EXPECT_EQ((*lc)->values(), std::vector<uint8_t>{6});
+  int64_t upper = 0;
+  for (int64_t k = 34; k < 64; ++k) upper += labels.at(12, 12, k) == 6;
+  EXPECT_GT(upper, 20);
+  // The hook sees the running label map and can pause; the run then reports fewer iterations.
+  (*lc)->rewind();
+  int calls = 0;
+  auto paused = (*lc)->run(50, ctx, [&](const segmentation::SnakeStatus& s, const auto& map) {
+    EXPECT_EQ(map().geom.dims, j.speed.geom.dims);
+    return ++calls < 5 && s.iterations < 5;
+  });
+  ASSERT_TRUE(paused);
+  EXPECT_EQ(paused->iterations, 5);
+}
+
+TEST(LabelCompetition, ABubbleOutsideTheImageIsRefused) {
+  const Joint j = joint();
+  SnakeParams p = twoSeeds();
+  p.bubbles[1].center = {12, 12, 99};
+  EXPECT_FALSE(segmentation::LabelCompetition::create(j.speed, p, {0, 0, 0}, 6));
+  EXPECT_FALSE(segmentation::LabelCompetition::create(j.speed, twoSeeds(), {0, 0, 0}, 0));
+}
+
+TEST(SegmentPipeline, TibiaAndFibulaInOneRunKeepTheirLargestComponentEach) {
+  // The tibia preset's recipe with the phantom's tibia bubbles (the recipe's label, 6) and fibula
+  // bubbles carrying label 7: both bones come out, each named, no voxel shared, each near its truth.
+  const auto ph = phantom::makeLimbPhantom({});
+  auto recipe = pipeline::loadPreset("tibia");
+  ASSERT_TRUE(recipe) << recipe.error().message;
+  auto* snake = recipe->find<SnakeParams>();
+  ASSERT_TRUE(snake);
+  snake->bubbles = ph.tibiaBubbles;
+  for (auto b : ph.fibulaBubbles) {
+    b.label = phantom::kFibulaLabel;
+    snake->bubbles.push_back(b);
+  }
+  recipe->stages.insert(recipe->stages.begin(), segmentation::TableRemovalParams{});  // as the phantom's recipe
+  recipe->labelTable.labels = {{phantom::kFibulaLabel, "fibula (phantom)", {1, 2, 3}}};
+  io::Scan scan = phantom::phantomScan();
+  TaskContext ctx;
+  auto r = pipeline::runRecipe(*recipe, {}, ctx, &scan);
+  ASSERT_TRUE(r) << r.error().message;
+  auto overlaps = pipeline::dicePerLabel(r->labels, ph.truth);
+  ASSERT_TRUE(overlaps);
+  ASSERT_EQ(overlaps->size(), 2u);
+  for (const auto& o : *overlaps) {
+    std::printf("phantom label %d: Dice %.4f (%lld voxels, truth %lld)\n", o.label, o.dice(),
+                static_cast<long long>(o.voxelsA), static_cast<long long>(o.voxelsB));
+    EXPECT_GT(o.dice(), 0.85) << int(o.label);  // as each alone with this preset: 0.931 and 0.865
+  }
+  ASSERT_EQ(r->table.labels.size(), 2u);
+  EXPECT_EQ(r->table.labels[0].name, "tibia");
+  EXPECT_EQ(r->table.labels[1].name, "fibula (phantom)");
+  const auto& per = r->report["voxels_per_label"];
+  EXPECT_EQ(per.size(), 2u);
+  for (const auto& s : r->report["stages"])
+    if (s["stage"] == "components") EXPECT_EQ(s["result"]["voxels_per_label"].size(), 2u);  // both kept
+}
+

@@ -7,6 +7,7 @@ add_executable(core_tests
   core/SegmentationTest.cpp core/RecipeTest.cpp core/PhantomTest.cpp core/CliTest.cpp
   core/SurfaceTest.cpp core/ThinShapesTest.cpp core/SelfIntersectionTest.cpp core/VolumeMeshTest.cpp core/ExportTest.cpp core/JournalTest.cpp core/LabelEditTest.cpp
   core/MalformedInputTest.cpp core/ReplayTest.cpp core/DocumentTest.cpp core/SolidifyTest.cpp core/LabelCompetitionTest.cpp
+  core/JointSplitTest.cpp
   core/DicomFixtures.cpp core/TempDir.cpp)
 target_link_libraries(core_tests PRIVATE osteo_core GTest::gtest_main)
 target_compile_definitions(core_tests PRIVATE OSTEO_CLI="$<TARGET_FILE:osteomesh-cli>")
@@ -14,7 +15,8 @@ add_dependencies(core_tests osteomesh-cli)
 gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core TIMEOUT 300)
 
 # Tests on ../shared/data (CTest label realdata); they skip with a message when the folder is absent.
-add_executable(realdata_tests core/RealDataTest.cpp core/RealMeshTest.cpp core/DicomFixtures.cpp core/TempDir.cpp)
+add_executable(realdata_tests core/RealDataTest.cpp core/RealMeshTest.cpp core/RealWholeBonesTest.cpp core/DicomFixtures.cpp
+  core/TempDir.cpp)
 target_link_libraries(realdata_tests PRIVATE osteo_core GTest::gtest_main)
 target_compile_definitions(realdata_tests PRIVATE OSTEO_DATA="${OSTEO_SHARED_DATA}" OSTEO_CLI="$<TARGET_FILE:osteomesh-cli>"
                            OSTEO_PRESETS="${PROJECT_SOURCE_DIR}/resources/presets")

@@ -121,6 +121,13 @@ Status applyOverrides(pipeline::Recipe& r, const Args& a) {
     while (it != r.stages.end() && (std::holds_alternative<SnakeParams>(*it) || std::holds_alternative<HoleFillParams>(*it))) ++it;
     r.stages.insert(it, SolidifyParams{});
   }
+  if (a.has("split-joints") && !r.find<JointSplitParams>()) {
+    // Before the clean-up: the labels' pieces are final only once the joints are split.
+    auto it = std::find_if(r.stages.begin(), r.stages.end(),
+                           [](const pipeline::Stage& s) { return std::holds_alternative<ComponentsParams>(s); });
+    if (it == r.stages.end() && !r.find<SnakeParams>()) return badInput("--split-joints needs a recipe with a region_competition stage");
+    r.stages.insert(it, JointSplitParams{});
+  }
   auto* snake = r.find<SnakeParams>();
   if (a.has("bubble") || a.has("iterations")) {
     if (!snake) return badInput("the recipe has no region_competition stage for --bubble/--iterations");
@@ -258,7 +265,7 @@ int segmentCommand(const Argv& argv) {
   auto a = parseOr(argv,
                    {"out", "preset", "recipe", "roi", "bubble", "iterations", "lower", "upper", "smoothness", "label",
                     "report", "series", "truth", "truth-label", "save-recipe", "bits", "set"},
-                   {"replace-defective", "solidify", "auto-bubbles"}, 1, "segment SCAN --out LABELS [options] (see --help)");
+                   {"replace-defective", "solidify", "auto-bubbles", "split-joints"}, 1, "segment SCAN --out LABELS [options] (see --help)");
   if (!a) return fail(a.error());
   if (a->has("preset") && a->has("recipe")) return fail(badInput("give --preset or --recipe, not both"));
   auto recipe = a->has("recipe") ? pipeline::loadRecipe(a->get("recipe")) : pipeline::loadPreset(a->get("preset", "tibia"));

@@ -414,6 +414,20 @@ Status MainWindow::applyPreset(const QString& bone) {
     p.bubbles = bubbles_;
     snakePanel_->setParams(p);
   }
+  // The preset's bones join the label table (journalled) where the table lacks their values.
+  segmentation::LabelTable table = doc_.settings().labels;
+  std::vector<segmentation::Label> bones = recipe->labelTable.labels;
+  bones.insert(bones.begin(), recipe->label);
+  bool added = false;
+  for (const auto& l : bones)
+    if (!table.find(l.value)) {
+      table.labels.push_back(l);
+      added = true;
+    }
+  if (added && changeSettings([&](document::Settings& s) { s.labels = table; })) {
+    labelPanel_->setTable(doc_.settings().labels);
+    updateLabelColours();
+  }
   labelPanel_->setActiveLabel(recipe->label.value);
   snakeSettingsChanged();
   schedulePreview();

@@ -130,6 +130,8 @@ class MainWindow : public QMainWindow {
   void suggestBubbles();       // a job: one bubble per bright component of the ROI, added to the bubbles
   // The active label's voxels above the crosshair's axial plane become a new label: one undoable edit.
   void splitActiveLabelAbove();
+  // A job: where labels touch, the boundary moves to the neck between them (one undoable edit).
+  void splitJoints();
   void fillPolygon(bool erase);
   void pastePolygonOnNextSlice();
   void moveCursor(const Index3& voxel);  // the linked crosshair to a voxel, every view following

@@ -29,6 +29,7 @@
 #include "base/ParamsJson.h"
 #include "document/Project.h"
 #include "segmentation/BubbleSuggestions.h"
+#include "segmentation/JointSplit.h"
 #include "segmentation/Brush.h"
 #include "segmentation/ConnectedComponents.h"
 #include "segmentation/HoleFill.h"
@@ -110,6 +111,7 @@ void MainWindow::buildSegmentationDocks() {
   connect(toolPanel_, &ToolPanel::keepLargest, this, &MainWindow::keepLargestOfActiveLabel);
   connect(toolPanel_, &ToolPanel::solidify, this, &MainWindow::solidifyActiveLabel);
   connect(toolPanel_, &ToolPanel::splitAbove, this, &MainWindow::splitActiveLabelAbove);
+  connect(toolPanel_, &ToolPanel::splitJoints, this, &MainWindow::splitJoints);
 
   snakePanel_ = new SnakePanel;
   runner_ = new SnakeRunner(this);
@@ -488,5 +490,31 @@ void MainWindow::solidifyActiveLabel() {
       });
 }
 
+
+void MainWindow::splitJoints() {
+  if (!doc_.labels()) return;
+  auto work = std::make_shared<image::LabelVolume>(*doc_.labels());
+  const auto before = std::make_shared<const std::vector<uint8_t>>(work->data);
+  const segmentation::JointSplitParams p;
+  startJob(
+      tr("Splitting at joints..."),
+      [work, p](TaskContext& ctx) -> QString {
+        auto r = segmentation::splitJoints(*work, p, ctx);
+        return r ? QString() : QString::fromStdString(r.error().message);
+      },
+      [this, work, before, p] {
+        // Only voxels that still hold what the split saw change: an edit made meanwhile is kept.
+        const image::LabelVolume& now = *doc_.labels();
+        if (now.geom.dims != work->geom.dims) return;  // cropped meanwhile: the result is of another grid
+        std::vector<segmentation::LabelDelta::Change> moved;
+        for (size_t o = 0; o < now.data.size(); ++o)
+          if (work->data[o] != (*before)[o] && now.data[o] == (*before)[o]) moved.push_back({int64_t(o), now.data[o], work->data[o]});
+        const int64_t n = int64_t(moved.size());
+        commitLabelEdit(segmentation::LabelDelta::fromChanges(std::move(moved)), false, tr("Split at joints"),
+                        {{"stages", {pipeline::stageToJson(p)}}});
+        statusBar()->showMessage(n ? tr("%1 voxels moved to the bone on their side of the joint").arg(n)
+                                   : tr("No two labels touch: nothing to split"), 5000);
+      });
+}
 
 }  // namespace osteo::app

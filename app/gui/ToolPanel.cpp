@@ -107,7 +107,12 @@ ToolPanel::ToolPanel(const std::vector<std::unique_ptr<LabelTool>>& tools, QWidg
   cleanRow->addWidget(solidifyButton, 1, 0);
   cleanRow->addWidget(closing_, 1, 1);
   cleanRow->addWidget(split, 2, 0, 1, 2);
+  auto* joints = makeButton("split-joints", tr("Split at joints"),
+                            tr("Every label: where two labels touch, the boundary moves to the narrowest neck of the "
+                               "bone between them (the joint), undoable"));
+  cleanRow->addWidget(joints, 3, 0, 1, 2);
   connect(split, &QPushButton::clicked, this, [this] { emit splitAbove(); });
+  connect(joints, &QPushButton::clicked, this, [this] { emit splitJoints(); });
   connect(holes, &QPushButton::clicked, this, [this] { emit fillHoles(); });
   connect(largest, &QPushButton::clicked, this, [this] { emit keepLargest(); });
   connect(solidifyButton, &QPushButton::clicked, this, [this] { emit solidify(); });

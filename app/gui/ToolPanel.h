@@ -46,6 +46,7 @@ class ToolPanel : public QWidget {
   void keepLargest();
   void solidify();
   void splitAbove();
+  void splitJoints();
 
  private:
   QButtonGroup* tools_ = nullptr;

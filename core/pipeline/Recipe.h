@@ -23,6 +23,7 @@
 #include "segmentation/ConnectedComponents.h"
 #include "segmentation/HoleFill.h"
 #include "segmentation/IntensityRegion.h"
+#include "segmentation/JointSplit.h"
 #include "segmentation/LabelTable.h"
 #include "segmentation/RegionCompetition.h"
 #include "segmentation/Solidify.h"
@@ -34,7 +35,8 @@ using Stage = std::variant<io::ReplaceSlicesParams, segmentation::TableRemovalPa
                            image::StretchParams, image::AnisoParams, image::GaussianParams, image::MedianParams,
                            image::WienerParams, segmentation::IntensityRegionParams, segmentation::SuggestBubblesParams,
                            segmentation::SnakeParams,
-                           segmentation::HoleFillParams, segmentation::SolidifyParams, segmentation::ComponentsParams,
+                           segmentation::HoleFillParams, segmentation::SolidifyParams, segmentation::JointSplitParams,
+                           segmentation::ComponentsParams,
                            surface::SurfaceParams,
                            volmesh::TetParams, ExportParams>;
 

@@ -203,6 +203,12 @@ struct Runner {
     }
     return cleanupFigures("voxels_added", added, *st.mask);
   }
+  StageOutcome operator()(const segmentation::JointSplitParams& p) {
+    if (!st.mask) return needsMask("split_joints");
+    auto moved = segmentation::splitJoints(*st.mask, p, ctx);
+    if (!moved) return moved.error();
+    return cleanupFigures("voxels_moved", *moved, *st.mask);
+  }
   StageOutcome operator()(const surface::SurfaceParams& p) {
     auto labels = st.ensureLabels();
     if (!labels) return labels.error();

@@ -103,6 +103,7 @@ class SegmentationGuiTest : public QObject {
     const auto ph = phantom::makeLimbPhantom({});
     setLowerThreshold(650);  // the phantom's cortex edge (see `osteomesh-cli phantom`)
     raise(window_.get(), "labels");
+    window_->labelPanel()->setActiveLabel(phantom::kTibiaLabel);  // the bubbles grow the active label
     click(window_->toolPanel()->button("tool-bubble"));
     raise(window_.get(), "snake");
     SliceView* axial = window_->sliceView(0);
@@ -131,8 +132,7 @@ class SegmentationGuiTest : public QObject {
     QVERIFY(window_->snakePanel()->findChild<QLabel*>("snake-status")->text().contains("Iteration 50"));
     QTRY_VERIFY(window_->view3D()->showsContour());
     screenshot(window_.get(), "segmentation-snake-50-iterations");
-    // Finish writes the contour into the active label (tibia, the preset's) as one undoable edit.
-    window_->labelPanel()->setActiveLabel(phantom::kTibiaLabel);
+    // Finish writes the contour into its bubbles' label (the tibia) as one undoable edit.
     click(window_->snakePanel()->finishButton());
     QCOMPARE(count(*window_->labels(), phantom::kTibiaLabel), count(after, phantom::kTibiaLabel));
     window_->undoStack()->undo();
@@ -442,6 +442,61 @@ class SegmentationGuiTest : public QObject {
     QTRY_VERIFY(window_->labelPanel()->dice().at(6) > first);
     raise(window_.get(), "labels");
     screenshot(window_.get(), "segmentation-reference-dice");
+  }
+
+  // Several bones in one run: a bubble placed while the tibia is the active label, one while the
+  // fibula is; one Step grows both, each in its own label (they compete); Finish writes both in one
+  // undoable edit. Split at joints then finds no two labels touching and says so.
+  void bubblesOfTwoLabelsGrowTwoBonesInOneRun() {
+    const auto ph = phantom::makeLimbPhantom({});
+    setLowerThreshold(650);
+    raise(window_.get(), "labels");
+    click(window_->toolPanel()->button("tool-bubble"));
+    SliceView* axial = window_->sliceView(0);
+    const std::pair<const segmentation::Bubble*, uint8_t> seeds[] = {{&ph.tibiaBubbles[0], phantom::kTibiaLabel},
+                                                                      {&ph.fibulaBubbles[0], phantom::kFibulaLabel}};
+    for (const auto& [b, label] : seeds) {
+      QTableWidget* table = window_->labelPanel()->tableWidget();  // a click on the bone's row
+      QTest::mouseClick(table->viewport(), Qt::LeftButton, {}, table->visualRect(table->model()->index(label - 1, 1)).center());
+      QCOMPARE(window_->labelPanel()->activeLabel(), label);
+      goToAxialSlice(b->center[2]);
+      QTest::mouseClick(axial, Qt::LeftButton, {}, axial->widgetPoint(double(b->center[0]), double(b->center[1])).toPoint());
+    }
+    QCOMPARE(window_->bubbles().size(), size_t(2));
+    QCOMPARE(window_->bubbles()[0].label, phantom::kTibiaLabel);
+    QCOMPARE(window_->bubbles()[1].label, phantom::kFibulaLabel);
+    QVERIFY(window_->snakePanel()->bubbleList()->item(1)->text().contains("label 7"));
+    raise(window_.get(), "snake");
+    window_->snakePanel()->findChild<QSpinBox*>()->setValue(60);
+    click(window_->snakePanel()->stepButton());
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->snakeRunner()->running() && window_->snakeRunner()->latest().status.iterations == 60, 30000);
+    const auto& mask = *window_->snakeRunner()->latest().mask;
+    QVERIFY(count(mask, phantom::kTibiaLabel) > 100);
+    QVERIFY(count(mask, phantom::kFibulaLabel) > 20);
+    screenshot(window_.get(), "segmentation-two-labels-snake");
+    const auto undoBefore = window_->undoStack()->count();
+    click(window_->snakePanel()->finishButton());
+    const int64_t tibia = count(*window_->labels(), phantom::kTibiaLabel), fibula = count(*window_->labels(), phantom::kFibulaLabel);
+    qInfo("one run: tibia %lld voxels, fibula %lld", (long long)tibia, (long long)fibula);
+    QCOMPARE(tibia, count(mask, phantom::kTibiaLabel));
+    QCOMPARE(fibula, count(mask, phantom::kFibulaLabel));
+    QCOMPARE(window_->undoStack()->count(), undoBefore + 1);
+    // Each bone in its own label, where the truth has it.
+    int64_t inFibula = 0, inTibia = 0;
+    for (size_t o = 0; o < ph.truth.data.size(); ++o) {
+      inFibula += window_->labels()->data[o] == phantom::kFibulaLabel && ph.truth.data[o] == phantom::kFibulaLabel;
+      inTibia += window_->labels()->data[o] == phantom::kFibulaLabel && ph.truth.data[o] == phantom::kTibiaLabel;
+    }
+    QVERIFY(inFibula > fibula * 9 / 10);
+    QCOMPARE(inTibia, int64_t(0));
+    raise(window_.get(), "labels");
+    click(window_->toolPanel()->button("split-joints"));
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->busy(), 10000);
+    QTRY_VERIFY(window_->statusBar()->currentMessage().contains("No two labels touch"));
+    QCOMPARE(count(*window_->labels(), phantom::kTibiaLabel), tibia);
+    screenshot(window_.get(), "segmentation-two-labels-finished");
+    window_->undoStack()->undo();
+    QCOMPARE(count(*window_->labels(), phantom::kTibiaLabel) + count(*window_->labels(), phantom::kFibulaLabel), int64_t(0));
   }
 
   // Split above the crosshair: a shaft painted over five slices, cut at the middle one into a new label

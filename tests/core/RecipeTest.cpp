@@ -165,7 +165,11 @@ TEST(Presets, EveryBlockIsTypedAndCheckedWhenLoaded) {
 
 TEST(Presets, TheSevenBonesCarryTheReferenceParameters) {
   EXPECT_EQ(pipeline::presetNames(),
-            (std::vector<std::string>{"femur", "fibula", "humerus", "patella", "radius", "tibia", "ulna"}));
+            (std::vector<std::string>{"femur", "fibula", "humerus", "neck-shoulder", "patella", "radius", "tibia", "ulna"}));
+  auto neck = pipeline::loadPreset("neck-shoulder");  // several bones in one run, each named
+  ASSERT_TRUE(neck) << neck.error().message;
+  EXPECT_EQ(neck->labelTable.find(14)->name, "C7");
+  EXPECT_FALSE(neck->find<segmentation::SolidifyParams>()->sliceFill);
   auto tibia = pipeline::loadPreset("tibia");
   ASSERT_TRUE(tibia) << tibia.error().message;
   EXPECT_EQ(tibia->label.name, "tibia");

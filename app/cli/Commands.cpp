@@ -121,6 +121,20 @@ Status applyOverrides(pipeline::Recipe& r, const Args& a) {
     while (it != r.stages.end() && (std::holds_alternative<SnakeParams>(*it) || std::holds_alternative<HoleFillParams>(*it))) ++it;
     r.stages.insert(it, SolidifyParams{});
   }
+  if (a.has("strokes")) {
+    // The classifier, trained on the strokes, gives the probability map in place of the thresholds.
+    ClassifyParams c;
+    c.strokes = a.get("strokes");
+    auto it = std::find_if(r.stages.begin(), r.stages.end(), [](const pipeline::Stage& s) {
+      return std::holds_alternative<IntensityRegionParams>(s) || std::holds_alternative<ClassifyParams>(s);
+    });
+    if (it != r.stages.end()) *it = c;
+    else {
+      it = std::find_if(r.stages.begin(), r.stages.end(), [](const pipeline::Stage& s) { return std::holds_alternative<SnakeParams>(s); });
+      if (it == r.stages.end()) return badInput("--strokes needs a recipe with a region_competition stage");
+      r.stages.insert(it, c);
+    }
+  }
   if (a.has("split-joints") && !r.find<JointSplitParams>()) {
     // Before the clean-up: the labels' pieces are final only once the joints are split.
     auto it = std::find_if(r.stages.begin(), r.stages.end(),
@@ -264,7 +278,7 @@ int phantomCommand(const Argv& argv) {
 int segmentCommand(const Argv& argv) {
   auto a = parseOr(argv,
                    {"out", "preset", "recipe", "roi", "bubble", "iterations", "lower", "upper", "smoothness", "label",
-                    "report", "series", "truth", "truth-label", "save-recipe", "bits", "set"},
+                    "report", "series", "truth", "truth-label", "save-recipe", "bits", "set", "strokes"},
                    {"replace-defective", "solidify", "auto-bubbles", "split-joints"}, 1, "segment SCAN --out LABELS [options] (see --help)");
   if (!a) return fail(a.error());
   if (a->has("preset") && a->has("recipe")) return fail(badInput("give --preset or --recipe, not both"));

@@ -20,6 +20,7 @@
 #include "io/SliceCheck.h"
 #include "pipeline/MeshStages.h"
 #include "segmentation/BubbleSuggestions.h"
+#include "segmentation/Classifier.h"
 #include "segmentation/ConnectedComponents.h"
 #include "segmentation/HoleFill.h"
 #include "segmentation/IntensityRegion.h"
@@ -33,7 +34,8 @@ namespace osteo::pipeline {
 
 using Stage = std::variant<io::ReplaceSlicesParams, segmentation::TableRemovalParams, image::CropParams,
                            image::StretchParams, image::AnisoParams, image::GaussianParams, image::MedianParams,
-                           image::WienerParams, segmentation::IntensityRegionParams, segmentation::SuggestBubblesParams,
+                           image::WienerParams, segmentation::IntensityRegionParams, segmentation::ClassifyParams,
+                           segmentation::SuggestBubblesParams,
                            segmentation::SnakeParams,
                            segmentation::HoleFillParams, segmentation::SolidifyParams, segmentation::JointSplitParams,
                            segmentation::ComponentsParams,

@@ -151,6 +151,27 @@ struct Runner {
     for (float v : st.speed->data) bone += v > 0;
     return nlohmann::json{{"voxels", st.speed->geom.voxelCount()}, {"positive_voxels", bone}};
   }
+  StageOutcome operator()(const segmentation::ClassifyParams& p) {
+    if (st.speed) return badInput("classify gives the bone probability map: use it or intensity_region, not both");
+    FloatVolume& work = st.ensureWork();
+    segmentation::Forest forest = p.model;
+    if (!p.strokes.empty()) {  // trained here, on the strokes inside the ROI
+      auto strokes = io::readLabelMap(p.strokes);
+      if (!strokes) return strokes.error();
+      if (!strokes->labels.geom.sameGrid(st.fullGrid)) return badInput("classify: the strokes " + p.strokes + " are not on the scan's grid");
+      auto trained = segmentation::trainForest(work, image::crop(strokes->labels, st.roi), p, ctx);
+      if (!trained) return trained.error();
+      forest = std::move(trained).value();
+    }
+    auto out = segmentation::classify(work, forest, ctx);
+    if (!out) return out.error();
+    st.speed = std::move(out).value();
+    st.work.reset();
+    int64_t bone = 0;
+    for (float v : st.speed->data) bone += v > 0;
+    // The model is recorded, so that the recipe of the report classifies another scan without strokes.
+    return nlohmann::json{{"voxels", st.speed->geom.voxelCount()}, {"positive_voxels", bone}, {"model", forest}};
+  }
   StageOutcome operator()(const segmentation::SuggestBubblesParams& p) {
     if (!st.speed) return badInput("suggest_bubbles needs intensity_region before it");
     st.suggested = segmentation::suggestBubbles(*st.speed, st.roi.lo, p);

@@ -20,6 +20,7 @@
 #include "image/Crop.h"
 #include "io/DicomReader.h"
 #include "io/SliceCheck.h"
+#include "segmentation/Classifier.h"
 #include "segmentation/IntensityRegion.h"
 #include "segmentation/RegionCompetition.h"
 
@@ -106,6 +107,32 @@ int main(int argc, char** argv) {
   if (auto st = io::replaceSlices(scan->volume, io::defectiveSlices(scan->info)); !st) {
     std::fprintf(stderr, "segment_bench: cannot replace the defective slices: %s\n", st.error().message.c_str());
     return 1;
+  }
+
+  {  // the classifier on the whole scan: strokes of cortex and of soft tissue on every 50th slice
+    const auto whole = image::convertVolume<float>(scan->volume);
+    image::LabelVolume strokes(whole.geom);
+    const Index3 d = whole.geom.dims;
+    for (int64_t k = 25; k < d[2]; k += 50)
+      for (int64_t j = 0; j < d[1]; j += 2)
+        for (int64_t i = 0; i < d[0]; i += 2) {
+          const float hu = whole.at(i, j, k);
+          strokes.at(i, j, k) = hu > 500 ? 1 : (hu > -100 && hu < 150 && j % 10 == 0) ? 2 : 0;
+        }
+    t0 = Clock::now();
+    auto forest = segmentation::trainForest(whole, strokes, {}, ctx);
+    const double train = since(t0);
+    t0 = Clock::now();
+    auto speed = forest ? segmentation::classify(whole, *forest, ctx) : Result<image::FloatVolume>(forest.error());
+    const double predict = since(t0);
+    t0 = Clock::now();
+    if (forest) segmentation::classifySlice(whole, *forest, d[2] / 2);
+    const double slice = since(t0);
+    if (speed)
+      std::printf("classify 512x512x350 (8 trees, depth 8): train %.2f s, predict %.2f s, total %.2f s (goal 15 s); "
+                  "slice preview %.0f ms (goal 200 ms)\n", train, predict, train + predict, slice * 1000);
+    else
+      std::printf("classify failed: %s\n", speed.error().message.c_str());
   }
 
   auto box = image::resolveBox(kRoi, scan->volume.geom);

@@ -1,0 +1,68 @@
+#pragma once
+// Classification presegmentation (ITK-SNAP's classification mode): the user paints a few strokes of
+// "bone" and "not bone"; a random forest on intensity and neighbourhood features learns them and
+// gives every voxel a bone probability p, and the speed image 2p - 1 in [-1, 1] that the snake
+// runs on, in place of the intensity region's. For scans where the threshold cannot tell bone from
+// something as bright (contrast-filled vessels, enamel, metal), the texture around a voxel can.
+// Features per voxel: the intensity; the mean and standard deviation of the 3x3x3 and 7x7x7
+// neighbourhoods; the gradient magnitude of the 3x3x3 mean. Trees: extremely randomised (a random
+// feature subset and random thresholds per split), seeded, so training is fast and deterministic.
+// Features are made in slabs of slices, so memory stays a few slabs whatever the scan's size.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "base/Params.h"
+#include "base/Result.h"
+#include "base/TaskContext.h"
+#include "image/Volume.h"
+
+namespace osteo::segmentation {
+
+inline constexpr int kClassifierFeatures = 6;
+
+struct ForestNode {
+  int32_t feature = -1;  // -1: a leaf
+  float threshold = 0;   // feature < threshold: left child, else right
+  int32_t left = 0;      // index of the left child; the right one follows it
+  float bone = 0;        // leaf: the fraction of bone samples that reached it
+};
+
+struct Forest {
+  std::vector<std::vector<ForestNode>> trees;
+  bool empty() const { return trees.empty(); }
+  float probability(const float* features) const;
+};
+
+void to_json(nlohmann::json& j, const Forest& f);
+void from_json(const nlohmann::json& j, Forest& f);
+
+struct ClassifyParams {
+  static constexpr const char* kStage = "classify";
+  static constexpr int kVersion = 1;
+  std::string strokes;  // label map on the scan's grid: 1 = bone, 2 = not bone (trained on at the stage)
+  int trees = 8;
+  int depth = 8;
+  Forest model;  // a trained forest (recorded by the stage; used as is when no strokes are given)
+  template <class V>
+  void visit(V& v) {
+    v("strokes", strokes, kAny, "Label map of training strokes: 1 = bone, 2 = not bone (empty: use the model)");
+    v("trees", trees, Range{1, 200}, "Trees in the forest");
+    v("depth", depth, Range{1, 20}, "Largest depth of a tree");
+    v("model", model, kAny, "A trained forest, as the stage's report records it");
+  }
+};
+
+// Trains on the stroke voxels of `strokes` (same grid as `image`; value 1 = bone, 2 = not bone).
+Result<Forest> trainForest(const image::FloatVolume& image, const image::LabelVolume& strokes, const ClassifyParams& p,
+                           const TaskContext& ctx);
+
+// The speed image 2p - 1 of the whole volume, slab by slab in parallel.
+Result<image::FloatVolume> classify(const image::FloatVolume& image, const Forest& forest, const TaskContext& ctx);
+
+// The same for axial slice k only (the live preview), as dims[0] x dims[1] values.
+std::vector<float> classifySlice(const image::FloatVolume& image, const Forest& forest, int64_t k);
+
+}  // namespace osteo::segmentation

@@ -1,0 +1,150 @@
+// The classification presegmentation: strokes of bone and not bone teach a forest to tell the
+// phantom's cortex from a contrast-filled vessel as bright as it, which no threshold can.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+
+#include "TempDir.h"
+#include "io/LabelMapFile.h"
+#include "phantom/LimbPhantom.h"
+#include "pipeline/Presets.h"
+#include "pipeline/SegmentPipeline.h"
+#include "segmentation/Classifier.h"
+#include "segmentation/IntensityRegion.h"
+
+using namespace osteo;
+
+namespace {
+
+struct VesselPhantom {
+  phantom::LimbPhantom ph;
+  image::LabelVolume vessel;  // 1 inside the vessel
+};
+
+// The limb phantom with a vessel of the cortex's brightness (1300 HU) in the muscle, radius 3 voxels,
+// along the whole leg: a threshold takes it for bone.
+VesselPhantom vesselPhantom() {
+  VesselPhantom v{phantom::makeLimbPhantom({}), {}};
+  v.vessel = image::LabelVolume(v.ph.scan.geom);
+  const Index3 d = v.ph.scan.geom.dims;
+  for (int64_t k = 0; k < d[2]; ++k)
+    for (int64_t j = 0; j < d[1]; ++j)
+      for (int64_t i = 0; i < d[0]; ++i)
+        if (std::hypot(i - 40.0, j - 80.0) < 3 && !v.ph.truth.at(i, j, k)) {
+          v.ph.scan.at(i, j, k) = 1300;
+          v.vessel.at(i, j, k) = 1;
+        }
+  return v;
+}
+
+// Strokes on a few slices: bone on the tibia's truth, not bone on the vessel and on the muscle
+// and marrow beside them (as a user paints a few lines).
+image::LabelVolume strokes(const VesselPhantom& v) {
+  image::LabelVolume s(v.ph.scan.geom);
+  const Index3 d = s.geom.dims;
+  for (int64_t k = 10; k < d[2]; k += 25)
+    for (int64_t j = 0; j < d[1]; ++j)
+      for (int64_t i = 0; i < d[0]; ++i) {
+        const int16_t hu = v.ph.scan.at(i, j, k);
+        if (v.ph.truth.at(i, j, k) == phantom::kTibiaLabel && hu > 600) s.at(i, j, k) = 1;
+        else if (v.vessel.at(i, j, k) || (j % 7 == 0 && !v.ph.truth.at(i, j, k) && hu > -200)) s.at(i, j, k) = 2;
+      }
+  return s;
+}
+
+double fractionPositive(const image::FloatVolume& speed, const image::LabelVolume& where) {
+  int64_t n = 0, positive = 0;
+  for (size_t o = 0; o < where.data.size(); ++o)
+    if (where.data[o]) {
+      ++n;
+      positive += speed.data[o] > 0;
+    }
+  return double(positive) / double(n);
+}
+
+}  // namespace
+
+TEST(Classifier, TellsCortexFromAVesselAsBright) {
+  const VesselPhantom v = vesselPhantom();
+  const image::FloatVolume img = image::convertVolume<float>(v.ph.scan);
+  image::LabelVolume cortex(img.geom);
+  for (size_t o = 0; o < cortex.data.size(); ++o)
+    cortex.data[o] = v.ph.truth.data[o] == phantom::kTibiaLabel && v.ph.scan.data[o] > 600;
+  // The threshold cannot: the vessel is as bright as bone.
+  auto region = segmentation::intensityRegion(img, {650, 2156, 10});
+  ASSERT_TRUE(region);
+  EXPECT_GT(fractionPositive(*region, v.vessel), 0.9);
+  TaskContext ctx;
+  segmentation::ClassifyParams p;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto forest = segmentation::trainForest(img, strokes(v), p, ctx);
+  ASSERT_TRUE(forest) << forest.error().message;
+  auto speed = segmentation::classify(img, *forest, ctx);
+  ASSERT_TRUE(speed) << speed.error().message;
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double onVessel = fractionPositive(*speed, v.vessel), onCortex = fractionPositive(*speed, cortex);
+  std::printf("classifier: %.1f%% of the vessel and %.1f%% of the cortex called bone (threshold: %.1f%% of the "
+              "vessel); %.2f s train + predict on %lld voxels\n",
+              100 * onVessel, 100 * onCortex, 100 * fractionPositive(*region, v.vessel), seconds,
+              static_cast<long long>(img.geom.voxelCount()));
+  EXPECT_LT(onVessel, 0.1);
+  EXPECT_GT(onCortex, 0.9);
+  for (float s : speed->data) ASSERT_TRUE(s >= -1 && s <= 1);
+  // The slice preview is the volume's slice, and the same strokes give the same forest.
+  const auto slice = segmentation::classifySlice(img, *forest, 37);
+  const int64_t plane = img.geom.dims[0] * img.geom.dims[1];
+  for (int64_t q = 0; q < plane; ++q) ASSERT_FLOAT_EQ(slice[size_t(q)], speed->data[size_t(37 * plane + q)]);
+  auto again = segmentation::trainForest(img, strokes(v), p, ctx);
+  EXPECT_EQ(nlohmann::json(*again), nlohmann::json(*forest));
+  // A model survives its JSON: the recipe carries it to a scan without strokes.
+  const segmentation::Forest back = nlohmann::json(*forest).get<segmentation::Forest>();
+  auto replay = segmentation::classify(img, back, ctx);
+  EXPECT_EQ(replay->data, speed->data);
+}
+
+TEST(Classifier, RefusesStrokesOfOneClassAndBrokenModels) {
+  const VesselPhantom v = vesselPhantom();
+  const image::FloatVolume img = image::convertVolume<float>(v.ph.scan);
+  image::LabelVolume onlyBone(img.geom);
+  onlyBone.at(60, 50, 10) = 1;
+  TaskContext ctx;
+  EXPECT_FALSE(segmentation::trainForest(img, onlyBone, {}, ctx));
+  EXPECT_FALSE(segmentation::classify(img, segmentation::Forest{}, ctx));
+  for (const char* bad : {R"([[0, 100.0, 0, 0.5]])",             // a child pointing at itself: a walk would not end
+                          R"([[0, 100.0, 1, 0.5, -1, 0, 0, 1]])",  // a right child outside the tree
+                          R"([[9, 1.0, 1, 0.5, -1, 0, 0, 1, -1, 0, 0, 0]])",  // no such feature
+                          R"([[-1, 0, 0, 1.5]])", R"({"trees": 1})"})
+    EXPECT_THROW(nlohmann::json::parse(bad).get<segmentation::Forest>(), std::exception) << bad;
+}
+
+TEST(Classifier, SegmentWithStrokesReplacesTheThresholdsAndRecordsTheModel) {
+  const VesselPhantom v = vesselPhantom();
+  test::TempDir dir;
+  ASSERT_TRUE(io::writeLabelMap({strokes(v), {}}, dir.file("strokes.nii.gz")));
+  auto recipe = pipeline::loadPreset("tibia");
+  ASSERT_TRUE(recipe);
+  for (auto& s : recipe->stages)
+    if (std::holds_alternative<segmentation::IntensityRegionParams>(s)) {
+      segmentation::ClassifyParams c;
+      c.strokes = dir.file("strokes.nii.gz");
+      s = c;
+    }
+  recipe->find<segmentation::SnakeParams>()->bubbles = v.ph.tibiaBubbles;
+  io::Scan scan;
+  scan.volume = v.ph.scan;
+  TaskContext ctx;
+  auto r = pipeline::runRecipe(*recipe, {}, ctx, &scan);
+  ASSERT_TRUE(r) << r.error().message;
+  nlohmann::json model;
+  for (const auto& s : r->report["stages"])
+    if (s["stage"] == "classify") model = s["result"]["model"];
+  ASSERT_TRUE(model.is_array());
+  EXPECT_EQ(model.size(), 8u);
+  int64_t inVessel = 0;
+  for (size_t o = 0; o < v.vessel.data.size(); ++o) inVessel += v.vessel.data[o] && r->labels.data[o];
+  EXPECT_EQ(inVessel, 0);
+  const double d = *pipeline::dice(r->labels, phantom::kTibiaLabel, v.ph.truth, phantom::kTibiaLabel);
+  std::printf("tibia from strokes: Dice %.3f\n", d);
+  EXPECT_GT(d, 0.85);
+}

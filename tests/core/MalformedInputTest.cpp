@@ -209,6 +209,20 @@ const std::vector<Case> kCases = {
     {"auto_bubbles_none_allowed", [](auto& d) { return seg(d, "--auto-bubbles --set suggest_bubbles.max_bubbles=0"); }, "max_bubbles"},
     {"auto_bubbles_volume_inf", [](auto& d) { return seg(d, "--auto-bubbles --set suggest_bubbles.min_volume_mm3=inf"); },
      "min_volume_mm3"},
+    {"bubble_label_zero", [](auto& d) { return seg(d, "--bubble 12,12,8,2,0"); }, "--bubble label"},
+    {"bubble_label_256", [](auto& d) { return seg(d, "--bubble 12,12,8,2,256"); }, "--bubble label"},
+    {"bubble_six_numbers", [](auto& d) { return seg(d, "--bubble 12,12,8,2,6,7"); }, "i,j,k,radius_mm,label"},
+    {"split_joints_band_nan", [](auto& d) { return seg(d, "--split-joints --set split_joints.band_mm=nan"); }, "band_mm"},
+    {"strokes_missing", [](auto& d) { return seg(d, "--strokes " + d.file("none.nii.gz")); }, "none.nii.gz"},
+    {"strokes_of_one_class", [](auto& d) { return seg(d, "--strokes " + labels(d)); }, "both bone (1) and not bone (2)"},
+    {"classify_model_broken",
+     [](auto& d) {
+       textFile(d, "r.json",
+                R"({"format": "osteomesh-recipe", "version": 1, "stages": [{"stage": "classify", "params": {"model": [[0, 1.0, 0, 0.5]]}},
+                    {"stage": "region_competition", "params": {}}]})");
+       return "segment " + phantomScan(d) + " --out {out}.nii.gz --bubble 12,12,8,2 --recipe " + d.file("r.json");
+     },
+     "points outside its tree"},
     {"option_twice", [](auto& d) { return seg(d, "--lower 100 --lower 200"); }, "twice"},
     {"option_without_value", [](auto& d) { return seg(d, "--lower"); }, "needs a value"},
     {"preset_unknown", [](auto& d) { return seg(d, "--preset skullx"); }, "skullx"},

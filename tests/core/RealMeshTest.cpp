@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "CalculixDat.h"
+#include "RealData.h"
 #include "TempDir.h"
 
 using namespace osteo;
@@ -22,11 +23,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kData = OSTEO_DATA;
-const std::string kSeg = kData + "/totalseg-neck-shoulder";
-
-#define REQUIRE_DATA(folder) \
-  if (!fs::is_directory(folder)) GTEST_SKIP() << folder << " is absent: realdata tests need ../shared/data"
+using test::kData;
+using test::kSeg;
 
 struct Body {
   int label = 0;

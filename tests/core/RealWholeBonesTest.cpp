@@ -10,6 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "RealData.h"
 #include "TempDir.h"
 #include "image/DistanceTransform.h"
 #include "io/LabelMapFile.h"
@@ -20,11 +21,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kData = OSTEO_DATA;
-const std::string kSeg = kData + "/totalseg-neck-shoulder";
-
-#define REQUIRE_DATA(folder) \
-  if (!fs::is_directory(folder)) GTEST_SKIP() << folder << " is absent: realdata tests need ../shared/data"
+using test::kData;
+using test::kSeg;
 
 // What a user clicks: up to `most` bubbles inside each bone of the reference, each at the deepest
 // voxel of the bone not within 25 mm of a bubble already placed in it (radius: that depth, 1.5-4 mm).

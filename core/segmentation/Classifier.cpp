@@ -5,7 +5,6 @@
 #include <cmath>
 #include <atomic>
 
-#include "base/JsonInteger.h"
 #include "base/Parallel.h"
 
 namespace osteo::segmentation {
@@ -192,54 +191,6 @@ Status checkParams(const ClassifyParams& p) {
 }
 
 }  // namespace
-
-float Forest::probability(const float* features) const {
-  float sum = 0;
-  for (const auto& tree : trees) {
-    const ForestNode* t = tree.data();
-    int32_t n = 0;
-    // The child by arithmetic, not a branch: which way a voxel goes is a coin toss to the CPU.
-    while (t[n].feature >= 0) n = t[n].left + int32_t(!(features[t[n].feature] < t[n].threshold));
-    sum += t[n].bone;
-  }
-  return sum / float(trees.size());
-}
-
-void to_json(nlohmann::json& j, const Forest& f) {
-  j = nlohmann::json::array();
-  for (const auto& t : f.trees) {
-    nlohmann::json flat = nlohmann::json::array();
-    for (const auto& n : t) {
-      flat.push_back(n.feature);
-      flat.push_back(n.threshold);
-      flat.push_back(n.left);
-      flat.push_back(n.bone);
-    }
-    j.push_back(std::move(flat));
-  }
-}
-
-void from_json(const nlohmann::json& j, Forest& f) {
-  if (!j.is_array()) throw std::invalid_argument("a classify model is an array of trees");
-  f.trees.clear();
-  for (const auto& flat : j) {
-    if (!flat.is_array() || flat.empty() || flat.size() % 4 != 0)
-      throw std::invalid_argument("a tree of the model is a flat array of nodes [feature, threshold, left, bone]");
-    std::vector<ForestNode> t(flat.size() / 4);
-    for (size_t n = 0; n < t.size(); ++n) {
-      t[n].feature = jsonInteger<int32_t>(flat[4 * n]);
-      t[n].threshold = flat[4 * n + 1].get<float>();
-      t[n].left = jsonInteger<int32_t>(flat[4 * n + 2]);
-      t[n].bone = flat[4 * n + 3].get<float>();
-      // Children lie after their parent: a walk always ends, inside the tree.
-      if (t[n].feature >= kClassifierFeatures || (t[n].feature >= 0 && (t[n].left <= int32_t(n) || size_t(t[n].left) + 1 >= t.size())))
-        throw std::invalid_argument("a node of the model points outside its tree");
-      if (!std::isfinite(t[n].threshold) || !(t[n].bone >= 0 && t[n].bone <= 1))
-        throw std::invalid_argument("a node of the model holds a number out of range");
-    }
-    f.trees.push_back(std::move(t));
-  }
-}
 
 Result<Forest> trainForest(const image::FloatVolume& image, const image::LabelVolume& strokes, const ClassifyParams& p,
                            const TaskContext& ctx) {

@@ -18,26 +18,9 @@
 #include "base/Result.h"
 #include "base/TaskContext.h"
 #include "image/Volume.h"
+#include "segmentation/Forest.h"
 
 namespace osteo::segmentation {
-
-inline constexpr int kClassifierFeatures = 6;
-
-struct ForestNode {
-  int32_t feature = -1;  // -1: a leaf
-  float threshold = 0;   // feature < threshold: left child, else right
-  int32_t left = 0;      // index of the left child; the right one follows it
-  float bone = 0;        // leaf: the fraction of bone samples that reached it
-};
-
-struct Forest {
-  std::vector<std::vector<ForestNode>> trees;
-  bool empty() const { return trees.empty(); }
-  float probability(const float* features) const;
-};
-
-void to_json(nlohmann::json& j, const Forest& f);
-void from_json(const nlohmann::json& j, Forest& f);
 
 struct ClassifyParams {
   static constexpr const char* kStage = "classify";

@@ -20,4 +20,5 @@ add_executable(fuzz_journal fuzz_journal.cpp ${CORE}/document/Journal.cpp ${CORE
                ${CORE}/image/Crop.cpp ${CORE}/base/AtomicFile.cpp ${CORE}/base/Geometry.cpp)
 add_executable(fuzz_numbers fuzz_numbers.cpp ${CORE}/base/Numbers.cpp)
 add_executable(fuzz_recipe fuzz_recipe.cpp ${CORE}/pipeline/Recipe.cpp ${CORE}/segmentation/LabelTable.cpp
+               ${CORE}/segmentation/Forest.cpp
                ${CORE}/base/AtomicFile.cpp ${CORE}/base/Geometry.cpp)

@@ -1,0 +1,30 @@
+#pragma once
+// The classifier's random forest: trees of threshold splits on the voxel features, each leaf the
+// fraction of bone samples that reached it; its JSON (a flat array of nodes per tree) is what a
+// recipe stores, checked on reading so that no walk can leave a tree or loop.
+#include <cstdint>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace osteo::segmentation {
+
+inline constexpr int kClassifierFeatures = 6;
+
+struct ForestNode {
+  int32_t feature = -1;  // -1: a leaf
+  float threshold = 0;   // feature < threshold: left child, else right
+  int32_t left = 0;      // index of the left child; the right one follows it
+  float bone = 0;        // leaf: the fraction of bone samples that reached it
+};
+
+struct Forest {
+  std::vector<std::vector<ForestNode>> trees;
+  bool empty() const { return trees.empty(); }
+  float probability(const float* features) const;
+};
+
+void to_json(nlohmann::json& j, const Forest& f);
+void from_json(const nlohmann::json& j, Forest& f);
+
+}  // namespace osteo::segmentation

@@ -80,8 +80,10 @@ add_dependencies(mesh_gui_tests osteomesh-cli)
 add_test(NAME mesh_gui COMMAND ${OSTEO_XVFB} $<TARGET_FILE:mesh_gui_tests>)
 set_tests_properties(mesh_gui PROPERTIES LABELS gui ENVIRONMENT "QT_QPA_PLATFORM=xcb" TIMEOUT 600)
 add_test(NAME mesh_gui_vhf_knee COMMAND ${OSTEO_XVFB} $<TARGET_FILE:mesh_gui_tests> vhfKneeFromScanToSolvedDeck)
+# Alone: beside the multi-threaded realdata runs (several bones, every core) its snake step took 145 s
+# of a 120 s wait; alone the whole test takes about 190 s.
 set_tests_properties(mesh_gui_vhf_knee PROPERTIES LABELS "gui;realdata" TIMEOUT 600 SKIP_REGULAR_EXPRESSION "SKIP"
-                     ENVIRONMENT "QT_QPA_PLATFORM=xcb;OSTEO_REALDATA=1")
+                     ENVIRONMENT "QT_QPA_PLATFORM=xcb;OSTEO_REALDATA=1" RUN_SERIAL ON)
 
 # The user guide and the README show only screenshots that are in the repository.
 # The README and the man page list the export formats the program has (its usage prints the table).

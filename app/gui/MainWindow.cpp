@@ -416,10 +416,8 @@ Status MainWindow::applyPreset(const QString& bone) {
   }
   // The preset's bones join the label table (journalled) where the table lacks their values.
   segmentation::LabelTable table = doc_.settings().labels;
-  std::vector<segmentation::Label> bones = recipe->labelTable.labels;
-  bones.insert(bones.begin(), recipe->label);
   bool added = false;
-  for (const auto& l : bones)
+  for (const auto& l : recipe->namedLabels().labels)
     if (!table.find(l.value)) {
       table.labels.push_back(l);
       added = true;

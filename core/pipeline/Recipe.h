@@ -52,6 +52,12 @@ struct Recipe {
   segmentation::Label label{6, "tibia", {145, 30, 180}};  // what bubbles without a label grow
   // Names and colours of the other labels bubbles carry (optional; else the bones' table or "label N").
   segmentation::LabelTable labelTable;
+  // Every label the recipe names: its own, then the table's.
+  segmentation::LabelTable namedLabels() const {
+    segmentation::LabelTable all = labelTable;
+    all.labels.insert(all.labels.begin(), label);
+    return all;
+  }
   std::vector<Stage> stages;
 
   template <class P>

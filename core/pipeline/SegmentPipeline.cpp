@@ -55,9 +55,7 @@ struct State {
 
   // The labels the snake grew: the recipe's own and those its bubbles carry.
   segmentation::LabelTable segmentedTable() const {
-    segmentation::LabelTable given = recipe->labelTable;
-    given.labels.insert(given.labels.begin(), recipe->label);
-    return segmentation::tableFor(segmentation::labelsIn(*mask), given);
+    return segmentation::tableFor(segmentation::labelsIn(*mask), recipe->namedLabels());
   }
 
   FloatVolume& ensureWork() {
@@ -83,6 +81,13 @@ nlohmann::json voxelsPerLabel(const LabelVolume& m) {
   for (int v = 1; v < 256; ++v)
     if (n[size_t(v)]) out[std::to_string(v)] = n[size_t(v)];
   return out;
+}
+
+// A probability map's figures: its voxels and those on the bone side.
+nlohmann::json probabilityFigures(const FloatVolume& speed) {
+  int64_t bone = 0;
+  for (float v : speed.data) bone += v > 0;
+  return nlohmann::json{{"voxels", speed.geom.voxelCount()}, {"positive_voxels", bone}};
 }
 
 // A clean-up stage's figures: what it changed and the bone left, per label.
@@ -147,9 +152,7 @@ struct Runner {
     if (!out) return out.error();
     st.speed = std::move(out).value();
     st.work.reset();  // the snake only needs the probability map
-    int64_t bone = 0;
-    for (float v : st.speed->data) bone += v > 0;
-    return nlohmann::json{{"voxels", st.speed->geom.voxelCount()}, {"positive_voxels", bone}};
+    return probabilityFigures(*st.speed);
   }
   StageOutcome operator()(const segmentation::ClassifyParams& p) {
     if (st.speed) return badInput("classify gives the bone probability map: use it or intensity_region, not both");
@@ -167,10 +170,10 @@ struct Runner {
     if (!out) return out.error();
     st.speed = std::move(out).value();
     st.work.reset();
-    int64_t bone = 0;
-    for (float v : st.speed->data) bone += v > 0;
     // The model is recorded, so that the recipe of the report classifies another scan without strokes.
-    return nlohmann::json{{"voxels", st.speed->geom.voxelCount()}, {"positive_voxels", bone}, {"model", forest}};
+    nlohmann::json figures = probabilityFigures(*st.speed);
+    figures["model"] = forest;
+    return figures;
   }
   StageOutcome operator()(const segmentation::SuggestBubblesParams& p) {
     if (!st.speed) return badInput("suggest_bubbles needs intensity_region before it");

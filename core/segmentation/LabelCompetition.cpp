@@ -112,26 +112,16 @@ Result<SnakeStatus> LabelCompetition::run(int iterations, TaskContext& ctx, cons
 }
 
 void LabelCompetition::renewBarriers(const std::vector<const float*>& phi, const std::vector<char>& alive) {
-  const Geometry& g = fronts_.front()->grid();
-  const int64_t p = RegionCompetition::kPad;
-  const Index3 d{g.dims[0] + 2 * p, g.dims[1] + 2 * p, g.dims[2] + 2 * p};
-  const size_t n = size_t(g.voxelCount());
+  const size_t n = size_t(fronts_.front()->grid().voxelCount());
   std::vector<uint8_t> claims(n, 0), blocked(n);
-  std::vector<std::vector<uint8_t>> held(fronts_.size(), std::vector<uint8_t>(n));
+  std::vector<image::LabelVolume> held;
   for (size_t f = 0; f < fronts_.size(); ++f) {
-    size_t v = 0;
-    for (int64_t k = 0; k < g.dims[2]; ++k)
-      for (int64_t j = 0; j < g.dims[1]; ++j) {
-        const float* row = phi[f] + (p + d[0] * ((j + p) + d[1] * (k + p)));
-        for (int64_t i = 0; i < g.dims[0]; ++i, ++v) {
-          held[f][v] = row[i] <= 0;
-          claims[v] = uint8_t(std::min(255, claims[v] + held[f][v]));
-        }
-      }
+    held.push_back(fronts_[f]->maskOf(phi[f]));
+    for (size_t v = 0; v < n; ++v) claims[v] = uint8_t(std::min(255, claims[v] + held[f].data[v]));
   }
   for (size_t f = 0; f < fronts_.size(); ++f) {
     if (!alive[f]) continue;
-    for (size_t v = 0; v < n; ++v) blocked[v] = claims[v] > held[f][v];
+    for (size_t v = 0; v < n; ++v) blocked[v] = claims[v] > held[f].data[v];
     fronts_[f]->setBarrier(blocked);
   }
 }

@@ -65,6 +65,13 @@ void SliceView::setIntensityRegion(const std::optional<segmentation::IntensityRe
   update();
 }
 
+void SliceView::setProbability(std::shared_ptr<const image::FloatVolume> map, const Index3& shift) {
+  probability_ = std::move(map);
+  probabilityShift_ = shift;
+  imageValid_ = false;
+  update();
+}
+
 void SliceView::setStretch(const image::StretchParams& st) {
   stretch_ = st;
   lut_.clear();
@@ -216,6 +223,11 @@ void SliceView::rebuildImage() {
       const int64_t off = g.offset(ix[0], ix[1], ix[2]);
       QRgb c = preview && x >= previewFrom ? lookup(preview_->data[size_t(x + int64_t(w) * vv)])
                                            : lut[volume_->data[size_t(off)] + 32768];
+      if (probability_) {  // as the lookup table blends the thresholds' P
+        const Index3 s{ix[0] - probabilityShift_[0], ix[1] - probabilityShift_[1], ix[2] - probabilityShift_[2]};
+        const float p = probability_->geom.contains(s) ? probability_->at(s[0], s[1], s[2]) : 0.0f;
+        if (p > 0) c = blend(c, qRgb(255, 0, 0), 0.6f * p);
+      }
       if (labels) {
         const uint8_t l = labels_->data[size_t(off)];
         if (l && colours_.alpha[l] > 0) c = blend(c, colours_.rgb[l], colours_.alpha[l]);

@@ -50,6 +50,9 @@ class SliceView : public QWidget {
   void setRoi(const std::optional<image::Box>& roi);
   // The bone probability map P in [-1, 1] (intensity region) as a red overlay where P > 0.
   void setIntensityRegion(const std::optional<segmentation::IntensityRegionParams>& p);
+  // A bone probability map P in [-1, 1] made otherwise (the classifier's), on its own grid whose first
+  // voxel is `shift` in the scan, shown the same way; null: none.
+  void setProbability(std::shared_ptr<const image::FloatVolume> map, const Index3& shift);
   void setStretch(const image::StretchParams& s);
   // The label map on the scan's grid; call labelsEdited() after changing it in place.
   void setLabels(std::shared_ptr<const image::LabelVolume> labels, const LabelColours& colours);
@@ -143,6 +146,8 @@ class SliceView : public QWidget {
   QPointF dragPan_;
   std::optional<image::Box> roi_;
   std::optional<segmentation::IntensityRegionParams> region_;
+  std::shared_ptr<const image::FloatVolume> probability_;
+  Index3 probabilityShift_{0, 0, 0};
   image::Box roiStart_;
   int roiEdge_ = -1;  // 0 left, 1 right, 2 top, 3 bottom while moving an edge; -1 drawing a new box
   Index3 roiAnchor_{0, 0, 0};

@@ -227,7 +227,7 @@ int convertCommand(const Argv& argv) {
 }
 
 int phantomCommand(const Argv& argv) {
-  auto a = parseOr(argv, {"out", "seed", "size"}, {}, 0, "phantom --out DIR [--seed N] [--size NX,NY,NZ]");
+  auto a = parseOr(argv, {"out", "seed", "size", "vessel-hu"}, {}, 0, "phantom --out DIR [--seed N] [--size NX,NY,NZ] [--vessel-hu HU]");
   if (!a) return fail(a.error());
   if (!a->has("out")) return fail(badInput("phantom needs --out DIR"));
   phantom::LimbPhantomParams p;
@@ -242,6 +242,11 @@ int phantomCommand(const Argv& argv) {
     p.nx = (*v)[0];
     p.ny = (*v)[1];
     p.nz = (*v)[2];
+  }
+  if (a->has("vessel-hu")) {
+    auto hu = parseNumber(a->get("vessel-hu"), "--vessel-hu", 0, 3071);
+    if (!hu) return fail(hu.error());
+    p.vesselHu = *hu;
   }
   if (auto s = osteo::validate(p); !s) return fail(s.error());
   const fs::path dir = fs::absolute(a->get("out"));

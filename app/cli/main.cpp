@@ -19,9 +19,10 @@ const char* kUsage = R"(usage: osteomesh-cli COMMAND [ARGS]
       The DICOM series in a folder, by SeriesInstanceUID.
   convert SCAN --out FILE [--series UID] [--replace-defective]
       Write the scan as NIfTI (.nii, .nii.gz), NRRD (.nrrd) or MetaImage (.mha), in HU.
-  phantom --out DIR [--seed N] [--size NX,NY,NZ]
+  phantom --out DIR [--seed N] [--size NX,NY,NZ] [--vessel-hu HU]
       The procedural lower-leg phantom: DIR/phantom.nii.gz, its truth DIR/phantom-truth.nii.gz and a
-      runnable tibia recipe DIR/phantom-recipe.json.
+      runnable tibia recipe DIR/phantom-recipe.json; --vessel-hu adds a contrast-filled artery that
+      bright beside the tibia.
   segment SCAN --out LABELS.nii.gz [--preset NAME] [--recipe FILE] [--roi i0,j0,k0,i1,j1,k1]
           [--bubble i,j,k,r_mm[,label]]... [--iterations N] [--lower HU --upper HU --smoothness S] [--label N]
           [--report REPORT.json] [--series UID] [--replace-defective] [--truth LABELS --truth-label N]

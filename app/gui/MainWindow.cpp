@@ -183,6 +183,7 @@ MainWindow::MainWindow(QWidget* parent)
   form->addRow(tr("Upper (HU)"), upper_);
   form->addRow(tr("Smoothness (HU)"), smoothness_);
   form->addRow(showRegion_);
+  form->addRow(buildClassifierPanel());
   // The thresholds are the document's: a change is journalled first, then shown.
   auto regionChanged = [this] {
     setRegionPanel({lower_->value(), upper_->value(), smoothness_->value()}, showRegion_->isChecked());
@@ -355,15 +356,6 @@ void MainWindow::showWindowLevel() {
   histogram_->setWindowLevel(viewState_->window(), viewState_->level());
 }
 
-void MainWindow::setIntensityRegion(const std::optional<segmentation::IntensityRegionParams>& p) {
-  if (p && !(p->lower < p->upper)) {
-    statusBar()->showMessage(tr("The lower threshold must be below the upper one"), 3000);
-    return;
-  }
-  for (SliceView* v : views_) v->setIntensityRegion(p);
-  histogram_->setIntensityRegion(p);
-}
-
 segmentation::IntensityRegionParams MainWindow::regionParams() const { return doc_.settings().region; }
 
 void MainWindow::setRegionPanel(const segmentation::IntensityRegionParams& p, bool shown) {
@@ -381,7 +373,7 @@ void MainWindow::setRegionPanel(const segmentation::IntensityRegionParams& p, bo
     showRegion_->setChecked(s.regionShown);
   }
   if (regionMoved) snakeSettingsChanged();  // the snake's speed is this region
-  setIntensityRegion(s.regionShown ? std::optional(s.region) : std::nullopt);
+  showSpeedOverlay();
 }
 
 bool MainWindow::changeSettings(const std::function<void(document::Settings&)>& change) {

@@ -59,6 +59,7 @@ class SnakeRunner;
 class MeshPanel;
 class WelcomePage;
 class PolygonTool;
+class ClassifierPanel;
 struct SnakeFrame;
 
 enum class Layout { Grid2x2, OneLargeThreeSmall, Single };
@@ -82,8 +83,9 @@ class MainWindow : public QMainWindow {
   void openScan(const QString& path, const std::string& seriesUid = {});  // loads in the background
   void setLayoutMode(Layout l, int single = 0);
   void setWindowLevel(double window, double level);
-  // The intensity-region (threshold) preview: overlay in the slice views, sigmoid over the histogram.
-  void setIntensityRegion(const std::optional<segmentation::IntensityRegionParams>& p);
+  // The bone probability overlay, when shown: the thresholds' (over the slices, and their sigmoid over
+  // the histogram) or the classifier's map (made by a job if the shown one is not of this ROI and scan).
+  void showSpeedOverlay();
   segmentation::IntensityRegionParams regionParams() const;  // the panel's thresholds and smoothness
   // Sets the panel (without echoing its change signals) and shows the overlay if `shown`.
   void setRegionPanel(const segmentation::IntensityRegionParams& p, bool shown);
@@ -132,6 +134,14 @@ class MainWindow : public QMainWindow {
   void splitActiveLabelAbove();
   // A job: where labels touch, the boundary moves to the neck between them (one undoable edit).
   void splitJoints();
+  // The classifier (MainWindowClassifier.cpp): the brush in the bone or the not-bone strokes' label
+  // (the latter made on first use), training on the strokes inside the ROI (a job), and the not-bone
+  // strokes erased (one undoable edit).
+  void paintStrokes(bool bone);
+  void trainClassifier();
+  void clearNotBoneStrokes();
+  ClassifierPanel* classifierPanel() const { return classifierPanel_; }
+  std::shared_ptr<const image::FloatVolume> classifiedMap() const { return classified_; }
   void fillPolygon(bool erase);
   void pastePolygonOnNextSlice();
   void moveCursor(const Index3& voxel);  // the linked crosshair to a voxel, every view following
@@ -217,6 +227,16 @@ class MainWindow : public QMainWindow {
   void updateBrushOutline();
   void snakeSettingsChanged();  // the contour restarts from the bubbles
   void ensureSnakeSession();
+  image::Box roiOrScan() const;  // the ROI, or the whole scan without one
+  QWidget* buildClassifierPanel();
+  bool classifiedMapIsCurrent(const image::Box& box) const;  // classified_ is the model's map of box on this scan
+  void classifyForOverlay();  // a job: the model's map of the ROI, then shown
+  // How the snake's speed is made on the ROI, and the recipe stage that makes the same.
+  struct SnakeSpeed {
+    std::function<Result<image::FloatVolume>()> make;
+    nlohmann::json stage;
+  };
+  Result<SnakeSpeed> snakeSpeed(const image::Box& box) const;
   void showSnakeFrame(const SnakeFrame& f);
   int viewIndex(const QObject* view) const;
   LabelTool& toolOf(int view) const;  // the tool a slice view has on
@@ -245,6 +265,11 @@ class MainWindow : public QMainWindow {
   LabelPanel* labelPanel_ = nullptr;
   ToolPanel* toolPanel_ = nullptr;
   SnakeRunner* runner_ = nullptr;
+  ClassifierPanel* classifierPanel_ = nullptr;
+  std::shared_ptr<const image::FloatVolume> classified_;  // the classifier's map of classifiedBox_
+  image::Box classifiedBox_;
+  std::weak_ptr<const image::ScanVolume> classifiedScan_;  // the layer it was made on
+  bool classifying_ = false;                              // classifyForOverlay's job is queued or runs
   image::StretchParams stretch_;
   std::vector<segmentation::Bubble> bubbles_;
   int selectedBubble_ = -1;

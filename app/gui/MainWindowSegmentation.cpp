@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ClassifierPanel.h"
 #include "EditCommands.h"
 #include "FilterPanel.h"
 #include "HistogramView.h"
@@ -216,6 +217,7 @@ void MainWindow::labelsEdited() {
 }
 
 void MainWindow::updateLabelColours() {
+  classifierPanel_->setTable(doc_.settings().labels);  // the labels strokes may be painted in
   widgets::LabelColours c;
   for (const auto& l : doc_.settings().labels.labels) {
     c.rgb[l.value] = qRgb(l.color[0], l.color[1], l.color[2]);
@@ -345,12 +347,16 @@ void MainWindow::ensureSnakeSession() {
     statusBar()->showMessage(tr("Place at least one bubble first (bubble tool, or Add at cursor)"), 5000);
     return;
   }
-  const auto& d = doc_.volume()->geom.dims;
-  const image::Box box = viewState_->roi() ? *viewState_->roi() : image::Box{{0, 0, 0}, {d[0] - 1, d[1] - 1, d[2] - 1}};
+  const image::Box box = roiOrScan();
+  auto speed = snakeSpeed(box);
+  if (!speed) {
+    statusBar()->showMessage(QString::fromStdString(speed.error().message), 5000);
+    return;
+  }
   segmentation::SnakeParams p = snakePanel_->params();
   p.bubbles = bubbles_;
-  snakeFrom_ = {{"roi", document::boxJson(box)}, {"stages", {pipeline::stageToJson(regionParams()), pipeline::stageToJson(p)}}};
-  runner_->start(doc_.volume(), box, regionParams(), p, labelPanel_->activeLabel());
+  snakeFrom_ = {{"roi", document::boxJson(box)}, {"stages", {speed->stage, pipeline::stageToJson(p)}}};
+  runner_->start(speed->make, box, p, labelPanel_->activeLabel());
 }
 
 void MainWindow::showSnakeFrame(const SnakeFrame& f) {
@@ -438,8 +444,7 @@ void MainWindow::splitActiveLabelAbove() {
 
 void MainWindow::suggestBubbles() {
   if (!doc_.volume()) return;
-  const auto& d = doc_.volume()->geom.dims;
-  const image::Box box = viewState_->roi().value_or(image::Box{{0, 0, 0}, {d[0] - 1, d[1] - 1, d[2] - 1}});
+  const image::Box box = roiOrScan();
   auto volume = doc_.volume();
   const auto region = regionParams();
   auto found = std::make_shared<std::vector<segmentation::Bubble>>();

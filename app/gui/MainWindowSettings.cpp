@@ -4,6 +4,7 @@
 #include <QCheckBox>
 #include <QStatusBar>
 
+#include "ClassifierPanel.h"
 #include "FilterPanel.h"
 #include "HistogramView.h"
 #include "LabelPanel.h"
@@ -58,6 +59,8 @@ document::Settings MainWindow::restoreSettings(const nlohmann::json& saved) {
   meshPanel_->setTetParams(s.tetgen);
   exportParams_ = s.exports;
   updateLabelColours();
+  classifierPanel_->setSettings(s.classifier);  // after the label table its combo boxes list
+  showSpeedOverlay();
   return s;
 }
 

@@ -59,12 +59,10 @@ void SnakeRunner::publish(const segmentation::LabelCompetition* source, image::L
   });
 }
 
-void SnakeRunner::start(std::shared_ptr<const image::ScanVolume> scan, const image::Box& box,
-                        const segmentation::IntensityRegionParams& region, const segmentation::SnakeParams& params,
-                        uint8_t label) {
+void SnakeRunner::start(SpeedMaker speed, const image::Box& box, const segmentation::SnakeParams& params, uint8_t label) {
   if (watcher_) {  // once the current run has stopped
     pause_ = true;
-    pending_.push_back([=, this] { start(scan, box, region, params, label); });
+    pending_.push_back([=, this] { start(speed, box, params, label); });
     return;
   }
   session_.reset();
@@ -74,10 +72,10 @@ void SnakeRunner::start(std::shared_ptr<const image::ScanVolume> scan, const ima
   starting_ = true;
   watcher_ = new QFutureWatcher<QString>(this);
   connect(watcher_, &QFutureWatcher<QString>::finished, this, &SnakeRunner::finished);
-  watcher_->setFuture(QtConcurrent::run([this, scan, box, region, params, label] { return guarded([&]() -> QString {
-    auto speed = segmentation::intensityRegionIn(*scan, box, region);
-    if (!speed) return QString::fromStdString(speed.error().message);
-    auto rc = segmentation::LabelCompetition::create(std::move(speed).value(), params, box.lo, label);
+  watcher_->setFuture(QtConcurrent::run([this, speed, box, params, label] { return guarded([&]() -> QString {
+    auto made = speed();
+    if (!made) return QString::fromStdString(made.error().message);
+    auto rc = segmentation::LabelCompetition::create(std::move(made).value(), params, box.lo, label);
     if (!rc) return QString::fromStdString(rc.error().message);
     std::shared_ptr<segmentation::LabelCompetition> s(std::move(rc).value());
     QMetaObject::invokeMethod(this, [this, s] { session_ = s; }, Qt::QueuedConnection);  // before its first frame

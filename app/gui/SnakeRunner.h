@@ -12,7 +12,6 @@
 #include <vector>
 
 #include "image/Crop.h"
-#include "segmentation/IntensityRegion.h"
 #include "segmentation/LabelCompetition.h"
 #include "surface/Surface.h"
 
@@ -31,10 +30,10 @@ class SnakeRunner : public QObject {
   explicit SnakeRunner(QObject* parent = nullptr);
   ~SnakeRunner() override;
 
-  // A new session: the speed is the intensity region of the scan inside `box`; bubbles without a
-  // label grow `label`.
-  void start(std::shared_ptr<const image::ScanVolume> scan, const image::Box& box,
-             const segmentation::IntensityRegionParams& region, const segmentation::SnakeParams& params, uint8_t label);
+  // Makes the speed image of the ROI (the intensity region or the classifier's map), off the GUI thread.
+  using SpeedMaker = std::function<Result<image::FloatVolume>()>;
+  // A new session on the ROI `box`, whose speed `speed` makes; bubbles without a label grow `label`.
+  void start(SpeedMaker speed, const image::Box& box, const segmentation::SnakeParams& params, uint8_t label);
   bool hasSession() const { return session_ != nullptr || starting_; }
   void step(int iterations);
   void play();  // up to the parameters' maximum iterations

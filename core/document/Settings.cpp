@@ -15,6 +15,7 @@ nlohmann::json settingsToJson(const Settings& s) {
           {"stretch", paramsToJson(s.stretch)},
           {"region", region},
           {"snake", paramsToJson(s.snake)},
+          {"classifier", paramsToJson(s.classifier)},
           {"labels", s.labels},
           {"active_label", s.activeLabel},
           {"draw_over", {{"mode", s.drawOver.mode}, {"label", s.drawOver.only}}},
@@ -81,6 +82,7 @@ ReadSettings settingsFromJson(const nlohmann::json& j, const Settings& base) {
     return {};
   });
   readKey(j, "snake", problems, [&](const nlohmann::json& v) { return readParams(v, s.snake); });
+  readKey(j, "classifier", problems, [&](const nlohmann::json& v) { return readParams(v, s.classifier); });
   readKey(j, "labels", problems, [&](const nlohmann::json& v) {
     s.labels = v.get<segmentation::LabelTable>();
     return std::string();

@@ -12,6 +12,7 @@
 #include "image/ContrastStretch.h"
 #include "pipeline/FilterChain.h"
 #include "pipeline/MeshStages.h"
+#include "segmentation/Classifier.h"
 #include "segmentation/IntensityRegion.h"
 #include "segmentation/LabelEdit.h"
 #include "segmentation/LabelTable.h"
@@ -26,12 +27,43 @@ struct Meshed {
   std::optional<volmesh::TetParams> tetgen;       // and the tetrahedra with these
 };
 
+// The classification presegmentation as the workstation holds it: the labels the user paints the
+// "bone" and "not bone" strokes in (the strokes are label-map edits, so undo, journal and project
+// keep them), the forest's size, and the model the last training made. With `use`, the model's
+// map is the snake's speed in place of the thresholds'.
+struct ClassifierSettings {
+  static constexpr const char* kStage = "classifier";  // the settings key (not a recipe stage)
+  bool use = false;
+  int boneLabel = 6;     // as Settings::activeLabel
+  int notBoneLabel = 0;  // 0: not made yet (the first "not bone" stroke adds the label)
+  int trees = 8;
+  int depth = 8;
+  segmentation::Forest model;
+  segmentation::ClassifyParams stage() const {  // the recipe stage that gives the same map
+    segmentation::ClassifyParams p;
+    p.trees = trees;
+    p.depth = depth;
+    p.model = model;
+    return p;
+  }
+  template <class V>
+  void visit(V& v) {
+    v("use", use, kAny, "The snake runs on the classifier's map, not the thresholds'");
+    v("bone_label", boneLabel, Range{1, 255}, "The label the bone strokes are painted in");
+    v("not_bone_label", notBoneLabel, Range{0, 255}, "The label the not-bone strokes are painted in (0: none yet)");
+    v("trees", trees, Range{1, 200}, "Trees in the forest");
+    v("depth", depth, Range{1, 20}, "Largest depth of a tree");
+    v("model", model, kAny, "The forest the last training made");
+  }
+};
+
 struct Settings {
   pipeline::FilterChain filters;
   image::StretchParams stretch;
   segmentation::IntensityRegionParams region;
   bool regionShown = false;
   segmentation::SnakeParams snake;  // its bubbles included
+  ClassifierSettings classifier;
   segmentation::LabelTable labels = segmentation::LabelTable::bones();
   uint8_t activeLabel = 6;
   segmentation::DrawRule drawOver;

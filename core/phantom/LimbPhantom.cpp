@@ -69,6 +69,7 @@ LimbPhantom makeLimbPhantom(const LimbPhantomParams& p) {
   LimbPhantom out;
   out.scan = image::ScanVolume(g);
   out.truth = image::LabelVolume(g);
+  out.vessel = image::LabelVolume(g);
   std::vector<float> hu(size_t(g.voxelCount()));
   const double length = double(p.nz) * p.sliceMm;
   const double fov = double(p.nx) * p.pixelMm / 128.0;  // layout is drawn for a 115 mm field of view
@@ -92,6 +93,12 @@ LimbPhantom makeLimbPhantom(const LimbPhantomParams& p) {
           }
         }
         if (y > 100 && y < 104 && x > 4 && x < 112) v = kTable;  // table plank under the leg
+        // The artery runs in the muscle between tibia and skin, as bright as the cortex when
+        // vesselHu says so: the case a threshold cannot tell from bone (issue 14's classifier).
+        if (p.vesselHu > 0 && std::hypot(x - 38, y - 68) < 2.7) {
+          v = p.vesselHu;
+          out.vessel.at(i, j, k) = 1;
+        }
         hu[g.offset(i, j, k)] = float(v);
         out.truth.at(i, j, k) = label;
       }

@@ -21,6 +21,7 @@ struct LimbPhantomParams {
   double pixelMm = 0.9, sliceMm = 1.25; // spacing
   double noiseHu = 25;                  // standard deviation of the Gaussian noise
   bool streaks = true;                  // radial streaks in every 12th slice
+  double vesselHu = 0;                  // a contrast-filled artery in the muscle as bright as this (0: none)
   template <class V>
   void visit(V& v) {
     v("seed", seed, Range{0, 1e18}, "Random seed");
@@ -31,6 +32,7 @@ struct LimbPhantomParams {
     v("slice_mm", sliceMm, Range{0.1, 10}, "Slice spacing (mm)");
     v("noise_hu", noiseHu, Range{0, 500}, "Noise standard deviation (HU)");
     v("streaks", streaks, kAny, "Add streak artefacts");
+    v("vessel_hu", vesselHu, Range{0, 3071}, "HU of a contrast-filled artery beside the tibia (0: none)");
   }
 };
 
@@ -40,6 +42,7 @@ inline constexpr uint8_t kFibulaLabel = 7;
 struct LimbPhantom {
   image::ScanVolume scan;   // HU
   image::LabelVolume truth; // 0, kTibiaLabel, kFibulaLabel (bone = cortex + marrow)
+  image::LabelVolume vessel; // 1 inside the artery (none when vesselHu is 0)
   std::vector<segmentation::Bubble> tibiaBubbles, fibulaBubbles;  // seeds inside each cortex
 };
 

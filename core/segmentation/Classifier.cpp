@@ -10,12 +10,15 @@
 namespace osteo::segmentation {
 namespace {
 
-constexpr int64_t kHalo = 3;    // the 7x7x7 box; the gradient of the 3x3x3 mean needs 2
+// The widest box, 15 x 15 voxels in the slice and 7 across (slices are mostly thicker than pixels are
+// wide): wide enough to tell a bone's wall from a vessel as bright; its depth is the slabs' halo.
+constexpr int64_t kWide = 7, kWideAcross = 3;
+constexpr int64_t kHalo = 3;
 constexpr int64_t kSlab = 16;   // slices per slab
 constexpr int kMinLeaf = 5;     // samples below which a node is not split
 constexpr size_t kMostSamples = 50000;  // per class
 
-// Box mean of radius r along every axis, in place (at the borders over the voxels there are): along
+// Box mean of radius r along x and y and rz along z, in place (at the borders over the voxels there are): along
 // x by prefix sums of each row, along y and z by a window sliding over whole rows and planes, so the
 // inner loops run over contiguous memory.
 struct BoxScratch {
@@ -23,7 +26,8 @@ struct BoxScratch {
   std::vector<float> scale, acc, out;
 };
 
-void boxMean(std::vector<float>& v, const Index3& d, int64_t r, BoxScratch& w) {
+// Only planes [zFrom, zTo) come out along z (the slab's own slices; its halo is input only).
+void boxMean(std::vector<float>& v, const Index3& d, int64_t r, int64_t rz, int64_t zFrom, int64_t zTo, BoxScratch& w) {
   std::vector<double>& sum = w.sum;
   std::vector<float>& scale = w.scale;
   sum.resize(size_t(d[0] + 1));
@@ -35,40 +39,45 @@ void boxMean(std::vector<float>& v, const Index3& d, int64_t r, BoxScratch& w) {
     for (int64_t i = 0; i < d[0]; ++i)
       x[i] = float(sum[size_t(std::min(d[0] - 1, i + r) + 1)] - sum[size_t(std::max<int64_t>(0, i - r))]) * scale[size_t(i)];
   }
-  // Along y (lines of nx within a plane) and z (planes of nx * ny): the same window over blocks.
-  // Float accumulators: the window adds and removes at most a few hundred values, and float keeps the
-  // loops four wide; the drift stays far below a Hounsfield unit.
-  auto slide = [&r](float* first, int64_t n, int64_t block, int64_t step, std::vector<float>& acc, std::vector<float>& out) {
+  // Along y (lines of nx within a plane) and z (planes of nx * ny): the same window over blocks,
+  // for outputs [from, to). Float accumulators: the window adds and removes at most a few hundred
+  // values, and float keeps the loops four wide; the drift stays far below a Hounsfield unit.
+  auto slide = [](float* first, int64_t n, int64_t block, int64_t step, int64_t r, int64_t from, int64_t to,
+                  std::vector<float>& acc, std::vector<float>& out) {
     acc.assign(size_t(block), 0.0f);
-    out.resize(size_t(n * block));
-    for (int64_t i = 0; i < std::min(n, r); ++i)
+    out.resize(size_t((to - from) * block));
+    const int64_t start = std::max<int64_t>(0, from - r);  // the window before output `from`, less its last
+    for (int64_t i = start; i < std::min(n, from + r); ++i)
       for (int64_t q = 0; q < block; ++q) acc[size_t(q)] += first[i * step + q];
-    for (int64_t i = 0; i < n; ++i) {
+    for (int64_t i = from; i < to; ++i) {
       if (i + r < n)
         for (int64_t q = 0; q < block; ++q) acc[size_t(q)] += first[(i + r) * step + q];
-      if (i - r - 1 >= 0)
+      if (i - r - 1 >= start)
         for (int64_t q = 0; q < block; ++q) acc[size_t(q)] -= first[(i - r - 1) * step + q];
       const float scale = 1.0f / float(std::min(n - 1, i + r) - std::max<int64_t>(0, i - r) + 1);
-      for (int64_t q = 0; q < block; ++q) out[size_t(i * block + q)] = acc[size_t(q)] * scale;
+      for (int64_t q = 0; q < block; ++q) out[size_t((i - from) * block + q)] = acc[size_t(q)] * scale;
     }
-    for (int64_t i = 0; i < n; ++i) std::copy_n(out.data() + i * block, block, first + i * step);
+    for (int64_t i = from; i < to; ++i) std::copy_n(out.data() + (i - from) * block, block, first + i * step);
   };
   const int64_t plane = d[0] * d[1];
-  for (int64_t k = 0; k < d[2]; ++k) slide(v.data() + k * plane, d[1], d[0], d[0], w.acc, w.out);
-  slide(v.data(), d[2], plane, plane, w.acc, w.out);
+  for (int64_t k = 0; k < d[2]; ++k) slide(v.data() + k * plane, d[1], d[0], d[0], r, 0, d[1], w.acc, w.out);
+  slide(v.data(), d[2], plane, plane, rz, zFrom, zTo, w.acc, w.out);
 }
+
+}  // namespace
 
 // The features of slices [k0, k1) of `image`, feature-major: f[c][voxel of the slab]. One per
 // worker, reused slab after slab: fresh buffers for every slab cost more in page faults than the
 // filters themselves.
 struct SlabFeatures {
   std::array<std::vector<float>, kClassifierFeatures> f;
-  std::vector<float> x, m1, s1, m3, s3;
-  BoxScratch scratch;
-  void compute(const image::FloatVolume& image, int64_t k0, int64_t k1);
+  std::vector<float> x, m1, s1, m3, s3, m7, s7;
+  std::array<BoxScratch, 6> scratch;
+  // `spread`: the six box means over the workers (one slice's preview; whole volumes spread slabs).
+  void compute(const image::FloatVolume& image, int64_t k0, int64_t k1, bool spread = false);
 };
 
-void SlabFeatures::compute(const image::FloatVolume& image, int64_t k0, int64_t k1) {
+void SlabFeatures::compute(const image::FloatVolume& image, int64_t k0, int64_t k1, bool spread) {
   const Index3 d = image.geom.dims;
   const int64_t z0 = std::max<int64_t>(0, k0 - kHalo), z1 = std::min(d[2], k1 + kHalo);
   const Index3 e{d[0], d[1], z1 - z0};
@@ -80,10 +89,19 @@ void SlabFeatures::compute(const image::FloatVolume& image, int64_t k0, int64_t 
   m1 = x;
   m3 = x;
   s3 = s1;
-  boxMean(m1, e, 1, scratch);
-  boxMean(s1, e, 1, scratch);
-  boxMean(m3, e, 3, scratch);
-  boxMean(s3, e, 3, scratch);
+  m7 = x;
+  s7 = s1;
+  const std::array<std::vector<float>*, 6> boxes = {&m1, &s1, &m3, &s3, &m7, &s7};
+  const int64_t radius[3][2] = {{1, 1}, {3, 3}, {kWide, kWideAcross}};
+  // The slab's own slices come out of each box; the 3x3x3 mean one more on each side, for its gradient.
+  auto box = [&](int64_t b) {
+    const int64_t grow = b == 0 ? 1 : 0;
+    boxMean(*boxes[size_t(b)], e, radius[b / 2][0], radius[b / 2][1], std::max<int64_t>(0, k0 - z0 - grow),
+            std::min(e[2], k1 - z0 + grow), scratch[size_t(b)]);
+  };
+  if (spread) parallelFor(0, 6, box);
+  else
+    for (int64_t b = 0; b < 6; ++b) box(b);
   const size_t count = size_t(plane * (k1 - k0));
   for (auto& c : f) c.resize(count);
   auto& out = *this;
@@ -110,8 +128,12 @@ void SlabFeatures::compute(const image::FloatVolume& image, int64_t k0, int64_t 
           g2 += g * g;
         }
         out.f[5][q] = std::sqrt(g2);
+        out.f[6][q] = m7[size_t(o)];
+        out.f[7][q] = std::sqrt(std::max(0.0f, s7[size_t(o)] - m7[size_t(o)] * m7[size_t(o)]));
       }
 }
+
+namespace {
 
 // A small, seeded generator: the same forest on every platform and standard library.
 struct Random {
@@ -192,6 +214,12 @@ Status checkParams(const ClassifyParams& p) {
 
 }  // namespace
 
+image::LabelVolume strokesFrom(const image::LabelVolume& labels, const image::Box& box, uint8_t bone, uint8_t notBone) {
+  image::LabelVolume s = image::crop(labels, box);
+  for (uint8_t& v : s.data) v = !v ? 0 : v == bone ? 1 : v == notBone ? 2 : 0;  // background is never a class
+  return s;
+}
+
 Result<Forest> trainForest(const image::FloatVolume& image, const image::LabelVolume& strokes, const ClassifyParams& p,
                            const TaskContext& ctx) {
   if (auto c = checkParams(p); !c) return c.error();
@@ -251,6 +279,55 @@ Result<Forest> trainForest(const image::FloatVolume& image, const image::LabelVo
   return forest;
 }
 
+namespace {
+
+// 2p - 1 of the slab's voxels [q0, q1) into out[0, q1 - q0): tree by tree over blocks of voxels, so
+// that one tree's nodes stay in the first-level cache (voxel by voxel, all trees' nodes would not).
+// A voxel's bone fraction is the mean of the leaves it reaches, summed over the trees in order.
+void predict(const Forest& forest, const SlabFeatures& f, int64_t q0, int64_t q1, float* out) {
+  constexpr int64_t kBlock = 2048;
+  std::array<const float*, kClassifierFeatures> feature;
+  for (int c = 0; c < kClassifierFeatures; ++c) feature[size_t(c)] = f.f[size_t(c)].data();
+  std::array<float, kBlock> sum;
+  for (int64_t b = q0; b < q1; b += kBlock) {
+    const int64_t n = std::min(kBlock, q1 - b);
+    std::fill_n(sum.begin(), n, 0.0f);
+    for (const auto& tree : forest.trees) {
+      const ForestNode* t = tree.data();
+      auto down = [&](int32_t at, int64_t q) {  // one level; a leaf stays where it is
+        const ForestNode& node = t[at];
+        return node.feature < 0 ? at : node.left + int32_t(!(feature[size_t(node.feature)][q] < node.threshold));
+      };
+      int64_t v = 0;
+      // Four voxels walk the tree side by side: each walk is a chain of dependent loads, and four
+      // chains keep the core busy where one would wait on every load.
+      for (; v + 4 <= n; v += 4) {
+        const int64_t q = b + v;
+        int32_t a0 = 0, a1 = 0, a2 = 0, a3 = 0;
+        while (t[a0].feature >= 0 || t[a1].feature >= 0 || t[a2].feature >= 0 || t[a3].feature >= 0) {
+          a0 = down(a0, q);
+          a1 = down(a1, q + 1);
+          a2 = down(a2, q + 2);
+          a3 = down(a3, q + 3);
+        }
+        sum[size_t(v)] += t[a0].bone;
+        sum[size_t(v + 1)] += t[a1].bone;
+        sum[size_t(v + 2)] += t[a2].bone;
+        sum[size_t(v + 3)] += t[a3].bone;
+      }
+      for (; v < n; ++v) {
+        int32_t at = 0;
+        while (t[at].feature >= 0) at = down(at, b + v);
+        sum[size_t(v)] += t[at].bone;
+      }
+    }
+    const float trees = float(forest.trees.size());
+    for (int64_t v = 0; v < n; ++v) out[b - q0 + v] = 2.0f * (sum[size_t(v)] / trees) - 1.0f;
+  }
+}
+
+}  // namespace
+
 Result<image::FloatVolume> classify(const image::FloatVolume& image, const Forest& forest, const TaskContext& ctx) {
   if (forest.empty()) return badInput("classify: there is no model: paint strokes and train first");
   const Index3 d = image.geom.dims;
@@ -260,14 +337,10 @@ Result<image::FloatVolume> classify(const image::FloatVolume& image, const Fores
   const int64_t workers = std::min<int64_t>(workerCount(), slabs);
   parallelFor(0, workers, [&](int64_t w) {
     SlabFeatures f;
-    std::array<float, kClassifierFeatures> x;
     for (int64_t b = w; b < slabs && !ctx.cancelled(); b += workers) {
       const int64_t k0 = b * kSlab, k1 = std::min(d[2], k0 + kSlab);
       f.compute(image, k0, k1);
-      for (int64_t q = 0; q < (k1 - k0) * plane; ++q) {
-        for (int c = 0; c < kClassifierFeatures; ++c) x[size_t(c)] = f.f[size_t(c)][size_t(q)];
-        out.data[size_t(k0 * plane + q)] = 2.0f * forest.probability(x.data()) - 1.0f;
-      }
+      predict(forest, f, 0, (k1 - k0) * plane, out.data.data() + k0 * plane);
       ctx.progress(double(++done) / double(slabs), "classifying");
     }
   });
@@ -275,20 +348,22 @@ Result<image::FloatVolume> classify(const image::FloatVolume& image, const Fores
   return out;
 }
 
-std::vector<float> classifySlice(const image::FloatVolume& image, const Forest& forest, int64_t k) {
+SlicePreview::SlicePreview() : features_(std::make_unique<SlabFeatures>()) {}
+SlicePreview::~SlicePreview() = default;
+
+std::vector<float> SlicePreview::classify(const image::FloatVolume& image, const Forest& forest, int64_t k) {
   const int64_t plane = image.geom.dims[0] * image.geom.dims[1];
   std::vector<float> out(size_t(plane), -1.0f);
   if (forest.empty() || k < 0 || k >= image.geom.dims[2]) return out;
-  SlabFeatures f;
-  f.compute(image, k, k + 1);
-  parallelFor(0, image.geom.dims[1], [&](int64_t j) {  // rows: the preview must keep up with the mouse
-    std::array<float, kClassifierFeatures> x;
-    for (int64_t q = j * image.geom.dims[0]; q < (j + 1) * image.geom.dims[0]; ++q) {
-      for (int c = 0; c < kClassifierFeatures; ++c) x[size_t(c)] = f.f[size_t(c)][size_t(q)];
-      out[size_t(q)] = 2.0f * forest.probability(x.data()) - 1.0f;
-    }
-  });
+  SlabFeatures& f = *features_;
+  f.compute(image, k, k + 1, true);
+  const int64_t rows = image.geom.dims[1], row = image.geom.dims[0];
+  parallelFor(0, rows, [&](int64_t j) { predict(forest, f, j * row, (j + 1) * row, out.data() + j * row); });  // keeps up with the mouse
   return out;
+}
+
+std::vector<float> classifySlice(const image::FloatVolume& image, const Forest& forest, int64_t k) {
+  return SlicePreview().classify(image, forest, k);
 }
 
 }  // namespace osteo::segmentation

@@ -4,11 +4,14 @@
 // gives every voxel a bone probability p, and the speed image 2p - 1 in [-1, 1] that the snake
 // runs on, in place of the intensity region's. For scans where the threshold cannot tell bone from
 // something as bright (contrast-filled vessels, enamel, metal), the texture around a voxel can.
-// Features per voxel: the intensity; the mean and standard deviation of the 3x3x3 and 7x7x7
-// neighbourhoods; the gradient magnitude of the 3x3x3 mean. Trees: extremely randomised (a random
+// Features per voxel: the intensity; the mean and standard deviation of the 3x3x3, 7x7x7 and
+// 15x15x7 neighbourhoods; the gradient magnitude of the 3x3x3 mean. The widest scale is what tells
+// the middle of a bone's wall from the middle of a vessel as bright and as thick: around the wall
+// lies more bone. Trees: extremely randomised (a random
 // feature subset and random thresholds per split), seeded, so training is fast and deterministic.
 // Features are made in slabs of slices, so memory stays a few slabs whatever the scan's size.
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -17,6 +20,7 @@
 #include "base/Params.h"
 #include "base/Result.h"
 #include "base/TaskContext.h"
+#include "image/Crop.h"
 #include "image/Volume.h"
 #include "segmentation/Forest.h"
 
@@ -42,10 +46,28 @@ struct ClassifyParams {
 Result<Forest> trainForest(const image::FloatVolume& image, const image::LabelVolume& strokes, const ClassifyParams& p,
                            const TaskContext& ctx);
 
+// The strokes a user painted into a label map, inside `box`, as trainForest takes them (on the box's
+// grid): voxels of label `bone` become 1, of label `notBone` 2, every other voxel 0.
+image::LabelVolume strokesFrom(const image::LabelVolume& labels, const image::Box& box, uint8_t bone, uint8_t notBone);
+
 // The speed image 2p - 1 of the whole volume, slab by slab in parallel.
 Result<image::FloatVolume> classify(const image::FloatVolume& image, const Forest& forest, const TaskContext& ctx);
 
 // The same for axial slice k only (the live preview), as dims[0] x dims[1] values.
 std::vector<float> classifySlice(const image::FloatVolume& image, const Forest& forest, int64_t k);
+
+// The same, keeping the slab's buffers from one slice to the next (for a preview that follows the
+// user's scrolling): a slab's features take tens of megabytes, whose fresh pages cost more than
+// the filters that fill them.
+struct SlabFeatures;
+class SlicePreview {
+ public:
+  SlicePreview();
+  ~SlicePreview();
+  std::vector<float> classify(const image::FloatVolume& image, const Forest& forest, int64_t k);
+
+ private:
+  std::unique_ptr<SlabFeatures> features_;
+};
 
 }  // namespace osteo::segmentation

@@ -7,18 +7,6 @@
 
 namespace osteo::segmentation {
 
-float Forest::probability(const float* features) const {
-  float sum = 0;
-  for (const auto& tree : trees) {
-    const ForestNode* t = tree.data();
-    int32_t n = 0;
-    // The child by arithmetic, not a branch: which way a voxel goes is a coin toss to the CPU.
-    while (t[n].feature >= 0) n = t[n].left + int32_t(!(features[t[n].feature] < t[n].threshold));
-    sum += t[n].bone;
-  }
-  return sum / float(trees.size());
-}
-
 void to_json(nlohmann::json& j, const Forest& f) {
   j = nlohmann::json::array();
   for (const auto& t : f.trees) {

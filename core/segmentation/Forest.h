@@ -9,7 +9,7 @@
 
 namespace osteo::segmentation {
 
-inline constexpr int kClassifierFeatures = 6;
+inline constexpr int kClassifierFeatures = 8;
 
 struct ForestNode {
   int32_t feature = -1;  // -1: a leaf
@@ -21,7 +21,6 @@ struct ForestNode {
 struct Forest {
   std::vector<std::vector<ForestNode>> trees;
   bool empty() const { return trees.empty(); }
-  float probability(const float* features) const;
 };
 
 void to_json(nlohmann::json& j, const Forest& f);

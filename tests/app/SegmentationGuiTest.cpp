@@ -21,6 +21,7 @@
 #include "FilterPanel.h"
 #include <QStandardPaths>
 
+#include "ClassifierPanel.h"
 #include "GuiTestUtil.h"
 #include "HistogramView.h"
 #include "LabelPanel.h"
@@ -497,6 +498,112 @@ class SegmentationGuiTest : public QObject {
     screenshot(window_.get(), "segmentation-two-labels-finished");
     window_->undoStack()->undo();
     QCOMPARE(count(*window_->labels(), phantom::kTibiaLabel) + count(*window_->labels(), phantom::kFibulaLabel), int64_t(0));
+  }
+
+  // Classification (issue 14): on a leg whose artery is as bright as the cortex, the thresholds call
+  // the artery bone; a few strokes of bone and not bone painted with the mouse train a forest whose
+  // map does not, and the snake grown on that map stays out of the artery.
+  void classifierStrokesKeepTheSnakeOutOfABrightArtery() {
+    phantom::LimbPhantomParams params;
+    params.vesselHu = 1300;
+    const auto ph = phantom::makeLimbPhantom(params);
+    window_->setScan(phantom::phantomScan(params));
+    setLowerThreshold(650);
+    auto* show = window_->findChild<QCheckBox*>("region-show");
+    QTest::mouseClick(show, Qt::LeftButton, {}, QPoint(8, show->height() / 2));
+    QVERIFY(show->isChecked());
+    raise(window_.get(), "intensity-region");
+    SliceView* axial = window_->sliceView(0);
+    goToAxialSlice(50);
+    const QRgb byThreshold = axial->displayedPixel(38, 68);  // the artery's centre
+    QVERIFY(qRed(byThreshold) > qGreen(byThreshold) + 60);     // red: taken for bone
+    auto* panel = window_->classifierPanel();
+    click(panel->button("paint-bone"));
+    QCOMPARE(axial->tool(), SliceTool::Brush);
+    QCOMPARE(window_->labelPanel()->activeLabel(), phantom::kTibiaLabel);
+    window_->toolPanel()->sizeBox()->setValue(3);
+    const int64_t strokeSlices[] = {20, 45, 70};
+    for (int64_t k : strokeSlices) {  // around the cortex, 1.5 voxels inside the tibia's outline
+      goToAxialSlice(k);
+      int64_t lo[2] = {1 << 20, 1 << 20}, hi[2] = {-1, -1};
+      for (int64_t j = 0; j < ph.truth.geom.dims[1]; ++j)
+        for (int64_t i = 0; i < ph.truth.geom.dims[0]; ++i)
+          if (ph.truth.at(i, j, k) == phantom::kTibiaLabel) {
+            lo[0] = std::min(lo[0], i), hi[0] = std::max(hi[0], i), lo[1] = std::min(lo[1], j), hi[1] = std::max(hi[1], j);
+          }
+      const double cu = (lo[0] + hi[0]) / 2.0, cv = (lo[1] + hi[1]) / 2.0, ru = (hi[0] - lo[0]) / 2.0 - 1.5, rv = (hi[1] - lo[1]) / 2.0 - 1.5;
+      std::vector<QPointF> ring;
+      for (int a = 0; a <= 72; ++a) ring.push_back(axial->widgetPoint(cu + ru * std::cos(a * M_PI / 36), cv + rv * std::sin(a * M_PI / 36)));
+      drag(axial, ring);
+    }
+    click(panel->button("paint-not-bone"));
+    const uint8_t notBone = window_->labelPanel()->activeLabel();
+    QCOMPARE(window_->labelPanel()->table().find(notBone)->name, std::string("not bone"));
+    window_->toolPanel()->sizeBox()->setValue(6);  // over the whole artery
+    for (int64_t k : strokeSlices) {  // on the artery, in the muscle and the marrow
+      goToAxialSlice(k);
+      drag(axial, {axial->widgetPoint(37, 68), axial->widgetPoint(39, 68)});
+      drag(axial, {axial->widgetPoint(26, 50), axial->widgetPoint(34, 50)});
+      drag(axial, {axial->widgetPoint(48, 46), axial->widgetPoint(55, 46)});
+    }
+    QVERIFY(count(*window_->labels(), notBone) > 40);
+    click(panel->button("classifier-train"));
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->busy() && window_->classifiedMap(), 20000);
+    QCOMPARE(panel->sourceBox()->currentIndex(), 1);  // the snake now runs on the classifier
+    QVERIFY(window_->document().settings().classifier.use);
+    QCOMPARE(window_->document().settings().classifier.model.trees.size(), size_t(8));
+    // The map: the artery is not bone, the cortex is; shown on a slice without strokes.
+    const auto& map = *window_->classifiedMap();
+    int64_t artery = 0, arteryBone = 0, cortex = 0, cortexBone = 0;
+    for (size_t o = 0; o < map.data.size(); ++o) {
+      if (ph.vessel.data[o]) {
+        ++artery;
+        arteryBone += map.data[o] > 0;
+      } else if (ph.truth.data[o] == phantom::kTibiaLabel && ph.scan.data[o] > 600) {
+        ++cortex;
+        cortexBone += map.data[o] > 0;
+      }
+    }
+    qInfo("classifier from %lld stroke voxels: %.1f%% of the artery and %.1f%% of the cortex called bone",
+          (long long)(count(*window_->labels(), notBone) + count(*window_->labels(), phantom::kTibiaLabel)),
+          100.0 * double(arteryBone) / double(artery), 100.0 * double(cortexBone) / double(cortex));
+    QVERIFY(arteryBone < artery / 10);
+    QVERIFY(cortexBone > cortex * 8 / 10);
+    goToAxialSlice(50);
+    const QRgb byForest = axial->displayedPixel(38, 68);
+    QVERIFY(qRed(byForest) < qGreen(byForest) + 20);  // grey now
+    screenshot(window_.get(), "segmentation-classifier-overlay");
+    // The snake, from a bubble in the tibia's cortex, grows on the forest's map.
+    click(panel->button("paint-bone"));  // the tibia is the active label again
+    click(window_->toolPanel()->button("tool-bubble"));
+    const segmentation::Bubble& seed = ph.tibiaBubbles[6];
+    goToAxialSlice(seed.center[2]);
+    QTest::mouseClick(axial, Qt::LeftButton, {}, axial->widgetPoint(double(seed.center[0]), double(seed.center[1])).toPoint());
+    QCOMPARE(window_->bubbles().size(), size_t(1));
+    raise(window_.get(), "snake");
+    window_->snakePanel()->findChild<QSpinBox*>()->setValue(80);
+    click(window_->snakePanel()->stepButton());
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->snakeRunner()->running() && window_->snakeRunner()->latest().status.iterations == 80, 30000);
+    const image::LabelVolume grown = snakeMask(window_.get(), 1);
+    int64_t inArtery = 0;
+    for (size_t o = 0; o < grown.data.size(); ++o) inArtery += grown.data[o] && ph.vessel.data[o];
+    QCOMPARE(inArtery, int64_t(0));
+    QVERIFY(count(grown, 1) > 2000);
+    screenshot(window_.get(), "segmentation-classifier-snake");
+    click(window_->snakePanel()->finishButton());
+    // The session's recipe classifies with the model the training made, then runs the snake.
+    auto recipe = window_->sessionRecipe();
+    QVERIFY(recipe);
+    const auto* classify = recipe->recipe.find<segmentation::ClassifyParams>();
+    QVERIFY(classify && nlohmann::json(classify->model) == nlohmann::json(window_->document().settings().classifier.model));
+    QVERIFY(!recipe->recipe.find<segmentation::IntensityRegionParams>());
+    // The not-bone strokes go in one undoable edit.
+    raise(window_.get(), "intensity-region");
+    const int64_t strokes = count(*window_->labels(), notBone);
+    click(panel->button("classifier-clear"));
+    QCOMPARE(count(*window_->labels(), notBone), int64_t(0));
+    window_->undoStack()->undo();
+    QCOMPARE(count(*window_->labels(), notBone), strokes);
   }
 
   // Split above the crosshair: a shaft painted over five slices, cut at the middle one into a new label

@@ -125,12 +125,17 @@ int main(int argc, char** argv) {
     t0 = Clock::now();
     auto speed = forest ? segmentation::classify(whole, *forest, ctx) : Result<image::FloatVolume>(forest.error());
     const double predict = since(t0);
-    t0 = Clock::now();
-    if (forest) segmentation::classifySlice(whole, *forest, d[2] / 2);
-    const double slice = since(t0);
+    double slice[3] = {};  // the first preview, and the next ones (other slices) as the user scrolls
+    segmentation::SlicePreview preview;
+    for (int n = 0; n < 3 && forest; ++n) {
+      t0 = Clock::now();
+      preview.classify(whole, *forest, d[2] / 2 + n);
+      slice[n] = since(t0);
+    }
     if (speed)
       std::printf("classify 512x512x350 (8 trees, depth 8): train %.2f s, predict %.2f s, total %.2f s (goal 15 s); "
-                  "slice preview %.0f ms (goal 200 ms)\n", train, predict, train + predict, slice * 1000);
+                  "slice preview %.0f ms, then %.0f and %.0f ms (goal 200 ms)\n", train, predict, train + predict,
+                  slice[0] * 1000, slice[1] * 1000, slice[2] * 1000);
     else
       std::printf("classify failed: %s\n", speed.error().message.c_str());
   }

@@ -17,38 +17,25 @@ using namespace osteo;
 
 namespace {
 
-struct VesselPhantom {
-  phantom::LimbPhantom ph;
-  image::LabelVolume vessel;  // 1 inside the vessel
-};
-
-// The limb phantom with a vessel of the cortex's brightness (1300 HU) in the muscle, radius 3 voxels,
-// along the whole leg: a threshold takes it for bone.
-VesselPhantom vesselPhantom() {
-  VesselPhantom v{phantom::makeLimbPhantom({}), {}};
-  v.vessel = image::LabelVolume(v.ph.scan.geom);
-  const Index3 d = v.ph.scan.geom.dims;
-  for (int64_t k = 0; k < d[2]; ++k)
-    for (int64_t j = 0; j < d[1]; ++j)
-      for (int64_t i = 0; i < d[0]; ++i)
-        if (std::hypot(i - 40.0, j - 80.0) < 3 && !v.ph.truth.at(i, j, k)) {
-          v.ph.scan.at(i, j, k) = 1300;
-          v.vessel.at(i, j, k) = 1;
-        }
-  return v;
+// The limb phantom with an artery of the cortex's brightness (1300 HU) in the muscle along the whole
+// leg: a threshold takes it for bone.
+phantom::LimbPhantom vesselLimb() {
+  phantom::LimbPhantomParams p;
+  p.vesselHu = 1300;
+  return phantom::makeLimbPhantom(p);
 }
 
 // Strokes on a few slices: bone on the tibia's truth, not bone on the vessel and on the muscle
 // and marrow beside them (as a user paints a few lines).
-image::LabelVolume strokes(const VesselPhantom& v) {
-  image::LabelVolume s(v.ph.scan.geom);
+image::LabelVolume strokes(const phantom::LimbPhantom& v) {
+  image::LabelVolume s(v.scan.geom);
   const Index3 d = s.geom.dims;
   for (int64_t k = 10; k < d[2]; k += 25)
     for (int64_t j = 0; j < d[1]; ++j)
       for (int64_t i = 0; i < d[0]; ++i) {
-        const int16_t hu = v.ph.scan.at(i, j, k);
-        if (v.ph.truth.at(i, j, k) == phantom::kTibiaLabel && hu > 600) s.at(i, j, k) = 1;
-        else if (v.vessel.at(i, j, k) || (j % 7 == 0 && !v.ph.truth.at(i, j, k) && hu > -200)) s.at(i, j, k) = 2;
+        const int16_t hu = v.scan.at(i, j, k);
+        if (v.truth.at(i, j, k) == phantom::kTibiaLabel && hu > 600) s.at(i, j, k) = 1;
+        else if (v.vessel.at(i, j, k) || (j % 7 == 0 && !v.truth.at(i, j, k) && hu > -200)) s.at(i, j, k) = 2;
       }
   return s;
 }
@@ -66,11 +53,11 @@ double fractionPositive(const image::FloatVolume& speed, const image::LabelVolum
 }  // namespace
 
 TEST(Classifier, TellsCortexFromAVesselAsBright) {
-  const VesselPhantom v = vesselPhantom();
-  const image::FloatVolume img = image::convertVolume<float>(v.ph.scan);
+  const phantom::LimbPhantom v = vesselLimb();
+  const image::FloatVolume img = image::convertVolume<float>(v.scan);
   image::LabelVolume cortex(img.geom);
   for (size_t o = 0; o < cortex.data.size(); ++o)
-    cortex.data[o] = v.ph.truth.data[o] == phantom::kTibiaLabel && v.ph.scan.data[o] > 600;
+    cortex.data[o] = v.truth.data[o] == phantom::kTibiaLabel && v.scan.data[o] > 600;
   // The threshold cannot: the vessel is as bright as bone.
   auto region = segmentation::intensityRegion(img, {650, 2156, 10});
   ASSERT_TRUE(region);
@@ -104,8 +91,8 @@ TEST(Classifier, TellsCortexFromAVesselAsBright) {
 }
 
 TEST(Classifier, RefusesStrokesOfOneClassAndBrokenModels) {
-  const VesselPhantom v = vesselPhantom();
-  const image::FloatVolume img = image::convertVolume<float>(v.ph.scan);
+  const phantom::LimbPhantom v = vesselLimb();
+  const image::FloatVolume img = image::convertVolume<float>(v.scan);
   image::LabelVolume onlyBone(img.geom);
   onlyBone.at(60, 50, 10) = 1;
   TaskContext ctx;
@@ -119,7 +106,7 @@ TEST(Classifier, RefusesStrokesOfOneClassAndBrokenModels) {
 }
 
 TEST(Classifier, SegmentWithStrokesReplacesTheThresholdsAndRecordsTheModel) {
-  const VesselPhantom v = vesselPhantom();
+  const phantom::LimbPhantom v = vesselLimb();
   test::TempDir dir;
   ASSERT_TRUE(io::writeLabelMap({strokes(v), {}}, dir.file("strokes.nii.gz")));
   auto recipe = pipeline::loadPreset("tibia");
@@ -130,9 +117,9 @@ TEST(Classifier, SegmentWithStrokesReplacesTheThresholdsAndRecordsTheModel) {
       c.strokes = dir.file("strokes.nii.gz");
       s = c;
     }
-  recipe->find<segmentation::SnakeParams>()->bubbles = v.ph.tibiaBubbles;
+  recipe->find<segmentation::SnakeParams>()->bubbles = v.tibiaBubbles;
   io::Scan scan;
-  scan.volume = v.ph.scan;
+  scan.volume = v.scan;
   TaskContext ctx;
   auto r = pipeline::runRecipe(*recipe, {}, ctx, &scan);
   ASSERT_TRUE(r) << r.error().message;
@@ -144,7 +131,7 @@ TEST(Classifier, SegmentWithStrokesReplacesTheThresholdsAndRecordsTheModel) {
   int64_t inVessel = 0;
   for (size_t o = 0; o < v.vessel.data.size(); ++o) inVessel += v.vessel.data[o] && r->labels.data[o];
   EXPECT_EQ(inVessel, 0);
-  const double d = *pipeline::dice(r->labels, phantom::kTibiaLabel, v.ph.truth, phantom::kTibiaLabel);
+  const double d = *pipeline::dice(r->labels, phantom::kTibiaLabel, v.truth, phantom::kTibiaLabel);
   std::printf("tibia from strokes: Dice %.3f\n", d);
   EXPECT_GT(d, 0.85);
 }

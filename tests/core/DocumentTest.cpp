@@ -218,7 +218,7 @@ TEST(Document, SettingsAreTheDocumentsJournalledPerChangedKeyBeforeTheyAreKept) 
   s.labels.labels[0].name = "left humerus";
   auto changed = doc.changeSettings(s);
   ASSERT_TRUE(changed);
-  EXPECT_EQ(*changed, 11);  // the first time, every key: the journal holds none yet
+  EXPECT_EQ(*changed, 12);  // the first time, every key: the journal holds none yet
   s.region.upper = 1500;
   changed = doc.changeSettings(s);
   ASSERT_TRUE(changed);

@@ -108,6 +108,7 @@ void MainWindow::buildSegmentationDocks() {
   connect(toolPanel_, &ToolPanel::polygonFill, this, &MainWindow::fillPolygon);
   connect(toolPanel_, &ToolPanel::polygonPaste, this, &MainWindow::pastePolygonOnNextSlice);
   connect(toolPanel_, &ToolPanel::polygonClear, this, [this] { polygonTool_->clear(); });
+  connect(toolPanel_, &ToolPanel::polygonSplit, this, [this] { polygonTool_->splitThrough(); });
   connect(toolPanel_, &ToolPanel::fillHoles, this, &MainWindow::fillHolesOfActiveLabel);
   connect(toolPanel_, &ToolPanel::keepLargest, this, &MainWindow::keepLargestOfActiveLabel);
   connect(toolPanel_, &ToolPanel::solidify, this, &MainWindow::solidifyActiveLabel);

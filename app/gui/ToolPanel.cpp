@@ -75,14 +75,19 @@ ToolPanel::ToolPanel(const std::vector<std::unique_ptr<LabelTool>>& tools, QWidg
   auto* erase = makeButton("polygon-erase", tr("Erase inside"), tr("Erase the polygon's inside to background"));
   auto* paste = makeButton("polygon-paste", tr("Paste on next slice"), tr("The last polygon, on the next slice, to edit and fill"));
   auto* clear = makeButton("polygon-clear", tr("Clear"), tr("Drop the polygon being drawn (Escape)"));
+  auto* cut = makeButton("polygon-split", tr("Split inside through all slices"),
+                         tr("The active label's voxels inside the polygon, on every slice of its view, become a new "
+                            "label: one bone cut from another where they touch (undoable)"));
   polyRow->addWidget(fill, 0, 0);
   polyRow->addWidget(erase, 0, 1);
   polyRow->addWidget(paste, 1, 0);
   polyRow->addWidget(clear, 1, 1);
+  polyRow->addWidget(cut, 2, 0, 1, 2);
   connect(fill, &QPushButton::clicked, this, [this] { emit polygonFill(false); });
   connect(erase, &QPushButton::clicked, this, [this] { emit polygonFill(true); });
   connect(paste, &QPushButton::clicked, this, [this] { emit polygonPaste(); });
   connect(clear, &QPushButton::clicked, this, [this] { emit polygonClear(); });
+  connect(cut, &QPushButton::clicked, this, [this] { emit polygonSplit(); });
   layout->addWidget(polyBox);
 
   auto* cleanBox = new QGroupBox(tr("Clean up the active label"));

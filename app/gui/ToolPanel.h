@@ -1,7 +1,7 @@
 #pragma once
 // The manual-correction tools: navigate, paintbrush, polygon and bubble placement; the brush's
 // mode (paint or erase), shape (round or square), size (voxels or mm) and 2D disc or 3D sphere; the
-// polygon's Fill, Erase inside, Paste onto the next slice and Clear; and the clean-up actions on the
+// polygon's Fill, Erase inside, Paste onto the next slice, Clear and Split through all slices; and the clean-up actions on the
 // active label: fill holes per slice, keep the largest component, solidify (the whole bone), and split
 // it in two at the crosshair's axial plane.
 #include <QWidget>
@@ -42,6 +42,7 @@ class ToolPanel : public QWidget {
   void polygonFill(bool erase);
   void polygonPaste();
   void polygonClear();
+  void polygonSplit();
   void fillHoles();
   void keepLargest();
   void solidify();

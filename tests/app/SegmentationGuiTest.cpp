@@ -241,6 +241,39 @@ class SegmentationGuiTest : public QObject {
     QCOMPARE(count(*window_->labels(), 3), expected);
   }
 
+  // Two bones in one label (as one snake grows them), cut apart with a polygon drawn around one of
+  // them on one axial slice: through every slice, its voxels become a new label; undo joins them.
+  void polygonSplitsALabelThroughAllSlices() {
+    const auto ph = phantom::makeLimbPhantom({});
+    image::LabelVolume both = *window_->labels();
+    for (size_t o = 0; o < both.data.size(); ++o) both.data[o] = ph.truth.data[o] ? phantom::kTibiaLabel : 0;
+    window_->commitLabelEdit(segmentation::LabelDelta::between(*window_->labels(), both), false, "both bones");
+    raise(window_.get(), "labels");
+    window_->labelPanel()->setActiveLabel(phantom::kTibiaLabel);
+    click(window_->toolPanel()->button("tool-polygon"));
+    SliceView* axial = window_->sliceView(0);
+    goToAxialSlice(40);
+    const std::vector<QPointF> around{axial->widgetPoint(72, 42), axial->widgetPoint(100, 42), axial->widgetPoint(100, 70),
+                                      axial->widgetPoint(72, 70)};  // the fibula's, on every slice
+    for (const QPointF& p : around) QTest::mouseClick(axial, Qt::LeftButton, {}, p.toPoint());
+    QTest::mouseClick(axial, Qt::LeftButton, {}, around[0].toPoint());
+    screenshot(window_.get(), "segmentation-polygon-split");
+    const auto undoBefore = window_->undoStack()->count();
+    click(window_->toolPanel()->button("polygon-split"));
+    const uint8_t made = window_->labelPanel()->activeLabel();
+    QVERIFY(made != phantom::kTibiaLabel);
+    int64_t wrong = 0;
+    for (size_t o = 0; o < both.data.size(); ++o) {
+      const uint8_t want = ph.truth.data[o] == phantom::kFibulaLabel ? made : ph.truth.data[o] ? phantom::kTibiaLabel : 0;
+      wrong += window_->labels()->data[o] != want;
+    }
+    QCOMPARE(wrong, int64_t(0));
+    QCOMPARE(count(*window_->labels(), made), count(ph.truth, phantom::kFibulaLabel));
+    QVERIFY(window_->undoStack()->count() > undoBefore);
+    window_->undoStack()->undo();
+    QVERIFY(window_->labels()->data == both.data);
+  }
+
   void brushStrokeUndoRedoGivesIdenticalLabelMaps() {
     raise(window_.get(), "labels");
     click(window_->toolPanel()->button("tool-brush"));

@@ -2,7 +2,8 @@
 // The polygon: clicks add vertices in one view's slice, a click on the first vertex or a double-click
 // closes it, a drag moves a vertex; Return fills it with the active label (Erase inside clears it),
 // Escape drops it, Backspace removes the last vertex; the last filled polygon can be pasted onto the
-// next slice to edit and fill again. Each fill is one undoable edit.
+// next slice to edit and fill again; Split cuts the label inside the polygon, through every slice,
+// into a new label. Each is one undoable edit.
 #include <vector>
 
 #include "LabelTool.h"
@@ -25,6 +26,9 @@ class PolygonTool : public LabelTool {
   void key(int view, int key) override;
 
   void fill(bool erase);
+  // The active label's voxels inside the polygon's prism (the polygon on every slice of its view)
+  // become a new label, which becomes the active one: one undoable edit.
+  void splitThrough();
   void pasteOnNextSlice();
   void clear();
 

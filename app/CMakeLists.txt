@@ -1,4 +1,4 @@
-add_executable(osteomesh-cli cli/main.cpp cli/Commands.cpp cli/CommandSupport.cpp cli/ReplayCommand.cpp cli/Args.cpp)
+add_executable(osteomesh-cli cli/main.cpp cli/Commands.cpp cli/CommandSupport.cpp cli/ReplayCommand.cpp cli/BatchCommand.cpp cli/Args.cpp)
 target_link_libraries(osteomesh-cli PRIVATE osteo_core)
 
 # The workstation: widgets + the main window (a library, so the GUI tests drive the same code).

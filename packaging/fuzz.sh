@@ -13,7 +13,7 @@ launcher=(); command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUN
 CC=clang CXX=clang++ cmake -S tests/fuzz -B build-fuzz -G Ninja "${launcher[@]}" >/dev/null
 cmake --build build-fuzz -j "$(nproc)"
 status=0
-for target in dicom volume_header journal recipe numbers; do
+for target in dicom volume_header journal recipe numbers manifest; do
   work=$(mktemp -d)
   cp tests/fuzz/corpus/$target/* "$work"/
   if build-fuzz/fuzz_$target "${budget[@]}" -print_final_stats=1 -artifact_prefix="build-fuzz/$target-" \

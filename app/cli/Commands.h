@@ -20,5 +20,6 @@ int diceCommand(const Argv& args);
 int presetsCommand(const Argv& args);
 int stagesCommand(const Argv& args);  // every recipe stage and parameter, with defaults, ranges and help
 int replayCommand(const Argv& args);
+int batchCommand(const Argv& args);  // one recipe over a manifest of scans; SLURM arrays
 
 }  // namespace osteo::cli

@@ -55,6 +55,13 @@ const char* kUsage = R"(usage: osteomesh-cli COMMAND [ARGS]
       --mesh: its surfaces, tetrahedra and exports with the project's own settings, into DIR.
       --scan OTHER: the session's recipe (filters, the snake as it ran, clean-up; ROI and bubbles in
       world mm) run on another scan of the same patient position; hand edits do not transfer.
+  batch MANIFEST.csv --recipe RECIPE.json --out DIR [--row N] [--emit slurm [--cpus N] [--mem SIZE]]
+      One recipe over a cohort: MANIFEST.csv has a header naming id and scan (and optionally series,
+      truth, truth_label, and STAGE.FIELD columns that set a parameter for their row, e.g.
+      region_competition.bubbles_mm); each row runs in its own process into DIR/ID/ (labels,
+      report, meshes, log.txt). Rows already done are skipped (rerun to resume); DIR/summary.csv
+      lists each row's status, time, memory, voxels, Dice and mesh quality. --row N runs row N only;
+      --emit slurm writes DIR/batch.sbatch, a SLURM job array whose task N runs row N.
   dice A B [--label N] [--label-b M]
       Dice overlap of label N in A and label M (default N) in B; without --label, of every label
       either map holds (one line each, with its name and voxel counts, and their mean).
@@ -72,7 +79,7 @@ int main(int argc, char** argv) {
   const std::map<std::string, std::function<int(const Argv&)>> commands{
       {"info", infoCommand},       {"series", seriesCommand}, {"convert", convertCommand}, {"phantom", phantomCommand},
       {"segment", segmentCommand}, {"run", runCommand},       {"mesh", meshCommand}, {"tetgen-worker", tetgenWorkerCommand},       {"dice", diceCommand},       {"presets", presetsCommand}, {"replay", replayCommand},
-      {"stages", stagesCommand}};
+      {"stages", stagesCommand},   {"batch", batchCommand}};
   if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
     std::string usage = kUsage;
     for (size_t at; (at = usage.find("{formats}")) != std::string::npos;)

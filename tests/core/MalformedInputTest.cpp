@@ -169,6 +169,35 @@ const std::vector<Case> kCases = {
     {"out_folder_missing", [](auto& d) { return "segment " + phantomScan(d) + " --out " + d.file("no/l.nii.gz") + " --bubble 12,12,8,2"; },
      "does not exist"},
     {"unknown_option", [](auto& d) { return seg(d, "--iteration 5"); }, "unknown option"},
+    // Cohorts given to batch.
+    {"batch_no_manifest", [](auto& d) { return "batch " + d.file("none.csv") + " --recipe " + d.file("r.json") + " --out {out}"; },
+     "cannot read the manifest"},
+    {"batch_manifest_without_id",
+     [](auto& d) {
+       textFile(d, "m.csv", "scan\nx.nii.gz\n");
+       return "batch " + d.file("m.csv") + " --recipe " + d.file("r.json") + " --out {out}";
+     },
+     "id and scan"},
+    {"batch_recipe_missing",
+     [](auto& d) {
+       textFile(d, "m.csv", "id,scan\na," + phantomScan(d) + "\n");
+       return "batch " + d.file("m.csv") + " --recipe " + d.file("none.json") + " --out {out}";
+     },
+     "cannot open recipe"},
+    {"batch_row_zero",
+     [](auto& d) {
+       textFile(d, "m.csv", "id,scan\na," + phantomScan(d) + "\n");
+       textFile(d, "r.json", R"({"format": "osteomesh-recipe", "version": 1, "stages": []})");
+       return "batch " + d.file("m.csv") + " --recipe " + d.file("r.json") + " --out {out} --row 0";
+     },
+     "--row must be 1..1"},
+    {"batch_emit_pbs",
+     [](auto& d) {
+       textFile(d, "m.csv", "id,scan\na," + phantomScan(d) + "\n");
+       textFile(d, "r.json", R"({"format": "osteomesh-recipe", "version": 1, "stages": []})");
+       return "batch " + d.file("m.csv") + " --recipe " + d.file("r.json") + " --out {out} --emit pbs";
+     },
+     "--emit takes slurm"},
     // Projects given to replay.
     {"replay_no_project", [](auto& d) { return "replay " + d.file("none.osteo") + " --out {out}"; }, "no project"},
     {"replay_formats_without_mesh",

@@ -22,3 +22,4 @@ add_executable(fuzz_numbers fuzz_numbers.cpp ${CORE}/base/Numbers.cpp)
 add_executable(fuzz_recipe fuzz_recipe.cpp ${CORE}/pipeline/Recipe.cpp ${CORE}/segmentation/LabelTable.cpp
                ${CORE}/segmentation/Forest.cpp
                ${CORE}/base/AtomicFile.cpp ${CORE}/base/Geometry.cpp)
+add_executable(fuzz_manifest fuzz_manifest.cpp ${CORE}/pipeline/Manifest.cpp ${CORE}/base/Numbers.cpp)

@@ -8,7 +8,8 @@ build=(cmake ninja-build g++ ccache pkg-config git
        qt6-base-dev libqt6opengl6-dev libgl-dev
        libtet1.5-dev libopenmesh-dev libgtest-dev nlohmann-json3-dev zlib1g-dev dpkg-dev)  # dpkg-dev: the .deb's Depends
 run=(xvfb xauth libgl1-mesa-dri fonts-dejavu-core libqt6svg6)  # software GL (llvmpipe), a UI font, SVG icons
-test=(calculix-ccx gmsh tetgen python3-meshio python3-numpy bc desktop-file-utils clang libclang-rt-14-dev)  # clang: the fuzzers
+test=(calculix-ccx gmsh tetgen python3-meshio python3-numpy bc desktop-file-utils clang libclang-rt-14-dev  # clang: the fuzzers
+      munge slurmd slurmctld slurm-client)  # a single-node SLURM for the cohort test
 wanted=("${build[@]}" "${run[@]}")
 [ "$mode" = test ] && wanted+=("${test[@]}")
 missing=()

@@ -35,6 +35,11 @@ add_subdirectory(bench)
 add_test(NAME fuzz_parsers COMMAND ${PROJECT_SOURCE_DIR}/packaging/fuzz.sh)
 set_tests_properties(fuzz_parsers PROPERTIES LABELS fuzz TIMEOUT 900)
 
+# A cohort as a SLURM job array on a single-node SLURM the test starts and stops (skipped, saying
+# why, where SLURM is not installed or slurmd cannot run).
+add_test(NAME slurm_cohort COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_cohort.sh $<TARGET_FILE:osteomesh-cli>)
+set_tests_properties(slurm_cohort PROPERTIES LABELS slurm TIMEOUT 900 SKIP_RETURN_CODE 77)
+
 # GUI tests: QtTest under Xvfb (QOpenGLWidget needs the xcb platform, not offscreen).
 add_executable(workstation_tests app/WorkstationTest.cpp core/DicomFixtures.cpp core/TempDir.cpp)
 set_target_properties(workstation_tests PROPERTIES AUTOMOC ON)

@@ -3,7 +3,6 @@
 
 #include <itkCommand.h>
 #include <itkImage.h>
-#include <itkParallelSparseFieldLevelSetImageFilter.h>
 #include <itkSegmentationLevelSetFunction.h>
 #include <itkSparseFieldLevelSetImageFilter.h>
 
@@ -11,6 +10,8 @@
 #include <cmath>
 #include <cstring>
 #include <vector>
+
+#include "segmentation/NarrowBand.h"
 
 namespace osteo::segmentation {
 namespace {
@@ -211,6 +212,8 @@ Result<std::unique_ptr<RegionCompetition>> RegionCompetition::create(image::Floa
   }
   for (int a = 0; a < 3; ++a)
     if (speed.geom.dims[a] < 3) return badInput("region_competition: the image must be at least 3 voxels in each direction");
+  if (p.solver == LevelSetSolver::NarrowBand && p.advection != 0)
+    return badInput("region_competition: the narrow_band solver has no advection term; set advection 0 or solver sparse_field");
   // The sparse field never moves its zero level onto the image's outermost voxels: pad by replicating
   // the border so the contour can reach the ROI's faces, and crop the padding off in mask().
   std::unique_ptr<RegionCompetition> rc(new RegionCompetition);
@@ -224,18 +227,36 @@ Result<std::unique_ptr<RegionCompetition>> RegionCompetition::create(image::Floa
 }
 
 struct RegionCompetition::Solver {
-  RegionCompetitionFunction::Pointer function;
+  RegionCompetitionFunction::Pointer function;  // ITK's sparse field
+  std::unique_ptr<NarrowBand> band;             // or ours
+  float* speed = nullptr;                       // the speed the solver reads (barriers write it)
+  float blockedSpeed = -1;                      // what a barrier writes there
 };
 
 void RegionCompetition::buildSolver() {
   if (solver_) return;
-  solver_.reset(new Solver{makeFunction(speed_, params_)});
-  std::vector<float>().swap(speed_.data);  // ITK holds its own copy now
+  solver_.reset(new Solver);
+  if (params_.solver == LevelSetSolver::NarrowBand) {
+    // alpha * sign(P) |P|^n and beta * |P|^m per voxel, as RegionCompetitionFunction weighs them.
+    std::vector<float> prop(speed_.data.size()), curv(speed_.data.size());
+    for (size_t i = 0; i < prop.size(); ++i) {
+      const double p = speed_.data[i];
+      prop[i] = float(params_.propagation * std::copysign(std::pow(std::abs(p), params_.propagationExponent), p));
+      curv[i] = float(params_.curvature * (params_.curvatureExponent == 0 ? 1.0 : std::pow(std::abs(p), params_.curvatureExponent)));
+    }
+    solver_->band = std::make_unique<NarrowBand>(phi_, std::move(prop), std::move(curv));
+    solver_->speed = solver_->band->propagation().data();
+    solver_->blockedSpeed = float(-params_.propagation);
+  } else {
+    solver_->function = makeFunction(speed_, params_);
+    solver_->speed = solver_->function->GetSpeedImage()->GetBufferPointer();
+  }
+  std::vector<float>().swap(speed_.data);  // the solver holds its own copy now
 }
 
 void RegionCompetition::setBarrier(const std::vector<uint8_t>& blocked) {
   buildSolver();
-  float* speed = solver_->function->GetSpeedImage()->GetBufferPointer();
+  float* speed = solver_->speed;
   const Index3 d = phi_.geom.dims, in = inner_.dims;
   if (unblocked_.empty()) {
     if (blocked.empty()) return;
@@ -248,15 +269,38 @@ void RegionCompetition::setBarrier(const std::vector<uint8_t>& blocked) {
         // the padding replicates the border voxel's speed, and so its barrier
         const int64_t inner = std::clamp<int64_t>(i - kPad, 0, in[0] - 1) +
                               in[0] * (std::clamp<int64_t>(j - kPad, 0, in[1] - 1) + in[1] * std::clamp<int64_t>(k - kPad, 0, in[2] - 1));
-        speed[o] = !blocked.empty() && blocked[size_t(inner)] ? -1.0f : unblocked_[size_t(o)];
+        speed[o] = !blocked.empty() && blocked[size_t(inner)] ? solver_->blockedSpeed : unblocked_[size_t(o)];
       }
+}
+
+Result<SnakeStatus> RegionCompetition::runNarrowBand(int iterations, TaskContext& ctx, const IterationHook& hook) {
+  NarrowBand& band = *solver_->band;
+  std::vector<int64_t> recent;  // voxels moved in the last kConvergenceChunk iterations
+  for (int done = 0; done < iterations; ++done) {
+    if (ctx.cancelled()) return cancelledError();
+    const NarrowBand::Step step = band.iterate();
+    ++status_.iterations;
+    status_.rmsChange = step.rmsChange;
+    recent.push_back(step.moved);
+    if (recent.size() > size_t(kConvergenceChunk)) recent.erase(recent.begin());
+    int64_t sum = 0;
+    for (int64_t m : recent) sum += m;
+    status_.movedVoxels = double(sum) / double(recent.size());
+    ctx.progress(double(done + 1) / double(iterations), "region competition");
+    if (params_.convergence > 0 && recent.size() == size_t(kConvergenceChunk) && status_.movedVoxels < params_.convergence) {
+      status_.converged = true;
+      break;
+    }
+    if (hook && !hook(status_.iterations, step.rmsChange, phi_.data.data())) break;
+  }
+  return status_;
 }
 
 Result<SnakeStatus> RegionCompetition::run(int iterations, TaskContext& ctx, const IterationHook& hook) {
   if (iterations <= 0 || status_.converged) return status_;
-  using Sparse = itk::SparseFieldLevelSetImageFilter<ItkImage, ItkImage>;
-  using Parallel = itk::ParallelSparseFieldLevelSetImageFilter<ItkImage, ItkImage>;
   buildSolver();
+  if (solver_->band) return runNarrowBand(iterations, ctx, hook);
+  using Sparse = itk::SparseFieldLevelSetImageFilter<ItkImage, ItkImage>;
   // Without a convergence test one solver run does all iterations; with it, chunks of
   // kConvergenceChunk iterations, stopping once the contour has (nearly) stopped moving.
   const bool testing = params_.convergence > 0;
@@ -266,8 +310,7 @@ Result<SnakeStatus> RegionCompetition::run(int iterations, TaskContext& ctx, con
     const int n = std::min(chunk, iterations - done);
     if (testing) before = phi_;
     const int sofar = status_.iterations;
-    auto r = params_.solver == LevelSetSolver::SparseField ? evolve<Sparse>(solver_->function, phi_, n, ctx, hook, sofar)
-                                                           : evolve<Parallel>(solver_->function, phi_, n, ctx, hook, sofar);
+    auto r = evolve<Sparse>(solver_->function, phi_, n, ctx, hook, sofar);
     if (!r) return r.error();
     done += n;
     status_.iterations += r->iterations;
@@ -285,6 +328,7 @@ Result<SnakeStatus> RegionCompetition::run(int iterations, TaskContext& ctx, con
 void RegionCompetition::rewind() {
   phi_ = initial_;
   status_ = {};
+  if (solver_ && solver_->band) solver_->band->restart();
 }
 
 image::LabelVolume RegionCompetition::mask() const { return maskOf(phi_.data.data()); }

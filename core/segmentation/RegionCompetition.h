@@ -18,9 +18,11 @@
 
 namespace osteo::segmentation {
 
-enum class LevelSetSolver { SparseField, ParallelSparseField };
+// ITK's sparse field (one thread), or our narrow band (segmentation/NarrowBand: every core). ITK's
+// parallel sparse field is not offered: Debian's build crashes in it and it was not faster.
+enum class LevelSetSolver { SparseField, NarrowBand };
 inline constexpr std::array<std::pair<LevelSetSolver, const char*>, 2> kSolverNames{
-    {{LevelSetSolver::SparseField, "sparse_field"}, {LevelSetSolver::ParallelSparseField, "parallel_sparse_field"}}};
+    {{LevelSetSolver::SparseField, "sparse_field"}, {LevelSetSolver::NarrowBand, "narrow_band"}}};
 inline void to_json(nlohmann::json& j, LevelSetSolver s) { enumToJson(j, s, kSolverNames); }
 inline void from_json(const nlohmann::json& j, LevelSetSolver& s) { enumFromJson(j, s, kSolverNames); }
 
@@ -52,14 +54,14 @@ struct SnakeParams {
     v("iterations", iterations, Range{0, 100000}, "Maximum number of iterations");
     v("convergence", convergence, Range{0, 1e9},
       "Voxels crossing the contour per iteration below which evolution stops (0 = never)");
-    v("solver", solver, kAny, "ITK level-set solver: sparse_field or parallel_sparse_field");
+    v("solver", solver, kAny, "Level-set solver: sparse_field (ITK's, one thread) or narrow_band (ours, every core)");
   }
 };
 
 struct SnakeStatus {
   int iterations = 0;      // total since the bubbles
   double rmsChange = 0;    // ITK's RMS change of phi over the active layer, last iteration
-  double movedVoxels = 0;  // voxels that crossed the contour per iteration, last chunk (with convergence)
+  double movedVoxels = 0;  // voxels that crossed the contour per iteration, over the last chunk
   bool converged = false;
 };
 
@@ -95,9 +97,10 @@ class RegionCompetition {
   std::vector<float> unblocked_;  // the solver's speed before any barrier (kept once one is set)
   SnakeParams params_;
   SnakeStatus status_;
-  struct Solver;  // ITK's level-set function over the speed, built on the first run
+  struct Solver;  // ITK's level-set function over the speed, or our narrow band; built on the first run
   std::unique_ptr<Solver> solver_;
   void buildSolver();
+  Result<SnakeStatus> runNarrowBand(int iterations, TaskContext& ctx, const IterationHook& hook);
 };
 
 }  // namespace osteo::segmentation

@@ -160,7 +160,7 @@ int main(int argc, char** argv) {
   segmentation::IntensityRegionParams ir;  // tibia, Table 9.6
   auto speed = segmentation::intensityRegion(*sagittal, ir);
   snakeRate(*speed, segmentation::LevelSetSolver::SparseField, "sparse_field", 50);
-  snakeRate(*speed, segmentation::LevelSetSolver::ParallelSparseField, "parallel_sparse_field", 50);
+  snakeRate(*speed, segmentation::LevelSetSolver::NarrowBand, "narrow_band", 50);
 
   // Peak memory of a whole `segment` run, as a user runs it.
   const std::string out = std::filesystem::temp_directory_path() / "segment_bench_labels.nii.gz";

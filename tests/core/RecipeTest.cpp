@@ -39,7 +39,7 @@ TEST(Recipe, JsonRoundTripOfEveryStage) {
   ir.lower = 201.5;
   segmentation::SnakeParams sn;
   sn.bubbles = {{{1, 2, 3}, 4.5}, {{7, 8, 9}, 1}};
-  sn.solver = segmentation::LevelSetSolver::ParallelSparseField;
+  sn.solver = segmentation::LevelSetSolver::NarrowBand;
   segmentation::ComponentsParams cc;
   cc.keepLargest = false;
   cc.minVoxels = 99;

@@ -109,6 +109,12 @@ std::string labels(const test::TempDir& d) { return boxVolume<uint8_t>(d, "label
 std::string seg(const test::TempDir& d, const std::string& extra) {
   return "segment " + phantomScan(d) + " --out {out}.nii.gz --bubble 12,12,8,2 " + extra;
 }
+// A one-row manifest of the box scan and an empty recipe, given to batch.
+std::string batch(const test::TempDir& d, const std::string& extra) {
+  textFile(d, "m.csv", "id,scan\na," + phantomScan(d) + "\n");
+  textFile(d, "r.json", R"({"format": "osteomesh-recipe", "version": 1, "stages": []})");
+  return "batch " + d.file("m.csv") + " --recipe " + d.file("r.json") + " --out {out} " + extra;
+}
 std::string mesh(const test::TempDir& d, const std::string& extra) {
   return "mesh " + labels(d) + " --out {out} --label 6 " + extra;
 }
@@ -184,20 +190,8 @@ const std::vector<Case> kCases = {
        return "batch " + d.file("m.csv") + " --recipe " + d.file("none.json") + " --out {out}";
      },
      "cannot open recipe"},
-    {"batch_row_zero",
-     [](auto& d) {
-       textFile(d, "m.csv", "id,scan\na," + phantomScan(d) + "\n");
-       textFile(d, "r.json", R"({"format": "osteomesh-recipe", "version": 1, "stages": []})");
-       return "batch " + d.file("m.csv") + " --recipe " + d.file("r.json") + " --out {out} --row 0";
-     },
-     "--row must be 1..1"},
-    {"batch_emit_pbs",
-     [](auto& d) {
-       textFile(d, "m.csv", "id,scan\na," + phantomScan(d) + "\n");
-       textFile(d, "r.json", R"({"format": "osteomesh-recipe", "version": 1, "stages": []})");
-       return "batch " + d.file("m.csv") + " --recipe " + d.file("r.json") + " --out {out} --emit pbs";
-     },
-     "--emit takes slurm"},
+    {"batch_row_zero", [](auto& d) { return batch(d, "--row 0"); }, "--row must be 1..1"},
+    {"batch_emit_pbs", [](auto& d) { return batch(d, "--emit pbs"); }, "--emit takes slurm"},
     // Projects given to replay.
     {"replay_no_project", [](auto& d) { return "replay " + d.file("none.osteo") + " --out {out}"; }, "no project"},
     {"replay_formats_without_mesh",

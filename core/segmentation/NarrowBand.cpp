@@ -15,8 +15,9 @@ constexpr int64_t kChunk = 4096;    // fixed chunks: sums come out the same what
 
 }  // namespace
 
-NarrowBand::NarrowBand(image::FloatVolume& phi, std::vector<float> propagation, std::vector<float> curvature)
-    : phi_(phi), prop_(std::move(propagation)), curv_(std::move(curvature)) {
+NarrowBand::NarrowBand(image::FloatVolume& phi, std::vector<float> propagation, std::vector<float> curvature,
+                       float curvatureWeight)
+    : phi_(phi), prop_(std::move(propagation)), curv_(std::move(curvature)), curvWeight_(curvatureWeight) {
   h_ = std::min({phi.geom.spacing[0], phi.geom.spacing[1], phi.geom.spacing[2]});
   layer_.assign(phi.data.size(), 0);
   rebuild();
@@ -144,12 +145,13 @@ NarrowBand::Step NarrowBand::iterate() {
           dxx[a][e] = dxx[e][a] = 0.25 * (phi[o - st[a] - st[e]] - phi[o - st[a] + st[e]] - phi[o + st[a] - st[e]] +
                                           phi[o + st[a] + st[e]]) * sc[a] * sc[e];
       double curvature = 0;
-      if (curv_[size_t(o)] != 0) {
+      const float weight = curv_.empty() ? curvWeight_ : curv_[size_t(o)];
+      if (weight != 0) {
         double k = 0;
         for (int a = 0; a < 3; ++a)
           for (int e = 0; e < 3; ++e)
             if (e != a) k += dxx[e][e] * dx[a] * dx[a] - dx[a] * dx[e] * dxx[a][e];
-        curvature = k / g2 * curv_[size_t(o)];
+        curvature = k / g2 * weight;
       }
       const double f = prop_[size_t(o)];
       double grad = 0;

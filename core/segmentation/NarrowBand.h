@@ -19,8 +19,9 @@ namespace osteo::segmentation {
 class NarrowBand {
  public:
   // phi: the level set (negative inside), in mm, edited in place by run(); propagation and
-  // curvature: alpha * F and beta * C per voxel of phi's grid (F in [-1, 1]).
-  NarrowBand(image::FloatVolume& phi, std::vector<float> propagation, std::vector<float> curvature);
+  // curvature: alpha * F and beta * C per voxel of phi's grid (F in [-1, 1]); an empty curvature is
+  // `curvatureWeight` everywhere (the plain region competition: no volume spent on a constant).
+  NarrowBand(image::FloatVolume& phi, std::vector<float> propagation, std::vector<float> curvature, float curvatureWeight);
   struct Step {
     double rmsChange = 0;  // of phi over the voxels next to the contour
     int64_t moved = 0;     // voxels that crossed the contour
@@ -35,6 +36,7 @@ class NarrowBand {
   void rebuild();  // the band around the zero crossing, phi there re-distanced
   image::FloatVolume& phi_;
   std::vector<float> prop_, curv_;
+  float curvWeight_ = 0;
   std::vector<int64_t> band_;
   std::vector<float> update_;
   std::vector<int8_t> layer_;  // per voxel: its band layer + 1 while rebuilding (0: not in the band)

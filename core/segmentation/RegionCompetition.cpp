@@ -238,13 +238,15 @@ void RegionCompetition::buildSolver() {
   solver_.reset(new Solver);
   if (params_.solver == LevelSetSolver::NarrowBand) {
     // alpha * sign(P) |P|^n and beta * |P|^m per voxel, as RegionCompetitionFunction weighs them.
-    std::vector<float> prop(speed_.data.size()), curv(speed_.data.size());
+    const bool varying = params_.curvatureExponent != 0;  // else the curvature weight is one number
+    std::vector<float> prop(speed_.data.size()), curv(varying ? speed_.data.size() : 0);
     for (size_t i = 0; i < prop.size(); ++i) {
       const double p = speed_.data[i];
       prop[i] = float(params_.propagation * std::copysign(std::pow(std::abs(p), params_.propagationExponent), p));
-      curv[i] = float(params_.curvature * (params_.curvatureExponent == 0 ? 1.0 : std::pow(std::abs(p), params_.curvatureExponent)));
+      if (varying) curv[i] = float(params_.curvature * std::pow(std::abs(p), params_.curvatureExponent));
     }
-    solver_->band = std::make_unique<NarrowBand>(phi_, std::move(prop), std::move(curv));
+    std::vector<float>().swap(speed_.data);  // before the solver is made: one float volume less at the peak
+    solver_->band = std::make_unique<NarrowBand>(phi_, std::move(prop), std::move(curv), float(params_.curvature));
     solver_->speed = solver_->band->propagation().data();
     solver_->blockedSpeed = float(-params_.propagation);
   } else {

@@ -51,8 +51,8 @@ Result<int> runRow(const Batch& b, const pipeline::ManifestRow& r) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) return ioError("cannot make " + dir.string() + ": " + ec.message());
-  const std::string self = fs::read_symlink("/proc/self/exe", ec).string();
-  if (ec) return Error{ErrorKind::Internal, "cannot find the osteomesh-cli executable"};
+  const std::string self = selfExecutable();
+  if (self.empty()) return Error{ErrorKind::Internal, "cannot find the osteomesh-cli executable"};
   std::vector<std::string> args{self, "run", b.recipe.string(), "--scan", r.scan, "--out", (dir / "labels.nii.gz").string(),
                                 "--report", (dir / "report.json").string()};
   if (!r.series.empty()) args.insert(args.end(), {"--series", r.series});
@@ -144,7 +144,7 @@ bool doRow(const Batch& b, const pipeline::ManifestRow& r, size_t n) {
 }
 
 Status emitSlurm(const Batch& b, const std::string& cpus, const std::string& memory) {
-  const std::string self = fs::read_symlink("/proc/self/exe").string();
+  const std::string self = selfExecutable();
   std::ostringstream s;
   s << "#!/bin/bash\n"
     << "# One OsteoMesh batch row per array task: sbatch " << (b.out / "batch.sbatch").string() << "\n"

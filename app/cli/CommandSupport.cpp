@@ -85,12 +85,14 @@ void printReport(const nlohmann::json& report) {
   }
 }
 
-pipeline::RunOptions runOptions() {
-  std::error_code ec;
-  return {fs::read_symlink("/proc/self/exe", ec).string()};
-}
+pipeline::RunOptions runOptions() { return {selfExecutable()}; }
 
 }  // namespace
+
+std::string selfExecutable() {
+  std::error_code ec;
+  return fs::read_symlink("/proc/self/exe", ec).string();
+}
 
 int fail(const Error& e) {
   std::fprintf(stderr, "osteomesh-cli: error: %s\n", oneLine(e.message).c_str());

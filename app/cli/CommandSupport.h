@@ -15,6 +15,9 @@
 
 namespace osteo::cli {
 
+// This program's own path (the TetGen worker and a batch's rows run it again); "" if unknown.
+std::string selfExecutable();
+
 // Prints the error on one line; returns the exit status (2 bad input or I/O, 130 cancelled, 1 internal).
 int fail(const Error& e);
 

@@ -134,6 +134,9 @@ class MainWindow : public QMainWindow {
   void splitActiveLabelAbove();
   // A job: where labels touch, the boundary moves to the neck between them (one undoable edit).
   void splitJoints();
+  // Voxels (offsets, all holding label `from`) moved into a new label, the active one from then on, in
+  // one undoable edit named `what`; the new label's value, or 0 (said) when all 255 are used.
+  uint8_t moveToNewLabel(const std::vector<int64_t>& voxels, uint8_t from, const QString& what);
   // The classifier (MainWindowClassifier.cpp): the brush in the bone or the not-bone strokes' label
   // (the latter made on first use), training on the strokes inside the ROI (a job), and the not-bone
   // strokes erased (one undoable edit).
@@ -230,6 +233,7 @@ class MainWindow : public QMainWindow {
   image::Box roiOrScan() const;  // the ROI, or the whole scan without one
   QWidget* buildClassifierPanel();
   bool classifiedMapIsCurrent(const image::Box& box) const;  // classified_ is the model's map of box on this scan
+  void keepClassifiedMap(image::FloatVolume map, const image::Box& box, std::shared_ptr<const image::ScanVolume> scan);
   void classifyForOverlay();  // a job: the model's map of the ROI, then shown
   // How the snake's speed is made on the ROI, and the recipe stage that makes the same.
   struct SnakeSpeed {

@@ -116,9 +116,7 @@ void MainWindow::trainClassifier() {
         trained.use = true;
         if (!changeSettings([&](document::Settings& s) { s.classifier = trained; })) return;
         classifierPanel_->setSettings(trained);
-        classified_ = std::make_shared<const image::FloatVolume>(std::move(out->map));
-        classifiedBox_ = box;
-        classifiedScan_ = volume;
+        keepClassifiedMap(std::move(out->map), box, volume);
         const QString what = tr("Trained on %1 bone and %2 not-bone voxels: %3 trees, %4 s")
                                  .arg(boneVoxels)
                                  .arg(notBoneVoxels)
@@ -141,6 +139,12 @@ void MainWindow::clearNotBoneStrokes() {
   const int64_t n = int64_t(erased.size());
   commitLabelEdit(segmentation::LabelDelta::fromChanges(std::move(erased)), false, tr("Clear not-bone strokes"));
   statusBar()->showMessage(tr("Erased %1 not-bone stroke voxels").arg(n), 4000);
+}
+
+void MainWindow::keepClassifiedMap(image::FloatVolume map, const image::Box& box, std::shared_ptr<const image::ScanVolume> scan) {
+  classified_ = std::make_shared<const image::FloatVolume>(std::move(map));
+  classifiedBox_ = box;
+  classifiedScan_ = scan;
 }
 
 bool MainWindow::classifiedMapIsCurrent(const image::Box& box) const {
@@ -171,15 +175,13 @@ void MainWindow::classifyForOverlay() {
   startJob(
       tr("Classifying..."),
       [volume, box, forest, map](TaskContext& ctx) -> QString {
-        auto r = segmentation::classify(image::convertVolume<float>(image::crop(*volume, box)), forest, ctx);
+        auto r = segmentation::classifyIn(*volume, box, forest, ctx);
         if (!r) return QString::fromStdString(r.error().message);
         *map = std::move(r).value();
         return {};
       },
       [this, volume, box, map] {
-        classified_ = std::make_shared<const image::FloatVolume>(std::move(*map));
-        classifiedBox_ = box;
-        classifiedScan_ = volume;
+        keepClassifiedMap(std::move(*map), box, volume);
         showSpeedOverlay();
       },
       [this] { classifying_ = false; });
@@ -199,7 +201,7 @@ Result<MainWindow::SnakeSpeed> MainWindow::snakeSpeed(const image::Box& box) con
     return SnakeSpeed{[map = classified_]() -> Result<image::FloatVolume> { return *map; }, stage};
   return SnakeSpeed{[volume, box, forest = s.classifier.model]() -> Result<image::FloatVolume> {
                       TaskContext ctx;
-                      return segmentation::classify(image::convertVolume<float>(image::crop(*volume, box)), forest, ctx);
+                      return segmentation::classifyIn(*volume, box, forest, ctx);
                     },
                     stage};
 }

@@ -432,15 +432,26 @@ void MainWindow::splitActiveLabelAbove() {
     statusBar()->showMessage(tr("The active label has no voxel above the crosshair's axial plane"), 4000);
     return;
   }
+  std::vector<int64_t> voxels;
+  for (auto it = above; it != l.data.end(); ++it)
+    if (*it == label) voxels.push_back(int64_t(it - l.data.begin()));
+  const int64_t n = int64_t(voxels.size());
+  if (const uint8_t next = moveToNewLabel(voxels, label, tr("Split above slice %1").arg(plane)))
+    statusBar()->showMessage(tr("%1 voxels above slice %2 are now label %3").arg(n).arg(plane).arg(next), 5000);
+}
+
+uint8_t MainWindow::moveToNewLabel(const std::vector<int64_t>& voxels, uint8_t from, const QString& what) {
   // The new label (journalled in the table), which becomes the active one.
   const uint8_t next = labelPanel_->addLabel();
-  if (next == 0) return refused(badInput("all 255 label values are used"));
+  if (next == 0) {
+    refused(badInput("all 255 label values are used"));
+    return 0;
+  }
   std::vector<segmentation::LabelDelta::Change> moved;
-  for (auto it = above; it != l.data.end(); ++it)
-    if (*it == label) moved.push_back({int64_t(it - l.data.begin()), label, next});
-  const int64_t n = int64_t(moved.size());
-  commitLabelEdit(segmentation::LabelDelta::fromChanges(std::move(moved)), false, tr("Split above slice %1").arg(plane));
-  statusBar()->showMessage(tr("%1 voxels above slice %2 are now label %3").arg(n).arg(plane).arg(next), 5000);
+  moved.reserve(voxels.size());
+  for (int64_t o : voxels) moved.push_back({o, from, next});
+  commitLabelEdit(segmentation::LabelDelta::fromChanges(std::move(moved)), false, what);
+  return next;
 }
 
 void MainWindow::suggestBubbles() {

@@ -348,6 +348,11 @@ Result<image::FloatVolume> classify(const image::FloatVolume& image, const Fores
   return out;
 }
 
+Result<image::FloatVolume> classifyIn(const image::ScanVolume& scan, const image::Box& box, const Forest& forest,
+                                      const TaskContext& ctx) {
+  return classify(image::convertVolume<float>(image::crop(scan, box)), forest, ctx);
+}
+
 SlicePreview::SlicePreview() : features_(std::make_unique<SlabFeatures>()) {}
 SlicePreview::~SlicePreview() = default;
 

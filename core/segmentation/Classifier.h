@@ -53,6 +53,10 @@ image::LabelVolume strokesFrom(const image::LabelVolume& labels, const image::Bo
 // The speed image 2p - 1 of the whole volume, slab by slab in parallel.
 Result<image::FloatVolume> classify(const image::FloatVolume& image, const Forest& forest, const TaskContext& ctx);
 
+// The same of the scan's voxels inside `box` (the workstation's ROI), as intensityRegionIn.
+Result<image::FloatVolume> classifyIn(const image::ScanVolume& scan, const image::Box& box, const Forest& forest,
+                                      const TaskContext& ctx);
+
 // The same for axial slice k only (the live preview), as dims[0] x dims[1] values.
 std::vector<float> classifySlice(const image::FloatVolume& image, const Forest& forest, int64_t k);
 

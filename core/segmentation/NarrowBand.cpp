@@ -1,7 +1,6 @@
 #include "segmentation/NarrowBand.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 
 #include "base/Parallel.h"

@@ -18,6 +18,19 @@ namespace {
 
 using ItkImage = itk::Image<float, 3>;
 
+// ITK-SNAP's advanced exponents: sign(P) |P|^n (n = 1: P itself), for the propagation and advection;
+// |P|^n for the curvature.
+void powered(const float* in, size_t n, double exponent, float* out) {
+  if (exponent == 1) {
+    std::memcpy(out, in, n * sizeof(float));
+    return;
+  }
+  for (size_t i = 0; i < n; ++i) out[i] = std::copysign(float(std::pow(std::abs(in[i]), exponent)), in[i]);
+}
+void magnitudePowered(const float* in, size_t n, double exponent, float* out) {
+  for (size_t i = 0; i < n; ++i) out[i] = float(std::pow(std::abs(in[i]), exponent));
+}
+
 // Region competition: the speed is the probability map itself and the curvature term keeps the
 // base class's unit curvature speed.
 class RegionCompetitionFunction : public itk::SegmentationLevelSetFunction<ItkImage, ItkImage> {
@@ -40,8 +53,7 @@ class RegionCompetitionFunction : public itk::SegmentationLevelSetFunction<ItkIm
       curvatureImage_->CopyInformation(f);
       curvatureImage_->SetRegions(f->GetBufferedRegion());
       curvatureImage_->Allocate();
-      float* c = curvatureImage_->GetBufferPointer();
-      for (size_t i = 0; i < n; ++i) c[i] = float(std::pow(std::abs(f->GetBufferPointer()[i]), curvatureExponent));
+      magnitudePowered(f->GetBufferPointer(), n, curvatureExponent, curvatureImage_->GetBufferPointer());
     }
   }
   ScalarValueType CurvatureSpeed(const NeighborhoodType& nb, const FloatOffsetType&, GlobalDataStruct* = nullptr) const override {
@@ -73,13 +85,6 @@ class RegionCompetitionFunction : public itk::SegmentationLevelSetFunction<ItkIm
   }
 
  private:
-  static void powered(const float* in, size_t n, double exponent, float* out) {
-    if (exponent == 1) {
-      std::memcpy(out, in, n * sizeof(float));
-      return;
-    }
-    for (size_t i = 0; i < n; ++i) out[i] = std::copysign(float(std::pow(std::abs(in[i]), exponent)), in[i]);
-  }
   ItkImage::Pointer curvatureImage_;
 
  protected:
@@ -237,23 +242,23 @@ void RegionCompetition::buildSolver() {
   if (solver_) return;
   solver_.reset(new Solver);
   if (params_.solver == LevelSetSolver::NarrowBand) {
-    // alpha * sign(P) |P|^n and beta * |P|^m per voxel, as RegionCompetitionFunction weighs them.
-    const bool varying = params_.curvatureExponent != 0;  // else the curvature weight is one number
-    std::vector<float> prop(speed_.data.size()), curv(varying ? speed_.data.size() : 0);
-    for (size_t i = 0; i < prop.size(); ++i) {
-      const double p = speed_.data[i];
-      prop[i] = float(params_.propagation * std::copysign(std::pow(std::abs(p), params_.propagationExponent), p));
-      if (varying) curv[i] = float(params_.curvature * std::pow(std::abs(p), params_.curvatureExponent));
-    }
-    std::vector<float>().swap(speed_.data);  // before the solver is made: one float volume less at the peak
+    // alpha * sign(P) |P|^n and beta * |P|^m per voxel, as RegionCompetitionFunction weighs them
+    // (with m = 0 the curvature weight is one number, not a volume).
+    const size_t n = speed_.data.size();
+    std::vector<float> prop(n), curv(params_.curvatureExponent != 0 ? n : 0);
+    powered(speed_.data.data(), n, params_.propagationExponent, prop.data());
+    for (float& v : prop) v *= float(params_.propagation);
+    magnitudePowered(speed_.data.data(), curv.size(), params_.curvatureExponent, curv.data());
+    for (float& v : curv) v *= float(params_.curvature);
+    std::vector<float>().swap(speed_.data);  // before the band is made: one float volume less at the peak
     solver_->band = std::make_unique<NarrowBand>(phi_, std::move(prop), std::move(curv), float(params_.curvature));
     solver_->speed = solver_->band->propagation().data();
     solver_->blockedSpeed = float(-params_.propagation);
   } else {
     solver_->function = makeFunction(speed_, params_);
     solver_->speed = solver_->function->GetSpeedImage()->GetBufferPointer();
+    std::vector<float>().swap(speed_.data);  // ITK holds its own copy now
   }
-  std::vector<float>().swap(speed_.data);  // the solver holds its own copy now
 }
 
 void RegionCompetition::setBarrier(const std::vector<uint8_t>& blocked) {

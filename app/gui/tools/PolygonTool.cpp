@@ -114,36 +114,27 @@ void PolygonTool::splitThrough() {
   std::vector<std::array<double, 2>> poly;
   for (const QPointF& p : polygon_.uv) poly.push_back({p.x(), p.y()});
   const auto pixels = segmentation::polygonPixels(poly, d[v->axisU()], d[v->axisV()]);
-  auto inside = [&](auto&& each) {  // every voxel of the label in the prism
-    Index3 ix{0, 0, 0};
-    for (int64_t s = 0; s < d[v->normal()]; ++s) {
-      ix[v->normal()] = s;
-      for (const auto& [u, w] : pixels) {
-        ix[v->axisU()] = u;
-        ix[v->axisV()] = w;
-        const int64_t o = labels.geom.offset(ix[0], ix[1], ix[2]);
-        if (labels.data[size_t(o)] == label) each(o);
-      }
+  std::vector<int64_t> inside;  // every voxel of the label in the prism
+  Index3 ix{0, 0, 0};
+  for (int64_t s = 0; s < d[v->normal()]; ++s) {
+    ix[v->normal()] = s;
+    for (const auto& [u, w] : pixels) {
+      ix[v->axisU()] = u;
+      ix[v->axisV()] = w;
+      const int64_t o = labels.geom.offset(ix[0], ix[1], ix[2]);
+      if (labels.data[size_t(o)] == label) inside.push_back(o);
     }
-  };
-  int64_t found = 0;
-  inside([&](int64_t) { ++found; });
-  if (found == 0) {
+  }
+  if (inside.empty()) {
     w_.statusBar()->showMessage(QCoreApplication::translate("PolygonTool", "The active label has no voxel inside the polygon on any slice"), 4000);
     return;
   }
-  const uint8_t next = w_.labelPanel()->addLabel();  // journalled in the table; the active label now
-  if (next == 0) {
-    w_.statusBar()->showMessage(QCoreApplication::translate("PolygonTool", "All 255 label values are used"), 4000);
-    return;
-  }
-  std::vector<segmentation::LabelDelta::Change> moved;
-  inside([&](int64_t o) { moved.push_back({o, label, next}); });
-  w_.commitLabelEdit(segmentation::LabelDelta::fromChanges(std::move(moved)), false,
-                     QCoreApplication::translate("PolygonTool", "Split inside polygon"));
+  const uint8_t next = w_.moveToNewLabel(inside, label, QCoreApplication::translate("PolygonTool", "Split inside polygon"));
+  if (next == 0) return;
   last_ = polygon_;
   clear();
-  w_.statusBar()->showMessage(QCoreApplication::translate("PolygonTool", "%1 voxels inside the polygon are now label %2").arg(found).arg(next), 5000);
+  w_.statusBar()->showMessage(
+      QCoreApplication::translate("PolygonTool", "%1 voxels inside the polygon are now label %2").arg(inside.size()).arg(next), 5000);
 }
 
 void PolygonTool::pasteOnNextSlice() {

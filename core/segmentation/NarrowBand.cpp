@@ -8,15 +8,15 @@
 namespace osteo::segmentation {
 namespace {
 
-constexpr int kLayers = 3;          // band half-width, in layers of h
-constexpr int kRebuildEvery = 4;    // the front moves at most h/6 per iteration: 4 keep it well inside
+constexpr int kLayers = 2;  // layers of h either side of the crossing: the PDE's stencil reaches two
 constexpr int64_t kChunk = 4096;    // fixed chunks: sums come out the same whatever the thread count
 
 }  // namespace
 
 NarrowBand::NarrowBand(image::FloatVolume& phi, std::vector<float> propagation, std::vector<float> curvature,
-                       float curvatureWeight)
-    : phi_(phi), prop_(std::move(propagation)), curv_(std::move(curvature)), curvWeight_(curvatureWeight) {
+                       float curvatureWeight, std::vector<float> advection)
+    : phi_(phi), prop_(std::move(propagation)), curv_(std::move(curvature)), adv_(std::move(advection)),
+      curvWeight_(curvatureWeight) {
   h_ = std::min({phi.geom.spacing[0], phi.geom.spacing[1], phi.geom.spacing[2]});
   layer_.assign(phi.data.size(), 0);
   rebuild();
@@ -65,28 +65,19 @@ void NarrowBand::rebuild() {
   }
   std::vector<int64_t> zero;
   for (auto& f : found) zero.insert(zero.end(), f.begin(), f.end());
-  std::vector<float> zeroValue(zero.size());  // the crossing voxels' distance, phi / |grad phi|
-  const double inv[3] = {1 / phi_.geom.spacing[0], 1 / phi_.geom.spacing[1], 1 / phi_.geom.spacing[2]};
-  parallelFor(0, int64_t(zero.size()), [&](int64_t n) {
-    const int64_t o = zero[size_t(n)];
-    double g2 = 1e-12;
-    for (int a = 0; a < 3; ++a) {
-      const double g = 0.5 * (phi[o + st[a]] - phi[o - st[a]]) * inv[a];
-      g2 += g * g;
-    }
-    zeroValue[size_t(n)] = float(std::clamp(phi[o] / std::sqrt(g2), -h_ / 2, h_ / 2));
-  });
-  // Old band voxels not in the new one keep only their side, as far as the band's edge.
+  // The crossing keeps its values: only the PDE moves the contour (re-distancing it, as from
+  // phi / |grad phi|, shifts it a little each time, which adds up where the speed is weak; as in ITK's
+  // sparse field, whose active layer is never re-distanced). Old band voxels not in the new band
+  // keep only their side, as far as the band's edge.
   const float far = float((kLayers + 1) * h_);
-  for (int64_t o : band_) {
-    phi[o] = phi[o] <= 0 ? -far : far;
-    layer_[size_t(o)] = 0;
-  }
+  for (int64_t o : zero) layer_[size_t(o)] = -1;
+  for (int64_t o : band_)
+    if (layer_[size_t(o)] != -1) {
+      phi[o] = phi[o] <= 0 ? -far : far;
+      layer_[size_t(o)] = 0;
+    }
   band_ = zero;
-  for (size_t n = 0; n < zero.size(); ++n) {
-    phi[zero[size_t(n)]] = zeroValue[n];
-    layer_[size_t(zero[n])] = 1;
-  }
+  for (int64_t o : zero) layer_[size_t(o)] = 1;
   // Layers 1..kLayers: the face neighbours of the last layer, each valued from its neighbours in it
   // (a pull, so the order voxels are found in does not matter), sorted to keep the band's order fixed.
   std::vector<int64_t> last = zero;
@@ -114,8 +105,49 @@ void NarrowBand::rebuild() {
     last = std::move(next);
   }
   std::sort(band_.begin(), band_.end());
-  update_.assign(band_.size(), 0.0f);
-  sinceRebuild_ = 0;
+  front_ = std::move(zero);
+  update_.assign(front_.size(), 0.0f);
+}
+
+// The propagation at the contour point nearest voxel o, linearly interpolated (ITK's sparse field
+// with its default InterpolateSurfaceLocation): a voxel just outside a thin bright wall moves with
+// the wall's speed, not its own, so fronts run along thin cortex as ITK's do. The nearest point is
+// o - phi grad phi / |grad phi|^2, the gradient taken towards the contour where it lies between
+// two neighbours (ITK's choice).
+float NarrowBand::speedAtSurface(int64_t o, float v) const {
+  const Index3 d = phi_.geom.dims;
+  const int64_t st[3] = {1, d[0], d[0] * d[1]};
+  const float* phi = phi_.data.data();
+  if (v == 0) return prop_[size_t(o)];
+  double g[3], g2 = 0;
+  for (int a = 0; a < 3; ++a) {
+    const double up = phi[o + st[a]], down = phi[o - st[a]];
+    if (up * down >= 0) g[a] = std::abs(up - v) > std::abs(v - down) ? up - v : v - down;
+    else g[a] = up * v < 0 ? up - v : v - down;
+    g2 += g[a] * g[a];
+  }
+  const int64_t idx[3] = {o % d[0], (o / d[0]) % d[1], o / st[2]};
+  int64_t base[3];
+  double w[3];
+  for (int a = 0; a < 3; ++a) {
+    const double c = double(idx[a]) - g[a] * v / (g2 + 1e-9);
+    if (c < 0 || c > double(d[a] - 1)) return prop_[size_t(o)];  // off the grid: the voxel's own, as ITK
+    base[a] = std::min<int64_t>(int64_t(c), d[a] - 2);
+    w[a] = c - double(base[a]);
+  }
+  const float* p = prop_.data() + base[0] + st[1] * base[1] + st[2] * base[2];
+  double f = 0;
+  for (int corner = 0; corner < 8; ++corner) {
+    double weight = 1;
+    int64_t at = 0;
+    for (int a = 0; a < 3; ++a) {
+      const bool high = corner >> a & 1;
+      weight *= high ? w[a] : 1 - w[a];
+      at += high ? st[a] : 0;
+    }
+    if (weight > 0) f += weight * p[at];
+  }
+  return float(f);
 }
 
 NarrowBand::Step NarrowBand::iterate() {
@@ -123,12 +155,12 @@ NarrowBand::Step NarrowBand::iterate() {
   const int64_t st[3] = {1, d[0], d[0] * d[1]};
   const double sc[3] = {1 / phi_.geom.spacing[0], 1 / phi_.geom.spacing[1], 1 / phi_.geom.spacing[2]};
   float* phi = phi_.data.data();
-  const int64_t n = int64_t(band_.size()), chunks = (n + kChunk - 1) / kChunk;
-  std::vector<double> maxProp(size_t(chunks), 0.0), maxCurv(size_t(chunks), 0.0);
-  // The updates of every band voxel from the level set as it is (ITK's LevelSetFunction::ComputeUpdate).
+  const int64_t n = int64_t(front_.size()), chunks = (n + kChunk - 1) / kChunk;
+  std::vector<double> maxProp(size_t(chunks), 0.0), maxCurv(size_t(chunks), 0.0), maxAdv(size_t(chunks), 0.0);
+  // The updates of the crossing voxels from the level set as it is (ITK's LevelSetFunction::ComputeUpdate).
   parallelFor(0, chunks, [&](int64_t c) {
     for (int64_t b = c * kChunk; b < std::min(n, (c + 1) * kChunk); ++b) {
-      const int64_t o = band_[size_t(b)];
+      const int64_t o = front_[size_t(b)];
       const double v = phi[o];
       double dx[3], dxx[3][3], fwd[3], bwd[3], g2 = 1e-6;
       for (int a = 0; a < 3; ++a) {
@@ -152,50 +184,53 @@ NarrowBand::Step NarrowBand::iterate() {
             if (e != a) k += dxx[e][e] * dx[a] * dx[a] - dx[a] * dx[e] * dxx[a][e];
         curvature = k / g2 * weight;
       }
-      const double f = prop_[size_t(o)];
+      const double f = speedAtSurface(o, v);
       double grad = 0;
       for (int a = 0; a < 3; ++a) {
         const double lo = f > 0 ? std::max(bwd[a], 0.0) : std::min(bwd[a], 0.0);
         const double hi = f > 0 ? std::min(fwd[a], 0.0) : std::max(fwd[a], 0.0);
         grad += lo * lo + hi * hi;
       }
-      update_[size_t(b)] = float(curvature - f * std::sqrt(grad));
-      if (std::abs(v) < h_) {  // the time step is the contour's, as ITK's is its active layer's
-        maxProp[size_t(c)] = std::max(maxProp[size_t(c)], std::abs(f));
-        maxCurv[size_t(c)] = std::max(maxCurv[size_t(c)], std::abs(curvature));
-      }
+      // Advection along the potential's gradient (central differences), upwind as ITK's.
+      double advection = 0;
+      if (!adv_.empty())
+        for (int a = 0; a < 3; ++a) {
+          const double field = 0.5 * (adv_[size_t(o + st[a])] - adv_[size_t(o - st[a])]) * sc[a];
+          advection += field * (field > 0 ? bwd[a] : fwd[a]);
+          maxAdv[size_t(c)] = std::max(maxAdv[size_t(c)], std::abs(field));
+        }
+      update_[size_t(b)] = float(curvature - f * std::sqrt(grad) - advection);
+      maxProp[size_t(c)] = std::max(maxProp[size_t(c)], std::abs(f));
+      maxCurv[size_t(c)] = std::max(maxCurv[size_t(c)], std::abs(curvature));
     }
   });
-  const double mp = *std::max_element(maxProp.begin(), maxProp.end()), mc = *std::max_element(maxCurv.begin(), maxCurv.end());
-  // ITK's CFL step: 1 / (2 * dimension) over the largest propagation (or curvature) change, per mm.
+  // ITK's CFL step: 1 / (2 * dimension) over the largest propagation plus advection (or curvature)
+  // change, per mm.
+  const double mp = *std::max_element(maxProp.begin(), maxProp.end()) + *std::max_element(maxAdv.begin(), maxAdv.end()),
+               mc = *std::max_element(maxCurv.begin(), maxCurv.end());
   constexpr double kWave = 1.0 / 6.0;
   double dt = mc > 0 ? (mp > 0 ? std::min(kWave / mp, kWave / mc) : kWave / mc) : (mp > 0 ? kWave / mp : 0.0);
   dt *= h_;
-  std::vector<int64_t> moved(size_t(chunks), 0), near(size_t(chunks), 0);
+  std::vector<int64_t> moved(size_t(chunks), 0);
   std::vector<double> sq(size_t(chunks), 0.0);
   parallelFor(0, chunks, [&](int64_t c) {
     for (int64_t b = c * kChunk; b < std::min(n, (c + 1) * kChunk); ++b) {
-      float& v = phi[band_[size_t(b)]];
+      float& v = phi[front_[size_t(b)]];
       const float change = float(dt) * update_[size_t(b)];
-      if (std::abs(v) < h_) {
-        sq[size_t(c)] += double(change) * change;
-        ++near[size_t(c)];
-      }
+      sq[size_t(c)] += double(change) * change;
       const bool wasIn = v <= 0;
       v += change;
       moved[size_t(c)] += (v <= 0) != wasIn;
     }
   });
   Step s;
-  int64_t total = 0;
   double sum = 0;
   for (int64_t c = 0; c < chunks; ++c) {
     s.moved += moved[size_t(c)];
-    total += near[size_t(c)];
     sum += sq[size_t(c)];
   }
-  s.rmsChange = total ? std::sqrt(sum / double(total)) : 0.0;
-  if (++sinceRebuild_ >= kRebuildEvery) rebuild();
+  s.rmsChange = n ? std::sqrt(sum / double(n)) : 0.0;
+  rebuild();
   return s;
 }
 

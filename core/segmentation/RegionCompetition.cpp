@@ -217,8 +217,6 @@ Result<std::unique_ptr<RegionCompetition>> RegionCompetition::create(image::Floa
   }
   for (int a = 0; a < 3; ++a)
     if (speed.geom.dims[a] < 3) return badInput("region_competition: the image must be at least 3 voxels in each direction");
-  if (p.solver == LevelSetSolver::NarrowBand && p.advection != 0)
-    return badInput("region_competition: the narrow_band solver has no advection term; set advection 0 or solver sparse_field");
   // The sparse field never moves its zero level onto the image's outermost voxels: pad by replicating
   // the border so the contour can reach the ROI's faces, and crop the padding off in mask().
   std::unique_ptr<RegionCompetition> rc(new RegionCompetition);
@@ -250,8 +248,11 @@ void RegionCompetition::buildSolver() {
     for (float& v : prop) v *= float(params_.propagation);
     magnitudePowered(speed_.data.data(), curv.size(), params_.curvatureExponent, curv.data());
     for (float& v : curv) v *= float(params_.curvature);
+    std::vector<float> adv(params_.advection != 0 ? n : 0);
+    powered(speed_.data.data(), adv.size(), params_.advectionExponent, adv.data());
+    for (float& v : adv) v *= float(params_.advection);
     std::vector<float>().swap(speed_.data);  // before the band is made: one float volume less at the peak
-    solver_->band = std::make_unique<NarrowBand>(phi_, std::move(prop), std::move(curv), float(params_.curvature));
+    solver_->band = std::make_unique<NarrowBand>(phi_, std::move(prop), std::move(curv), float(params_.curvature), std::move(adv));
     solver_->speed = solver_->band->propagation().data();
     solver_->blockedSpeed = float(-params_.propagation);
   } else {

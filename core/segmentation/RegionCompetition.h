@@ -18,8 +18,9 @@
 
 namespace osteo::segmentation {
 
-// ITK's sparse field (one thread), or our narrow band (segmentation/NarrowBand: every core). ITK's
-// parallel sparse field is not offered: Debian's build crashes in it and it was not faster.
+// Our narrow band (segmentation/NarrowBand: every core, the default), or ITK's sparse field (one
+// thread, for comparison). ITK's parallel sparse field is not offered: Debian's build crashes in it
+// and it was not faster.
 enum class LevelSetSolver { SparseField, NarrowBand };
 inline constexpr std::array<std::pair<LevelSetSolver, const char*>, 2> kSolverNames{
     {{LevelSetSolver::SparseField, "sparse_field"}, {LevelSetSolver::NarrowBand, "narrow_band"}}};
@@ -40,7 +41,7 @@ struct SnakeParams {
   double propagationExponent = 1, curvatureExponent = 0, advectionExponent = 1;
   int iterations = 300;         // maximum iterations
   double convergence = 0.0;     // stop once fewer voxels than this cross the contour per iteration (0 = never)
-  LevelSetSolver solver = LevelSetSolver::SparseField;
+  LevelSetSolver solver = LevelSetSolver::NarrowBand;
   template <class V>
   void visit(V& v) {
     v("bubbles", bubbles, kAny, "Spherical seeds: centre voxel index, radius (mm) and optionally the label they grow");
@@ -54,7 +55,7 @@ struct SnakeParams {
     v("iterations", iterations, Range{0, 100000}, "Maximum number of iterations");
     v("convergence", convergence, Range{0, 1e9},
       "Voxels crossing the contour per iteration below which evolution stops (0 = never)");
-    v("solver", solver, kAny, "Level-set solver: sparse_field (ITK's, one thread) or narrow_band (ours, every core)");
+    v("solver", solver, kAny, "Level-set solver: narrow_band (ours, every core) or sparse_field (ITK's, one thread)");
   }
 };
 

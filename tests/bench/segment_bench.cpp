@@ -11,6 +11,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include <nlohmann/json.hpp>
 
@@ -19,10 +20,12 @@
 #include "image/AnisotropicDiffusion.h"
 #include "image/Crop.h"
 #include "io/DicomReader.h"
+#include "io/LabelMapFile.h"
 #include "io/SliceCheck.h"
 #include "segmentation/Classifier.h"
 #include "segmentation/IntensityRegion.h"
 #include "segmentation/RegionCompetition.h"
+#include "pipeline/SegmentPipeline.h"
 
 using namespace osteo;
 using Clock = std::chrono::steady_clock;
@@ -160,6 +163,10 @@ int main(int argc, char** argv) {
   segmentation::IntensityRegionParams ir;  // tibia, Table 9.6
   auto speed = segmentation::intensityRegion(*sagittal, ir);
   snakeRate(*speed, segmentation::LevelSetSolver::SparseField, "sparse_field", 50);
+  // Ours with one thread and with every core: its scaling.
+  setenv("OSTEO_THREADS", "1", 1);
+  snakeRate(*speed, segmentation::LevelSetSolver::NarrowBand, "narrow_band 1 thread", 50);
+  unsetenv("OSTEO_THREADS");
   snakeRate(*speed, segmentation::LevelSetSolver::NarrowBand, "narrow_band", 50);
 
   // Peak memory of a whole `segment` run, as a user runs it.
@@ -185,5 +192,41 @@ int main(int argc, char** argv) {
                 s["peak_rss_mb"].get<double>());
   std::filesystem::remove(out);
   std::filesystem::remove(report);
+
+  // The whole volume without a ROI, both legs: bubbles in both tibiae (6, 16) and fibulae (7, 17), our
+  // narrow band against ITK's sparse field, 200 iterations each.
+  const std::string bubbles =
+      " --bubble 200,282,100,12,6 --bubble 190,277,180,12,6 --bubble 180,270,260,12,6"
+      " --bubble 300,270,60,12,16 --bubble 315,265,150,12,16 --bubble 326,256,250,12,16"
+      " --bubble 189,311,105,4,7 --bubble 177,313,195,4,7 --bubble 167,311,255,4,7"
+      " --bubble 325,294,105,4,17 --bubble 338,295,195,4,17 --bubble 347,293,255,4,17";
+  std::map<std::string, image::LabelVolume> maps;
+  for (const char* solver : {"narrow_band", "sparse_field"}) {
+    const std::string o = std::filesystem::temp_directory_path() / (std::string("segment_bench_") + solver + ".nii.gz");
+    const std::string rep = std::filesystem::temp_directory_path() / (std::string("segment_bench_") + solver + ".json");
+    const std::string whole = std::string(OSTEO_CLI) + " segment " + scanPath + " --out " + o + " --preset tibia --replace-defective" +
+                              bubbles + " --iterations 200 --set region_competition.solver=" + solver + " --report " + rep +
+                              " >/dev/null";
+    if (std::system(whole.c_str()) != 0) {
+      std::printf("whole volume, %s: segment failed\n", solver);
+      continue;
+    }
+    std::ifstream wr(rep);
+    const auto j = nlohmann::json::parse(wr);
+    double rc = 0;
+    for (const auto& st : j["stages"])
+      if (st["stage"] == "region_competition") rc = st["seconds"].get<double>();
+    std::printf("whole volume 512x512x350, 4 bones, %-12s region competition %.1f s = %.0f ms/iteration; segment peak %.0f MB = "
+                "%.2f x the int16 volume\n",
+                solver, rc, rc / 200 * 1000, j["peak_rss_mb"].get<double>(),
+                j["peak_rss_mb"].get<double>() / j["scan_int16_mb"].get<double>());
+    if (auto m = io::readLabelMap(o)) maps[solver] = std::move(m->labels);
+    std::filesystem::remove(o);
+    std::filesystem::remove(rep);
+  }
+  if (maps.size() == 2)
+    for (uint8_t l : {6, 16, 7, 17})
+      if (auto d = pipeline::dice(maps["narrow_band"], l, maps["sparse_field"], l))
+        std::printf("  label %d: Dice(narrow_band, sparse_field) %.3f\n", int(l), *d);
   return 0;
 }

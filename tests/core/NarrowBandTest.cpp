@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <algorithm>
 #include <cstdlib>
 
 #include "phantom/LimbPhantom.h"
@@ -21,8 +22,9 @@ struct Grown {
 };
 
 Grown grow(const image::FloatVolume& speed, const phantom::LimbPhantom& ph, segmentation::LevelSetSolver solver, int iterations,
-         double convergence = 0) {
+         double convergence = 0, double advection = 0) {
   segmentation::SnakeParams p;
+  p.advection = advection;
   p.bubbles = ph.tibiaBubbles;
   p.solver = solver;
   p.iterations = iterations;
@@ -62,8 +64,8 @@ TEST(NarrowBand, GrowsTheContourItksSparseFieldGrows) {
                 "(%.2fx); moved voxels in the last iterations %.1f\n",
                 iterations, d, diceOf(itk.mask, truth), diceOf(ours.mask, truth), iterations / itk.seconds,
                 iterations / ours.seconds, itk.seconds / ours.seconds, ours.status.movedVoxels);
-    // Early on ours runs ahead of ITK's on the phantom's small bubbles (40 iterations: Dice 0.62
-    // between them); once the contour has reached the bone's edges they agree.
+    // Early on the small bubbles' fronts differ (40 iterations: Dice 0.77 between them); once the
+    // contour has reached the bone's edges they agree.
     if (iterations == 300) EXPECT_GE(d, 0.97);
     EXPECT_EQ(ours.status.iterations, iterations);
   }
@@ -88,4 +90,19 @@ TEST(NarrowBand, SameContourWithOneThreadOrTwoAndConvergenceStopsIt) {
   EXPECT_TRUE(settled.status.converged);
   EXPECT_LT(settled.status.iterations, 3000);
   EXPECT_LT(settled.status.movedVoxels, 40.0);
+}
+
+TEST(NarrowBand, AdvectionDrawsTheContourAsItksDoes) {
+  const auto ph = phantom::makeLimbPhantom({});
+  auto speed = segmentation::intensityRegion(image::convertVolume<float>(ph.scan), {650, 2156, 10});
+  ASSERT_TRUE(speed);
+  const Grown itk = grow(*speed, ph, segmentation::LevelSetSolver::SparseField, 300, 0, 0.2);
+  const Grown ours = grow(*speed, ph, segmentation::LevelSetSolver::NarrowBand, 300, 0, 0.2);
+  const Grown plain = grow(*speed, ph, segmentation::LevelSetSolver::NarrowBand, 300);
+  const double d = diceOf(itk.mask, ours.mask);
+  auto count = [](const image::LabelVolume& m) { return std::count_if(m.data.begin(), m.data.end(), [](uint8_t v) { return v != 0; }); };
+  std::printf("advection 0.2, 300 iterations: Dice(ours, ITK) %.4f (%lld and %lld voxels); without advection %lld voxels\n", d,
+              (long long)count(ours.mask), (long long)count(itk.mask), (long long)count(plain.mask));
+  EXPECT_GE(d, 0.97);
+  EXPECT_NE(plain.mask.data, ours.mask.data);
 }

@@ -76,6 +76,14 @@ add_test(NAME segmentation_gui_vhf_knee COMMAND ${OSTEO_XVFB} $<TARGET_FILE:segm
 set_tests_properties(segmentation_gui_vhf_knee PROPERTIES LABELS "gui;realdata" TIMEOUT 300 SKIP_REGULAR_EXPRESSION "SKIP"
                      ENVIRONMENT "QT_QPA_PLATFORM=xcb;OSTEO_REALDATA=1")
 
+add_executable(usability_gui_tests app/UsabilityGuiTest.cpp core/TempDir.cpp)
+set_target_properties(usability_gui_tests PROPERTIES AUTOMOC ON)
+target_link_libraries(usability_gui_tests PRIVATE osteo_gui Qt6::Test)
+target_compile_definitions(usability_gui_tests PRIVATE OSTEO_SCREENSHOTS="${CMAKE_BINARY_DIR}/screenshots"
+                           OSTEO_CLI="$<TARGET_FILE:osteomesh-cli>")
+add_test(NAME usability_gui COMMAND ${OSTEO_XVFB} $<TARGET_FILE:usability_gui_tests>)
+set_tests_properties(usability_gui PROPERTIES LABELS gui ENVIRONMENT "QT_QPA_PLATFORM=xcb" TIMEOUT 300)
+
 add_executable(mesh_gui_tests app/MeshGuiTest.cpp core/TempDir.cpp)
 set_target_properties(mesh_gui_tests PROPERTIES AUTOMOC ON)
 target_link_libraries(mesh_gui_tests PRIVATE osteo_gui Qt6::Test)

@@ -196,11 +196,15 @@ void MeshScene::rebuild() {
     vtkPolyDataMapper::SafeDownCast(ghost_->GetMapper())->SetInputData(ghostData_);
     ghost_->SetVisibility(true);
   }
-  auto pd = facesOf(solid, true);
+  // A selection is drawn in one strong colour over the ghost (its elements' own colours, often the
+  // ghost's greys, made them specks), the whole mesh in its colouring.
+  auto pd = facesOf(solid, !selection_);
   auto* mapper = vtkPolyDataMapper::SafeDownCast(solid_->GetMapper());
   mapper->SetInputData(pd);
   mapper->SetScalarModeToUseCellData();
   mapper->SetColorModeToDirectScalars();
+  mapper->SetScalarVisibility(!selection_);
+  solid_->GetProperty()->SetColor(1.0, 0.15, 0.75);
   solid_->SetVisibility(true);
   shown_ = int64_t(solid.size());
   triangles_ = pd->GetNumberOfPolys();

@@ -118,9 +118,24 @@ void SliceView::setPreview(std::shared_ptr<const image::FloatVolume> slice, int6
   update();
 }
 
-void SliceView::setTool(SliceTool t) {
+void SliceView::setTool(SliceTool t, const QIcon& icon) {
   tool_ = t;
-  setCursor(t == SliceTool::Navigate ? Qt::ArrowCursor : Qt::CrossCursor);
+  if (t == SliceTool::Navigate || icon.isNull()) {
+    setCursor(t == SliceTool::Navigate ? Qt::ArrowCursor : Qt::CrossCursor);
+  } else {
+    // A cross whose centre is the hot spot, the tool's icon below right of it.
+    QPixmap cursor(32, 32);
+    cursor.fill(Qt::transparent);
+    QPainter p(&cursor);
+    for (const auto& [colour, width] : {std::pair{QColor(0, 0, 0), 3}, std::pair{QColor(255, 255, 255), 1}}) {
+      p.setPen(QPen(colour, width));
+      p.drawLine(8, 0, 8, 16);
+      p.drawLine(0, 8, 16, 8);
+    }
+    p.drawPixmap(14, 14, icon.pixmap(18, 18));
+    p.end();
+    setCursor(QCursor(cursor, 8, 8));
+  }
   update();
 }
 

@@ -12,6 +12,7 @@
 // With a tool other than Navigate the left button reports voxels (tool signals) instead of moving
 // the crosshair; the window decides what a tool does. The view reads the data; it never changes it.
 #include <QImage>
+#include <QIcon>
 #include <QWidget>
 #include <memory>
 #include <optional>
@@ -64,7 +65,7 @@ class SliceView : public QWidget {
   void setPolygon(const std::vector<QPointF>& uv, bool closed, int64_t slice);
   // The filtered slice `index` (extractSlice layout: u fastest) and how to show it.
   void setPreview(std::shared_ptr<const image::FloatVolume> slice, int64_t index, PreviewMode mode);
-  void setTool(SliceTool t);
+  void setTool(SliceTool t, const QIcon& icon = {});  // the cursor shows the icon
   // The brush's extent in mm along u and v and its shape, outlined under the mouse in Brush mode.
   void setBrushOutline(double uMm, double vMm, bool round);
   SliceTool tool() const { return tool_; }

@@ -49,7 +49,53 @@ void VolumeView3D::setContour(const surface::Surface* s) {
 bool VolumeView3D::showsContour() const { return contour_ && contour_->GetVisibility(); }
 
 void VolumeView3D::setSlicesVisible(bool visible) {
-  for (auto& p : planes_) p->SetVisibility(visible);
+  slicesWanted_ = visible;
+  showPlanes();
+}
+
+void VolumeView3D::setSliceOpacity(double opacity) {
+  sliceOpacity_ = std::clamp(opacity, 0.0, 1.0);
+  showPlanes();
+}
+
+bool VolumeView3D::slicesShown() const { return planes_[0]->GetVisibility() != 0; }
+
+void VolumeView3D::showPlanes() {
+  for (auto& p : planes_) {
+    p->SetVisibility(slicesWanted_ && sliceOpacity_ > 0);
+    p->SetOpacity(sliceOpacity_);
+  }
+  update();
+}
+
+bool VolumeView3D::contentBounds(double b[6]) const {
+  if (scene_->hasMesh()) {
+    const auto mb = scene_->meshBounds();
+    std::copy(mb.begin(), mb.end(), b);
+    return true;
+  }
+  if (!volume_) return false;
+  if (!roi_ && showsContour()) {
+    contour_->GetBounds(b);
+    if (b[0] <= b[1]) return true;
+  }
+  const auto& g = volume_->geom;
+  const image::Box box = roi_ ? *roi_ : image::Box{{0, 0, 0}, {g.dims[0] - 1, g.dims[1] - 1, g.dims[2] - 1}};
+  const Vec3 lo = g.toWorld({double(box.lo[0]), double(box.lo[1]), double(box.lo[2])}),
+             hi = g.toWorld({double(box.hi[0]), double(box.hi[1]), double(box.hi[2])});
+  for (int a = 0; a < 3; ++a) {
+    b[2 * a] = std::min(lo[a], hi[a]);
+    b[2 * a + 1] = std::max(lo[a], hi[a]);
+  }
+  return true;
+}
+
+void VolumeView3D::setRoi(const std::optional<image::Box>& roi) { roi_ = roi; }
+
+void VolumeView3D::frameContent() {
+  double b[6];
+  if (!contentBounds(b)) return;
+  renderer()->ResetCamera(b);
   update();
 }
 
@@ -62,19 +108,7 @@ void VolumeView3D::setClipPlanes(const std::vector<volmesh::Plane>& planes, int 
 void VolumeView3D::viewFrom(Direction d) {
   auto* cam = renderer()->GetActiveCamera();
   double b[6];
-  if (scene_->hasMesh()) {
-    const auto mb = scene_->meshBounds();
-    std::copy(mb.begin(), mb.end(), b);
-  } else if (volume_) {
-    const auto& g = volume_->geom;
-    const Vec3 lo = g.toWorld({0, 0, 0}), hi = g.toWorld({double(g.dims[0] - 1), double(g.dims[1] - 1), double(g.dims[2] - 1)});
-    for (int a = 0; a < 3; ++a) {
-      b[2 * a] = std::min(lo[a], hi[a]);
-      b[2 * a + 1] = std::max(lo[a], hi[a]);
-    }
-  } else {
-    return;
-  }
+  if (!contentBounds(b)) return;
   const double c[3] = {(b[0] + b[1]) / 2, (b[2] + b[3]) / 2, (b[4] + b[5]) / 2};
   // Patient LPS axes: anterior is -y, the right side -x, superior +z.
   static constexpr double kFrom[3][3] = {{0, -1, 0}, {-1, 0, 0}, {0, 0, 1}};
@@ -142,6 +176,7 @@ void VolumeView3D::setVolume(std::shared_ptr<const image::ScanVolume> volume) {
     p->GetMapper()->SetInputData(image_);
     renderer()->AddViewProp(p);
   }
+  showPlanes();
   setCursor3({g.dims[0] / 2, g.dims[1] / 2, g.dims[2] / 2});
   renderer()->ResetCamera();
   renderer()->GetActiveCamera()->Elevation(-60);

@@ -5,8 +5,10 @@
 // plane along its normal (up = towards +normal).
 #include <array>
 #include <memory>
+#include <optional>
 
 #include "VtkRenderWidget.h"
+#include "image/Crop.h"
 #include "image/ContrastStretch.h"
 #include "image/Volume.h"
 #include "MeshScene.h"
@@ -30,12 +32,20 @@ class VolumeView3D : public VtkRenderWidget {
   void setDisplay(const image::StretchParams& stretch, double window, double level);
   void setContour(const surface::Surface* s);  // nullptr hides it
   bool showsContour() const;
-  void setSlicesVisible(bool visible);
+  void setSlicesVisible(bool visible);  // off while meshes are shown
+  // The user's choice for the slice planes: 1 opaque, between 0 and 1 translucent, 0 hidden.
+  void setSliceOpacity(double opacity);
+  double sliceOpacity() const { return sliceOpacity_; }
+  bool slicesShown() const;  // some plane is drawn
+  void setRoi(const std::optional<image::Box>& roi);  // what frameContent() frames before the contour
+  // The camera, its direction kept, fitted to the meshes, else the ROI, else the snake's contour,
+  // else the scan.
+  void frameContent();
   MeshScene& scene() { return *scene_; }
   // The clipping planes (the active one is moved by Ctrl + drag).
   void setClipPlanes(const std::vector<volmesh::Plane>& planes, int active);
   enum class Direction { Anterior, Lateral, Superior };
-  void viewFrom(Direction d);  // resets the camera to a standard view of the mesh (or the scan)
+  void viewFrom(Direction d);  // resets the camera to a standard view of what frameContent() frames
 
  signals:
   void elementPicked(int32_t element);  // -1: nothing under the click
@@ -53,7 +63,12 @@ class VolumeView3D : public VtkRenderWidget {
   vtkSmartPointer<vtkActor> contour_;
   vtkSmartPointer<vtkLookupTable> lut_;
   std::unique_ptr<MeshScene> scene_;
+  bool contentBounds(double b[6]) const;
+  void showPlanes();
   int activePlane_ = -1;
+  std::optional<image::Box> roi_;
+  bool slicesWanted_ = true;  // setSlicesVisible
+  double sliceOpacity_ = 1;
   QPointF pressAt_;
   bool clipDrag_ = false;
   double clipStartD_ = 0;

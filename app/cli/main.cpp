@@ -44,8 +44,8 @@ const char* kUsage = R"(usage: osteomesh-cli COMMAND [ARGS]
       removal -> exported files. Several labels: one body (ELSET, material) each, kept apart where they touch.
   run RECIPE.json [--scan SCAN [--series UID]] [--out LABELS] [--report REPORT.json]
           [--truth LABELS --truth-label N] [--set STAGE.FIELD=VALUE]...
-      Replay a recipe (as saved by segment --save-recipe or written by phantom); a recipe may run
-      from the scan to the deck. --set (segment, mesh, run) sets any parameter of the recipe's first
+      Replay a recipe (as saved by segment --save-recipe or written by phantom, or the provenance
+      of a file OsteoMesh exported: run tibia.inp); a recipe may run from the scan to the deck. --set (segment, mesh, run) sets any parameter of the recipe's first
       stage of that id, e.g. --set aniso.iterations=10 --set tetgen.size_mm=3 --set 'export.formats=["inp","vtu"]'.
   replay PROJECT.osteo --out DIR [--scan OTHER [--series UID] [--truth LABELS --truth-label N]]
           [--mesh [--formats {formats}]]

@@ -163,8 +163,11 @@ uint8_t LabelPanel::addLabel() {
   uint8_t next = 1;
   for (const auto& l : table_.labels) next = std::max<uint8_t>(next, uint8_t(l.value + 1));
   if (next == 0) return 0;  // all 255 used
-  // Golden-angle hues keep new labels distinct from each other.
-  const QColor c = QColor::fromHsv(int(next * 137.5) % 360, 200, 230);
+  // Golden-angle hues keep new labels distinct from each other; reds and oranges are skipped, they
+  // read as the red bone-probability overlay.
+  int hue = int(next * 137.5) % 360;
+  while (hue < kOverlayClearance || hue > 360 - kOverlayClearance) hue = (hue + 137) % 360;
+  const QColor c = QColor::fromHsv(hue, 200, 230);
   table_.labels.push_back({next, "label " + std::to_string(next), {uint8_t(c.red()), uint8_t(c.green()), uint8_t(c.blue())}});
   refresh();
   list_->setCurrentCell(list_->rowCount() - 1, 2);

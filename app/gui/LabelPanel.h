@@ -18,6 +18,7 @@ namespace osteo::app {
 class LabelPanel : public QWidget {
   Q_OBJECT
  public:
+  static constexpr int kOverlayClearance = 50;  // degrees of hue a new label keeps from the overlay's red
   explicit LabelPanel(QWidget* parent = nullptr);
   const segmentation::LabelTable& table() const { return table_; }
   void setTable(const segmentation::LabelTable& t);  // does not emit

@@ -25,6 +25,7 @@
 #include <QStatusBar>
 #include <QTableWidget>
 #include <QTimer>
+#include <QActionGroup>
 #include <QUndoStack>
 #include <QVBoxLayout>
 #include <QtConcurrent/QtConcurrentRun>
@@ -91,6 +92,7 @@ MainWindow::MainWindow(QWidget* parent)
     showWindowLevel();
   });
   connect(viewState_, &widgets::ViewState::roiChanged, this, [this] {
+    view3d_->setRoi(viewState_->roi());
     if (!replaying_) viewStateTimer_->start();
     if (histogramScope_->currentIndex() == 1) updateHistogram();
   });
@@ -201,7 +203,12 @@ MainWindow::MainWindow(QWidget* parent)
   progress_->hide();
   cancel_ = new QPushButton(tr("Cancel"));
   cancel_->hide();
-  statusBar()->addWidget(readout_, 1);
+  // Permanent, so a message (a tool's hint, an error) never hides the voxel readout.
+  readout_->setObjectName("voxel-readout");
+  toolIndicator_ = new QLabel;
+  toolIndicator_->setObjectName("tool-indicator");
+  statusBar()->addPermanentWidget(readout_);
+  statusBar()->addPermanentWidget(toolIndicator_);
   statusBar()->addPermanentWidget(progress_);
   statusBar()->addPermanentWidget(cancel_);
   jobs_ = new JobRunner(progress_, cancel_, this);
@@ -213,6 +220,7 @@ MainWindow::MainWindow(QWidget* parent)
   });
   buildSegmentationDocks();
   buildMeshDock();
+  buildGuideDock();
   exportParams_.directory = QDir::currentPath().toStdString();
   viewStateTimer_ = new QTimer(this);
   viewStateTimer_->setSingleShot(true);
@@ -281,6 +289,17 @@ void MainWindow::buildMenus() {
   view->addAction(tr("3D view: anterior"), QKeySequence("Ctrl+Shift+A"), this, [this] { view3d_->viewFrom(widgets::VolumeView3D::Direction::Anterior); });
   view->addAction(tr("3D view: lateral"), QKeySequence("Ctrl+Shift+L"), this, [this] { view3d_->viewFrom(widgets::VolumeView3D::Direction::Lateral); });
   view->addAction(tr("3D view: superior"), QKeySequence("Ctrl+Shift+S"), this, [this] { view3d_->viewFrom(widgets::VolumeView3D::Direction::Superior); });
+  view->addAction(tr("3D view: frame the bone"), QKeySequence("Ctrl+Shift+F"), this, [this] { view3d_->frameContent(); });
+  // The slice planes in the 3D view hide the snake's surface behind them: translucent or hidden on demand.
+  view->addSeparator();
+  auto* planes = new QActionGroup(this);
+  for (const auto& [text, opacity] : {std::pair{"3D slice planes: opaque", 1.0}, std::pair{"3D slice planes: translucent", 0.3},
+                                      std::pair{"3D slice planes: hidden", 0.0}}) {
+    QAction* a = view->addAction(tr(text), this, [this, opacity] { view3d_->setSliceOpacity(opacity); });
+    a->setCheckable(true);
+    a->setChecked(opacity == 1.0);
+    planes->addAction(a);
+  }
   QMenu* wl = menuBar()->addMenu(tr("&Window/Level"));
   wl->addAction(tr("Bone (W 2000, L 300)"), this, [this] { setWindowLevel(2000, 300); });
   wl->addAction(tr("Soft tissue (W 400, L 40)"), this, [this] { setWindowLevel(400, 40); });
@@ -291,7 +310,7 @@ void MainWindow::buildMenus() {
   });
   QMenu* help = menuBar()->addMenu(tr("&Help"));
   help->addAction(tr("Keyboard &shortcuts..."), QKeySequence(Qt::Key_F1), this, [this] {
-    ShortcutsDialog d(actionsWithShortcuts(menuBar()->actions(), views_[0]->parentWidget()->actions()), this);
+    ShortcutsDialog d(actionsWithShortcuts(menuBar()->actions(), actions()), this);
     d.exec();
   });
   help->addAction(tr("&About OsteoMesh"), this, [this] { QMessageBox::about(this, tr("About OsteoMesh"), aboutText()); });
@@ -302,7 +321,16 @@ bool MainWindow::showsWelcome() const { return stack_->currentIndex() == 0; }
 bool MainWindow::eventFilter(QObject* watched, QEvent* e) {
   // Double-click toggles the single-view layout, except where a tool uses it (closing a polygon).
   const bool toolView = viewIndex(watched) >= 0 && views_[viewIndex(watched)]->tool() != widgets::SliceTool::Navigate;
+  // The first click of a double-click moved the crosshair: where it was is put back.
+  if (e->type() == QEvent::MouseButtonPress && viewIndex(watched) >= 0) {
+    // Not on the second press of a double-click: that one comes after the first moved the crosshair.
+    if (!lastViewPress_.isValid() || lastViewPress_.elapsed() > QApplication::doubleClickInterval())
+      cursorBeforeClick_ = viewState_->cursor();
+    lastViewPress_.start();
+  }
   if (e->type() == QEvent::MouseButtonDblClick && !toolView) {
+    if (viewIndex(watched) >= 0 && lastViewPress_.isValid() && lastViewPress_.elapsed() <= 2 * QApplication::doubleClickInterval())
+      viewState_->setCursor(cursorBeforeClick_);
     QWidget* all[4] = {views_[0], views_[1], views_[2], view3d_};
     for (int i = 0; i < 4; ++i)
       if (watched == all[i]) {

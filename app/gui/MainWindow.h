@@ -5,6 +5,7 @@
 // interactive segmentation: filter chain with live preview, stretch curve, intensity region, bubbles
 // and the step-by-step snake, brush and polygon correction of the labels (MainWindowSegmentation.cpp).
 #include <QFutureWatcher>
+#include <QElapsedTimer>
 #include <QMainWindow>
 #include <functional>
 #include <memory>
@@ -56,9 +57,11 @@ class SnakePanel;
 class LabelPanel;
 class ToolPanel;
 class SnakeRunner;
+struct ParkedSnake;
 class MeshPanel;
 class WelcomePage;
 class PolygonTool;
+class GuidePanel;
 class ClassifierPanel;
 struct SnakeFrame;
 
@@ -114,7 +117,11 @@ class MainWindow : public QMainWindow {
   void labelsEdited();  // the label map changed in place: redraw
   const std::vector<segmentation::Bubble>& bubbles() const { return bubbles_; }
   int selectedBubble() const { return selectedBubble_; }
-  void setBubbles(std::vector<segmentation::Bubble> bubbles, int selected);
+  GuidePanel* guidePanel() const { return guide_; }
+  void setBubbles(std::vector<segmentation::Bubble> bubbles, int selected);  // undoable
+  // The bubbles of an undo or redo, with the snake they had when it is still parked.
+  void restoreBubbles(std::vector<segmentation::Bubble> bubbles, int selected, const ParkedSnake* snake);
+  void newBubbleGesture() { ++bubbleGesture_; }  // a press: the next bubble changes are a command of their own
   void setStretch(const image::StretchParams& s);
   const image::StretchParams& stretch() const { return stretch_; }
   // The stretch curve of reference Fig. 5.1: [lo, hi] stretched over the scan's whole range, which
@@ -228,6 +235,11 @@ class MainWindow : public QMainWindow {
   void updatePreview();
   void updateLabelColours();
   void updateBrushOutline();
+  void showActiveTool();
+  void buildGuideDock();
+  void updateGuide();
+  void showGuideStep(int step);
+  QString snakeStopReason() const;  // why the last run stopped, when the user could not tell
   void snakeSettingsChanged();  // the contour restarts from the bubbles
   void ensureSnakeSession();
   image::Box roiOrScan() const;  // the ROI, or the whole scan without one
@@ -256,7 +268,7 @@ class MainWindow : public QMainWindow {
   void setInputEnabled(bool enabled);
   void remakeMeshes(const document::Meshed& meshed);     // the meshes a project was saved with, as jobs
   void showMeshSurfaces();
-  void updateQualityHistogram();
+  void updateQualityHistogram(bool keepSelection = false);
   void selectElementsByQuality(double lo, double hi);
   void showPickedElement(int32_t element);
 
@@ -276,6 +288,11 @@ class MainWindow : public QMainWindow {
   bool classifying_ = false;                              // classifyForOverlay's job is queued or runs
   image::StretchParams stretch_;
   std::vector<segmentation::Bubble> bubbles_;
+  bool restoringBubbles_ = false;
+  Index3 cursorBeforeClick_{0, 0, 0};  // the crosshair before a view's last press (a double-click keeps it)
+  QElapsedTimer lastViewPress_;
+  int bubbleGesture_ = 0;
+  std::weak_ptr<ParkedSnake> parkedSnake_;  // the one parked snake (a ROI's level set)
   int selectedBubble_ = -1;
   std::vector<std::unique_ptr<LabelTool>> tools_;  // in the order of widgets::SliceTool
   PolygonTool* polygonTool_ = nullptr;              // one of tools_
@@ -324,6 +341,8 @@ class MainWindow : public QMainWindow {
   bool afterLoadIsSaved_ = false;                     // it came from a saved project (not a recovery)
   QTimer* viewStateTimer_ = nullptr;                  // journals ROI and window/level once they settle
   QLabel* readout_ = nullptr;
+  QLabel* toolIndicator_ = nullptr;
+  GuidePanel* guide_ = nullptr;
   QProgressBar* progress_ = nullptr;
   QPushButton* cancel_ = nullptr;
   // A scan load's result, handed over by pointer.

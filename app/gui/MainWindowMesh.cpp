@@ -6,6 +6,7 @@
 #include <QDockWidget>
 #include <QFileInfo>
 #include <QMessageBox>
+#include <cctype>
 #include <QProgressBar>
 #include <QPushButton>
 #include <QScrollArea>
@@ -70,7 +71,7 @@ void MainWindow::buildMeshDock() {
   connect(meshPanel_, &MeshPanel::surfaceShownChanged, this, &MainWindow::showMeshSurfaces);
   connect(meshPanel_, &MeshPanel::colouringChanged, this, [this] {
     view3d_->scene().setColouring(meshPanel_->colouring());
-    updateQualityHistogram();
+    updateQualityHistogram(true);  // the selected elements stay selected
     view3d_->update();
     settingsTimer_->start();
   });
@@ -223,6 +224,12 @@ void MainWindow::makeTetsWith(const volmesh::TetParams& params) {
         meshPanel_->setDefaultPlane({0, 0, 1, -(b[4] + b[5]) / 2});
         view3d_->setClipPlanes(meshPanel_->planes(), meshPanel_->activePlane());
         meshPanel_->showTetSummary(merged->summary, merged->improvement, merged->retried);
+        // The FE-ready bounds (and the user's own dihedral bound, if stricter) not met: a warning
+        // with the count of offending elements, not a figure to be noticed in a sentence.
+        const double bound = std::max(10.0, meshPanel_->tetParams().minDihedral);
+        int64_t offending = 0;
+        for (const auto& q : *quality_) offending += q.minDihedralDeg < bound || q.rho < 0.15 || q.volume <= 0;
+        meshPanel_->showQualityWarning(offending, bound);
         updateQualityHistogram();
         showMeshSurfaces();
         view3d_->scene().setSurfaces({});  // the mesh replaces the surfaces in the view
@@ -231,7 +238,7 @@ void MainWindow::makeTetsWith(const volmesh::TetParams& params) {
       });
 }
 
-void MainWindow::updateQualityHistogram() {
+void MainWindow::updateQualityHistogram(bool keepSelection) {
   if (!quality_) return meshPanel_->histogram()->setHistogram({}, {});
   const auto m = meshPanel_->histogramMeasure();
   const double hi = m == volmesh::QualityMeasure::Rho ? 1 : m == volmesh::QualityMeasure::MinDihedral ? 75 : 3;
@@ -240,7 +247,7 @@ void MainWindow::updateQualityHistogram() {
   if (tets_ && m == volmesh::QualityMeasure::Rho) before = tets_->improvement.before.rhoHistogram;
   if (tets_ && m == volmesh::QualityMeasure::MinDihedral) before = tets_->improvement.before.dihedralHistogram;
   meshPanel_->histogram()->setHistogram(volmesh::histogram(*quality_, m, 20, lo, hi), kMeasureNames[int(m)], before);
-  view3d_->scene().setSelection(std::nullopt);
+  if (!keepSelection) view3d_->scene().setSelection(std::nullopt);
 }
 
 void MainWindow::selectElementsByQuality(double lo, double hi) {
@@ -281,7 +288,20 @@ void MainWindow::exportMeshesInteractively() {
     statusBar()->showMessage(tr("Make the surfaces (and the tetrahedra for volume formats) first"), 4000);
     return;
   }
-  ExportDialog dialog(exportParams_, this);
+  // Until the user names the files, they are named after the bones meshed ("tibia", "femur-patella").
+  pipeline::ExportParams proposed = exportParams_;
+  if (proposed.name == pipeline::ExportParams{}.name) {
+    std::string name;
+    for (const auto& [label, result] : surfaces_) {
+      const auto l = doc_.settings().labels.find(uint8_t(label));
+      std::string part = l && !l->name.empty() ? l->name : "label" + std::to_string(label);
+      for (char& c : part)
+        if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_') c = '_';
+      name += (name.empty() ? "" : "-") + part;
+    }
+    if (!name.empty()) proposed.name = name;
+  }
+  ExportDialog dialog(proposed, this);
   if (dialog.exec() != QDialog::Accepted) return;
   exportParams_ = dialog.params();
   settingsTimer_->start();

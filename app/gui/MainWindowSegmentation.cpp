@@ -4,6 +4,7 @@
 #include "MainWindow.h"
 
 #include <QAction>
+#include <QApplication>
 #include <QDockWidget>
 #include <QHBoxLayout>
 #include <QMessageBox>
@@ -23,6 +24,7 @@
 #include "MeshPanel.h"
 #include "SnakePanel.h"
 #include "SnakeRunner.h"
+#include "SpinBoxLetterKeys.h"
 #include "ToolPanel.h"
 #include "tools/PolygonTool.h"
 #include "VolumeView3D.h"
@@ -91,20 +93,20 @@ void MainWindow::buildSegmentationDocks() {
   });
   connect(labelPanel_, &LabelPanel::activeChanged, this, [this] { settingsTimer_->start(); });
   connect(labelPanel_, &LabelPanel::drawRuleChanged, this, [this] { settingsTimer_->start(); });
-  connect(toolPanel_, &ToolPanel::toolChanged, this, [this] {
-    for (SliceView* v : views_) v->setTool(toolPanel_->tool());
-    statusBar()->showMessage(tools_[size_t(toolPanel_->tool())]->hint());
-  });
+  connect(toolPanel_, &ToolPanel::toolChanged, this, &MainWindow::showActiveTool);
   connect(toolPanel_, &ToolPanel::brushChanged, this, &MainWindow::updateBrushOutline);
-  // Tool keys while the pointer's view (or any view) has the focus, not while typing in a panel.
+  // Tool keys wherever the focus is (a spin box included), except while typing in a text field.
+  QList<QAction*> toolKeys;
   for (const auto& tool : tools_) {
     auto* a = new QAction(this);
     a->setShortcut(QKeySequence(tool->key()));
-    a->setShortcutContext(Qt::WidgetWithChildrenShortcut);
+    a->setShortcutContext(Qt::WindowShortcut);
     a->setText(tr("Tool: %1").arg(tool->name()));
-    views_[0]->parentWidget()->addAction(a);  // the views' grid
+    addAction(a);
+    toolKeys.push_back(a);
     connect(a, &QAction::triggered, this, [this, id = tool->id()] { toolPanel_->setTool(id); });
   }
+  qApp->installEventFilter(new SpinBoxLetterKeys(toolKeys, this));
   connect(toolPanel_, &ToolPanel::polygonFill, this, &MainWindow::fillPolygon);
   connect(toolPanel_, &ToolPanel::polygonPaste, this, &MainWindow::pastePolygonOnNextSlice);
   connect(toolPanel_, &ToolPanel::polygonClear, this, [this] { polygonTool_->clear(); });
@@ -117,8 +119,10 @@ void MainWindow::buildSegmentationDocks() {
 
   snakePanel_ = new SnakePanel;
   runner_ = new SnakeRunner(this);
+  showActiveTool();
   connect(snakePanel_, &SnakePanel::paramsChanged, this, [this] {
-    snakeSettingsChanged();
+    // A new maximum of iterations keeps the contour (the status says to raise it); other forces restart it.
+    if (!runner_->setMaximum(snakePanel_->params())) snakeSettingsChanged();
     settingsTimer_->start();
   });
   connect(snakePanel_, &SnakePanel::bubbleSelected, this, [this](int i) { setBubbles(bubbles_, i); });
@@ -130,6 +134,7 @@ void MainWindow::buildSegmentationDocks() {
   });
   connect(snakePanel_, &SnakePanel::addBubbleRequested, this, [this] {
     if (!doc_.volume()) return;
+    newBubbleGesture();
     auto b = bubbles_;
     b.push_back({viewState_->cursor(), snakePanel_->radius(), labelPanel_->activeLabel()});
     setBubbles(std::move(b), int(bubbles_.size()));
@@ -137,6 +142,7 @@ void MainWindow::buildSegmentationDocks() {
   connect(snakePanel_, &SnakePanel::suggestBubblesRequested, this, &MainWindow::suggestBubbles);
   connect(snakePanel_, &SnakePanel::deleteBubbleRequested, this, [this] {
     if (selectedBubble_ < 0) return;
+    newBubbleGesture();
     auto b = bubbles_;
     b.erase(b.begin() + selectedBubble_);
     setBubbles(std::move(b), std::min(selectedBubble_, int(b.size()) - 1));
@@ -153,7 +159,7 @@ void MainWindow::buildSegmentationDocks() {
   connect(snakePanel_, &SnakePanel::rewindRequested, runner_, &SnakeRunner::rewind);
   connect(snakePanel_, &SnakePanel::finishRequested, this, &MainWindow::finishSnake);
   connect(runner_, &SnakeRunner::frame, this, &MainWindow::showSnakeFrame);
-  connect(runner_, &SnakeRunner::stopped, this, [this] { snakePanel_->setStatus(runner_->latest().status, false); });
+  connect(runner_, &SnakeRunner::stopped, this, [this] { snakePanel_->setStatus(runner_->latest().status, false, snakeStopReason()); });
   connect(runner_, &SnakeRunner::failed, this, [this](const QString& m) {
     snakePanel_->setStatus(runner_->latest().status, false);
     QMessageBox::warning(this, tr("Snake"), m);
@@ -323,6 +329,15 @@ void MainWindow::stretchWindow(double lo, double hi) {
 
 void MainWindow::setBubbles(std::vector<segmentation::Bubble> bubbles, int selected) {
   const bool changed = bubbles != bubbles_;
+  if (changed && !restoringBubbles_ && !replaying_ && doc_.volume()) {
+    // The snake this change restarts is parked in the command; only the newest keeps one.
+    auto snake = runner_->park();
+    if (snake) {
+      if (auto older = parkedSnake_.lock()) *older = {};
+      parkedSnake_ = snake;
+    }
+    undo_->push(new BubbleCommand(this, bubbles_, selectedBubble_, bubbles, selected, std::move(snake), bubbleGesture_));
+  }
   bubbles_ = std::move(bubbles);
   selectedBubble_ = selected >= 0 && selected < int(bubbles_.size()) ? selected : -1;
   for (SliceView* v : views_) v->setBubbles(bubbles_, selectedBubble_);
@@ -330,6 +345,16 @@ void MainWindow::setBubbles(std::vector<segmentation::Bubble> bubbles, int selec
   if (changed) {
     snakeSettingsChanged();
     settingsTimer_->start();
+  }
+}
+
+void MainWindow::restoreBubbles(std::vector<segmentation::Bubble> bubbles, int selected, const ParkedSnake* snake) {
+  restoringBubbles_ = true;
+  setBubbles(std::move(bubbles), selected);
+  restoringBubbles_ = false;
+  if (snake && snake->session) {
+    runner_->unpark(*snake);
+    statusBar()->showMessage(tr("The snake is back at iteration %1").arg(snake->latest.status.iterations), 4000);
   }
 }
 
@@ -362,8 +387,19 @@ void MainWindow::ensureSnakeSession() {
 
 void MainWindow::showSnakeFrame(const SnakeFrame& f) {
   for (SliceView* v : views_) v->setSnake(f.mask, f.shift);
-  if (f.surface) view3d_->setContour(f.surface.get());
-  snakePanel_->setStatus(f.status, runner_->running());
+  if (f.surface) {
+    // With a ROI the first contour of a session frames it: the bone, not the whole scan, fills the
+    // 3D view (without one, Finish frames the grown bone; the first contour is only the bubbles).
+    const bool first = !view3d_->showsContour();
+    view3d_->setContour(f.surface.get());
+    if (first && viewState_->roi()) view3d_->frameContent();
+  }
+  snakePanel_->setStatus(f.status, runner_->running(), runner_->running() ? QString() : snakeStopReason());
+}
+
+QString MainWindow::snakeStopReason() const {
+  if (!runner_->reachedMaximum()) return {};
+  return tr("Stopped at the maximum of %1 iterations (Iterations, under Advanced); Play runs %1 more").arg(runner_->maximum());
 }
 
 void MainWindow::finishSnake() {
@@ -395,6 +431,7 @@ void MainWindow::finishSnake() {
   from["label"] = label;
   from["stages"][1]["params"]["iterations"] = f.status.iterations;
   commitLabelEdit(segmentation::LabelDelta::fromChanges(std::move(painted)), true, tr("Snake result"), from);
+  view3d_->frameContent();  // the grown bone (or its ROI), while its contour is still shown
   // The contour is now the label: its overlay and surface go (the bubbles stay for another run).
   snakeSettingsChanged();
   statusBar()->showMessage(tr("The contour set %1 voxels of its bubbles' labels").arg(n), 4000);
@@ -471,6 +508,7 @@ void MainWindow::suggestBubbles() {
         return {};
       },
       [this, found] {
+        newBubbleGesture();
         auto b = bubbles_;
         const int first = int(b.size());
         b.insert(b.end(), found->begin(), found->end());

@@ -2,9 +2,17 @@
 // the brush outline the views draw, and the window's events passed to the active tool.
 #include "MainWindow.h"
 
+#include <QComboBox>
+#include <QDockWidget>
+#include <QLabel>
+#include <QStatusBar>
+#include <QTimer>
 #include <algorithm>
 #include <cmath>
 
+#include "GuidePanel.h"
+#include "SnakePanel.h"
+#include "SnakeRunner.h"
 #include "ToolPanel.h"
 #include "tools/PolygonTool.h"
 #include "segmentation/Brush.h"
@@ -23,6 +31,71 @@ void MainWindow::updateBrushOutline() {
       return double(std::max<int64_t>(1, std::llround(b.inMm ? b.size / sp : b.size))) * sp;
     };
     v->setBrushOutline(extent(v->axisU()), extent(v->axisV()), b.round);
+  }
+}
+
+// The active tool, shown wherever the user looks: the views' cursor carries its icon, the status
+// bar and the Snake panel name it (a bubble click that lands unnoticed resets the snake).
+void MainWindow::showActiveTool() {
+  const LabelTool& t = *tools_[size_t(toolPanel_->tool())];
+  for (SliceView* v : views_) v->setTool(t.id(), t.icon());
+  const QString text = tr("Tool: %1 (%2)").arg(t.name(), t.key());
+  toolIndicator_->setText(text);
+  snakePanel_->setActiveTool(text + " - " + t.hint());
+  statusBar()->showMessage(t.hint(), 8000);
+}
+
+// The "Next step" bar across the top (the left column is full): it follows the session (polled: the state it reads changes
+// in many places, and reading it costs nothing).
+void MainWindow::buildGuideDock() {
+  guide_ = new GuidePanel;
+  auto* d = new QDockWidget(tr("Next step"), this);
+  d->setObjectName("guide");
+  d->setWidget(guide_);
+  addDockWidget(Qt::TopDockWidgetArea, d);
+  connect(guide_, &GuidePanel::showMe, this, &MainWindow::showGuideStep);
+  auto* timer = new QTimer(this);
+  connect(timer, &QTimer::timeout, this, &MainWindow::updateGuide);
+  timer->start(300);
+  updateGuide();
+}
+
+void MainWindow::updateGuide() {
+  GuideState s;
+  s.scan = doc_.volume() != nullptr;
+  s.roi = viewState_->roi().has_value();
+  s.preset = preset_->currentIndex() > 0;
+  s.bubbles = !bubbles_.empty();
+  s.snakeRan = runner_->latest().status.iterations > 0;
+  s.labelled = !doc_.done().empty();
+  s.surfaces = !surfaces_.empty();
+  s.tets = tets_ != nullptr;
+  s.exported = lastExport_.has_value();
+  guide_->setState(s);
+}
+
+void MainWindow::showGuideStep(int step) {
+  auto raiseDock = [this](const char* name) { findChild<QDockWidget*>(name)->raise(); };
+  switch (GuidePanel::Step(step)) {
+    case GuidePanel::Open: openDicomFolderDialog(); break;
+    case GuidePanel::Roi:
+      views_[0]->setFocus();
+      statusBar()->showMessage(tr("Shift + drag in a slice view draws the box; drag its edges to adjust it"), 8000);
+      break;
+    case GuidePanel::Preset:
+      preset_->setFocus();
+      preset_->showPopup();
+      break;
+    case GuidePanel::Bubbles:
+      toolPanel_->setTool(widgets::SliceTool::Bubble);
+      raiseDock("snake");
+      break;
+    case GuidePanel::Snake:
+    case GuidePanel::Finish: raiseDock("snake"); break;
+    case GuidePanel::Surface:
+    case GuidePanel::Tets:
+    case GuidePanel::Export: raiseDock("mesh"); break;
+    case GuidePanel::Done: break;
   }
 }
 

@@ -98,6 +98,12 @@ MeshPanel::MeshPanel(QWidget* parent) : QWidget(parent) {
   summary_->setObjectName("tet-summary");
   summary_->setWordWrap(true);
   tl->addWidget(summary_);
+  qualityWarning_ = new QLabel;
+  qualityWarning_->setObjectName("quality-warning");
+  qualityWarning_->setWordWrap(true);
+  qualityWarning_->setStyleSheet("QLabel { color: white; background: #b00020; padding: 4px; font-weight: bold; }");
+  qualityWarning_->hide();
+  tl->addWidget(qualityWarning_);
   colourBy_ = new QComboBox;
   colourBy_->setObjectName("colour-by");
   colourBy_->addItems({tr("Colour by region"), tr("Colour by rho (min/max edge)"), tr("Colour by minimum dihedral"),
@@ -272,11 +278,15 @@ void MeshPanel::showTetSummary(const volmesh::QualitySummary& s, const volmesh::
   if (b.elements > 0)
     text += tr("; TetGen alone: rho min %1, minimum dihedral %2 deg (sliver removal %3 s)")
                 .arg(b.minRho, 0, 'f', 3).arg(b.minDihedral, 0, 'f', 1).arg(improvement.seconds, 0, 'f', 1);
-  // FE-ready: min dihedral >= 10 deg, rho >= 0.15, no inverted element.
-  if (s.minDihedral < 10 || s.minRho < 0.15)
-    text += tr(". NOT FE-READY: below 10 deg or rho 0.15 - select the worst elements in the histogram");
   if (retried) text += tr(" (TetGen rejected the surface once: repaired and retried)");
   summary_->setText(text);
+}
+
+void MeshPanel::showQualityWarning(int64_t offending, double boundDeg) {
+  qualityWarning_->setVisible(offending > 0);
+  qualityWarning_->setText(tr("Not FE-ready: %1 elements below %2 deg dihedral or rho 0.15 (or inverted): select them "
+                              "in the histogram's lowest bins to see where they are.")
+                               .arg(offending).arg(boundDeg, 0, 'g', 3));
 }
 
 void MeshPanel::showPicked(const QString& text) { picked_->setText(text); }

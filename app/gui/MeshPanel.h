@@ -52,6 +52,7 @@ class MeshPanel : public QWidget {
   void showSurfaceStages(const surface::LabelSurfaces& results,
                          const segmentation::LabelTable& table);
   void showTetSummary(const volmesh::QualitySummary& s, const volmesh::ImproveReport& improvement, bool retried);
+  void showQualityWarning(int64_t offending, double boundDeg);  // hidden when none
   void showPicked(const QString& text);
   widgets::QualityHistogramView* histogram() const { return histogram_; }
 
@@ -94,6 +95,7 @@ class MeshPanel : public QWidget {
   QComboBox* shown_ = nullptr;
   QPlainTextEdit* report_ = nullptr;
   QLabel* summary_ = nullptr;
+  QLabel* qualityWarning_ = nullptr;
   QLabel* stale_ = nullptr;
   QComboBox* colourBy_ = nullptr;
   widgets::QualityHistogramView* histogram_ = nullptr;

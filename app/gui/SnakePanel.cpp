@@ -25,6 +25,10 @@ SnakePanel::SnakePanel(QWidget* parent) : QWidget(parent) {
   bubbles_->setToolTip(tr("Bubbles: spherical seeds of the snake. With the bubble tool, click to add one, drag one to "
                           "move it, Shift+wheel resizes, Delete removes it"));
   layout->addWidget(bubbles_);
+  activeTool_ = new QLabel;
+  activeTool_->setObjectName("snake-active-tool");
+  activeTool_->setWordWrap(true);
+  layout->addWidget(activeTool_);
   auto* bubbleRow = new QHBoxLayout;
   radius_ = new QDoubleSpinBox;
   radius_->setObjectName("bubble-radius");
@@ -97,6 +101,7 @@ SnakePanel::SnakePanel(QWidget* parent) : QWidget(parent) {
 
   auto* controls = new QGridLayout;
   stepSize_ = new QSpinBox;
+  stepSize_->setObjectName("step-size");
   stepSize_->setRange(1, 10000);
   stepSize_->setValue(10);
   stepSize_->setToolTip(tr("Iterations per Step"));
@@ -157,12 +162,15 @@ void SnakePanel::setBubbles(const std::vector<segmentation::Bubble>& bubbles, in
 double SnakePanel::radius() const { return radius_->value(); }
 int SnakePanel::stepSize() const { return stepSize_->value(); }
 
-void SnakePanel::setStatus(const segmentation::SnakeStatus& s, bool running) {
-  status_->setText(tr("Iteration %1   RMS change %2%3%4")
+void SnakePanel::setActiveTool(const QString& text) { activeTool_->setText(text); }
+
+void SnakePanel::setStatus(const segmentation::SnakeStatus& s, bool running, const QString& why) {
+  status_->setText(tr("Iteration %1   RMS change %2%3%4%5")
                        .arg(s.iterations)
                        .arg(s.rmsChange, 0, 'g', 3)
                        .arg(s.converged ? tr("   converged") : QString())
-                       .arg(running ? tr("   running") : QString()));
+                       .arg(running ? tr("   running") : QString())
+                       .arg(why.isEmpty() ? QString() : "\n" + why));
   if (!running && play_->isChecked()) {
     const QSignalBlocker block(play_);
     play_->setChecked(false);

@@ -28,7 +28,9 @@ class SnakePanel : public QWidget {
   void setParams(const segmentation::SnakeParams& p);  // does not emit paramsChanged
   void setBubbles(const std::vector<segmentation::Bubble>& bubbles, int selected);
   double radius() const;
-  void setStatus(const segmentation::SnakeStatus& s, bool running);
+  void setActiveTool(const QString& text);  // the tool a click in a view uses
+  // `why`: the reason a run stopped, when it is not obvious (the maximum reached)
+  void setStatus(const segmentation::SnakeStatus& s, bool running, const QString& why = {});
   int stepSize() const;
   QPushButton* stepButton() const { return step_; }
   QPushButton* playButton() const { return play_; }
@@ -66,6 +68,7 @@ class SnakePanel : public QWidget {
   QPushButton* rewind_ = nullptr;
   QPushButton* finish_ = nullptr;
   QLabel* status_ = nullptr;
+  QLabel* activeTool_ = nullptr;
 };
 
 }  // namespace osteo::app

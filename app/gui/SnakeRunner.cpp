@@ -4,6 +4,7 @@
 #include <chrono>
 
 #include "Guarded.h"
+#include "base/ParamsJson.h"
 #include "surface/IsoSurface.h"
 
 namespace osteo::app {
@@ -89,7 +90,10 @@ void SnakeRunner::launch(int iterations) {
     if (starting_) pending_.push_back([this, iterations] { launch(iterations); });
     return;
   }
-  if (!session_ || iterations <= 0) return;
+  if (!session_ || iterations <= 0) {
+    QMetaObject::invokeMethod(this, &SnakeRunner::stopped, Qt::QueuedConnection);  // the panel's Play comes back
+    return;
+  }
   pause_ = false;
   watcher_ = new QFutureWatcher<QString>(this);
   connect(watcher_, &QFutureWatcher<QString>::finished, this, &SnakeRunner::finished);
@@ -119,6 +123,9 @@ void SnakeRunner::finished() {
   watcher_ = nullptr;
   starting_ = false;
   if (!error.isEmpty()) emit failed(error);
+  reachedMaximum_ = error.isEmpty() && session_ && playUntil_ > 0 && session_->status().iterations >= playUntil_ &&
+                    !session_->status().converged;
+  playUntil_ = 0;
   if (rewindPending_) {
     rewindPending_ = false;
     rewind();
@@ -138,7 +145,12 @@ void SnakeRunner::play() {
     pending_.push_back([this] { play(); });
     return;
   }
-  if (session_) launch(params_.iterations - session_->status().iterations);
+  if (!session_) return;
+  // At (or past) the maximum, Play runs the maximum once more: pressing it never does nothing.
+  const int done = session_->status().iterations, left = params_.iterations - done;
+  const int run = left > 0 ? left : params_.iterations;
+  launch(run);
+  if (watcher_) playUntil_ = done + run;
 }
 
 void SnakeRunner::pause() {
@@ -155,6 +167,35 @@ void SnakeRunner::rewind() {
   if (!session_) return;
   session_->rewind();
   publish(session_.get(), session_->labels(), true, session_->status());
+}
+
+bool SnakeRunner::setMaximum(const segmentation::SnakeParams& p) {
+  if (!session_) return false;
+  segmentation::SnakeParams same = p;
+  same.iterations = params_.iterations;
+  same.bubbles = params_.bubbles;  // the window's bubbles, not the panel's, are the session's seeds
+  if (paramsToJson(same) != paramsToJson(params_)) return false;
+  params_.iterations = p.iterations;
+  return true;
+}
+
+std::shared_ptr<ParkedSnake> SnakeRunner::park() const {
+  if (!session_ || latest_.status.iterations == 0) return nullptr;
+  return std::make_shared<ParkedSnake>(ParkedSnake{session_, latest_, params_, shift_});
+}
+
+void SnakeRunner::unpark(const ParkedSnake& p) {
+  if (watcher_) {
+    pause_ = true;
+    pending_.push_back([this, p] { unpark(p); });
+    return;
+  }
+  session_ = p.session;
+  latest_ = p.latest;
+  params_ = p.params;
+  shift_ = p.shift;
+  emit frame(latest_);
+  emit stopped();
 }
 
 void SnakeRunner::reset() {

@@ -24,6 +24,15 @@ struct SnakeFrame {
   std::shared_ptr<const surface::Surface> surface;  // set on some frames only
 };
 
+// A session put aside with its contour (a bubble change restarts the snake; undoing the change
+// brings this back).
+struct ParkedSnake {
+  std::shared_ptr<segmentation::LabelCompetition> session;
+  SnakeFrame latest;
+  segmentation::SnakeParams params;
+  Index3 shift{0, 0, 0};
+};
+
 class SnakeRunner : public QObject {
   Q_OBJECT
  public:
@@ -36,12 +45,22 @@ class SnakeRunner : public QObject {
   void start(SpeedMaker speed, const image::Box& box, const segmentation::SnakeParams& params, uint8_t label);
   bool hasSession() const { return session_ != nullptr || starting_; }
   void step(int iterations);
-  void play();  // up to the parameters' maximum iterations
+  void play();  // up to the parameters' maximum iterations (past it: the maximum once more)
   void pause();
   void rewind();
   void reset();  // drops the session
+  // Takes p's maximum iterations when p differs from the session's parameters in nothing else
+  // (the contour is kept); false otherwise (the session must restart).
+  bool setMaximum(const segmentation::SnakeParams& p);
+  // The session with its contour, when it has run (null otherwise); and one taken back (replacing
+  // the current session, once a run going on has stopped).
+  std::shared_ptr<ParkedSnake> park() const;
+  void unpark(const ParkedSnake& p);
   bool running() const { return watcher_ != nullptr; }
   const SnakeFrame& latest() const { return latest_; }
+  // The last run was a Play that stopped because it reached the maximum iterations.
+  bool reachedMaximum() const { return reachedMaximum_; }
+  int maximum() const { return params_.iterations; }
   // Milliseconds between published frames (tests and benchmarks read how many arrived).
   static constexpr int kFrameMs = 50, kSurfaceMs = 1000;
 
@@ -64,6 +83,8 @@ class SnakeRunner : public QObject {
   std::atomic<bool> surfacing_{false};  // a surface job is running
   QFuture<void> surfaceJob_;
   bool rewindPending_ = false;
+  int playUntil_ = 0;  // the iteration the running Play ends at (0: not a Play)
+  bool reachedMaximum_ = false;
   std::vector<std::function<void()>> pending_;  // commands given while a job ran, in order
   SnakeFrame latest_;
   QFutureWatcher<QString>* watcher_ = nullptr;  // the running job; its result is an error message or ""

@@ -82,7 +82,7 @@ Result<SessionRecipe> recipeFromProject(const ProjectState& project, const Geome
   }
   if (w.snake.empty()) return badInput("the session has no snake result to make a recipe of (Finish the snake first)");
   pipeline::Recipe r;
-  r.scan = project.scan == "phantom" ? std::string() : project.scan;
+  r.scan = project.scan;  // "phantom": the built-in one, which `run` makes again
   r.seriesUid = project.seriesUid;
   try {
     const auto table = project.settings.contains("labels") ? project.settings.at("labels").get<segmentation::LabelTable>()

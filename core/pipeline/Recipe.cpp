@@ -6,6 +6,7 @@
 #include "base/JsonFormat.h"
 #include "base/JsonText.h"
 #include "base/ParamsJson.h"
+#include "export/Provenance.h"
 
 namespace osteo::pipeline {
 namespace {
@@ -112,13 +113,22 @@ Status setParameter(Recipe& r, const std::string& assignment) {
 }
 
 Result<Recipe> loadRecipe(const std::string& path) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) return badInput("cannot open recipe " + path);
+  // A recipe file, or a file OsteoMesh exported (a deck, a mesh): the recipe in its provenance.
+  in >> std::ws;
+  const bool json = in.peek() == '{';
+  std::string text;
+  if (!json) {
+    auto found = exporter::recipeFromProvenance(in);
+    if (!found) return badInput(path + " is neither a recipe (JSON) nor a file exported with its recipe");
+    text = std::move(*found);
+  }
   nlohmann::json j;
   try {
-    in >> j;
+    j = json ? nlohmann::json::parse(in) : nlohmann::json::parse(text);
   } catch (const std::exception& e) {
-    return badInput("recipe " + path + " is not valid JSON: " + e.what());
+    return badInput((json ? "recipe " : "the recipe in the provenance of ") + path + " is not valid JSON: " + e.what());
   }
   return recipeFromJson(j);
 }

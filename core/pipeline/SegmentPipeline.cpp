@@ -7,6 +7,7 @@
 #include "base/JsonText.h"
 #include "base/Memory.h"
 #include "io/LabelMapFile.h"
+#include "phantom/LimbPhantom.h"
 #include "pipeline/FilterChain.h"
 #include "base/ParamsJson.h"
 #include "segmentation/LabelCompetition.h"
@@ -291,6 +292,13 @@ struct Runner {
   }
 };
 
+// The recipe's scan: a file or DICOM folder, or "phantom", the built-in phantom a workstation
+// session on it records (its recipe then replays on the very same voxels).
+Result<io::Scan> readRecipeScan(const Recipe& recipe, TaskContext& ctx) {
+  if (recipe.scan == "phantom") return phantom::phantomScan();
+  return io::readScan(recipe.scan, recipe.seriesUid, ctx);
+}
+
 }  // namespace
 
 nlohmann::json scanInfoToJson(const io::ScanInfo& i) {
@@ -345,7 +353,7 @@ Result<SegmentResult> runRecipe(const Recipe& recipe, const RunOptions& options,
                       {"voxels", st.fullGrid.voxelCount()}});
     if (ep && ep->materials.mode == exporter::MaterialMode::Hu && !recipe.scan.empty()) {
       // Read now, not at export: a scan the bones do not lie in must not cost a mesh run.
-      auto scan = io::readScan(recipe.scan, recipe.seriesUid, ctx);
+      auto scan = readRecipeScan(recipe, ctx);
       if (!scan) return scan.error();
       st.scan = std::move(scan).value();
       if (auto c = exporter::checkScanCovers(st.scan.volume, *st.labels); !c) return c.error();
@@ -354,7 +362,7 @@ Result<SegmentResult> runRecipe(const Recipe& recipe, const RunOptions& options,
     st.scan = std::move(*preloaded);
   } else {
     if (recipe.scan.empty()) return badInput("the recipe names neither a scan nor a label map");
-    auto scan = io::readScan(recipe.scan, recipe.seriesUid, ctx);
+    auto scan = readRecipeScan(recipe, ctx);
     if (!scan) return scan.error();
     st.scan = std::move(scan).value();
   }

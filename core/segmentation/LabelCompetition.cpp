@@ -62,13 +62,15 @@ Result<SnakeStatus> LabelCompetition::run(int iterations, TaskContext& ctx, cons
   // few iterations stalls small seeds: it re-initialises the front and loses its sub-voxel motion).
   // Every kRound iterations all fronts meet; there, with all of them waiting, the barriers are renewed
   // from where each front is then. What each front does between meetings depends only on the state at
-  // the last one, so the result is the same whatever the threads' timing.
+  // the last one, so the result is the same whatever the threads' timing. Meetings fall on multiples
+  // of kRound counted from the session's start, not this run's, so Step 30 then Step 45 gives the
+  // contour one run of 75 gives (a recipe replays the session as one run).
   const size_t count = fronts_.size();
   std::vector<const float*> running(count, nullptr);
   std::vector<double> rms(count, 0);
   std::vector<char> alive(count, 1);
   std::atomic<bool> stop{false};
-  int met = 0;  // iterations at the last meeting
+  std::atomic<int> meetingAt{0};  // the session's iteration of the meeting the fronts arrive at
   const int start = status().iterations;
   // Where each front is: a running one's level set in its solver, a stopped one's (converged) kept.
   auto current = [&] {
@@ -78,18 +80,17 @@ Result<SnakeStatus> LabelCompetition::run(int iterations, TaskContext& ctx, cons
   };
   auto meet = [&]() noexcept {
     try {
-      met += kRound;
       const auto phi = current();
       renewBarriers(phi, alive);
       SnakeStatus now = status();
-      now.iterations = start + met;
+      now.iterations = meetingAt;
       now.rmsChange = *std::max_element(rms.begin(), rms.end());
       if (hook && !hook(now, [&] { return labelsOf(phi); })) stop = true;
     } catch (...) {
       stop = true;  // a hook that throws pauses the run rather than ending the process
     }
   };
-  renewBarriers(current(), alive);
+  if (start % kRound == 0) renewBarriers(current(), alive);  // else the last meeting's barriers hold
   std::barrier sync(std::ptrdiff_t(count), meet);
   std::vector<Result<SnakeStatus>> results(count, Result<SnakeStatus>(SnakeStatus{}));
   {
@@ -99,7 +100,10 @@ Result<SnakeStatus> LabelCompetition::run(int iterations, TaskContext& ctx, cons
         results[f] = fronts_[f]->run(iterations, ctx, [&, f](int done, double change, const float* phi) {
           running[f] = phi;
           rms[f] = change;
-          if ((done - start) % kRound == 0 && done - start < iterations) sync.arrive_and_wait();
+          if (done % kRound == 0 && done - start < iterations) {
+            meetingAt = done;
+            sync.arrive_and_wait();
+          }
           return !stop.load();
         });
         alive[f] = 0;

@@ -191,6 +191,13 @@ class MeshGuiTest : public QObject {
     mesh(3.0);
     app::MeshPanel* panel = window_->meshPanel();
     widgets::VolumeView3D* view = window_->view3D();
+    // The quality warning shows exactly when an element misses the FE-ready bounds, with their count.
+    int64_t offending = 0;
+    for (const auto& q : window_->tets()->quality) offending += q.minDihedralDeg < 10 || q.rho < 0.15 || q.volume <= 0;
+    auto* warning = panel->findChild<QLabel*>("quality-warning");
+    QCOMPARE(warning->isVisible(), offending > 0);
+    if (offending > 0) QVERIFY(warning->text().contains(QString::number(offending)));
+    qInfo("phantom tibia at 3 mm: %lld elements miss the FE-ready bounds", (long long)offending);
     const int64_t all = view->scene().shownElements();
     QCOMPARE(all, window_->tets()->summary.elements);
 
@@ -210,6 +217,13 @@ class MeshGuiTest : public QObject {
     QCOMPARE(selected, expected);
     qInfo("histogram selection of %lld of %lld elements shown in %.0f ms", (long long)selected, (long long)all, selectMs);
     screenshot(window_.get(), "mesh-histogram-selection");
+    // Colour by (keys in the combo box) keeps the selection: it used to clear it.
+    panel->colourBox()->setFocus();
+    QTest::keyClick(panel->colourBox(), Qt::Key_Down);
+    QCOMPARE(panel->colouring(), std::optional(volmesh::QualityMeasure::Rho));
+    QCOMPARE(view->scene().shownElements(), selected);
+    QTest::keyClick(panel->colourBox(), Qt::Key_Up);
+    QCOMPARE(view->scene().shownElements(), selected);
     QTest::mouseClick(hist, Qt::RightButton, {}, hist->binCentre(3).toPoint());
     QCOMPARE(view->scene().shownElements(), all);
 
@@ -349,6 +363,50 @@ class MeshGuiTest : public QObject {
     QTRY_VERIFY_WITH_TIMEOUT(!window_->busy(), 5000);
     QVERIFY(t.elapsed() < 2000);
     QVERIFY(window_->tets());  // the previous mesh stays
+  }
+
+  // The deck's provenance is the session: `osteomesh-cli run DECK.inp` gives the exported label map
+  // voxel for voxel (issue 16: it had recorded 300 iterations where 1000 ran with Step, a filter never
+  // applied, the wrong label, no ROI, no clean-up). The snake is stepped twice by amounts that are
+  // not the maximum; the preset's filter chain is in the panel but never applied.
+  void theDecksProvenanceReplaysTheExportedLabelMap() {
+    window_->openPhantom();
+    QTRY_VERIFY(window_->volume() && !window_->busy());
+    const auto ph = phantom::makeLimbPhantom({});
+    QVERIFY(window_->applyPreset("tibia"));
+    window_->findChild<QDoubleSpinBox*>("region-lower")->setValue(650);
+    window_->setBubbles({ph.tibiaBubbles[0], ph.tibiaBubbles[3], ph.tibiaBubbles[7]}, 0);
+    window_->findChild<QDockWidget*>("snake")->raise();
+    auto* steps = window_->snakePanel()->findChild<QSpinBox*>("step-size");
+    int total = 0;
+    for (int n : {37, 26}) {
+      steps->setValue(n);
+      click(window_->snakePanel()->stepButton());
+      total += n;
+      QTRY_VERIFY_WITH_TIMEOUT(!window_->snakeRunner()->running() && window_->snakeRunner()->latest().status.iterations == total, 60000);
+    }
+    click(window_->snakePanel()->finishButton());
+    window_->findChild<QDockWidget*>("labels")->raise();
+    click(window_->toolPanel()->button("fill-holes"));
+    click(window_->toolPanel()->button("keep-largest"));
+    mesh(3.0);
+    test::TempDir d;
+    exportAndSolve(QString::fromStdString(d.file("deck")));
+    const auto r = test::runCommand(std::string(OSTEO_CLI) + " run " + d.file("deck/tibia.inp") + " --out " + d.file("labels.nii.gz") +
+                                    " --set export.directory=" + d.file("again"));
+    QVERIFY2(r.status == 0, (r.out + r.err).c_str());
+    auto replayed = io::readLabelMap(d.file("labels.nii.gz"));
+    QVERIFY(replayed);
+    const image::LabelVolume& session = *window_->labels();
+    QVERIFY(replayed->labels.geom.dims == session.geom.dims);
+    int64_t differ = 0, tibia = 0;
+    for (size_t i = 0; i < session.data.size(); ++i) {
+      differ += (session.data[i] == 6) != (replayed->labels.data[i] == 6);
+      tibia += session.data[i] == 6;
+    }
+    qInfo("run DECK.inp: %lld of the session's %lld tibia voxels differ", (long long)differ, (long long)tibia);
+    QCOMPARE(differ, int64_t(0));
+    QVERIFY(QFile::exists(QString::fromStdString(d.file("again/tibia.inp"))));
   }
 
   void vhfKneeFromScanToSolvedDeck() {

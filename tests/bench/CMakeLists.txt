@@ -19,3 +19,7 @@ target_compile_definitions(segmentation_bench PRIVATE OSTEO_DATA="${OSTEO_SHARED
 add_executable(mesh_gui_bench mesh_gui_bench.cpp)
 target_link_libraries(mesh_gui_bench PRIVATE osteo_gui)
 target_compile_definitions(mesh_gui_bench PRIVATE OSTEO_CLI="$<TARGET_FILE:osteomesh-cli>")
+
+add_executable(first_session_bench first_session_bench.cpp)
+target_link_libraries(first_session_bench PRIVATE osteo_gui Qt6::Test)
+target_compile_definitions(first_session_bench PRIVATE OSTEO_DATA="${OSTEO_SHARED_DATA}" OSTEO_CLI="$<TARGET_FILE:osteomesh-cli>")

@@ -175,6 +175,16 @@ TEST(Provenance, CommentLinesCutEveryHeaderKeywordAndGiveTheRecipeBack) {
     if (line.rfind("comment Recipe: ", 0) == 0) recipe += line.substr(16);
   }
   EXPECT_EQ(recipe, p.recipeJson);
+  // And recipeFromProvenance (`run DECK.inp`) reads it back whatever the format's prefix; a file
+  // without one has none.
+  for (const char* prefix : {"comment ", "** ", "# ", "", "  "}) {
+    std::istringstream file("*HEADING\n" + exporter::provenanceComment(p, prefix) + "*NODE\n1, 0, 0, 0\n");
+    const auto back = exporter::recipeFromProvenance(file);
+    ASSERT_TRUE(back) << "prefix '" << prefix << "'";
+    EXPECT_EQ(*back, p.recipeJson);
+  }
+  std::istringstream none("*HEADING\n** no recipe here\n*NODE\n");
+  EXPECT_FALSE(exporter::recipeFromProvenance(none));
   // TetGen reads the PLY written with it.
   test::TempDir d;
   surface::Surface tet{{{0, 0, 0}, {10, 0, 0}, {0, 10, 0}, {0, 0, 10}}, {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}}};

@@ -75,6 +75,12 @@ TEST(LabelCompetition, TwoBonesAcrossAJointStaySeparate) {
   EXPECT_EQ((*again)->status().iterations, 0);
   ASSERT_TRUE((*again)->run(120, ctx));
   EXPECT_EQ((*again)->labels().data, labels.data);
+  // Run in steps that are not multiples of the meeting round (the workstation's Step 33, 45, 42), the
+  // fronts meet at the same iterations: the contour of one run of 120, as a recipe replays it.
+  (*again)->rewind();
+  for (int n : {33, 45, 42}) ASSERT_TRUE((*again)->run(n, ctx));
+  EXPECT_EQ((*again)->status().iterations, 120);
+  EXPECT_EQ((*again)->labels().data, labels.data);
 }
 
 TEST(LabelCompetition, OneLabelIsPlainRegionCompetitionAndLeaksAcrossTheJoint) {

@@ -19,7 +19,7 @@ add_executable(fuzz_volume_header fuzz_volume_header.cpp ${CORE}/io/HeaderCheck.
 add_executable(fuzz_journal fuzz_journal.cpp ${CORE}/document/Journal.cpp ${CORE}/document/Project.cpp
                ${CORE}/image/Crop.cpp ${CORE}/base/AtomicFile.cpp ${CORE}/base/Geometry.cpp)
 add_executable(fuzz_numbers fuzz_numbers.cpp ${CORE}/base/Numbers.cpp)
-add_executable(fuzz_recipe fuzz_recipe.cpp ${CORE}/pipeline/Recipe.cpp ${CORE}/segmentation/LabelTable.cpp
+add_executable(fuzz_recipe fuzz_recipe.cpp ${CORE}/pipeline/Recipe.cpp ${CORE}/export/ProvenanceReader.cpp ${CORE}/segmentation/LabelTable.cpp
                ${CORE}/segmentation/Forest.cpp
                ${CORE}/base/AtomicFile.cpp ${CORE}/base/Geometry.cpp)
 add_executable(fuzz_manifest fuzz_manifest.cpp ${CORE}/pipeline/Manifest.cpp ${CORE}/base/Numbers.cpp)

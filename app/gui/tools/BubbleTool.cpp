@@ -21,6 +21,7 @@ QString BubbleTool::hint() const {
 
 void BubbleTool::press(const ToolEvent& e) {
   if (!w_.volume()) return;
+  w_.newBubbleGesture();
   // A press inside a bubble's circle selects it and starts moving it; elsewhere places a new one.
   const auto& g = w_.volume()->geom;
   const auto& bubbles = w_.bubbles();
@@ -68,6 +69,7 @@ void BubbleTool::wheel(int, int steps) {
 void BubbleTool::key(int, int key) {
   const int selected = w_.selectedBubble();
   if ((key != Qt::Key_Delete && key != Qt::Key_Backspace) || selected < 0) return;
+  w_.newBubbleGesture();
   auto b = w_.bubbles();
   b.erase(b.begin() + selected);
   const int next = std::min(selected, int(b.size()) - 1);

@@ -1,0 +1,38 @@
+#pragma once
+// The guided path for a first session: the workflow's steps (open, ROI, preset, bubbles, snake,
+// finish, surface, tetrahedra, export) as a strip that ticks off what is done, and for the next one
+// what to do, why, and what waits on it; "Show me" brings up the tool or panel for it.
+#include <QWidget>
+
+class QLabel;
+class QPushButton;
+
+namespace osteo::app {
+
+struct GuideState {
+  bool scan = false, roi = false, preset = false, bubbles = false, snakeRan = false, labelled = false;
+  bool surfaces = false, tets = false, exported = false;
+};
+
+class GuidePanel : public QWidget {
+  Q_OBJECT
+ public:
+  enum Step { Open, Roi, Preset, Bubbles, Snake, Finish, Surface, Tets, Export, Done };
+  static Step nextStep(const GuideState& s);
+
+  explicit GuidePanel(QWidget* parent = nullptr);
+  void setState(const GuideState& s);
+  Step step() const { return step_; }
+  QString hint() const;
+
+ signals:
+  void showMe(int step);
+
+ private:
+  QLabel* strip_ = nullptr;
+  QLabel* hint_ = nullptr;
+  QPushButton* showMe_ = nullptr;
+  Step step_ = Done;  // before the first setState
+};
+
+}  // namespace osteo::app

@@ -8,13 +8,17 @@
 namespace osteo::app {
 namespace {
 
-const char* const kNames[] = {"Open", "ROI", "Preset", "Bubbles", "Snake", "Finish", "Surface", "Tets", "Export"};
+const char* const kNames[] = {"Open", "Mend", "ROI", "Preset", "Bubbles", "Snake", "Finish", "Surface", "Tets", "Export"};
 
 // What to do, why, and what waits on it.
 QString hintFor(GuidePanel::Step s) {
   switch (s) {
     case GuidePanel::Open:
       return GuidePanel::tr("Open a scan: File > Open DICOM folder (or scan file), or drop it on the window.");
+    case GuidePanel::Mend:
+      return GuidePanel::tr("The slice check found defective slices (Scan metadata): replace them by interpolation "
+                            "(Show me, or Edit > Replace defective slices) before drawing the ROI; a crop makes it "
+                            "impossible.");
     case GuidePanel::Roi:
       return GuidePanel::tr("Draw a box around the bone: Shift + drag in a slice view, in two views. The snake and the "
                             "meshes then work on the bone only: faster, and the 3D view frames it.");
@@ -49,6 +53,7 @@ QString hintFor(GuidePanel::Step s) {
 GuidePanel::Step GuidePanel::nextStep(const GuideState& s) {
   if (!s.scan) return Open;
   const bool segmented = s.labelled || s.surfaces;
+  if (s.defective && !s.roi && !s.snakeRan && !segmented) return Mend;
   if (!s.roi && !s.snakeRan && !segmented) return Roi;
   if (!s.preset && !s.snakeRan && !segmented) return Preset;
   if (!s.bubbles && !segmented) return Bubbles;

@@ -1,6 +1,6 @@
 #pragma once
-// The guided path for a first session: the workflow's steps (open, ROI, preset, bubbles, snake,
-// finish, surface, tetrahedra, export) as a strip that ticks off what is done, and for the next one
+// The guided path for a first session: the workflow's steps (open, mend the defective slices the
+// slice check found, ROI, preset, bubbles, snake, finish, surface, tetrahedra, export) as a strip that ticks off what is done, and for the next one
 // what to do, why, and what waits on it; "Show me" brings up the tool or panel for it.
 #include <QWidget>
 
@@ -10,14 +10,15 @@ class QPushButton;
 namespace osteo::app {
 
 struct GuideState {
-  bool scan = false, roi = false, preset = false, bubbles = false, snakeRan = false, labelled = false;
+  bool scan = false, defective = false;  // defective: slices the check flagged, not yet replaced
+  bool roi = false, preset = false, bubbles = false, snakeRan = false, labelled = false;
   bool surfaces = false, tets = false, exported = false;
 };
 
 class GuidePanel : public QWidget {
   Q_OBJECT
  public:
-  enum Step { Open, Roi, Preset, Bubbles, Snake, Finish, Surface, Tets, Export, Done };
+  enum Step { Open, Mend, Roi, Preset, Bubbles, Snake, Finish, Surface, Tets, Export, Done };
   static Step nextStep(const GuideState& s);
 
   explicit GuidePanel(QWidget* parent = nullptr);

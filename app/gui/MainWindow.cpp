@@ -498,14 +498,22 @@ void MainWindow::replaceDefectiveSlices() {
 }
 
 void MainWindow::showLayers() {
+  // A filter or a mended slice keeps the grid, and so the ROI and the crosshair the user set; a
+  // crop or another scan starts them afresh.
+  const bool sameGrid = doc_.volume() && shownGrid_ && doc_.volume()->geom.dims == shownGrid_->dims &&
+                        doc_.volume()->geom.origin == shownGrid_->origin;
   stack_->setCurrentIndex(doc_.volume() ? 1 : 0);
+  const Index3 cursor = viewState_->cursor();
   for (SliceView* view : views_) view->setVolume(doc_.volume());
   view3d_->setVolume(doc_.volume());
-  if (const auto& v = doc_.volume()) viewState_->setCursor({v->geom.dims[0] / 2, v->geom.dims[1] / 2, v->geom.dims[2] / 2});
+  if (const auto& v = doc_.volume())
+    viewState_->setCursor(sameGrid ? cursor : Index3{v->geom.dims[0] / 2, v->geom.dims[1] / 2, v->geom.dims[2] / 2});
+  shownGrid_ = doc_.volume() ? std::optional<Geometry>(doc_.volume()->geom) : std::nullopt;
   updateLabelColours();
   updateBrushOutline();
   snakeSettingsChanged();  // a snake session belongs to the grid it started on
-  setRoi(std::nullopt);
+  if (!sameGrid) setRoi(std::nullopt);
+  else view3d_->setRoi(viewState_->roi());
   showWindowLevel();
   updateHistogram();
   schedulePreview();

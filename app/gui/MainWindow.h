@@ -289,6 +289,7 @@ class MainWindow : public QMainWindow {
   image::StretchParams stretch_;
   std::vector<segmentation::Bubble> bubbles_;
   bool restoringBubbles_ = false;
+  std::optional<Geometry> shownGrid_;  // the grid the views show (showLayers keeps the ROI on it)
   Index3 cursorBeforeClick_{0, 0, 0};  // the crosshair before a view's last press (a double-click keeps it)
   QElapsedTimer lastViewPress_;
   int bubbleGesture_ = 0;

@@ -15,6 +15,8 @@
 #include "SnakeRunner.h"
 #include "ToolPanel.h"
 #include "tools/PolygonTool.h"
+#include "document/Edit.h"
+#include "io/SliceCheck.h"
 #include "segmentation/Brush.h"
 
 namespace osteo::app {
@@ -63,11 +65,13 @@ void MainWindow::buildGuideDock() {
 void MainWindow::updateGuide() {
   GuideState s;
   s.scan = doc_.volume() != nullptr;
+  s.defective = s.scan && !doc_.state().replaceDefective && doc_.state().cropCount() == 0 && !io::defectiveSlices(info_).empty();
   s.roi = viewState_->roi().has_value();
   s.preset = preset_->currentIndex() > 0;
   s.bubbles = !bubbles_.empty();
   s.snakeRan = runner_->latest().status.iterations > 0;
-  s.labelled = !doc_.done().empty();
+  s.labelled = std::any_of(doc_.done().begin(), doc_.done().end(),
+                           [](const auto& e) { return dynamic_cast<const document::LabelMapEdit*>(e.get()) != nullptr; });
   s.surfaces = !surfaces_.empty();
   s.tets = tets_ != nullptr;
   s.exported = lastExport_.has_value();
@@ -78,6 +82,7 @@ void MainWindow::showGuideStep(int step) {
   auto raiseDock = [this](const char* name) { findChild<QDockWidget*>(name)->raise(); };
   switch (GuidePanel::Step(step)) {
     case GuidePanel::Open: openDicomFolderDialog(); break;
+    case GuidePanel::Mend: replaceDefectiveSlices(); break;
     case GuidePanel::Roi:
       views_[0]->setFocus();
       statusBar()->showMessage(tr("Shift + drag in a slice view draws the box; drag its edges to adjust it"), 8000);

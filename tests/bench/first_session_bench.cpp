@@ -13,6 +13,7 @@
 #include <QLineEdit>
 #include <QMenu>
 #include <QMenuBar>
+#include <QMessageBox>
 #include <QPushButton>
 #include <QStandardPaths>
 #include <QTest>
@@ -46,6 +47,7 @@ using Clock = std::chrono::steady_clock;
 
 // The user: every call is one action, as a person would count it.
 struct User {
+  static constexpr int kPauseMs = 150;  // a person's pace between actions (the views and the guide follow)
   app::MainWindow& w;
   int actions = 0;
   double waited = 0;  // seconds between an action and the window being idle again
@@ -53,6 +55,7 @@ struct User {
   void click(QWidget* on, QPoint at) {
     QTest::mouseClick(on, Qt::LeftButton, {}, at);
     ++actions;
+    QTest::qWait(kPauseMs);
   }
   void click(QPushButton* b) { click(b, b->rect().center()); }
   void key(QWidget* on, Qt::Key k, Qt::KeyboardModifiers mods = {}) {
@@ -130,7 +133,17 @@ int main(int argc, char** argv) {
   while (!w.windowHandle() || !w.windowHandle()->isExposed()) app.processEvents(QEventLoop::AllEvents, 10);
   w.activateWindow();
   QTest::qWaitForWindowActive(&w);
+  // A message box would stop a user; here it is printed, counted as the action that closes it, and closed.
   User u{w};
+  QTimer boxes;
+  QObject::connect(&boxes, &QTimer::timeout, [&] {
+    if (auto* box = qobject_cast<QMessageBox*>(QApplication::activeModalWidget())) {
+      std::printf("message box: %s\n", qPrintable(box->text()));
+      ++u.actions;
+      box->close();
+    }
+  });
+  boxes.start(200);
   const auto start = Clock::now();
   auto step = [&](const char* what) {
     std::printf("%-44s %2d actions, %5.1f s waited; next: %s\n", what, u.actions, u.waited,
@@ -145,9 +158,13 @@ int main(int argc, char** argv) {
     u.type(dialog->findChild<QLineEdit*>("fileNameEdit"), QString::fromStdString(knee));
   });
   u.waitIdle(60000, [&] { return w.volume() != nullptr; });
+  // Xvfb has no window manager to give the window back its focus once the dialog closes.
+  w.activateWindow();
+  QTest::qWaitForWindowActive(&w);
   step("open the scan");
-  // The defective slice 165 the metadata flags: Edit > Replace defective slices.
-  u.menu("Edit", "Replace defective slices");
+  // The defective slice 165 the slice check flags: the Next step bar offers to mend it.
+  waitUntil([&] { return w.guidePanel()->step() == app::GuidePanel::Mend; }, 3000);
+  u.click(w.guidePanel()->findChild<QPushButton*>("guide-show-me"));
   u.waitIdle(30000);
   step("replace the defective slice");
   // The right tibia's box in the axial view.
@@ -158,9 +175,14 @@ int main(int argc, char** argv) {
   auto* preset = w.findChild<QDockWidget*>("intensity-region")->findChild<QComboBox*>();
   u.click(preset, preset->rect().center());
   waitUntil([&] { return preset->view()->isVisible(); }, 3000);
+  QTest::qWait(400);  // the list ignores a release right after it opens (so a press-drag-release picks)
   const QModelIndex tibia = preset->model()->index(preset->findText("tibia"), 0);
   preset->view()->scrollTo(tibia);
   u.click(preset->view()->viewport(), preset->view()->visualRect(tibia).center());
+  if (preset->currentText() != "tibia") {
+    std::printf("the preset list did not take the click (%s)\n", qPrintable(preset->currentText()));
+    return 1;
+  }
   u.waitIdle(5000);
   step("choose the tibia preset");
   // Its filter chain applied to the volume (Filters panel).
@@ -180,6 +202,10 @@ int main(int argc, char** argv) {
     u.click(axial, axial->widgetPoint(double(c[0]), double(c[1])).toPoint());
   }
   step("place three bubbles");
+  if (w.bubbles().size() != 3) {
+    std::printf("%zu bubbles placed, not 3\n", w.bubbles().size());
+    return 1;
+  }
   // Play to the preset's maximum, then Finish.
   u.click(w.snakePanel()->playButton());
   u.waitIdle(600000, [&] { return w.snakeRunner()->latest().status.iterations > 0; });
@@ -214,6 +240,7 @@ int main(int argc, char** argv) {
   const double total = std::chrono::duration<double>(Clock::now() - start).count();
 
   const std::string name = w.lastExport() ? w.lastExport()->name : "";
+  if (w.tets()) std::printf("%lld tetrahedra\n", (long long)w.tets()->summary.elements);
   const int solved = name.empty() ? -1 : std::system(("cd '" + deck + "' && ccx -i " + name + " > ccx.log 2>&1").c_str());
   const bool ok = solved == 0 && std::filesystem::exists(deck + "/" + name + ".dat");
   std::printf("\nvhf-knee right tibia, fresh start to a solved deck: %d user actions (goal <= 30; a first-time user on a "

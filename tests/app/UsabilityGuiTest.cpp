@@ -212,8 +212,14 @@ class UsabilityGuiTest : public QObject {
     const auto& b = ph.tibiaBubbles[0];
     shiftDrag(axial, axial->widgetPoint(double(b.center[0] - 25), double(b.center[1] - 25)),
               axial->widgetPoint(double(b.center[0] + 25), double(b.center[1] + 25)));
+    SliceView* coronal = window_->sliceView(2);  // and 30 slices about the bubble
+    shiftDrag(coronal, coronal->widgetPoint(double(b.center[0] - 25), double(b.center[2] - 15)),
+              coronal->widgetPoint(double(b.center[0] + 25), double(b.center[2] + 15)));
     QVERIFY(window_->roi().has_value());
-    window_->setBubbles({ph.tibiaBubbles[0], ph.tibiaBubbles[3]}, 0);
+    qInfo("ROI z %lld-%lld of %lld slices", (long long)window_->roi()->lo[2], (long long)window_->roi()->hi[2],
+          (long long)window_->volume()->geom.dims[2]);
+    QVERIFY(window_->roi()->hi[2] - window_->roi()->lo[2] < window_->volume()->geom.dims[2] / 2);
+    window_->setBubbles({ph.tibiaBubbles[0]}, 0);
     raise(window_.get(), "snake");
     window_->snakePanel()->findChild<QSpinBox*>("step-size")->setValue(10);
     click(window_->snakePanel()->stepButton());

@@ -21,6 +21,7 @@ using ItkImage = itk::Image<float, 3>;
 // ITK-SNAP's advanced exponents: sign(P) |P|^n (n = 1: P itself), for the propagation and advection;
 // |P|^n for the curvature.
 void powered(const float* in, size_t n, double exponent, float* out) {
+  if (n == 0) return;  // an empty output (no advection) may be a null pointer, which memcpy must not get
   if (exponent == 1) {
     std::memcpy(out, in, n * sizeof(float));
     return;

@@ -2,6 +2,7 @@
 // Helpers of the GUI tests: real mouse, wheel and key events on widgets, menus and file dialogs, and screenshots.
 #include <QApplication>
 #include <QDir>
+#include <QDoubleSpinBox>
 #include <QFileDialog>
 #include <QLineEdit>
 #include <QMenuBar>
@@ -62,6 +63,16 @@ inline void clickAndCheckTheOthersFollow(app::MainWindow* w, int which, int u, i
     if (kNormal[other] == kU[which]) QCOMPARE(w->sliceView(other)->slice(), hitU);
     if (kNormal[other] == kV[which]) QCOMPARE(w->sliceView(other)->slice(), hitV);
   }
+}
+
+// Types `hu` into the intensity region's lower threshold and confirms it with Return, as a user does.
+inline void typeLowerThreshold(app::MainWindow* w, double hu) {
+  auto* lower = w->findChild<QDoubleSpinBox*>("region-lower");
+  lower->setFocus();
+  lower->selectAll();
+  QTest::keyClicks(lower, QString::number(hu));
+  QTest::keyClick(lower, Qt::Key_Return);
+  QCOMPARE(lower->value(), hu);
 }
 
 inline void screenshot(QWidget* w, const QString& name) {

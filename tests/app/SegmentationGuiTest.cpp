@@ -91,14 +91,7 @@ class SegmentationGuiTest : public QObject {
     QCOMPARE(axial->slice(), k);
   }
 
-  void setLowerThreshold(double hu) {
-    auto* lower = window_->findChild<QDoubleSpinBox*>("region-lower");
-    lower->setFocus();
-    lower->selectAll();
-    QTest::keyClicks(lower, QString::number(hu));
-    QTest::keyClick(lower, Qt::Key_Return);
-    QCOMPARE(lower->value(), hu);
-  }
+  void setLowerThreshold(double hu) { typeLowerThreshold(window_.get(), hu); }
 
   void twoBubblesAndFiftyIterationsGrowTowardsTheTruth() {
     const auto ph = phantom::makeLimbPhantom({});

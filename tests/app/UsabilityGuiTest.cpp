@@ -49,12 +49,7 @@ class UsabilityGuiTest : public QObject {
     window_->openPhantom();
     window_->activateWindow();  // keys go to the active window's focus widget and shortcuts
     QVERIFY(QTest::qWaitForWindowActive(window_.get()));
-    // The phantom's cortex edge (see `osteomesh-cli phantom`), typed as a user would.
-    auto* lower = window_->findChild<QDoubleSpinBox*>("region-lower");
-    lower->setFocus();
-    lower->selectAll();
-    QTest::keyClicks(lower, "650");
-    QTest::keyClick(lower, Qt::Key_Return);
+    typeLowerThreshold(window_.get(), 650);  // the phantom's cortex edge (see `osteomesh-cli phantom`)
   }
   void cleanup() {
     window_.reset();

@@ -47,8 +47,8 @@ void MainWindow::showActiveTool() {
   statusBar()->showMessage(t.hint(), 8000);
 }
 
-// The "Next step" bar across the top (the left column is full): it follows the session (polled: the state it reads changes
-// in many places, and reading it costs nothing).
+// The "Next step" bar across the top (the left column is full). It follows the session by polling:
+// the state it reads changes in many places, and reading it costs nothing.
 void MainWindow::buildGuideDock() {
   guide_ = new GuidePanel;
   auto* d = new QDockWidget(tr("Next step"), this);

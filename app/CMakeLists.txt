@@ -18,3 +18,13 @@ target_include_directories(osteo_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/gui)
 target_link_libraries(osteo_gui PUBLIC osteo_widgets Qt6::Concurrent)
 add_executable(osteomesh gui/main.cpp)
 target_link_libraries(osteomesh PRIVATE osteo_gui)
+
+# The TetGen worker: only the sources it runs, so it does not load ITK and VTK at every start.
+set(OSTEO_CORE_DIR ${PROJECT_SOURCE_DIR}/core)
+add_executable(osteomesh-tetgen tetgen/main.cpp ${OSTEO_CORE_DIR}/volmesh/TetGenMesher.cpp ${OSTEO_CORE_DIR}/volmesh/TetMesh.cpp
+               ${OSTEO_CORE_DIR}/surface/Surface.cpp)
+target_include_directories(osteomesh-tetgen PRIVATE ${OSTEO_CORE_DIR})
+target_include_directories(osteomesh-tetgen SYSTEM PRIVATE ${TETGEN_INCLUDE_DIR})
+target_compile_definitions(osteomesh-tetgen PRIVATE TETLIBRARY)
+target_link_libraries(osteomesh-tetgen PRIVATE ${TETGEN_LIBRARY} nlohmann_json::nlohmann_json Threads::Threads)
+add_dependencies(osteomesh-cli osteomesh-tetgen)

@@ -1,6 +1,6 @@
 # Installation layout (FHS) and the Debian package: `packaging/deb.sh` builds it with CPack.
 include(GNUInstallDirs)
-install(TARGETS osteomesh osteomesh-cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS osteomesh osteomesh-cli osteomesh-tetgen RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The presets sit at BINDIR/../share/osteomesh/presets, where pipeline::presetDirectory() looks.
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/resources/presets DESTINATION ${CMAKE_INSTALL_DATADIR}/osteomesh)
 install(FILES ${PROJECT_SOURCE_DIR}/resources/icons/osteomesh.svg DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps)

@@ -375,14 +375,6 @@ int meshCommand(const Argv& argv) {
   return execute(r, *a, &*map);
 }
 
-int tetgenWorkerCommand(const Argv& argv) {
-  if (argv.size() != 2 && argv.size() != 3)
-    return fail(badInput("usage: osteomesh-cli tetgen-worker IN OUT [PARENT_PID] (internal)"));
-  auto parent = argv.size() == 3 ? parseInteger(argv[2], "PARENT_PID", 1, std::numeric_limits<int32_t>::max()) : Result<int64_t>(0);
-  if (!parent) return fail(parent.error());
-  return volmesh::tetgenWorkerMain(argv[0], argv[1], long(*parent));
-}
-
 int runCommand(const Argv& argv) {
   auto a = parseOr(argv, {"report", "truth", "truth-label", "set", "scan", "series", "out"}, {}, 1,
                    "run RECIPE.json [--scan SCAN [--series UID]] [--out LABELS] [--report REPORT.json]");

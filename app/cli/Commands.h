@@ -15,7 +15,6 @@ int phantomCommand(const Argv& args);
 int segmentCommand(const Argv& args);
 int runCommand(const Argv& args);
 int meshCommand(const Argv& args);
-int tetgenWorkerCommand(const Argv& args);  // internal: TetGen in a child process
 int diceCommand(const Argv& args);
 int presetsCommand(const Argv& args);
 int stagesCommand(const Argv& args);  // every recipe stage and parameter, with defaults, ranges and help

@@ -78,8 +78,8 @@ int main(int argc, char** argv) {
   using namespace osteo::cli;
   const std::map<std::string, std::function<int(const Argv&)>> commands{
       {"info", infoCommand},       {"series", seriesCommand}, {"convert", convertCommand}, {"phantom", phantomCommand},
-      {"segment", segmentCommand}, {"run", runCommand},       {"mesh", meshCommand}, {"tetgen-worker", tetgenWorkerCommand},       {"dice", diceCommand},       {"presets", presetsCommand}, {"replay", replayCommand},
-      {"stages", stagesCommand},   {"batch", batchCommand}};
+      {"segment", segmentCommand}, {"run", runCommand},       {"mesh", meshCommand},       {"dice", diceCommand},
+      {"presets", presetsCommand}, {"replay", replayCommand}, {"stages", stagesCommand},   {"batch", batchCommand}};
   if (argc < 2 || std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h") {
     std::string usage = kUsage;
     for (size_t at; (at = usage.find("{formats}")) != std::string::npos;)

@@ -42,7 +42,8 @@ std::shared_ptr<const surface::Surface> shownSurface(const surface::SurfaceResul
 }  // namespace
 
 QString MainWindow::tetgenWorker() const {
-  // The CLI beside this program (build tree and installed alike), or OSTEOMESH_CLI (the tests).
+  // The CLI beside this program (build tree and installed alike), or OSTEOMESH_CLI (the tests):
+  // the TetGen worker, osteomesh-tetgen, is beside it.
   const QByteArray env = qgetenv("OSTEOMESH_CLI");
   if (!env.isEmpty()) return QString::fromLocal8Bit(env);
   const QString beside = QCoreApplication::applicationDirPath() + "/osteomesh-cli";
@@ -226,9 +227,9 @@ void MainWindow::makeTetsWith(const volmesh::TetParams& params) {
         meshPanel_->showTetSummary(merged->summary, merged->improvement, merged->retried);
         // The FE-ready bounds (and the user's own dihedral bound, if stricter) not met: a warning
         // with the count of offending elements, not a figure to be noticed in a sentence.
-        const double bound = std::max(10.0, meshPanel_->tetParams().minDihedral);
+        const double bound = std::max(volmesh::kFeReadyDihedral, meshPanel_->tetParams().minDihedral);
         int64_t offending = 0;
-        for (const auto& q : *quality_) offending += q.minDihedralDeg < bound || q.rho < 0.15 || q.volume <= 0;
+        for (const auto& q : *quality_) offending += q.minDihedralDeg < bound || q.rho < volmesh::kFeReadyRho || q.volume <= 0;
         meshPanel_->showQualityWarning(offending, bound);
         updateQualityHistogram();
         showMeshSurfaces();

@@ -284,9 +284,9 @@ void MeshPanel::showTetSummary(const volmesh::QualitySummary& s, const volmesh::
 
 void MeshPanel::showQualityWarning(int64_t offending, double boundDeg) {
   qualityWarning_->setVisible(offending > 0);
-  qualityWarning_->setText(tr("Not FE-ready: %1 elements below %2 deg dihedral or rho 0.15 (or inverted): select them "
+  qualityWarning_->setText(tr("Not FE-ready: %1 elements below %2 deg dihedral or rho %3 (or inverted): select them "
                               "in the histogram's lowest bins to see where they are.")
-                               .arg(offending).arg(boundDeg, 0, 'g', 3));
+                               .arg(offending).arg(boundDeg, 0, 'g', 3).arg(volmesh::kFeReadyRho));
 }
 
 void MeshPanel::showPicked(const QString& text) { picked_->setText(text); }

@@ -49,7 +49,7 @@ struct TetResult {
   std::string switches;
 };
 
-// TetGen in a child process (workerExe tetgen-worker); if it rejects the surface, the surface is
+// TetGen in a child process (osteomesh-tetgen beside workerExe); if it rejects the surface, the surface is
 // repaired and TetGen retried once with its default quality bound (q2.0, no dihedral bound). Then
 // the sliver removal pass (TetImprove.h); the report holds the quality before and after it.
 Result<TetResult> meshVolume(const surface::Surface& s, const volmesh::TetParams& p, int region,

@@ -17,7 +17,7 @@
 namespace osteo::pipeline {
 
 struct RunOptions {
-  std::string tetgenWorker;  // executable with the tetgen-worker command (osteomesh-cli)
+  std::string tetgenWorker;  // a program beside which osteomesh-tetgen is (osteomesh-cli)
   // Where export stages stage their files, for the caller to commit with its own outputs; without
   // it each export is committed when its stage ends.
   FileSet* outputs = nullptr;

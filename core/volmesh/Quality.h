@@ -12,6 +12,10 @@
 
 namespace osteo::volmesh {
 
+// FE-ready: every element at least this good (and none inverted).
+inline constexpr double kFeReadyDihedral = 10.0;  // degrees
+inline constexpr double kFeReadyRho = 0.15;
+
 struct ElementQuality {
   double rho = 0, minDihedralDeg = 0, radiusEdge = 0, volume = 0;
 };

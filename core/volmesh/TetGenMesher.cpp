@@ -8,7 +8,9 @@
 #include <cstdio>
 #include <fstream>
 #include <spawn.h>
+#include <poll.h>
 #include <sys/mman.h>
+#include <sys/syscall.h>
 #include <sys/prctl.h>
 #include <sstream>
 #include <sys/wait.h>
@@ -141,7 +143,12 @@ Status checkElementCount(const TetParams& p, double volumeMm3) {
   return badInput(b);
 }
 
-Result<TetMesh> tetrahedralizeInChild(const surface::Surface& s, const TetParams& p, const std::string& workerExe,
+std::string tetgenWorkerBeside(const std::string& program) {
+  const auto slash = program.rfind('/');
+  return slash == std::string::npos ? "osteomesh-tetgen" : program.substr(0, slash + 1) + "osteomesh-tetgen";
+}
+
+Result<TetMesh> tetrahedralizeInChild(const surface::Surface& s, const TetParams& p, const std::string& program,
                                       const TaskContext& ctx) {
   if (auto v = osteo::validate(p); !v) return v.error();
   if (auto c = checkElementCount(p, surface::signedVolume(s)); !c) return c.error();
@@ -168,11 +175,15 @@ Result<TetMesh> tetrahedralizeInChild(const surface::Surface& s, const TetParams
   posix_spawn_file_actions_adddup2(&files, inFd.fd, 3);  // dup2 clears close-on-exec on 3 and 4
   posix_spawn_file_actions_adddup2(&files, outFd.fd, 4);
   const std::string parent = std::to_string(long(getpid()));
-  const char* argv[] = {workerExe.c_str(), "tetgen-worker", "/dev/fd/3", "/dev/fd/4", parent.c_str(), nullptr};
+  const std::string worker = tetgenWorkerBeside(program);
+  const char* argv[] = {worker.c_str(), "/dev/fd/3", "/dev/fd/4", parent.c_str(), nullptr};
   pid_t pid = 0;
-  const int spawned = posix_spawn(&pid, workerExe.c_str(), &files, nullptr, const_cast<char**>(argv), environ);
+  const int spawned = posix_spawnp(&pid, worker.c_str(), &files, nullptr, const_cast<char**>(argv), environ);
   posix_spawn_file_actions_destroy(&files);
-  if (spawned != 0) return Error{ErrorKind::Internal, "cannot start the TetGen worker " + workerExe};
+  if (spawned != 0) return Error{ErrorKind::Internal, "cannot start the TetGen worker " + worker};
+  // Waiting on a descriptor of the child returns as soon as it exits (a sleep between polls of
+  // waitpid cost 10 ms on average, a tenth of TetGen's time on a small bone).
+  const int exited = int(syscall(SYS_pidfd_open, pid, 0));
   int status = 0;
   const auto t0 = std::chrono::steady_clock::now();
   const std::string tried = "TetGen -" + tetgenSwitches(p) + " on " + std::to_string(s.triangles.size()) + " triangles";
@@ -181,14 +192,21 @@ Result<TetMesh> tetrahedralizeInChild(const surface::Surface& s, const TetParams
     if (ctx.cancelled() || secs > p.maxSeconds) {
       kill(pid, SIGKILL);
       waitpid(pid, &status, 0);
+      if (exited >= 0) close(exited);
       if (ctx.cancelled()) return cancelledError();
       return badInput(tried + " ran longer than the cap of " + std::to_string(int(p.maxSeconds)) +
                       " s and was stopped: choose a larger size (or raise max_seconds)");
     }
     // TetGen reports nothing while it runs: the fraction is unknown, only the time is.
     ctx.progress(-1.0, "TetGen running, " + std::to_string(int(secs)) + " s");
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    if (exited >= 0) {
+      pollfd f{exited, POLLIN, 0};
+      poll(&f, 1, 20);
+    } else {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
   }
+  if (exited >= 0) close(exited);
   if (WIFSIGNALED(status))
     return badInput(tried + " crashed (signal " + std::to_string(WTERMSIG(status)) + ")");
   std::ifstream in(self + std::to_string(outFd.fd), std::ios::binary);

@@ -4,7 +4,7 @@
 //   tetgen -pYq<radiusEdge>/<minDihedral>a<V>,  V = L^3 / (6 sqrt 2), the volume of a regular
 //   tetrahedron of edge L (the characteristic length).
 // TetGen has no progress or cancel hooks and may run long: tetrahedralizeInChild runs it in a child
-// process (osteomesh-cli tetgen-worker) so that cancel is a kill, with a time cap, and refuses a
+// process (osteomesh-tetgen) so that cancel is a kill, with a time cap, and refuses a
 // size that would make more elements than the cap before it starts. Input and output pass through
 // anonymous memory files (memfd), so nothing is left on disk whatever happens to either process,
 // and the child dies with its parent.
@@ -48,12 +48,16 @@ Status checkElementCount(const TetParams& p, double volumeMm3);
 // In this process. TetGen's failures (it throws int) become errors.
 Result<TetMesh> tetrahedralize(const surface::Surface& s, const TetParams& p);
 
-// In a child process running `workerExe tetgen-worker IN OUT PARENT_PID`; polls ctx and kills the
-// child on cancel or past the time cap.
-Result<TetMesh> tetrahedralizeInChild(const surface::Surface& s, const TetParams& p, const std::string& workerExe,
+// The worker program osteomesh-tetgen in the folder of `program` (the CLI or the workstation, which
+// are installed beside it), or on the PATH when `program` names no folder.
+std::string tetgenWorkerBeside(const std::string& program);
+
+// In a child process running `osteomesh-tetgen IN OUT PARENT_PID` (tetgenWorkerBeside(program));
+// polls ctx and kills the child on cancel or past the time cap.
+Result<TetMesh> tetrahedralizeInChild(const surface::Surface& s, const TetParams& p, const std::string& program,
                                       const TaskContext& ctx);
 
-// The child's side: reads IN (surface + params), writes OUT (a tag, then the mesh or the error);
+// The worker's side: reads IN (surface + params), writes OUT (a tag, then the mesh or the error);
 // returns the exit status. With parentPid > 0 it dies when that process does.
 int tetgenWorkerMain(const std::string& in, const std::string& out, long parentPid = 0);
 

@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <memory>
+#include <limits>
 #include <numbers>
+#include <utility>
 
+#include "base/Parallel.h"
 #include "base/VecMath.h"
 #include "base/ParamsJson.h"
 #include "surface/SurfaceDistance.h"
@@ -15,7 +17,6 @@ namespace {
 
 using V = Vec3;
 using Face = std::array<int32_t, 3>;
-constexpr double kRegularDihedral = 70.528779;
 
 Face sortedFace(Face f) {
   std::sort(f.begin(), f.end());
@@ -59,29 +60,70 @@ const std::vector<Triangulation>& triangulations(int n) {
 
 class Improver {
  public:
-  Improver(TetMesh& m, const ImproveParams& p) : m_(m), p_(p) {
+  Improver(TetMesh& m, const ImproveParams& p)
+      : m_(m),
+        p_(p),
+        dihedralScale_(std::max(p.goalDihedral, 1.0)),
+        rhoScale_(std::max(p.goalRho, 0.01)),
+        rhoFloor_(std::min(rhoScale_, kFeReadyRho)) {
     alive_.assign(m_.tets.size(), 1);
     vt_.resize(m_.points.size());
     for (int32_t t = 0; t < int32_t(m_.tets.size()); ++t)
       for (int32_t v : m_.tets[t]) vt_[v].push_back(t);
     nodeFaces_.resize(m_.points.size());
-    surface::Surface hull;
-    hull.points = m_.points;
-    for (const auto& bf : boundaryFaces(m_)) {
+    hullPoints_ = m_.points;
+    std::vector<uint8_t> open(m_.tets.size(), 0);  // bit f: face f is on the boundary
+    parallelFor(0, int64_t(m_.tets.size()), [&](int64_t t) {
+      for (int f = 0; f < 4; ++f)
+        if (!neighbour(int32_t(t), outwardFace(int32_t(t), f))) open[size_t(t)] |= uint8_t(1u << f);
+    });
+    std::vector<BoundaryFace> bfs;
+    for (int32_t t = 0; t < int32_t(m_.tets.size()); ++t)
+      for (int f = 0; f < 4; ++f)
+        if (open[size_t(t)] & (1u << f)) bfs.push_back({t, f});
+    std::vector<std::vector<int32_t>> hullAt(m_.points.size());
+    for (const auto& bf : bfs) {
       const Face f = outwardFace(bf.tet, bf.face);
-      for (int32_t v : f) nodeFaces_[v].push_back(f);
-      hull.triangles.push_back(f);
+      for (int32_t v : f) {
+        nodeFaces_[v].push_back(f);
+        hullAt[v].push_back(int32_t(hull_.size()));
+      }
+      hull_.push_back(f);
     }
-    hull_ = std::move(hull);
-    hullDistance_ = std::make_unique<surface::SurfaceDistance>(hull_);
+    // A boundary node moves by less than its edges, so the surface it goes back onto is within the
+    // faces two rings around it: a search there instead of a grid's costs a fifth of the pass.
+    nearHull_.resize(m_.points.size());
+    for (int32_t v = 0; v < int32_t(m_.points.size()); ++v) {
+      if (hullAt[v].empty()) continue;
+      auto& near = nearHull_[v];
+      for (int32_t f : hullAt[v])
+        for (int32_t u : hull_[f]) near.insert(near.end(), hullAt[u].begin(), hullAt[u].end());
+      std::sort(near.begin(), near.end());
+      near.erase(std::unique(near.begin(), near.end()), near.end());
+    }
+  }
+
+  // Whether another element shares face g of element t.
+  bool neighbour(int32_t t, Face g) const {
+    if (vt_[g[1]].size() < vt_[g[0]].size()) std::swap(g[0], g[1]);
+    if (vt_[g[2]].size() < vt_[g[0]].size()) std::swap(g[0], g[2]);
+    for (int32_t u : vt_[g[0]]) {
+      if (u == t) continue;
+      const Tet& x = m_.tets[u];
+      if (std::find(x.begin(), x.end(), g[1]) != x.end() && std::find(x.begin(), x.end(), g[2]) != x.end()) return true;
+    }
+    return false;
   }
 
   double quality(const Tet& t) const { return qualityAt(t, -1, {}); }
   double quality(int32_t t) const { return quality(m_.tets[t]); }
-  bool bad(int32_t t) const {
-    const auto q = elementQuality(m_, m_.tets[t]);
+  bool bad(const ElementQuality& q) const {
     return q.volume <= 0 || q.minDihedralDeg < p_.goalDihedral || q.rho < p_.goalRho;
   }
+  bool bad(int32_t t) const { return bad(elementQuality(m_, m_.tets[t])); }
+  bool alive(int32_t t) const { return alive_[t] != 0; }
+  // The elements created or reshaped since the last call.
+  std::vector<int32_t> takeTouched() { return std::exchange(touched_, {}); }
 
   // Tries to improve element t; true if the mesh changed.
   bool work(int32_t t, ImproveReport& r) {
@@ -135,11 +177,16 @@ class Improver {
     V p[4];
     for (int i = 0; i < 4; ++i) p[i] = t[i] == moved ? at : m_.points[t[i]];
     const auto q = elementQuality(p[0], p[1], p[2], p[3]);
-    if (q.volume <= 0) return -1;
-    return std::min(q.minDihedralDeg / kRegularDihedral, q.rho);
+    if (q.volume <= 0) return -2;
+    // The dihedral angle first: an element below its goal ranks below every element that meets it
+    // (in [-1, 0), where rho counts only under the FE-ready floor), so no move trades a dihedral
+    // angle for rho; with the angle met, both count over their goals (in [0, 1) until both are met).
+    const double dihedral = q.minDihedralDeg / dihedralScale_;
+    if (dihedral < 1) return std::min(dihedral, q.rho / rhoFloor_) - 1;
+    return std::min(dihedral, q.rho / rhoScale_);
   }
   double worstAround(int32_t v, const V& at) const {
-    double w = 2;
+    double w = std::numeric_limits<double>::infinity();
     for (int32_t t : vt_[v]) w = std::min(w, qualityAt(m_.tets[t], v, at));
     return w;
   }
@@ -167,9 +214,17 @@ class Improver {
   // A boundary node at `at`: projected onto the original surface; its faces must not turn by more
   // than the flat angle.
   bool placeOnSurface(int32_t v, V& at) const {
-    const auto n = hullDistance_->nearest(at, 4 * hullDistance_->grid().cell());
-    if (n.triangle < 0) return false;
-    at = n.point;
+    double nearest = std::numeric_limits<double>::infinity();
+    V onHull = at;
+    for (int32_t h : nearHull_[v]) {
+      const Face& f = hull_[h];
+      const V q = surface::closestPointOnTriangle(at, hullPoints_[f[0]], hullPoints_[f[1]], hullPoints_[f[2]]);
+      if (const double d = norm(sub(q, at)); d < nearest) {
+        nearest = d;
+        onHull = q;
+      }
+    }
+    at = onHull;
     const double c = std::cos(p_.flatAngle * std::numbers::pi / 180);
     for (const auto& f : nodeFaces_[v]) {
       V q[3];
@@ -215,7 +270,7 @@ class Improver {
     tryAt(mean);
     // Candidate 2: away from the face opposite v in its worst element.
     int32_t worst = -1;
-    double wq = 3;
+    double wq = std::numeric_limits<double>::infinity();
     for (int32_t t : vt_[v]) {
       const double q = qualityAt(m_.tets[t], -1, {});
       if (q < wq) {
@@ -241,6 +296,7 @@ class Improver {
       }
     if (best <= q0 + 1e-9) return false;
     m_.points[v] = bestAt;
+    touched_.insert(touched_.end(), vt_[v].begin(), vt_[v].end());
     return true;
   }
 
@@ -260,7 +316,7 @@ class Improver {
   // Replaces elements `old` by `fresh` (same region) if they fill the same volume and raise the
   // worst quality.
   bool replace(const std::vector<int32_t>& old, const std::vector<Tet>& fresh, double freshVolume) {
-    double oldVolume = 0, oldQ = 2, newQ = 2;
+    double oldVolume = 0, oldQ = std::numeric_limits<double>::infinity(), newQ = oldQ;
     for (int32_t t : old) {
       oldVolume += tetVolume(m_, m_.tets[t]);
       oldQ = std::min(oldQ, quality(t));
@@ -277,6 +333,7 @@ class Improver {
     }
     for (const auto& t : fresh) {
       const int32_t id = int32_t(m_.tets.size());
+      touched_.push_back(id);
       m_.tets.push_back(t);
       m_.region.push_back(region);
       alive_.push_back(1);
@@ -317,24 +374,38 @@ class Improver {
     if (last < 0 || !((pairs[last][0] == cycle.back() && pairs[last][1] == cycle[0]) ||
                       (pairs[last][1] == cycle.back() && pairs[last][0] == cycle[0])))
       return false;
-    double bestQ = -1, bestVol = 0;
-    std::vector<Tet> best;
-    for (const auto& tri : triangulations(n)) {
-      std::vector<Tet> fresh;
-      double vol = 0, q = 2;
-      for (const auto& t : tri) {
-        for (int32_t apex : {a, b}) {
-          fresh.push_back(oriented({apex, cycle[t[0]], cycle[t[1]], cycle[t[2]]}, vol));
-          q = std::min(q, quality(fresh.back()));
-        }
+    // Each triangle of the ring gives the same two elements in every triangulation it is part of:
+    // each is rated once (35 triangles for a ring of 7, against 42 triangulations of 5).
+    double rated[7][7][7];
+    auto rate = [&](const std::array<int, 3>& t) {
+      double& q = rated[t[0]][t[1]][t[2]];
+      if (q < -5) {
+        double vol = 0;
+        q = std::min(quality(oriented({a, cycle[t[0]], cycle[t[1]], cycle[t[2]]}, vol)),
+                     quality(oriented({b, cycle[t[0]], cycle[t[1]], cycle[t[2]]}, vol)));
       }
+      return q;
+    };
+    for (auto& plane : rated)
+      for (auto& row : plane)
+        for (double& q : row) q = -10;  // not rated yet
+    double bestQ = -3;
+    const Triangulation* bestTri = nullptr;
+    for (const auto& tri : triangulations(n)) {
+      double q = std::numeric_limits<double>::infinity();
+      for (const auto& t : tri)
+        if ((q = std::min(q, rate(t))) <= bestQ) break;
       if (q > bestQ) {
         bestQ = q;
-        best = std::move(fresh);
-        bestVol = vol;
+        bestTri = &tri;
       }
     }
-    return bestQ > 0 && replace(ring, best, bestVol);
+    if (!bestTri) return false;
+    std::vector<Tet> best;
+    double bestVol = 0;
+    for (const auto& t : *bestTri)
+      for (int32_t apex : {a, b}) best.push_back(oriented({apex, cycle[t[0]], cycle[t[1]], cycle[t[2]]}, bestVol));
+    return bestQ > -2 && replace(ring, best, bestVol);  // -2: an element inverts
   }
 
   bool flip23(int32_t t, int f) {
@@ -410,11 +481,15 @@ class Improver {
 
   TetMesh& m_;
   const ImproveParams& p_;
+  const double dihedralScale_, rhoScale_, rhoFloor_;  // the criteria's goals, and rho's floor
   std::vector<char> alive_;
+  std::vector<int32_t> touched_;
   std::vector<std::vector<int32_t>> vt_;
   std::vector<std::vector<Face>> nodeFaces_;  // boundary faces (outward) at each node
-  surface::Surface hull_;                     // the boundary as TetGen made it, for projection
-  std::unique_ptr<surface::SurfaceDistance> hullDistance_;
+  // The boundary as TetGen made it, for projection, and its faces near each boundary node.
+  std::vector<V> hullPoints_;
+  std::vector<Face> hull_;
+  std::vector<std::vector<int32_t>> nearHull_;
 };
 
 }  // namespace
@@ -429,20 +504,26 @@ Status improveMesh(TetMesh& m, const ImproveParams& p, const TaskContext& ctx, I
   if (auto s = osteo::validate(p); !s) return s.error();
   const auto t0 = std::chrono::steady_clock::now();
   r = {};
-  r.before = summarize(m, meshQuality(m));
+  const auto before = meshQuality(m);
+  r.before = summarize(m, before);
   if (!p.enabled || m.empty()) {
     r.after = r.before;
     return ok();
   }
   if (m.region.size() != m.tets.size()) m.region.assign(m.tets.size(), 0);
   Improver im(m, p);
+  // Only the elements a round changed can turn bad: each round looks at those and at the ones
+  // still bad, not at the whole mesh again.
+  std::vector<int32_t> look;
+  for (int32_t t = 0; t < int32_t(before.size()); ++t)
+    if (im.bad(before[t])) look.push_back(t);
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   for (int round = 0; round < p.rounds && elapsed() < p.maxSeconds; ++round) {
     if (ctx.cancelled()) return cancelledError();
     ctx.progress(double(round) / p.rounds, "removing slivers");
     std::vector<std::pair<double, int32_t>> bad;
-    for (int32_t t : im.aliveTets())
-      if (im.bad(t)) bad.emplace_back(im.quality(t), t);
+    for (int32_t t : look)
+      if (im.alive(t) && im.bad(t)) bad.emplace_back(im.quality(t), t);
     if (bad.empty()) break;
     std::sort(bad.begin(), bad.end());
     int64_t changed = 0, done = 0;
@@ -452,6 +533,10 @@ Status improveMesh(TetMesh& m, const ImproveParams& p, const TaskContext& ctx, I
     }
     r.rounds = round + 1;
     if (changed == 0) break;
+    look = im.takeTouched();
+    for (auto [q, t] : bad) look.push_back(t);
+    std::sort(look.begin(), look.end());
+    look.erase(std::unique(look.begin(), look.end()), look.end());
   }
   im.compact();
   r.after = summarize(m, meshQuality(m));

@@ -1,7 +1,7 @@
 #pragma once
 // Sliver removal after TetGen: TetGen's q bounds the radius-edge ratio, not the dihedral angles,
 // so slivers (four nearly coplanar nodes) survive it. This pass raises the worst elements'
-// quality Q = min(min dihedral / 70.53 deg, rho), the two FE-ready criteria on one scale, by
+// quality Q = min(min dihedral / its goal, rho / its goal), the two FE-ready criteria on one scale, by
 //   - moving nodes: interior nodes anywhere, boundary nodes only along a smooth part of the surface
 //     and projected back onto it (so boundary faces stay on the surface), each move kept only if
 //     the worst element around the node gets better and none inverts;
@@ -26,7 +26,7 @@ struct ImproveParams {
   static constexpr int kVersion = 1;
   bool enabled = true;
   double goalDihedral = 15;   // degrees: elements below are worked on (FE-ready needs 10)
-  double goalRho = 0.2;       // elements below are worked on (FE-ready needs 0.15)
+  double goalRho = 0.45;      // elements below are worked on (FE-ready needs 0.15; TetGen q1.2 gives ~0.4)
   double flatAngle = 10;      // degrees: how far a boundary move may turn a face; exudation depth
   int rounds = 12;
   double maxSeconds = 60;     // time cap

@@ -4,6 +4,7 @@
 //    tetgen command line and gmsh -3 on the same surface (../shared/peers/tet_peers.sh).
 // Prints times, counts, min/mean rho, the minimum dihedral and the ratios.   mesh_bench [LABELS.nii.gz [LABEL]]
 // Without LABELS it segments the right tibia of ../shared/data/vhf-knee first (osteomesh-cli segment).
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -147,22 +148,42 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "mesh_bench: cannot write %s\n", surfaceFile.c_str());
     return 1;
   }
+  // Each mesher three times, alternating, and the median time of each: on this machine one run's
+  // time varies by a third from the next.
+  constexpr int kRuns = 3;
   volmesh::TetParams tp;
   tp.sizeMm = L;
-  t0 = Clock::now();
-  auto tets = volmesh::tetrahedralizeInChild(remeshed->final, tp, OSTEO_CLI, ctx);
-  const double tetgenSeconds = since(t0);
-  if (!tets) {
-    std::fprintf(stderr, "mesh_bench: %s\n", tets.error().message.c_str());
-    return 1;
-  }
+  std::vector<double> tetgenTimes, improveTimes, ourTimes;
+  std::map<std::string, std::vector<double>> peerTimes;
+  std::map<std::string, nlohmann::json> peerLast;
   volmesh::ImproveReport ir;
-  if (auto st = volmesh::improveMesh(*tets, tp.improve, ctx, ir); !st) return 1;
-  const double ourTet = tetgenSeconds + ir.seconds;
+  for (int run = 0; run < kRuns; ++run) {
+    t0 = Clock::now();
+    auto tets = volmesh::tetrahedralizeInChild(remeshed->final, tp, OSTEO_CLI, ctx);
+    tetgenTimes.push_back(since(t0));
+    if (!tets) {
+      std::fprintf(stderr, "mesh_bench: %s\n", tets.error().message.c_str());
+      return 1;
+    }
+    if (auto st = volmesh::improveMesh(*tets, tp.improve, ctx, ir); !st) return 1;
+    improveTimes.push_back(ir.seconds);
+    ourTimes.push_back(tetgenTimes.back() + ir.seconds);
+    for (const auto& j : jsonLines(std::string(OSTEO_PEERS) + "/tet_peers.sh " + surfaceFile + " " + std::to_string(L) +
+                                   " " + (work / "peers").string() + " 2>/dev/null")) {
+      const std::string tool = j.value("tool", "?");
+      peerTimes[tool].push_back(j.value("seconds", 0.0));
+      peerLast[tool] = j;
+    }
+  }
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0.0 : v[v.size() / 2];
+  };
+  const double tetgenSeconds = median(tetgenTimes), ourTet = median(ourTimes);
   std::printf("\nL = %.1f mm on the remeshed SDS surface (%lld triangles); SDS + remesh %.2f s, TetGen %.2f s, "
-              "sliver removal %.2f s: %.2f s in all (goal 10 s)\n",
-              L, (long long)remeshed->final.triangles.size(), surfaceSeconds, tetgenSeconds, ir.seconds,
-              surfaceSeconds + ourTet);
+              "sliver removal %.2f s: %.2f s in all (goal 10 s); times are medians of %d runs\n",
+              L, (long long)remeshed->final.triangles.size(), surfaceSeconds, tetgenSeconds, median(improveTimes),
+              surfaceSeconds + ourTet, kRuns);
   std::printf("%-18s %8s %9s %9s %8s %9s %10s\n", "tet mesher", "seconds", "tets", "nodes", "min rho", "mean rho",
               "min dih.");
   std::printf("%-18s %8.2f %9lld %9lld %8.3f %9.3f %10.2f\n", "tetgen (in ours)", tetgenSeconds,
@@ -170,13 +191,10 @@ int main(int argc, char** argv) {
               ir.before.minDihedral);
   std::printf("%-18s %8.2f %9lld %9lld %8.3f %9.3f %10.2f\n", "osteomesh", ourTet, (long long)ir.after.elements,
               (long long)ir.after.nodes, ir.after.minRho, ir.after.meanRho, ir.after.minDihedral);
-  const auto peers = jsonLines(std::string(OSTEO_PEERS) + "/tet_peers.sh " + surfaceFile + " " + std::to_string(L) + " " +
-                               (work / "peers").string() + " 2>/dev/null");
-  for (const auto& j : peers) {
-    const std::string tool = j.value("tool", "?");
+  for (const auto& [tool, j] : peerLast) {
     const std::string file = (work / "peers" / (tool == "tetgen" ? "surface.1.ele" : "gmsh.msh")).string();
     const auto q = fs::exists(file) ? peerQuality(file) : PeerQuality{};
-    const double secs = j.value("seconds", 0.0);
+    const double secs = median(peerTimes[tool]);
     std::printf("%-18s %8.2f %9lld %9lld %8.3f %9.3f %10.2f   ours/theirs time %.2fx (status %s)\n", tool.c_str(), secs,
                 (long long)j.value("tets", 0), (long long)j.value("nodes", 0), q.minRho, q.meanRho, q.minDihedral,
                 secs > 0 ? ourTet / secs : 0.0, j["status"].dump().c_str());

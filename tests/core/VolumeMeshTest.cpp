@@ -108,6 +108,23 @@ TEST(TetGen, ChildProcessGivesTheSameMesh) {
   EXPECT_EQ(child->points.size(), inProcess->points.size());
 }
 
+TEST(Improve, RaisesTheWorstRhoAndTheWorstDihedralTogether) {
+  // Each criterion counts over its goal: a pass that only chased the dihedral angle left rho where
+  // TetGen put it (0.33 on the tibia, below the tetgen command line's 0.39).
+  TetParams p;
+  p.sizeMm = 2;
+  auto m = tetrahedralize(ellipsoidSurface(), p);
+  ASSERT_TRUE(m);
+  ImproveReport r;
+  ASSERT_TRUE(improveMesh(*m, p.improve, TaskContext{}, r));
+  std::printf("rho %.3f -> %.3f, dihedral %.2f -> %.2f, %lld elements, %.3f s\n", r.before.minRho, r.after.minRho,
+              r.before.minDihedral, r.after.minDihedral, (long long)r.after.elements, r.seconds);
+  EXPECT_LT(r.before.minRho, p.improve.goalRho);
+  EXPECT_GE(r.after.minRho, p.improve.goalRho - 1e-9);
+  EXPECT_GE(r.after.minDihedral, p.improve.goalDihedral - 1e-9);
+  EXPECT_EQ(boundaryFaces(*m).size(), ellipsoidSurface().triangles.size());
+}
+
 TEST(TetGen, CancelKillsTheChildQuickly) {
   const auto s = ellipsoidSurface();
   TetParams p;
@@ -157,7 +174,7 @@ int workersOf(pid_t parent) {
     std::ifstream in(e.path() / "cmdline");
     std::string cmd((std::istreambuf_iterator<char>(in)), {});
     std::replace(cmd.begin(), cmd.end(), '\0', ' ');
-    if (cmd.find("tetgen-worker /dev/fd/3 /dev/fd/4 " + std::to_string(parent) + " ") != std::string::npos) {
+    if (cmd.find("osteomesh-tetgen /dev/fd/3 /dev/fd/4 " + std::to_string(parent) + " ") != std::string::npos) {
       std::ifstream st(e.path() / "stat");
       std::string stat((std::istreambuf_iterator<char>(st)), {});
       if (stat.find(") Z") == std::string::npos) ++n;  // a zombie is dead

@@ -15,6 +15,11 @@ template <class P>
 Result<Stage> parseAs(const nlohmann::json& j) {
   auto p = paramsFromJson<P>(j.contains("params") ? j.at("params") : nlohmann::json::object());
   if (!p) return p.error();
+  // A stage written by an older version keeps that version's behaviour where a new field changed it.
+  if constexpr (requires(P& q) { q.upgradeFrom(1); }) {
+    const auto v = j.find("version");
+    if (v != j.end() && v->is_number_integer() && v->get<int64_t>() < P::kVersion) p->upgradeFrom(int(v->get<int64_t>()));
+  }
   return Stage{std::move(p).value()};
 }
 

@@ -36,6 +36,7 @@ struct State {
   std::optional<FloatVolume> work;  // filtered intensities on the ROI
   std::optional<FloatVolume> speed; // bone probability map on the ROI
   std::vector<segmentation::Bubble> suggested;  // by suggest_bubbles, for the snake
+  std::vector<segmentation::Bubble> seeds;      // the snake's bubbles (scan voxels), for the clean-up
   std::optional<LabelVolume> mask;  // binary result on the ROI (1 = bone)
   std::optional<LabelVolume> labels;  // on the full grid, for the mesh stages
   segmentation::LabelTable table;
@@ -199,6 +200,9 @@ struct Runner {
       }
       p.bubbles.push_back(bubble);
     }
+    st.seeds = p.bubbles;
+    for (auto& b : st.seeds)
+      if (!b.label) b.label = st.recipe->label.value;
     auto rc = segmentation::LabelCompetition::create(std::move(*st.speed), p, st.roi.lo, st.recipe->label.value);
     st.speed.reset();
     if (!rc) return rc.error();
@@ -286,8 +290,16 @@ struct Runner {
   StageOutcome operator()(const segmentation::ComponentsParams& p) {
     if (!st.mask) return needsMask("components");
     if (auto s = validate(p); !s) return s.error();
-    int64_t removed = 0;  // per label: the largest component of each bone is kept
-    for (uint8_t l : segmentation::labelsIn(*st.mask)) removed += segmentation::cleanComponents(*st.mask, l, p);
+    int64_t removed = 0;  // per label: the largest component of each bone is kept, and the seeded ones
+    const Geometry& g = st.mask->geom;
+    for (uint8_t l : segmentation::labelsIn(*st.mask)) {
+      std::vector<int64_t> seeds;
+      for (const auto& b : st.seeds) {
+        const Index3 c{b.center[0] - st.roi.lo[0], b.center[1] - st.roi.lo[1], b.center[2] - st.roi.lo[2]};
+        if (b.label == l && g.contains(c)) seeds.push_back(g.offset(c[0], c[1], c[2]));
+      }
+      removed += segmentation::cleanComponents(*st.mask, l, p, seeds);
+    }
     return cleanupFigures("voxels_removed", removed, *st.mask);
   }
 };

@@ -50,13 +50,18 @@ Components labelComponents(const image::LabelVolume& labels, uint8_t label) {
   return c;
 }
 
-int64_t cleanComponents(image::LabelVolume& labels, uint8_t label, const ComponentsParams& p) {
+int64_t cleanComponents(image::LabelVolume& labels, uint8_t label, const ComponentsParams& p,
+                        const std::vector<int64_t>& seeds) {
   const Components c = labelComponents(labels, label);
+  std::vector<char> seeded(c.sizes.size() + 1, 0);
+  if (p.keepSeeded)
+    for (int64_t s : seeds)
+      if (s >= 0 && s < int64_t(c.ids.size())) seeded[size_t(c.ids[size_t(s)])] = 1;
   int64_t removed = 0;
   for (size_t i = 0; i < c.ids.size(); ++i) {
     const int32_t id = c.ids[i];
     if (!id) continue;
-    const bool drop = p.keepLargest ? id != 1 : c.sizes[id - 1] < p.minVoxels;
+    const bool drop = p.keepLargest ? id != 1 && !seeded[size_t(id)] : c.sizes[id - 1] < p.minVoxels;
     if (drop) {
       labels.data[i] = 0;
       ++removed;

@@ -1,6 +1,6 @@
 #pragma once
-// Connected components (6-connectivity) of one label: keep the largest, or drop the islands under a
-// size. Removed voxels become background (0).
+// Connected components (6-connectivity) of one label: keep the largest (and those the user seeded),
+// or drop the islands under a size. Removed voxels become background (0).
 #include <cstdint>
 #include <vector>
 
@@ -11,13 +11,21 @@ namespace osteo::segmentation {
 
 struct ComponentsParams {
   static constexpr const char* kStage = "components";
-  static constexpr int kVersion = 1;
+  static constexpr int kVersion = 2;
   bool keepLargest = true;   // keep only the largest component
+  // With keepLargest, also each component that holds a bubble of its label: a thin bone that the
+  // partial volume cuts in two (a scapula's blade at 1.5 mm) is one bone the user seeded twice.
+  bool keepSeeded = true;
   int64_t minVoxels = 0;     // otherwise: remove components smaller than this
   template <class V>
   void visit(V& v) {
     v("keep_largest", keepLargest, kAny, "Keep only the largest connected component");
+    v("keep_seeded", keepSeeded, kAny, "With keep_largest, also keep every component that holds a bubble of its label");
     v("min_voxels", minVoxels, Range{0, 1e12}, "Remove components with fewer voxels (if not keep_largest)");
+  }
+  // Version 1 kept the largest component only: its recipes replay as they ran.
+  void upgradeFrom(int version) {
+    if (version < 2) keepSeeded = false;
   }
 };
 
@@ -28,7 +36,9 @@ struct Components {
 };
 Components labelComponents(const image::LabelVolume& labels, uint8_t label);
 
-// Returns the number of voxels removed.
-int64_t cleanComponents(image::LabelVolume& labels, uint8_t label, const ComponentsParams& p);
+// Returns the number of voxels removed. `seeds`: voxel offsets of the label's bubble centres, whose
+// components are kept too when p.keepSeeded.
+int64_t cleanComponents(image::LabelVolume& labels, uint8_t label, const ComponentsParams& p,
+                        const std::vector<int64_t>& seeds = {});
 
 }  // namespace osteo::segmentation

@@ -98,10 +98,10 @@ TEST(TotalSegNeck, EveryBoneInOneRunDicePerBone) {
     const auto bones = segmentNeck(id, &seconds);
     std::printf("%s: %zu bones in %.1f s\n", id.c_str(), bones.size(), seconds);
     ASSERT_FALSE(bones.empty());
-    // Reached: the clavicles. The 0.85 for the scapulae and C2-C7 is not reached yet (see the
-    // issue's note for the figures); these floors keep what is reached from slipping back.
+    // Reached: the clavicles, and the scapulae but s0002's right (0.845). The 0.85 for C2-C7 is
+    // not reached yet (see the note for the figures); these floors keep what is reached.
     for (const char* b : {"clavicula_left", "clavicula_right"}) EXPECT_GE(bones.at(b).dice, 0.85) << id << " " << b;
-    for (const char* b : {"scapula_left", "scapula_right"}) EXPECT_GE(bones.at(b).dice, 0.5) << id << " " << b;
+    for (const char* b : {"scapula_left", "scapula_right"}) EXPECT_GE(bones.at(b).dice, 0.8) << id << " " << b;
     for (const char* b : {"vertebrae_C2", "vertebrae_C3", "vertebrae_C4", "vertebrae_C5", "vertebrae_C6", "vertebrae_C7"})
       EXPECT_GE(bones.at(b).dice, 0.5) << id << " " << b;
   }

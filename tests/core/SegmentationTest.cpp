@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "phantom/LimbPhantom.h"
+#include "pipeline/Recipe.h"
 #include "pipeline/SegmentPipeline.h"
 #include "segmentation/BubbleSuggestions.h"
 #include "segmentation/ConnectedComponents.h"
@@ -184,6 +185,36 @@ TEST(Components, KeepsTheLargestOrDropsSmallIslands) {
   p.keepLargest = true;
   EXPECT_EQ(segmentation::cleanComponents(m, 1, p), 3);
   EXPECT_EQ(std::count(m.data.begin(), m.data.end(), 1), 64);
+}
+
+TEST(Components, KeepsTheSeededPiecesOfABoneTheScanCutInTwo) {
+  Geometry g;
+  g.dims = {10, 10, 10};
+  image::LabelVolume m(g);
+  for (int64_t k = 0; k < 4; ++k)
+    for (int64_t j = 0; j < 4; ++j)
+      for (int64_t i = 0; i < 4; ++i) m.at(i, j, k) = 1;  // 64 voxels, seeded
+  m.at(8, 8, 8) = m.at(8, 8, 7) = 1;                     // 2 voxels, seeded
+  m.at(6, 0, 0) = 1;                                      // 1 voxel, a leak nobody seeded
+  const std::vector<int64_t> seeds{g.offset(1, 1, 1), g.offset(8, 8, 8), g.offset(9, 9, 9)};  // the last on background
+  segmentation::ComponentsParams p;
+  auto kept = m;
+  EXPECT_EQ(segmentation::cleanComponents(kept, 1, p, seeds), 1);
+  EXPECT_EQ(kept.at(8, 8, 7), 1);
+  EXPECT_EQ(kept.at(6, 0, 0), 0);
+  p.keepSeeded = false;  // as version 1 did: the largest only
+  EXPECT_EQ(segmentation::cleanComponents(m, 1, p, seeds), 3);
+}
+
+TEST(Components, AVersionOneStageReplaysAsItRan) {
+  auto stage = [](int version) {
+    return pipeline::stageFromJson({{"stage", "components"}, {"version", version}, {"params", {{"keep_largest", true}}}});
+  };
+  auto v1 = stage(1), v2 = stage(2);
+  ASSERT_TRUE(v1);
+  ASSERT_TRUE(v2);
+  EXPECT_FALSE(std::get<segmentation::ComponentsParams>(*v1).keepSeeded);
+  EXPECT_TRUE(std::get<segmentation::ComponentsParams>(*v2).keepSeeded);
 }
 
 TEST(TableRemoval, RemovesThePhantomTableAndKeepsTheLeg) {

@@ -453,9 +453,17 @@ void MainWindow::fillHolesOfActiveLabel() {
 }
 
 void MainWindow::keepLargestOfActiveLabel() {
+  // The bubbles' components are kept too, as the recipe's clean-up does with the snake's bubbles
+  // (so that a replay of the session gives the same voxels).
   editActiveLabel(
       tr("Keep largest component"),
-      [](image::LabelVolume& l, uint8_t label) { return segmentation::cleanComponents(l, label, {}); },
+      [this](image::LabelVolume& l, uint8_t label) {
+        std::vector<int64_t> seeds;
+        for (const auto& b : bubbles_)
+          if ((b.label ? b.label : label) == label && l.geom.contains(b.center))
+            seeds.push_back(l.geom.offset(b.center[0], b.center[1], b.center[2]));
+        return segmentation::cleanComponents(l, label, segmentation::ComponentsParams{}, seeds);
+      },
       tr("Removed %1 voxels of smaller components"), segmentation::ComponentsParams{});
 }
 

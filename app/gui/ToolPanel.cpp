@@ -93,7 +93,8 @@ ToolPanel::ToolPanel(const std::vector<std::unique_ptr<LabelTool>>& tools, QWidg
   auto* cleanBox = new QGroupBox(tr("Clean up the active label"));
   auto* cleanRow = new QGridLayout(cleanBox);
   auto* holes = makeButton("fill-holes", tr("Fill holes"), tr("Fill the holes of each axial slice (the marrow), undoable"));
-  auto* largest = makeButton("keep-largest", tr("Keep largest"), tr("Keep only the largest 6-connected component, undoable"));
+  auto* largest = makeButton("keep-largest", tr("Keep largest"), tr("Keep the largest 6-connected component of the active label and those holding one of its "
+                                                             "bubbles (a bone the scan's partial volume cuts in two), undoable"));
   auto* solidifyButton = makeButton("solidify", tr("Solidify"),
                               tr("The whole bone from its cortex: the marrow and cancellous cavities filled in 3D inside "
                                  "a wrap of the label (never past it, never into another label), undoable"));

@@ -165,7 +165,24 @@ TEST(Presets, EveryBlockIsTypedAndCheckedWhenLoaded) {
 
 TEST(Presets, TheSevenBonesCarryTheReferenceParameters) {
   EXPECT_EQ(pipeline::presetNames(),
-            (std::vector<std::string>{"femur", "fibula", "humerus", "neck-shoulder", "patella", "radius", "tibia", "ulna"}));
+            (std::vector<std::string>{"femur", "fibula", "humerus", "mandible", "neck-shoulder", "patella", "radius",
+                                      "skull", "spine", "tibia", "ulna"}));
+  // Head and spine (issue 16: a head CT had none): each names its bones, and the mandible's upper
+  // threshold stays below enamel so that closed teeth do not join it to the maxilla.
+  auto mandible = pipeline::loadPreset("mandible");
+  ASSERT_TRUE(mandible) << mandible.error().message;
+  EXPECT_EQ(mandible->label.name, "mandible");
+  EXPECT_EQ(mandible->labelTable.find(8)->name, "skull");
+  EXPECT_LT(mandible->find<segmentation::IntensityRegionParams>()->upper, 2000);
+  auto skull = pipeline::loadPreset("skull");
+  ASSERT_TRUE(skull) << skull.error().message;
+  EXPECT_EQ(skull->label.name, "skull");
+  EXPECT_FALSE(skull->find<segmentation::SolidifyParams>()->sliceFill);
+  auto spine = pipeline::loadPreset("spine");
+  ASSERT_TRUE(spine) << spine.error().message;
+  EXPECT_EQ(spine->labelTable.labels.size(), 25u);
+  EXPECT_EQ(spine->labelTable.find(26)->name, "C7");
+  EXPECT_EQ(spine->labelTable.find(44)->name, "sacrum");
   auto neck = pipeline::loadPreset("neck-shoulder");  // several bones in one run, each named
   ASSERT_TRUE(neck) << neck.error().message;
   EXPECT_EQ(neck->labelTable.find(14)->name, "C7");
@@ -211,5 +228,5 @@ TEST(Presets, TheSevenBonesCarryTheReferenceParameters) {
   surface::SurfaceParams smooth;
   smooth.recipe = surface::SurfaceRecipeKind::Smooth;
   EXPECT_EQ(fibula->surfaceFor(smooth).smooth2Iterations, 100);  // SMOOTH takes SDS's table
-  EXPECT_FALSE(pipeline::loadPreset("skull"));
+  EXPECT_FALSE(pipeline::loadPreset("pelvis"));  // no such preset: an error
 }

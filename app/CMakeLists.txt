@@ -11,7 +11,7 @@ add_library(osteo_gui STATIC gui/MainWindow.cpp gui/MainWindow.h gui/MainWindowS
             gui/SnakeRunner.h gui/ToolPanel.cpp gui/ToolPanel.h gui/MainWindowMesh.cpp gui/MeshPanel.cpp gui/MeshPanel.h
             gui/ExportDialog.cpp gui/ExportDialog.h gui/WelcomePage.cpp gui/WelcomePage.h gui/HelpDialogs.cpp
             gui/HelpDialogs.h gui/ClassifierPanel.cpp gui/ClassifierPanel.h gui/MainWindowClassifier.cpp
-            gui/SpinBoxLetterKeys.cpp gui/SpinBoxLetterKeys.h gui/GuidePanel.cpp gui/GuidePanel.h
+            gui/SpinBoxLetterKeys.cpp gui/SpinBoxLetterKeys.h gui/PanelScroll.cpp gui/PanelScroll.h gui/GuidePanel.cpp gui/GuidePanel.h
             ${PROJECT_SOURCE_DIR}/resources/osteomesh.qrc)
 set_target_properties(osteo_gui PROPERTIES AUTOMOC ON AUTORCC ON)
 target_include_directories(osteo_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/gui)

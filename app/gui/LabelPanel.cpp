@@ -97,6 +97,11 @@ void LabelPanel::refresh() {
   }
   showDice();
   if (current >= 0 && current < list_->rowCount()) list_->setCurrentCell(current, 2);
+  // Every label at once up to kRowsShown (the seven bones, a neck's twenty-odd scroll): the panel
+  // beneath scrolls in its dock instead of squeezing the list to five rows.
+  const int rows = std::min(list_->rowCount(), kRowsShown);
+  list_->setMinimumHeight(list_->horizontalHeader()->sizeHint().height() + rows * list_->verticalHeader()->defaultSectionSize() +
+                          2 * list_->frameWidth());
   refreshing_ = false;
   refreshDrawOver();
 }

@@ -19,6 +19,7 @@ class LabelPanel : public QWidget {
   Q_OBJECT
  public:
   static constexpr int kOverlayClearance = 50;  // degrees of hue a new label keeps from the overlay's red
+  static constexpr int kRowsShown = 12;          // label rows shown before the list scrolls
   explicit LabelPanel(QWidget* parent = nullptr);
   const segmentation::LabelTable& table() const { return table_; }
   void setTable(const segmentation::LabelTable& t);  // does not emit

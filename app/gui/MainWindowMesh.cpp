@@ -9,7 +9,6 @@
 #include <cctype>
 #include <QProgressBar>
 #include <QPushButton>
-#include <QScrollArea>
 #include <QStatusBar>
 #include <QTimer>
 #include <QtConcurrent/QtConcurrentRun>
@@ -18,6 +17,7 @@
 #include "LabelPanel.h"
 #include "MainWindow.h"
 #include "MeshPanel.h"
+#include "PanelScroll.h"
 #include "QualityHistogramView.h"
 #include "VolumeView3D.h"
 #include "base/JsonText.h"
@@ -54,10 +54,7 @@ void MainWindow::buildMeshDock() {
   meshPanel_ = new MeshPanel;
   auto* d = new QDockWidget(tr("Mesh"), this);
   d->setObjectName("mesh");
-  auto* scroll = new QScrollArea;  // a tall panel: it scrolls rather than stretching the window
-  scroll->setWidget(meshPanel_);
-  scroll->setWidgetResizable(true);
-  scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  auto* scroll = verticalScroller(meshPanel_);  // a tall panel: it scrolls rather than stretching the window
   d->setWidget(scroll);
   connect(meshPanel_, &MeshPanel::becameStale, this, [this, scroll] {
     statusBar()->showMessage(tr("The meshes no longer show the labels: Make surfaces again (Mesh panel)"), 6000);

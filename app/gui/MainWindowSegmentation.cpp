@@ -22,6 +22,7 @@
 #include "HistogramView.h"
 #include "LabelPanel.h"
 #include "MeshPanel.h"
+#include "PanelScroll.h"
 #include "SnakePanel.h"
 #include "SnakeRunner.h"
 #include "SpinBoxLetterKeys.h"
@@ -167,7 +168,7 @@ void MainWindow::buildSegmentationDocks() {
 
   QDockWidget* filters = dock(this, tr("Filters"), "filters", filterPanel_);
   QDockWidget* snake = dock(this, tr("Snake"), "snake", snakePanel_);
-  QDockWidget* labels = dock(this, tr("Labels and tools"), "labels", labelsAndTools);
+  QDockWidget* labels = dock(this, tr("Labels and tools"), "labels", verticalScroller(labelsAndTools));
   tabifyDockWidget(filters, snake);
   tabifyDockWidget(snake, labels);
   // The metadata joins them on the left, so the right keeps the histogram and the thresholds.

@@ -8,8 +8,11 @@
 #include <QLabel>
 #include <QLineEdit>
 #include <QPushButton>
+#include <QScrollArea>
+#include <QScrollBar>
 #include <QSpinBox>
 #include <QStatusBar>
+#include <QTabBar>
 #include <QTableWidget>
 #include <QUndoStack>
 #include <vtkCamera.h>
@@ -18,6 +21,7 @@
 #include "GuiTestUtil.h"
 #include "GuidePanel.h"
 #include "LabelPanel.h"
+#include "MeshPanel.h"
 #include "SnakePanel.h"
 #include "SnakeRunner.h"
 #include "ToolPanel.h"
@@ -280,6 +284,49 @@ class UsabilityGuiTest : public QObject {
       QVERIFY2(hue >= app::LabelPanel::kOverlayClearance && hue <= 360 - app::LabelPanel::kOverlayClearance,
                qPrintable(QString("label %1: hue %2").arg(window_->labelPanel()->table().labels.back().value).arg(hue)));
     }
+  }
+
+  // The left dock cut the Mesh panel off at its side (a focused field scrolled it sideways) and
+  // showed five label rows: now the panels scroll vertically only and the list shows every label up
+  // to twelve.
+  void theLeftDockShowsWholePanelsAndEveryLabel() {
+    auto clickTab = [&](const QString& title) {
+      for (auto* bar : window_->findChildren<QTabBar*>())
+        for (int i = 0; i < bar->count(); ++i)
+          if (bar->tabText(i) == title && bar->isVisible()) {
+            QTest::mouseClick(bar, Qt::LeftButton, {}, bar->tabRect(i).center());
+            return true;
+          }
+      return false;
+    };
+    QVERIFY(clickTab("Mesh"));
+    auto* last = window_->meshPanel()->findChild<QDoubleSpinBox*>("improve_max_seconds");
+    QVERIFY(last);
+    auto* scroll = qobject_cast<QScrollArea*>(window_->findChild<QDockWidget*>("mesh")->widget());
+    QVERIFY(scroll);
+    QTRY_VERIFY(last->isVisible());
+    scroll->ensureWidgetVisible(last);
+    QTest::mouseClick(last, Qt::LeftButton, {}, last->rect().center());  // focus the panel's last field
+    QTRY_VERIFY(last->hasFocus());
+    QCOMPARE(scroll->horizontalScrollBar()->value(), 0);
+    QVERIFY2(window_->meshPanel()->width() <= scroll->viewport()->width(),
+             qPrintable(QString("panel %1 px in a %2 px viewport").arg(window_->meshPanel()->width()).arg(scroll->viewport()->width())));
+    screenshot(window_.get(), "usability-left-dock-mesh");
+
+    QVERIFY(clickTab("Labels and tools"));
+    auto* list = window_->labelPanel()->findChild<QTableWidget*>("labels");
+    QTRY_VERIFY(list->isVisible());
+    auto rowsShown = [&] { return list->viewport()->height() / list->rowHeight(0); };
+    QVERIFY2(rowsShown() >= list->rowCount(), qPrintable(QString("%1 of %2 rows").arg(rowsShown()).arg(list->rowCount())));
+    QVERIFY(window_->applyPreset("neck-shoulder"));  // 23 bones
+    QTRY_VERIFY(list->rowCount() >= 20);
+    QTRY_VERIFY2(rowsShown() >= app::LabelPanel::kRowsShown, qPrintable(QString("%1 rows shown").arg(rowsShown())));
+    QPushButton* add = nullptr;  // the row beneath the list moved down with it, not under it
+    for (auto* b : window_->labelPanel()->findChildren<QPushButton*>())
+      if (b->text().contains("Add")) add = b;
+    QVERIFY(add);
+    QTRY_VERIFY(add->mapTo(window_.get(), QPoint(0, 0)).y() >= list->mapTo(window_.get(), QPoint(0, list->height())).y());
+    screenshot(window_.get(), "usability-left-dock-labels");
   }
 
  private:

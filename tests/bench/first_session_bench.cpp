@@ -132,7 +132,7 @@ int main(int argc, char** argv) {
   w.show();
   while (!w.windowHandle() || !w.windowHandle()->isExposed()) app.processEvents(QEventLoop::AllEvents, 10);
   w.activateWindow();
-  QTest::qWaitForWindowActive(&w);
+  if (!QTest::qWaitForWindowActive(&w)) std::fprintf(stderr, "first_session_bench: the window did not become active\n");
   // A message box would stop a user; here it is printed, counted as the action that closes it, and closed.
   User u{w};
   QTimer boxes;
@@ -160,7 +160,7 @@ int main(int argc, char** argv) {
   u.waitIdle(60000, [&] { return w.volume() != nullptr; });
   // Xvfb has no window manager to give the window back its focus once the dialog closes.
   w.activateWindow();
-  QTest::qWaitForWindowActive(&w);
+  if (!QTest::qWaitForWindowActive(&w)) std::fprintf(stderr, "first_session_bench: the window did not become active\n");
   step("open the scan");
   // The defective slice 165 the slice check flags: the Next step bar offers to mend it.
   waitUntil([&] { return w.guidePanel()->step() == app::GuidePanel::Mend; }, 3000);

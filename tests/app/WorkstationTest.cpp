@@ -64,7 +64,7 @@ class WorkstationTest : public QObject {
     shiftDrag(axial, axial->widgetPoint(10, 20), axial->widgetPoint(90, 100));
     window_->cropToRoi();
     shiftDrag(axial, axial->widgetPoint(5, 5), axial->widgetPoint(60, 70));
-    QTest::qWait(400);  // the ROI is journalled once it settles
+    QTRY_VERIFY(window_->state().roi.has_value());  // the ROI is journalled once it settles (a 400 ms timer)
     test::TempDir projects;
     const QString folder = QString::fromStdString(projects.file("leg.osteo"));
     QVERIFY(window_->saveProjectAs(folder));

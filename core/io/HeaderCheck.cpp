@@ -20,16 +20,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// In bytes below a megabyte, else in MB; a header may claim more bytes than any integer holds.
-std::string sizeText(double bytes) {
-  char b[64];
-  if (bytes < 1024.0 * 1024.0)
-    std::snprintf(b, sizeof b, "%.0f bytes", bytes);
-  else
-    std::snprintf(b, sizeof b, "%.0f MB", bytes / (1024.0 * 1024.0));
-  return b;
-}
-
 // The start of a text header (MetaImage, NRRD), to learn whether its data is compressed.
 std::string headStart(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

@@ -1,4 +1,5 @@
 #include "pipeline/SegmentPipeline.h"
+#include "pipeline/StageMemory.h"
 
 #include <chrono>
 #include <cmath>
@@ -393,9 +394,13 @@ Result<SegmentResult> runRecipe(const Recipe& recipe, const RunOptions& options,
   for (const Stage& stage : recipe.stages) {
     if (ctx.cancelled()) return cancelledError();
     const auto s0 = Clock::now();
+    const Index3 box = st.roi.size();
+    const int64_t voxels = box[0] * box[1] * box[2];
+    if (auto m = checkStageMemory(stage, voxels, availableBytes()); !m) return m.error();
     auto outcome = std::visit(run, stage);
     if (!outcome) return outcome.error();
     nlohmann::json rec = stageToJson(stage);
+    if (const int64_t estimate = stageMemoryEstimate(stage, voxels)) rec["memory_estimate_mb"] = mb(estimate);
     rec["seconds"] = std::chrono::duration<double>(Clock::now() - s0).count();
     rec["peak_rss_mb"] = mb(peakResidentBytes());
     rec["result"] = std::move(outcome).value();

@@ -7,6 +7,7 @@
 #include "phantom/LimbPhantom.h"
 #include "pipeline/Recipe.h"
 #include "pipeline/SegmentPipeline.h"
+#include "pipeline/StageMemory.h"
 #include "segmentation/BubbleSuggestions.h"
 #include "segmentation/ConnectedComponents.h"
 #include "segmentation/HoleFill.h"
@@ -273,4 +274,21 @@ TEST(BubbleSuggestions, OneBubbleInEachBoneOfThePhantomAndNoneInTheTable) {
   const auto shifted = segmentation::suggestBubbles(*p, {10, 20, 30}, one);
   ASSERT_EQ(shifted.size(), 1u);
   EXPECT_EQ(shifted[0].center[2], bubbles[0].center[2] + 30);
+}
+
+TEST(StageMemory, AWholeScanThatCannotFitStopsBeforeTheSnakeStarts) {
+  // The whole vhf-knee volume with four competing bones: 6,689 MB measured at the peak.
+  const int64_t voxels = 512LL * 512 * 350;
+  segmentation::SnakeParams snake;
+  for (uint8_t label : {6, 7, 16, 17}) snake.bubbles.push_back({{256, 256, 100}, 5, label});
+  const pipeline::Stage stage = snake;
+  const double estimateMb = double(pipeline::stageMemoryEstimate(stage, voxels)) / (1024.0 * 1024.0);
+  EXPECT_NEAR(estimateMb, 6689, 0.1 * 6689);
+  EXPECT_TRUE(pipeline::checkStageMemory(stage, voxels, int64_t(24) << 30));
+  EXPECT_TRUE(pipeline::checkStageMemory(stage, voxels, 0));  // unknown: not checked
+  auto refused = pipeline::checkStageMemory(stage, voxels, int64_t(2) << 30);
+  ASSERT_FALSE(refused);
+  EXPECT_NE(refused.error().message.find("region_competition needs about"), std::string::npos) << refused.error().message;
+  EXPECT_NE(refused.error().message.find("crop to a ROI"), std::string::npos);
+  EXPECT_EQ(pipeline::stageMemoryEstimate(pipeline::Stage{surface::SurfaceParams{}}, voxels), 0);  // bounded by element caps
 }

@@ -1,0 +1,52 @@
+#include "pipeline/StageMemory.h"
+
+#include <set>
+#include <type_traits>
+
+#include "base/Memory.h"
+
+namespace osteo::pipeline {
+namespace {
+
+int64_t bytesPerVoxel(const Stage& s) {
+  return std::visit(
+      [](const auto& p) -> int64_t {
+        using P = std::decay_t<decltype(p)>;
+        if constexpr (std::is_same_v<P, segmentation::SnakeParams>) {
+          std::set<uint8_t> labels;
+          for (const auto& b : p.bubbles) labels.insert(b.label);
+          for (const auto& b : p.bubblesMm) labels.insert(b.label);
+          return 8 + 16 * int64_t(std::max<size_t>(labels.size(), 1));
+        } else if constexpr (std::is_same_v<P, image::AnisoParams> || std::is_same_v<P, image::GaussianParams> ||
+                             std::is_same_v<P, image::MedianParams> || std::is_same_v<P, image::WienerParams> ||
+                             std::is_same_v<P, image::StretchParams>) {
+          return 12;
+        } else if constexpr (std::is_same_v<P, segmentation::ClassifyParams>) {
+          return 24;
+        } else if constexpr (std::is_same_v<P, segmentation::IntensityRegionParams> ||
+                             std::is_same_v<P, segmentation::SuggestBubblesParams> ||
+                             std::is_same_v<P, segmentation::HoleFillParams> ||
+                             std::is_same_v<P, segmentation::SolidifyParams> ||
+                             std::is_same_v<P, segmentation::JointSplitParams> ||
+                             std::is_same_v<P, segmentation::ComponentsParams>) {
+          return 8;
+        } else {
+          return 0;
+        }
+      },
+      s);
+}
+
+}  // namespace
+
+int64_t stageMemoryEstimate(const Stage& s, int64_t voxels) { return bytesPerVoxel(s) * voxels; }
+
+Status checkStageMemory(const Stage& s, int64_t voxels, int64_t available) {
+  const int64_t need = stageMemoryEstimate(s, voxels);
+  if (available <= 0 || need <= available) return ok();
+  return badInput(std::string(stageId(s)) + " needs about " + sizeText(double(need)) + " for its " +
+                  std::to_string(voxels) + " voxels and this machine has " + sizeText(double(available)) +
+                  " free: crop to a ROI around the bones, or use a machine with more memory");
+}
+
+}  // namespace osteo::pipeline

@@ -1,0 +1,24 @@
+#pragma once
+// Before a stage runs, the memory it will hold at its peak, estimated from its working grid, is
+// checked against what the machine has free, so that a whole scan that cannot fit stops at once
+// with a message instead of swapping or being killed halfway. Bytes per voxel of the working grid,
+// measured with segment_bench on vhf-knee (peak resident memory over the grid's voxels):
+//   filters 12 (input, output and one float buffer), probability maps 8, classifier 24 (its
+//   features), region competition 8 + 16 per competing label (whole 512 x 512 x 350 volume, four
+//   bones: 6,689 MB = 73 bytes per voxel; a tibia ROI: 21), clean-up stages 8 (a distance map and masks).
+// Mesh stages are bounded by their element caps instead.
+#include <cstdint>
+
+#include "base/Result.h"
+#include "pipeline/Recipe.h"
+
+namespace osteo::pipeline {
+
+// 0 for stages not estimated.
+int64_t stageMemoryEstimate(const Stage& s, int64_t voxels);
+
+// An error naming the stage, the estimate and what is free when the estimate exceeds `available`
+// (bytes; <= 0: unknown, nothing is checked).
+Status checkStageMemory(const Stage& s, int64_t voxels, int64_t available);
+
+}  // namespace osteo::pipeline

@@ -75,7 +75,7 @@ class Improver {
     std::vector<uint8_t> open(m_.tets.size(), 0);  // bit f: face f is on the boundary
     parallelFor(0, int64_t(m_.tets.size()), [&](int64_t t) {
       for (int f = 0; f < 4; ++f)
-        if (!neighbour(int32_t(t), outwardFace(int32_t(t), f))) open[size_t(t)] |= uint8_t(1u << f);
+        if (across(int32_t(t), outwardFace(int32_t(t), f)) < 0) open[size_t(t)] |= uint8_t(1u << f);
     });
     std::vector<BoundaryFace> bfs;
     for (int32_t t = 0; t < int32_t(m_.tets.size()); ++t)
@@ -103,16 +103,16 @@ class Improver {
     }
   }
 
-  // Whether another element shares face g of element t.
-  bool neighbour(int32_t t, Face g) const {
+  // The other element that holds face g of element t, or -1 on the boundary.
+  int32_t across(int32_t t, Face g) const {
     if (vt_[g[1]].size() < vt_[g[0]].size()) std::swap(g[0], g[1]);
     if (vt_[g[2]].size() < vt_[g[0]].size()) std::swap(g[0], g[2]);
     for (int32_t u : vt_[g[0]]) {
       if (u == t) continue;
       const Tet& x = m_.tets[u];
-      if (std::find(x.begin(), x.end(), g[1]) != x.end() && std::find(x.begin(), x.end(), g[2]) != x.end()) return true;
+      if (std::find(x.begin(), x.end(), g[1]) != x.end() && std::find(x.begin(), x.end(), g[2]) != x.end()) return u;
     }
-    return false;
+    return -1;
   }
 
   double quality(const Tet& t) const { return qualityAt(t, -1, {}); }
@@ -379,7 +379,7 @@ class Improver {
     double rated[7][7][7];
     auto rate = [&](const std::array<int, 3>& t) {
       double& q = rated[t[0]][t[1]][t[2]];
-      if (q < -5) {
+      if (std::isnan(q)) {
         double vol = 0;
         q = std::min(quality(oriented({a, cycle[t[0]], cycle[t[1]], cycle[t[2]]}, vol)),
                      quality(oriented({b, cycle[t[0]], cycle[t[1]], cycle[t[2]]}, vol)));
@@ -388,7 +388,7 @@ class Improver {
     };
     for (auto& plane : rated)
       for (auto& row : plane)
-        for (double& q : row) q = -10;  // not rated yet
+        for (double& q : row) q = std::numeric_limits<double>::quiet_NaN();  // not rated yet
     double bestQ = -3;
     const Triangulation* bestTri = nullptr;
     for (const auto& tri : triangulations(n)) {
@@ -411,15 +411,7 @@ class Improver {
   bool flip23(int32_t t, int f) {
     const Face face = outwardFace(t, f);
     const int32_t p = m_.tets[t][f];
-    int32_t other = -1;
-    for (int32_t u : vt_[face[0]]) {
-      if (u == t) continue;
-      const Tet& x = m_.tets[u];
-      if (std::find(x.begin(), x.end(), face[1]) != x.end() && std::find(x.begin(), x.end(), face[2]) != x.end()) {
-        other = u;
-        break;
-      }
-    }
+    const int32_t other = across(t, face);
     if (other < 0) return false;  // a boundary face
     int32_t q = -1;
     for (int32_t v : m_.tets[other])

@@ -166,16 +166,25 @@ TEST(HoleFill, FillsEnclosedBackgroundPerAxialSlice) {
   EXPECT_EQ(m.at(5, 5, 2), 0);
 }
 
-TEST(Components, KeepsTheLargestOrDropsSmallIslands) {
+namespace {
+
+// Label 1 in three pieces: a 64-voxel cube at the origin, 2 voxels at (8, 8, 7-8), 1 at (6, 0, 0).
+image::LabelVolume threePieces() {
   Geometry g;
   g.dims = {10, 10, 10};
   image::LabelVolume m(g);
   for (int64_t k = 0; k < 4; ++k)
     for (int64_t j = 0; j < 4; ++j)
-      for (int64_t i = 0; i < 4; ++i) m.at(i, j, k) = 1;  // 64 voxels
-  m.at(8, 8, 8) = 1;
-  m.at(8, 8, 7) = 1;  // 2 voxels
-  m.at(6, 0, 0) = 1;  // 1 voxel
+      for (int64_t i = 0; i < 4; ++i) m.at(i, j, k) = 1;
+  m.at(8, 8, 8) = m.at(8, 8, 7) = 1;
+  m.at(6, 0, 0) = 1;
+  return m;
+}
+
+}  // namespace
+
+TEST(Components, KeepsTheLargestOrDropsSmallIslands) {
+  auto m = threePieces();
   auto c = segmentation::labelComponents(m, 1);
   EXPECT_EQ(c.sizes, (std::vector<int64_t>{64, 2, 1}));
   auto islands = m;
@@ -189,14 +198,8 @@ TEST(Components, KeepsTheLargestOrDropsSmallIslands) {
 }
 
 TEST(Components, KeepsTheSeededPiecesOfABoneTheScanCutInTwo) {
-  Geometry g;
-  g.dims = {10, 10, 10};
-  image::LabelVolume m(g);
-  for (int64_t k = 0; k < 4; ++k)
-    for (int64_t j = 0; j < 4; ++j)
-      for (int64_t i = 0; i < 4; ++i) m.at(i, j, k) = 1;  // 64 voxels, seeded
-  m.at(8, 8, 8) = m.at(8, 8, 7) = 1;                     // 2 voxels, seeded
-  m.at(6, 0, 0) = 1;                                      // 1 voxel, a leak nobody seeded
+  auto m = threePieces();  // the cube and the 2 voxels seeded; the single voxel a leak nobody seeded
+  const Geometry& g = m.geom;
   const std::vector<int64_t> seeds{g.offset(1, 1, 1), g.offset(8, 8, 8), g.offset(9, 9, 9)};  // the last on background
   segmentation::ComponentsParams p;
   auto kept = m;

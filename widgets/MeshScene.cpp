@@ -50,27 +50,54 @@ MeshScene::MeshScene(vtkRenderer* renderer) : renderer_(renderer) {
 }
 
 MeshScene::~MeshScene() {
-  for (auto& a : surfaceActors_) renderer_->RemoveActor(a);
-  for (auto& a : planeActors_) renderer_->RemoveActor(a);
+  for (auto* actors : {&surfaceActors_, &highlightActors_, &planeActors_})
+    for (auto& a : *actors) renderer_->RemoveActor(a);
   renderer_->RemoveActor(solid_);
   renderer_->RemoveActor(ghost_);
 }
 
 void MeshScene::setSurfaces(const std::vector<LabelSurface>& surfaces) {
-  for (auto& a : surfaceActors_) renderer_->RemoveActor(a);
-  surfaceActors_.clear();
-  for (const auto& s : surfaces) {
-    if (!s.surface) continue;
+  for (auto* actors : {&surfaceActors_, &highlightActors_}) {
+    for (auto& a : *actors) renderer_->RemoveActor(a);
+    actors->clear();
+  }
+  highlighted_ = 0;
+  auto addActor = [this](const surface::Surface& s, std::vector<vtkSmartPointer<vtkActor>>& actors) {
     auto actor = vtkSmartPointer<vtkActor>::New();
     auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
-    mapper->SetInputData(surface::toPolyData(*s.surface));
+    mapper->SetInputData(surface::toPolyData(s));
     actor->SetMapper(mapper);
-    actor->GetProperty()->SetColor(s.rgb[0] / 255.0, s.rgb[1] / 255.0, s.rgb[2] / 255.0);
-    actor->GetProperty()->SetOpacity(s.opacity);
-    actor->SetVisibility(s.visible);
     actor->PickableOff();
     renderer_->AddActor(actor);
-    surfaceActors_.push_back(actor);
+    actors.push_back(actor);
+    return actor->GetProperty();
+  };
+  for (const auto& s : surfaces) {
+    if (!s.surface) continue;
+    auto* look = addActor(*s.surface, surfaceActors_);
+    surfaceActors_.back()->SetVisibility(s.visible);
+    if (s.offending.empty()) {
+      look->SetColor(s.rgb[0] / 255.0, s.rgb[1] / 255.0, s.rgb[2] / 255.0);
+      look->SetOpacity(s.opacity);
+      continue;
+    }
+    // A failed surface as the quality selection's ghost: grey and faint, so that the only colour in
+    // the view is the offending triangles', whatever the label's colour.
+    look->SetColor(0.8, 0.8, 0.85);
+    look->SetOpacity(0.25);
+    if (!s.visible) continue;
+    surface::Surface bad;
+    bad.points = s.surface->points;
+    for (int32_t t : s.offending)
+      if (t >= 0 && size_t(t) < s.surface->triangles.size()) bad.triangles.push_back(s.surface->triangles[size_t(t)]);
+    highlighted_ += int64_t(bad.triangles.size());
+    // Edges drawn wide so that triangles smaller than a pixel still show.
+    look = addActor(bad, highlightActors_);
+    look->SetColor(1.0, 0.1, 0.1);
+    look->SetAmbient(0.6);
+    look->EdgeVisibilityOn();
+    look->SetEdgeColor(1.0, 0.1, 0.1);
+    look->SetLineWidth(3);
   }
 }
 

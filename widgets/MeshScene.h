@@ -1,6 +1,7 @@
 #pragma once
 // What the 3D view shows of the meshes (reference chapters 7-9, "visual mesh-quality inspection"):
-// one surface per label in its colour, opacity and visibility; the tetrahedral mesh as the boundary
+// one surface per label in its colour, opacity and visibility (a failed one ghosted, its offending
+// triangles in red); the tetrahedral mesh as the boundary
 // of the elements kept by the clipping planes (whole elements, so cut faces show the inside), coloured
 // by region or by a quality measure; a selection of elements (from the quality histogram) drawn
 // solid while the rest is ghosted; the clipping planes as translucent squares; and element picking.
@@ -28,6 +29,7 @@ struct LabelSurface {
   std::array<uint8_t, 3> rgb{255, 255, 255};
   double opacity = 1.0;
   bool visible = true;
+  std::vector<int32_t> offending;  // triangles drawn in a strong colour over the rest ghosted (a failed surface)
 };
 
 class MeshScene {
@@ -51,6 +53,7 @@ class MeshScene {
   const std::vector<volmesh::Plane>& clipPlanes() const { return planes_; }
   bool hasMesh() const { return mesh_ != nullptr; }
   int visibleSurfaces() const;  // label surfaces drawn (visible and not fully transparent)
+  int64_t highlightedTriangles() const { return highlighted_; }  // offending triangles drawn
   std::array<double, 6> meshBounds() const;  // xmin, xmax, ymin, ymax, zmin, zmax
 
  private:
@@ -59,7 +62,8 @@ class MeshScene {
   vtkSmartPointer<vtkPolyData> facesOf(const std::vector<int32_t>& elements, bool colour) const;
 
   vtkRenderer* renderer_;
-  std::vector<vtkSmartPointer<vtkActor>> surfaceActors_;
+  std::vector<vtkSmartPointer<vtkActor>> surfaceActors_, highlightActors_;
+  int64_t highlighted_ = 0;
   std::shared_ptr<const volmesh::TetMesh> mesh_;
   std::shared_ptr<const std::vector<volmesh::ElementQuality>> quality_;
   std::array<std::array<uint8_t, 3>, 256> regionColours_{};

@@ -11,7 +11,7 @@ namespace {
 const char* const kNames[] = {"Open", "Mend", "ROI", "Preset", "Bubbles", "Snake", "Finish", "Surface", "Tets", "Export"};
 
 // What to do, why, and what waits on it.
-QString hintFor(GuidePanel::Step s) {
+QString hintFor(GuidePanel::Step s, const GuideState& state) {
   switch (s) {
     case GuidePanel::Open:
       return GuidePanel::tr("Open a scan: File > Open DICOM folder (or scan file), or drop it on the window.");
@@ -35,6 +35,10 @@ QString hintFor(GuidePanel::Step s) {
       return GuidePanel::tr("Press Finish (Snake panel) to write the contour into the bone's label; the surface waits "
                             "for a label with voxels.");
     case GuidePanel::Surface:
+      if (state.surfaceFailed)
+        return GuidePanel::tr("The last surface failed (Mesh panel: the stage in red, and why; the 3D view: its "
+                              "offending triangles in red). Change the recipe (more smoothing, a finer reduction, a "
+                              "larger repair displacement) or correct the label, then Make surfaces again.");
       return GuidePanel::tr("Correct the label if needed (brush B, polygon P, Fill holes, Keep largest), then Make "
                             "surfaces (Mesh panel). The tetrahedra wait for a surface.");
     case GuidePanel::Tets:
@@ -95,7 +99,7 @@ void GuidePanel::setState(const GuideState& s) {
     parts << (i < next ? QString::fromUtf8("\u2713 ") + name : i == next ? "<b>\u25B6 " + name + "</b>" : name);
   }
   strip_->setText(parts.join(QString::fromUtf8("  \u203A  ")));
-  hint_->setText(hintFor(next));
+  hint_->setText(hintFor(next, s));
   showMe_->setVisible(next != Done);
 }
 

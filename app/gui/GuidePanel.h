@@ -13,6 +13,7 @@ struct GuideState {
   bool scan = false, defective = false;  // defective: slices the check flagged, not yet replaced
   bool roi = false, preset = false, bubbles = false, snakeRan = false, labelled = false;
   bool surfaces = false, tets = false, exported = false;
+  bool surfaceFailed = false;  // the last Make surfaces failed
 };
 
 class GuidePanel : public QWidget {

@@ -174,6 +174,7 @@ class MainWindow : public QMainWindow {
   bool exportMeshesTo(const pipeline::ExportParams& params);
   void exportMeshesInteractively();  // the export dialog, then the job
   const surface::LabelSurfaces& surfaces() const { return surfaces_; }
+  const surface::LabelSurfaces& failedSurfaces() const { return failedSurfaces_; }
   std::shared_ptr<const pipeline::TetResult> tets() const { return tets_; }
   const std::optional<pipeline::ExportParams>& lastExport() const { return lastExport_; }
   int32_t pickedElement() const { return pickedElement_; }
@@ -268,6 +269,9 @@ class MainWindow : public QMainWindow {
   void setInputEnabled(bool enabled);
   void remakeMeshes(const document::Meshed& meshed);     // the meshes a project was saved with, as jobs
   void showMeshSurfaces();
+  void dropTets();  // the tetrahedra of surfaces no longer shown: gone from the view, panel and exports
+  // A surface recipe that failed: what it made shown in the stage table, report and 3D view.
+  void showFailedSurfaces(surface::LabelSurfaces failed, const QString& error);
   void updateQualityHistogram(bool keepSelection = false);
   void selectElementsByQuality(double lo, double hi);
   void showPickedElement(int32_t element);
@@ -302,6 +306,7 @@ class MainWindow : public QMainWindow {
   QTimer* settingsTimer_ = nullptr;
   MeshPanel* meshPanel_ = nullptr;
   surface::LabelSurfaces surfaces_;
+  surface::LabelSurfaces failedSurfaces_;  // the last recipe's result as far as it got, when it failed
   std::shared_ptr<const pipeline::TetResult> tets_;
   // The parameters the shown surfaces and tetrahedra were made with ({"surface", "tetgen"}), which
   // the panels may since have left: saved with the settings so a replay makes the same meshes.

@@ -112,19 +112,25 @@ void MainWindow::makeSurfacesWith(const std::vector<uint8_t>& chosen, const surf
                                   double tetSize, std::function<void()> then) {
   auto labels = std::make_shared<const image::LabelVolume>(*doc_.labels());  // the job reads a snapshot
   auto out = std::make_shared<surface::LabelSurfaces>();
+  auto error = std::make_shared<QString>();  // a recipe that failed: `out` holds how far it got
   settingsTimer_->start();
   startJob(
       tr("Making surfaces..."),
-      [labels, params, tetSize, chosen, out](TaskContext& ctx) -> QString {
+      [labels, params, tetSize, chosen, out, error](TaskContext& ctx) -> QString {
         // One body per label, kept apart where they touch (core: runSurfaceRecipes).
         surface::SurfaceParams p = params;
         p.labels.assign(chosen.begin(), chosen.end());
-        auto r = surface::runSurfaceRecipes(*labels, p, ctx, tetSize);
-        if (!r) return QString::fromStdString(r.error().message);
-        *out = std::move(r).value();
+        auto r = surface::runSurfaceRecipes(*labels, p, ctx, tetSize, nullptr, out.get());
+        if (r) *out = std::move(r).value();
+        else if (out->empty()) return QString::fromStdString(r.error().message);  // nothing to show
+        else *error = QString::fromStdString(r.error().message);
         return {};
       },
-      [this, out, params, tetSize, chosen, then] {
+      [this, out, error, params, tetSize, chosen, then] {
+        if (!error->isEmpty()) {
+          showFailedSurfaces(std::move(*out), *error);
+          return;
+        }
         surface::SurfaceParams made = params;
         made.labels.assign(chosen.begin(), chosen.end());
         if (made.remesh.edgeMm == 0) made.remesh.edgeMm = tetSize;  // what 0 stood for when it was made
@@ -133,15 +139,38 @@ void MainWindow::makeSurfacesWith(const std::vector<uint8_t>& chosen, const surf
         meshPanel_->setStale(false);
         settingsTimer_->start();
         surfaces_ = std::move(*out);
-        tetMesh_.reset();
-        quality_.reset();
-        view3d_->scene().setMesh(nullptr, nullptr, {});
+        failedSurfaces_.clear();
+        dropTets();
         meshPanel_->showSurfaceStages(surfaces_, doc_.settings().labels);
         showMeshSurfaces();
         view3d_->viewFrom(widgets::VolumeView3D::Direction::Anterior);
         statusBar()->showMessage(tr("Surfaces made"), 4000);
         if (then) then();
       });
+}
+
+void MainWindow::dropTets() {
+  tets_.reset();
+  tetMesh_.reset();
+  quality_.reset();
+  pickedElement_ = -1;
+  view3d_->scene().setMesh(nullptr, nullptr, {});
+  meshPanel_->clearTets();
+  updateQualityHistogram();
+}
+
+void MainWindow::showFailedSurfaces(surface::LabelSurfaces failed, const QString& error) {
+  // The meshes shown before were made with other settings: what failed replaces them, and the
+  // tetrahedra wait for surfaces that passed.
+  surfaces_.clear();
+  failedSurfaces_ = std::move(failed);
+  dropTets();
+  meshPanel_->showSurfaceStages(failedSurfaces_, doc_.settings().labels);
+  showMeshSurfaces();
+  view3d_->viewFrom(widgets::VolumeView3D::Direction::Anterior);
+  const QString message = tr("%1. The surface it failed on is shown with its offending triangles in red.").arg(error);
+  statusBar()->showMessage(message, 8000);
+  QMessageBox::warning(this, tr("Making surfaces..."), message);
 }
 
 void MainWindow::remakeMeshes(const document::Meshed& meshed) {
@@ -162,7 +191,7 @@ void MainWindow::showMeshSurfaces() {
   std::vector<widgets::LabelSurface> shown;
   const SurfaceShown mode = meshPanel_->surfaceShown();
   const bool sideBySide = mode == SurfaceShown::SideBySide;
-  for (const auto& [label, r] : surfaces_) {
+  for (const auto& [label, r] : surfaces_.empty() ? failedSurfaces_ : surfaces_) {
     const auto l = doc_.settings().labels.find(label);
     for (int stage = 0; stage < (sideBySide ? 3 : 1); ++stage) {
       auto s = shownSurface(r, mode, stage);
@@ -176,8 +205,9 @@ void MainWindow::showMeshSurfaces() {
         for (Vec3& p : shifted->points) p[0] += 1.2 * (hi - lo) * stage;
         s = shifted;
       }
+      const bool final = mode == SurfaceShown::Final || (sideBySide && stage == 2);
       shown.push_back({uint8_t(label), s, l ? l->color : std::array<uint8_t, 3>{230, 230, 230}, l ? l->opacity : 1.0,
-                       l ? l->visible : true});
+                       l ? l->visible : true, final ? r.offending : std::vector<int32_t>{}});
     }
   }
   view3d_->scene().setSurfaces(shown);

@@ -65,6 +65,7 @@ void MainWindow::setScan(io::Scan scan) {
     statusBar()->showMessage(tr("Crash recovery is off: ") + QString::fromStdString(st.error().message));
   undo_->clear();
   surfaces_.clear();  // meshes belong to the scan they were made from
+  failedSurfaces_.clear();
   meshedWith_ = {};
   referenceAsRead_.reset();  // it was of the scan closed
   reference_.reset();

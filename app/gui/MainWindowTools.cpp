@@ -73,6 +73,7 @@ void MainWindow::updateGuide() {
   s.labelled = std::any_of(doc_.done().begin(), doc_.done().end(),
                            [](const auto& e) { return dynamic_cast<const document::LabelMapEdit*>(e.get()) != nullptr; });
   s.surfaces = !surfaces_.empty();
+  s.surfaceFailed = !failedSurfaces_.empty();
   s.tets = tets_ != nullptr;
   s.exported = lastExport_.has_value();
   guide_->setState(s);

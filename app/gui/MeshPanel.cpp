@@ -94,7 +94,7 @@ MeshPanel::MeshPanel(QWidget* parent) : QWidget(parent) {
   tl->addWidget(tetForm_);
   auto* tetButton = makeButton("run-tets", tr("Make tetrahedra"), tr("Constrained Delaunay meshing of the final surfaces (a job; Cancel kills TetGen)"));
   tl->addWidget(tetButton);
-  summary_ = new QLabel(tr("No volume mesh yet"));
+  summary_ = new QLabel;
   summary_->setObjectName("tet-summary");
   summary_->setWordWrap(true);
   tl->addWidget(summary_);
@@ -159,7 +159,7 @@ MeshPanel::MeshPanel(QWidget* parent) : QWidget(parent) {
     refreshPlanes(std::min(row, int(planes_.size()) - 1));
     emit planesChanged();
   });
-  picked_ = new QLabel(tr("Click an element in the 3D view to see its quality and material"));
+  picked_ = new QLabel;
   picked_->setObjectName("picked");
   picked_->setWordWrap(true);
   tl->addWidget(picked_);
@@ -182,6 +182,7 @@ MeshPanel::MeshPanel(QWidget* parent) : QWidget(parent) {
   connect(exportButton, &QPushButton::clicked, this, [this] { emit exportRequested(); });
   jobButtons_ = {surfaceButton, tetButton, exportButton};
   setSurfaceParams({});
+  clearTets();
 }
 
 void MeshPanel::setLabels(const segmentation::LabelTable& table, uint8_t active) {
@@ -230,7 +231,7 @@ volmesh::QualityMeasure MeshPanel::histogramMeasure() const { return colouring()
 void MeshPanel::showSurfaceStages(const surface::LabelSurfaces& results,
                                   const segmentation::LabelTable& table) {
   int rows = 0;
-  for (const auto& [label, r] : results) rows += int(r.stages.size());
+  for (const auto& [label, r] : results) rows += int(r.stages.size()) + (r.failed() ? 1 : 0);
   stages_->setRowCount(rows);
   QString report;
   int row = 0;
@@ -243,6 +244,24 @@ void MeshPanel::showSurfaceStages(const surface::LabelSurfaces& results,
                                 QString::number(st.seconds, 'f', 2)};
       for (int c = 0; c < 6; ++c) stages_->setItem(row, c, new QTableWidgetItem(cells[c]));
       ++row;
+    }
+    if (r.failed()) {  // the row of the stage that failed, in red, and what it was given
+      const QString cells[6] = {name, tr("%1: failed").arg(QString::fromStdString(r.failedStage)),
+                                QString::number(r.final.triangles.size()), QString::number(r.final.points.size()),
+                                QString(), QString()};
+      for (int c = 0; c < 6; ++c) {
+        auto* item = new QTableWidgetItem(cells[c]);
+        item->setForeground(QColor(200, 0, 0));
+        item->setToolTip(QString::fromStdString(r.failure));
+        stages_->setItem(row, c, item);
+      }
+      ++row;
+      report += tr("%1: %2 failed: %3. Shown: the surface it was given, its %4 offending triangles in red (holes, "
+                   "non-manifold or crossing triangles, or parts apart from the largest); change the recipe (more "
+                   "smoothing, a finer reduction, a larger repair displacement) and make the surfaces again.\n")
+                    .arg(name, QString::fromStdString(r.failedStage), QString::fromStdString(r.failure))
+                    .arg(r.offending.size());
+      continue;
     }
     const auto& after = r.repair.after;
     report += name + ": ";
@@ -287,6 +306,12 @@ void MeshPanel::showQualityWarning(int64_t offending, double boundDeg) {
   qualityWarning_->setText(tr("Not FE-ready: %1 elements below %2 deg dihedral or rho %3 (or inverted): select them "
                               "in the histogram's lowest bins to see where they are.")
                                .arg(offending).arg(boundDeg, 0, 'g', 3).arg(volmesh::kFeReadyRho));
+}
+
+void MeshPanel::clearTets() {
+  summary_->setText(tr("No volume mesh yet"));
+  qualityWarning_->hide();
+  picked_->setText(tr("Click an element in the 3D view to see its quality and material"));
 }
 
 void MeshPanel::showPicked(const QString& text) { picked_->setText(text); }

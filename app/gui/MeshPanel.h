@@ -53,6 +53,7 @@ class MeshPanel : public QWidget {
                          const segmentation::LabelTable& table);
   void showTetSummary(const volmesh::QualitySummary& s, const volmesh::ImproveReport& improvement, bool retried);
   void showQualityWarning(int64_t offending, double boundDeg);  // hidden when none
+  void clearTets();  // no volume mesh: its summary, warning and picked element gone
   void showPicked(const QString& text);
   widgets::QualityHistogramView* histogram() const { return histogram_; }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <queue>
 #include <set>
@@ -253,13 +254,17 @@ Result<Surface> repairSurface(const Surface& in, const RepairParams& p, RepairRe
   // How far the repaired surface is from the input: each node's distance to the input triangles
   // (hole patches and relaxed nodes are the ones that can be away from it).
   const double bound = p.maxDisplacement * r.diagonalMm;
-  const SurfaceDistance distance(in);
-  for (const auto& pt : w.s.points) r.maxDisplacementMm = std::max(r.maxDisplacementMm, distance(pt, 2 * bound));
+  if (bound > 0) {  // 0: unbounded
+    const SurfaceDistance distance(in);
+    for (const auto& pt : w.s.points) r.maxDisplacementMm = std::max(r.maxDisplacementMm, distance(pt, 2 * bound));
+  }
   r.after = validateSurface(w.s);
-  if (r.maxDisplacementMm > bound)
-    return badInput("repair would move the surface by " + std::string(r.maxDisplacementMm >= 2 * bound ? "at least " : "") +
-                    std::to_string(r.maxDisplacementMm) + " mm, more than " +
-                    std::to_string(p.maxDisplacement * 100) + "% of its diagonal (" + std::to_string(bound) + " mm)");
+  if (bound > 0 && r.maxDisplacementMm > bound) {
+    char b[200];
+    std::snprintf(b, sizeof b, "repair would move the surface by %s%.3g mm, more than %.3g %% of its diagonal (%.3g mm)",
+                  r.maxDisplacementMm >= 2 * bound ? "at least " : "", r.maxDisplacementMm, p.maxDisplacement * 100, bound);
+    return badInput(b);
+  }
   if (!r.after.watertight()) return badInput("the surface could not be made watertight: " + r.after.problems());
   return w.s;
 }

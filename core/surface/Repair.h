@@ -3,8 +3,8 @@
 // triangles, drop the triangles of non-manifold edges and split bow-tie vertices, orient every
 // component consistently, keep the largest component, fill the holes (a fan around each hole's
 // centroid), face outwards, and relax self-intersections by local Laplacian smoothing. No node of the
-// result may lie further than maxDisplacement x the bounding-box diagonal from the input surface;
-// past that the repair fails and says why.
+// result may lie further than maxDisplacement x the bounding-box diagonal from the input surface
+// (0: no bound); past that the repair fails and says why.
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -23,7 +23,7 @@ struct RepairParams {
   int maxHoleEdges = 2000;        // larger holes are not filled (the surface is not closable)
   template <class V>
   void visit(V& v) {
-    v("max_displacement", maxDisplacement, Range{0, 1}, "Largest node move, fraction of the diagonal");
+    v("max_displacement", maxDisplacement, Range{0, 1}, "Largest node move, fraction of the diagonal (0 = unbounded)");
     v("max_hole_edges", maxHoleEdges, Range{3, 1e7}, "Largest hole filled, in boundary edges");
   }
 };

@@ -44,10 +44,12 @@ ShapeFigures shapeFigures(double labelVolume, const Surface& iso, const Surface&
 
 }  // namespace
 
-Result<SurfaceResult> runSurfaceRecipe(const image::LabelVolume& labels, const SurfaceParams& p, const TaskContext& ctx,
-                                       double tetSizeMm) {
-  if (auto s = osteo::validate(p); !s) return s.error();
-  SurfaceResult r;
+namespace {
+
+// The recipe into r, stage by stage. A stage that fails leaves r.final the surface it was given and
+// r.failedStage its name, so the caller can show where it failed.
+Status runRecipe(const image::LabelVolume& labels, const SurfaceParams& p, const TaskContext& ctx, double tetSizeMm,
+                 SurfaceResult& r) {
   const auto& sp = labels.geom.spacing;
   const double voxelMm = std::min({sp[0], sp[1], sp[2]});
   auto t0 = std::chrono::steady_clock::now();
@@ -56,8 +58,13 @@ Result<SurfaceResult> runSurfaceRecipe(const image::LabelVolume& labels, const S
     r.stages.push_back({name, statsOf(s), std::chrono::duration<double>(now - t0).count(), signedVolume(s)});
     t0 = now;
   };
+  auto failed = [&r](const char* stage, const Surface& input, Error e) {
+    r.failedStage = stage;
+    r.final = input;
+    return e;
+  };
   auto iso = isoSurface(labels, {p.label}, ctx);
-  if (!iso) return iso.error();
+  if (!iso) return failed("isosurface", {}, iso.error());
   // One body per label: specks and fragments apart from the bone are left out from the start (the
   // repair would drop them at the end), as they are what remeshing and TetGen cannot shape.
   r.iso = largestComponent(*iso, &r.droppedTriangles);
@@ -68,35 +75,36 @@ Result<SurfaceResult> runSurfaceRecipe(const image::LabelVolume& labels, const S
   const double labelVolume = labelVolumeMm3(labels, p.label) * kept;
   SmoothParams sm = p.smooth;
   auto smoothed = smooth(r.iso, sm, ctx, voxelMm, labelVolume);
-  if (!smoothed) return smoothed.error();
+  if (!smoothed) return failed("smooth", r.iso, smoothed.error());
   r.smoothed = std::move(smoothed).value();
   record("smooth", r.smoothed);
   const RepairParams& rp = p.repair;
   Surface base = r.smoothed;
   if (p.recipe != SurfaceRecipeKind::Smooth) {
+    const char* reduction = p.recipe == SurfaceRecipeKind::Sds ? "decimate" : "quadric_clustering";
     Result<Surface> reduced = p.recipe == SurfaceRecipeKind::Sds
                                   ? decimate(r.smoothed, p.decimate, ctx, voxelMm)
                                   : quadricCluster(r.smoothed, p.cluster, ctx, voxelMm);
-    if (!reduced) return reduced.error();
-    record(p.recipe == SurfaceRecipeKind::Sds ? "decimate" : "quadric_clustering", *reduced);
+    if (!reduced) return failed(reduction, base, reduced.error());
+    record(reduction, *reduced);
     base = std::move(reduced).value();
     // Quadric clustering may leave non-manifold edges, which smoothing cannot handle gracefully;
     // repairing first, then smoothing, then checking again keeps SQCS watertight.
     if (p.recipe == SurfaceRecipeKind::Sqcs) {
       RepairReport pre;
       auto fixed = repairSurface(base, rp, pre);
-      if (!fixed) return Error{fixed.error().kind, "SQCS: " + fixed.error().message};
+      if (!fixed) return failed("repair", base, Error{fixed.error().kind, "SQCS: " + fixed.error().message});
       base = std::move(fixed).value();
     }
     sm.iterations = p.smooth2Iterations;
     auto second = smooth(base, sm, ctx, voxelMm, labelVolume);
-    if (!second) return second.error();
+    if (!second) return failed("smooth2", base, second.error());
     record("smooth2", *second);
     base = std::move(second).value();
   }
   if (p.remesh.enabled) {
     auto re = remesh(base, p.remesh, voxelMm, tetSizeMm, ctx, &r.remesh);
-    if (!re) return re.error();
+    if (!re) return failed("remesh", base, re.error());
     record("remesh", *re);
     base = std::move(re).value();
   }
@@ -106,13 +114,30 @@ Result<SurfaceResult> runSurfaceRecipe(const image::LabelVolume& labels, const S
     r.final = std::move(base);
   } else {
     auto repaired = repairSurface(base, rp, r.repair);
-    if (!repaired) return repaired.error();
+    if (!repaired) return failed("repair", base, repaired.error());
     r.final = std::move(repaired).value();
     r.repaired = true;
     record("repair", r.final);
   }
   r.shape = shapeFigures(labelVolume, r.iso, r.final, voxelMm);
   r.shape.keptPercent = 100 * kept;
+  return ok();
+}
+
+}  // namespace
+
+Result<SurfaceResult> runSurfaceRecipe(const image::LabelVolume& labels, const SurfaceParams& p, const TaskContext& ctx,
+                                       double tetSizeMm, SurfaceResult* failed) {
+  if (auto s = osteo::validate(p); !s) return s.error();
+  SurfaceResult r;
+  if (auto s = runRecipe(labels, p, ctx, tetSizeMm, r); !s) {
+    if (failed && s.error().kind != ErrorKind::Cancelled) {
+      r.failure = s.error().message;
+      r.offending = offendingTriangles(r.final);
+      *failed = std::move(r);
+    }
+    return s.error();
+  }
   return r;
 }
 
@@ -156,7 +181,7 @@ Surface mergedSurface(const LabelSurfaces& r) {
 }
 
 Result<LabelSurfaces> runSurfaceRecipes(const image::LabelVolume& labels, const SurfaceParams& p, const TaskContext& ctx,
-                                        double tetSizeMm, BodiesReport* report) {
+                                        double tetSizeMm, BodiesReport* report, LabelSurfaces* failed) {
   std::vector<int> wanted = p.labels.empty() ? std::vector<int>{p.label} : p.labels;
   std::sort(wanted.begin(), wanted.end());
   wanted.erase(std::unique(wanted.begin(), wanted.end()), wanted.end());
@@ -198,24 +223,53 @@ Result<LabelSurfaces> runSurfaceRecipes(const image::LabelVolume& labels, const 
     SurfaceParams q = p;
     q.label = wanted[n];
     q.labels.clear();
-    auto r = runSurfaceRecipe(work, q, ctx, tetSizeMm);
-    if (!r) return Error{r.error().kind, "label " + std::to_string(wanted[n]) + ": " + r.error().message};
+    SurfaceResult partial;
+    auto r = runSurfaceRecipe(work, q, ctx, tetSizeMm, failed ? &partial : nullptr);
+    if (!r) {
+      if (failed && r.error().kind != ErrorKind::Cancelled) {
+        out.emplace_back(wanted[n], std::move(partial));
+        *failed = std::move(out);
+      }
+      return Error{r.error().kind, "label " + std::to_string(wanted[n]) + ": " + r.error().message};
+    }
     out.emplace_back(wanted[n], std::move(r).value());
   }
   std::pair<int, int> first{-1, -1};  // the first two labels whose bodies cross
+  std::vector<std::vector<int32_t>> crossing(out.size());  // each body's triangles that cross another body
   if (out.size() > 1) {
     const Surface all = mergedSurface(out);
     std::vector<int> body;
-    for (size_t b = 0; b < out.size(); ++b) body.insert(body.end(), out[b].second.final.triangles.size(), int(b));
+    std::vector<int32_t> local;  // a triangle's index in its own body
+    for (size_t b = 0; b < out.size(); ++b)
+      for (int32_t t = 0; t < int32_t(out[b].second.final.triangles.size()); ++t) {
+        body.push_back(int(b));
+        local.push_back(t);
+      }
     for (auto [x, y] : intersectingTriangles(all))
       if (body[size_t(x)] != body[size_t(y)]) {
         if (rep.crossings++ == 0) first = {out[size_t(body[size_t(x)])].first, out[size_t(body[size_t(y)])].first};
+        for (int32_t t : {x, y}) crossing[size_t(body[size_t(t)])].push_back(local[size_t(t)]);
       }
   }
   if (report) *report = rep;
-  if (rep.crossings > 0)
-    return badInput("the bodies of labels " + std::to_string(first.first) + " and " + std::to_string(first.second) +
-                    " overlap (" + std::to_string(rep.crossings) + " crossing triangle pairs)");
+  if (rep.crossings > 0) {
+    const std::string message = "the bodies of labels " + std::to_string(first.first) + " and " +
+                                std::to_string(first.second) + " overlap (" + std::to_string(rep.crossings) +
+                                " crossing triangle pairs)";
+    if (failed) {
+      for (size_t b = 0; b < out.size(); ++b) {
+        auto& t = crossing[b];
+        std::sort(t.begin(), t.end());
+        t.erase(std::unique(t.begin(), t.end()), t.end());
+        if (t.empty()) continue;
+        out[b].second.failedStage = "bodies";
+        out[b].second.failure = message;
+        out[b].second.offending = std::move(t);
+      }
+      *failed = std::move(out);
+    }
+    return badInput(message);
+  }
   return out;
 }
 

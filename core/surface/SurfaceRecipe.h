@@ -87,24 +87,34 @@ struct SurfaceResult {
   RemeshReport remesh;
   ShapeFigures shape;
   int64_t droppedTriangles = 0;  // iso-surface triangles of components apart from the largest
+  // A recipe that failed: the stage that failed (isosurface ... repair; "bodies" where two bodies
+  // cross), its error, `final` the surface that stage was given, and the triangles of it that fail
+  // validation (or cross the other body), for the workstation to show where it failed.
+  std::string failedStage, failure;
+  std::vector<int32_t> offending;
+  bool failed() const { return !failedStage.empty(); }
 };
 
-// tetSizeMm: the TetGen size L that follows, the remeshing target when remesh_edge_mm is 0.
+// tetSizeMm: the TetGen size L that follows, the remeshing target when remesh_edge_mm is 0. When it
+// fails (other than cancelled), `failed` (if given) gets the result as far as it got.
 Result<SurfaceResult> runSurfaceRecipe(const image::LabelVolume& labels, const SurfaceParams& p, const TaskContext& ctx,
-                                       double tetSizeMm = 0);
+                                       double tetSizeMm = 0, SurfaceResult* failed = nullptr);
 nlohmann::json toJson(const SurfaceResult& r);
 
 // Several bones in one run: one closed body per label of p.labels (or p.label alone). Where two of
 // them touch or nearly touch, each one's voxels within a voxel of the other (two for SQCS, whose
 // clustering moves nodes further) are left out of its surface, so smoothing cannot make them overlap; the final surfaces are then checked against each
-// other exactly, and a crossing is an error naming the two labels.
+// other exactly, and a crossing is an error naming the two labels. When it fails, `failed` (if given)
+// gets the bodies made, the one that failed last (or, for a crossing, every body, the crossing
+// triangles its offending ones).
 using LabelSurfaces = std::vector<std::pair<int, SurfaceResult>>;
 struct BodiesReport {
   int64_t contactVoxels = 0;  // voxels left out where bodies touch
   int64_t crossings = 0;      // triangle pairs of different bodies that meet (0 when returned)
 };
 Result<LabelSurfaces> runSurfaceRecipes(const image::LabelVolume& labels, const SurfaceParams& p, const TaskContext& ctx,
-                                        double tetSizeMm = 0, BodiesReport* report = nullptr);
+                                        double tetSizeMm = 0, BodiesReport* report = nullptr,
+                                        LabelSurfaces* failed = nullptr);
 nlohmann::json toJson(const LabelSurfaces& r, const BodiesReport& report);
 
 // All bodies as one surface (for STL, PLY, OBJ): the triangles of each, nodes renumbered.

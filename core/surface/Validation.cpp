@@ -74,6 +74,40 @@ ValidationReport validateSurface(const Surface& s) {
   return r;
 }
 
+std::vector<int32_t> offendingTriangles(const Surface& s) {
+  const auto n = int32_t(s.triangles.size());
+  std::vector<char> bad(size_t(n), 0);
+  const auto edges = edgeUses(s);
+  const double diag = boundingDiagonal(s);
+  std::set<std::array<int32_t, 3>> seen;
+  for (int32_t t = 0; t < n; ++t) {
+    const Triangle& x = s.triangles[t];
+    for (int e = 0; e < 3; ++e) {
+      const EdgeUse& use = edges.at(edgeKey(x[e], x[(e + 1) % 3]));
+      bad[t] |= use.count != 2 || use.balance != 0;
+    }
+    bad[t] |= x[0] == x[1] || x[1] == x[2] || x[0] == x[2] || norm(triangleNormal(s, x)) <= 1e-12 * diag * diag;
+    std::array<int32_t, 3> sorted = x;
+    std::sort(sorted.begin(), sorted.end());
+    bad[t] |= !seen.insert(sorted).second;
+  }
+  for (const auto& [v, fans] : nonManifoldVertices(s))
+    for (const auto& fan : fans)
+      for (int32_t t : fan) bad[t] = 1;
+  for (auto [a, b] : intersectingTriangles(s)) bad[a] = bad[b] = 1;
+  std::vector<int32_t> comp;
+  if (const int parts = connectedTriangleComponents(s, edges, comp); parts > 1) {
+    std::vector<int64_t> size(size_t(parts), 0);
+    for (int32_t c : comp) ++size[size_t(c)];
+    const auto largest = int32_t(std::max_element(size.begin(), size.end()) - size.begin());
+    for (int32_t t = 0; t < n; ++t) bad[t] |= comp[t] != largest;
+  }
+  std::vector<int32_t> out;
+  for (int32_t t = 0; t < n; ++t)
+    if (bad[t]) out.push_back(t);
+  return out;
+}
+
 std::string ValidationReport::problems() const {
   std::string p;
   auto add = [&p](int64_t n, const char* what) {

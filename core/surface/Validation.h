@@ -37,6 +37,12 @@ struct ValidationReport {
 ValidationReport validateSurface(const Surface& s);
 nlohmann::json toJson(const ValidationReport& r);
 
+// The triangles that make a surface fail validation, sorted, each once: on a hole's edge, a
+// non-manifold edge or vertex, an inconsistently oriented edge; degenerate, duplicate and
+// self-intersecting ones; and those of every component but the largest. What the workstation
+// highlights on a surface that failed.
+std::vector<int32_t> offendingTriangles(const Surface& s);
+
 // Pairs of triangles that meet other than at their common nodes or edge (exact predicates; see
 // TriangleIntersection.h), found through a uniform grid.
 std::vector<std::pair<int32_t, int32_t>> intersectingTriangles(const Surface& s);

@@ -15,6 +15,7 @@
 #include <QWheelEvent>
 #include <cmath>
 #include <memory>
+#include <utility>
 
 #include "../core/TempDir.h"
 #include "MainWindow.h"
@@ -126,6 +127,7 @@ class MessageBoxWatch : public QObject {
     timer_.start();
   }
   const QString& text() const { return text_; }
+  QString take() { return std::exchange(text_, QString()); }  // the boxes' text so far, then none
 
  private:
   QTimer timer_;

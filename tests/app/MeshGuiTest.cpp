@@ -365,6 +365,64 @@ class MeshGuiTest : public QObject {
     QVERIFY(window_->tets());  // the previous mesh stays
   }
 
+  // A recipe that fails leaves something to look at (issue 16): SQCS clustering on a 6 x 6 x 6 grid
+  // makes a surface the repair may not move that far. The stage table shows the stages that ran and
+  // the one that failed, the report why, and the 3D view the surface it failed on, ghosted, with its
+  // offending triangles in red; TetGen waits for a surface that passed. SDS again mends it.
+  void aFailedSurfaceShowsWhereItFailed() {
+    QVERIFY(!window_->surfaces().empty());
+    window_->findChild<QDockWidget*>("mesh")->raise();
+    app::MeshPanel* panel = window_->meshPanel();
+    auto* recipe = panel->findChild<QComboBox*>("surface-recipe");
+    recipe->setFocus();
+    QTest::keyClick(recipe, Qt::Key_Down);  // SDS -> SQCS
+    QCOMPARE(recipe->currentIndex(), 2);
+    QVERIFY(panel->surfaceParams().recipe == surface::SurfaceRecipeKind::Sqcs);
+    for (int a = 0; a < 3; ++a) {
+      auto* box = panel->findChild<QDoubleSpinBox*>(QString("divisions_%1").arg(a));
+      QVERIFY(box);
+      box->setFocus();
+      box->selectAll();
+      QTest::keyClicks(box, "6");
+      QTest::keyClick(box, Qt::Key_Return);
+      QCOMPARE(box->value(), 6.0);
+    }
+    QVERIFY2(boxes_.text().isEmpty(), qPrintable(boxes_.text()));
+    click(panel->button("run-surface"));
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->busy(), 60000);
+    QVERIFY(panel->surfaceParams().cluster.divisions == (std::array<int, 3>{6, 6, 6}));
+    QTRY_VERIFY2(!boxes_.text().isEmpty(), qPrintable(panel->report()->toPlainText()));
+    const QString warning = boxes_.take();
+    QVERIFY2(warning.contains("SQCS") && warning.contains("in red"), qPrintable(warning));
+    QVERIFY(window_->surfaces().empty());
+    QVERIFY(!window_->tets());
+    QCOMPARE(window_->failedSurfaces().size(), size_t(1));
+    const auto& failed = window_->failedSurfaces().front().second;
+    QCOMPARE(QString::fromStdString(failed.failedStage), QString("repair"));
+    QVERIFY(!failed.offending.empty());
+    QCOMPARE(window_->view3D()->scene().highlightedTriangles(), int64_t(failed.offending.size()));
+    QCOMPARE(window_->view3D()->scene().visibleSurfaces(), 1);
+    QTableWidget* stages = panel->stageTable();
+    QCOMPARE(stages->rowCount(), 4);  // isosurface, smooth, quadric_clustering, then the failed repair
+    QCOMPARE(stages->item(2, 1)->text(), QString("quadric_clustering"));
+    QCOMPARE(stages->item(3, 1)->text(), QString("repair: failed"));
+    QVERIFY2(panel->report()->toPlainText().contains("repair failed"), qPrintable(panel->report()->toPlainText()));
+    // The guide says what failed and what to try, once it looks again (it polls).
+    auto* hint = window_->findChild<QLabel*>("guide-hint");
+    QTRY_VERIFY2(hint->text().contains("The last surface failed"), qPrintable(hint->text()));
+    QCOMPARE(panel->findChild<QLabel*>("tet-summary")->text(), QString("No volume mesh yet"));
+    screenshot(window_.get(), "mesh-surface-failed");
+    click(panel->button("run-tets"));
+    QVERIFY(!window_->busy());
+    QVERIFY(window_->statusBar()->currentMessage().contains("Make the surfaces first"));
+    recipe->setFocus();
+    QTest::keyClick(recipe, Qt::Key_Up);  // SQCS -> SDS, its defaults
+    QCOMPARE(recipe->currentIndex(), 1);
+    mesh(3.0);
+    QVERIFY(window_->failedSurfaces().empty());
+    QCOMPARE(window_->view3D()->scene().highlightedTriangles(), int64_t(0));
+  }
+
   // The deck's provenance is the session: `osteomesh-cli run DECK.inp` gives the exported label map
   // voxel for voxel (issue 16: it had recorded 300 iterations where 1000 ran with Step, a filter never
   // applied, the wrong label, no ROI, no clean-up). The snake is stepped twice by amounts that are

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "phantom/LimbPhantom.h"
 #include "surface/IsoSurface.h"
 #include "surface/Repair.h"
 #include "surface/Separation.h"
@@ -225,4 +226,59 @@ TEST(Separation, OpensANarrowGapAndLeavesWideOnesAlone) {
   separateSheets(a, 0.6, 0.45);
   EXPECT_GE(thinnest(a, true), 0.5);
   EXPECT_TRUE(intersectingTriangles(a).empty());
+}
+
+TEST(Validation, OffendingTrianglesAreTheHolesRimsAndNoneOfAClosedSurface) {
+  Surface s = sphereSurface();
+  EXPECT_TRUE(offendingTriangles(s).empty());
+  // Removing one triangle leaves a hole whose three rim edges each have one triangle left.
+  const Triangle gone = s.triangles[100];
+  s.triangles.erase(s.triangles.begin() + 100);
+  const auto bad = offendingTriangles(s);
+  ASSERT_EQ(bad.size(), 3u);
+  for (int32_t t : bad) {
+    int shared = 0;
+    for (int32_t v : s.triangles[t]) shared += v == gone[0] || v == gone[1] || v == gone[2];
+    EXPECT_EQ(shared, 2) << "triangle " << t << " is not on the hole's rim";
+  }
+}
+
+// Clustering a tube (the phantom's tibia) on a 6 x 6 x 6 grid leaves what the repair may not move
+// that far: the recipe fails, and what it made so far comes back with the triangles that failed.
+TEST(Surface, AFailedRecipeReturnsItsStagesAndTheOffendingTriangles) {
+  phantom::LimbPhantomParams pp;
+  pp.nx = pp.ny = 64;
+  pp.nz = 48;
+  SurfaceParams p;
+  p.label = phantom::kTibiaLabel;
+  p.recipe = SurfaceRecipeKind::Sqcs;
+  p.cluster.divisions = {6, 6, 6};
+  SurfaceResult failed;
+  auto r = runSurfaceRecipe(phantom::makeLimbPhantom(pp).truth, p, TaskContext{}, 0, &failed);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("SQCS"), std::string::npos) << r.error().message;
+  EXPECT_TRUE(failed.failed());
+  EXPECT_EQ(failed.failedStage, "repair");
+  EXPECT_EQ(failed.failure, r.error().message);
+  ASSERT_EQ(failed.stages.size(), 3u);
+  EXPECT_EQ(failed.stages[2].name, "quadric_clustering");
+  EXPECT_EQ(failed.final.triangles.size(), size_t(failed.stages[2].stats.elements));
+  ASSERT_FALSE(failed.offending.empty());
+  EXPECT_LT(failed.offending.size(), failed.final.triangles.size());
+  EXPECT_EQ(failed.offending, offendingTriangles(failed.final));
+  EXPECT_FALSE(failed.iso.empty());
+  // Several labels: the bodies made before the failing one come back too, only it marked. The
+  // fibula, relabelled 2 so that it is made first, passes on the same grid.
+  auto labels = phantom::makeLimbPhantom(pp).truth;
+  for (auto& v : labels.data)
+    if (v == phantom::kFibulaLabel) v = 2;
+  p.labels = {2, 6};
+  LabelSurfaces bodies;
+  auto rs = runSurfaceRecipes(labels, p, TaskContext{}, 0, nullptr, &bodies);
+  ASSERT_FALSE(rs);
+  ASSERT_EQ(bodies.size(), 2u) << rs.error().message;
+  EXPECT_FALSE(bodies[0].second.failed());
+  EXPECT_FALSE(bodies[0].second.final.empty());
+  EXPECT_TRUE(bodies[1].second.failed());
+  EXPECT_NE(rs.error().message.find("label 6"), std::string::npos) << rs.error().message;
 }

@@ -26,6 +26,8 @@ Result<std::unique_ptr<LabelCompetition>> LabelCompetition::create(image::FloatV
     if (!rc) return rc.error();
     lc->fronts_.push_back(std::move(rc).value());
   }
+  if (lc->fronts_.size() > 1)
+    for (auto& f : lc->fronts_) f->recordFlips();
   return lc;
 }
 
@@ -116,6 +118,35 @@ Result<SnakeStatus> LabelCompetition::run(int iterations, TaskContext& ctx, cons
 }
 
 void LabelCompetition::renewBarriers(const std::vector<const float*>& phi, const std::vector<char>& alive) {
+  // Since the last meeting a barrier can have changed only where a front crossed a voxel: there
+  // alone it is renewed, when every front can say where it did (the whole grid is a pass per
+  // front through several volumes, most of an iteration of a large run).
+  std::vector<int64_t> changed;
+  bool incremental = barriersValid_;
+  for (auto& f : fronts_)
+    if (auto flips = f->takeFlips()) changed.insert(changed.end(), flips->begin(), flips->end());
+    else incremental = false;
+  barriersValid_ = true;
+  if (incremental) {
+    std::sort(changed.begin(), changed.end());
+    changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
+    const Geometry& g = fronts_.front()->grid();
+    const int64_t p = RegionCompetition::kPad;
+    const Index3 d{g.dims[0] + 2 * p, g.dims[1] + 2 * p, g.dims[2] + 2 * p};
+    std::vector<uint8_t> blocked(changed.size());
+    for (size_t f = 0; f < fronts_.size(); ++f) {
+      if (!alive[f]) continue;
+      for (size_t c = 0; c < changed.size(); ++c) {
+        const int64_t o = changed[c], i = o % g.dims[0], j = (o / g.dims[0]) % g.dims[1], k = o / (g.dims[0] * g.dims[1]);
+        const int64_t q = (i + p) + d[0] * ((j + p) + d[1] * (k + p));
+        bool other = false;
+        for (size_t e = 0; e < fronts_.size() && !other; ++e) other = e != f && phi[e][q] <= 0;
+        blocked[c] = other;
+      }
+      fronts_[f]->setBarrierAt(changed, blocked);
+    }
+    return;
+  }
   const size_t n = size_t(fronts_.front()->grid().voxelCount());
   std::vector<uint8_t> claims(n, 0), blocked(n);
   std::vector<image::LabelVolume> held;
@@ -131,6 +162,7 @@ void LabelCompetition::renewBarriers(const std::vector<const float*>& phi, const
 }
 
 void LabelCompetition::rewind() {
+  barriersValid_ = false;
   for (auto& f : fronts_) {
     f->rewind();
     f->setBarrier({});

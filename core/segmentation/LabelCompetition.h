@@ -40,6 +40,7 @@ class LabelCompetition {
   image::LabelVolume labelsOf(const std::vector<const float*>& phi) const;
   std::vector<uint8_t> values_;
   std::vector<std::unique_ptr<RegionCompetition>> fronts_;  // one per value
+  bool barriersValid_ = false;  // renewed once since the start or the last rewind: later renewals may be local
   mutable int64_t contested_ = 0;
 };
 

@@ -23,6 +23,7 @@ NarrowBand::NarrowBand(image::FloatVolume& phi, std::vector<float> propagation, 
 }
 
 void NarrowBand::restart() {
+  flips_.clear();
   for (int64_t o : band_) layer_[size_t(o)] = 0;
   band_.clear();
   rebuild();
@@ -101,10 +102,13 @@ void NarrowBand::rebuild() {
       value[size_t(n)] = phi[q] <= 0 ? -(nearest + float(h_)) : nearest + float(h_);
     });
     for (size_t n = 0; n < next.size(); ++n) phi[next[n]] = value[n];
-    band_.insert(band_.end(), next.begin(), next.end());
+    // The crossing (found in band or slice order) and each layer are sorted: merging them keeps
+    // the band sorted in linear time.
+    std::vector<int64_t> merged(band_.size() + next.size());
+    std::merge(band_.begin(), band_.end(), next.begin(), next.end(), merged.begin());
+    band_ = std::move(merged);
     last = std::move(next);
   }
-  std::sort(band_.begin(), band_.end());
   front_ = std::move(zero);
   update_.assign(front_.size(), 0.0f);
 }
@@ -213,6 +217,7 @@ NarrowBand::Step NarrowBand::iterate() {
   dt *= h_;
   std::vector<int64_t> moved(size_t(chunks), 0);
   std::vector<double> sq(size_t(chunks), 0.0);
+  std::vector<std::vector<int64_t>> flipped(recording_ ? size_t(chunks) : 0);
   parallelFor(0, chunks, [&](int64_t c) {
     for (int64_t b = c * kChunk; b < std::min(n, (c + 1) * kChunk); ++b) {
       float& v = phi[front_[size_t(b)]];
@@ -220,7 +225,10 @@ NarrowBand::Step NarrowBand::iterate() {
       sq[size_t(c)] += double(change) * change;
       const bool wasIn = v <= 0;
       v += change;
-      moved[size_t(c)] += (v <= 0) != wasIn;
+      if ((v <= 0) != wasIn) {
+        ++moved[size_t(c)];
+        if (recording_) flipped[size_t(c)].push_back(front_[size_t(b)]);
+      }
     }
   });
   Step s;
@@ -229,6 +237,7 @@ NarrowBand::Step NarrowBand::iterate() {
     s.moved += moved[size_t(c)];
     sum += sq[size_t(c)];
   }
+  for (const auto& f : flipped) flips_.insert(flips_.end(), f.begin(), f.end());
   s.rmsChange = n ? std::sqrt(sum / double(n)) : 0.0;
   rebuild();
   return s;

@@ -10,6 +10,7 @@
 // exactly, every iteration (the convergence test).
 #include <cstdint>
 #include <functional>
+#include <utility>
 #include <vector>
 
 #include "base/Result.h"
@@ -32,9 +33,13 @@ class NarrowBand {
   };
   // One iteration.
   Step iterate();
-  void restart();  // phi was replaced (rewind): the band is found again
+  void restart();  // phi was replaced (rewind): the band is found again (and the flips forgotten)
   std::vector<float>& propagation() { return prop_; }  // for barriers: written between iterations
   size_t bandSize() const { return band_.size(); }
+  // With recording on, the voxels whose phi changed sign (crossed the contour) are kept, in a fixed
+  // order, until taken: where other fronts' barriers may have to change (LabelCompetition).
+  void recordFlips(bool on) { recording_ = on; }
+  std::vector<int64_t> takeFlips() { return std::exchange(flips_, {}); }
 
  private:
   void rebuild();  // the band around the zero crossing, phi there re-distanced
@@ -47,6 +52,8 @@ class NarrowBand {
   std::vector<float> update_;
   std::vector<int8_t> layer_;  // per voxel: its band layer + 1 while rebuilding (0: not in the band)
   double h_ = 1;               // the smallest spacing: the layers' step, as ITK's sparse field's
+  bool recording_ = false;
+  std::vector<int64_t> flips_;
 };
 
 }  // namespace osteo::segmentation

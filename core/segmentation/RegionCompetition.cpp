@@ -254,6 +254,7 @@ void RegionCompetition::buildSolver() {
     for (float& v : adv) v *= float(params_.advection);
     std::vector<float>().swap(speed_.data);  // before the band is made: one float volume less at the peak
     solver_->band = std::make_unique<NarrowBand>(phi_, std::move(prop), std::move(curv), float(params_.curvature), std::move(adv));
+    solver_->band->recordFlips(recordFlips_);
     solver_->speed = solver_->band->propagation().data();
     solver_->blockedSpeed = float(-params_.propagation);
   } else {
@@ -280,6 +281,47 @@ void RegionCompetition::setBarrier(const std::vector<uint8_t>& blocked) {
                               in[0] * (std::clamp<int64_t>(j - kPad, 0, in[1] - 1) + in[1] * std::clamp<int64_t>(k - kPad, 0, in[2] - 1));
         speed[o] = !blocked.empty() && blocked[size_t(inner)] ? solver_->blockedSpeed : unblocked_[size_t(o)];
       }
+}
+
+void RegionCompetition::setBarrierAt(const std::vector<int64_t>& voxels, const std::vector<uint8_t>& blocked) {
+  buildSolver();
+  float* speed = solver_->speed;
+  const Index3 d = phi_.geom.dims, in = inner_.dims;
+  if (unblocked_.empty()) {
+    if (std::none_of(blocked.begin(), blocked.end(), [](uint8_t b) { return b != 0; })) return;
+    unblocked_.assign(speed, speed + phi_.data.size());
+  }
+  for (size_t v = 0; v < voxels.size(); ++v) {
+    const int64_t o = voxels[v];
+    const Index3 c{o % in[0], (o / in[0]) % in[1], o / (in[0] * in[1])};
+    // The padded voxels that clamp to it (setBarrier's): its copy, and on the grid's border the
+    // padding that replicates it.
+    int64_t lo[3], hi[3];
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = c[a] == 0 ? 0 : c[a] + kPad;
+      hi[a] = c[a] == in[a] - 1 ? d[a] - 1 : c[a] + kPad;
+    }
+    for (int64_t z = lo[2]; z <= hi[2]; ++z)
+      for (int64_t y = lo[1]; y <= hi[1]; ++y)
+        for (int64_t x = lo[0]; x <= hi[0]; ++x) {
+          const int64_t p = x + d[0] * (y + d[1] * z);
+          speed[p] = blocked[v] ? solver_->blockedSpeed : unblocked_[size_t(p)];
+        }
+  }
+}
+
+std::optional<std::vector<int64_t>> RegionCompetition::takeFlips() {
+  if (!recordFlips_ || !solver_ || !solver_->band || std::exchange(rewound_, false)) {
+    if (solver_ && solver_->band) solver_->band->takeFlips();
+    return std::nullopt;
+  }
+  const Index3 d = phi_.geom.dims, in = inner_.dims;
+  std::vector<int64_t> out;
+  for (int64_t p : solver_->band->takeFlips()) {
+    const int64_t i = p % d[0] - kPad, j = (p / d[0]) % d[1] - kPad, k = p / (d[0] * d[1]) - kPad;
+    if (i >= 0 && j >= 0 && k >= 0 && i < in[0] && j < in[1] && k < in[2]) out.push_back(i + in[0] * (j + in[1] * k));
+  }
+  return out;
 }
 
 Result<SnakeStatus> RegionCompetition::runNarrowBand(int iterations, TaskContext& ctx, const IterationHook& hook) {
@@ -337,6 +379,7 @@ Result<SnakeStatus> RegionCompetition::run(int iterations, TaskContext& ctx, con
 void RegionCompetition::rewind() {
   phi_ = initial_;
   status_ = {};
+  rewound_ = true;
   if (solver_ && solver_->band) solver_->band->restart();
 }
 

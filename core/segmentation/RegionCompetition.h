@@ -6,6 +6,7 @@
 // A session is resumable: run N iterations, look, run more, or rewind to the bubbles.
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -84,6 +85,13 @@ class RegionCompetition {
   // Where `blocked` (on the caller's grid, one byte per voxel) is non-zero the speed becomes -1 for
   // the next runs: another label holds the voxel and pushes this front back. An empty vector lifts it.
   void setBarrier(const std::vector<uint8_t>& blocked);
+  // The same for some voxels only (offsets on the caller's grid, blocked[n] for voxels[n]).
+  void setBarrierAt(const std::vector<int64_t>& voxels, const std::vector<uint8_t>& blocked);
+  // From now on the voxels that cross the contour are kept (our narrow band only): takeFlips gives
+  // those since its last call (offsets on the caller's grid, in a fixed order), or nothing where
+  // the solver cannot say (ITK's, or rewound since the last call).
+  void recordFlips() { recordFlips_ = true; }
+  std::optional<std::vector<int64_t>> takeFlips();
   const SnakeStatus& status() const { return status_; }
   const image::FloatVolume& levelSet() const { return phi_; }  // on the grid padded by kPad voxels
   static constexpr int64_t kPad = 2;
@@ -96,6 +104,7 @@ class RegionCompetition {
   Geometry inner_;  // the caller's grid
   image::FloatVolume speed_, phi_, initial_;
   std::vector<float> unblocked_;  // the solver's speed before any barrier (kept once one is set)
+  bool recordFlips_ = false, rewound_ = false;
   SnakeParams params_;
   SnakeStatus status_;
   struct Solver;  // ITK's level-set function over the speed, or our narrow band; built on the first run

@@ -16,7 +16,7 @@ int64_t bytesPerVoxel(const Stage& s) {
           std::set<uint8_t> labels;
           for (const auto& b : p.bubbles) labels.insert(b.label);
           for (const auto& b : p.bubblesMm) labels.insert(b.label);
-          return 8 + 16 * int64_t(std::max<size_t>(labels.size(), 1));
+          return 8 + 12 * int64_t(std::max<size_t>(labels.size(), 1));
         } else if constexpr (std::is_same_v<P, image::AnisoParams> || std::is_same_v<P, image::GaussianParams> ||
                              std::is_same_v<P, image::MedianParams> || std::is_same_v<P, image::WienerParams> ||
                              std::is_same_v<P, image::StretchParams>) {

@@ -4,8 +4,9 @@
 // with a message instead of swapping or being killed halfway. Bytes per voxel of the working grid,
 // measured with segment_bench on vhf-knee (peak resident memory over the grid's voxels):
 //   filters 12 (input, output and one float buffer), probability maps 8, classifier 24 (its
-//   features), region competition 8 + 16 per competing label (whole 512 x 512 x 350 volume, four
-//   bones: 6,689 MB = 73 bytes per voxel; a tibia ROI: 21), clean-up stages 8 (a distance map and masks).
+//   features), region competition 8 + 12 per competing label (each front's level set, speed, the
+//   speed before barriers and its band marks; whole 512 x 512 x 350 volume, four bones: 5,236 MB =
+//   60 bytes per voxel), clean-up stages 8 (a distance map and masks).
 // Mesh stages are bounded by their element caps instead.
 #include <cstdint>
 

@@ -224,9 +224,8 @@ Result<std::unique_ptr<RegionCompetition>> RegionCompetition::create(image::Floa
   rc->params_ = p;
   rc->inner_ = speed.geom;
   rc->speed_ = padReplicate(speed, kPad);
-  const Index3 padShift{shift[0] - kPad, shift[1] - kPad, shift[2] - kPad};
-  rc->initial_ = bubbleLevelSet(rc->speed_.geom, p.bubbles, padShift);
-  rc->phi_ = rc->initial_;
+  rc->padShift_ = {shift[0] - kPad, shift[1] - kPad, shift[2] - kPad};
+  rc->phi_ = bubbleLevelSet(rc->speed_.geom, p.bubbles, rc->padShift_);
   return rc;
 }
 
@@ -377,7 +376,8 @@ Result<SnakeStatus> RegionCompetition::run(int iterations, TaskContext& ctx, con
 }
 
 void RegionCompetition::rewind() {
-  phi_ = initial_;
+  // Made again from the bubbles (exactly as at the start) rather than kept: a float volume less.
+  phi_ = bubbleLevelSet(phi_.geom, params_.bubbles, padShift_);
   status_ = {};
   rewound_ = true;
   if (solver_ && solver_->band) solver_->band->restart();

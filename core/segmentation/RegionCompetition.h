@@ -102,7 +102,8 @@ class RegionCompetition {
  private:
   RegionCompetition() = default;
   Geometry inner_;  // the caller's grid
-  image::FloatVolume speed_, phi_, initial_;
+  image::FloatVolume speed_, phi_;
+  Index3 padShift_{0, 0, 0};  // the padded grid's first voxel in scan indices (the bubbles' frame)
   std::vector<float> unblocked_;  // the solver's speed before any barrier (kept once one is set)
   bool recordFlips_ = false, rewound_ = false;
   SnakeParams params_;

@@ -280,13 +280,13 @@ TEST(BubbleSuggestions, OneBubbleInEachBoneOfThePhantomAndNoneInTheTable) {
 }
 
 TEST(StageMemory, AWholeScanThatCannotFitStopsBeforeTheSnakeStarts) {
-  // The whole vhf-knee volume with four competing bones: 6,689 MB measured at the peak.
+  // The whole vhf-knee volume with four competing bones: 5,236 MB measured at the peak.
   const int64_t voxels = 512LL * 512 * 350;
   segmentation::SnakeParams snake;
   for (uint8_t label : {6, 7, 16, 17}) snake.bubbles.push_back({{256, 256, 100}, 5, label});
   const pipeline::Stage stage = snake;
   const double estimateMb = double(pipeline::stageMemoryEstimate(stage, voxels)) / (1024.0 * 1024.0);
-  EXPECT_NEAR(estimateMb, 6689, 0.1 * 6689);
+  EXPECT_NEAR(estimateMb, 5236, 0.1 * 5236);
   EXPECT_TRUE(pipeline::checkStageMemory(stage, voxels, int64_t(24) << 30));
   EXPECT_TRUE(pipeline::checkStageMemory(stage, voxels, 0));  // unknown: not checked
   auto refused = pipeline::checkStageMemory(stage, voxels, int64_t(2) << 30);

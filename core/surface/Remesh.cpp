@@ -10,6 +10,7 @@
 #include "surface/MeshTopology.h"
 #include "surface/Separation.h"
 #include "surface/Smoothing.h"
+#include "surface/Untangle.h"
 #include "surface/Validation.h"
 #include "surface/SurfaceDistance.h"
 
@@ -326,9 +327,17 @@ Result<Surface> remesh(const Surface& in, const RemeshParams& p, double voxelMm,
     }
   }
   Surface out = fromHalfEdge(m);
+  // The volume offset can push nodes across a narrow gap the remeshing left (8 crossing pairs in a
+  // million triangles on a long bone): those nodes go back towards where the remeshing put them.
+  const Surface remeshed = out;
   restoreVolume(out, signedVolume(in), p.approximation * voxelMm);
+  int64_t crossing = int64_t(intersectingTriangles(out).size());
+  if (crossing > 0) {
+    untangle(out, remeshed);
+    crossing = int64_t(intersectingTriangles(out).size());
+  }
   bool fellBack = false;
-  if (!intersectingTriangles(out).empty()) {  // the input does not cross itself: keep it instead
+  if (crossing > 0) {  // the input does not cross itself: keep it instead
     out = in;
     fellBack = true;
   }
@@ -337,6 +346,7 @@ Result<Surface> remesh(const Surface& in, const RemeshParams& p, double voxelMm,
     *report = {};
     report->targetMm = target;
     report->fellBack = fellBack;
+    report->crossingPairs = crossing;
     report->separatedNodes = separated;
     report->minTargetMm = refSize.empty() ? target : *std::min_element(refSize.begin(), refSize.end());
     double sum = 0, lo = std::numeric_limits<double>::infinity(), hi = 0, ang = 180;

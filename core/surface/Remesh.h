@@ -41,6 +41,7 @@ struct RemeshReport {
   double minEdgeMm = 0, meanEdgeMm = 0, maxEdgeMm = 0;
   double minAngleDeg = 0;                // smallest triangle angle of the result
   bool fellBack = false;                 // the remeshed surface crossed itself: the input was kept
+  int64_t crossingPairs = 0;             // the remeshed surface's crossing triangle pairs (fellBack when any)
   int64_t separatedNodes = 0;            // nodes moved apart where walls or gaps were thinner than min_gap
 };
 

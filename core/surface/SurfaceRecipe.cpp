@@ -161,6 +161,7 @@ nlohmann::json toJson(const SurfaceResult& r) {
           {"kept_percent", r.shape.keptPercent},
           {"remesh",
            {{"fell_back", r.remesh.fellBack},
+            {"crossing_pairs", r.remesh.crossingPairs},
             {"separated_nodes", r.remesh.separatedNodes},
             {"target_mm", r.remesh.targetMm},
             {"min_target_mm", r.remesh.minTargetMm},

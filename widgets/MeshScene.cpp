@@ -19,6 +19,9 @@
 #include "surface/SurfaceVtk.h"
 
 namespace osteo::widgets {
+namespace {
+constexpr double kGhost[3] = {0.8, 0.8, 0.85};  // what is shown behind a selection or a failure
+}  // namespace
 
 std::array<uint8_t, 3> qualityColour(volmesh::QualityMeasure m, double v) {
   // t = 0 poor ... 1 good, over the range a mesh user reads: rho [0, 1], dihedral [0, 70.5] degrees,
@@ -42,7 +45,7 @@ MeshScene::MeshScene(vtkRenderer* renderer) : renderer_(renderer) {
     renderer_->AddActor(*a);
   }
   ghost_->GetProperty()->SetOpacity(0.12);
-  ghost_->GetProperty()->SetColor(0.8, 0.8, 0.85);
+  ghost_->GetProperty()->SetColor(kGhost[0], kGhost[1], kGhost[2]);
   ghost_->PickableOff();
   solid_->GetProperty()->EdgeVisibilityOn();  // element edges, as mesh viewers show them
   solid_->GetProperty()->SetEdgeColor(0.25, 0.25, 0.25);
@@ -83,7 +86,7 @@ void MeshScene::setSurfaces(const std::vector<LabelSurface>& surfaces) {
     }
     // A failed surface as the quality selection's ghost: grey and faint, so that the only colour in
     // the view is the offending triangles', whatever the label's colour.
-    look->SetColor(0.8, 0.8, 0.85);
+    look->SetColor(kGhost[0], kGhost[1], kGhost[2]);
     look->SetOpacity(0.25);
     if (!s.visible) continue;
     surface::Surface bad;

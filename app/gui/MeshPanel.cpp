@@ -1,5 +1,7 @@
 #include "MeshPanel.h"
 
+#include <array>
+
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QGridLayout>
@@ -235,27 +237,24 @@ void MeshPanel::showSurfaceStages(const surface::LabelSurfaces& results,
   stages_->setRowCount(rows);
   QString report;
   int row = 0;
+  auto addRow = [&](const std::array<QString, 6>& cells) {
+    for (int c = 0; c < 6; ++c) stages_->setItem(row, c, new QTableWidgetItem(cells[size_t(c)]));
+    return row++;
+  };
   for (const auto& [label, r] : results) {
     const auto l = table.find(label);
     const QString name = l ? QString::fromStdString(l->name) : QString::number(label);
-    for (const auto& st : r.stages) {
-      const QString cells[6] = {name, QString::fromStdString(st.name), QString::number(st.stats.elements),
-                                QString::number(st.stats.nodes), QString::number(st.stats.memoryMb, 'f', 2),
-                                QString::number(st.seconds, 'f', 2)};
-      for (int c = 0; c < 6; ++c) stages_->setItem(row, c, new QTableWidgetItem(cells[c]));
-      ++row;
-    }
+    for (const auto& st : r.stages)
+      addRow({name, QString::fromStdString(st.name), QString::number(st.stats.elements), QString::number(st.stats.nodes),
+              QString::number(st.stats.memoryMb, 'f', 2), QString::number(st.seconds, 'f', 2)});
     if (r.failed()) {  // the row of the stage that failed, in red, and what it was given
-      const QString cells[6] = {name, tr("%1: failed").arg(QString::fromStdString(r.failedStage)),
-                                QString::number(r.final.triangles.size()), QString::number(r.final.points.size()),
-                                QString(), QString()};
+      const int failedRow = addRow({name, tr("%1: failed").arg(QString::fromStdString(r.failedStage)),
+                                    QString::number(r.final.triangles.size()), QString::number(r.final.points.size()),
+                                    QString(), QString()});
       for (int c = 0; c < 6; ++c) {
-        auto* item = new QTableWidgetItem(cells[c]);
-        item->setForeground(QColor(200, 0, 0));
-        item->setToolTip(QString::fromStdString(r.failure));
-        stages_->setItem(row, c, item);
+        stages_->item(failedRow, c)->setForeground(QColor(200, 0, 0));
+        stages_->item(failedRow, c)->setToolTip(QString::fromStdString(r.failure));
       }
-      ++row;
       report += tr("%1: %2 failed: %3. Shown: the surface it was given, its %4 offending triangles in red (holes, "
                    "non-manifold or crossing triangles, or parts apart from the largest); change the recipe (more "
                    "smoothing, a finer reduction, a larger repair displacement) and make the surfaces again.\n")

@@ -42,10 +42,6 @@ ShapeFigures shapeFigures(double labelVolume, const Surface& iso, const Surface&
   return f;
 }
 
-}  // namespace
-
-namespace {
-
 // The recipe into r, stage by stage. A stage that fails leaves r.final the surface it was given and
 // r.failedStage its name, so the caller can show where it failed.
 Status runRecipe(const image::LabelVolume& labels, const SurfaceParams& p, const TaskContext& ctx, double tetSizeMm,
@@ -240,16 +236,15 @@ Result<LabelSurfaces> runSurfaceRecipes(const image::LabelVolume& labels, const 
   if (out.size() > 1) {
     const Surface all = mergedSurface(out);
     std::vector<int> body;
-    std::vector<int32_t> local;  // a triangle's index in its own body
-    for (size_t b = 0; b < out.size(); ++b)
-      for (int32_t t = 0; t < int32_t(out[b].second.final.triangles.size()); ++t) {
-        body.push_back(int(b));
-        local.push_back(t);
-      }
+    std::vector<int32_t> start;  // each body's first triangle in `all`
+    for (size_t b = 0; b < out.size(); ++b) {
+      start.push_back(int32_t(body.size()));
+      body.insert(body.end(), out[b].second.final.triangles.size(), int(b));
+    }
     for (auto [x, y] : intersectingTriangles(all))
       if (body[size_t(x)] != body[size_t(y)]) {
         if (rep.crossings++ == 0) first = {out[size_t(body[size_t(x)])].first, out[size_t(body[size_t(y)])].first};
-        for (int32_t t : {x, y}) crossing[size_t(body[size_t(t)])].push_back(local[size_t(t)]);
+        for (int32_t t : {x, y}) crossing[size_t(body[size_t(t)])].push_back(t - start[size_t(body[size_t(t)])]);
       }
   }
   if (report) *report = rep;

@@ -11,6 +11,13 @@
 
 namespace osteo::surface {
 
+namespace {
+
+bool repeatsNode(const Triangle& t) { return t[0] == t[1] || t[1] == t[2] || t[0] == t[2]; }
+bool zeroArea(const Surface& s, const Triangle& t, double diag) { return norm(triangleNormal(s, t)) <= 1e-12 * diag * diag; }
+
+}  // namespace
+
 // Pairs of triangles that meet other than through their common nodes and edges, exactly: each
 // triangle is tested against the later triangles of the grid cells its bounding box covers.
 std::vector<std::pair<int32_t, int32_t>> intersectingTriangles(const Surface& s) {
@@ -57,12 +64,11 @@ ValidationReport validateSurface(const Surface& s) {
   const double diag = boundingDiagonal(s);
   std::set<std::array<int32_t, 3>> seen;
   for (const auto& t : s.triangles) {
-    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) {
+    if (repeatsNode(t)) {
       ++r.degenerateTriangles;
       continue;
     }
-    const Vec3 n = triangleNormal(s, t);
-    if (norm(n) <= 1e-12 * diag * diag) ++r.degenerateTriangles;
+    if (zeroArea(s, t, diag)) ++r.degenerateTriangles;
     std::array<int32_t, 3> sorted = t;
     std::sort(sorted.begin(), sorted.end());
     if (!seen.insert(sorted).second) ++r.duplicateTriangles;
@@ -86,7 +92,7 @@ std::vector<int32_t> offendingTriangles(const Surface& s) {
       const EdgeUse& use = edges.at(edgeKey(x[e], x[(e + 1) % 3]));
       bad[t] |= use.count != 2 || use.balance != 0;
     }
-    bad[t] |= x[0] == x[1] || x[1] == x[2] || x[0] == x[2] || norm(triangleNormal(s, x)) <= 1e-12 * diag * diag;
+    bad[t] |= repeatsNode(x) || zeroArea(s, x, diag);
     std::array<int32_t, 3> sorted = x;
     std::sort(sorted.begin(), sorted.end());
     bad[t] |= !seen.insert(sorted).second;

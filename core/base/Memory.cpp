@@ -1,5 +1,8 @@
 #include "base/Memory.h"
 
+#include <sys/mman.h>
+#include <unistd.h>
+
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -19,6 +22,13 @@ int64_t statusField(const char* key, const char* file = "/proc/self/status") {
 int64_t peakResidentBytes() { return statusField("VmHWM"); }
 int64_t currentResidentBytes() { return statusField("VmRSS"); }
 int64_t availableBytes() { return statusField("MemAvailable", "/proc/meminfo"); }
+void releasePages(const void* begin, size_t bytes) {
+  static const uintptr_t page = uintptr_t(sysconf(_SC_PAGESIZE));
+  // Inward to whole pages: the allocator's bookkeeping before and after the buffer stays untouched.
+  const uintptr_t lo = (uintptr_t(begin) + page - 1) / page * page, hi = (uintptr_t(begin) + bytes) / page * page;
+  if (hi > lo) madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_DONTNEED);
+}
+
 std::string sizeText(double bytes) {
   char b[64];
   if (bytes < 1024.0 * 1024.0)

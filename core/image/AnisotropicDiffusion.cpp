@@ -46,12 +46,12 @@ FloatVolume diffuse(const FloatVolume& in, const AnisoParams& p, bool threaded, 
 
 }  // namespace
 
-Result<FloatVolume> anisotropicDiffusion(const FloatVolume& in, const AnisoParams& p, TaskContext& ctx) {
+Result<FloatVolume> anisotropicDiffusion(FloatVolume in, const AnisoParams& p, TaskContext& ctx) {
   if (auto s = osteo::validate(p); !s) return s.error();
   if (p.plane == Plane::Volume3D && p.step > 1.0 / 6.0 + 1e-12)
     return badInput("aniso: step " + std::to_string(p.step) +
                     " is unstable in 3D (6 neighbours): use a step of at most 1/6 = 0.1667");
-  return applyInPlane(in, p.plane,
+  return applyInPlane(std::move(in), p.plane,
                       [&p](const FloatVolume& b, bool threaded, const TaskContext& c) { return diffuse(b, p, threaded, c); },
                       ctx);
 }

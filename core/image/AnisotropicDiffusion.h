@@ -27,6 +27,6 @@ struct AnisoParams {
   }
 };
 
-Result<FloatVolume> anisotropicDiffusion(const FloatVolume& in, const AnisoParams& p, TaskContext& ctx);
+Result<FloatVolume> anisotropicDiffusion(FloatVolume in, const AnisoParams& p, TaskContext& ctx);
 
 }  // namespace osteo::image

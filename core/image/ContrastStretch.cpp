@@ -28,11 +28,10 @@ double stretchValue(const StretchParams& p, double x) {
   return pts[i - 1][1] + t * (pts[i][1] - pts[i - 1][1]);
 }
 
-Result<FloatVolume> contrastStretch(const FloatVolume& in, const StretchParams& p) {
+Result<FloatVolume> contrastStretch(FloatVolume in, const StretchParams& p) {
   if (auto s = validateStretch(p); !s) return s.error();
-  FloatVolume out(in.geom);
-  parallelFor(0, int64_t(in.data.size()), [&](int64_t i) { out.data[i] = float(stretchValue(p, in.data[i])); });
-  return out;
+  parallelFor(0, int64_t(in.data.size()), [&](int64_t i) { in.data[i] = float(stretchValue(p, in.data[i])); });
+  return in;
 }
 
 }  // namespace osteo::image

@@ -25,6 +25,6 @@ struct StretchParams {
 // Evaluates the curve at x.
 double stretchValue(const StretchParams& p, double x);
 Status validateStretch(const StretchParams& p);
-Result<FloatVolume> contrastStretch(const FloatVolume& in, const StretchParams& p);
+Result<FloatVolume> contrastStretch(FloatVolume in, const StretchParams& p);  // in place
 
 }  // namespace osteo::image

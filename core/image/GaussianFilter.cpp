@@ -37,7 +37,7 @@ FloatVolume convolveAxis(const FloatVolume& in, int axis, const std::vector<doub
   return out;
 }
 
-Result<FloatVolume> gaussianFilter(const FloatVolume& in, const GaussianParams& p, TaskContext& ctx) {
+Result<FloatVolume> gaussianFilter(FloatVolume in, const GaussianParams& p, TaskContext& ctx) {
   if (auto s = osteo::validate(p); !s) return s.error();
   if (p.size % 2 == 0) return badInput("gaussian: size must be odd, got " + std::to_string(p.size));
   std::vector<double> k(p.size);
@@ -47,7 +47,7 @@ Result<FloatVolume> gaussianFilter(const FloatVolume& in, const GaussianParams& 
     sum += k[t] = std::exp(-x * x / (2 * p.sigma * p.sigma));
   }
   for (double& w : k) w /= sum;
-  return applyInPlane(in, p.plane,
+  return applyInPlane(std::move(in), p.plane,
                       [&k](const FloatVolume& b, bool threaded, const TaskContext& c) {
                         FloatVolume out = b;
                         for (int a = 0; a < 3 && !c.cancelled(); ++a)

@@ -24,7 +24,7 @@ struct GaussianParams {
   }
 };
 
-Result<FloatVolume> gaussianFilter(const FloatVolume& in, const GaussianParams& p, TaskContext& ctx);
+Result<FloatVolume> gaussianFilter(FloatVolume in, const GaussianParams& p, TaskContext& ctx);
 
 // One separable pass of `kernel` (odd length, centred) along `axis` with replicate borders.
 FloatVolume convolveAxis(const FloatVolume& in, int axis, const std::vector<double>& kernel, bool threaded);

@@ -40,10 +40,10 @@ FloatVolume median(const FloatVolume& in, int size, bool threaded, const TaskCon
 
 }  // namespace
 
-Result<FloatVolume> medianFilter(const FloatVolume& in, const MedianParams& p, TaskContext& ctx) {
+Result<FloatVolume> medianFilter(FloatVolume in, const MedianParams& p, TaskContext& ctx) {
   if (auto s = osteo::validate(p); !s) return s.error();
   if (p.size % 2 == 0) return badInput("median: size must be odd, got " + std::to_string(p.size));
-  return applyInPlane(in, p.plane,
+  return applyInPlane(std::move(in), p.plane,
                       [&p](const FloatVolume& b, bool threaded, const TaskContext& c) { return median(b, p.size, threaded, c); },
                       ctx);
 }

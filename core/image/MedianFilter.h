@@ -21,6 +21,6 @@ struct MedianParams {
   }
 };
 
-Result<FloatVolume> medianFilter(const FloatVolume& in, const MedianParams& p, TaskContext& ctx);
+Result<FloatVolume> medianFilter(FloatVolume in, const MedianParams& p, TaskContext& ctx);
 
 }  // namespace osteo::image

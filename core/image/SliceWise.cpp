@@ -45,7 +45,7 @@ void insertSlice(FloatVolume& vol, int axis, int64_t index, const FloatVolume& s
   }
 }
 
-Result<FloatVolume> applyInPlane(const FloatVolume& in, Plane plane, const BlockFilter& filter, TaskContext& ctx) {
+Result<FloatVolume> applyInPlane(FloatVolume in, Plane plane, const BlockFilter& filter, TaskContext& ctx) {
   const int axis = normalAxis(plane);
   if (axis < 0) {
     FloatVolume out = filter(in, true, ctx);
@@ -53,16 +53,17 @@ Result<FloatVolume> applyInPlane(const FloatVolume& in, Plane plane, const Block
     out.geom = in.geom;
     return out;
   }
-  FloatVolume out(in.geom);
+  // Slice by slice in place: each slice is read and written back by one thread and no other slice
+  // reads it, so the volume is filtered without a second one.
   const int64_t n = in.geom.dims[axis];
   std::atomic<int64_t> done{0};
   parallelFor(0, n, [&](int64_t s) {
     if (ctx.cancelled()) return;
-    insertSlice(out, axis, s, filter(extractSlice(in, axis, s), false, ctx));
+    insertSlice(in, axis, s, filter(extractSlice(in, axis, s), false, ctx));
     ctx.progress(double(++done) / double(n));
   });
   if (ctx.cancelled()) return cancelledError();
-  return out;
+  return in;
 }
 
 }  // namespace osteo::image

@@ -15,7 +15,9 @@ namespace osteo::image {
 // A filter polls ctx.cancelled() between passes and may return early; the result is then dropped.
 using BlockFilter = std::function<FloatVolume(const FloatVolume& block, bool threaded, const TaskContext& ctx)>;
 
-Result<FloatVolume> applyInPlane(const FloatVolume& in, Plane plane, const BlockFilter& filter, TaskContext& ctx);
+// Slice-wise the volume given is filtered in place (move it in to spare a copy); in 3D the filter
+// makes a new one.
+Result<FloatVolume> applyInPlane(FloatVolume in, Plane plane, const BlockFilter& filter, TaskContext& ctx);
 
 // Copies slice `index` normal to `axis` into a block whose third axis has extent 1; and back.
 FloatVolume extractSlice(const FloatVolume& vol, int axis, int64_t index);

@@ -35,10 +35,10 @@ FloatVolume wiener(const FloatVolume& in, const WienerParams& p, bool threaded) 
 
 }  // namespace
 
-Result<FloatVolume> wienerFilter(const FloatVolume& in, const WienerParams& p, TaskContext& ctx) {
+Result<FloatVolume> wienerFilter(FloatVolume in, const WienerParams& p, TaskContext& ctx) {
   if (auto s = osteo::validate(p); !s) return s.error();
   if (p.size % 2 == 0) return badInput("wiener: size must be odd, got " + std::to_string(p.size));
-  return applyInPlane(in, p.plane,
+  return applyInPlane(std::move(in), p.plane,
                       [&p](const FloatVolume& b, bool threaded, const TaskContext&) { return wiener(b, p, threaded); }, ctx);
 }
 

@@ -26,6 +26,6 @@ struct WienerParams {
   }
 };
 
-Result<FloatVolume> wienerFilter(const FloatVolume& in, const WienerParams& p, TaskContext& ctx);
+Result<FloatVolume> wienerFilter(FloatVolume in, const WienerParams& p, TaskContext& ctx);
 
 }  // namespace osteo::image

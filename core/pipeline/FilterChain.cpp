@@ -9,22 +9,22 @@
 
 namespace osteo::pipeline {
 
-Result<image::FloatVolume> applyFilter(const image::FloatVolume& in, const FilterStage& s, TaskContext& ctx) {
+Result<image::FloatVolume> applyFilter(image::FloatVolume in, const FilterStage& s, TaskContext& ctx) {
   return std::visit(
       [&](const auto& p) -> Result<image::FloatVolume> {
         using P = std::decay_t<decltype(p)>;
-        if constexpr (std::is_same_v<P, image::AnisoParams>) return image::anisotropicDiffusion(in, p, ctx);
-        else if constexpr (std::is_same_v<P, image::GaussianParams>) return image::gaussianFilter(in, p, ctx);
-        else if constexpr (std::is_same_v<P, image::MedianParams>) return image::medianFilter(in, p, ctx);
-        else return image::wienerFilter(in, p, ctx);
+        if constexpr (std::is_same_v<P, image::AnisoParams>) return image::anisotropicDiffusion(std::move(in), p, ctx);
+        else if constexpr (std::is_same_v<P, image::GaussianParams>) return image::gaussianFilter(std::move(in), p, ctx);
+        else if constexpr (std::is_same_v<P, image::MedianParams>) return image::medianFilter(std::move(in), p, ctx);
+        else return image::wienerFilter(std::move(in), p, ctx);
       },
       s);
 }
 
-Result<image::FloatVolume> applyChain(const image::FloatVolume& in, const FilterChain& chain, TaskContext& ctx) {
-  image::FloatVolume v = in;
+Result<image::FloatVolume> applyChain(image::FloatVolume in, const FilterChain& chain, TaskContext& ctx) {
+  image::FloatVolume v = std::move(in);
   for (const auto& s : chain) {
-    auto out = applyFilter(v, s, ctx);
+    auto out = applyFilter(std::move(v), s, ctx);
     if (!out) return out.error();
     if (ctx.cancelled()) return cancelledError();
     v = std::move(out).value();

@@ -21,8 +21,9 @@ namespace osteo::pipeline {
 using FilterStage = std::variant<image::AnisoParams, image::GaussianParams, image::MedianParams, image::WienerParams>;
 using FilterChain = std::vector<FilterStage>;
 
-Result<image::FloatVolume> applyFilter(const image::FloatVolume& in, const FilterStage& s, TaskContext& ctx);
-Result<image::FloatVolume> applyChain(const image::FloatVolume& in, const FilterChain& chain, TaskContext& ctx);
+// Slice-wise stages filter the volume given in place: move it in to spare a copy.
+Result<image::FloatVolume> applyFilter(image::FloatVolume in, const FilterStage& s, TaskContext& ctx);
+Result<image::FloatVolume> applyChain(image::FloatVolume in, const FilterChain& chain, TaskContext& ctx);
 image::Plane planeOf(const FilterStage& s);
 const char* filterId(const FilterStage& s);
 const char* filterName(const FilterStage& s);  // "Anisotropic diffusion"

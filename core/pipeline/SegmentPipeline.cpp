@@ -63,8 +63,16 @@ struct State {
 
   FloatVolume& ensureWork() {
     if (!work) {
-      work = image::convertVolume<float>(image::crop(scan.volume, roi));
+      FloatVolume w;
+      if (roi.lo == Index3{0, 0, 0} && roi.size() == scan.volume.geom.dims) {
+        // The whole scan: converted page by page, never resident twice.
+        w.geom = scan.volume.geom;
+        w.data = convertReleasing<float>(std::move(scan.volume.data), [](int16_t v) { return float(v); });
+      } else {
+        w = image::convertVolume<float>(image::crop(scan.volume, roi));
+      }
       std::vector<int16_t>().swap(scan.volume.data);
+      work = std::move(w);
     }
     return *work;
   }
@@ -137,24 +145,24 @@ struct Runner {
   StageOutcome filter(const P& p, F f) {
     if (st.scan.volume.empty() && !st.work) return badInput(std::string(P::kStage) + " needs a scan");
     if (st.speed) return badInput(std::string(P::kStage) + " must come before intensity_region");
-    auto out = f(st.ensureWork(), p);
+    auto out = f(std::move(st.ensureWork()), p);  // in place where the filter can
     if (!out) return out.error();
     st.work = std::move(out).value();
     return nlohmann::json{{"voxels", st.work->geom.voxelCount()}};
   }
   StageOutcome operator()(const image::StretchParams& p) {
-    return filter(p, [](const FloatVolume& v, const image::StretchParams& q) { return image::contrastStretch(v, q); });
+    return filter(p, [](FloatVolume v, const image::StretchParams& q) { return image::contrastStretch(std::move(v), q); });
   }
   template <class P>
     requires std::is_constructible_v<FilterStage, P>  // aniso, Gaussian, median, Wiener
   StageOutcome operator()(const P& p) {
-    return filter(p, [this](const FloatVolume& v, const P& q) { return applyFilter(v, FilterStage(q), ctx); });
+    return filter(p, [this](FloatVolume v, const P& q) { return applyFilter(std::move(v), FilterStage(q), ctx); });
   }
   StageOutcome operator()(const segmentation::IntensityRegionParams& p) {
-    auto out = segmentation::intensityRegion(st.ensureWork(), p);
+    auto out = segmentation::intensityRegion(std::move(st.ensureWork()), p);  // in place
+    st.work.reset();  // the snake only needs the probability map
     if (!out) return out.error();
     st.speed = std::move(out).value();
-    st.work.reset();  // the snake only needs the probability map
     return probabilityFigures(*st.speed);
   }
   StageOutcome operator()(const segmentation::ClassifyParams& p) {

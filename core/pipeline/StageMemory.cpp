@@ -16,15 +16,21 @@ int64_t bytesPerVoxel(const Stage& s) {
           std::set<uint8_t> labels;
           for (const auto& b : p.bubbles) labels.insert(b.label);
           for (const auto& b : p.bubblesMm) labels.insert(b.label);
-          return 8 + 12 * int64_t(std::max<size_t>(labels.size(), 1));
+          const int64_t fronts = int64_t(std::max<size_t>(labels.size(), 1));
+          // Ours: the probability map as it is turned into 16-bit forces, then those, the owner map
+          // and the labels (each front's band is small). ITK's: full volumes per front (measured).
+          if (p.solver == segmentation::LevelSetSolver::NarrowBand) return 4 + (fronts > 1 ? 1 : 0);
+          return 8 + 24 * fronts;
         } else if constexpr (std::is_same_v<P, image::AnisoParams> || std::is_same_v<P, image::GaussianParams> ||
-                             std::is_same_v<P, image::MedianParams> || std::is_same_v<P, image::WienerParams> ||
-                             std::is_same_v<P, image::StretchParams>) {
-          return 12;
+                             std::is_same_v<P, image::MedianParams> || std::is_same_v<P, image::WienerParams>) {
+          return p.plane == image::Plane::Volume3D ? 12 : 4;  // slice-wise in place
+        } else if constexpr (std::is_same_v<P, image::StretchParams>) {
+          return 4;  // in place
         } else if constexpr (std::is_same_v<P, segmentation::ClassifyParams>) {
           return 24;
-        } else if constexpr (std::is_same_v<P, segmentation::IntensityRegionParams> ||
-                             std::is_same_v<P, segmentation::SuggestBubblesParams> ||
+        } else if constexpr (std::is_same_v<P, segmentation::IntensityRegionParams>) {
+          return 4;  // in place
+        } else if constexpr (std::is_same_v<P, segmentation::SuggestBubblesParams> ||
                              std::is_same_v<P, segmentation::HoleFillParams> ||
                              std::is_same_v<P, segmentation::SolidifyParams> ||
                              std::is_same_v<P, segmentation::JointSplitParams> ||

@@ -10,6 +10,7 @@
 #include "base/Geometry.h"
 #include "base/JsonInteger.h"
 #include "image/Volume.h"
+#include "segmentation/BlockLevelSet.h"
 
 namespace osteo::segmentation {
 
@@ -56,5 +57,7 @@ inline void from_json(const nlohmann::json& j, BubbleMm& b) {
 // Signed distance (mm) to the union of the bubbles on grid g, negative inside: the level set the snake
 // starts from. `shift` is subtracted from the bubble centres (the ROI's first voxel).
 image::FloatVolume bubbleLevelSet(const Geometry& g, const std::vector<Bubble>& bubbles, const Index3& shift);
+// The same level set in blocks: values where the contour passes, elsewhere only the side (+-far).
+BlockLevelSet bubbleBlocks(const Geometry& g, const std::vector<Bubble>& bubbles, const Index3& shift, float far);
 
 }  // namespace osteo::segmentation

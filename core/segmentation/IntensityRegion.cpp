@@ -11,12 +11,11 @@ double intensityRegionValue(const IntensityRegionParams& p, double x) {
   return std::tanh((x - p.lower) / p.smoothness) + std::tanh((p.upper - x) / p.smoothness) - 1.0;
 }
 
-Result<image::FloatVolume> intensityRegion(const image::FloatVolume& in, const IntensityRegionParams& p) {
+Result<image::FloatVolume> intensityRegion(image::FloatVolume in, const IntensityRegionParams& p) {
   if (auto s = osteo::validate(p); !s) return s.error();
   if (!(p.lower < p.upper)) return badInput("intensity_region: lower threshold must be below the upper one");
-  image::FloatVolume out(in.geom);
-  parallelFor(0, int64_t(in.data.size()), [&](int64_t i) { out.data[i] = float(intensityRegionValue(p, in.data[i])); });
-  return out;
+  parallelFor(0, int64_t(in.data.size()), [&](int64_t i) { in.data[i] = float(intensityRegionValue(p, in.data[i])); });
+  return in;
 }
 
 Result<image::FloatVolume> intensityRegionIn(const image::ScanVolume& scan, const image::Box& box, const IntensityRegionParams& p) {

@@ -25,7 +25,7 @@ struct IntensityRegionParams {
 };
 
 double intensityRegionValue(const IntensityRegionParams& p, double x);
-Result<image::FloatVolume> intensityRegion(const image::FloatVolume& in, const IntensityRegionParams& p);
+Result<image::FloatVolume> intensityRegion(image::FloatVolume in, const IntensityRegionParams& p);  // in place
 // The map of the scan inside `box` (an ROI; its first voxel is the map's first).
 Result<image::FloatVolume> intensityRegionIn(const image::ScanVolume& scan, const image::Box& box, const IntensityRegionParams& p);
 

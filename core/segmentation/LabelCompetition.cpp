@@ -6,7 +6,14 @@
 #include <limits>
 #include <thread>
 
+#include "segmentation/SpeedField.h"
+
 namespace osteo::segmentation {
+namespace {
+// A front's code in the owner map: its index + 1 (0 is no front, kSeveral two or more).
+constexpr uint8_t kSeveral = 255;
+uint8_t codeOf(size_t front) { return uint8_t(front + 1); }
+}  // namespace
 
 Result<std::unique_ptr<LabelCompetition>> LabelCompetition::create(image::FloatVolume speed, const SnakeParams& p,
                                                                    const Index3& shift, uint8_t label) {
@@ -16,18 +23,25 @@ Result<std::unique_ptr<LabelCompetition>> LabelCompetition::create(image::FloatV
   for (const Bubble& b : p.bubbles) lc->values_.push_back(b.label ? b.label : label);
   std::sort(lc->values_.begin(), lc->values_.end());
   lc->values_.erase(std::unique(lc->values_.begin(), lc->values_.end()), lc->values_.end());
+  if (lc->values_.size() >= kSeveral) return badInput("region_competition: at most 254 labels compete in one run");
+  // One map of the forces for all fronts (the same weights: only their bubbles differ).
+  const auto forces = std::make_shared<const SpeedField>(std::move(speed), p);
   for (size_t n = 0; n < lc->values_.size(); ++n) {
     SnakeParams one = p;
     one.bubbles.clear();
     for (const Bubble& b : p.bubbles)
       if ((b.label ? b.label : label) == lc->values_[n]) one.bubbles.push_back(b);
-    // the last front takes the map itself; the others a copy
-    auto rc = RegionCompetition::create(n + 1 == lc->values_.size() ? std::move(speed) : speed, one, shift);
+    auto rc = RegionCompetition::create(forces, one, shift);
     if (!rc) return rc.error();
     lc->fronts_.push_back(std::move(rc).value());
   }
-  if (lc->fronts_.size() > 1)
-    for (auto& f : lc->fronts_) f->recordFlips();
+  if (lc->fronts_.size() > 1) {
+    lc->owners_.assign(size_t(forces->grid().voxelCount()), 0);
+    for (size_t f = 0; f < lc->fronts_.size(); ++f) {
+      lc->fronts_[f]->recordFlips();
+      lc->fronts_[f]->setOwners(lc->owners_.data(), codeOf(f));
+    }
+  }
   return lc;
 }
 
@@ -47,16 +61,11 @@ SnakeStatus LabelCompetition::status() const {
 Result<SnakeStatus> LabelCompetition::run(int iterations, TaskContext& ctx, const Hook& hook) {
   if (fronts_.size() == 1) {
     RegionCompetition& rc = *fronts_.front();
-    const uint8_t value = values_.front();
-    auto r = rc.run(iterations, ctx, hook ? RegionCompetition::IterationHook([&](int done, double rms, const float* phi) {
+    auto r = rc.run(iterations, ctx, hook ? RegionCompetition::IterationHook([&](int done, double rms) {
       SnakeStatus running = rc.status();
       running.iterations = done;
       running.rmsChange = rms;
-      return hook(running, [&] {
-        image::LabelVolume m = rc.maskOf(phi);
-        for (auto& v : m.data) v = v ? value : 0;
-        return m;
-      });
+      return hook(running, [&] { return labels(); });
     }) : RegionCompetition::IterationHook());
     return r ? Result<SnakeStatus>(status()) : Result<SnakeStatus>(r.error());
   }
@@ -68,39 +77,32 @@ Result<SnakeStatus> LabelCompetition::run(int iterations, TaskContext& ctx, cons
   // of kRound counted from the session's start, not this run's, so Step 30 then Step 45 gives the
   // contour one run of 75 gives (a recipe replays the session as one run).
   const size_t count = fronts_.size();
-  std::vector<const float*> running(count, nullptr);
   std::vector<double> rms(count, 0);
   std::vector<char> alive(count, 1);
   std::atomic<bool> stop{false};
   std::atomic<int> meetingAt{0};  // the session's iteration of the meeting the fronts arrive at
   const int start = status().iterations;
-  // Where each front is: a running one's level set in its solver, a stopped one's (converged) kept.
-  auto current = [&] {
-    std::vector<const float*> phi(count);
-    for (size_t f = 0; f < count; ++f) phi[f] = alive[f] && running[f] ? running[f] : fronts_[f]->levelSet().data.data();
-    return phi;
-  };
+  // At a meeting every running front waits in its hook, so each gives where it is then (a stopped
+  // one, converged, where it stopped).
   auto meet = [&]() noexcept {
     try {
-      const auto phi = current();
-      renewBarriers(phi, alive);
+      renewBarriers(alive);
       SnakeStatus now = status();
       now.iterations = meetingAt;
       now.rmsChange = *std::max_element(rms.begin(), rms.end());
-      if (hook && !hook(now, [&] { return labelsOf(phi); })) stop = true;
+      if (hook && !hook(now, [&] { return labels(); })) stop = true;
     } catch (...) {
       stop = true;  // a hook that throws pauses the run rather than ending the process
     }
   };
-  if (start % kRound == 0) renewBarriers(current(), alive);  // else the last meeting's barriers hold
+  if (start % kRound == 0) renewBarriers(alive);  // else the last meeting's barriers hold
   std::barrier sync(std::ptrdiff_t(count), meet);
   std::vector<Result<SnakeStatus>> results(count, Result<SnakeStatus>(SnakeStatus{}));
   {
     std::vector<std::jthread> threads;
     for (size_t f = 0; f < count; ++f)
       threads.emplace_back([&, f] {
-        results[f] = fronts_[f]->run(iterations, ctx, [&, f](int done, double change, const float* phi) {
-          running[f] = phi;
+        results[f] = fronts_[f]->run(iterations, ctx, [&, f](int done, double change) {
           rms[f] = change;
           if (done % kRound == 0 && done - start < iterations) {
             meetingAt = done;
@@ -117,10 +119,10 @@ Result<SnakeStatus> LabelCompetition::run(int iterations, TaskContext& ctx, cons
   return status();
 }
 
-void LabelCompetition::renewBarriers(const std::vector<const float*>& phi, const std::vector<char>& alive) {
-  // Since the last meeting a barrier can have changed only where a front crossed a voxel: there
+void LabelCompetition::renewBarriers(const std::vector<char>& alive) {
+  // Since the last meeting an owner can have changed only where a front crossed a voxel: there
   // alone it is renewed, when every front can say where it did (the whole grid is a pass per
-  // front through several volumes, most of an iteration of a large run).
+  // front, most of an iteration of a large run).
   std::vector<int64_t> changed;
   bool incremental = barriersValid_;
   for (auto& f : fronts_)
@@ -130,76 +132,43 @@ void LabelCompetition::renewBarriers(const std::vector<const float*>& phi, const
   if (incremental) {
     std::sort(changed.begin(), changed.end());
     changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
-    const Geometry& g = fronts_.front()->grid();
-    const int64_t p = RegionCompetition::kPad;
-    const Index3 d{g.dims[0] + 2 * p, g.dims[1] + 2 * p, g.dims[2] + 2 * p};
-    std::vector<uint8_t> blocked(changed.size());
-    for (size_t f = 0; f < fronts_.size(); ++f) {
-      if (!alive[f]) continue;
-      for (size_t c = 0; c < changed.size(); ++c) {
-        const int64_t o = changed[c], i = o % g.dims[0], j = (o / g.dims[0]) % g.dims[1], k = o / (g.dims[0] * g.dims[1]);
-        const int64_t q = (i + p) + d[0] * ((j + p) + d[1] * (k + p));
-        bool other = false;
-        for (size_t e = 0; e < fronts_.size() && !other; ++e) other = e != f && phi[e][q] <= 0;
-        blocked[c] = other;
-      }
-      fronts_[f]->setBarrierAt(changed, blocked);
+    for (int64_t v : changed) {
+      uint8_t code = 0;
+      for (size_t f = 0; f < fronts_.size(); ++f)
+        if (fronts_[f]->value(v) <= 0) code = code == 0 ? codeOf(f) : kSeveral;
+      owners_[size_t(v)] = code;
     }
-    return;
+  } else {
+    std::fill(owners_.begin(), owners_.end(), uint8_t(0));
+    for (size_t f = 0; f < fronts_.size(); ++f) fronts_[f]->addClaims(owners_, codeOf(f));
   }
-  const size_t n = size_t(fronts_.front()->grid().voxelCount());
-  std::vector<uint8_t> claims(n, 0), blocked(n);
-  std::vector<image::LabelVolume> held;
-  for (size_t f = 0; f < fronts_.size(); ++f) {
-    held.push_back(fronts_[f]->maskOf(phi[f]));
-    for (size_t v = 0; v < n; ++v) claims[v] = uint8_t(std::min(255, claims[v] + held[f].data[v]));
-  }
-  for (size_t f = 0; f < fronts_.size(); ++f) {
-    if (!alive[f]) continue;
-    for (size_t v = 0; v < n; ++v) blocked[v] = claims[v] > held[f].data[v];
-    fronts_[f]->setBarrier(blocked);
-  }
+  for (size_t f = 0; f < fronts_.size(); ++f)
+    if (alive[f]) fronts_[f]->ownersChanged(incremental ? &changed : nullptr);
 }
 
 void LabelCompetition::rewind() {
-  barriersValid_ = false;
-  for (auto& f : fronts_) {
-    f->rewind();
-    f->setBarrier({});
-  }
+  barriersValid_ = false;  // the next run starts by renewing them everywhere
+  for (auto& f : fronts_) f->rewind();
 }
 
 image::LabelVolume LabelCompetition::labels() const {
-  std::vector<const float*> phi;
-  for (const auto& f : fronts_) phi.push_back(f->levelSet().data.data());
-  return labelsOf(phi);
-}
-
-image::LabelVolume LabelCompetition::labelsOf(const std::vector<const float*>& phi) const {
-  const Geometry& g = fronts_.front()->grid();
-  image::LabelVolume out(g);
-  const int64_t p = RegionCompetition::kPad;
-  const Index3 d{g.dims[0] + 2 * p, g.dims[1] + 2 * p, g.dims[2] + 2 * p};
+  image::LabelVolume out(fronts_.front()->grid());
+  for (size_t f = 0; f < fronts_.size(); ++f) fronts_[f]->addClaims(out.data, codeOf(f));
+  // A voxel two fronts claim goes to the one it lies deeper inside.
   contested_ = 0;
-  for (int64_t k = 0; k < g.dims[2]; ++k)
-    for (int64_t j = 0; j < g.dims[1]; ++j)
-      for (int64_t i = 0; i < g.dims[0]; ++i) {
-        const int64_t o = (i + p) + d[0] * ((j + p) + d[1] * (k + p));
-        float deepest = std::numeric_limits<float>::max();
-        int claimants = 0;
-        uint8_t owner = 0;
-        for (size_t f = 0; f < fronts_.size(); ++f) {
-          const float v = phi[f][o];
-          if (v > 0) continue;
-          ++claimants;
-          if (v < deepest) {
-            deepest = v;
-            owner = values_[f];
-          }
+  for (size_t v = 0; v < out.data.size(); ++v) {
+    uint8_t& o = out.data[v];
+    if (o == kSeveral) {
+      ++contested_;
+      float deepest = std::numeric_limits<float>::max();
+      for (size_t f = 0; f < fronts_.size(); ++f)
+        if (const float phi = fronts_[f]->value(int64_t(v)); phi <= 0 && phi < deepest) {
+          deepest = phi;
+          o = codeOf(f);
         }
-        contested_ += claimants > 1;
-        out.at(i, j, k) = owner;
-      }
+    }
+    if (o) o = values_[o - 1];
+  }
   return out;
 }
 

@@ -35,11 +35,13 @@ class LabelCompetition {
 
  private:
   LabelCompetition() = default;
-  // Sets each live front's barrier to the voxels the other fronts hold in `phi` (padded grids).
-  void renewBarriers(const std::vector<const float*>& phi, const std::vector<char>& alive);
-  image::LabelVolume labelsOf(const std::vector<const float*>& phi) const;
+  // The owner map from where the fronts are now, and each live front told where it changed.
+  void renewBarriers(const std::vector<char>& alive);
   std::vector<uint8_t> values_;
   std::vector<std::unique_ptr<RegionCompetition>> fronts_;  // one per value
+  // With several fronts, per voxel of the grid: 0 none holds it, front + 1 that one alone, 255
+  // several (at the last meeting). Every front reads it; a voxel another holds is a barrier to it.
+  std::vector<uint8_t> owners_;
   bool barriersValid_ = false;  // renewed once since the start or the last rewind: later renewals may be local
   mutable int64_t contested_ = 0;
 };

@@ -8,50 +8,67 @@
 // is rebuilt from the crossing outwards by a pull, as ITK's sparse field re-derives its layers, so
 // results do not depend on the number of threads. Voxels that cross the contour are counted
 // exactly, every iteration (the convergence test).
+// The level set is kept in blocks (BlockLevelSet): values only where the band is, so a front costs
+// its band, not a volume; the forces are read from a SpeedField every front of a run shares.
 #include <cstdint>
-#include <functional>
+#include <memory>
 #include <utility>
 #include <vector>
 
-#include "base/Result.h"
-#include "base/TaskContext.h"
-#include "image/Volume.h"
+#include "segmentation/BlockLevelSet.h"
+#include "segmentation/SpeedField.h"
 
 namespace osteo::segmentation {
 
 class NarrowBand {
  public:
-  // phi: the level set (negative inside), in mm, edited in place by run(); propagation and
-  // curvature: alpha * F and beta * C per voxel of phi's grid (F in [-1, 1]); an empty curvature is
-  // `curvatureWeight` everywhere (the plain region competition: no volume spent on a constant);
-  // advection: the potential gamma * A whose gradient the contour is drawn along, or empty (none).
-  NarrowBand(image::FloatVolume& phi, std::vector<float> propagation, std::vector<float> curvature, float curvatureWeight,
-             std::vector<float> advection = {});
+  // phi: the level set (negative inside, mm) on the speed's grid padded by `pad` voxels each side
+  // (the padding reads the speed of the grid's nearest voxel); spacing: the grid's.
+  NarrowBand(BlockLevelSet phi, std::shared_ptr<const SpeedField> speed, int64_t pad);
   struct Step {
     double rmsChange = 0;  // of phi over the voxels next to the contour
     int64_t moved = 0;     // voxels that crossed the contour
   };
   // One iteration.
   Step iterate();
-  void restart();  // phi was replaced (rewind): the band is found again (and the flips forgotten)
-  std::vector<float>& propagation() { return prop_; }  // for barriers: written between iterations
+  void restart(BlockLevelSet phi);  // a new level set (rewind): the band is found again, the flips forgotten
+  // The level set's far value: what the band's layers reach (bubbleBlocks needs it).
+  static float farFor(const Geometry& g);
+  const BlockLevelSet& levelSet() const { return phi_; }
+  // Where owners[v] (on the speed's grid) is neither 0 nor `self`, another front holds the voxel and
+  // the propagation is the blocked one. The map is read during iterate() and written by its owner
+  // only between iterations; nullptr lifts it.
+  void setOwners(const uint8_t* owners, uint8_t self) {
+    owners_ = owners;
+    self_ = self;
+  }
   size_t bandSize() const { return band_.size(); }
   // With recording on, the voxels whose phi changed sign (crossed the contour) are kept, in a fixed
-  // order, until taken: where other fronts' barriers may have to change (LabelCompetition).
+  // order, until taken: where other fronts' barriers may have to change (LabelCompetition). Offsets
+  // on the speed's grid.
   void recordFlips(bool on) { recording_ = on; }
   std::vector<int64_t> takeFlips() { return std::exchange(flips_, {}); }
 
  private:
   void rebuild();  // the band around the zero crossing, phi there re-distanced
-  float speedAtSurface(int64_t o, float v) const;
-  image::FloatVolume& phi_;
-  std::vector<float> prop_, curv_, adv_;
-  float curvWeight_ = 0;
+  int64_t speedOffset(const Index3& padded) const;  // the voxel of the speed's grid a padded voxel reads
+  float propagation(int64_t s) const {
+    return owners_ && owners_[s] != 0 && owners_[s] != self_ ? speed_->blockedPropagation() : speed_->propagation(s);
+  }
+  float speedAtSurface(const Index3& c, float v, const float* up, const float* down) const;
+  bool interior(int64_t o) const;
+  BlockLevelSet phi_;
+  std::shared_ptr<const SpeedField> speed_;
+  int64_t pad_ = 0;
+  Index3 speedDims_{0, 0, 0};
+  const uint8_t* owners_ = nullptr;
+  uint8_t self_ = 0;
   std::vector<int64_t> front_;  // the zero crossing: voxels with a face neighbour on the other side
   std::vector<int64_t> band_;   // the crossing and kLayers layers either side (the PDE's stencil)
   std::vector<float> update_;
-  std::vector<int8_t> layer_;  // per voxel: its band layer + 1 while rebuilding (0: not in the band)
+  std::vector<int32_t> inBand_;  // band voxels per block, to hand blocks the band left back
   double h_ = 1;               // the smallest spacing: the layers' step, as ITK's sparse field's
+  double sc_[3] = {1, 1, 1};   // 1 / spacing
   bool recording_ = false;
   std::vector<int64_t> flips_;
 };

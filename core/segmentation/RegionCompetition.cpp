@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "segmentation/NarrowBand.h"
+#include "segmentation/SpeedField.h"
 
 namespace osteo::segmentation {
 namespace {
@@ -115,6 +116,7 @@ class CancelObserver : public itk::Command {
   itkNewMacro(Self);
   const TaskContext* ctx = nullptr;
   const RegionCompetition::IterationHook* hook = nullptr;
+  const float** live = nullptr;  // where the hook's caller reads the running level set
   int before = 0;  // iterations of the session before this run
   int done = 0, total = 1;
   void Execute(itk::Object* caller, const itk::EventObject& e) override {
@@ -124,8 +126,12 @@ class CancelObserver : public itk::Command {
     auto* filter = static_cast<Filter*>(caller);
     if (ctx->cancelled()) filter->AbortGenerateDataOn();
     // A hook that asks to stop ends the run after this iteration with its state kept (pause).
-    else if (hook && *hook && !(*hook)(before + done, filter->GetRMSChange(), filter->GetOutput()->GetBufferPointer()))
-      filter->SetNumberOfIterations(filter->GetElapsedIterations());
+    else if (hook && *hook) {
+      *live = filter->GetOutput()->GetBufferPointer();
+      const bool go = (*hook)(before + done, filter->GetRMSChange());
+      *live = nullptr;
+      if (!go) filter->SetNumberOfIterations(filter->GetElapsedIterations());
+    }
   }
   void Execute(const itk::Object*, const itk::EventObject&) override {}
 };
@@ -155,7 +161,8 @@ RegionCompetitionFunction::Pointer makeFunction(const image::FloatVolume& speed,
 // Runs `iterations` of the solver from phi, in place; phi is untouched on failure or cancel.
 template <class Filter>
 Result<SnakeStatus> evolve(RegionCompetitionFunction* function, image::FloatVolume& phi, int iterations,
-                           const TaskContext& ctx, const RegionCompetition::IterationHook& hook, int before) {
+                           const TaskContext& ctx, const RegionCompetition::IterationHook& hook, int before,
+                           const float*& live) {
   auto filter = Filter::New();
   filter->SetNumberOfLayers(3);  // as ITK's segmentation filters: one per dimension
   filter->SetInput(toItk(phi));
@@ -165,6 +172,7 @@ Result<SnakeStatus> evolve(RegionCompetitionFunction* function, image::FloatVolu
   auto observer = CancelObserver::New();
   observer->ctx = &ctx;
   observer->hook = &hook;
+  observer->live = &live;
   observer->before = before;
   observer->total = iterations;
   filter->AddObserver(itk::IterationEvent(), observer);
@@ -188,113 +196,113 @@ int64_t flippedVoxels(const image::FloatVolume& a, const image::FloatVolume& b) 
   return n;
 }
 
-image::FloatVolume padReplicate(const image::FloatVolume& in, int64_t pad) {
-  Geometry g = in.geom;
-  for (int a = 0; a < 3; ++a) g.dims[a] += 2 * pad;
-  image::FloatVolume out(g);
-  const Index3 d = in.geom.dims;
-  for (int64_t k = 0; k < g.dims[2]; ++k)
-    for (int64_t j = 0; j < g.dims[1]; ++j)
-      for (int64_t i = 0; i < g.dims[0]; ++i)
-        out.at(i, j, k) = in.at(std::clamp<int64_t>(i - pad, 0, d[0] - 1), std::clamp<int64_t>(j - pad, 0, d[1] - 1),
-                                std::clamp<int64_t>(k - pad, 0, d[2] - 1));
+// P on the grid padded by `pad` voxels, the border replicated: ITK's speed image.
+image::FloatVolume paddedProbability(const SpeedField& speed, const Geometry& padded, int64_t pad) {
+  image::FloatVolume out(padded);
+  const Index3 d = speed.grid().dims;
+  for (int64_t k = 0; k < padded.dims[2]; ++k)
+    for (int64_t j = 0; j < padded.dims[1]; ++j)
+      for (int64_t i = 0; i < padded.dims[0]; ++i)
+        out.at(i, j, k) = speed.probability(speed.grid().offset(std::clamp<int64_t>(i - pad, 0, d[0] - 1),
+                                                                std::clamp<int64_t>(j - pad, 0, d[1] - 1),
+                                                                std::clamp<int64_t>(k - pad, 0, d[2] - 1)));
   return out;
 }
 
 }  // namespace
 
+struct RegionCompetition::Itk {
+  RegionCompetitionFunction::Pointer function;  // built on the first run
+  image::FloatVolume phi;                       // the full level set, on the padded grid
+  std::vector<float> unblocked;                 // its speed before any barrier (kept once one is set)
+  const float* live = nullptr;                  // the running level set while a hook runs
+  const float* current() const { return live ? live : phi.data.data(); }
+};
+
 RegionCompetition::~RegionCompetition() = default;
 
 Result<std::unique_ptr<RegionCompetition>> RegionCompetition::create(image::FloatVolume speed, const SnakeParams& p,
                                                                      const Index3& shift) {
+  return create(std::make_shared<const SpeedField>(std::move(speed), p), p, shift);
+}
+
+Result<std::unique_ptr<RegionCompetition>> RegionCompetition::create(std::shared_ptr<const SpeedField> speed,
+                                                                     const SnakeParams& p, const Index3& shift) {
+  const Geometry& g = speed->grid();
   if (p.bubbles.empty()) return badInput("region_competition: place at least one bubble");
   for (const Bubble& b : p.bubbles) {
     const Index3 local{b.center[0] - shift[0], b.center[1] - shift[1], b.center[2] - shift[2]};
-    if (!speed.geom.contains(local))
+    if (!g.contains(local))
       return badInput("bubble at " + std::to_string(b.center[0]) + "," + std::to_string(b.center[1]) + "," +
                       std::to_string(b.center[2]) + " lies outside the image" +
                       (shift == Index3{0, 0, 0} ? std::string() : std::string(" region of interest")));
     if (!(b.radiusMm > 0)) return badInput("bubble radius must be positive");
   }
   for (int a = 0; a < 3; ++a)
-    if (speed.geom.dims[a] < 3) return badInput("region_competition: the image must be at least 3 voxels in each direction");
-  // The sparse field never moves its zero level onto the image's outermost voxels: pad by replicating
-  // the border so the contour can reach the ROI's faces, and crop the padding off in mask().
+    if (g.dims[a] < 3) return badInput("region_competition: the image must be at least 3 voxels in each direction");
+  // The sparse field never moves its zero level onto the image's outermost voxels: the level set's
+  // grid is padded (the padding reads the border's speed) so the contour can reach the ROI's faces,
+  // and mask() crops the padding off.
   std::unique_ptr<RegionCompetition> rc(new RegionCompetition);
   rc->params_ = p;
-  rc->inner_ = speed.geom;
-  rc->speed_ = padReplicate(speed, kPad);
+  rc->inner_ = g;
+  rc->padded_ = g;
+  for (int a = 0; a < 3; ++a) rc->padded_.dims[a] += 2 * kPad;
   rc->padShift_ = {shift[0] - kPad, shift[1] - kPad, shift[2] - kPad};
-  rc->phi_ = bubbleLevelSet(rc->speed_.geom, p.bubbles, rc->padShift_);
+  rc->speed_ = std::move(speed);
+  if (p.solver == LevelSetSolver::NarrowBand)
+    rc->band_ = std::make_unique<NarrowBand>(bubbleBlocks(rc->padded_, p.bubbles, rc->padShift_, NarrowBand::farFor(g)),
+                                             rc->speed_, kPad);
+  else {
+    rc->itk_ = std::make_unique<Itk>();
+    rc->itk_->phi = bubbleLevelSet(rc->padded_, p.bubbles, rc->padShift_);
+  }
   return rc;
 }
 
-struct RegionCompetition::Solver {
-  RegionCompetitionFunction::Pointer function;  // ITK's sparse field
-  std::unique_ptr<NarrowBand> band;             // or ours
-  float* speed = nullptr;                       // the speed the solver reads (barriers write it)
-  float blockedSpeed = -1;                      // what a barrier writes there
-};
-
-void RegionCompetition::buildSolver() {
-  if (solver_) return;
-  solver_.reset(new Solver);
-  if (params_.solver == LevelSetSolver::NarrowBand) {
-    // alpha * sign(P) |P|^n and beta * |P|^m per voxel, as RegionCompetitionFunction weighs them
-    // (with m = 0 the curvature weight is one number, not a volume).
-    const size_t n = speed_.data.size();
-    std::vector<float> prop(n), curv(params_.curvatureExponent != 0 ? n : 0);
-    powered(speed_.data.data(), n, params_.propagationExponent, prop.data());
-    for (float& v : prop) v *= float(params_.propagation);
-    magnitudePowered(speed_.data.data(), curv.size(), params_.curvatureExponent, curv.data());
-    for (float& v : curv) v *= float(params_.curvature);
-    std::vector<float> adv(params_.advection != 0 ? n : 0);
-    powered(speed_.data.data(), adv.size(), params_.advectionExponent, adv.data());
-    for (float& v : adv) v *= float(params_.advection);
-    std::vector<float>().swap(speed_.data);  // before the band is made: one float volume less at the peak
-    solver_->band = std::make_unique<NarrowBand>(phi_, std::move(prop), std::move(curv), float(params_.curvature), std::move(adv));
-    solver_->band->recordFlips(recordFlips_);
-    solver_->speed = solver_->band->propagation().data();
-    solver_->blockedSpeed = float(-params_.propagation);
-  } else {
-    solver_->function = makeFunction(speed_, params_);
-    solver_->speed = solver_->function->GetSpeedImage()->GetBufferPointer();
-    std::vector<float>().swap(speed_.data);  // ITK holds its own copy now
-  }
+void RegionCompetition::buildItk() {
+  if (itk_->function) return;
+  itk_->function = makeFunction(paddedProbability(*speed_, padded_, kPad), params_);
 }
 
-void RegionCompetition::setBarrier(const std::vector<uint8_t>& blocked) {
-  buildSolver();
-  float* speed = solver_->speed;
-  const Index3 d = phi_.geom.dims, in = inner_.dims;
-  if (unblocked_.empty()) {
-    if (blocked.empty()) return;
-    unblocked_.assign(speed, speed + phi_.data.size());
-  }
-  for (int64_t k = 0; k < d[2]; ++k)
-    for (int64_t j = 0; j < d[1]; ++j)
-      for (int64_t i = 0; i < d[0]; ++i) {
-        const int64_t o = i + d[0] * (j + d[1] * k);
-        // the padding replicates the border voxel's speed, and so its barrier
-        const int64_t inner = std::clamp<int64_t>(i - kPad, 0, in[0] - 1) +
-                              in[0] * (std::clamp<int64_t>(j - kPad, 0, in[1] - 1) + in[1] * std::clamp<int64_t>(k - kPad, 0, in[2] - 1));
-        speed[o] = !blocked.empty() && blocked[size_t(inner)] ? solver_->blockedSpeed : unblocked_[size_t(o)];
-      }
+void RegionCompetition::recordFlips() {
+  recordFlips_ = true;
+  if (band_) band_->recordFlips(true);
 }
 
-void RegionCompetition::setBarrierAt(const std::vector<int64_t>& voxels, const std::vector<uint8_t>& blocked) {
-  buildSolver();
-  float* speed = solver_->speed;
-  const Index3 d = phi_.geom.dims, in = inner_.dims;
-  if (unblocked_.empty()) {
-    if (std::none_of(blocked.begin(), blocked.end(), [](uint8_t b) { return b != 0; })) return;
-    unblocked_.assign(speed, speed + phi_.data.size());
+void RegionCompetition::setOwners(const uint8_t* owners, uint8_t self) {
+  owners_ = owners;
+  self_ = self;
+  if (band_) band_->setOwners(owners, self);
+}
+
+void RegionCompetition::ownersChanged(const std::vector<int64_t>* voxels) {
+  if (band_) return;  // the narrow band reads the map itself
+  // ITK's solver reads its own speed image: the barriers are written into it, the speed before
+  // them kept to lift them again.
+  buildItk();
+  float* speed = itk_->function->GetSpeedImage()->GetBufferPointer();
+  const size_t n = size_t(padded_.voxelCount());
+  if (itk_->unblocked.empty()) itk_->unblocked.assign(speed, speed + n);
+  const Index3 d = padded_.dims, in = inner_.dims;
+  auto write = [&](int64_t p, int64_t v) {
+    const bool blocked = owners_ && owners_[v] != 0 && owners_[v] != self_;
+    speed[p] = blocked ? -1.0f : itk_->unblocked[size_t(p)];
+  };
+  if (!voxels) {
+    for (int64_t k = 0; k < d[2]; ++k)
+      for (int64_t j = 0; j < d[1]; ++j)
+        for (int64_t i = 0; i < d[0]; ++i)
+          // the padding replicates the border voxel's speed, and so its barrier
+          write(padded_.offset(i, j, k), inner_.offset(std::clamp<int64_t>(i - kPad, 0, in[0] - 1),
+                                                       std::clamp<int64_t>(j - kPad, 0, in[1] - 1),
+                                                       std::clamp<int64_t>(k - kPad, 0, in[2] - 1)));
+    return;
   }
-  for (size_t v = 0; v < voxels.size(); ++v) {
-    const int64_t o = voxels[v];
-    const Index3 c{o % in[0], (o / in[0]) % in[1], o / (in[0] * in[1])};
-    // The padded voxels that clamp to it (setBarrier's): its copy, and on the grid's border the
-    // padding that replicates it.
+  for (int64_t v : *voxels) {
+    const Index3 c{v % in[0], (v / in[0]) % in[1], v / (in[0] * in[1])};
+    // The padded voxels that clamp to it: its copy, and on the grid's border the padding that
+    // replicates it.
     int64_t lo[3], hi[3];
     for (int a = 0; a < 3; ++a) {
       lo[a] = c[a] == 0 ? 0 : c[a] + kPad;
@@ -302,33 +310,23 @@ void RegionCompetition::setBarrierAt(const std::vector<int64_t>& voxels, const s
     }
     for (int64_t z = lo[2]; z <= hi[2]; ++z)
       for (int64_t y = lo[1]; y <= hi[1]; ++y)
-        for (int64_t x = lo[0]; x <= hi[0]; ++x) {
-          const int64_t p = x + d[0] * (y + d[1] * z);
-          speed[p] = blocked[v] ? solver_->blockedSpeed : unblocked_[size_t(p)];
-        }
+        for (int64_t x = lo[0]; x <= hi[0]; ++x) write(padded_.offset(x, y, z), v);
   }
 }
 
 std::optional<std::vector<int64_t>> RegionCompetition::takeFlips() {
-  if (!recordFlips_ || !solver_ || !solver_->band || std::exchange(rewound_, false)) {
-    if (solver_ && solver_->band) solver_->band->takeFlips();
+  if (!recordFlips_ || !band_ || std::exchange(rewound_, false)) {
+    if (band_) band_->takeFlips();
     return std::nullopt;
   }
-  const Index3 d = phi_.geom.dims, in = inner_.dims;
-  std::vector<int64_t> out;
-  for (int64_t p : solver_->band->takeFlips()) {
-    const int64_t i = p % d[0] - kPad, j = (p / d[0]) % d[1] - kPad, k = p / (d[0] * d[1]) - kPad;
-    if (i >= 0 && j >= 0 && k >= 0 && i < in[0] && j < in[1] && k < in[2]) out.push_back(i + in[0] * (j + in[1] * k));
-  }
-  return out;
+  return band_->takeFlips();
 }
 
 Result<SnakeStatus> RegionCompetition::runNarrowBand(int iterations, TaskContext& ctx, const IterationHook& hook) {
-  NarrowBand& band = *solver_->band;
   std::vector<int64_t> recent;  // voxels moved in the last kConvergenceChunk iterations
   for (int done = 0; done < iterations; ++done) {
     if (ctx.cancelled()) return cancelledError();
-    const NarrowBand::Step step = band.iterate();
+    const NarrowBand::Step step = band_->iterate();
     ++status_.iterations;
     status_.rmsChange = step.rmsChange;
     recent.push_back(step.moved);
@@ -341,15 +339,15 @@ Result<SnakeStatus> RegionCompetition::runNarrowBand(int iterations, TaskContext
       status_.converged = true;
       break;
     }
-    if (hook && !hook(status_.iterations, step.rmsChange, phi_.data.data())) break;
+    if (hook && !hook(status_.iterations, step.rmsChange)) break;
   }
   return status_;
 }
 
 Result<SnakeStatus> RegionCompetition::run(int iterations, TaskContext& ctx, const IterationHook& hook) {
   if (iterations <= 0 || status_.converged) return status_;
-  buildSolver();
-  if (solver_->band) return runNarrowBand(iterations, ctx, hook);
+  if (band_) return runNarrowBand(iterations, ctx, hook);
+  buildItk();
   using Sparse = itk::SparseFieldLevelSetImageFilter<ItkImage, ItkImage>;
   // Without a convergence test one solver run does all iterations; with it, chunks of
   // kConvergenceChunk iterations, stopping once the contour has (nearly) stopped moving.
@@ -358,16 +356,16 @@ Result<SnakeStatus> RegionCompetition::run(int iterations, TaskContext& ctx, con
   image::FloatVolume before;
   for (int done = 0; done < iterations;) {
     const int n = std::min(chunk, iterations - done);
-    if (testing) before = phi_;
+    if (testing) before = itk_->phi;
     const int sofar = status_.iterations;
-    auto r = evolve<Sparse>(solver_->function, phi_, n, ctx, hook, sofar);
+    auto r = evolve<Sparse>(itk_->function, itk_->phi, n, ctx, hook, sofar, itk_->live);
     if (!r) return r.error();
     done += n;
     status_.iterations += r->iterations;
     status_.rmsChange = r->rmsChange;
     if (r->iterations < n) break;  // the hook paused it
     if (testing) {
-      status_.movedVoxels = double(flippedVoxels(before, phi_)) / double(n);
+      status_.movedVoxels = double(flippedVoxels(before, itk_->phi)) / double(n);
       status_.converged = status_.movedVoxels < params_.convergence;
       if (status_.converged) break;
     }
@@ -376,25 +374,60 @@ Result<SnakeStatus> RegionCompetition::run(int iterations, TaskContext& ctx, con
 }
 
 void RegionCompetition::rewind() {
-  // Made again from the bubbles (exactly as at the start) rather than kept: a float volume less.
-  phi_ = bubbleLevelSet(phi_.geom, params_.bubbles, padShift_);
+  // Made again from the bubbles (exactly as at the start) rather than kept.
+  if (band_) band_->restart(bubbleBlocks(padded_, params_.bubbles, padShift_, NarrowBand::farFor(inner_)));
+  else itk_->phi = bubbleLevelSet(padded_, params_.bubbles, padShift_);
   status_ = {};
   rewound_ = true;
-  if (solver_ && solver_->band) solver_->band->restart();
 }
 
-image::LabelVolume RegionCompetition::mask() const { return maskOf(phi_.data.data()); }
-
-image::LabelVolume RegionCompetition::maskOf(const float* phi) const {
-  image::LabelVolume m(inner_);
-  const Index3 d = phi_.geom.dims;
-  for (int64_t k = 0; k < inner_.dims[2]; ++k)
-    for (int64_t j = 0; j < inner_.dims[1]; ++j) {
-      const float* row = phi + (kPad + d[0] * ((j + kPad) + d[1] * (k + kPad)));
-      uint8_t* out = &m.at(0, j, k);
-      for (int64_t i = 0; i < inner_.dims[0]; ++i) out[i] = row[i] <= 0 ? 1 : 0;
+template <class F>
+void RegionCompetition::forEachInside(F f) const {
+  const Index3 in = inner_.dims;
+  if (itk_) {
+    const float* phi = itk_->current();
+    for (int64_t k = 0; k < in[2]; ++k)
+      for (int64_t j = 0; j < in[1]; ++j) {
+        const float* row = phi + padded_.offset(kPad, j + kPad, k + kPad);
+        const int64_t first = inner_.offset(0, j, k);
+        for (int64_t i = 0; i < in[0]; ++i)
+          if (row[i] <= 0) f(first + i);
+      }
+    return;
+  }
+  // Block by block: a block wholly outside is skipped, one wholly inside needs no values.
+  const BlockLevelSet& ls = band_->levelSet();
+  for (int64_t b = 0; b < ls.blockCount(); ++b) {
+    if (ls.wholly(b, false)) continue;
+    const bool all = ls.wholly(b, true);
+    for (int64_t o = b * BlockLevelSet::kCells; o < (b + 1) * BlockLevelSet::kCells; ++o) {
+      const Index3 c = ls.coords(o);
+      const int64_t i = c[0] - kPad, j = c[1] - kPad, k = c[2] - kPad;
+      if (i < 0 || j < 0 || k < 0 || i >= in[0] || j >= in[1] || k >= in[2]) continue;
+      if (all || ls.phi(o) <= 0) f(inner_.offset(i, j, k));
     }
+  }
+}
+
+image::LabelVolume RegionCompetition::mask() const {
+  image::LabelVolume m(inner_);
+  forEachInside([&](int64_t v) { m.data[size_t(v)] = 1; });
   return m;
+}
+
+void RegionCompetition::addClaims(std::vector<uint8_t>& map, uint8_t code) const {
+  forEachInside([&](int64_t v) { map[size_t(v)] = map[size_t(v)] == 0 ? code : 255; });
+}
+
+float RegionCompetition::value(int64_t v) const {
+  const Index3 in = inner_.dims;
+  const int64_t i = v % in[0] + kPad, j = (v / in[0]) % in[1] + kPad, k = v / (in[0] * in[1]) + kPad;
+  return itk_ ? itk_->current()[padded_.offset(i, j, k)] : band_->levelSet().phi(band_->levelSet().offset(i, j, k));
+}
+
+int64_t RegionCompetition::levelSetBytes() const {
+  if (itk_) return int64_t(itk_->phi.data.size() * sizeof(float));
+  return band_->levelSet().storedBlocks() * BlockLevelSet::kCells * int64_t(sizeof(float) + sizeof(int8_t));
 }
 
 }  // namespace osteo::segmentation

@@ -2,7 +2,8 @@
 // Region-competition snake (reference ch. 6, eq. 6.1; ITK-SNAP's region competition mode):
 //   d phi / dt = -(alpha * P(x) - beta * kappa) |grad phi|  (+ gamma * grad P . grad phi)
 // P = the bone probability map in [-1, 1], kappa = mean curvature, NOT scaled by P (ITK's shape
-// detection filter scales it, which anti-smooths where P < 0). Solved with ITK's sparse-field level set.
+// detection filter scales it, which anti-smooths where P < 0). Solved by our narrow band (the default)
+// or ITK's sparse-field level set.
 // A session is resumable: run N iterations, look, run more, or rewind to the bubbles.
 #include <functional>
 #include <memory>
@@ -67,50 +68,64 @@ struct SnakeStatus {
   bool converged = false;
 };
 
+class NarrowBand;
+class SpeedField;
+
 class RegionCompetition {
  public:
   // speed: the probability map on the working grid; `shift` = the grid's first voxel in scan indices.
   static Result<std::unique_ptr<RegionCompetition>> create(image::FloatVolume speed, const SnakeParams& p,
                                                            const Index3& shift);
+  // The same over forces several fronts share (LabelCompetition), made from p's weights.
+  static Result<std::unique_ptr<RegionCompetition>> create(std::shared_ptr<const SpeedField> speed, const SnakeParams& p,
+                                                           const Index3& shift);
   ~RegionCompetition();
   static constexpr int kConvergenceChunk = 10;  // iterations between convergence tests
 
-  // Called after every iteration with the session's iteration count, that iteration's RMS change and
-  // the running level set (on the padded grid; the parallel solver writes it only at the end of a
-  // run). Returning false ends the run after that iteration with its state kept: a pause. The run
-  // then reports fewer iterations.
-  using IterationHook = std::function<bool(int iterations, double rmsChange, const float* phi)>;
+  // Called after every iteration with the session's iteration count and that iteration's RMS
+  // change; mask(), inside() and value() give the running contour meanwhile. Returning false ends
+  // the run after that iteration with its state kept: a pause. The run then reports fewer iterations.
+  using IterationHook = std::function<bool(int iterations, double rmsChange)>;
   Result<SnakeStatus> run(int iterations, TaskContext& ctx, const IterationHook& hook = {});
   void rewind();  // back to the bubbles, exactly
-  // Where `blocked` (on the caller's grid, one byte per voxel) is non-zero the speed becomes -1 for
-  // the next runs: another label holds the voxel and pushes this front back. An empty vector lifts it.
-  void setBarrier(const std::vector<uint8_t>& blocked);
-  // The same for some voxels only (offsets on the caller's grid, blocked[n] for voxels[n]).
-  void setBarrierAt(const std::vector<int64_t>& voxels, const std::vector<uint8_t>& blocked);
+  // Other fronts: where owners[v] (on the caller's grid, one byte per voxel) is neither 0 nor `self`,
+  // another label holds the voxel and its speed becomes -1: it pushes this front back. The map is
+  // read while the front runs; its owner writes it only between runs or at meetings and then calls
+  // ownersChanged with the voxels it wrote (nullptr: any). nullptr owners lifts it.
+  void setOwners(const uint8_t* owners, uint8_t self);
+  void ownersChanged(const std::vector<int64_t>* voxels);
   // From now on the voxels that cross the contour are kept (our narrow band only): takeFlips gives
   // those since its last call (offsets on the caller's grid, in a fixed order), or nothing where
   // the solver cannot say (ITK's, or rewound since the last call).
-  void recordFlips() { recordFlips_ = true; }
+  void recordFlips();
   std::optional<std::vector<int64_t>> takeFlips();
   const SnakeStatus& status() const { return status_; }
-  const image::FloatVolume& levelSet() const { return phi_; }  // on the grid padded by kPad voxels
-  static constexpr int64_t kPad = 2;
   image::LabelVolume mask() const;  // 1 where phi <= 0, on the caller's grid
-  image::LabelVolume maskOf(const float* phi) const;  // the same of a running level set the hook saw
+  // Every voxel of the caller's grid inside the contour: map[v] becomes `code` where it was 0, and
+  // 255 (several) where another code was there.
+  void addClaims(std::vector<uint8_t>& map, uint8_t code) const;
+  float value(int64_t v) const;  // phi at voxel v of the caller's grid
   const Geometry& grid() const { return inner_; }
+  static constexpr int64_t kPad = 2;
+  // Level-set memory of our narrow band: the blocks its band holds (ITK's: its full volume).
+  int64_t levelSetBytes() const;
 
  private:
   RegionCompetition() = default;
-  Geometry inner_;  // the caller's grid
-  image::FloatVolume speed_, phi_;
+  template <class F>
+  void forEachInside(F f) const;  // f(v) for every voxel v of the caller's grid inside the contour
+  Geometry inner_, padded_;  // the caller's grid, and it padded by kPad voxels
   Index3 padShift_{0, 0, 0};  // the padded grid's first voxel in scan indices (the bubbles' frame)
-  std::vector<float> unblocked_;  // the solver's speed before any barrier (kept once one is set)
+  std::shared_ptr<const SpeedField> speed_;
   bool recordFlips_ = false, rewound_ = false;
   SnakeParams params_;
   SnakeStatus status_;
-  struct Solver;  // ITK's level-set function over the speed, or our narrow band; built on the first run
-  std::unique_ptr<Solver> solver_;
-  void buildSolver();
+  std::unique_ptr<NarrowBand> band_;  // ours, or
+  struct Itk;                          // ITK's sparse field over a full level set
+  std::unique_ptr<Itk> itk_;
+  const uint8_t* owners_ = nullptr;
+  uint8_t self_ = 0;
+  void buildItk();
   Result<SnakeStatus> runNarrowBand(int iterations, TaskContext& ctx, const IterationHook& hook);
 };
 

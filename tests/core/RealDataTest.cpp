@@ -119,6 +119,36 @@ TEST(VhfKnee, SegmentsTheRightTibiaPlausibly) {
   EXPECT_EQ(report["stages"][1]["result"]["replaced"][0], "vhf.316.dcm");
 }
 
+TEST(VhfKnee, BothLegsWithoutAnRoiPeakBelowThreeTimesTheGrid) {
+  REQUIRE_KNEE();
+  test::TempDir dir;
+  // Issue 15: the whole 512 x 512 x 350 scan, no ROI, both tibiae and fibulae competing (three
+  // bubbles each), 200 iterations. Each front's level set lives in blocks around its band and the
+  // fronts share one 16-bit speed: 500 MB measured (it was 5,236 MB with a float volume per front).
+  auto r = test::runCommand(std::string(OSTEO_CLI) + " segment " + kKnee + " --out " + dir.file("legs.nii.gz") +
+                            " --preset tibia --replace-defective --iterations 200 --report " + dir.file("report.json") +
+                            " --bubble 200,282,100,12,6 --bubble 190,277,180,12,6 --bubble 180,270,260,12,6"
+                            " --bubble 300,270,60,12,16 --bubble 315,265,150,12,16 --bubble 326,256,250,12,16"
+                            " --bubble 189,311,105,4,7 --bubble 177,313,195,4,7 --bubble 167,311,255,4,7"
+                            " --bubble 325,294,105,4,17 --bubble 338,295,195,4,17 --bubble 347,293,255,4,17");
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream in(dir.file("report.json"));
+  const auto report = nlohmann::json::parse(in);
+  const double peak = report["peak_rss_mb"].get<double>(), grid = report["scan_int16_mb"].get<double>();
+  std::printf("whole vhf-knee, four bones: peak %.0f MB = %.2f x the int16 grid (%.0f MB)\n", peak, peak / grid, grid);
+  EXPECT_LT(peak, 3 * grid);
+  // Each bone plausible: tibiae of the order of 100 cm^3 in the scan, fibulae a sixth of that.
+  const auto& perLabel = report["voxels_per_label"];
+  for (const char* tibia : {"6", "16"}) {
+    EXPECT_GT(perLabel[tibia].get<int64_t>(), 60000) << tibia;
+    EXPECT_LT(perLabel[tibia].get<int64_t>(), 300000) << tibia;
+  }
+  for (const char* fibula : {"7", "17"}) {
+    EXPECT_GT(perLabel[fibula].get<int64_t>(), 8000) << fibula;
+    EXPECT_LT(perLabel[fibula].get<int64_t>(), 60000) << fibula;
+  }
+}
+
 TEST(VhfKnee, RightTibiaFromScanToASolvedDeckInOneRecipe) {
   REQUIRE_KNEE();
   test::TempDir dir;

@@ -3,7 +3,9 @@
 
 #include <chrono>
 #include <cmath>
+#include <fstream>
 
+#include "base/Memory.h"
 #include "phantom/LimbPhantom.h"
 #include "pipeline/Recipe.h"
 #include "pipeline/SegmentPipeline.h"
@@ -76,7 +78,10 @@ TEST(RegionCompetition, AdvancedExponentsChangeTheForcesButStillSegment) {
   ASSERT_TRUE(plain && powered);
   TaskContext ctx;
   ASSERT_TRUE((*plain)->run(30, ctx) && (*powered)->run(30, ctx));
-  EXPECT_NE((*plain)->levelSet().data, (*powered)->levelSet().data);
+  // The CFL step scales with the largest speed, so the masks may agree: the level sets do not.
+  bool differ = false;
+  for (int64_t v = 0; v < speed.geom.voxelCount() && !differ; ++v) differ = (*plain)->value(v) != (*powered)->value(v);
+  EXPECT_TRUE(differ);
   ASSERT_TRUE((*powered)->run(120, ctx));
   EXPECT_GT(*pipeline::dice((*powered)->mask(), 1, truth, 1), 0.9);
 }
@@ -105,9 +110,9 @@ TEST(RegionCompetition, AHookSeesEveryIterationAndPausesWithTheStateKept) {
   TaskContext ctx;
   std::vector<int> seen;
   image::LabelVolume atPause;
-  auto st = (*rc)->run(100, ctx, [&](int it, double, const float* phi) {
+  auto st = (*rc)->run(100, ctx, [&](int it, double) {
     seen.push_back(it);
-    if (it == 7) atPause = (*rc)->maskOf(phi);
+    if (it == 7) atPause = (*rc)->mask();
     return it < 7;
   });
   ASSERT_TRUE(st);
@@ -140,6 +145,42 @@ TEST(RegionCompetition, CancelIsHonouredQuickly) {
   ASSERT_FALSE(st);
   EXPECT_EQ(st.error().kind, ErrorKind::Cancelled);
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.0);
+}
+
+TEST(RegionCompetition, KeepsTheLevelSetInBlocksAroundTheContourOnly) {
+  // A ball of radius 40 voxels grown from a small bubble: the level set holds the blocks the band
+  // passes through, not a float per voxel (the ball's inside and the outside are constant blocks).
+  auto speed = ballSpeed(128, 40);
+  const auto truth = truthOf(speed);
+  const double full = double(speed.geom.voxelCount()) * sizeof(float);
+  auto rc = segmentation::RegionCompetition::create(speed, centreSeed(128), {0, 0, 0});
+  ASSERT_TRUE(rc);
+  TaskContext ctx;
+  ASSERT_TRUE((*rc)->run(400, ctx));
+  EXPECT_GT(*pipeline::dice((*rc)->mask(), 1, truth, 1), 0.97);
+  std::printf("level set %.2f MB in blocks, a float volume %.2f MB\n", double((*rc)->levelSetBytes()) / 1048576, full / 1048576);
+  EXPECT_LT(double((*rc)->levelSetBytes()), 0.35 * full);
+  SnakeParams itk = centreSeed(128);
+  itk.solver = segmentation::LevelSetSolver::SparseField;
+  EXPECT_EQ(double((*segmentation::RegionCompetition::create(speed, itk, {0, 0, 0}))->levelSetBytes()),
+            double((128 + 2 * segmentation::RegionCompetition::kPad) * (128 + 2 * segmentation::RegionCompetition::kPad) *
+                   (128 + 2 * segmentation::RegionCompetition::kPad)) * sizeof(float));
+}
+
+TEST(Memory, AVolumeChangesTypeWithoutBothCopiesResident) {
+  // 64 M floats (256 MB) into int16 (128 MB): handed back page by page, the peak stays near the
+  // float volume's (both whole would be 384 MB).
+  std::vector<float> big(size_t(64) << 20);
+  for (size_t i = 0; i < big.size(); ++i) big[i] = float(i % 1000) - 500.0f;
+  const int64_t before = currentResidentBytes();
+  std::ofstream("/proc/self/clear_refs") << "5";  // restarts the high-water mark from here
+  const auto small = convertReleasing<int16_t>(std::move(big), [](float v) { return int16_t(v); });
+  const double rise = double(peakResidentBytes() - before) / 1048576;
+  std::printf("peak above the float volume while converting: %.0f MB\n", rise);
+  EXPECT_TRUE(big.empty());
+  ASSERT_EQ(small.size(), size_t(64) << 20);
+  EXPECT_EQ(small[12345], int16_t(float(12345 % 1000) - 500.0f));
+  EXPECT_LT(rise, 64);  // without handing pages back: 128
 }
 
 TEST(RegionCompetition, BubbleOutsideTheImageIsRefused) {
@@ -280,16 +321,20 @@ TEST(BubbleSuggestions, OneBubbleInEachBoneOfThePhantomAndNoneInTheTable) {
 }
 
 TEST(StageMemory, AWholeScanThatCannotFitStopsBeforeTheSnakeStarts) {
-  // The whole vhf-knee volume with four competing bones: 5,236 MB measured at the peak.
+  // The whole vhf-knee volume with four competing bones: our narrow band peaks at 430 MB
+  // (tests/bench/README.md), ITK's sparse field at 9,572 MB.
   const int64_t voxels = 512LL * 512 * 350;
   segmentation::SnakeParams snake;
   for (uint8_t label : {6, 7, 16, 17}) snake.bubbles.push_back({{256, 256, 100}, 5, label});
   const pipeline::Stage stage = snake;
-  const double estimateMb = double(pipeline::stageMemoryEstimate(stage, voxels)) / (1024.0 * 1024.0);
-  EXPECT_NEAR(estimateMb, 5236, 0.1 * 5236);
+  auto estimateMb = [&](const pipeline::Stage& s) { return double(pipeline::stageMemoryEstimate(s, voxels)) / (1024.0 * 1024.0); };
+  EXPECT_NEAR(estimateMb(stage), 430, 0.1 * 430);
+  segmentation::SnakeParams itk = snake;
+  itk.solver = segmentation::LevelSetSolver::SparseField;
+  EXPECT_NEAR(estimateMb(itk), 9572, 0.1 * 9572);
   EXPECT_TRUE(pipeline::checkStageMemory(stage, voxels, int64_t(24) << 30));
   EXPECT_TRUE(pipeline::checkStageMemory(stage, voxels, 0));  // unknown: not checked
-  auto refused = pipeline::checkStageMemory(stage, voxels, int64_t(2) << 30);
+  auto refused = pipeline::checkStageMemory(stage, voxels, int64_t(256) << 20);
   ASSERT_FALSE(refused);
   EXPECT_NE(refused.error().message.find("region_competition needs about"), std::string::npos) << refused.error().message;
   EXPECT_NE(refused.error().message.find("crop to a ROI"), std::string::npos);

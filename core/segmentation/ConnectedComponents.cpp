@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <numeric>
 
+#include "image/Crop.h"
+
 namespace osteo::segmentation {
 
 Components labelComponents(const image::LabelVolume& labels, uint8_t label) {
@@ -52,21 +54,43 @@ Components labelComponents(const image::LabelVolume& labels, uint8_t label) {
 
 int64_t cleanComponents(image::LabelVolume& labels, uint8_t label, const ComponentsParams& p,
                         const std::vector<int64_t>& seeds) {
-  const Components c = labelComponents(labels, label);
+  // On the label's bounding box: a component id per voxel of the whole scan would be four bytes a
+  // voxel, more than the rest of a whole-scan run holds.
+  const Geometry& g = labels.geom;
+  image::Box box{{g.dims[0], g.dims[1], g.dims[2]}, {-1, -1, -1}};
+  for (int64_t k = 0; k < g.dims[2]; ++k)
+    for (int64_t j = 0; j < g.dims[1]; ++j) {
+      const uint8_t* row = &labels.at(0, j, k);
+      for (int64_t i = 0; i < g.dims[0]; ++i)
+        if (row[i] == label) {
+          const Index3 at{i, j, k};
+          for (int a = 0; a < 3; ++a) {
+            box.lo[a] = std::min(box.lo[a], at[a]);
+            box.hi[a] = std::max(box.hi[a], at[a]);
+          }
+        }
+    }
+  if (box.hi[0] < 0) return 0;
+  image::LabelVolume part = image::crop(labels, box);
+  const Components c = labelComponents(part, label);
   std::vector<char> seeded(c.sizes.size() + 1, 0);
   if (p.keepSeeded)
-    for (int64_t s : seeds)
-      if (s >= 0 && s < int64_t(c.ids.size())) seeded[size_t(c.ids[size_t(s)])] = 1;
+    for (int64_t s : seeds) {
+      if (s < 0 || s >= g.voxelCount()) continue;
+      const Index3 at{s % g.dims[0] - box.lo[0], (s / g.dims[0]) % g.dims[1] - box.lo[1], s / (g.dims[0] * g.dims[1]) - box.lo[2]};
+      if (part.geom.contains(at)) seeded[size_t(c.ids[size_t(part.geom.offset(at[0], at[1], at[2]))])] = 1;
+    }
   int64_t removed = 0;
   for (size_t i = 0; i < c.ids.size(); ++i) {
     const int32_t id = c.ids[i];
     if (!id) continue;
     const bool drop = p.keepLargest ? id != 1 && !seeded[size_t(id)] : c.sizes[id - 1] < p.minVoxels;
     if (drop) {
-      labels.data[i] = 0;
+      part.data[i] = 0;
       ++removed;
     }
   }
+  image::paste(labels, part, box);
   return removed;
 }
 

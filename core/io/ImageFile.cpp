@@ -143,13 +143,24 @@ Result<image::Volume<T>> readImage(const std::string& path) {
   image::Volume<T> vol;
   vol.geom = geometryOf(io);
   const size_t n = size_t(vol.geom.voxelCount());
-  std::vector<char> raw(io.GetImageSizeInBytes());
   io.SetIORegion(wholeRegion(vol.geom));
-  try {
-    io.Read(raw.data());
-  } catch (const itk::ExceptionObject& e) {
-    return badInput("cannot read the voxels of " + path + ": " + e.GetDescription());
+  auto read = [&](void* into) -> Status {
+    try {
+      io.Read(into);
+    } catch (const itk::ExceptionObject& e) {
+      return badInput("cannot read the voxels of " + path + ": " + e.GetDescription());
+    }
+    return ok();
+  };
+  // Voxels of the volume's own type (an int16 scan, a uint8 label map) are read straight into it:
+  // no second copy of a whole scan (ITK's NIfTI reader already holds one while it reads).
+  if (io.GetComponentType() == itk::ImageIOBase::MapPixelType<T>::CType && io.GetImageSizeInBytes() == n * sizeof(T)) {
+    vol.data.resize(n);
+    if (auto st = read(vol.data.data()); !st) return st.error();
+    return vol;
   }
+  std::vector<char> raw(io.GetImageSizeInBytes());
+  if (auto st = read(raw.data()); !st) return st.error();
   Status st = ok();
   switch (io.GetComponentType()) {
     case IOComponentEnum::UCHAR: st = convertInto(reinterpret_cast<const uint8_t*>(raw.data()), n, vol.data, path); break;

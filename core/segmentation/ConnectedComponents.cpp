@@ -3,9 +3,34 @@
 #include <algorithm>
 #include <numeric>
 
-#include "image/Crop.h"
-
 namespace osteo::segmentation {
+namespace {
+
+// Visits the 6-connected voxels from `start` for which `take(q)` holds (it must also mark q so
+// that it is not taken twice), calling visit(q) for each, start included; returns how many.
+template <class Take, class Visit>
+int64_t floodFill(const Index3& d, int64_t start, std::vector<int64_t>& stack, Take take, Visit visit) {
+  int64_t size = 0;
+  stack.assign(1, start);
+  while (!stack.empty()) {
+    const int64_t p = stack.back();
+    stack.pop_back();
+    ++size;
+    visit(p);
+    const int64_t x = p % d[0], y = (p / d[0]) % d[1], z = p / (d[0] * d[1]);
+    const int64_t nb[6] = {x > 0 ? p - 1 : -1,
+                           x + 1 < d[0] ? p + 1 : -1,
+                           y > 0 ? p - d[0] : -1,
+                           y + 1 < d[1] ? p + d[0] : -1,
+                           z > 0 ? p - d[0] * d[1] : -1,
+                           z + 1 < d[2] ? p + d[0] * d[1] : -1};
+    for (int64_t q : nb)
+      if (q >= 0 && take(q)) stack.push_back(q);
+  }
+  return size;
+}
+
+}  // namespace
 
 Components labelComponents(const image::LabelVolume& labels, uint8_t label) {
   const Index3 d = labels.geom.dims;
@@ -16,27 +41,13 @@ Components labelComponents(const image::LabelVolume& labels, uint8_t label) {
   for (int64_t start = 0; start < n; ++start) {
     if (labels.data[start] != label || c.ids[start]) continue;
     const int32_t id = int32_t(rawSizes.size() + 1);
-    int64_t size = 0;
     c.ids[start] = id;
-    stack.push_back(start);
-    while (!stack.empty()) {
-      const int64_t p = stack.back();
-      stack.pop_back();
-      ++size;
-      const int64_t x = p % d[0], y = (p / d[0]) % d[1], z = p / (d[0] * d[1]);
-      const int64_t nb[6] = {x > 0 ? p - 1 : -1,
-                             x + 1 < d[0] ? p + 1 : -1,
-                             y > 0 ? p - d[0] : -1,
-                             y + 1 < d[1] ? p + d[0] : -1,
-                             z > 0 ? p - d[0] * d[1] : -1,
-                             z + 1 < d[2] ? p + d[0] * d[1] : -1};
-      for (int64_t q : nb)
-        if (q >= 0 && labels.data[q] == label && !c.ids[q]) {
-          c.ids[q] = id;
-          stack.push_back(q);
-        }
-    }
-    rawSizes.push_back(size);
+    auto take = [&](int64_t q) {
+      if (labels.data[q] != label || c.ids[q]) return false;
+      c.ids[q] = id;
+      return true;
+    };
+    rawSizes.push_back(floodFill(d, start, stack, take, [](int64_t) {}));
   }
   // Renumber so that id 1 is the largest.
   std::vector<int32_t> order(rawSizes.size());
@@ -52,46 +63,56 @@ Components labelComponents(const image::LabelVolume& labels, uint8_t label) {
   return c;
 }
 
+int64_t keepComponents(image::LabelVolume& labels, uint8_t label, const KeepComponent& keep, std::vector<int64_t> seeds) {
+  // No id per voxel (four bytes each, more than a whole-scan run holds otherwise): a bit marks the
+  // voxels found, and a component that goes is found again from its first voxel.
+  const Index3 d = labels.geom.dims;
+  const int64_t n = labels.geom.voxelCount();
+  std::vector<bool> found(size_t(n), false);
+  std::sort(seeds.begin(), seeds.end());
+  std::vector<ComponentInfo> pieces;
+  std::vector<int64_t> starts, stack;
+  for (int64_t start = 0; start < n; ++start) {
+    if (labels.data[size_t(start)] != label || found[size_t(start)]) continue;
+    ComponentInfo piece;
+    found[size_t(start)] = true;
+    auto take = [&](int64_t q) {
+      if (labels.data[size_t(q)] != label || found[size_t(q)]) return false;
+      found[size_t(q)] = true;
+      return true;
+    };
+    piece.size = floodFill(d, start, stack, take,
+                           [&](int64_t q) { piece.seeded = piece.seeded || std::binary_search(seeds.begin(), seeds.end(), q); });
+    pieces.push_back(piece);
+    starts.push_back(start);
+  }
+  // The largest: the first found of that size.
+  size_t first = 0;
+  for (size_t c = 0; c < pieces.size(); ++c)
+    if (pieces[c].size > pieces[first].size) first = c;
+  int64_t removed = 0;
+  for (size_t c = 0; c < pieces.size(); ++c) {
+    pieces[c].largest = pieces[first].size;
+    pieces[c].isLargest = c == first;
+    if (keep(pieces[c])) continue;
+    removed += pieces[c].size;
+    labels.data[size_t(starts[c])] = 0;
+    auto take = [&](int64_t q) {
+      if (labels.data[size_t(q)] != label) return false;
+      labels.data[size_t(q)] = 0;
+      return true;
+    };
+    floodFill(d, starts[c], stack, take, [](int64_t) {});
+  }
+  return removed;
+}
+
 int64_t cleanComponents(image::LabelVolume& labels, uint8_t label, const ComponentsParams& p,
                         const std::vector<int64_t>& seeds) {
-  // On the label's bounding box: a component id per voxel of the whole scan would be four bytes a
-  // voxel, more than the rest of a whole-scan run holds.
-  const Geometry& g = labels.geom;
-  image::Box box{{g.dims[0], g.dims[1], g.dims[2]}, {-1, -1, -1}};
-  for (int64_t k = 0; k < g.dims[2]; ++k)
-    for (int64_t j = 0; j < g.dims[1]; ++j) {
-      const uint8_t* row = &labels.at(0, j, k);
-      for (int64_t i = 0; i < g.dims[0]; ++i)
-        if (row[i] == label) {
-          const Index3 at{i, j, k};
-          for (int a = 0; a < 3; ++a) {
-            box.lo[a] = std::min(box.lo[a], at[a]);
-            box.hi[a] = std::max(box.hi[a], at[a]);
-          }
-        }
-    }
-  if (box.hi[0] < 0) return 0;
-  image::LabelVolume part = image::crop(labels, box);
-  const Components c = labelComponents(part, label);
-  std::vector<char> seeded(c.sizes.size() + 1, 0);
-  if (p.keepSeeded)
-    for (int64_t s : seeds) {
-      if (s < 0 || s >= g.voxelCount()) continue;
-      const Index3 at{s % g.dims[0] - box.lo[0], (s / g.dims[0]) % g.dims[1] - box.lo[1], s / (g.dims[0] * g.dims[1]) - box.lo[2]};
-      if (part.geom.contains(at)) seeded[size_t(c.ids[size_t(part.geom.offset(at[0], at[1], at[2]))])] = 1;
-    }
-  int64_t removed = 0;
-  for (size_t i = 0; i < c.ids.size(); ++i) {
-    const int32_t id = c.ids[i];
-    if (!id) continue;
-    const bool drop = p.keepLargest ? id != 1 && !seeded[size_t(id)] : c.sizes[id - 1] < p.minVoxels;
-    if (drop) {
-      part.data[i] = 0;
-      ++removed;
-    }
-  }
-  image::paste(labels, part, box);
-  return removed;
+  return keepComponents(
+      labels, label,
+      [&](const ComponentInfo& c) { return p.keepLargest ? c.isLargest || (p.keepSeeded && c.seeded) : c.size >= p.minVoxels; },
+      p.keepSeeded ? seeds : std::vector<int64_t>{});
 }
 
 }  // namespace osteo::segmentation

@@ -2,6 +2,7 @@
 // Connected components (6-connectivity) of one label: keep the largest (and those the user seeded),
 // or drop the islands under a size. Removed voxels become background (0).
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "image/Volume.h"
@@ -35,6 +36,18 @@ struct Components {
   std::vector<int32_t> ids;
 };
 Components labelComponents(const image::LabelVolume& labels, uint8_t label);
+
+// One component of a label, as keepComponents weighs it.
+struct ComponentInfo {
+  int64_t size = 0;        // voxels
+  int64_t largest = 0;     // the largest component's size
+  bool isLargest = false;  // this is the largest (the first found of that size)
+  bool seeded = false;     // it holds one of the seeds
+};
+using KeepComponent = std::function<bool(const ComponentInfo&)>;
+// The components of `label` that `keep` refuses become background, without a component id per
+// voxel (a bit marks what was found). Returns the voxels removed. `seeds`: voxel offsets.
+int64_t keepComponents(image::LabelVolume& labels, uint8_t label, const KeepComponent& keep, std::vector<int64_t> seeds = {});
 
 // Returns the number of voxels removed. `seeds`: voxel offsets of the label's bubble centres, whose
 // components are kept too when p.keepSeeded.

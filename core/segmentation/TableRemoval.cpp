@@ -37,16 +37,13 @@ void squareMorph(image::LabelVolume& m, int64_t rx, int64_t ry, uint8_t value) {
 
 template <class T>
 image::LabelVolume bodyMask(const image::Volume<T>& in, const TableRemovalParams& p) {
-  image::LabelVolume thr(in.geom), m(in.geom);
+  image::LabelVolume thr(in.geom);
   for (size_t i = 0; i < in.data.size(); ++i) thr.data[i] = double(in.data[i]) > p.bodyThreshold ? 1 : 0;
   const int64_t rx = std::lround(p.openingMm / in.geom.spacing[0]);
   const int64_t ry = std::lround(p.openingMm / in.geom.spacing[1]);
-  m = thr;
+  image::LabelVolume m = thr;
   squareMorph(m, rx, ry, 0);  // erosion
-  const Components c = labelComponents(m, 1);
-  if (c.sizes.empty()) return m;
-  for (size_t i = 0; i < m.data.size(); ++i)
-    m.data[i] = c.ids[i] && double(c.sizes[c.ids[i] - 1]) >= p.keepFraction * double(c.sizes[0]) ? 1 : 0;
+  keepComponents(m, 1, [&](const ComponentInfo& c) { return double(c.size) >= p.keepFraction * double(c.largest); });
   squareMorph(m, rx, ry, 1);  // dilation back
   for (size_t i = 0; i < m.data.size(); ++i) m.data[i] &= thr.data[i];
   return m;

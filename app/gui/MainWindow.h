@@ -31,6 +31,7 @@
 #include "segmentation/IntensityRegion.h"
 #include "segmentation/LabelEdit.h"
 #include "segmentation/LabelTable.h"
+#include "segmentation/SpeedField.h"
 
 class QLabel;
 class QProgressBar;
@@ -250,7 +251,7 @@ class MainWindow : public QMainWindow {
   void classifyForOverlay();  // a job: the model's map of the ROI, then shown
   // How the snake's speed is made on the ROI, and the recipe stage that makes the same.
   struct SnakeSpeed {
-    std::function<Result<image::FloatVolume>()> make;
+    std::function<Result<segmentation::SpeedSource>()> make;
     nlohmann::json stage;
   };
   Result<SnakeSpeed> snakeSpeed(const image::Box& box) const;

@@ -100,7 +100,7 @@ void MainWindow::trainClassifier() {
       tr("Training the classifier..."),
       [volume, box, strokes, c, out](TaskContext& ctx) -> QString {
         const auto t0 = std::chrono::steady_clock::now();
-        const image::FloatVolume image = image::convertVolume<float>(image::crop(*volume, box));
+        const image::FloatVolume image = image::cropAs<float>(*volume, box);
         auto forest = segmentation::trainForest(image, *strokes, c.stage(), ctx);
         if (!forest) return QString::fromStdString(forest.error().message);
         auto map = segmentation::classify(image, *forest, ctx);
@@ -192,16 +192,21 @@ Result<MainWindow::SnakeSpeed> MainWindow::snakeSpeed(const image::Box& box) con
   auto volume = doc_.volume();
   if (!s.classifier.use) {
     const segmentation::IntensityRegionParams region = s.region;
-    return SnakeSpeed{[volume, box, region] { return segmentation::intensityRegionIn(*volume, box, region); },
+    // The scan's HU through the region's function: no probability volume beside the scan.
+    return SnakeSpeed{[volume, box, region]() -> Result<segmentation::SpeedSource> {
+                        return segmentation::SpeedSource(segmentation::ScanRegion{volume, box, region});
+                      },
                       pipeline::stageToJson(region)};
   }
   if (s.classifier.model.empty()) return badInput("train the classifier first (or take the speed from the thresholds)");
   const nlohmann::json stage = pipeline::stageToJson(s.classifier.stage());
   if (classifiedMapIsCurrent(box))  // the map the training showed: not made twice
-    return SnakeSpeed{[map = classified_]() -> Result<image::FloatVolume> { return *map; }, stage};
-  return SnakeSpeed{[volume, box, forest = s.classifier.model]() -> Result<image::FloatVolume> {
+    return SnakeSpeed{[map = classified_]() -> Result<segmentation::SpeedSource> { return segmentation::SpeedSource(*map); }, stage};
+  return SnakeSpeed{[volume, box, forest = s.classifier.model]() -> Result<segmentation::SpeedSource> {
                       TaskContext ctx;
-                      return segmentation::classifyIn(*volume, box, forest, ctx);
+                      auto map = segmentation::classifyIn(*volume, box, forest, ctx);
+                      if (!map) return map.error();
+                      return segmentation::SpeedSource(std::move(map).value());
                     },
                     stage};
 }

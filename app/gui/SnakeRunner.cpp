@@ -45,9 +45,7 @@ void SnakeRunner::publish(const segmentation::LabelCompetition* source, image::L
     TaskContext ctx;
     std::shared_ptr<const surface::Surface> made;
     try {  // a failed surface only leaves the last one shown
-      image::LabelVolume bone = *mask;  // the preview shows every bone as one surface
-      for (auto& v : bone.data) v = v != 0;
-      auto s = surface::isoSurface(bone, {1}, ctx);
+      auto s = surface::boneSurface(*mask, ctx);  // the preview shows every bone as one surface
       if (s) made = std::make_shared<const surface::Surface>(std::move(s).value());
     } catch (...) {
     }

@@ -39,8 +39,8 @@ class SnakeRunner : public QObject {
   explicit SnakeRunner(QObject* parent = nullptr);
   ~SnakeRunner() override;
 
-  // Makes the speed image of the ROI (the intensity region or the classifier's map), off the GUI thread.
-  using SpeedMaker = std::function<Result<image::FloatVolume>()>;
+  // Makes the speed of the ROI (the scan's intensity region or the classifier's map), off the GUI thread.
+  using SpeedMaker = std::function<Result<segmentation::SpeedSource>()>;
   // A new session on the ROI `box`, whose speed `speed` makes; bubbles without a label grow `label`.
   void start(SpeedMaker speed, const image::Box& box, const segmentation::SnakeParams& params, uint8_t label);
   bool hasSession() const { return session_ != nullptr || starting_; }

@@ -40,9 +40,10 @@ Result<Box> resolveBox(const CropParams& p, const Geometry& g);
 Status checkBox(const Box& b, const Geometry& g);
 Geometry cropGeometry(const Geometry& g, const Box& b);
 
-template <class T>
-Volume<T> crop(const Volume<T>& in, const Box& b) {
-  Volume<T> out(cropGeometry(in.geom, b));
+// The box of `in`, each voxel converted to Out (no copy of the box in in's own type first).
+template <class Out, class T>
+Volume<Out> cropAs(const Volume<T>& in, const Box& b) {
+  Volume<Out> out(cropGeometry(in.geom, b));
   const Index3 n = b.size();
   for (int64_t k = 0; k < n[2]; ++k)
     for (int64_t j = 0; j < n[1]; ++j) {
@@ -50,6 +51,10 @@ Volume<T> crop(const Volume<T>& in, const Box& b) {
       std::copy(src, src + n[0], &out.at(0, j, k));
     }
   return out;
+}
+template <class T>
+Volume<T> crop(const Volume<T>& in, const Box& b) {
+  return cropAs<T>(in, b);
 }
 
 // Writes `part` (a cropped volume) back into `full` at box `b`.

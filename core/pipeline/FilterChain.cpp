@@ -65,7 +65,7 @@ Result<image::FloatVolume> previewSlice(const image::ScanVolume& scan, const Fil
   image::Box slab{{0, 0, 0}, {scan.geom.dims[0] - 1, scan.geom.dims[1] - 1, scan.geom.dims[2] - 1}};
   slab.lo[axis] = std::max<int64_t>(0, index - half);
   slab.hi[axis] = std::min<int64_t>(scan.geom.dims[axis] - 1, index + half);
-  auto out = applyChain(image::convertVolume<float>(image::crop(scan, slab)), chain, ctx);
+  auto out = applyChain(image::cropAs<float>(scan, slab), chain, ctx);
   if (!out) return out.error();
   return image::extractSlice(*out, axis, index - slab.lo[axis]);
 }
@@ -75,7 +75,7 @@ Result<image::ScanVolume> filterScan(const image::ScanVolume& scan, const Filter
   const image::Box b = box ? *box
                            : image::Box{{0, 0, 0}, {scan.geom.dims[0] - 1, scan.geom.dims[1] - 1, scan.geom.dims[2] - 1}};
   if (auto s = image::checkBox(b, scan.geom); !s) return s.error();
-  auto out = applyChain(image::convertVolume<float>(image::crop(scan, b)), chain, ctx);
+  auto out = applyChain(image::cropAs<float>(scan, b), chain, ctx);
   if (!out) return out.error();
   image::ScanVolume part;
   part.geom = out->geom;

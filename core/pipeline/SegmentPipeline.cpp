@@ -69,7 +69,7 @@ struct State {
         w.geom = scan.volume.geom;
         w.data = convertReleasing<float>(std::move(scan.volume.data), [](int16_t v) { return float(v); });
       } else {
-        w = image::convertVolume<float>(image::crop(scan.volume, roi));
+        w = image::cropAs<float>(scan.volume, roi);
       }
       std::vector<int16_t>().swap(scan.volume.data);
       work = std::move(w);

@@ -350,7 +350,7 @@ Result<image::FloatVolume> classify(const image::FloatVolume& image, const Fores
 
 Result<image::FloatVolume> classifyIn(const image::ScanVolume& scan, const image::Box& box, const Forest& forest,
                                       const TaskContext& ctx) {
-  return classify(image::convertVolume<float>(image::crop(scan, box)), forest, ctx);
+  return classify(image::cropAs<float>(scan, box), forest, ctx);
 }
 
 SlicePreview::SlicePreview() : features_(std::make_unique<SlabFeatures>()) {}

@@ -19,7 +19,7 @@ Result<image::FloatVolume> intensityRegion(image::FloatVolume in, const Intensit
 }
 
 Result<image::FloatVolume> intensityRegionIn(const image::ScanVolume& scan, const image::Box& box, const IntensityRegionParams& p) {
-  return intensityRegion(image::convertVolume<float>(image::crop(scan, box)), p);
+  return intensityRegion(image::cropAs<float>(scan, box), p);
 }
 
 }  // namespace osteo::segmentation

@@ -6,7 +6,6 @@
 #include <limits>
 #include <thread>
 
-#include "segmentation/SpeedField.h"
 
 namespace osteo::segmentation {
 namespace {
@@ -15,10 +14,12 @@ constexpr uint8_t kSeveral = 255;
 uint8_t codeOf(size_t front) { return uint8_t(front + 1); }
 }  // namespace
 
-Result<std::unique_ptr<LabelCompetition>> LabelCompetition::create(image::FloatVolume speed, const SnakeParams& p,
+Result<std::unique_ptr<LabelCompetition>> LabelCompetition::create(SpeedSource speed, const SnakeParams& p,
                                                                    const Index3& shift, uint8_t label) {
   if (label == 0) return badInput("region_competition: the output label must be 1..255");
   if (p.bubbles.empty()) return badInput("region_competition: place at least one bubble");
+  if (const auto* r = std::get_if<ScanRegion>(&speed))
+    if (auto s = image::checkBox(r->box, r->scan->geom); !s) return s.error();
   std::unique_ptr<LabelCompetition> lc(new LabelCompetition);
   for (const Bubble& b : p.bubbles) lc->values_.push_back(b.label ? b.label : label);
   std::sort(lc->values_.begin(), lc->values_.end());

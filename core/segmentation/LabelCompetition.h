@@ -1,7 +1,8 @@
 #pragma once
 // Several bones in one snake run: the bubbles are grouped by the label they carry and each label
-// evolves its own region-competition front over the same probability map. The labels compete: a
-// voxel another label holds is a barrier (speed -1) to every other front, so one bone cannot grow
+// evolves its own region-competition front over the same probability map (one 16-bit copy of it, a
+// SpeedField all fronts read). The labels compete: a voxel another label holds (one owner byte per
+// voxel) is a barrier (speed -1) to every other front, so one bone cannot grow
 // into its neighbour across a joint. With more than one label the fronts evolve side by side, one
 // thread each, and meet every kRound iterations, where the barriers are renewed (deterministic: each
 // front sees the others only as they were at the last meeting). A voxel two fronts still both claim
@@ -12,13 +13,15 @@
 #include <vector>
 
 #include "segmentation/RegionCompetition.h"
+#include "segmentation/SpeedField.h"
 
 namespace osteo::segmentation {
 
 class LabelCompetition {
  public:
-  // `label`: the value of bubbles that carry none (0). The map and shift as RegionCompetition's.
-  static Result<std::unique_ptr<LabelCompetition>> create(image::FloatVolume speed, const SnakeParams& p,
+  // `label`: the value of bubbles that carry none (0). The map (or a scan region: the map on its box,
+  // `shift` its first voxel) and shift as RegionCompetition's.
+  static Result<std::unique_ptr<LabelCompetition>> create(SpeedSource speed, const SnakeParams& p,
                                                           const Index3& shift, uint8_t label);
   static constexpr int kRound = 10;
 

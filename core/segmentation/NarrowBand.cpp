@@ -33,10 +33,11 @@ void NarrowBand::restart(BlockLevelSet phi) {
   rebuild();
 }
 
-int64_t NarrowBand::speedOffset(const Index3& c) const {
+NarrowBand::Site NarrowBand::siteOf(const Index3& c) const {
   const Index3& d = speedDims_;
-  return std::clamp<int64_t>(c[0] - pad_, 0, d[0] - 1) +
-         d[0] * (std::clamp<int64_t>(c[1] - pad_, 0, d[1] - 1) + d[1] * std::clamp<int64_t>(c[2] - pad_, 0, d[2] - 1));
+  const int64_t i = std::clamp<int64_t>(c[0] - pad_, 0, d[0] - 1), j = std::clamp<int64_t>(c[1] - pad_, 0, d[1] - 1),
+                k = std::clamp<int64_t>(c[2] - pad_, 0, d[2] - 1);
+  return {i + d[0] * (j + d[1] * k), speed_->at(i, j, k)};
 }
 
 // Voxels that may carry the band: all but the grid's outermost (their neighbours must exist).
@@ -132,7 +133,7 @@ void NarrowBand::rebuild() {
 // c - phi grad phi / |grad phi|^2, the gradient taken towards the contour where it lies between
 // two neighbours (ITK's choice). up, down: phi at the face neighbours.
 float NarrowBand::speedAtSurface(const Index3& c, float v, const float* up, const float* down) const {
-  if (v == 0) return propagation(speedOffset(c));
+  if (v == 0) return propagation(siteOf(c));
   const Index3& d = phi_.dims();
   double g[3], g2 = 0;
   for (int a = 0; a < 3; ++a) {
@@ -145,7 +146,7 @@ float NarrowBand::speedAtSurface(const Index3& c, float v, const float* up, cons
   double w[3];
   for (int a = 0; a < 3; ++a) {
     const double at = double(c[a]) - g[a] * v / (g2 + 1e-9);
-    if (at < 0 || at > double(d[a] - 1)) return propagation(speedOffset(c));  // off the grid: the voxel's own, as ITK
+    if (at < 0 || at > double(d[a] - 1)) return propagation(siteOf(c));  // off the grid: the voxel's own, as ITK
     base[a] = std::min<int64_t>(int64_t(at), d[a] - 2);
     w[a] = at - double(base[a]);
   }
@@ -158,7 +159,7 @@ float NarrowBand::speedAtSurface(const Index3& c, float v, const float* up, cons
       weight *= high ? w[a] : 1 - w[a];
       at[size_t(a)] = base[a] + (high ? 1 : 0);
     }
-    if (weight > 0) f += weight * propagation(speedOffset(at));
+    if (weight > 0) f += weight * propagation(siteOf(at));
   }
   return float(f);
 }
@@ -194,9 +195,8 @@ NarrowBand::Step NarrowBand::iterate() {
                                   (ls.phi(ls.down(downAt[a], e)) - ls.phi(ls.up(downAt[a], e)) -
                                    ls.phi(ls.down(upAt[a], e)) + ls.phi(ls.up(upAt[a], e))) *
                                   sc[a] * sc[e];
-      const int64_t s = speedOffset(c);
       double curvature = 0;
-      const float weight = speed_->curvature(s);
+      const float weight = speed_->curvature(siteOf(c).stored);
       if (weight != 0) {
         double k = 0;
         for (int a = 0; a < 3; ++a)
@@ -218,7 +218,7 @@ NarrowBand::Step NarrowBand::iterate() {
           Index3 hi = c, lo = c;
           ++hi[size_t(a)];
           --lo[size_t(a)];
-          const double field = 0.5 * (double(speed_->advection(speedOffset(hi))) - speed_->advection(speedOffset(lo))) * sc[a];
+          const double field = 0.5 * (double(speed_->advection(siteOf(hi).stored)) - speed_->advection(siteOf(lo).stored)) * sc[a];
           advection += field * (field > 0 ? bwd[a] : fwd[a]);
           maxAdv[size_t(ch)] = std::max(maxAdv[size_t(ch)], std::abs(field));
         }
@@ -262,7 +262,7 @@ NarrowBand::Step NarrowBand::iterate() {
       const Index3 c = phi_.coords(o);
       bool inside = true;
       for (int a = 0; a < 3; ++a) inside = inside && c[a] >= pad_ && c[a] - pad_ < speedDims_[a];
-      if (inside) flips_.push_back(speedOffset(c));
+      if (inside) flips_.push_back(siteOf(c).local);
     }
   s.rmsChange = n ? std::sqrt(sum / double(n)) : 0.0;
   rebuild();

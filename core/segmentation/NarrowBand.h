@@ -51,9 +51,15 @@ class NarrowBand {
 
  private:
   void rebuild();  // the band around the zero crossing, phi there re-distanced
-  int64_t speedOffset(const Index3& padded) const;  // the voxel of the speed's grid a padded voxel reads
-  float propagation(int64_t s) const {
-    return owners_ && owners_[s] != 0 && owners_[s] != self_ ? speed_->blockedPropagation() : speed_->propagation(s);
+  // The voxel of the speed's grid a padded voxel reads: its offset on that grid (the owner map's)
+  // and where the speed stores it.
+  struct Site {
+    int64_t local, stored;
+  };
+  Site siteOf(const Index3& padded) const;
+  float propagation(const Site& s) const {
+    return owners_ && owners_[s.local] != 0 && owners_[s.local] != self_ ? speed_->blockedPropagation()
+                                                                          : speed_->propagation(s.stored);
   }
   float speedAtSurface(const Index3& c, float v, const float* up, const float* down) const;
   bool interior(int64_t o) const;

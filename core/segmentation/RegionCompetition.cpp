@@ -203,9 +203,9 @@ image::FloatVolume paddedProbability(const SpeedField& speed, const Geometry& pa
   for (int64_t k = 0; k < padded.dims[2]; ++k)
     for (int64_t j = 0; j < padded.dims[1]; ++j)
       for (int64_t i = 0; i < padded.dims[0]; ++i)
-        out.at(i, j, k) = speed.probability(speed.grid().offset(std::clamp<int64_t>(i - pad, 0, d[0] - 1),
-                                                                std::clamp<int64_t>(j - pad, 0, d[1] - 1),
-                                                                std::clamp<int64_t>(k - pad, 0, d[2] - 1)));
+        out.at(i, j, k) = speed.probability(speed.at(std::clamp<int64_t>(i - pad, 0, d[0] - 1),
+                                                     std::clamp<int64_t>(j - pad, 0, d[1] - 1),
+                                                     std::clamp<int64_t>(k - pad, 0, d[2] - 1)));
   return out;
 }
 
@@ -223,7 +223,7 @@ RegionCompetition::~RegionCompetition() = default;
 
 Result<std::unique_ptr<RegionCompetition>> RegionCompetition::create(image::FloatVolume speed, const SnakeParams& p,
                                                                      const Index3& shift) {
-  return create(std::make_shared<const SpeedField>(std::move(speed), p), p, shift);
+  return create(std::make_shared<const SpeedField>(SpeedSource(std::move(speed)), p), p, shift);
 }
 
 Result<std::unique_ptr<RegionCompetition>> RegionCompetition::create(std::shared_ptr<const SpeedField> speed,

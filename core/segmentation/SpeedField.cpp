@@ -6,18 +6,37 @@
 
 namespace osteo::segmentation {
 
-SpeedField::SpeedField(image::FloatVolume&& probability, const SnakeParams& p)
-    : grid_(probability.geom), curvatureWeight_(float(p.curvature)), blocked_(float(-p.propagation)) {
-  code_ = convertReleasing<int16_t>(std::move(probability.data), [](float v) {
-    // not finite or out of range: clamped (a NaN is no bone)
-    const float c = !(v >= -1.0f) ? -1.0f : v > 1.0f ? 1.0f : v;
-    return int16_t(std::lround(c * float(kScale)));
-  });
-  auto table = [](double weight, double exponent, bool keepSign) {
-    std::vector<float> t(2 * kScale + 1);
-    for (int c = -kScale; c <= kScale; ++c) {
-      const double v = double(c) / kScale, m = exponent == 1 ? std::abs(v) : std::pow(std::abs(v), exponent);
-      t[size_t(c + kScale)] = float(weight * (keepSign ? std::copysign(m, v) : m));
+SpeedField::SpeedField(SpeedSource source, const SnakeParams& p)
+    : curvatureWeight_(float(p.curvature)), blocked_(float(-p.propagation)) {
+  constexpr int kScale = 32767;
+  prob_.resize(65536);
+  if (auto* map = std::get_if<image::FloatVolume>(&source)) {
+    grid_ = map->geom;
+    code_ = convertReleasing<int16_t>(std::move(map->data), [](float v) {
+      // not finite or out of range: clamped (a NaN is no bone)
+      const float c = !(v >= -1.0f) ? -1.0f : v > 1.0f ? 1.0f : v;
+      return int16_t(std::lround(c * float(kScale)));
+    });
+    values_ = code_.data();
+    stride_[0] = grid_.dims[0];
+    stride_[1] = grid_.dims[0] * grid_.dims[1];
+    for (int v = -32768; v < 32768; ++v) prob_[size_t(v + 32768)] = float(std::max(v, -kScale)) / float(kScale);
+  } else {
+    const ScanRegion& r = std::get<ScanRegion>(source);
+    scan_ = r.scan;
+    grid_ = image::cropGeometry(scan_->geom, r.box);
+    const Geometry& g = scan_->geom;
+    values_ = scan_->data.data();
+    base_ = g.offset(r.box.lo[0], r.box.lo[1], r.box.lo[2]);
+    stride_[0] = g.dims[0];
+    stride_[1] = g.dims[0] * g.dims[1];
+    for (int v = -32768; v < 32768; ++v) prob_[size_t(v + 32768)] = float(intensityRegionValue(r.region, double(v)));
+  }
+  auto table = [&](double weight, double exponent, bool keepSign) {
+    std::vector<float> t(prob_.size());
+    for (size_t c = 0; c < t.size(); ++c) {
+      const double v = prob_[c], m = exponent == 1 ? std::abs(v) : std::pow(std::abs(v), exponent);
+      t[c] = float(weight * (keepSign ? std::copysign(m, v) : m));
     }
     return t;
   };

@@ -5,27 +5,31 @@
 #include <vtkPolyData.h>
 
 #include <algorithm>
+#include <string>
 
 #include "surface/SurfaceVtk.h"
 #include "surface/VtkTask.h"
 
 namespace osteo::surface {
 
-Result<Surface> isoSurface(const image::LabelVolume& labels, const IsoSurfaceParams& p, const TaskContext& ctx) {
+namespace {
+
+// The surface around the voxels `in` takes; `what` names them in the error when there are none.
+template <class In>
+Result<Surface> isoSurfaceOf(const image::LabelVolume& labels, In in, const std::string& what, const TaskContext& ctx) {
   const Geometry& g = labels.geom;
-  const uint8_t value = uint8_t(p.label);
   Index3 lo{g.dims[0], g.dims[1], g.dims[2]}, hi{-1, -1, -1};
   for (int64_t k = 0; k < g.dims[2]; ++k)
     for (int64_t j = 0; j < g.dims[1]; ++j)
       for (int64_t i = 0; i < g.dims[0]; ++i)
-        if (labels.at(i, j, k) == value) {
+        if (in(labels.at(i, j, k))) {
           const Index3 ix{i, j, k};
           for (int a = 0; a < 3; ++a) {
             lo[a] = std::min(lo[a], ix[a]);
             hi[a] = std::max(hi[a], ix[a]);
           }
         }
-  if (hi[0] < 0) return badInput("label " + std::to_string(p.label) + " is empty or absent from the label map");
+  if (hi[0] < 0) return badInput(what + " is empty or absent from the label map");
   // The label's bounding box plus one voxel of background on every side, in index space.
   auto img = vtkSmartPointer<vtkImageData>::New();
   int ext[3];
@@ -38,7 +42,7 @@ Result<Surface> isoSurface(const image::LabelVolume& labels, const IsoSurfacePar
   for (int64_t k = lo[2]; k <= hi[2]; ++k)
     for (int64_t j = lo[1]; j <= hi[1]; ++j)
       for (int64_t i = lo[0]; i <= hi[0]; ++i)
-        if (labels.at(i, j, k) == value)
+        if (in(labels.at(i, j, k)))
           dst[(i - lo[0] + 1) + ext[0] * ((j - lo[1] + 1) + int64_t(ext[1]) * (k - lo[2] + 1))] = 1;
   auto fe = vtkSmartPointer<vtkDiscreteFlyingEdges3D>::New();
   fe->SetInputData(img);
@@ -52,6 +56,17 @@ Result<Surface> isoSurface(const image::LabelVolume& labels, const IsoSurfacePar
   if (signedVolume(s) < 0)
     for (auto& t : s.triangles) std::swap(t[1], t[2]);
   return s;
+}
+
+}  // namespace
+
+Result<Surface> isoSurface(const image::LabelVolume& labels, const IsoSurfaceParams& p, const TaskContext& ctx) {
+  const uint8_t value = uint8_t(p.label);
+  return isoSurfaceOf(labels, [value](uint8_t v) { return v == value; }, "label " + std::to_string(p.label), ctx);
+}
+
+Result<Surface> boneSurface(const image::LabelVolume& labels, const TaskContext& ctx) {
+  return isoSurfaceOf(labels, [](uint8_t v) { return v != 0; }, "every label", ctx);
 }
 
 }  // namespace osteo::surface

@@ -23,5 +23,7 @@ struct IsoSurfaceParams {
 };
 
 Result<Surface> isoSurface(const image::LabelVolume& labels, const IsoSurfaceParams& p, const TaskContext& ctx);
+// The same around every labelled voxel, whatever its label (a preview of all bones as one surface).
+Result<Surface> boneSurface(const image::LabelVolume& labels, const TaskContext& ctx);
 
 }  // namespace osteo::surface

@@ -24,11 +24,11 @@ SnakeRunner::~SnakeRunner() {
   surfaceJob_.waitForFinished();  // it reports to this object
 }
 
-void SnakeRunner::publish(const segmentation::LabelCompetition* source, image::LabelVolume mask, bool withSurface,
-                          const segmentation::SnakeStatus& status) {
+void SnakeRunner::publish(const segmentation::LabelCompetition* source, segmentation::LabelCompetition::Around labels,
+                          bool withSurface, const segmentation::SnakeStatus& status) {
   SnakeFrame f;
-  f.mask = std::make_shared<const image::LabelVolume>(std::move(mask));
-  f.shift = shift_;
+  f.mask = std::make_shared<const image::LabelVolume>(std::move(labels.map));
+  f.shift = {shift_[0] + labels.first[0], shift_[1] + labels.first[1], shift_[2] + labels.first[2]};
   f.status = status;
   // Frames of a session dropped meanwhile (new bubbles or forces) are stale: not shown.
   QMetaObject::invokeMethod(this, [this, f, source] {
@@ -78,7 +78,7 @@ void SnakeRunner::start(SpeedMaker speed, const image::Box& box, const segmentat
     if (!rc) return QString::fromStdString(rc.error().message);
     std::shared_ptr<segmentation::LabelCompetition> s(std::move(rc).value());
     QMetaObject::invokeMethod(this, [this, s] { session_ = s; }, Qt::QueuedConnection);  // before its first frame
-    publish(s.get(), s->labels(), true, s->status());
+    publish(s.get(), s->labelsAround(), true, s->status());
     return {};
   }); }));
 }
@@ -110,7 +110,7 @@ void SnakeRunner::launch(int iterations) {
       return true;
     });
     if (!r) return QString::fromStdString(r.error().message);
-    publish(rc.get(), rc->labels(), true, rc->status());
+    publish(rc.get(), rc->labelsAround(), true, rc->status());
     return {};
   }); }));
 }
@@ -164,7 +164,7 @@ void SnakeRunner::rewind() {
   }
   if (!session_) return;
   session_->rewind();
-  publish(session_.get(), session_->labels(), true, session_->status());
+  publish(session_.get(), session_->labelsAround(), true, session_->status());
 }
 
 bool SnakeRunner::setMaximum(const segmentation::SnakeParams& p) {

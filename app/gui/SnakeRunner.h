@@ -18,8 +18,8 @@
 namespace osteo::app {
 
 struct SnakeFrame {
-  std::shared_ptr<const image::LabelVolume> mask;  // each bone's label, on the ROI grid
-  Index3 shift{0, 0, 0};                           // the ROI's first voxel in the scan
+  std::shared_ptr<const image::LabelVolume> mask;  // each bone's label, on a box around the bones
+  Index3 shift{0, 0, 0};                           // the box's first voxel in the scan
   segmentation::SnakeStatus status;
   std::shared_ptr<const surface::Surface> surface;  // set on some frames only
 };
@@ -72,7 +72,7 @@ class SnakeRunner : public QObject {
  private:
   void launch(int iterations);
   void finished();
-  void publish(const segmentation::LabelCompetition* source, image::LabelVolume mask, bool withSurface,
+  void publish(const segmentation::LabelCompetition* source, segmentation::LabelCompetition::Around labels, bool withSurface,
                const segmentation::SnakeStatus& status);
 
   std::shared_ptr<segmentation::LabelCompetition> session_;

@@ -17,9 +17,10 @@ int64_t bytesPerVoxel(const Stage& s) {
           for (const auto& b : p.bubbles) labels.insert(b.label);
           for (const auto& b : p.bubblesMm) labels.insert(b.label);
           const int64_t fronts = int64_t(std::max<size_t>(labels.size(), 1));
-          // Ours: the probability map as it is turned into 16-bit forces, then those, the owner map
-          // and the labels (each front's band is small). ITK's: full volumes per front (measured).
-          if (p.solver == segmentation::LevelSetSolver::NarrowBand) return 4 + (fronts > 1 ? 1 : 0);
+          // Ours: the probability map as it is turned into 16-bit forces, then those and the labels
+          // (each front's band and the owners are blocks where the bones are). ITK's: full volumes
+          // per front (measured).
+          if (p.solver == segmentation::LevelSetSolver::NarrowBand) return 4;
           return 8 + 24 * fronts;
         } else if constexpr (std::is_same_v<P, image::AnisoParams> || std::is_same_v<P, image::GaussianParams> ||
                              std::is_same_v<P, image::MedianParams> || std::is_same_v<P, image::WienerParams>) {

@@ -10,7 +10,7 @@
 namespace osteo::segmentation {
 namespace {
 // A front's code in the owner map: its index + 1 (0 is no front, kSeveral two or more).
-constexpr uint8_t kSeveral = 255;
+constexpr uint8_t kSeveral = OwnerMap::kSeveral;
 uint8_t codeOf(size_t front) { return uint8_t(front + 1); }
 }  // namespace
 
@@ -37,10 +37,10 @@ Result<std::unique_ptr<LabelCompetition>> LabelCompetition::create(SpeedSource s
     lc->fronts_.push_back(std::move(rc).value());
   }
   if (lc->fronts_.size() > 1) {
-    lc->owners_.assign(size_t(forces->grid().voxelCount()), 0);
+    lc->owners_ = std::make_unique<OwnerMap>(forces->grid().dims);
     for (size_t f = 0; f < lc->fronts_.size(); ++f) {
       lc->fronts_[f]->recordFlips();
-      lc->fronts_[f]->setOwners(lc->owners_.data(), codeOf(f));
+      lc->fronts_[f]->setOwners(lc->owners_.get(), codeOf(f));
     }
   }
   return lc;
@@ -66,7 +66,7 @@ Result<SnakeStatus> LabelCompetition::run(int iterations, TaskContext& ctx, cons
       SnakeStatus running = rc.status();
       running.iterations = done;
       running.rmsChange = rms;
-      return hook(running, [&] { return labels(); });
+      return hook(running, [&] { return labelsAround(); });
     }) : RegionCompetition::IterationHook());
     return r ? Result<SnakeStatus>(status()) : Result<SnakeStatus>(r.error());
   }
@@ -91,7 +91,7 @@ Result<SnakeStatus> LabelCompetition::run(int iterations, TaskContext& ctx, cons
       SnakeStatus now = status();
       now.iterations = meetingAt;
       now.rmsChange = *std::max_element(rms.begin(), rms.end());
-      if (hook && !hook(now, [&] { return labels(); })) stop = true;
+      if (hook && !hook(now, [&] { return labelsAround(); })) stop = true;
     } catch (...) {
       stop = true;  // a hook that throws pauses the run rather than ending the process
     }
@@ -137,11 +137,12 @@ void LabelCompetition::renewBarriers(const std::vector<char>& alive) {
       uint8_t code = 0;
       for (size_t f = 0; f < fronts_.size(); ++f)
         if (fronts_[f]->value(v) <= 0) code = code == 0 ? codeOf(f) : kSeveral;
-      owners_[size_t(v)] = code;
+      const Index3& d = fronts_.front()->grid().dims;
+      owners_->set(v % d[0], (v / d[0]) % d[1], v / (d[0] * d[1]), code);
     }
   } else {
-    std::fill(owners_.begin(), owners_.end(), uint8_t(0));
-    for (size_t f = 0; f < fronts_.size(); ++f) fronts_[f]->addClaims(owners_, codeOf(f));
+    owners_->clear();
+    for (size_t f = 0; f < fronts_.size(); ++f) fronts_[f]->addClaims(*owners_, codeOf(f));
   }
   for (size_t f = 0; f < fronts_.size(); ++f)
     if (alive[f]) fronts_[f]->ownersChanged(incremental ? &changed : nullptr);
@@ -153,23 +154,46 @@ void LabelCompetition::rewind() {
 }
 
 image::LabelVolume LabelCompetition::labels() const {
-  image::LabelVolume out(fronts_.front()->grid());
-  for (size_t f = 0; f < fronts_.size(); ++f) fronts_[f]->addClaims(out.data, codeOf(f));
+  const Index3 d = fronts_.front()->grid().dims;
+  return labelsOn({{0, 0, 0}, {d[0] - 1, d[1] - 1, d[2] - 1}});
+}
+
+LabelCompetition::Around LabelCompetition::labelsAround() const {
+  image::Box box = fronts_.front()->extent();
+  for (size_t f = 1; f < fronts_.size(); ++f) {
+    const image::Box e = fronts_[f]->extent();
+    for (int a = 0; a < 3; ++a) {
+      box.lo[a] = std::min(box.lo[a], e.lo[a]);
+      box.hi[a] = std::max(box.hi[a], e.hi[a]);
+    }
+  }
+  if (box.hi[0] < box.lo[0]) box = {};  // no bone: one voxel
+  return {labelsOn(box), box.lo};
+}
+
+image::LabelVolume LabelCompetition::labelsOn(const image::Box& box) const {
+  image::LabelVolume out(image::cropGeometry(fronts_.front()->grid(), box));
+  for (size_t f = 0; f < fronts_.size(); ++f) fronts_[f]->addClaims(out, box.lo, codeOf(f));
   // A voxel two fronts claim goes to the one it lies deeper inside.
   contested_ = 0;
-  for (size_t v = 0; v < out.data.size(); ++v) {
-    uint8_t& o = out.data[v];
-    if (o == kSeveral) {
-      ++contested_;
-      float deepest = std::numeric_limits<float>::max();
-      for (size_t f = 0; f < fronts_.size(); ++f)
-        if (const float phi = fronts_[f]->value(int64_t(v)); phi <= 0 && phi < deepest) {
-          deepest = phi;
-          o = codeOf(f);
+  const Geometry& g = fronts_.front()->grid();
+  const Index3 d = out.geom.dims;
+  for (int64_t k = 0; k < d[2]; ++k)
+    for (int64_t j = 0; j < d[1]; ++j)
+      for (int64_t i = 0; i < d[0]; ++i) {
+        uint8_t& o = out.at(i, j, k);
+        if (o == kSeveral) {
+          ++contested_;
+          const int64_t v = g.offset(i + box.lo[0], j + box.lo[1], k + box.lo[2]);
+          float deepest = std::numeric_limits<float>::max();
+          for (size_t f = 0; f < fronts_.size(); ++f)
+            if (const float phi = fronts_[f]->value(v); phi <= 0 && phi < deepest) {
+              deepest = phi;
+              o = codeOf(f);
+            }
         }
-    }
-    if (o) o = values_[o - 1];
-  }
+        if (o) o = values_[o - 1];
+      }
   return out;
 }
 

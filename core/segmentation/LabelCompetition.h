@@ -12,6 +12,7 @@
 #include <memory>
 #include <vector>
 
+#include "segmentation/OwnerMap.h"
 #include "segmentation/RegionCompetition.h"
 #include "segmentation/SpeedField.h"
 
@@ -25,14 +26,22 @@ class LabelCompetition {
                                                           const Index3& shift, uint8_t label);
   static constexpr int kRound = 10;
 
+  // The labels on a box around every front's inside (to a few voxels) and the box's first voxel on
+  // the caller's grid: what a live view needs, without a map of the whole grid each time.
+  struct Around {
+    image::LabelVolume map;
+    Index3 first{0, 0, 0};
+  };
   // Called after every iteration (one label) or every meeting (several) with the status so far and a
-  // way to make the current label map; false pauses the run as RegionCompetition's hook does.
-  using Hook = std::function<bool(const SnakeStatus& running, const std::function<image::LabelVolume()>& labels)>;
+  // way to make the current labels around the bones; false pauses the run as RegionCompetition's
+  // hook does.
+  using Hook = std::function<bool(const SnakeStatus& running, const std::function<Around()>& labels)>;
   Result<SnakeStatus> run(int iterations, TaskContext& ctx, const Hook& hook = {});
   void rewind();
   SnakeStatus status() const;
-  // Label values where bone, 0 elsewhere, on the caller's grid.
+  // Label values where bone, 0 elsewhere, on the caller's grid; or only around the bones.
   image::LabelVolume labels() const;
+  Around labelsAround() const;
   const std::vector<uint8_t>& values() const { return values_; }  // the competing labels, ascending
   int64_t contested() const { return contested_; }  // voxels two fronts claimed at the last labels()
 
@@ -42,9 +51,10 @@ class LabelCompetition {
   void renewBarriers(const std::vector<char>& alive);
   std::vector<uint8_t> values_;
   std::vector<std::unique_ptr<RegionCompetition>> fronts_;  // one per value
-  // With several fronts, per voxel of the grid: 0 none holds it, front + 1 that one alone, 255
-  // several (at the last meeting). Every front reads it; a voxel another holds is a barrier to it.
-  std::vector<uint8_t> owners_;
+  // With several fronts, who holds each voxel (at the last meeting). Every front reads it; a voxel
+  // another holds is a barrier to it.
+  std::unique_ptr<OwnerMap> owners_;
+  image::LabelVolume labelsOn(const image::Box& box) const;
   bool barriersValid_ = false;  // renewed once since the start or the last rewind: later renewals may be local
   mutable int64_t contested_ = 0;
 };

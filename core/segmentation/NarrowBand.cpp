@@ -37,7 +37,7 @@ NarrowBand::Site NarrowBand::siteOf(const Index3& c) const {
   const Index3& d = speedDims_;
   const int64_t i = std::clamp<int64_t>(c[0] - pad_, 0, d[0] - 1), j = std::clamp<int64_t>(c[1] - pad_, 0, d[1] - 1),
                 k = std::clamp<int64_t>(c[2] - pad_, 0, d[2] - 1);
-  return {i + d[0] * (j + d[1] * k), speed_->at(i, j, k)};
+  return {i, j, k, speed_->at(i, j, k)};
 }
 
 // Voxels that may carry the band: all but the grid's outermost (their neighbours must exist).
@@ -262,7 +262,7 @@ NarrowBand::Step NarrowBand::iterate() {
       const Index3 c = phi_.coords(o);
       bool inside = true;
       for (int a = 0; a < 3; ++a) inside = inside && c[a] >= pad_ && c[a] - pad_ < speedDims_[a];
-      if (inside) flips_.push_back(siteOf(c).local);
+      if (inside) flips_.push_back((c[0] - pad_) + speedDims_[0] * ((c[1] - pad_) + speedDims_[1] * (c[2] - pad_)));
     }
   s.rmsChange = n ? std::sqrt(sum / double(n)) : 0.0;
   rebuild();

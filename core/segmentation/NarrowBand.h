@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "segmentation/BlockLevelSet.h"
+#include "segmentation/OwnerMap.h"
 #include "segmentation/SpeedField.h"
 
 namespace osteo::segmentation {
@@ -35,10 +36,10 @@ class NarrowBand {
   // The level set's far value: what the band's layers reach (bubbleBlocks needs it).
   static float farFor(const Geometry& g);
   const BlockLevelSet& levelSet() const { return phi_; }
-  // Where owners[v] (on the speed's grid) is neither 0 nor `self`, another front holds the voxel and
-  // the propagation is the blocked one. The map is read during iterate() and written by its owner
-  // only between iterations; nullptr lifts it.
-  void setOwners(const uint8_t* owners, uint8_t self) {
+  // Where the owner of a voxel (on the speed's grid) is neither 0 nor `self`, another front holds it
+  // and the propagation is the blocked one. The map is read during iterate() and written by its
+  // owner only between iterations; nullptr lifts it.
+  void setOwners(const OwnerMap* owners, uint8_t self) {
     owners_ = owners;
     self_ = self;
   }
@@ -54,12 +55,15 @@ class NarrowBand {
   // The voxel of the speed's grid a padded voxel reads: its offset on that grid (the owner map's)
   // and where the speed stores it.
   struct Site {
-    int64_t local, stored;
+    int64_t i, j, k, stored;
   };
   Site siteOf(const Index3& padded) const;
   float propagation(const Site& s) const {
-    return owners_ && owners_[s.local] != 0 && owners_[s.local] != self_ ? speed_->blockedPropagation()
-                                                                          : speed_->propagation(s.stored);
+    if (owners_) {
+      const uint8_t o = owners_->at(s.i, s.j, s.k);
+      if (o != 0 && o != self_) return speed_->blockedPropagation();
+    }
+    return speed_->propagation(s.stored);
   }
   float speedAtSurface(const Index3& c, float v, const float* up, const float* down) const;
   bool interior(int64_t o) const;
@@ -67,7 +71,7 @@ class NarrowBand {
   std::shared_ptr<const SpeedField> speed_;
   int64_t pad_ = 0;
   Index3 speedDims_{0, 0, 0};
-  const uint8_t* owners_ = nullptr;
+  const OwnerMap* owners_ = nullptr;
   uint8_t self_ = 0;
   std::vector<int64_t> front_;  // the zero crossing: voxels with a face neighbour on the other side
   std::vector<int64_t> band_;   // the crossing and kLayers layers either side (the PDE's stencil)

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "segmentation/NarrowBand.h"
+#include "segmentation/OwnerMap.h"
 #include "segmentation/SpeedField.h"
 
 namespace osteo::segmentation {
@@ -270,7 +271,7 @@ void RegionCompetition::recordFlips() {
   if (band_) band_->recordFlips(true);
 }
 
-void RegionCompetition::setOwners(const uint8_t* owners, uint8_t self) {
+void RegionCompetition::setOwners(const OwnerMap* owners, uint8_t self) {
   owners_ = owners;
   self_ = self;
   if (band_) band_->setOwners(owners, self);
@@ -285,18 +286,17 @@ void RegionCompetition::ownersChanged(const std::vector<int64_t>* voxels) {
   const size_t n = size_t(padded_.voxelCount());
   if (itk_->unblocked.empty()) itk_->unblocked.assign(speed, speed + n);
   const Index3 d = padded_.dims, in = inner_.dims;
-  auto write = [&](int64_t p, int64_t v) {
-    const bool blocked = owners_ && owners_[v] != 0 && owners_[v] != self_;
-    speed[p] = blocked ? -1.0f : itk_->unblocked[size_t(p)];
+  auto write = [&](int64_t p, const Index3& c) {  // c: the voxel of the caller's grid p reads
+    const uint8_t owner = owners_ ? owners_->at(c[0], c[1], c[2]) : 0;
+    speed[p] = owner != 0 && owner != self_ ? -1.0f : itk_->unblocked[size_t(p)];
   };
   if (!voxels) {
     for (int64_t k = 0; k < d[2]; ++k)
       for (int64_t j = 0; j < d[1]; ++j)
         for (int64_t i = 0; i < d[0]; ++i)
           // the padding replicates the border voxel's speed, and so its barrier
-          write(padded_.offset(i, j, k), inner_.offset(std::clamp<int64_t>(i - kPad, 0, in[0] - 1),
-                                                       std::clamp<int64_t>(j - kPad, 0, in[1] - 1),
-                                                       std::clamp<int64_t>(k - kPad, 0, in[2] - 1)));
+          write(padded_.offset(i, j, k), {std::clamp<int64_t>(i - kPad, 0, in[0] - 1), std::clamp<int64_t>(j - kPad, 0, in[1] - 1),
+                                          std::clamp<int64_t>(k - kPad, 0, in[2] - 1)});
     return;
   }
   for (int64_t v : *voxels) {
@@ -310,7 +310,7 @@ void RegionCompetition::ownersChanged(const std::vector<int64_t>* voxels) {
     }
     for (int64_t z = lo[2]; z <= hi[2]; ++z)
       for (int64_t y = lo[1]; y <= hi[1]; ++y)
-        for (int64_t x = lo[0]; x <= hi[0]; ++x) write(padded_.offset(x, y, z), v);
+        for (int64_t x = lo[0]; x <= hi[0]; ++x) write(padded_.offset(x, y, z), c);
   }
 }
 
@@ -389,9 +389,8 @@ void RegionCompetition::forEachInside(F f) const {
     for (int64_t k = 0; k < in[2]; ++k)
       for (int64_t j = 0; j < in[1]; ++j) {
         const float* row = phi + padded_.offset(kPad, j + kPad, k + kPad);
-        const int64_t first = inner_.offset(0, j, k);
         for (int64_t i = 0; i < in[0]; ++i)
-          if (row[i] <= 0) f(first + i);
+          if (row[i] <= 0) f(i, j, k);
       }
     return;
   }
@@ -404,19 +403,54 @@ void RegionCompetition::forEachInside(F f) const {
       const Index3 c = ls.coords(o);
       const int64_t i = c[0] - kPad, j = c[1] - kPad, k = c[2] - kPad;
       if (i < 0 || j < 0 || k < 0 || i >= in[0] || j >= in[1] || k >= in[2]) continue;
-      if (all || ls.phi(o) <= 0) f(inner_.offset(i, j, k));
+      if (all || ls.phi(o) <= 0) f(i, j, k);
     }
   }
 }
 
 image::LabelVolume RegionCompetition::mask() const {
   image::LabelVolume m(inner_);
-  forEachInside([&](int64_t v) { m.data[size_t(v)] = 1; });
+  forEachInside([&](int64_t i, int64_t j, int64_t k) { m.at(i, j, k) = 1; });
   return m;
 }
 
-void RegionCompetition::addClaims(std::vector<uint8_t>& map, uint8_t code) const {
-  forEachInside([&](int64_t v) { map[size_t(v)] = map[size_t(v)] == 0 ? code : 255; });
+void RegionCompetition::addClaims(image::LabelVolume& map, const Index3& first, uint8_t code) const {
+  const Index3 d = map.geom.dims;
+  forEachInside([&](int64_t i, int64_t j, int64_t k) {
+    const int64_t x = i - first[0], y = j - first[1], z = k - first[2];
+    if (x < 0 || y < 0 || z < 0 || x >= d[0] || y >= d[1] || z >= d[2]) return;
+    uint8_t& v = map.at(x, y, z);
+    v = v == 0 ? code : 255;
+  });
+}
+
+void RegionCompetition::addClaims(OwnerMap& map, uint8_t code) const {
+  forEachInside([&](int64_t i, int64_t j, int64_t k) { map.claim(i, j, k, code); });
+}
+
+image::Box RegionCompetition::extent() const {
+  const Index3 in = inner_.dims;
+  image::Box box{{in[0], in[1], in[2]}, {-1, -1, -1}};
+  auto include = [&](const Index3& lo, const Index3& hi) {
+    for (int a = 0; a < 3; ++a) {
+      box.lo[a] = std::min(box.lo[a], std::max<int64_t>(lo[a], 0));
+      box.hi[a] = std::max(box.hi[a], std::min<int64_t>(hi[a], in[a] - 1));
+    }
+  };
+  if (itk_) {
+    forEachInside([&](int64_t i, int64_t j, int64_t k) { include({i, j, k}, {i, j, k}); });
+    return box;
+  }
+  // The blocks not wholly outside, on the caller's grid (to a block: no voxel is read).
+  const BlockLevelSet& ls = band_->levelSet();
+  for (int64_t b = 0; b < ls.blockCount(); ++b) {
+    if (ls.wholly(b, false)) continue;
+    const Index3 c = ls.coords(b * BlockLevelSet::kCells);
+    const Index3 lo{c[0] - kPad, c[1] - kPad, c[2] - kPad};
+    const Index3 hi{lo[0] + BlockLevelSet::kSide - 1, lo[1] + BlockLevelSet::kSide - 1, lo[2] + BlockLevelSet::kSide - 1};
+    if (hi[0] >= 0 && hi[1] >= 0 && hi[2] >= 0 && lo[0] < in[0] && lo[1] < in[1] && lo[2] < in[2]) include(lo, hi);
+  }
+  return box;
 }
 
 float RegionCompetition::value(int64_t v) const {

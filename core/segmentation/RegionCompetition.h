@@ -14,6 +14,7 @@
 #include "base/EnumJson.h"
 #include "base/Result.h"
 #include "base/TaskContext.h"
+#include "image/Crop.h"
 #include "image/Volume.h"
 #include "base/Params.h"
 #include "segmentation/Bubble.h"
@@ -69,6 +70,7 @@ struct SnakeStatus {
 };
 
 class NarrowBand;
+class OwnerMap;
 class SpeedField;
 
 class RegionCompetition {
@@ -88,11 +90,11 @@ class RegionCompetition {
   using IterationHook = std::function<bool(int iterations, double rmsChange)>;
   Result<SnakeStatus> run(int iterations, TaskContext& ctx, const IterationHook& hook = {});
   void rewind();  // back to the bubbles, exactly
-  // Other fronts: where owners[v] (on the caller's grid, one byte per voxel) is neither 0 nor `self`,
-  // another label holds the voxel and its speed becomes -1: it pushes this front back. The map is
-  // read while the front runs; its owner writes it only between runs or at meetings and then calls
-  // ownersChanged with the voxels it wrote (nullptr: any). nullptr owners lifts it.
-  void setOwners(const uint8_t* owners, uint8_t self);
+  // Other fronts: where a voxel's owner (on the caller's grid) is neither 0 nor `self`, another
+  // label holds it and its speed becomes -1: it pushes this front back. The map is read while the
+  // front runs; its owner writes it only between runs or at meetings and then calls ownersChanged
+  // with the voxels it wrote (offsets; nullptr: any). nullptr owners lifts it.
+  void setOwners(const OwnerMap* owners, uint8_t self);
   void ownersChanged(const std::vector<int64_t>* voxels);
   // From now on the voxels that cross the contour are kept (our narrow band only): takeFlips gives
   // those since its last call (offsets on the caller's grid, in a fixed order), or nothing where
@@ -101,9 +103,14 @@ class RegionCompetition {
   std::optional<std::vector<int64_t>> takeFlips();
   const SnakeStatus& status() const { return status_; }
   image::LabelVolume mask() const;  // 1 where phi <= 0, on the caller's grid
-  // Every voxel of the caller's grid inside the contour: map[v] becomes `code` where it was 0, and
-  // 255 (several) where another code was there.
-  void addClaims(std::vector<uint8_t>& map, uint8_t code) const;
+  // Every voxel of the caller's grid inside the contour and on `map` (a box of the grid whose first
+  // voxel is `first`): there map becomes `code` where it was 0, and 255 (several) where another
+  // code was.
+  void addClaims(image::LabelVolume& map, const Index3& first, uint8_t code) const;
+  void addClaims(OwnerMap& map, uint8_t code) const;  // the same on an owner map of the grid
+  // A box of the caller's grid that holds every voxel inside the contour (to a few voxels; hi < lo
+  // when there is none).
+  image::Box extent() const;
   float value(int64_t v) const;  // phi at voxel v of the caller's grid
   const Geometry& grid() const { return inner_; }
   static constexpr int64_t kPad = 2;
@@ -113,7 +120,7 @@ class RegionCompetition {
  private:
   RegionCompetition() = default;
   template <class F>
-  void forEachInside(F f) const;  // f(v) for every voxel v of the caller's grid inside the contour
+  void forEachInside(F f) const;  // f(i, j, k) for every voxel of the caller's grid inside the contour
   Geometry inner_, padded_;  // the caller's grid, and it padded by kPad voxels
   Index3 padShift_{0, 0, 0};  // the padded grid's first voxel in scan indices (the bubbles' frame)
   std::shared_ptr<const SpeedField> speed_;
@@ -123,7 +130,7 @@ class RegionCompetition {
   std::unique_ptr<NarrowBand> band_;  // ours, or
   struct Itk;                          // ITK's sparse field over a full level set
   std::unique_ptr<Itk> itk_;
-  const uint8_t* owners_ = nullptr;
+  const OwnerMap* owners_ = nullptr;
   uint8_t self_ = 0;
   void buildItk();
   Result<SnakeStatus> runNarrowBand(int iterations, TaskContext& ctx, const IterationHook& hook);

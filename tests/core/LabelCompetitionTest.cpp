@@ -102,7 +102,9 @@ TEST(LabelCompetition, OneLabelIsPlainRegionCompetitionAndLeaksAcrossTheJoint) {
   (*lc)->rewind();
   int calls = 0;
   auto paused = (*lc)->run(50, ctx, [&](const segmentation::SnakeStatus& s, const auto& map) {
-    EXPECT_EQ(map().geom.dims, j.speed.geom.dims);
+    const auto around = map();  // the box around both bones, inside the grid
+    for (int a = 0; a < 3; ++a) EXPECT_LE(around.first[a] + around.map.geom.dims[a], j.speed.geom.dims[a]);
+    EXPECT_GT(std::count_if(around.map.data.begin(), around.map.data.end(), [](uint8_t v) { return v != 0; }), 0);
     return ++calls < 5 && s.iterations < 5;
   });
   ASSERT_TRUE(paused);

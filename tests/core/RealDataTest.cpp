@@ -124,7 +124,7 @@ TEST(VhfKnee, BothLegsWithoutAnRoiPeakBelowThreeTimesTheGrid) {
   test::TempDir dir;
   // Issue 15: the whole 512 x 512 x 350 scan, no ROI, both tibiae and fibulae competing (three
   // bubbles each), 200 iterations. Each front's level set lives in blocks around its band and the
-  // fronts share one 16-bit speed: 428 MB measured (it was 5,236 MB with float volumes per front).
+  // fronts share one 16-bit speed: 390 MB measured (it was 5,236 MB with float volumes per front).
   auto r = test::runCommand(std::string(OSTEO_CLI) + " segment " + kKnee + " --out " + dir.file("legs.nii.gz") +
                             " --preset tibia --replace-defective --iterations 200 --report " + dir.file("report.json") +
                             " --bubble 200,282,100,12,6 --bubble 190,277,180,12,6 --bubble 180,270,260,12,6"

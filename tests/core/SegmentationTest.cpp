@@ -321,14 +321,14 @@ TEST(BubbleSuggestions, OneBubbleInEachBoneOfThePhantomAndNoneInTheTable) {
 }
 
 TEST(StageMemory, AWholeScanThatCannotFitStopsBeforeTheSnakeStarts) {
-  // The whole vhf-knee volume with four competing bones: our narrow band peaks at 430 MB
-  // (tests/bench/README.md), ITK's sparse field at 9,572 MB.
+  // The whole vhf-knee volume with four competing bones: `segment` with our narrow band peaks at
+  // 390 MB, 40 MB of it the process itself (tests/bench/README.md); with ITK's sparse field 9,572 MB.
   const int64_t voxels = 512LL * 512 * 350;
   segmentation::SnakeParams snake;
   for (uint8_t label : {6, 7, 16, 17}) snake.bubbles.push_back({{256, 256, 100}, 5, label});
   const pipeline::Stage stage = snake;
   auto estimateMb = [&](const pipeline::Stage& s) { return double(pipeline::stageMemoryEstimate(s, voxels)) / (1024.0 * 1024.0); };
-  EXPECT_NEAR(estimateMb(stage), 430, 0.1 * 430);
+  EXPECT_NEAR(estimateMb(stage), 390 - 40, 0.1 * 350);
   segmentation::SnakeParams itk = snake;
   itk.solver = segmentation::LevelSetSolver::SparseField;
   EXPECT_NEAR(estimateMb(itk), 9572, 0.1 * 9572);

@@ -6,6 +6,7 @@
 #include "phantom/LimbPhantom.h"
 #include "pipeline/Presets.h"
 #include "pipeline/SegmentPipeline.h"
+#include "segmentation/IntensityRegion.h"
 #include "segmentation/LabelCompetition.h"
 
 using namespace osteo;
@@ -109,6 +110,41 @@ TEST(LabelCompetition, OneLabelIsPlainRegionCompetitionAndLeaksAcrossTheJoint) {
   });
   ASSERT_TRUE(paused);
   EXPECT_EQ(paused->iterations, 5);
+}
+
+TEST(LabelCompetition, TheScansHuThroughTheRegionGrowTheBonesItsFloatMapGrows) {
+  // The workstation's speed (the scan's HU through the intensity region's table, on a box of the
+  // scan) against the pipeline's (the region's float map of the box, in 16-bit fractions): the same
+  // tibia and fibula of the phantom.
+  const auto ph = phantom::makeLimbPhantom({});
+  auto scan = std::make_shared<const image::ScanVolume>(ph.scan);
+  const Index3 d = ph.scan.geom.dims;
+  const image::Box box{{4, 4, 0}, {d[0] - 5, d[1] - 5, d[2] - 1}};
+  const segmentation::IntensityRegionParams region{650, 2156, 10};
+  SnakeParams p;
+  for (const auto& b : ph.tibiaBubbles) p.bubbles.push_back({b.center, b.radiusMm, phantom::kTibiaLabel});
+  for (const auto& b : ph.fibulaBubbles) p.bubbles.push_back({b.center, b.radiusMm, phantom::kFibulaLabel});
+  auto fromMap = segmentation::LabelCompetition::create(*segmentation::intensityRegionIn(ph.scan, box, region), p, box.lo, 6);
+  auto fromScan = segmentation::LabelCompetition::create(segmentation::ScanRegion{scan, box, region}, p, box.lo, 6);
+  ASSERT_TRUE(fromMap && fromScan);
+  TaskContext ctx;
+  ASSERT_TRUE((*fromMap)->run(120, ctx) && (*fromScan)->run(120, ctx));
+  const auto a = (*fromMap)->labels(), b = (*fromScan)->labels();
+  ASSERT_EQ(a.geom.dims, b.geom.dims);
+  for (uint8_t label : {phantom::kTibiaLabel, phantom::kFibulaLabel}) {
+    const double dice = *pipeline::dice(a, label, b, label);
+    std::printf("label %d: Dice(scan's HU, float map) %.5f\n", label, dice);
+    EXPECT_GT(dice, 0.999);
+  }
+  // The labels around the bones are the whole map's, on a smaller box.
+  const auto around = (*fromScan)->labelsAround();
+  int64_t inAround = 0, inWhole = 0;
+  for (uint8_t v : around.map.data) inAround += v != 0;
+  for (uint8_t v : b.data) inWhole += v != 0;
+  EXPECT_EQ(inAround, inWhole);
+  EXPECT_LT(around.map.geom.voxelCount(), b.geom.voxelCount());
+  // A box off the scan is refused.
+  EXPECT_FALSE(segmentation::LabelCompetition::create(segmentation::ScanRegion{scan, {{0, 0, 0}, {d[0], 1, 1}}, region}, p, {0, 0, 0}, 6));
 }
 
 TEST(LabelCompetition, ABubbleOutsideTheImageIsRefused) {

@@ -53,7 +53,7 @@ Result<FloatVolume> anisotropicDiffusion(FloatVolume in, const AnisoParams& p, T
                     " is unstable in 3D (6 neighbours): use a step of at most 1/6 = 0.1667");
   return applyInPlane(std::move(in), p.plane,
                       [&p](const FloatVolume& b, bool threaded, const TaskContext& c) { return diffuse(b, p, threaded, c); },
-                      ctx);
+                      ctx, p.iterations);  // each iteration reaches one voxel farther
 }
 
 }  // namespace osteo::image

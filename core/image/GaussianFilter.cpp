@@ -54,7 +54,7 @@ Result<FloatVolume> gaussianFilter(FloatVolume in, const GaussianParams& p, Task
                           if (b.geom.dims[a] > 1) out = convolveAxis(out, a, k, threaded);
                         return out;
                       },
-                      ctx);
+                      ctx, p.size / 2);
 }
 
 }  // namespace osteo::image

@@ -45,7 +45,7 @@ Result<FloatVolume> medianFilter(FloatVolume in, const MedianParams& p, TaskCont
   if (p.size % 2 == 0) return badInput("median: size must be odd, got " + std::to_string(p.size));
   return applyInPlane(std::move(in), p.plane,
                       [&p](const FloatVolume& b, bool threaded, const TaskContext& c) { return median(b, p.size, threaded, c); },
-                      ctx);
+                      ctx, p.size / 2);
 }
 
 }  // namespace osteo::image

@@ -1,5 +1,6 @@
 #include "image/SliceWise.h"
 
+#include <algorithm>
 #include <atomic>
 
 #include "base/Parallel.h"
@@ -45,13 +46,36 @@ void insertSlice(FloatVolume& vol, int axis, int64_t index, const FloatVolume& s
   }
 }
 
-Result<FloatVolume> applyInPlane(FloatVolume in, Plane plane, const BlockFilter& filter, TaskContext& ctx) {
+Result<FloatVolume> applyInPlane(FloatVolume in, Plane plane, const BlockFilter& filter, TaskContext& ctx,
+                                 int64_t reach) {
   const int axis = normalAxis(plane);
-  if (axis < 0) {
+  const int64_t nz = in.geom.dims[2], slab = std::max<int64_t>(32, 4 * reach);
+  if (axis < 0 && (reach < 0 || nz <= slab + 2 * reach)) {
     FloatVolume out = filter(in, true, ctx);
     if (ctx.cancelled()) return cancelledError();
     out.geom = in.geom;
     return out;
+  }
+  if (axis < 0) {
+    const size_t plane = size_t(in.geom.dims[0] * in.geom.dims[1]);
+    std::vector<float> below;  // the original slices under the slab being made (already overwritten)
+    for (int64_t z0 = 0; z0 < nz; z0 += slab) {
+      const int64_t z1 = std::min(nz, z0 + slab), lo = std::max<int64_t>(0, z0 - reach), hi = std::min(nz, z1 + reach);
+      FloatVolume block;
+      block.geom = in.geom;
+      block.geom.dims[2] = hi - lo;
+      block.data.reserve(size_t(hi - lo) * plane);
+      block.data.assign(below.begin(), below.end());
+      block.data.insert(block.data.end(), in.data.begin() + ptrdiff_t(size_t(z0) * plane), in.data.begin() + ptrdiff_t(size_t(hi) * plane));
+      const FloatVolume out = filter(block, true, ctx);
+      if (ctx.cancelled()) return cancelledError();
+      const int64_t next = std::max<int64_t>(0, z1 - reach);  // the next slab's first slice below it
+      below.assign(in.data.begin() + ptrdiff_t(size_t(next) * plane), in.data.begin() + ptrdiff_t(size_t(z1) * plane));
+      std::copy(out.data.begin() + ptrdiff_t(size_t(z0 - lo) * plane), out.data.begin() + ptrdiff_t(size_t(z1 - lo) * plane),
+                in.data.begin() + ptrdiff_t(size_t(z0) * plane));
+      ctx.progress(double(z1) / double(nz));
+    }
+    return in;
   }
   // Slice by slice in place: each slice is read and written back by one thread and no other slice
   // reads it, so the volume is filtered without a second one.

@@ -15,9 +15,12 @@ namespace osteo::image {
 // A filter polls ctx.cancelled() between passes and may return early; the result is then dropped.
 using BlockFilter = std::function<FloatVolume(const FloatVolume& block, bool threaded, const TaskContext& ctx)>;
 
-// Slice-wise the volume given is filtered in place (move it in to spare a copy); in 3D the filter
-// makes a new one.
-Result<FloatVolume> applyInPlane(FloatVolume in, Plane plane, const BlockFilter& filter, TaskContext& ctx);
+// The volume given is filtered in place (move it in to spare a copy): slice-wise slice by slice; in
+// 3D slab by slab when a voxel's result depends on voxels no farther than `reach` (each slab is
+// filtered with `reach` slices more either side and only its own slices kept: the same values as
+// the whole volume at once, in a fraction of the memory), else as one block (reach < 0).
+Result<FloatVolume> applyInPlane(FloatVolume in, Plane plane, const BlockFilter& filter, TaskContext& ctx,
+                                 int64_t reach = -1);
 
 // Copies slice `index` normal to `axis` into a block whose third axis has extent 1; and back.
 FloatVolume extractSlice(const FloatVolume& vol, int axis, int64_t index);

@@ -39,7 +39,8 @@ Result<FloatVolume> wienerFilter(FloatVolume in, const WienerParams& p, TaskCont
   if (auto s = osteo::validate(p); !s) return s.error();
   if (p.size % 2 == 0) return badInput("wiener: size must be odd, got " + std::to_string(p.size));
   return applyInPlane(std::move(in), p.plane,
-                      [&p](const FloatVolume& b, bool threaded, const TaskContext&) { return wiener(b, p, threaded); }, ctx);
+                      [&p](const FloatVolume& b, bool threaded, const TaskContext&) { return wiener(b, p, threaded); },
+                      ctx);  // one block: the noise is the mean local variance of the whole volume
 }
 
 }  // namespace osteo::image

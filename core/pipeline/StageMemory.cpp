@@ -23,8 +23,10 @@ int64_t bytesPerVoxel(const Stage& s) {
           if (p.solver == segmentation::LevelSetSolver::NarrowBand) return 4;
           return 8 + 24 * fronts;
         } else if constexpr (std::is_same_v<P, image::AnisoParams> || std::is_same_v<P, image::GaussianParams> ||
-                             std::is_same_v<P, image::MedianParams> || std::is_same_v<P, image::WienerParams>) {
-          return p.plane == image::Plane::Volume3D ? 12 : 4;  // slice-wise in place
+                             std::is_same_v<P, image::MedianParams>) {
+          return 4;  // in place: slice by slice, or in 3D slab by slab
+        } else if constexpr (std::is_same_v<P, image::WienerParams>) {
+          return p.plane == image::Plane::Volume3D ? 12 : 4;  // in 3D one block (its noise is a whole-volume mean)
         } else if constexpr (std::is_same_v<P, image::StretchParams>) {
           return 4;  // in place
         } else if constexpr (std::is_same_v<P, segmentation::ClassifyParams>) {

@@ -298,3 +298,37 @@ TEST(Crop, AWorldBoxIsClippedToTheImage) {
   p.roiMm = {11, 20, 30};
   EXPECT_FALSE(image::resolveBox(p, g));
 }
+
+TEST(Filters, ThreeDFiltersInSlabsGiveTheWholeVolumesValues) {
+  // 150 slices along z are filtered slab by slab (a few MB at a time); the same voxels laid along x
+  // (20 slices along z) are filtered as one block. The results agree voxel for voxel up to the
+  // order of the floating-point sums.
+  const FloatVolume alongZ = randomVolume({20, 20, 150}, 7);
+  Geometry tg;
+  tg.dims = {150, 20, 20};
+  FloatVolume alongX(tg);
+  for (int64_t k = 0; k < 150; ++k)
+    for (int64_t j = 0; j < 20; ++j)
+      for (int64_t i = 0; i < 20; ++i) alongX.at(k, j, i) = alongZ.at(i, j, k);
+  auto agree = [&](const FloatVolume& z, const FloatVolume& x) {
+    float worst = 0;
+    for (int64_t k = 0; k < 150; ++k)
+      for (int64_t j = 0; j < 20; ++j)
+        for (int64_t i = 0; i < 20; ++i) worst = std::max(worst, std::abs(z.at(i, j, k) - x.at(k, j, i)));
+    return worst;
+  };
+  TaskContext ctx;
+  image::AnisoParams aniso;
+  aniso.plane = image::Plane::Volume3D;
+  aniso.step = 0.1;
+  aniso.iterations = 12;
+  EXPECT_LT(agree(*image::anisotropicDiffusion(alongZ, aniso, ctx), *image::anisotropicDiffusion(alongX, aniso, ctx)), 1e-3);
+  image::GaussianParams gauss;
+  gauss.plane = image::Plane::Volume3D;
+  gauss.size = 7;
+  EXPECT_LT(agree(*image::gaussianFilter(alongZ, gauss, ctx), *image::gaussianFilter(alongX, gauss, ctx)), 1e-3);
+  image::MedianParams med;
+  med.plane = image::Plane::Volume3D;
+  med.size = 5;
+  EXPECT_EQ(agree(*image::medianFilter(alongZ, med, ctx), *image::medianFilter(alongX, med, ctx)), 0.0f);
+}

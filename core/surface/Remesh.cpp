@@ -235,26 +235,34 @@ class Remesher {
     return okay;
   }
 
-  // Moving a and b to mid: no edge longer than 4/3 target, no triangle turned by more than 45 degrees.
+  // Moving a and b to mid: no edge longer than 4/3 target, no triangle turned by more than 45 degrees
+  // or left with an angle under 10 degrees. An edge under a quarter of its target (a needle TetGen
+  // must keep, since switch Y keeps the surface) goes as long as no triangle ends worse than the
+  // worst around it now.
   bool collapseKeepsShape(VH a, VH b, const P& mid, double hab) {
+    const double ab = (m_.point(a) - m_.point(b)).norm();
+    const bool needle = ab < 0.25 * hab;
     for (VH x : {a, b})
       for (auto u : m_.vv_range(x))
-        if (u != a && u != b && (m_.point(u) - mid).norm() > 4.0 / 3.0 * hab) return false;
+        if (u != a && u != b && (m_.point(u) - mid).norm() > 4.0 / 3.0 * hab + (needle ? ab : 0.0)) return false;
+    double worstNow = 180, worstAfter = 180;
     for (VH x : {a, b})
       for (auto f : m_.vf_range(x)) {
-        Vec3 p[3];
+        Vec3 p[3], q[3];
         int i = 0, touches = 0;
         for (auto w : m_.fv_range(f)) {
           touches += w == a || w == b;
+          q[i] = toVec(m_.point(w));
           p[i++] = toVec(w == a || w == b ? mid : m_.point(w));
         }
+        worstNow = std::min(worstNow, minAngle(q[0], q[1], q[2]));
         if (touches == 2) continue;  // removed by the collapse
         const Vec3 n0 = unit(faceNormal(f)), n1 = cross(sub(p[1], p[0]), sub(p[2], p[0]));
         const double len = norm(n1);
         if (len < 1e-12 || dot(n0, n1) / len < std::cos(M_PI / 4)) return false;
-        if (minAngle(p[0], p[1], p[2]) < 10) return false;
+        worstAfter = std::min(worstAfter, minAngle(p[0], p[1], p[2]));
       }
-    return true;
+    return worstAfter >= (needle ? std::min(10.0, worstNow) : 10.0);
   }
 
   // Flipping the edge of triangles (a, b, c) and (b, a, d) to c-d: it must not fold the pair, turn

@@ -13,26 +13,22 @@ int64_t bytesPerVoxel(const Stage& s) {
       [](const auto& p) -> int64_t {
         using P = std::decay_t<decltype(p)>;
         if constexpr (std::is_same_v<P, segmentation::SnakeParams>) {
-          std::set<uint8_t> labels;
-          for (const auto& b : p.bubbles) labels.insert(b.label);
-          for (const auto& b : p.bubblesMm) labels.insert(b.label);
-          const int64_t fronts = int64_t(std::max<size_t>(labels.size(), 1));
           // Ours: the probability map as it is turned into 16-bit forces, then those and the labels
           // (each front's band and the owners are blocks where the bones are). ITK's: full volumes
           // per front (measured).
           if (p.solver == segmentation::LevelSetSolver::NarrowBand) return 4;
-          return 8 + 24 * fronts;
-        } else if constexpr (std::is_same_v<P, image::AnisoParams> || std::is_same_v<P, image::GaussianParams> ||
-                             std::is_same_v<P, image::MedianParams>) {
-          return 4;  // in place: slice by slice, or in 3D slab by slab
+          std::set<uint8_t> labels;
+          for (const auto& b : p.bubbles) labels.insert(b.label);
+          for (const auto& b : p.bubblesMm) labels.insert(b.label);
+          return 8 + 24 * int64_t(std::max<size_t>(labels.size(), 1));
         } else if constexpr (std::is_same_v<P, image::WienerParams>) {
           return p.plane == image::Plane::Volume3D ? 12 : 4;  // in 3D one block (its noise is a whole-volume mean)
-        } else if constexpr (std::is_same_v<P, image::StretchParams>) {
-          return 4;  // in place
+        } else if constexpr (std::is_same_v<P, image::AnisoParams> || std::is_same_v<P, image::GaussianParams> ||
+                             std::is_same_v<P, image::MedianParams> || std::is_same_v<P, image::StretchParams> ||
+                             std::is_same_v<P, segmentation::IntensityRegionParams>) {
+          return 4;  // in place: slice by slice, in 3D slab by slab, or voxel by voxel
         } else if constexpr (std::is_same_v<P, segmentation::ClassifyParams>) {
           return 24;
-        } else if constexpr (std::is_same_v<P, segmentation::IntensityRegionParams>) {
-          return 4;  // in place
         } else if constexpr (std::is_same_v<P, segmentation::SuggestBubblesParams> ||
                              std::is_same_v<P, segmentation::HoleFillParams> ||
                              std::is_same_v<P, segmentation::SolidifyParams> ||

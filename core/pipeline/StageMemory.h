@@ -3,10 +3,11 @@
 // checked against what the machine has free, so that a whole scan that cannot fit stops at once
 // with a message instead of swapping or being killed halfway. Bytes per voxel of the working grid,
 // measured with segment_bench on vhf-knee (peak resident memory over the grid's voxels):
-//   filters 12 (input, output and one float buffer), probability maps 8, classifier 24 (its
-//   features), region competition 8 + 12 per competing label (each front's level set, speed, the
-//   speed before barriers and its band marks; whole 512 x 512 x 350 volume, four bones: 5,236 MB =
-//   60 bytes per voxel), clean-up stages 8 (a distance map and masks).
+//   filters, contrast stretch and intensity region 4 (in place: the float image; a 3D Wiener filter
+//   12, one block), classifier 24 (its features), region competition 4 with our narrow band (the
+//   map becoming 16-bit forces, then those and the labels; whole 512 x 512 x 350 volume, four bones:
+//   390 MB with the process's 40) and 8 + 24 per competing label with ITK's sparse field (9,310 MB),
+//   clean-up stages 8 (a distance map and masks).
 // Mesh stages are bounded by their element caps instead.
 #include <cstdint>
 

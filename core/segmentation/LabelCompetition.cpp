@@ -133,11 +133,11 @@ void LabelCompetition::renewBarriers(const std::vector<char>& alive) {
   if (incremental) {
     std::sort(changed.begin(), changed.end());
     changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
+    const Index3& d = fronts_.front()->grid().dims;
     for (int64_t v : changed) {
       uint8_t code = 0;
       for (size_t f = 0; f < fronts_.size(); ++f)
-        if (fronts_[f]->value(v) <= 0) code = code == 0 ? codeOf(f) : kSeveral;
-      const Index3& d = fronts_.front()->grid().dims;
+        if (fronts_[f]->value(v) <= 0) code = OwnerMap::claimed(code, codeOf(f));
       owners_->set(v % d[0], (v / d[0]) % d[1], v / (d[0] * d[1]), code);
     }
   } else {

@@ -131,9 +131,9 @@ void NarrowBand::rebuild() {
 // with its default InterpolateSurfaceLocation): a voxel just outside a thin bright wall moves with
 // the wall's speed, not its own, so fronts run along thin cortex as ITK's do. The nearest point is
 // c - phi grad phi / |grad phi|^2, the gradient taken towards the contour where it lies between
-// two neighbours (ITK's choice). up, down: phi at the face neighbours.
-float NarrowBand::speedAtSurface(const Index3& c, float v, const float* up, const float* down) const {
-  if (v == 0) return propagation(siteOf(c));
+// two neighbours (ITK's choice). up, down: phi at the face neighbours; own: c's site.
+float NarrowBand::speedAtSurface(const Index3& c, const Site& own, float v, const float* up, const float* down) const {
+  if (v == 0) return propagation(own);
   const Index3& d = phi_.dims();
   double g[3], g2 = 0;
   for (int a = 0; a < 3; ++a) {
@@ -146,7 +146,7 @@ float NarrowBand::speedAtSurface(const Index3& c, float v, const float* up, cons
   double w[3];
   for (int a = 0; a < 3; ++a) {
     const double at = double(c[a]) - g[a] * v / (g2 + 1e-9);
-    if (at < 0 || at > double(d[a] - 1)) return propagation(siteOf(c));  // off the grid: the voxel's own, as ITK
+    if (at < 0 || at > double(d[a] - 1)) return propagation(own);  // off the grid: the voxel's own, as ITK
     base[a] = std::min<int64_t>(int64_t(at), d[a] - 2);
     w[a] = at - double(base[a]);
   }
@@ -195,8 +195,9 @@ NarrowBand::Step NarrowBand::iterate() {
                                   (ls.phi(ls.down(downAt[a], e)) - ls.phi(ls.up(downAt[a], e)) -
                                    ls.phi(ls.down(upAt[a], e)) + ls.phi(ls.up(upAt[a], e))) *
                                   sc[a] * sc[e];
+      const Site own = siteOf(c);
       double curvature = 0;
-      const float weight = speed_->curvature(siteOf(c).stored);
+      const float weight = speed_->curvature(own.stored);
       if (weight != 0) {
         double k = 0;
         for (int a = 0; a < 3; ++a)
@@ -204,7 +205,7 @@ NarrowBand::Step NarrowBand::iterate() {
             if (e != a) k += dxx[e][e] * dx[a] * dx[a] - dx[a] * dx[e] * dxx[a][e];
         curvature = k / g2 * weight;
       }
-      const double f = speedAtSurface(c, v, up, down);
+      const double f = speedAtSurface(c, own, v, up, down);
       double grad = 0;
       for (int a = 0; a < 3; ++a) {
         const double lo = f > 0 ? std::max(bwd[a], 0.0) : std::min(bwd[a], 0.0);

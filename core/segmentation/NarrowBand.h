@@ -52,8 +52,8 @@ class NarrowBand {
 
  private:
   void rebuild();  // the band around the zero crossing, phi there re-distanced
-  // The voxel of the speed's grid a padded voxel reads: its offset on that grid (the owner map's)
-  // and where the speed stores it.
+  // The voxel of the speed's grid a padded voxel reads: its coordinates on that grid (the owner
+  // map's) and where the speed stores it.
   struct Site {
     int64_t i, j, k, stored;
   };
@@ -65,7 +65,7 @@ class NarrowBand {
     }
     return speed_->propagation(s.stored);
   }
-  float speedAtSurface(const Index3& c, float v, const float* up, const float* down) const;
+  float speedAtSurface(const Index3& c, const Site& own, float v, const float* up, const float* down) const;
   bool interior(int64_t o) const;
   BlockLevelSet phi_;
   std::shared_ptr<const SpeedField> speed_;

@@ -19,11 +19,10 @@ class OwnerMap {
     return b ? b[cell(i, j, k)] : 0;
   }
   void set(int64_t i, int64_t j, int64_t k, uint8_t owner);  // not thread safe
-  // Front `code` holds (i, j, k): it becomes the owner where there was none, else kSeveral.
-  void claim(int64_t i, int64_t j, int64_t k, uint8_t code) {
-    const uint8_t now = at(i, j, k);
-    set(i, j, k, now == 0 ? code : kSeveral);
-  }
+  // The owner once front `code` also holds a voxel whose owner is `now`: code where there was
+  // none, else kSeveral.
+  static uint8_t claimed(uint8_t now, uint8_t code) { return now == 0 ? code : kSeveral; }
+  void claim(int64_t i, int64_t j, int64_t k, uint8_t code) { set(i, j, k, claimed(at(i, j, k), code)); }
   void clear();  // no voxel held (the blocks are handed back)
 
  private:

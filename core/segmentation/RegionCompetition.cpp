@@ -420,7 +420,7 @@ void RegionCompetition::addClaims(image::LabelVolume& map, const Index3& first, 
     const int64_t x = i - first[0], y = j - first[1], z = k - first[2];
     if (x < 0 || y < 0 || z < 0 || x >= d[0] || y >= d[1] || z >= d[2]) return;
     uint8_t& v = map.at(x, y, z);
-    v = v == 0 ? code : 255;
+    v = OwnerMap::claimed(v, code);
   });
 }
 

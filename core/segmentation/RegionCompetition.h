@@ -85,7 +85,7 @@ class RegionCompetition {
   static constexpr int kConvergenceChunk = 10;  // iterations between convergence tests
 
   // Called after every iteration with the session's iteration count and that iteration's RMS
-  // change; mask(), inside() and value() give the running contour meanwhile. Returning false ends
+  // change; mask(), value() and extent() give the running contour meanwhile. Returning false ends
   // the run after that iteration with its state kept: a pause. The run then reports fewer iterations.
   using IterationHook = std::function<bool(int iterations, double rmsChange)>;
   Result<SnakeStatus> run(int iterations, TaskContext& ctx, const IterationHook& hook = {});
@@ -104,8 +104,8 @@ class RegionCompetition {
   const SnakeStatus& status() const { return status_; }
   image::LabelVolume mask() const;  // 1 where phi <= 0, on the caller's grid
   // Every voxel of the caller's grid inside the contour and on `map` (a box of the grid whose first
-  // voxel is `first`): there map becomes `code` where it was 0, and 255 (several) where another
-  // code was.
+  // voxel is `first`): there map becomes `code` where it was 0, and OwnerMap::kSeveral where
+  // another code was (OwnerMap::claimed).
   void addClaims(image::LabelVolume& map, const Index3& first, uint8_t code) const;
   void addClaims(OwnerMap& map, uint8_t code) const;  // the same on an owner map of the grid
   // A box of the caller's grid that holds every voxel inside the contour (to a few voxels; hi < lo

@@ -15,9 +15,9 @@ void ParamForm::clear() {
 }
 
 QString ParamForm::label(const char* name) {
-  // Unit suffixes of the declarations read as units: young_mpa -> "Young (MPa)", size_mm -> "Size (mm)".
+  // Unit suffixes of the declarations read as units: young_mpa -> "Young (MPa)", size_mm -> "Size (mm)", bone_hu -> "Bone (HU)".
   QString s = QString::fromUtf8(name);
-  static const std::pair<const char*, const char*> kUnits[] = {{"_mpa", " (MPa)"}, {"_mm", " (mm)"}, {"_n", " (N)"}};
+  static const std::pair<const char*, const char*> kUnits[] = {{"_mpa", " (MPa)"}, {"_mm", " (mm)"}, {"_hu", " (HU)"}, {"_n", " (N)"}};
   for (const auto& [suffix, unit] : kUnits)
     if (s.endsWith(suffix)) s = s.left(s.size() - int(std::strlen(suffix))) + unit;
   s.replace('_', ' ');

@@ -16,7 +16,8 @@ Result<image::FloatVolume> applyFilter(image::FloatVolume in, const FilterStage&
         if constexpr (std::is_same_v<P, image::AnisoParams>) return image::anisotropicDiffusion(std::move(in), p, ctx);
         else if constexpr (std::is_same_v<P, image::GaussianParams>) return image::gaussianFilter(std::move(in), p, ctx);
         else if constexpr (std::is_same_v<P, image::MedianParams>) return image::medianFilter(std::move(in), p, ctx);
-        else return image::wienerFilter(std::move(in), p, ctx);
+        else if constexpr (std::is_same_v<P, image::WienerParams>) return image::wienerFilter(std::move(in), p, ctx);
+        else return image::openJointGaps(std::move(in), p, ctx);
       },
       s);
 }

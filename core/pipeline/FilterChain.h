@@ -1,6 +1,6 @@
 #pragma once
 // The enhance-and-restore chain of the workstation's filter panel (reference ch. 5): anisotropic
-// diffusion, Gaussian, median and Wiener stages in any order, each slice-wise in its plane or in 3D.
+// diffusion, Gaussian, median and Wiener stages and the joint gaps in any order, each slice-wise in its plane or in 3D.
 // The same stages run in recipes; here they also preview one slice and apply to a box of the scan.
 #include <optional>
 #include <variant>
@@ -13,12 +13,14 @@
 #include "image/AnisotropicDiffusion.h"
 #include "image/Crop.h"
 #include "image/GaussianFilter.h"
+#include "image/JointGaps.h"
 #include "image/MedianFilter.h"
 #include "image/WienerFilter.h"
 
 namespace osteo::pipeline {
 
-using FilterStage = std::variant<image::AnisoParams, image::GaussianParams, image::MedianParams, image::WienerParams>;
+using FilterStage =
+    std::variant<image::AnisoParams, image::GaussianParams, image::MedianParams, image::WienerParams, image::JointGapParams>;
 using FilterChain = std::vector<FilterStage>;
 
 // Slice-wise stages filter the volume given in place: move it in to spare a copy.

@@ -15,6 +15,7 @@
 #include "image/ContrastStretch.h"
 #include "image/Crop.h"
 #include "image/GaussianFilter.h"
+#include "image/JointGaps.h"
 #include "image/MedianFilter.h"
 #include "image/WienerFilter.h"
 #include "io/SliceCheck.h"
@@ -34,7 +35,7 @@ namespace osteo::pipeline {
 
 using Stage = std::variant<io::ReplaceSlicesParams, segmentation::TableRemovalParams, image::CropParams,
                            image::StretchParams, image::AnisoParams, image::GaussianParams, image::MedianParams,
-                           image::WienerParams, segmentation::IntensityRegionParams, segmentation::ClassifyParams,
+                           image::WienerParams, image::JointGapParams, segmentation::IntensityRegionParams, segmentation::ClassifyParams,
                            segmentation::SuggestBubblesParams,
                            segmentation::SnakeParams,
                            segmentation::HoleFillParams, segmentation::SolidifyParams, segmentation::JointSplitParams,

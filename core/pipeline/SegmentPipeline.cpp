@@ -154,7 +154,7 @@ struct Runner {
     return filter(p, [](FloatVolume v, const image::StretchParams& q) { return image::contrastStretch(std::move(v), q); });
   }
   template <class P>
-    requires std::is_constructible_v<FilterStage, P>  // aniso, Gaussian, median, Wiener
+    requires std::is_constructible_v<FilterStage, P>  // aniso, Gaussian, median, Wiener, joint gaps
   StageOutcome operator()(const P& p) {
     return filter(p, [this](FloatVolume v, const P& q) { return applyFilter(std::move(v), FilterStage(q), ctx); });
   }

@@ -10,13 +10,17 @@
 #include <QLabel>
 #include <QLineEdit>
 #include <QListWidget>
+#include <QMenu>
 #include <QPushButton>
 #include <QSpinBox>
 #include <QTableWidget>
 #include <QStatusBar>
+#include <QTimer>
+#include <QToolButton>
 #include <QUndoStack>
 #include <filesystem>
 
+#include "../core/JointPhantom.h"
 #include "../core/TempDir.h"
 #include "FilterPanel.h"
 #include <QStandardPaths>
@@ -712,6 +716,53 @@ class SegmentationGuiTest : public QObject {
     QTRY_VERIFY_WITH_TIMEOUT(!window_->busy(), 20000);
     QVERIFY(window_->volume()->data != before.data);
     QCOMPARE(window_->state().edits.back()["op"].get<std::string>(), std::string("filter"));
+    window_->undoStack()->undo();
+    QVERIFY(window_->volume()->data == before.data);
+  }
+
+  void jointGapsFromTheAddMenuOpenTheSpaceBetweenTwoBones() {
+    window_->setScan(test::jointScan());
+    auto* panel = window_->filterPanel();
+    raise(window_.get(), "filters");
+    auto* list = panel->findChild<QListWidget*>("filter-chain");
+    QPushButton* remove = nullptr;
+    for (auto* b : panel->findChildren<QPushButton*>())
+      if (b->text() == "Remove") remove = b;
+    QVERIFY(list && remove);
+    while (list->count() > 0) {  // the chain emptied with the Remove button
+      list->setCurrentRow(0);
+      click(remove);
+    }
+    QCOMPARE(panel->chain().size(), size_t(0));
+    // Add > Joint gaps, clicked in the popup menu.
+    QToolButton* add = nullptr;
+    for (auto* b : panel->findChildren<QToolButton*>())
+      if (b->text() == "Add") add = b;
+    QVERIFY(add);
+    bool picked = false;
+    QTimer::singleShot(200, [&] {
+      auto* menu = qobject_cast<QMenu*>(QApplication::activePopupWidget());
+      if (!menu) return;
+      for (QAction* a : menu->actions())
+        if (a->text() == "Joint gaps") {
+          QTest::mouseClick(menu, Qt::LeftButton, {}, menu->actionGeometry(a).center());
+          picked = true;
+        }
+    });
+    QTest::mouseClick(add, Qt::LeftButton, {}, add->rect().center());
+    QTRY_VERIFY(picked);
+    QTRY_COMPARE(panel->chain().size(), size_t(1));
+    QVERIFY(std::holds_alternative<image::JointGapParams>(panel->chain().front()));
+    QVERIFY(panel->form()->field("depth_hu"));
+    const auto before = *window_->volume();
+    for (auto* b : panel->findChildren<QPushButton*>())
+      if (b->text() == "Apply to volume") click(b);
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->busy(), 20000);
+    // The joint space is water now; the bones' insides are as they were.
+    QCOMPARE(window_->volume()->at(test::kJointColumn, 15, 15), int16_t(image::kJointSpaceHu));
+    QCOMPARE(window_->volume()->at(12, 15, 15), before.at(12, 15, 15));
+    QCOMPARE(window_->volume()->at(33, 15, 15), before.at(33, 15, 15));
+    screenshot(window_.get(), "segmentation-joint-gaps");
     window_->undoStack()->undo();
     QVERIFY(window_->volume()->data == before.data);
   }

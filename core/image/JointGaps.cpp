@@ -1,12 +1,12 @@
 #include "image/JointGaps.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <numbers>
 
 #include "base/Parallel.h"
 #include "base/ParamsJson.h"
-#include "image/GaussianFilter.h"
 #include "image/Neighbourhood.h"
 #include "image/SliceWise.h"
 
@@ -86,80 +86,129 @@ float trilinear(const FloatVolume& v, const double x[3]) {
   return float(s);
 }
 
-FloatVolume openInBlock(const FloatVolume& b, const JointGapParams& p, bool threaded, const TaskContext& ctx) {
-  const Geometry& g = b.geom;
-  std::array<std::array<std::vector<double>, 3>, 3> k;  // per axis, per derivative order
-  for (int a = 0; a < 3; ++a) k[size_t(a)] = gaussianDerivatives(p.sigmaMm / g.spacing[a]);
-  // One separable pass; along an axis of extent 1 (a slice) smoothing is the identity and a
-  // derivative zero.
-  auto pass = [&](const FloatVolume& v, int axis, int order) {
-    if (g.dims[axis] > 1) return convolveAxis(v, axis, k[size_t(axis)][size_t(order)], threaded);
-    return order == 0 ? v : FloatVolume(g);
-  };
-  // The six second derivatives, sharing the passes along k and j.
-  FloatVolume hxx, hyy, hzz, hxy, hxz, hyz;
-  {
-    const FloatVolume z2 = pass(b, 2, 2);
-    hzz = pass(pass(z2, 1, 0), 0, 0);
+// Plane-sized scratch of one thread: the passes along k, one along j, the six second derivatives.
+struct PlaneScratch {
+  std::vector<float> z[3], y, h[6];
+  void resize(size_t n) {
+    for (auto& v : z) v.resize(n);
+    y.resize(n);
+    for (auto& v : h) v.resize(n);
   }
-  if (ctx.cancelled()) return b;
-  {
-    const FloatVolume z1 = pass(b, 2, 1);
-    hyz = pass(pass(z1, 1, 1), 0, 0);
-    hxz = pass(pass(z1, 1, 0), 0, 1);
+};
+
+// One separable pass of derivative `order` within a plane of nx x ny values, along i (axis 0) or
+// j (axis 1); borders replicate. Along an axis of extent 1 smoothing is the identity, a derivative zero.
+void passInPlane(const std::vector<float>& in, std::vector<float>& out, int64_t nx, int64_t ny, int axis,
+                 const std::array<std::vector<double>, 3>& kernels, int order) {
+  const int64_t n = axis == 0 ? nx : ny, stride = axis == 0 ? 1 : nx;
+  if (n == 1) {
+    if (order == 0) out = in;
+    else std::fill(out.begin(), out.end(), 0.0f);
+    return;
   }
-  if (ctx.cancelled()) return b;
-  {
-    const FloatVolume z0 = pass(b, 2, 0);
-    hyy = pass(pass(z0, 1, 2), 0, 0);
-    hxy = pass(pass(z0, 1, 1), 0, 1);
-    hxx = pass(pass(z0, 1, 0), 0, 2);
+  const auto& k = kernels[size_t(order)];
+  const int64_t r = int64_t(k.size()) / 2;
+  for (int64_t line = 0; line < (axis == 0 ? ny : nx); ++line) {
+    const int64_t base = axis == 0 ? line * nx : line;
+    for (int64_t x = 0; x < n; ++x) {
+      float s = 0;
+      for (int64_t t = -r; t <= r; ++t) s += float(k[size_t(t + r)]) * in[size_t(base + clampIndex(x + t, n) * stride)];
+      out[size_t(base + x * stride)] = s;
+    }
   }
-  if (ctx.cancelled()) return b;
+}
+
+// The voxels of plane kk of `v` that are a joint space, appended to `gaps` (offsets in v).
+void gapsInPlane(const FloatVolume& v, int64_t kk, const JointGapParams& p,
+                 const std::array<std::array<std::vector<double>, 3>, 3>& k, PlaneScratch& s, std::vector<int64_t>& gaps) {
+  const Geometry& g = v.geom;
+  const int64_t nx = g.dims[0], ny = g.dims[1], nz = g.dims[2], n = nx * ny;
+  s.resize(size_t(n));
+  // Along k: the Gaussian and its derivatives, or (a slice) the identity and zero.
+  for (int order = 0; order < 3; ++order) {
+    const auto& w = k[2][size_t(order)];
+    const int64_t r = nz > 1 ? int64_t(w.size()) / 2 : 0;
+    auto& z = s.z[order];
+    std::fill(z.begin(), z.end(), 0.0f);
+    if (nz == 1 && order > 0) continue;
+    for (int64_t t = -r; t <= r; ++t) {
+      const float wt = nz > 1 ? float(w[size_t(t + r)]) : 1.0f;
+      const float* src = v.data.data() + clampIndex(kk + t, nz) * n;
+      for (int64_t o = 0; o < n; ++o) z[size_t(o)] += wt * src[o];
+    }
+  }
+  // The six second derivatives: (z order, y order, x order) per component xx, yy, zz, xy, xz, yz.
+  static constexpr int kOrders[6][3] = {{0, 0, 2}, {0, 2, 0}, {2, 0, 0}, {0, 1, 1}, {1, 0, 1}, {1, 1, 0}};
+  for (int c = 0; c < 6; ++c) {
+    passInPlane(s.z[kOrders[c][0]], s.y, nx, ny, 1, k[1], kOrders[c][1]);
+    passInPlane(s.y, s.h[c], nx, ny, 0, k[0], kOrders[c][2]);
+  }
   // Scale-normalised, in mm: sigma^2 d2I / (dx_a dx_b), so that depth is in HU at any spacing.
   const double s2 = p.sigmaMm * p.sigmaMm;
   const Vec3 sp = g.spacing;
-  FloatVolume out = b;
-  auto plane = [&](int64_t kk) {
-    for (int64_t j = 0; j < g.dims[1]; ++j)
-      for (int64_t i = 0; i < g.dims[0]; ++i) {
-        const int64_t o = g.offset(i, j, kk);
-        const double h[6] = {s2 * hxx.data[size_t(o)] / (sp[0] * sp[0]), s2 * hyy.data[size_t(o)] / (sp[1] * sp[1]),
-                             s2 * hzz.data[size_t(o)] / (sp[2] * sp[2]), s2 * hxy.data[size_t(o)] / (sp[0] * sp[1]),
-                             s2 * hxz.data[size_t(o)] / (sp[0] * sp[2]), s2 * hyz.data[size_t(o)] / (sp[1] * sp[2])};
-        // lambda3 - |lambda1| - |lambda2| <= the trace: most voxels stop here.
-        if (h[0] + h[1] + h[2] < p.depthHu) continue;
-        double lambda[3], dir[3];
-        if (!largestEigen(h, lambda, dir)) continue;
-        if (lambda[2] - std::abs(lambda[0]) - std::abs(lambda[1]) < p.depthHu) continue;
-        const float centre = b.data[size_t(o)];
-        bool plates = true;
-        for (const double side : {1.0, -1.0}) {
-          double x[3] = {double(i), double(j), double(kk)};
-          for (int a = 0; a < 3; ++a) x[a] += side * p.reachMm * dir[a] / sp[a];
-          const float v = trilinear(b, x);
-          plates = plates && v >= p.boneHu && v >= centre + p.depthHu;
-        }
-        if (plates) out.data[size_t(o)] = std::min(centre, kJointSpaceHu);
+  const double scale[6] = {s2 / (sp[0] * sp[0]), s2 / (sp[1] * sp[1]), s2 / (sp[2] * sp[2]),
+                           s2 / (sp[0] * sp[1]), s2 / (sp[0] * sp[2]), s2 / (sp[1] * sp[2])};
+  for (int64_t j = 0; j < ny; ++j)
+    for (int64_t i = 0; i < nx; ++i) {
+      const size_t q = size_t(i + nx * j);
+      double h[6];
+      for (int c = 0; c < 6; ++c) h[c] = scale[c] * s.h[c][q];
+      // lambda3 - |lambda1| - |lambda2| <= the trace: most voxels stop here.
+      if (h[0] + h[1] + h[2] < p.depthHu) continue;
+      double lambda[3], dir[3];
+      if (!largestEigen(h, lambda, dir)) continue;
+      if (lambda[2] - std::abs(lambda[0]) - std::abs(lambda[1]) < p.depthHu) continue;
+      const int64_t o = g.offset(i, j, kk);
+      const float centre = v.data[size_t(o)];
+      bool plates = true;
+      for (const double side : {1.0, -1.0}) {
+        double x[3] = {double(i), double(j), double(kk)};
+        for (int a = 0; a < 3; ++a) x[a] += side * p.reachMm * dir[a] / sp[a];
+        const float hu = trilinear(v, x);
+        plates = plates && hu >= p.boneHu && hu >= centre + p.depthHu;
       }
+      if (plates) gaps.push_back(o);
+    }
+}
+
+// Plane by plane, each thread with plane-sized scratch only; the gaps are set once all are found
+// (each plane reads its neighbours as they were).
+void openInPlace(FloatVolume& v, const JointGapParams& p, bool threaded, const TaskContext& ctx) {
+  std::array<std::array<std::vector<double>, 3>, 3> k;  // per axis, per derivative order
+  for (int a = 0; a < 3; ++a) k[size_t(a)] = gaussianDerivatives(p.sigmaMm / v.geom.spacing[a]);
+  const int64_t nz = v.geom.dims[2];
+  std::vector<std::vector<int64_t>> gaps(static_cast<size_t>(nz));
+  std::atomic<int64_t> done{0};
+  auto plane = [&](int64_t kk) {
+    if (ctx.cancelled()) return;
+    thread_local PlaneScratch scratch;
+    gapsInPlane(v, kk, p, k, scratch, gaps[size_t(kk)]);
+    if (threaded) ctx.progress(double(++done) / double(nz));
   };
   if (threaded)
-    parallelFor(0, g.dims[2], plane);
+    parallelFor(0, nz, plane);
   else
-    for (int64_t kk = 0; kk < g.dims[2]; ++kk) plane(kk);
-  return out;
+    for (int64_t kk = 0; kk < nz; ++kk) plane(kk);
+  for (const auto& in : gaps)
+    for (int64_t o : in) v.data[size_t(o)] = std::min(v.data[size_t(o)], kJointSpaceHu);
 }
 
 }  // namespace
 
 Result<FloatVolume> openJointGaps(FloatVolume in, const JointGapParams& p, TaskContext& ctx) {
   if (auto s = osteo::validate(p); !s) return s.error();
-  // A voxel's result reads the Gaussian's support and the plates a reach away, along k in voxels.
-  const double sz = in.geom.spacing[2];
-  const int64_t reach = std::max<int64_t>(int64_t(4 * p.sigmaMm / sz + 0.5), int64_t(std::ceil(p.reachMm / sz)) + 1);
+  if (normalAxis(p.plane) < 0) {
+    openInPlace(in, p, true, ctx);
+    if (ctx.cancelled()) return cancelledError();
+    return in;
+  }
   return applyInPlane(std::move(in), p.plane,
-                      [&p](const FloatVolume& b, bool threaded, const TaskContext& c) { return openInBlock(b, p, threaded, c); },
-                      ctx, reach);
+                      [&p](const FloatVolume& b, bool threaded, const TaskContext& c) {
+                        FloatVolume out = b;
+                        openInPlace(out, p, threaded, c);
+                        return out;
+                      },
+                      ctx);
 }
 
 }  // namespace osteo::image

@@ -168,6 +168,7 @@ NarrowBand::Step NarrowBand::iterate() {
   const BlockLevelSet& ls = phi_;
   const double* sc = sc_;
   const int64_t n = int64_t(front_.size()), chunks = (n + kChunk - 1) / kChunk;
+  if (n == 0) return {};  // the contour has vanished (a bubble where the speed is negative throughout)
   std::vector<double> maxProp(size_t(chunks), 0.0), maxCurv(size_t(chunks), 0.0), maxAdv(size_t(chunks), 0.0);
   // The updates of the crossing voxels from the level set as it is (ITK's LevelSetFunction::ComputeUpdate).
   parallelFor(0, chunks, [&](int64_t ch) {

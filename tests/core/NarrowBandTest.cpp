@@ -106,3 +106,23 @@ TEST(NarrowBand, AdvectionDrawsTheContourAsItksDoes) {
   EXPECT_GE(d, 0.97);
   EXPECT_NE(plain.mask.data, ours.mask.data);
 }
+
+TEST(NarrowBand, ABubbleWhereTheSpeedIsNegativeThroughoutVanishesAndTheRunEnds) {
+  // Everything background: the bubble's contour shrinks to nothing within a few iterations, and
+  // the iterations after that have no contour to move (they dereferenced an empty maximum).
+  Geometry g;
+  g.dims = {24, 24, 24};
+  image::FloatVolume speed(g);
+  for (float& v : speed.data) v = -1;
+  segmentation::SnakeParams p;
+  p.bubbles = {{{12, 12, 12}, 2.0, 1}};
+  p.iterations = 60;
+  auto rc = segmentation::RegionCompetition::create(speed, p, {0, 0, 0});
+  ASSERT_TRUE(rc) << rc.error().message;
+  TaskContext ctx;
+  auto st = (*rc)->run(p.iterations, ctx);
+  ASSERT_TRUE(st) << st.error().message;
+  int64_t inside = 0;
+  for (uint8_t v : (*rc)->mask().data) inside += v != 0;
+  EXPECT_EQ(inside, 0);
+}

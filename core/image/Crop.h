@@ -1,9 +1,10 @@
 #pragma once
 // Crop to a box region of interest given by inclusive voxel bounds; the cropped geometry keeps
 // world positions (its origin is the world position of the box's first voxel).
+#include <algorithm>
 #include <array>
-#include <vector>
 #include <cstdint>
+#include <vector>
 #include <string>
 
 #include "base/Result.h"
@@ -17,7 +18,28 @@ struct Box {
   Index3 hi{0, 0, 0};  // last voxel, inclusive
   Index3 size() const { return {hi[0] - lo[0] + 1, hi[1] - lo[1] + 1, hi[2] - lo[2] + 1}; }
   bool operator==(const Box&) const = default;
+  // A box holding nothing on a grid of `dims`, until include() grows it.
+  static Box none(const Index3& dims) { return {{dims[0], dims[1], dims[2]}, {-1, -1, -1}}; }
+  bool holdsNothing() const { return hi[0] < lo[0]; }
+  void include(const Index3& from, const Index3& to) {
+    for (int a = 0; a < 3; ++a) {
+      lo[a] = std::min(lo[a], from[a]);
+      hi[a] = std::max(hi[a], to[a]);
+    }
+  }
 };
+
+// The box of the voxels whose label `in` accepts (holdsNothing() when there are none).
+template <class Accept>
+Box boundsOf(const LabelVolume& labels, Accept in) {
+  const Geometry& g = labels.geom;
+  Box box = Box::none(g.dims);
+  for (int64_t k = 0; k < g.dims[2]; ++k)
+    for (int64_t j = 0; j < g.dims[1]; ++j)
+      for (int64_t i = 0; i < g.dims[0]; ++i)
+        if (in(labels.data[size_t(g.offset(i, j, k))])) box.include({i, j, k}, {i, j, k});
+  return box;
+}
 
 struct CropParams {
   static constexpr const char* kStage = "crop";

@@ -162,12 +162,9 @@ LabelCompetition::Around LabelCompetition::labelsAround() const {
   image::Box box = fronts_.front()->extent();
   for (size_t f = 1; f < fronts_.size(); ++f) {
     const image::Box e = fronts_[f]->extent();
-    for (int a = 0; a < 3; ++a) {
-      box.lo[a] = std::min(box.lo[a], e.lo[a]);
-      box.hi[a] = std::max(box.hi[a], e.hi[a]);
-    }
+    box.include(e.lo, e.hi);
   }
-  if (box.hi[0] < box.lo[0]) box = {};  // no bone: one voxel
+  if (box.holdsNothing()) box = {};  // no bone: one voxel
   return {labelsOn(box), box.lo};
 }
 

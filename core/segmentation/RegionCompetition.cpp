@@ -430,12 +430,10 @@ void RegionCompetition::addClaims(OwnerMap& map, uint8_t code) const {
 
 image::Box RegionCompetition::extent() const {
   const Index3 in = inner_.dims;
-  image::Box box{{in[0], in[1], in[2]}, {-1, -1, -1}};
-  auto include = [&](const Index3& lo, const Index3& hi) {
-    for (int a = 0; a < 3; ++a) {
-      box.lo[a] = std::min(box.lo[a], std::max<int64_t>(lo[a], 0));
-      box.hi[a] = std::max(box.hi[a], std::min<int64_t>(hi[a], in[a] - 1));
-    }
+  image::Box box = image::Box::none(in);
+  auto include = [&](const Index3& lo, const Index3& hi) {  // clipped to the grid
+    box.include({std::max<int64_t>(lo[0], 0), std::max<int64_t>(lo[1], 0), std::max<int64_t>(lo[2], 0)},
+                {std::min(hi[0], in[0] - 1), std::min(hi[1], in[1] - 1), std::min(hi[2], in[2] - 1)});
   };
   if (itk_) {
     forEachInside([&](int64_t i, int64_t j, int64_t k) { include({i, j, k}, {i, j, k}); });

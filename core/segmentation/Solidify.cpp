@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "base/Parallel.h"
+#include "image/Crop.h"
 #include "image/DistanceTransform.h"
 
 namespace osteo::segmentation {
@@ -67,18 +68,9 @@ Result<int64_t> solidify(image::LabelVolume& labels, uint8_t label, const Solidi
   if (label == 0) return badInput("solidify: label 0 is the background");
   if (!(p.closingMm >= 0) || !std::isfinite(p.closingMm)) return badInput("solidify: closing_mm must be a finite number >= 0");
   const Geometry& g = labels.geom;
-  Index3 lo{g.dims[0], g.dims[1], g.dims[2]}, hi{-1, -1, -1};
-  for (int64_t k = 0; k < g.dims[2]; ++k)
-    for (int64_t j = 0; j < g.dims[1]; ++j)
-      for (int64_t i = 0; i < g.dims[0]; ++i)
-        if (labels.data[size_t(g.offset(i, j, k))] == label) {
-          const Index3 ix{i, j, k};
-          for (int a = 0; a < 3; ++a) {
-            lo[a] = std::min(lo[a], ix[a]);
-            hi[a] = std::max(hi[a], ix[a]);
-          }
-        }
-  if (hi[0] < 0) return int64_t(0);
+  const image::Box found = image::boundsOf(labels, [label](uint8_t v) { return v == label; });
+  if (found.holdsNothing()) return int64_t(0);
+  const Index3 &lo = found.lo, &hi = found.hi;
   Box b;
   for (int a = 0; a < 3; ++a) {
     const int64_t pad = int64_t(std::ceil(p.closingMm / g.spacing[a])) + 1;

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <string>
 
+#include "image/Crop.h"
 #include "surface/SurfaceVtk.h"
 #include "surface/VtkTask.h"
 
@@ -18,18 +19,9 @@ namespace {
 template <class In>
 Result<Surface> isoSurfaceOf(const image::LabelVolume& labels, In in, const std::string& what, const TaskContext& ctx) {
   const Geometry& g = labels.geom;
-  Index3 lo{g.dims[0], g.dims[1], g.dims[2]}, hi{-1, -1, -1};
-  for (int64_t k = 0; k < g.dims[2]; ++k)
-    for (int64_t j = 0; j < g.dims[1]; ++j)
-      for (int64_t i = 0; i < g.dims[0]; ++i)
-        if (in(labels.at(i, j, k))) {
-          const Index3 ix{i, j, k};
-          for (int a = 0; a < 3; ++a) {
-            lo[a] = std::min(lo[a], ix[a]);
-            hi[a] = std::max(hi[a], ix[a]);
-          }
-        }
-  if (hi[0] < 0) return badInput(what + " is empty or absent from the label map");
+  const image::Box found = image::boundsOf(labels, in);
+  if (found.holdsNothing()) return badInput(what + " is empty or absent from the label map");
+  const Index3 &lo = found.lo, &hi = found.hi;
   // The label's bounding box plus one voxel of background on every side, in index space.
   auto img = vtkSmartPointer<vtkImageData>::New();
   int ext[3];

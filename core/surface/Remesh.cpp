@@ -255,12 +255,13 @@ class Remesher {
           q[i] = toVec(m_.point(w));
           p[i++] = toVec(w == a || w == b ? mid : m_.point(w));
         }
-        worstNow = std::min(worstNow, minAngle(q[0], q[1], q[2]));
+        if (needle) worstNow = std::min(worstNow, minAngle(q[0], q[1], q[2]));
         if (touches == 2) continue;  // removed by the collapse
         const Vec3 n0 = unit(faceNormal(f)), n1 = cross(sub(p[1], p[0]), sub(p[2], p[0]));
         const double len = norm(n1);
         if (len < 1e-12 || dot(n0, n1) / len < std::cos(M_PI / 4)) return false;
         worstAfter = std::min(worstAfter, minAngle(p[0], p[1], p[2]));
+        if (!needle && worstAfter < 10.0) return false;  // only a needle is measured against what it leaves
       }
     return worstAfter >= (needle ? std::min(10.0, worstNow) : 10.0);
   }

@@ -19,6 +19,7 @@
 #include "base/Parallel.h"
 #include "image/AnisotropicDiffusion.h"
 #include "image/Crop.h"
+#include "image/JointGaps.h"
 #include "io/DicomReader.h"
 #include "io/LabelMapFile.h"
 #include "io/SliceCheck.h"
@@ -159,6 +160,17 @@ int main(int argc, char** argv) {
   t0 = Clock::now();
   auto sagittal = image::anisotropicDiffusion(roi, aniso, ctx);
   std::printf("aniso sagittal 10 it on 200x200x350 (reference chain): %.2f s\n", since(t0));
+  {  // the joint gaps on the whole scan, in place
+    auto whole = image::convertVolume<float>(scan->volume);
+    t0 = Clock::now();
+    auto opened = image::openJointGaps(std::move(whole), {}, ctx);
+    const double s = since(t0);
+    int64_t gaps = 0;
+    if (opened)
+      for (float v : opened->data) gaps += v == image::kJointSpaceHu;
+    std::printf("joint gaps on 512x512x350 (3D, sigma 1 mm): %.2f s, %lld voxels at 0 HU after\n", s,
+                static_cast<long long>(gaps));
+  }
 
   segmentation::IntensityRegionParams ir;  // tibia, Table 9.6
   auto speed = segmentation::intensityRegion(*sagittal, ir);

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "image/AnisotropicDiffusion.h"
@@ -11,6 +12,7 @@
 #include "image/GaussianFilter.h"
 #include "image/MedianFilter.h"
 #include "image/WienerFilter.h"
+#include "pipeline/FilterChain.h"
 #include "segmentation/IntensityRegion.h"
 
 using namespace osteo;
@@ -331,4 +333,31 @@ TEST(Filters, ThreeDFiltersInSlabsGiveTheWholeVolumesValues) {
   med.plane = image::Plane::Volume3D;
   med.size = 5;
   EXPECT_EQ(agree(*image::medianFilter(alongZ, med, ctx), *image::medianFilter(alongX, med, ctx)), 0.0f);
+}
+
+TEST(Filters, EveryFilterTakesATinyVolumeAndNonFiniteValuesWithoutCrashing) {
+  // One voxel, one row, a thin slab: the neighbourhoods collapse on the axes of extent 1; and a
+  // volume holding NaN and infinities (a corrupt file's values) keeps its size through every stage.
+  std::vector<image::FloatVolume> inputs;
+  for (const Index3 d : {Index3{1, 1, 1}, Index3{7, 1, 1}, Index3{1, 6, 5}, Index3{9, 8, 3}}) {
+    Geometry g;
+    g.dims = d;
+    image::FloatVolume v(g);
+    for (size_t o = 0; o < v.data.size(); ++o) v.data[o] = float((o * 37) % 900);
+    inputs.push_back(v);
+  }
+  inputs.back().data[3] = std::nanf("");
+  inputs.back().data[20] = std::numeric_limits<float>::infinity();
+  inputs.back().data[40] = -std::numeric_limits<float>::infinity();
+  TaskContext ctx;
+  for (const auto& kind : pipeline::filterKinds())
+    for (const image::Plane plane : {image::Plane::Sagittal, image::Plane::Volume3D})
+      for (const auto& in : inputs) {
+        pipeline::FilterStage s = kind;
+        std::visit([plane](auto& p) { p.plane = plane; }, s);
+        if (auto* a = std::get_if<image::AnisoParams>(&s); a && plane == image::Plane::Volume3D) a->step = 1.0 / 7.0;  // stable in 3D
+        auto out = pipeline::applyFilter(in, s, ctx);
+        ASSERT_TRUE(out) << pipeline::filterId(s) << ": " << out.error().message;
+        EXPECT_EQ(out->geom.dims, in.geom.dims) << pipeline::filterId(s);
+      }
 }

@@ -27,7 +27,10 @@ struct JointGapParams {
   static constexpr const char* kName = "Joint gaps";  // as the filter panel names it
   static constexpr int kVersion = 1;
   double sigmaMm = 1.0;  // the gap's scale: a joint space of 1-3 mm
-  double reachMm = 2.5;  // how far either side of the gap the two plates are looked for
+  // How far either side of the gap the two plates are looked for: right beside it. Cortical plates
+  // are 1-2 mm thick; much farther the sample lands in the cancellous bone behind them, hardly
+  // brighter than a partial-volume gap (on the neck scans 2.5 mm found fewer facet joints).
+  double reachMm = 1.5;
   double boneHu = 180;   // both plates at least this bright
   double depthHu = 20;   // sheet strength, sigma^2 (lambda3 - |lambda1| - |lambda2|), and the plates' contrast, HU
   Plane plane = Plane::Volume3D;

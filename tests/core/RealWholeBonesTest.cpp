@@ -98,10 +98,10 @@ TEST(TotalSegNeck, EveryBoneInOneRunDicePerBone) {
     const auto bones = segmentNeck(id, &seconds);
     std::printf("%s: %zu bones in %.1f s\n", id.c_str(), bones.size(), seconds);
     ASSERT_FALSE(bones.empty());
-    // Reached: the clavicles, and s0003's right scapula (0.860). The 0.85 is not reached for
-    // the other scapulae (0.822-0.844), s0002's C2-C7 (0.648-0.824) and s0003's C5-C7 (0.824-0.834;
-    // its C2-C4 0.919-0.942, with the preset's joint gaps: 0.81-0.86 without); these floors keep
-    // what is reached.
+    // Reached: the clavicles, s0003's right scapula (0.860) and its C2-C6 (0.879-0.940 with the
+    // preset's joint gaps; 0.76-0.86 without). The 0.85 is not reached for the other
+    // scapulae (0.822-0.844), s0002's C2-C7 (0.654-0.827) and s0003's C7 (0.827); these floors
+    // keep what is reached.
     for (const char* b : {"clavicula_left", "clavicula_right"}) EXPECT_GE(bones.at(b).dice, 0.85) << id << " " << b;
     for (const char* b : {"scapula_left", "scapula_right"}) EXPECT_GE(bones.at(b).dice, 0.8) << id << " " << b;
     for (const char* b : {"vertebrae_C2", "vertebrae_C3", "vertebrae_C4", "vertebrae_C5", "vertebrae_C6", "vertebrae_C7"})

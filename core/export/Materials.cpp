@@ -4,28 +4,13 @@
 #include <cmath>
 
 #include "base/ParamsJson.h"
+#include "image/Interpolate.h"
 
 namespace osteo::exporter {
 namespace {
 
 double sampleHu(const image::ScanVolume& scan, const Vec3& world) {
-  const Vec3 ix = scan.geom.toIndex(world);
-  const Index3& d = scan.geom.dims;
-  int64_t i0[3];
-  double f[3];
-  for (int a = 0; a < 3; ++a) {
-    const double x = std::clamp(ix[a], 0.0, double(d[a] - 1));
-    i0[a] = std::min<int64_t>(int64_t(std::floor(x)), std::max<int64_t>(d[a] - 2, 0));
-    f[a] = d[a] > 1 ? x - double(i0[a]) : 0.0;
-  }
-  double v = 0;
-  for (int c = 0; c < 8; ++c) {
-    const int64_t i = std::min(i0[0] + (c & 1), d[0] - 1), j = std::min(i0[1] + ((c >> 1) & 1), d[1] - 1),
-                  k = std::min(i0[2] + ((c >> 2) & 1), d[2] - 1);
-    const double w = ((c & 1) ? f[0] : 1 - f[0]) * (((c >> 1) & 1) ? f[1] : 1 - f[1]) * (((c >> 2) & 1) ? f[2] : 1 - f[2]);
-    v += w * scan.at(i, j, k);
-  }
-  return v;
+  return image::trilinearAt(scan, scan.geom.toIndex(world));
 }
 
 // More than a voxel off the scan's grid: sampling there would give the HU of the scan's edge.

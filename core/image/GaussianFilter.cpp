@@ -9,21 +9,20 @@
 
 namespace osteo::image {
 
-FloatVolume convolveAxis(const FloatVolume& in, int axis, const std::vector<double>& kernel, bool threaded) {
-  const Index3 d = in.geom.dims;
+void convolveAxisInto(const float* in, float* out, const Index3& d, int axis, const std::vector<double>& kernel,
+                      bool threaded) {
   const int64_t r = int64_t(kernel.size()) / 2;
   const int64_t stride = axis == 0 ? 1 : axis == 1 ? d[0] : d[0] * d[1];
   const int64_t n = d[axis];
-  FloatVolume out(in.geom);
   // Lines along `axis`: enumerate by the offset of their first voxel.
-  const int64_t lines = in.geom.voxelCount() / n;
+  const int64_t lines = d[0] * d[1] * d[2] / n;
   auto line = [&](int64_t l) {
     int64_t base;
     if (axis == 0) base = l * d[0];
     else if (axis == 1) base = (l % d[0]) + (l / d[0]) * d[0] * d[1];
     else base = l;
-    const float* src = in.data.data() + base;
-    float* dst = out.data.data() + base;
+    const float* src = in + base;
+    float* dst = out + base;
     for (int64_t i = 0; i < n; ++i) {
       double s = 0;
       for (int64_t t = -r; t <= r; ++t) s += kernel[t + r] * src[clampIndex(i + t, n) * stride];
@@ -34,6 +33,11 @@ FloatVolume convolveAxis(const FloatVolume& in, int axis, const std::vector<doub
     parallelFor(0, lines, line);
   else
     for (int64_t l = 0; l < lines; ++l) line(l);
+}
+
+FloatVolume convolveAxis(const FloatVolume& in, int axis, const std::vector<double>& kernel, bool threaded) {
+  FloatVolume out(in.geom);
+  convolveAxisInto(in.data.data(), out.data.data(), in.geom.dims, axis, kernel, threaded);
   return out;
 }
 

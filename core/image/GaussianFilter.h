@@ -28,5 +28,8 @@ Result<FloatVolume> gaussianFilter(FloatVolume in, const GaussianParams& p, Task
 
 // One separable pass of `kernel` (odd length, centred) along `axis` with replicate borders.
 FloatVolume convolveAxis(const FloatVolume& in, int axis, const std::vector<double>& kernel, bool threaded);
+// The same pass from one buffer of dims values (i fastest) into another, e.g. reused scratch.
+void convolveAxisInto(const float* in, float* out, const Index3& dims, int axis, const std::vector<double>& kernel,
+                      bool threaded);
 
 }  // namespace osteo::image

@@ -7,6 +7,8 @@
 
 #include "base/Parallel.h"
 #include "base/ParamsJson.h"
+#include "image/GaussianFilter.h"
+#include "image/Interpolate.h"
 #include "image/Neighbourhood.h"
 #include "image/SliceWise.h"
 
@@ -63,29 +65,6 @@ bool largestEigen(const double h[6], double lambda[3], double dir[3]) {
   return true;
 }
 
-float trilinear(const FloatVolume& v, const double x[3]) {
-  const Index3 d = v.geom.dims;
-  int64_t i0[3];
-  double f[3];
-  for (int a = 0; a < 3; ++a) {
-    const double c = std::clamp(x[a], 0.0, double(d[a] - 1));
-    i0[a] = std::min<int64_t>(int64_t(c), d[a] - 1);
-    f[a] = c - double(i0[a]);
-  }
-  double s = 0;
-  for (int corner = 0; corner < 8; ++corner) {
-    double w = 1;
-    int64_t ix[3];
-    for (int a = 0; a < 3; ++a) {
-      const bool up = (corner >> a) & 1;
-      ix[a] = clampIndex(i0[a] + (up ? 1 : 0), d[a]);
-      w *= up ? f[a] : 1 - f[a];
-    }
-    if (w > 0) s += w * v.at(ix[0], ix[1], ix[2]);
-  }
-  return float(s);
-}
-
 // Plane-sized scratch of one thread: the passes along k, one along j, the six second derivatives.
 struct PlaneScratch {
   std::vector<float> z[3], y, h[6];
@@ -97,25 +76,15 @@ struct PlaneScratch {
 };
 
 // One separable pass of derivative `order` within a plane of nx x ny values, along i (axis 0) or
-// j (axis 1); borders replicate. Along an axis of extent 1 smoothing is the identity, a derivative zero.
+// j (axis 1). Along an axis of extent 1 smoothing is the identity, a derivative zero.
 void passInPlane(const std::vector<float>& in, std::vector<float>& out, int64_t nx, int64_t ny, int axis,
                  const std::array<std::vector<double>, 3>& kernels, int order) {
-  const int64_t n = axis == 0 ? nx : ny, stride = axis == 0 ? 1 : nx;
-  if (n == 1) {
+  if ((axis == 0 ? nx : ny) == 1) {
     if (order == 0) out = in;
     else std::fill(out.begin(), out.end(), 0.0f);
     return;
   }
-  const auto& k = kernels[size_t(order)];
-  const int64_t r = int64_t(k.size()) / 2;
-  for (int64_t line = 0; line < (axis == 0 ? ny : nx); ++line) {
-    const int64_t base = axis == 0 ? line * nx : line;
-    for (int64_t x = 0; x < n; ++x) {
-      float s = 0;
-      for (int64_t t = -r; t <= r; ++t) s += float(k[size_t(t + r)]) * in[size_t(base + clampIndex(x + t, n) * stride)];
-      out[size_t(base + x * stride)] = s;
-    }
-  }
+  convolveAxisInto(in.data(), out.data(), {nx, ny, 1}, axis, kernels[size_t(order)], false);
 }
 
 // The voxels of plane kk of `v` that are a joint space, appended to `gaps` (offsets in v).
@@ -126,13 +95,16 @@ void gapsInPlane(const FloatVolume& v, int64_t kk, const JointGapParams& p,
   s.resize(size_t(n));
   // Along k: the Gaussian and its derivatives, or (a slice) the identity and zero.
   for (int order = 0; order < 3; ++order) {
-    const auto& w = k[2][size_t(order)];
-    const int64_t r = nz > 1 ? int64_t(w.size()) / 2 : 0;
     auto& z = s.z[order];
     std::fill(z.begin(), z.end(), 0.0f);
-    if (nz == 1 && order > 0) continue;
+    if (nz == 1) {
+      if (order == 0) std::copy(v.data.begin(), v.data.end(), z.begin());
+      continue;
+    }
+    const auto& w = k[2][size_t(order)];
+    const int64_t r = int64_t(w.size()) / 2;
     for (int64_t t = -r; t <= r; ++t) {
-      const float wt = nz > 1 ? float(w[size_t(t + r)]) : 1.0f;
+      const float wt = float(w[size_t(t + r)]);
       const float* src = v.data.data() + clampIndex(kk + t, nz) * n;
       for (int64_t o = 0; o < n; ++o) z[size_t(o)] += wt * src[o];
     }
@@ -162,9 +134,9 @@ void gapsInPlane(const FloatVolume& v, int64_t kk, const JointGapParams& p,
       const float centre = v.data[size_t(o)];
       bool plates = true;
       for (const double side : {1.0, -1.0}) {
-        double x[3] = {double(i), double(j), double(kk)};
+        Vec3 x{double(i), double(j), double(kk)};
         for (int a = 0; a < 3; ++a) x[a] += side * p.reachMm * dir[a] / sp[a];
-        const float hu = trilinear(v, x);
+        const float hu = float(trilinearAt(v, x));
         plates = plates && hu >= p.boneHu && hu >= centre + p.depthHu;
       }
       if (plates) gaps.push_back(o);

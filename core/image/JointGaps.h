@@ -5,8 +5,8 @@
 // meet wherever the fronts happened to. A joint space is a thin dark sheet with a bright plate
 // either side: the Hessian at the gap's scale has one large positive eigenvalue (across the sheet)
 // and two small ones (along it), and a reach away on both sides along that direction the scan is
-// brighter than bone and than the gap by the depth. Such voxels are set to water (0 HU, what a joint space holds), so the
-// intensity region is background there. One bright side (a bone's outer surface) or a sheet darker
+// brighter than bone and than the gap by the depth. Such voxels are set to water (0 HU, what a
+// joint space holds), so the intensity region is background there. One bright side (a bone's outer surface) or a sheet darker
 // than its plates by less than the depth (the texture of cancellous bone) is left alone. An inner
 // right-angled edge of a cortical shell is such a valley too: what opens there, inside one bone,
 // solidify fills again.
@@ -44,7 +44,8 @@ struct JointGapParams {
   }
 };
 
-// The volume given, with its joint spaces set to kJointSpaceHu (in place; 3D in slabs).
+// The volume given, with its joint spaces set to kJointSpaceHu (in place; plane by plane, each
+// thread with a few planes of scratch).
 Result<FloatVolume> openJointGaps(FloatVolume in, const JointGapParams& p, TaskContext& ctx);
 
 }  // namespace osteo::image

@@ -1,6 +1,7 @@
 #pragma once
 // The enhance-and-restore chain of the workstation's filter panel (reference ch. 5): anisotropic
-// diffusion, Gaussian, median and Wiener stages and the joint gaps in any order, each slice-wise in its plane or in 3D.
+// diffusion, Gaussian, median and Wiener stages and the joint gaps in any order, each slice-wise in
+// its plane or in 3D.
 // The same stages run in recipes; here they also preview one slice and apply to a box of the scan.
 #include <optional>
 #include <variant>

@@ -4,9 +4,11 @@
 // why, only when ../shared/data is absent.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 
 #include <nlohmann/json.hpp>
 
@@ -24,29 +26,69 @@ namespace {
 using test::kData;
 using test::kSeg;
 
-// What a user clicks: up to `most` bubbles inside each bone of the reference, each at the deepest
-// voxel of the bone not within 25 mm of a bubble already placed in it (radius: that depth, 1.5-4 mm).
-std::string bubblesInside(const image::LabelVolume& ref, int most) {
+// What a user clicks: a bubble in each of a bone's main parts (a vertebra's body and its two sides,
+// a scapula's blade, spine and glenoid), up to `most`. The parts are the bone's voxels clustered by
+// position into `most` groups (k-means from the deepest voxel and then the voxels farthest from the
+// centres so far); each bubble sits at its part's deepest voxel (radius: that depth, 1.5-4 mm).
+// Bubbles in only some of a bone's parts lose the others in the race: the fronts of a neighbour
+// seeded nearer reach them first.
+std::string bubblesInParts(const image::LabelVolume& ref, int most) {
   const Geometry& g = ref.geom;
   std::string args;
   for (uint8_t value : segmentation::labelsIn(ref)) {
     std::vector<uint8_t> outside(ref.data.size());
     for (size_t v = 0; v < outside.size(); ++v) outside[v] = ref.data[v] != value;
-    std::vector<float> depth = image::squaredDistanceMm(outside, g.dims, g.spacing);
-    for (int n = 0; n < most; ++n) {
-      const auto best = std::max_element(depth.begin(), depth.end());
-      if (*best <= 0) break;
-      const int64_t o = best - depth.begin();
-      const Index3 c{o % g.dims[0], (o / g.dims[0]) % g.dims[1], o / (g.dims[0] * g.dims[1])};
-      const double r = std::clamp(std::sqrt(double(*best)), 1.5, 4.0);
-      args += " --bubble " + std::to_string(c[0]) + "," + std::to_string(c[1]) + "," + std::to_string(c[2]) + "," +
-              std::to_string(r) + "," + std::to_string(int(value));
-      for (int64_t k = 0; k < g.dims[2]; ++k)
-        for (int64_t j = 0; j < g.dims[1]; ++j)
-          for (int64_t i = 0; i < g.dims[0]; ++i) {
-            const double dx = (i - c[0]) * g.spacing[0], dy = (j - c[1]) * g.spacing[1], dz = (k - c[2]) * g.spacing[2];
-            if (dx * dx + dy * dy + dz * dz < 25.0 * 25.0) depth[size_t(g.offset(i, j, k))] = 0;
-          }
+    const std::vector<float> depth = image::squaredDistanceMm(outside, g.dims, g.spacing);
+    std::vector<int64_t> voxels;
+    for (size_t v = 0; v < outside.size(); ++v)
+      if (!outside[v]) voxels.push_back(int64_t(v));
+    const auto mm = [&](int64_t o) {
+      return Vec3{double(o % g.dims[0]) * g.spacing[0], double((o / g.dims[0]) % g.dims[1]) * g.spacing[1],
+                  double(o / (g.dims[0] * g.dims[1])) * g.spacing[2]};
+    };
+    const auto far = [](const Vec3& a, const Vec3& b) {
+      return (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]);
+    };
+    std::vector<Vec3> centres{mm(*std::max_element(voxels.begin(), voxels.end(),
+                                                   [&](int64_t a, int64_t b) { return depth[a] < depth[b]; }))};
+    while (int(centres.size()) < most) {
+      double best = -1;
+      Vec3 next{};
+      for (int64_t o : voxels) {
+        double nearest = std::numeric_limits<double>::max();
+        for (const Vec3& c : centres) nearest = std::min(nearest, far(mm(o), c));
+        if (nearest > best) best = nearest, next = mm(o);
+      }
+      centres.push_back(next);
+    }
+    std::vector<int> part(voxels.size());
+    for (int round = 0; round < 20; ++round) {
+      std::vector<Vec3> sum(centres.size(), Vec3{0, 0, 0});
+      std::vector<int64_t> count(centres.size(), 0);
+      for (size_t n = 0; n < voxels.size(); ++n) {
+        const Vec3 p = mm(voxels[n]);
+        int nearest = 0;
+        for (int c = 1; c < int(centres.size()); ++c)
+          if (far(p, centres[c]) < far(p, centres[nearest])) nearest = c;
+        part[n] = nearest;
+        for (int a = 0; a < 3; ++a) sum[nearest][a] += p[a];
+        ++count[nearest];
+      }
+      for (size_t c = 0; c < centres.size(); ++c)
+        if (count[c]) centres[c] = Vec3{sum[c][0] / count[c], sum[c][1] / count[c], sum[c][2] / count[c]};
+    }
+    for (int c = 0; c < int(centres.size()); ++c) {
+      int64_t deepest = -1, size = 0;
+      for (size_t n = 0; n < voxels.size(); ++n)
+        if (part[n] == c) {
+          ++size;
+          if (deepest < 0 || depth[voxels[n]] > depth[deepest]) deepest = voxels[n];
+        }
+      if (size < 50) continue;  // a sliver of a small bone, not a part
+      const double r = std::clamp(std::sqrt(double(depth[deepest])), 1.5, 4.0);
+      args += " --bubble " + std::to_string(deepest % g.dims[0]) + "," + std::to_string((deepest / g.dims[0]) % g.dims[1]) +
+              "," + std::to_string(deepest / (g.dims[0] * g.dims[1])) + "," + std::to_string(r) + "," +
+              std::to_string(int(value));
     }
   }
   return args;
@@ -69,7 +111,7 @@ std::map<std::string, BoneFigure> segmentNeck(const std::string& id, double* sec
   std::map<int, std::string> names;
   for (const auto& b : nlohmann::json::parse(in)) names[b["value"].get<int>()] = b["name"];
   auto r = test::runCommand(std::string(OSTEO_CLI) + " segment " + kSeg + "/" + id + "-ct.nii.gz --preset neck-shoulder" +
-                            bubblesInside(ref->labels, 3) + " --out " + dir.file("bones.nii.gz") + " --report " +
+                            bubblesInParts(ref->labels, 3) + " --out " + dir.file("bones.nii.gz") + " --report " +
                             dir.file("report.json"));
   EXPECT_EQ(r.status, 0) << r.err;
   if (r.status != 0) return {};
@@ -98,14 +140,14 @@ TEST(TotalSegNeck, EveryBoneInOneRunDicePerBone) {
     const auto bones = segmentNeck(id, &seconds);
     std::printf("%s: %zu bones in %.1f s\n", id.c_str(), bones.size(), seconds);
     ASSERT_FALSE(bones.empty());
-    // Reached: the clavicles, s0003's right scapula (0.860) and its C2-C6 (0.879-0.940 with the
-    // preset's joint gaps; 0.76-0.86 without). The 0.85 is not reached for the other
-    // scapulae (0.822-0.844), s0002's C2-C7 (0.654-0.827) and s0003's C7 (0.827); these floors
-    // keep what is reached.
+    // Reached: the clavicles, s0003's right scapula (0.860) and its C2-C7 (0.850-0.919). Not reached:
+    // s0002's C2-C7 (0.781-0.844) and the other scapulae (0.822-0.843). With bubbles at the
+    // deepest voxels 25 mm apart instead of one in each part, s0002's C2-C7 were 0.635-0.827 and
+    // s0003's C7 0.827. These floors keep what is reached.
     for (const char* b : {"clavicula_left", "clavicula_right"}) EXPECT_GE(bones.at(b).dice, 0.85) << id << " " << b;
     for (const char* b : {"scapula_left", "scapula_right"}) EXPECT_GE(bones.at(b).dice, 0.8) << id << " " << b;
     for (const char* b : {"vertebrae_C2", "vertebrae_C3", "vertebrae_C4", "vertebrae_C5", "vertebrae_C6", "vertebrae_C7"})
-      EXPECT_GE(bones.at(b).dice, 0.62) << id << " " << b;
+      EXPECT_GE(bones.at(b).dice, 0.75) << id << " " << b;
   }
 }
 

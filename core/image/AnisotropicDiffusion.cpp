@@ -10,11 +10,11 @@
 namespace osteo::image {
 namespace {
 
-FloatVolume diffuse(const FloatVolume& in, const AnisoParams& p, bool threaded, const TaskContext& ctx) {
-  const Index3 d = in.geom.dims;
+FloatVolume diffuse(FloatVolume cur, const AnisoParams& p, bool threaded, const TaskContext& ctx) {
+  const Index3 d = cur.geom.dims;
   const int64_t sx = 1, sy = d[0], sz = d[0] * d[1];
   const float inv = float(1.0 / p.conductance), lambda = float(p.step);
-  FloatVolume cur = in, next(in.geom);
+  FloatVolume next(cur.geom);
   auto flux = [inv](float diff) { const float t = diff * inv; return std::exp(-t * t) * diff; };
   for (int it = 0; it < p.iterations && !ctx.cancelled(); ++it) {
     auto row = [&](int64_t jk) {
@@ -52,7 +52,7 @@ Result<FloatVolume> anisotropicDiffusion(FloatVolume in, const AnisoParams& p, T
     return badInput("aniso: step " + std::to_string(p.step) +
                     " is unstable in 3D (6 neighbours): use a step of at most 1/6 = 0.1667");
   return applyInPlane(std::move(in), p.plane,
-                      [&p](const FloatVolume& b, bool threaded, const TaskContext& c) { return diffuse(b, p, threaded, c); },
+                      [&p](FloatVolume b, bool threaded, const TaskContext& c) { return diffuse(std::move(b), p, threaded, c); },
                       ctx, p.iterations);  // each iteration reaches one voxel farther
 }
 

@@ -52,11 +52,10 @@ Result<FloatVolume> gaussianFilter(FloatVolume in, const GaussianParams& p, Task
   }
   for (double& w : k) w /= sum;
   return applyInPlane(std::move(in), p.plane,
-                      [&k](const FloatVolume& b, bool threaded, const TaskContext& c) {
-                        FloatVolume out = b;
+                      [&k](FloatVolume b, bool threaded, const TaskContext& c) {
                         for (int a = 0; a < 3 && !c.cancelled(); ++a)
-                          if (b.geom.dims[a] > 1) out = convolveAxis(out, a, k, threaded);
-                        return out;
+                          if (b.geom.dims[a] > 1) b = convolveAxis(b, a, k, threaded);
+                        return b;
                       },
                       ctx, p.size / 2);
 }

@@ -175,10 +175,9 @@ Result<FloatVolume> openJointGaps(FloatVolume in, const JointGapParams& p, TaskC
     return in;
   }
   return applyInPlane(std::move(in), p.plane,
-                      [&p](const FloatVolume& b, bool threaded, const TaskContext& c) {
-                        FloatVolume out = b;
-                        openInPlace(out, p, threaded, c);
-                        return out;
+                      [&p](FloatVolume b, bool threaded, const TaskContext& c) {
+                        openInPlace(b, p, threaded, c);
+                        return b;
                       },
                       ctx);
 }

@@ -44,7 +44,7 @@ Result<FloatVolume> medianFilter(FloatVolume in, const MedianParams& p, TaskCont
   if (auto s = osteo::validate(p); !s) return s.error();
   if (p.size % 2 == 0) return badInput("median: size must be odd, got " + std::to_string(p.size));
   return applyInPlane(std::move(in), p.plane,
-                      [&p](const FloatVolume& b, bool threaded, const TaskContext& c) { return median(b, p.size, threaded, c); },
+                      [&p](FloatVolume b, bool threaded, const TaskContext& c) { return median(b, p.size, threaded, c); },
                       ctx, p.size / 2);
 }
 

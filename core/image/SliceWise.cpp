@@ -46,14 +46,23 @@ void insertSlice(FloatVolume& vol, int axis, int64_t index, const FloatVolume& s
   }
 }
 
+namespace {
+
+// Slices per slab: four times the reach at least, so that no more than half of each block is the
+// overlap filtered twice.
+int64_t slabSlices(int64_t reach) { return std::max<int64_t>(32, 4 * reach); }
+
+}  // namespace
+
 Result<FloatVolume> applyInPlane(FloatVolume in, Plane plane, const BlockFilter& filter, TaskContext& ctx,
                                  int64_t reach) {
   const int axis = normalAxis(plane);
-  const int64_t nz = in.geom.dims[2], slab = std::max<int64_t>(32, 4 * reach);
+  const int64_t nz = in.geom.dims[2], slab = slabSlices(reach);
   if (axis < 0 && (reach < 0 || nz <= slab + 2 * reach)) {
-    FloatVolume out = filter(in, true, ctx);
+    const Geometry g = in.geom;
+    FloatVolume out = filter(std::move(in), true, ctx);
     if (ctx.cancelled()) return cancelledError();
-    out.geom = in.geom;
+    out.geom = g;
     return out;
   }
   if (axis < 0) {
@@ -67,7 +76,7 @@ Result<FloatVolume> applyInPlane(FloatVolume in, Plane plane, const BlockFilter&
       block.data.reserve(size_t(hi - lo) * plane);
       block.data.assign(below.begin(), below.end());
       block.data.insert(block.data.end(), in.data.begin() + ptrdiff_t(size_t(z0) * plane), in.data.begin() + ptrdiff_t(size_t(hi) * plane));
-      const FloatVolume out = filter(block, true, ctx);
+      const FloatVolume out = filter(std::move(block), true, ctx);
       if (ctx.cancelled()) return cancelledError();
       const int64_t next = std::max<int64_t>(0, z1 - reach);  // the next slab's first slice below it
       below.assign(in.data.begin() + ptrdiff_t(size_t(next) * plane), in.data.begin() + ptrdiff_t(size_t(z1) * plane));
@@ -88,6 +97,20 @@ Result<FloatVolume> applyInPlane(FloatVolume in, Plane plane, const BlockFilter&
   });
   if (ctx.cancelled()) return cancelledError();
   return in;
+}
+
+void forEachSlab(const FloatVolume& in, int64_t reach,
+                 const std::function<void(const FloatVolume& block, int64_t first, int64_t count)>& visit) {
+  const int64_t nz = in.geom.dims[2], slab = slabSlices(reach);
+  const size_t plane = size_t(in.geom.dims[0] * in.geom.dims[1]);
+  for (int64_t z0 = 0; z0 < nz; z0 += slab) {
+    const int64_t z1 = std::min(nz, z0 + slab), lo = std::max<int64_t>(0, z0 - reach), hi = std::min(nz, z1 + reach);
+    FloatVolume block;
+    block.geom = in.geom;
+    block.geom.dims[2] = hi - lo;
+    block.data.assign(in.data.begin() + ptrdiff_t(size_t(lo) * plane), in.data.begin() + ptrdiff_t(size_t(hi) * plane));
+    visit(block, z0 - lo, z1 - z0);
+  }
 }
 
 }  // namespace osteo::image

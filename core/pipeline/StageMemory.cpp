@@ -21,10 +21,9 @@ int64_t bytesPerVoxel(const Stage& s) {
           for (const auto& b : p.bubbles) labels.insert(b.label);
           for (const auto& b : p.bubblesMm) labels.insert(b.label);
           return 8 + 24 * int64_t(std::max<size_t>(labels.size(), 1));
-        } else if constexpr (std::is_same_v<P, image::WienerParams>) {
-          return p.plane == image::Plane::Volume3D ? 12 : 4;  // in 3D one block (its noise is a whole-volume mean)
         } else if constexpr (std::is_same_v<P, image::AnisoParams> || std::is_same_v<P, image::GaussianParams> ||
-                             std::is_same_v<P, image::MedianParams> || std::is_same_v<P, image::JointGapParams> ||
+                             std::is_same_v<P, image::MedianParams> || std::is_same_v<P, image::WienerParams> ||
+                             std::is_same_v<P, image::JointGapParams> ||
                              std::is_same_v<P, image::StretchParams> ||
                              std::is_same_v<P, segmentation::IntensityRegionParams>) {
           return 4;  // in place: slice by slice, in 3D slab by slab, or voxel by voxel

@@ -333,6 +333,10 @@ TEST(Filters, ThreeDFiltersInSlabsGiveTheWholeVolumesValues) {
   med.plane = image::Plane::Volume3D;
   med.size = 5;
   EXPECT_EQ(agree(*image::medianFilter(alongZ, med, ctx), *image::medianFilter(alongX, med, ctx)), 0.0f);
+  image::WienerParams wiener;  // its noise, the mean local variance of the whole volume, found slab by slab first
+  wiener.plane = image::Plane::Volume3D;
+  wiener.size = 5;
+  EXPECT_LT(agree(*image::wienerFilter(alongZ, wiener, ctx), *image::wienerFilter(alongX, wiener, ctx)), 1e-3);
 }
 
 TEST(Filters, EveryFilterTakesATinyVolumeAndNonFiniteValuesWithoutCrashing) {

@@ -100,7 +100,7 @@ Result<FloatVolume> applyInPlane(FloatVolume in, Plane plane, const BlockFilter&
 }
 
 void forEachSlab(const FloatVolume& in, int64_t reach,
-                 const std::function<void(const FloatVolume& block, int64_t first, int64_t count)>& visit) {
+                 const std::function<bool(const FloatVolume& block, int64_t first, int64_t count)>& visit) {
   const int64_t nz = in.geom.dims[2], slab = slabSlices(reach);
   const size_t plane = size_t(in.geom.dims[0] * in.geom.dims[1]);
   for (int64_t z0 = 0; z0 < nz; z0 += slab) {
@@ -109,7 +109,7 @@ void forEachSlab(const FloatVolume& in, int64_t reach,
     block.geom = in.geom;
     block.geom.dims[2] = hi - lo;
     block.data.assign(in.data.begin() + ptrdiff_t(size_t(lo) * plane), in.data.begin() + ptrdiff_t(size_t(hi) * plane));
-    visit(block, z0 - lo, z1 - z0);
+    if (!visit(block, z0 - lo, z1 - z0)) return;
   }
 }
 

@@ -23,11 +23,12 @@ using BlockFilter = std::function<FloatVolume(FloatVolume block, bool threaded, 
 Result<FloatVolume> applyInPlane(FloatVolume in, Plane plane, const BlockFilter& filter, TaskContext& ctx,
                                  int64_t reach = -1);
 
-// Calls visit(block, first, count) for consecutive slabs along z: the block holds a slab's `count`
-// slices from its slice `first`, with up to `reach` slices more either side, so that a filter of that
-// reach gives the slab's own slices the values it would give them in the whole volume.
+// Calls visit(block, first, count) for consecutive slabs along z while it returns true: the block
+// holds a slab's `count` slices from its slice `first`, with up to `reach` slices more either side, so
+// that a filter of that reach gives the slab's own slices the values it would give them in the whole
+// volume.
 void forEachSlab(const FloatVolume& in, int64_t reach,
-                 const std::function<void(const FloatVolume& block, int64_t first, int64_t count)>& visit);
+                 const std::function<bool(const FloatVolume& block, int64_t first, int64_t count)>& visit);
 
 // Copies slice `index` normal to `axis` into a block whose third axis has extent 1; and back.
 FloatVolume extractSlice(const FloatVolume& vol, int axis, int64_t index);

@@ -46,12 +46,16 @@ FloatVolume wiener(FloatVolume in, int size, double n, bool threaded) {
 
 // The mean local variance of the whole volume (the noise wiener2 assumes), slab by slab: each slab's
 // variances are those of the whole volume, its window's reach of slices more either side given.
-double meanLocalVariance(const FloatVolume& in, int size) {
+double meanLocalVariance(const FloatVolume& in, int size, const TaskContext& ctx) {
   const size_t plane = size_t(in.geom.dims[0] * in.geom.dims[1]);
   double total = 0;
+  int64_t done = 0;
   forEachSlab(in, size / 2, [&](const FloatVolume& block, int64_t first, int64_t count) {
     const FloatVolume var = localMoments(block, size, true).second;
     total += sumOf(var, size_t(first) * plane, size_t(first + count) * plane);
+    done += count;
+    ctx.progress(double(done) / double(in.geom.dims[2]), "the noise: the mean local variance");
+    return !ctx.cancelled();
   });
   return total / double(in.data.size());
 }
@@ -64,7 +68,7 @@ Result<FloatVolume> wienerFilter(FloatVolume in, const WienerParams& p, TaskCont
   if (in.data.empty()) return in;
   // Slice-wise, each slice's own noise; in 3D the whole volume's, found first, so that the filter
   // then runs slab by slab.
-  const double noise = p.noise < 0 && p.plane == Plane::Volume3D ? meanLocalVariance(in, p.size) : p.noise;
+  const double noise = p.noise < 0 && p.plane == Plane::Volume3D ? meanLocalVariance(in, p.size, ctx) : p.noise;
   if (ctx.cancelled()) return cancelledError();
   return applyInPlane(std::move(in), p.plane,
                       [&p, noise](FloatVolume b, bool threaded, const TaskContext&) {

@@ -339,6 +339,24 @@ TEST(Filters, ThreeDFiltersInSlabsGiveTheWholeVolumesValues) {
   EXPECT_LT(agree(*image::wienerFilter(alongZ, wiener, ctx), *image::wienerFilter(alongX, wiener, ctx)), 1e-3);
 }
 
+TEST(Filters, TheThreeDWienerFiltersNoisePassStopsWhenCancelled) {
+  // The whole volume's noise is found slab by slab before the filter runs: a cancel during it ends
+  // the stage there, as during the filter.
+  TaskContext* self = nullptr;
+  int calls = 0;
+  TaskContext ctx([&](double, const std::string& text) {
+    ++calls;
+    if (text.find("noise") != std::string::npos) self->cancel();
+  });
+  self = &ctx;
+  image::WienerParams wiener;
+  wiener.plane = image::Plane::Volume3D;
+  auto r = image::wienerFilter(randomVolume({20, 20, 150}, 3), wiener, ctx);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().kind, ErrorKind::Cancelled);
+  EXPECT_EQ(calls, 1);  // one slab of the noise pass, then nothing more
+}
+
 TEST(Filters, EveryFilterTakesATinyVolumeAndNonFiniteValuesWithoutCrashing) {
   // One voxel, one row, a thin slab: the neighbourhoods collapse on the axes of extent 1; and a
   // volume holding NaN and infinities (a corrupt file's values) keeps its size through every stage.

@@ -154,48 +154,64 @@ TEST(TotalSegNeck, EveryBoneInOneRunDicePerBone) {
 TEST(VhfKneeWholeBones, FemurPatellaTibiaAndFibulaAsSeparateBonesInOneRun) {
   const std::string knee = kData + "/vhf-knee";
   REQUIRE_DATA(knee);
-  test::TempDir dir;
-  // Bubbles read off the slices: the femoral condyles (4) and the patella (5) in the top slices, the
-  // tibia (6) along its shaft and in its plateau, the fibula (7) along its shaft.
-  auto r = test::runCommand(std::string(OSTEO_CLI) + " segment " + knee +
-                            " --preset tibia --replace-defective --roi 80,170,0,279,369,349 --iterations 500"
-                            " --bubble 200,282,100,12,6 --bubble 190,277,180,12,6 --bubble 180,270,260,12,6"
-                            " --bubble 182,272,320,6,6 --bubble 178,313,150,3,7 --bubble 163,309,250,3,7"
-                            " --bubble 180,261,346,3,4 --bubble 162,220,346,2,5 --out " + dir.file("bones.nii.gz") +
-                            " --report " + dir.file("report.json"));
-  ASSERT_EQ(r.status, 0) << r.err;
-  auto map = io::readLabelMap(dir.file("bones.nii.gz"));
-  ASSERT_TRUE(map);
-  const auto& l = map->labels;
-  const Index3 d = l.geom.dims;
-  std::array<int64_t, 256> n{};
-  std::array<int64_t, 256> top{}, bottom{};
-  bottom.fill(d[2]);
-  int64_t femurTibiaFaces = 0;
-  for (int64_t k = 0; k < d[2]; ++k)
-    for (int64_t j = 0; j < d[1]; ++j)
-      for (int64_t i = 0; i < d[0]; ++i) {
-        const uint8_t v = l.at(i, j, k);
-        ++n[v];
-        top[v] = std::max(top[v], k);
-        bottom[v] = std::min(bottom[v], k);
-        if (k + 1 < d[2] && ((v == 4 && l.at(i, j, k + 1) == 6) || (v == 6 && l.at(i, j, k + 1) == 4))) ++femurTibiaFaces;
-      }
-  std::printf("femur %lld voxels (slices %lld-%lld), patella %lld, tibia %lld (slices %lld-%lld), fibula %lld; "
-              "femur-tibia faces %lld\n",
-              (long long)n[4], (long long)bottom[4], (long long)top[4], (long long)n[5], (long long)n[6],
-              (long long)bottom[6], (long long)top[6], (long long)n[7], (long long)femurTibiaFaces);
-  // 1 mm voxels: the scan cuts the femur and patella a few slices above the joint.
-  EXPECT_GT(n[4], 5000);
-  EXPECT_LT(n[4], 60000);
-  EXPECT_GT(n[5], 500);
-  EXPECT_LT(n[5], 10000);
-  EXPECT_GT(n[6], 100000);
-  EXPECT_LT(n[6], 400000);
-  EXPECT_GT(n[7], 8000);
-  EXPECT_LT(n[7], 80000);
-  EXPECT_GE(bottom[4], 330);  // the femur stays above the joint line (about slice 338)...
-  EXPECT_GE(top[6], 330);     // ...the tibia reaches its plateau and does not climb into the femur
-  EXPECT_LT(top[6], 347);
-  EXPECT_EQ(femurTibiaFaces, 0);  // separate bodies: no face shared across the joint
+  // Each leg in a run of its own. Bubbles read off the slices: the femoral condyles (4) and the
+  // patella (5) in the top slices, the tibia (6) along its shaft and in its plateau, the fibula (7)
+  // along its shaft.
+  struct Leg {
+    const char* name;
+    const char* roi;
+    const char* bubbles;
+    int64_t patellaAtLeast;  // the scan cuts the patellae a few slices down, the left one nearer its tip
+  };
+  for (const Leg& leg :
+       {Leg{"right", "80,170,0,279,369,349",
+            " --bubble 200,282,100,12,6 --bubble 190,277,180,12,6 --bubble 180,270,260,12,6"
+            " --bubble 182,272,320,6,6 --bubble 178,313,150,3,7 --bubble 163,309,250,3,7"
+            " --bubble 180,261,346,3,4 --bubble 162,220,346,2,5",
+            500},
+        Leg{"left", "230,150,0,429,369,349",
+            " --bubble 309,270,100,12,6 --bubble 319,263,180,12,6 --bubble 328,256,260,12,6"
+            " --bubble 320,262,320,6,6 --bubble 326,294,150,3,7 --bubble 345,294,250,3,7"
+            " --bubble 307,251,346,3,4 --bubble 345,253,346,3,4 --bubble 338,210,346,2,5",
+            300}}) {
+    SCOPED_TRACE(leg.name);
+    test::TempDir dir;
+    auto r = test::runCommand(std::string(OSTEO_CLI) + " segment " + knee + " --preset tibia --replace-defective --roi " +
+                              leg.roi + " --iterations 500" + leg.bubbles + " --out " + dir.file("bones.nii.gz"));
+    ASSERT_EQ(r.status, 0) << r.err;
+    auto map = io::readLabelMap(dir.file("bones.nii.gz"));
+    ASSERT_TRUE(map);
+    const auto& l = map->labels;
+    const Index3 d = l.geom.dims;
+    std::array<int64_t, 256> n{};
+    std::array<int64_t, 256> top{}, bottom{};
+    bottom.fill(d[2]);
+    int64_t femurTibiaFaces = 0;
+    for (int64_t k = 0; k < d[2]; ++k)
+      for (int64_t j = 0; j < d[1]; ++j)
+        for (int64_t i = 0; i < d[0]; ++i) {
+          const uint8_t v = l.at(i, j, k);
+          ++n[v];
+          top[v] = std::max(top[v], k);
+          bottom[v] = std::min(bottom[v], k);
+          if (k + 1 < d[2] && ((v == 4 && l.at(i, j, k + 1) == 6) || (v == 6 && l.at(i, j, k + 1) == 4))) ++femurTibiaFaces;
+        }
+    std::printf("%s leg: femur %lld voxels (slices %lld-%lld), patella %lld, tibia %lld (slices %lld-%lld), fibula %lld; "
+                "femur-tibia faces %lld\n",
+                leg.name, (long long)n[4], (long long)bottom[4], (long long)top[4], (long long)n[5], (long long)n[6],
+                (long long)bottom[6], (long long)top[6], (long long)n[7], (long long)femurTibiaFaces);
+    // 1 mm voxels: the scan cuts the femur and patella a few slices above the joint.
+    EXPECT_GT(n[4], 5000);
+    EXPECT_LT(n[4], 60000);
+    EXPECT_GT(n[5], leg.patellaAtLeast);
+    EXPECT_LT(n[5], 10000);
+    EXPECT_GT(n[6], 100000);
+    EXPECT_LT(n[6], 400000);
+    EXPECT_GT(n[7], 8000);
+    EXPECT_LT(n[7], 80000);
+    EXPECT_GE(bottom[4], 330);  // the femur stays above the joint line (about slice 338)...
+    EXPECT_GE(top[6], 330);     // ...the tibia reaches its plateau and does not climb into the femur
+    EXPECT_LT(top[6], 347);
+    EXPECT_EQ(femurTibiaFaces, 0);  // separate bodies: no face shared across the joint
+  }
 }

@@ -62,6 +62,43 @@ void fillEnclosed(std::vector<uint8_t>& solid, const Box& b, const Index3& dims,
     if (!reached[size_t(o - first)]) solid[size_t(o)] = 1;
 }
 
+// seen[o] = 1 where a voxel of `solid` lies behind o along direction d (at o - t d, t >= 1, inside
+// the box). Each loop runs the way its axis's component of d points, so o - d comes before o.
+void sweepBehind(const std::vector<uint8_t>& solid, const Box& b, const Index3& d, std::vector<uint8_t>& seen) {
+  const int64_t step = d[0] + b.n[0] * (d[1] + b.n[1] * d[2]);
+  auto range = [&](int a) { return d[a] < 0 ? std::pair<int64_t, int64_t>{b.n[a] - 1, -1} : std::pair<int64_t, int64_t>{0, 1}; };
+  const auto [k0, dk] = range(2);
+  const auto [j0, dj] = range(1);
+  const auto [i0, di] = range(0);
+  for (int64_t k = k0; k >= 0 && k < b.n[2]; k += dk)
+    for (int64_t j = j0; j >= 0 && j < b.n[1]; j += dj)
+      for (int64_t i = i0; i >= 0 && i < b.n[0]; i += di) {
+        const int64_t o = b.at(i, j, k);
+        const int64_t pi = i - d[0], pj = j - d[1], pk = k - d[2];
+        const bool inside = pi >= 0 && pi < b.n[0] && pj >= 0 && pj < b.n[1] && pk >= 0 && pk < b.n[2];
+        seen[size_t(o)] = inside && (solid[size_t(o - step)] || seen[size_t(o - step)]);
+      }
+}
+
+// Fills the background voxels of `solid` with solid on both sides along at least 12 of the 13 lines
+// through them. A closed cavity is surrounded along all 13; a cavity's voxel in line with a gap of its
+// shell loses one line, a tube's its axis; a dent or fossa, open to a side, loses every line with a
+// component that way (nine of the thirteen for an opening facing an axis).
+void fillSurrounded(std::vector<uint8_t>& solid, const Box& b) {
+  constexpr int kLines = 12;
+  std::vector<uint8_t> lines(solid.size(), 0), ahead(solid.size()), behind(solid.size());
+  for (int64_t dz = 0; dz <= 1; ++dz)
+    for (int64_t dy = -1; dy <= 1; ++dy)
+      for (int64_t dx = -1; dx <= 1; ++dx) {
+        if (dz == 0 && (dy < 0 || (dy == 0 && dx <= 0))) continue;  // one direction of each line
+        sweepBehind(solid, b, {dx, dy, dz}, behind);
+        sweepBehind(solid, b, {-dx, -dy, -dz}, ahead);
+        for (size_t o = 0; o < solid.size(); ++o) lines[o] += behind[o] && ahead[o];
+      }
+  for (size_t o = 0; o < solid.size(); ++o)
+    if (!solid[o] && lines[o] >= kLines) solid[o] = 1;
+}
+
 }  // namespace
 
 Result<int64_t> solidify(image::LabelVolume& labels, uint8_t label, const SolidifyParams& p, const TaskContext& ctx) {
@@ -93,6 +130,8 @@ Result<int64_t> solidify(image::LabelVolume& labels, uint8_t label, const Solidi
     const std::vector<float> toBeyond = image::squaredDistanceMm(beyond, b.n, g.spacing);
     for (size_t o = 0; o < solid.size(); ++o) solid[o] = solid[o] || toBeyond[o] > r2;
   }
+  if (ctx.cancelled()) return cancelledError();
+  if (p.surroundFill) fillSurrounded(solid, b);
   if (ctx.cancelled()) return cancelledError();
   // The cavities the wrap encloses in 3D, then (optionally) those closed in an axial slice.
   fillEnclosed(solid, b, g.dims, -1);

@@ -115,6 +115,7 @@ TEST(Solidify, AFlatBoneWithAGappedRimIsFilledBetweenItsPlates) {
   segmentation::SolidifyParams p;
   p.closingMm = 0;
   p.sliceFill = false;
+  p.surroundFill = false;
   auto unwrapped = cortex;
   ASSERT_TRUE(segmentation::solidify(unwrapped, 3, p, ctx));
   EXPECT_LT(dice(unwrapped, truth, 3), 0.9);
@@ -145,4 +146,40 @@ TEST(Solidify, NeverTakesOrTouchesAnotherBone) {
     for (int64_t j = 0; j < 30; ++j)
       for (int64_t i = 23; i < 25; ++i) EXPECT_NE(labels.at(i, j, k), 4) << "bridged at " << i << "," << j << "," << k;
   EXPECT_FALSE(segmentation::solidify(labels, 0, p, ctx));  // the background is no bone
+}
+
+TEST(Solidify, ACavityWhoseShellHasAWideGapIsFilledAndAFossaIsNot) {
+  // A hollow box (wall one voxel, 1 mm) with a 12 x 12 window in one face: wider than the wrap
+  // bridges, as where the snake left an epiphysis's thin cortex open. Beside it, a fossa: a dish 30
+  // wide and 10 deep, open to the same side, which must stay open.
+  auto labels = grid({80, 40, 40}, {1, 1, 1});
+  auto truth = labels;
+  for (int64_t k = 5; k <= 34; ++k)
+    for (int64_t j = 5; j <= 34; ++j)
+      for (int64_t i = 5; i <= 34; ++i) {
+        const bool shell = k == 5 || k == 34 || j == 5 || j == 34 || i == 5 || i == 34;
+        const bool window = j == 34 && i >= 14 && i <= 25 && k >= 14 && k <= 25;
+        truth.at(i, j, k) = 1;
+        if (shell && !window) labels.at(i, j, k) = 1;
+      }
+  for (int64_t k = 5; k <= 34; ++k)
+    for (int64_t j = 25; j <= 34; ++j)
+      for (int64_t i = 45; i <= 74; ++i)
+        if (k == 5 || k == 34 || j == 25 || i == 45 || i == 74) truth.at(i, j, k) = labels.at(i, j, k) = 2;
+  TaskContext ctx;
+  segmentation::SolidifyParams p;
+  p.sliceFill = false;  // the surround fill alone
+  auto solid = labels;
+  ASSERT_TRUE(segmentation::solidify(solid, 1, p, ctx));
+  ASSERT_TRUE(segmentation::solidify(solid, 2, p, ctx));
+  const double box = dice(solid, truth, 1), fossa = dice(solid, truth, 2);
+  p.surroundFill = false;
+  auto wrapped = labels;
+  ASSERT_TRUE(segmentation::solidify(wrapped, 1, p, ctx));
+  ASSERT_TRUE(segmentation::solidify(wrapped, 2, p, ctx));
+  std::printf("box with a 12 mm window: Dice %.3f with the surround fill, %.3f with the wrap alone; fossa %.3f\n", box,
+              dice(wrapped, truth, 1), fossa);
+  EXPECT_GE(box, 0.9);
+  EXPECT_LT(dice(wrapped, truth, 1), 0.5);  // the wrap alone leaves the cavity open through the window
+  EXPECT_EQ(count(solid, 2), count(wrapped, 2));  // the fossa: nothing more than the wrap's rounded inner edges
 }

@@ -178,6 +178,7 @@ TEST(Presets, TheSevenBonesCarryTheReferenceParameters) {
   ASSERT_TRUE(skull) << skull.error().message;
   EXPECT_EQ(skull->label.name, "skull");
   EXPECT_FALSE(skull->find<segmentation::SolidifyParams>()->sliceFill);
+  EXPECT_FALSE(skull->find<segmentation::SolidifyParams>()->surroundFill);  // the cranial cavity is no bone
   auto spine = pipeline::loadPreset("spine");
   ASSERT_TRUE(spine) << spine.error().message;
   EXPECT_EQ(spine->labelTable.labels.size(), 25u);
@@ -187,9 +188,12 @@ TEST(Presets, TheSevenBonesCarryTheReferenceParameters) {
   ASSERT_TRUE(neck) << neck.error().message;
   EXPECT_EQ(neck->labelTable.find(14)->name, "C7");
   EXPECT_FALSE(neck->find<segmentation::SolidifyParams>()->sliceFill);
+  EXPECT_FALSE(neck->find<segmentation::SolidifyParams>()->surroundFill);
+  EXPECT_FALSE(spine->find<segmentation::SolidifyParams>()->surroundFill);  // nor is the spinal canal
   auto tibia = pipeline::loadPreset("tibia");
   ASSERT_TRUE(tibia) << tibia.error().message;
   EXPECT_EQ(tibia->label.name, "tibia");
+  EXPECT_TRUE(tibia->find<segmentation::SolidifyParams>()->surroundFill);  // an epiphysis's cancellous cavity is bone
   auto* ir = tibia->find<segmentation::IntensityRegionParams>();
   ASSERT_TRUE(ir);
   EXPECT_EQ(ir->lower, 170);  // Table 9.6

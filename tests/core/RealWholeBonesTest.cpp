@@ -154,30 +154,32 @@ TEST(TotalSegNeck, EveryBoneInOneRunDicePerBone) {
 TEST(VhfKneeWholeBones, FemurPatellaTibiaAndFibulaAsSeparateBonesInOneRun) {
   const std::string knee = kData + "/vhf-knee";
   REQUIRE_DATA(knee);
-  // Each leg in a run of its own. Bubbles read off the slices: the femoral condyles (4) and the
-  // patella (5) in the top slices, the tibia (6) along its shaft and in its plateau, the fibula (7)
-  // along its shaft.
+  // Each leg in a run of its own, run until the fronts stand (1,000 iterations: at 500 the tibia's
+  // front has not yet reached the top of its plateau). Bubbles read off the slices: the femoral
+  // condyles (4) and the patella (5) in the top slices, the tibia (6) along its shaft and in its
+  // plateau, the fibula (7) along its shaft.
   struct Leg {
     const char* name;
     const char* roi;
     const char* bubbles;
     int64_t patellaAtLeast;  // the scan cuts the patellae a few slices down, the left one nearer its tip
+    int64_t tibiaTopBelow;   // the left tibia's intercondylar eminence rises to the scan's top slice
   };
   for (const Leg& leg :
        {Leg{"right", "80,170,0,279,369,349",
             " --bubble 200,282,100,12,6 --bubble 190,277,180,12,6 --bubble 180,270,260,12,6"
             " --bubble 182,272,320,6,6 --bubble 178,313,150,3,7 --bubble 163,309,250,3,7"
             " --bubble 180,261,346,3,4 --bubble 162,220,346,2,5",
-            500},
+            500, 347},
         Leg{"left", "230,150,0,429,369,349",
             " --bubble 309,270,100,12,6 --bubble 319,263,180,12,6 --bubble 328,256,260,12,6"
             " --bubble 320,262,320,6,6 --bubble 326,294,150,3,7 --bubble 345,294,250,3,7"
             " --bubble 307,251,346,3,4 --bubble 345,253,346,3,4 --bubble 338,210,346,2,5",
-            300}}) {
+            300, 350}}) {
     SCOPED_TRACE(leg.name);
     test::TempDir dir;
     auto r = test::runCommand(std::string(OSTEO_CLI) + " segment " + knee + " --preset tibia --replace-defective --roi " +
-                              leg.roi + " --iterations 500" + leg.bubbles + " --out " + dir.file("bones.nii.gz"));
+                              leg.roi + " --iterations 1000" + leg.bubbles + " --out " + dir.file("bones.nii.gz"));
     ASSERT_EQ(r.status, 0) << r.err;
     auto map = io::readLabelMap(dir.file("bones.nii.gz"));
     ASSERT_TRUE(map);
@@ -211,7 +213,7 @@ TEST(VhfKneeWholeBones, FemurPatellaTibiaAndFibulaAsSeparateBonesInOneRun) {
     EXPECT_LT(n[7], 80000);
     EXPECT_GE(bottom[4], 330);  // the femur stays above the joint line (about slice 338)...
     EXPECT_GE(top[6], 330);     // ...the tibia reaches its plateau and does not climb into the femur
-    EXPECT_LT(top[6], 347);
+    EXPECT_LT(top[6], leg.tibiaTopBelow);
     EXPECT_EQ(femurTibiaFaces, 0);  // separate bodies: no face shared across the joint
   }
 }

@@ -14,6 +14,7 @@
 
 #include "RealData.h"
 #include "TempDir.h"
+#include "base/VecMath.h"
 #include "image/DistanceTransform.h"
 #include "io/LabelMapFile.h"
 #include "pipeline/SegmentPipeline.h"
@@ -40,24 +41,25 @@ std::string bubblesInParts(const image::LabelVolume& ref, int most) {
     for (size_t v = 0; v < outside.size(); ++v) outside[v] = ref.data[v] != value;
     const std::vector<float> depth = image::squaredDistanceMm(outside, g.dims, g.spacing);
     std::vector<int64_t> voxels;
+    std::vector<Vec3> at;  // each voxel's position, mm
     for (size_t v = 0; v < outside.size(); ++v)
-      if (!outside[v]) voxels.push_back(int64_t(v));
-    const auto mm = [&](int64_t o) {
-      return Vec3{double(o % g.dims[0]) * g.spacing[0], double((o / g.dims[0]) % g.dims[1]) * g.spacing[1],
-                  double(o / (g.dims[0] * g.dims[1])) * g.spacing[2]};
-    };
-    const auto far = [](const Vec3& a, const Vec3& b) {
-      return (a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]);
-    };
-    std::vector<Vec3> centres{mm(*std::max_element(voxels.begin(), voxels.end(),
-                                                   [&](int64_t a, int64_t b) { return depth[a] < depth[b]; }))};
+      if (!outside[v]) {
+        const int64_t o = int64_t(v);
+        voxels.push_back(o);
+        at.push_back({double(o % g.dims[0]) * g.spacing[0], double((o / g.dims[0]) % g.dims[1]) * g.spacing[1],
+                      double(o / (g.dims[0] * g.dims[1])) * g.spacing[2]});
+      }
+    const auto far = [](const Vec3& a, const Vec3& b) { return dot(sub(a, b), sub(a, b)); };
+    std::vector<Vec3> centres{at[size_t(std::max_element(voxels.begin(), voxels.end(),
+                                                         [&](int64_t a, int64_t b) { return depth[a] < depth[b]; }) -
+                                        voxels.begin())]};
     while (int(centres.size()) < most) {
       double best = -1;
       Vec3 next{};
-      for (int64_t o : voxels) {
+      for (const Vec3& p : at) {
         double nearest = std::numeric_limits<double>::max();
-        for (const Vec3& c : centres) nearest = std::min(nearest, far(mm(o), c));
-        if (nearest > best) best = nearest, next = mm(o);
+        for (const Vec3& c : centres) nearest = std::min(nearest, far(p, c));
+        if (nearest > best) best = nearest, next = p;
       }
       centres.push_back(next);
     }
@@ -66,7 +68,7 @@ std::string bubblesInParts(const image::LabelVolume& ref, int most) {
       std::vector<Vec3> sum(centres.size(), Vec3{0, 0, 0});
       std::vector<int64_t> count(centres.size(), 0);
       for (size_t n = 0; n < voxels.size(); ++n) {
-        const Vec3 p = mm(voxels[n]);
+        const Vec3& p = at[n];
         int nearest = 0;
         for (int c = 1; c < int(centres.size()); ++c)
           if (far(p, centres[c]) < far(p, centres[nearest])) nearest = c;

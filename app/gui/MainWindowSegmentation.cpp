@@ -532,11 +532,15 @@ void MainWindow::solidifyActiveLabel() {
   if (!doc_.labels()) return;
   auto work = std::make_shared<image::LabelVolume>(*doc_.labels());
   const uint8_t label = labelPanel_->activeLabel();
-  const segmentation::SolidifyParams p = toolPanel_->solidifyParams();
+  segmentation::SolidifyParams p = toolPanel_->solidifyParams();
+  p.rimHu = regionParams().lower;  // the rim: the scan's voxels as bright as the bone threshold
+  std::shared_ptr<const image::ScanVolume> scan = doc_.volume();
   startJob(
       tr("Solidifying..."),
-      [work, label, p](TaskContext& ctx) -> QString {
-        auto r = segmentation::solidify(*work, label, p, ctx);
+      [work, label, p, scan](TaskContext& ctx) -> QString {
+        const bool sameGrid = scan && scan->geom.dims == work->geom.dims;
+        auto r = segmentation::solidify(*work, label, p, ctx, sameGrid ? segmentation::brightIn(*scan, {0, 0, 0}, p.rimHu)
+                                                                       : segmentation::RimTest{});
         return r ? QString() : QString::fromStdString(r.error().message);
       },
       [this, work, label, p] {

@@ -105,6 +105,16 @@ ToolPanel::ToolPanel(const std::vector<std::unique_ptr<LabelTool>>& tools, QWidg
   closing_->setValue(segmentation::SolidifyParams{}.closingMm);
   closing_->setSuffix(tr(" mm"));
   closing_->setToolTip(tr("Radius of the wrap's closing: gaps in the cortex up to twice this wide are bridged"));
+  closing_->setPrefix(tr("wrap "));
+  rim_ = new QDoubleSpinBox;
+  rim_->setObjectName("solidify-rim");
+  rim_->setRange(0, 50);
+  rim_->setDecimals(1);
+  rim_->setValue(segmentation::SolidifyParams{}.rimMm);
+  rim_->setPrefix(tr("rim "));
+  rim_->setSuffix(tr(" mm"));
+  rim_->setToolTip(tr("Reach of the rim: the scan's voxels above the lower threshold joined to the bone within this "
+                      "distance close its shell where the label left the thin cortex open (0 = none)"));
   cleanRow->addWidget(holes, 0, 0);
   cleanRow->addWidget(largest, 0, 1);
   auto* split = makeButton("split-above", tr("Split above the crosshair"),
@@ -112,11 +122,12 @@ ToolPanel::ToolPanel(const std::vector<std::unique_ptr<LabelTool>>& tools, QWidg
                               "bones joined at a joint), undoable"));
   cleanRow->addWidget(solidifyButton, 1, 0);
   cleanRow->addWidget(closing_, 1, 1);
-  cleanRow->addWidget(split, 2, 0, 1, 2);
+  cleanRow->addWidget(rim_, 2, 1);
+  cleanRow->addWidget(split, 3, 0, 1, 2);
   auto* joints = makeButton("split-joints", tr("Split at joints"),
                             tr("Every label: where two labels touch, the boundary moves to the narrowest neck of the "
                                "bone between them (the joint), undoable"));
-  cleanRow->addWidget(joints, 3, 0, 1, 2);
+  cleanRow->addWidget(joints, 4, 0, 1, 2);
   connect(split, &QPushButton::clicked, this, [this] { emit splitAbove(); });
   connect(joints, &QPushButton::clicked, this, [this] { emit splitJoints(); });
   connect(holes, &QPushButton::clicked, this, [this] { emit fillHoles(); });
@@ -140,6 +151,7 @@ segmentation::BrushShape ToolPanel::brush() const {
 segmentation::SolidifyParams ToolPanel::solidifyParams() const {
   segmentation::SolidifyParams p;
   p.closingMm = closing_->value();
+  p.rimMm = rim_->value();
   return p;
 }
 

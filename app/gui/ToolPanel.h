@@ -57,6 +57,7 @@ class ToolPanel : public QWidget {
   QComboBox* units_ = nullptr;
   QCheckBox* sphere_ = nullptr;
   QDoubleSpinBox* closing_ = nullptr;
+  QDoubleSpinBox* rim_ = nullptr;
 };
 
 }  // namespace osteo::app

@@ -39,6 +39,10 @@ struct State {
   std::vector<segmentation::Bubble> suggested;  // by suggest_bubbles, for the snake
   std::vector<segmentation::Bubble> seeds;      // the snake's bubbles (scan voxels), for the clean-up
   std::optional<LabelVolume> mask;  // binary result on the ROI (1 = bone)
+  // Where the scan is at or above the solidify stage's rim_hu, on the box rimBox of the scan: kept as
+  // bits when the scan itself is released for the filtered image.
+  std::vector<bool> rimBright;
+  image::Box rimBox;
   std::optional<LabelVolume> labels;  // on the full grid, for the mesh stages
   segmentation::LabelTable table;
   std::optional<surface::LabelSurfaces> surfaces;  // one body per meshed label
@@ -63,6 +67,7 @@ struct State {
 
   FloatVolume& ensureWork() {
     if (!work) {
+      keepRimBright();
       FloatVolume w;
       if (roi.lo == Index3{0, 0, 0} && roi.size() == scan.volume.geom.dims) {
         // The whole scan: converted page by page, never resident twice.
@@ -75,6 +80,36 @@ struct State {
       work = std::move(w);
     }
     return *work;
+  }
+  // The first solidify stage with a rim: its threshold is the one kept.
+  const segmentation::SolidifyParams* rimStage() const {
+    for (const auto& s : recipe->stages)
+      if (const auto* p = std::get_if<segmentation::SolidifyParams>(&s); p && p->rimMm > 0) return p;
+    return nullptr;
+  }
+  void keepRimBright() {
+    const auto* solid = rimStage();
+    if (!solid) return;
+    rimBox = roi;
+    const Index3 n = roi.size();
+    rimBright.assign(size_t(n[0] * n[1] * n[2]), false);
+    size_t o = 0;
+    for (int64_t k = roi.lo[2]; k <= roi.hi[2]; ++k)
+      for (int64_t j = roi.lo[1]; j <= roi.hi[1]; ++j)
+        for (int64_t i = roi.lo[0]; i <= roi.hi[0]; ++i) rimBright[o++] = scan.volume.at(i, j, k) >= solid->rimHu;
+  }
+  // The rim test of the mask (on the ROI), from the bits kept.
+  segmentation::RimTest rimTest() const {
+    if (rimBright.empty()) return {};
+    return [this](const Index3& at) {
+      Index3 s;
+      for (int a = 0; a < 3; ++a) {
+        s[a] = at[a] + roi.lo[a] - rimBox.lo[a];
+        if (s[a] < 0 || s[a] > rimBox.hi[a] - rimBox.lo[a]) return false;
+      }
+      const Index3 n = rimBox.size();
+      return bool(rimBright[size_t(s[0] + n[0] * (s[1] + n[1] * s[2]))]);
+    };
   }
 };
 
@@ -233,9 +268,12 @@ struct Runner {
   }
   StageOutcome operator()(const segmentation::SolidifyParams& p) {
     if (!st.mask) return needsMask("solidify");
+    if (p.rimMm > 0 && st.rimStage()->rimHu != p.rimHu)  // the bits kept are of one threshold
+      return badInput("solidify: a recipe's solidify stages with a rim share one rim_hu");
+    const segmentation::RimTest rim = p.rimMm > 0 ? st.rimTest() : segmentation::RimTest{};
     int64_t added = 0;
     for (uint8_t l : segmentation::labelsIn(*st.mask)) {
-      auto n = segmentation::solidify(*st.mask, l, p, ctx);
+      auto n = segmentation::solidify(*st.mask, l, p, ctx, rim);
       if (!n) return n.error();
       added += *n;
     }

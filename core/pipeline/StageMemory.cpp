@@ -29,9 +29,12 @@ int64_t bytesPerVoxel(const Stage& s) {
           return 4;  // in place: slice by slice, in 3D slab by slab, or voxel by voxel
         } else if constexpr (std::is_same_v<P, segmentation::ClassifyParams>) {
           return 24;
+        } else if constexpr (std::is_same_v<P, segmentation::SolidifyParams>) {
+          // Per voxel of the bone's box: the label, the result and a wrap's distances (9 bytes);
+          // with the rim, the rim, its bright voxels and a second wrap alongside.
+          return p.rimMm > 0 ? 24 : 12;
         } else if constexpr (std::is_same_v<P, segmentation::SuggestBubblesParams> ||
                              std::is_same_v<P, segmentation::HoleFillParams> ||
-                             std::is_same_v<P, segmentation::SolidifyParams> ||
                              std::is_same_v<P, segmentation::JointSplitParams> ||
                              std::is_same_v<P, segmentation::ComponentsParams>) {
           return 8;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <vector>
 
 #include "base/Parallel.h"
@@ -86,41 +87,28 @@ void sweepBehind(const std::vector<uint8_t>& solid, const Box& b, const Index3& 
 // component that way (nine of the thirteen for an opening facing an axis).
 void fillSurrounded(std::vector<uint8_t>& solid, const Box& b) {
   constexpr int kLines = 12;
-  std::vector<uint8_t> lines(solid.size(), 0), ahead(solid.size()), behind(solid.size());
+  std::vector<Index3> directions;  // one direction of each line
   for (int64_t dz = 0; dz <= 1; ++dz)
     for (int64_t dy = -1; dy <= 1; ++dy)
-      for (int64_t dx = -1; dx <= 1; ++dx) {
-        if (dz == 0 && (dy < 0 || (dy == 0 && dx <= 0))) continue;  // one direction of each line
-        sweepBehind(solid, b, {dx, dy, dz}, behind);
-        sweepBehind(solid, b, {-dx, -dy, -dz}, ahead);
-        for (size_t o = 0; o < solid.size(); ++o) lines[o] += behind[o] && ahead[o];
-      }
+      for (int64_t dx = -1; dx <= 1; ++dx)
+        if (dz == 1 || dy > 0 || (dy == 0 && dx > 0)) directions.push_back({dx, dy, dz});
+  std::vector<uint8_t> lines(solid.size(), 0);
+  std::mutex adding;
+  parallelFor(0, int64_t(directions.size()), [&](int64_t l) {
+    const Index3& d = directions[size_t(l)];
+    std::vector<uint8_t> ahead(solid.size()), behind(solid.size());
+    sweepBehind(solid, b, d, behind);
+    sweepBehind(solid, b, {-d[0], -d[1], -d[2]}, ahead);
+    const std::lock_guard<std::mutex> lock(adding);
+    for (size_t o = 0; o < solid.size(); ++o) lines[o] += behind[o] && ahead[o];
+  });
   for (size_t o = 0; o < solid.size(); ++o)
     if (!solid[o] && lines[o] >= kLines) solid[o] = 1;
 }
 
-}  // namespace
-
-Result<int64_t> solidify(image::LabelVolume& labels, uint8_t label, const SolidifyParams& p, const TaskContext& ctx) {
-  if (label == 0) return badInput("solidify: label 0 is the background");
-  if (!(p.closingMm >= 0) || !std::isfinite(p.closingMm)) return badInput("solidify: closing_mm must be a finite number >= 0");
-  const Geometry& g = labels.geom;
-  const image::Box found = image::boundsOf(labels, [label](uint8_t v) { return v == label; });
-  if (found.holdsNothing()) return int64_t(0);
-  const Index3 &lo = found.lo, &hi = found.hi;
-  Box b;
-  for (int a = 0; a < 3; ++a) {
-    const int64_t pad = int64_t(std::ceil(p.closingMm / g.spacing[a])) + 1;
-    b.lo[a] = std::max<int64_t>(0, lo[a] - pad);
-    b.n[a] = std::min<int64_t>(g.dims[a] - 1, hi[a] + pad) - b.lo[a] + 1;
-  }
-  auto global = [&](int64_t o) {
-    const int64_t i = o % b.n[0], j = (o / b.n[0]) % b.n[1], k = o / (b.n[0] * b.n[1]);
-    return g.offset(b.lo[0] + i, b.lo[1] + j, b.lo[2] + k);
-  };
-  std::vector<uint8_t> solid(size_t(b.count()));
-  for (int64_t o = 0; o < b.count(); ++o) solid[size_t(o)] = labels.data[size_t(global(o))] == label;
-  // The wrap: the closing (dilation, then erosion) by a ball of closing_mm, from exact distances.
+// The wrap, the closing (dilation, then erosion) by a ball of closing_mm from exact distances, and
+// the cavities it encloses: surrounded voxels, then enclosed in 3D, then (optionally) in axial slices.
+Status wrapAndFill(std::vector<uint8_t>& solid, const Box& b, const Geometry& g, const SolidifyParams& p, const TaskContext& ctx) {
   if (p.closingMm > 0) {
     const float r2 = float(p.closingMm * p.closingMm);
     const std::vector<float> toLabel = image::squaredDistanceMm(solid, b.n, g.spacing);
@@ -133,9 +121,154 @@ Result<int64_t> solidify(image::LabelVolume& labels, uint8_t label, const Solidi
   if (ctx.cancelled()) return cancelledError();
   if (p.surroundFill) fillSurrounded(solid, b);
   if (ctx.cancelled()) return cancelledError();
-  // The cavities the wrap encloses in 3D, then (optionally) those closed in an axial slice.
   fillEnclosed(solid, b, g.dims, -1);
   if (p.sliceFill) parallelFor(0, b.n[2], [&](int64_t k) { fillEnclosed(solid, b, g.dims, k); });
+  return ok();
+}
+
+// Calls f(neighbour offset) for the 26 neighbours of box offset o inside the box.
+template <class F>
+void forNeighbours(const Box& b, int64_t o, F f) {
+  const int64_t i = o % b.n[0], j = (o / b.n[0]) % b.n[1], k = o / (b.n[0] * b.n[1]);
+  for (int64_t dk = -1; dk <= 1; ++dk)
+    for (int64_t dj = -1; dj <= 1; ++dj)
+      for (int64_t di = -1; di <= 1; ++di) {
+        if (!di && !dj && !dk) continue;
+        const int64_t a = i + di, c = j + dj, e = k + dk;
+        if (a >= 0 && a < b.n[0] && c >= 0 && c < b.n[1] && e >= 0 && e < b.n[2]) f(b.at(a, c, e));
+      }
+}
+
+// The rim: background voxels with bright[o], reached from `bone` through such voxels (26-neighbours)
+// in at most `steps` steps.
+std::vector<uint8_t> rimOf(const std::vector<uint8_t>& bone, const std::vector<uint8_t>& bright, const Box& b, int64_t steps) {
+  std::vector<uint8_t> rim(bone.size(), 0);
+  std::vector<int64_t> front, next;
+  for (int64_t o = 0; o < b.count(); ++o)
+    if (bone[size_t(o)]) front.push_back(o);
+  for (int64_t s = 0; s < steps && !front.empty(); ++s) {
+    next.clear();
+    for (int64_t o : front)
+      forNeighbours(b, o, [&](int64_t q) {
+        if (bright[size_t(q)] && !bone[size_t(q)] && !rim[size_t(q)]) {
+          rim[size_t(q)] = 1;
+          next.push_back(q);
+        }
+      });
+    front.swap(next);
+  }
+  return rim;
+}
+
+// Adds to `whole` each cavity the rim closed (26-connected voxels of `withRim` in neither `whole` nor
+// `rim`) with more of its faces against `whole` than against the rim and the background, and the rim
+// voxels around it: a cavity of this bone. A neighbour's marrow the rim reached is bounded by its own
+// cortex (the rim), a joint the wrap bridged as much by the neighbour as by the bone. The scan's edge
+// counts as the bone's, as it closes cavities where the scan cuts the bone.
+void addClosedByRim(std::vector<uint8_t>& whole, const std::vector<uint8_t>& withRim, const std::vector<uint8_t>& rim,
+                    const Box& b, const Index3& dims) {
+  std::vector<uint8_t> seen(whole.size(), 0);
+  std::vector<int64_t> piece, stack, accepted;
+  auto cavity = [&](int64_t o) { return withRim[size_t(o)] && !whole[size_t(o)] && !rim[size_t(o)]; };
+  for (int64_t start = 0; start < b.count(); ++start) {
+    if (!cavity(start) || seen[size_t(start)]) continue;
+    piece.clear();
+    stack.assign(1, start);
+    seen[size_t(start)] = 1;
+    int64_t boneFaces = 0, otherFaces = 0;
+    while (!stack.empty()) {
+      const int64_t o = stack.back();
+      stack.pop_back();
+      piece.push_back(o);
+      forNeighbours(b, o, [&](int64_t q) {
+        if (cavity(q) && !seen[size_t(q)]) {
+          seen[size_t(q)] = 1;
+          stack.push_back(q);
+        }
+      });
+      const Index3 c{o % b.n[0], (o / b.n[0]) % b.n[1], o / (b.n[0] * b.n[1])};
+      for (int a = 0; a < 3; ++a)
+        for (int side : {-1, 1}) {
+          Index3 nb = c;
+          nb[a] += side;
+          if (nb[a] < 0 || nb[a] >= b.n[a]) {
+            const int64_t global = b.lo[a] + nb[a];
+            (global < 0 || global >= dims[a] ? boneFaces : otherFaces) += 1;
+            continue;
+          }
+          const int64_t q = b.at(nb[0], nb[1], nb[2]);
+          if (whole[size_t(q)]) ++boneFaces;
+          else if (!cavity(q)) ++otherFaces;
+        }
+    }
+    if (boneFaces > otherFaces) accepted.insert(accepted.end(), piece.begin(), piece.end());
+  }
+  // Judged all before any is added: a piece's faces are those of the bone without the others.
+  for (int64_t o : accepted) {
+    whole[size_t(o)] = 1;
+    forNeighbours(b, o, [&](int64_t q) {
+      if (rim[size_t(q)]) whole[size_t(q)] = 1;
+    });
+  }
+}
+
+}  // namespace
+
+RimTest brightIn(const image::ScanVolume& scan, const Index3& offset, double hu) {
+  return [&scan, offset, hu](const Index3& at) {
+    Index3 s;
+    for (int a = 0; a < 3; ++a) {
+      s[a] = at[a] + offset[a];
+      if (s[a] < 0 || s[a] >= scan.geom.dims[a]) return false;
+    }
+    return scan.at(s[0], s[1], s[2]) >= hu;
+  };
+}
+
+Result<int64_t> solidify(image::LabelVolume& labels, uint8_t label, const SolidifyParams& p, const TaskContext& ctx,
+                         const RimTest& bright) {
+  if (label == 0) return badInput("solidify: label 0 is the background");
+  if (!(p.closingMm >= 0) || !std::isfinite(p.closingMm)) return badInput("solidify: closing_mm must be a finite number >= 0");
+  if (!(p.rimMm >= 0) || !std::isfinite(p.rimMm)) return badInput("solidify: rim_mm must be a finite number >= 0");
+  if (!std::isfinite(p.rimHu)) return badInput("solidify: rim_hu must be a finite number");
+  const Geometry& g = labels.geom;
+  const image::Box found = image::boundsOf(labels, [label](uint8_t v) { return v == label; });
+  if (found.holdsNothing()) return int64_t(0);
+  const Index3 &lo = found.lo, &hi = found.hi;
+  const bool withRim = p.rimMm > 0 && bright;
+  Box b;
+  for (int a = 0; a < 3; ++a) {
+    const int64_t pad = int64_t(std::ceil((p.closingMm + (withRim ? p.rimMm : 0)) / g.spacing[a])) + 1;
+    b.lo[a] = std::max<int64_t>(0, lo[a] - pad);
+    b.n[a] = std::min<int64_t>(g.dims[a] - 1, hi[a] + pad) - b.lo[a] + 1;
+  }
+  auto global = [&](int64_t o) {
+    const int64_t i = o % b.n[0], j = (o / b.n[0]) % b.n[1], k = o / (b.n[0] * b.n[1]);
+    return g.offset(b.lo[0] + i, b.lo[1] + j, b.lo[2] + k);
+  };
+  std::vector<uint8_t> bone(size_t(b.count()));
+  for (int64_t o = 0; o < b.count(); ++o) bone[size_t(o)] = labels.data[size_t(global(o))] == label;
+  std::vector<uint8_t> solid = bone;
+  if (!withRim) {
+    if (auto s = wrapAndFill(solid, b, g, p, ctx); !s) return s.error();
+  } else {
+    std::vector<uint8_t> rimmable(bone.size(), 0);  // bright background
+    for (int64_t o = 0; o < b.count(); ++o) {
+      const int64_t go = global(o);
+      rimmable[size_t(o)] = labels.data[size_t(go)] == 0 &&
+                            bright({go % g.dims[0], (go / g.dims[0]) % g.dims[1], go / (g.dims[0] * g.dims[1])});
+    }
+    const double finest = std::min({g.spacing[0], g.spacing[1], g.spacing[2]});
+    const std::vector<uint8_t> rim = rimOf(bone, rimmable, b, int64_t(std::floor(p.rimMm / finest)));
+    std::vector<uint8_t> closed = rim;
+    for (size_t o = 0; o < closed.size(); ++o) closed[o] = closed[o] || bone[o];
+    // The bone wrapped with and without its rim, side by side (each mostly serial sweeps).
+    std::vector<Status> done(2, ok());
+    parallelFor(0, 2, [&](int64_t w) { done[size_t(w)] = wrapAndFill(w ? closed : solid, b, g, p, ctx); });
+    for (const Status& s : done)
+      if (!s) return s.error();
+    addClosedByRim(solid, closed, rim, b, g.dims);
+  }
   // Written into background only, and never against another label.
   int64_t added = 0;
   for (int64_t o = 0; o < b.count(); ++o) {

@@ -7,10 +7,15 @@
 // with the bone on both sides of it along nearly every line through it (12 of the 13 lines through a
 // voxel and its 26 neighbours): a cavity whose shell has a gap wider than the wrap bridges (an
 // epiphysis whose thin cortex the snake left open), while a dent or fossa, open to one side along
-// many lines, stays as it is. It never grows past the wrap, never takes
-// a voxel of another label, and leaves a voxel of background against any other label, so two bones
-// are never bridged.
+// many lines, stays as it is. With a rim (rim_mm > 0 and the scan given), the scan's own thin cortex
+// closes the shell where the snake left it open: background voxels at or above rim_hu reached from
+// the bone through such voxels within rim_mm join the shell, and a cavity this closes is filled with
+// the rim voxels around it, if the bone itself bounds most of it (a cavity closed mostly by bright
+// voxels of something else, a neighbour's cortex, is not this bone's). Else it never grows past the
+// wrap; it never takes a voxel of another label, and leaves a voxel of background against any other
+// label, so two bones are never bridged.
 #include <cstdint>
+#include <functional>
 
 #include "base/Params.h"
 #include "base/Result.h"
@@ -21,23 +26,36 @@ namespace osteo::segmentation {
 
 struct SolidifyParams {
   static constexpr const char* kStage = "solidify";
-  static constexpr int kVersion = 2;
+  static constexpr int kVersion = 3;
   double closingMm = 3.0;    // radius of the wrap's closing
   bool sliceFill = true;     // also fill cross-sections closed in axial slices
   bool surroundFill = true;  // also fill voxels the bone surrounds along 12 of the 13 lines through them
+  double rimMm = 10.0;       // reach of the rim from the bone, mm (0 = no rim)
+  double rimHu = 170.0;      // the rim's voxels: the scan at or above this, HU
   template <class V>
   void visit(V& v) {
     v("closing_mm", closingMm, Range{0, 50}, "Radius of the closing that wraps the cortex, mm (0 = no closing)");
     v("slice_fill", sliceFill, kAny, "Also fill cross-sections closed in an axial slice");
     v("surround_fill", surroundFill, kAny, "Also fill voxels with the bone on both sides along 12 of the 13 lines through them");
+    v("rim_mm", rimMm, Range{0, 50}, "Reach of the rim (the scan's bright voxels joined to the bone that close its shell), mm (0 = none)");
+    v("rim_hu", rimHu, Range{-1024, 4000}, "The rim's voxels: the scan at or above this, HU (the bone threshold)");
   }
-  // Version 1 had no surround fill: its recipes replay as they ran.
+  // Version 1 had no surround fill, version 2 no rim: their recipes replay as they ran.
   void upgradeFrom(int version) {
     if (version < 2) surroundFill = false;
+    if (version < 3) rimMm = 0;
   }
 };
 
-// Solidifies the voxels equal to `label`; returns the voxels added.
-Result<int64_t> solidify(image::LabelVolume& labels, uint8_t label, const SolidifyParams& p, const TaskContext& ctx);
+// Whether the scan under label voxel (i, j, k) is at or above rim_hu: the rim's voxels.
+using RimTest = std::function<bool(const Index3&)>;
+
+// The rim test on a scan whose voxel (i, j, k) + offset lies under label voxel (i, j, k).
+RimTest brightIn(const image::ScanVolume& scan, const Index3& offset, double hu);
+
+// Solidifies the voxels equal to `label`; returns the voxels added. Without a rim test (a label map
+// alone), without the rim.
+Result<int64_t> solidify(image::LabelVolume& labels, uint8_t label, const SolidifyParams& p, const TaskContext& ctx,
+                         const RimTest& bright = {});
 
 }  // namespace osteo::segmentation

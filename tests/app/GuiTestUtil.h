@@ -67,14 +67,18 @@ inline void clickAndCheckTheOthersFollow(app::MainWindow* w, int which, int u, i
 }
 
 // Types `hu` into the intensity region's lower threshold and confirms it with Return, as a user does.
-inline void typeLowerThreshold(app::MainWindow* w, double hu) {
-  auto* lower = w->findChild<QDoubleSpinBox*>("region-lower");
-  lower->setFocus();
-  lower->selectAll();
-  QTest::keyClicks(lower, QString::number(hu));
-  QTest::keyClick(lower, Qt::Key_Return);
-  QCOMPARE(lower->value(), hu);
+// Types a value into the spin box named `name`, as a user does: select its number, type, Return.
+inline void typeIntoSpinBox(QWidget* w, const char* name, double value) {
+  auto* box = w->findChild<QDoubleSpinBox*>(name);
+  QVERIFY(box);
+  box->setFocus();
+  box->selectAll();
+  QTest::keyClicks(box, QString::number(value));
+  QTest::keyClick(box, Qt::Key_Return);
+  QCOMPARE(box->value(), value);
 }
+
+inline void typeLowerThreshold(app::MainWindow* w, double hu) { typeIntoSpinBox(w, "region-lower", hu); }
 
 inline void screenshot(QWidget* w, const QString& name) {
   QDir().mkpath(OSTEO_SCREENSHOTS);

@@ -445,6 +445,56 @@ class SegmentationGuiTest : public QObject {
     QCOMPARE(count(*window_->labels(), 6), wall);
   }
 
+  // The rim: the phantom tibia's cortex labelled but for a window 70 degrees wide along its length,
+  // where the scan shows the cortex the label left out. With the rim typed to 0 the marrow stays
+  // open behind the window (wider than the wrap bridges); with 10 mm the scan's cortex closes the
+  // shell and the marrow is filled.
+  void solidifysRimClosesTheCortexTheLabelLeftOut() {
+    const auto ph = phantom::makeLimbPhantom({});
+    const auto& g = ph.truth.geom;
+    image::LabelVolume open = *window_->labels();
+    for (int64_t k = 0; k < g.dims[2]; ++k) {
+      double cx = 0, cy = 0, n = 0;
+      for (int64_t j = 0; j < g.dims[1]; ++j)
+        for (int64_t i = 0; i < g.dims[0]; ++i)
+          if (ph.truth.at(i, j, k) == phantom::kTibiaLabel) cx += double(i), cy += double(j), n += 1;
+      cx /= n, cy /= n;
+      for (int64_t j = 0; j < g.dims[1]; ++j)
+        for (int64_t i = 0; i < g.dims[0]; ++i) {
+          const bool window = std::abs(std::atan2(double(j) - cy, double(i) - cx)) < 35 * M_PI / 180;
+          if (ph.truth.at(i, j, k) == phantom::kTibiaLabel && ph.scan.at(i, j, k) >= 650 && !window)
+            open.at(i, j, k) = phantom::kTibiaLabel;
+        }
+    }
+    window_->commitLabelEdit(segmentation::LabelDelta::between(*window_->labels(), open), false, "tibia cortex");
+    setLowerThreshold(650);  // the rim's voxels: as bright as the bone threshold
+    raise(window_.get(), "labels");
+    window_->labelPanel()->setActiveLabel(phantom::kTibiaLabel);
+    const int64_t cortex = count(*window_->labels(), phantom::kTibiaLabel);
+    typeIntoSpinBox(window_->toolPanel(), "solidify-rim", 0);
+    click(window_->toolPanel()->button("solidify"));
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->busy(), 20000);
+    const int64_t withoutRim = count(*window_->labels(), phantom::kTibiaLabel);
+    window_->undoStack()->undo();
+    QCOMPARE(count(*window_->labels(), phantom::kTibiaLabel), cortex);
+    typeIntoSpinBox(window_->toolPanel(), "solidify-rim", 10);
+    click(window_->toolPanel()->button("solidify"));
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->busy(), 20000);
+    const int64_t withRim = count(*window_->labels(), phantom::kTibiaLabel);
+    int64_t truth = 0, wrong = 0;
+    for (size_t o = 0; o < ph.truth.data.size(); ++o) {
+      truth += ph.truth.data[o] == phantom::kTibiaLabel;
+      wrong += window_->labels()->data[o] == phantom::kTibiaLabel && ph.truth.data[o] != phantom::kTibiaLabel;
+    }
+    std::printf("phantom tibia, cortex with a window: %lld voxels, solidified %lld without the rim, %lld with (truth %lld, %lld outside it)\n",
+                (long long)cortex, (long long)withoutRim, (long long)withRim, (long long)truth, (long long)wrong);
+    QVERIFY2(withoutRim < cortex + (truth - cortex) / 2, "without the rim the marrow stays open behind the window");
+    QVERIFY2(withRim > cortex + 9 * (truth - cortex) / 10, "with it the marrow is filled");
+    QVERIFY(wrong < truth / 50);
+    goToAxialSlice(40);
+    screenshot(window_.get(), "segmentation-solidify-rim");
+  }
+
   // File > Load reference labels: the phantom's truth, typed into the file dialog; the label panel
   // shows each label's Dice against it, and a brush stroke changes it.
   void referenceLabelsShowTheDicePerLabel() {

@@ -229,6 +229,8 @@ const std::vector<Case> kCases = {
     {"set_out_of_range", [](auto& d) { return mesh(d, "--set tetgen.size_mm=-2"); }, "size_mm"},
     {"solidify_closing_nan", [](auto& d) { return seg(d, "--solidify --set solidify.closing_mm=nan"); }, "closing_mm"},
     {"solidify_closing_absurd", [](auto& d) { return seg(d, "--solidify --set solidify.closing_mm=1e9"); }, "closing_mm"},
+    {"solidify_rim_nan", [](auto& d) { return seg(d, "--solidify --set solidify.rim_mm=nan"); }, "rim_mm"},
+    {"solidify_rim_hu_word", [](auto& d) { return seg(d, "--solidify --set solidify.rim_hu=bone"); }, "rim_hu"},
     {"auto_bubbles_none_allowed", [](auto& d) { return seg(d, "--auto-bubbles --set suggest_bubbles.max_bubbles=0"); }, "max_bubbles"},
     {"auto_bubbles_volume_inf", [](auto& d) { return seg(d, "--auto-bubbles --set suggest_bubbles.min_volume_mm3=inf"); },
      "min_volume_mm3"},

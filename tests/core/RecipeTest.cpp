@@ -190,12 +190,20 @@ TEST(Presets, TheSevenBonesCarryTheReferenceParameters) {
   EXPECT_FALSE(neck->find<segmentation::SolidifyParams>()->sliceFill);
   EXPECT_FALSE(neck->find<segmentation::SolidifyParams>()->surroundFill);
   EXPECT_FALSE(spine->find<segmentation::SolidifyParams>()->surroundFill);  // nor is the spinal canal
+  for (const auto* r : {&*skull, &*spine, &*neck, &*mandible})  // a rim would close the arch's ring around the canal
+    EXPECT_EQ(r->find<segmentation::SolidifyParams>()->rimMm, 0) << r->label.name;
   auto tibia = pipeline::loadPreset("tibia");
   ASSERT_TRUE(tibia) << tibia.error().message;
   EXPECT_EQ(tibia->label.name, "tibia");
   EXPECT_TRUE(tibia->find<segmentation::SolidifyParams>()->surroundFill);  // an epiphysis's cancellous cavity is bone
   auto* ir = tibia->find<segmentation::IntensityRegionParams>();
   ASSERT_TRUE(ir);
+  for (const char* bone : {"humerus", "radius", "ulna", "femur", "patella", "tibia", "fibula"}) {
+    auto r = pipeline::loadPreset(bone);  // the rim closes the thin cortex the snake left, at the bone threshold
+    ASSERT_TRUE(r) << bone;
+    EXPECT_GT(r->find<segmentation::SolidifyParams>()->rimMm, 0) << bone;
+    EXPECT_EQ(r->find<segmentation::SolidifyParams>()->rimHu, r->find<segmentation::IntensityRegionParams>()->lower) << bone;
+  }
   EXPECT_EQ(ir->lower, 170);  // Table 9.6
   EXPECT_EQ(ir->upper, 2156);
   EXPECT_EQ(ir->smoothness, 10);

@@ -262,6 +262,21 @@ TEST(Components, AVersionOneStageReplaysAsItRan) {
   EXPECT_TRUE(std::get<segmentation::ComponentsParams>(*v2).keepSeeded);
 }
 
+TEST(Solidify, EarlierVersionsReplayAsTheyRan) {
+  auto stage = [](int version) {
+    return pipeline::stageFromJson({{"stage", "solidify"}, {"version", version}, {"params", {{"closing_mm", 3.0}}}});
+  };
+  auto v1 = stage(1), v2 = stage(2), v3 = stage(3);
+  ASSERT_TRUE(v1);
+  ASSERT_TRUE(v2);
+  ASSERT_TRUE(v3);
+  EXPECT_FALSE(std::get<segmentation::SolidifyParams>(*v1).surroundFill);
+  EXPECT_EQ(std::get<segmentation::SolidifyParams>(*v1).rimMm, 0);
+  EXPECT_TRUE(std::get<segmentation::SolidifyParams>(*v2).surroundFill);
+  EXPECT_EQ(std::get<segmentation::SolidifyParams>(*v2).rimMm, 0);  // version 2 had no rim
+  EXPECT_EQ(std::get<segmentation::SolidifyParams>(*v3).rimMm, 10);
+}
+
 TEST(TableRemoval, RemovesThePhantomTableAndKeepsTheLeg) {
   phantom::LimbPhantomParams pp;
   pp.nz = 16;

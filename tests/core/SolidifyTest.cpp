@@ -183,3 +183,58 @@ TEST(Solidify, ACavityWhoseShellHasAWideGapIsFilledAndAFossaIsNot) {
   EXPECT_LT(dice(wrapped, truth, 1), 0.5);  // the wrap alone leaves the cavity open through the window
   EXPECT_EQ(count(solid, 2), count(wrapped, 2));  // the fossa: nothing more than the wrap's rounded inner edges
 }
+
+TEST(Solidify, TheRimClosesAThinCortexTheLabelLeftOutAndLeavesANeighboursMarrow) {
+  // A tube along z, cut by the scan at both ends: cortex 9-12 mm from its axis (800 HU), marrow 60 HU,
+  // soft tissue 40 HU. The label holds the cortex except a window 90 degrees wide facing +x (18 mm of arc, each half within the rim's reach), where
+  // the scan's cortex is one voxel thin (400 HU), as where the snake left a plateau's side out.
+  // Against the window, touching it, an unlabelled neighbour: a tube of radius 4 with a one-voxel
+  // cortex (400 HU) around its marrow.
+  Geometry g;
+  g.dims = {64, 44, 30};
+  g.spacing = {1, 1, 1};
+  image::ScanVolume scan(g);
+  auto labels = grid(g.dims, g.spacing);
+  auto truth = labels;
+  int64_t neighbour = 0;
+  std::vector<uint8_t> isNeighbour(labels.data.size(), 0);
+  const double pi = std::acos(-1.0);
+  for (int64_t k = 0; k < g.dims[2]; ++k)
+    for (int64_t j = 0; j < g.dims[1]; ++j)
+      for (int64_t i = 0; i < g.dims[0]; ++i) {
+        const double r = std::hypot(double(i) - 22, double(j) - 22), angle = std::atan2(double(j) - 22, double(i) - 22);
+        const double rb = std::hypot(double(i) - 38, double(j) - 22);
+        const bool window = std::abs(angle) < 45 * pi / 180;
+        int16_t hu = 40;
+        if (r <= 12) {
+          truth.at(i, j, k) = 1;
+          hu = 60;
+          if (r > 9 && !window) {
+            hu = 800;
+            labels.at(i, j, k) = 1;
+          }
+          if (r > 11 && window) hu = 400;
+        } else if (rb <= 4) {
+          hu = rb > 3 ? 400 : 60;
+          isNeighbour[size_t(g.offset(i, j, k))] = 1;
+          ++neighbour;
+        }
+        scan.at(i, j, k) = hu;
+      }
+  TaskContext ctx;
+  const segmentation::SolidifyParams p;  // rim 10 mm at 170 HU
+  auto without = labels;
+  ASSERT_TRUE(segmentation::solidify(without, 1, p, ctx));  // a label map alone: no rim
+  auto with = labels;
+  ASSERT_TRUE(segmentation::solidify(with, 1, p, ctx, segmentation::brightIn(scan, {0, 0, 0}, p.rimHu)));
+  int64_t taken = 0;
+  for (size_t o = 0; o < with.data.size(); ++o) taken += isNeighbour[o] && with.data[o] == 1;
+  std::printf("tube with a thin-cortex window: Dice %.3f with the rim, %.3f without; %lld of the neighbour's %lld voxels taken\n",
+              dice(with, truth, 1), dice(without, truth, 1), (long long)taken, (long long)neighbour);
+  EXPECT_LT(dice(without, truth, 1), 0.9);
+  EXPECT_GE(dice(with, truth, 1), 0.97);
+  EXPECT_LT(taken, neighbour / 10);  // at most where it touches: not its marrow
+  // The neighbour's marrow, bounded by its own cortex, stays out whatever the rim reaches.
+  for (size_t o = 0; o < with.data.size(); ++o)
+    if (isNeighbour[o] && scan.data[o] == 60) ASSERT_EQ(with.data[o], 0) << o;
+}

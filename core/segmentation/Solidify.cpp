@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <mutex>
 #include <vector>
 
 #include "base/Parallel.h"
@@ -92,16 +91,12 @@ void fillSurrounded(std::vector<uint8_t>& solid, const Box& b) {
     for (int64_t dy = -1; dy <= 1; ++dy)
       for (int64_t dx = -1; dx <= 1; ++dx)
         if (dz == 1 || dy > 0 || (dy == 0 && dx > 0)) directions.push_back({dx, dy, dz});
-  std::vector<uint8_t> lines(solid.size(), 0);
-  std::mutex adding;
-  parallelFor(0, int64_t(directions.size()), [&](int64_t l) {
-    const Index3& d = directions[size_t(l)];
-    std::vector<uint8_t> ahead(solid.size()), behind(solid.size());
+  std::vector<uint8_t> lines(solid.size(), 0), ahead(solid.size()), behind(solid.size());
+  for (const Index3& d : directions) {
     sweepBehind(solid, b, d, behind);
     sweepBehind(solid, b, {-d[0], -d[1], -d[2]}, ahead);
-    const std::lock_guard<std::mutex> lock(adding);
     for (size_t o = 0; o < solid.size(); ++o) lines[o] += behind[o] && ahead[o];
-  });
+  }
   for (size_t o = 0; o < solid.size(); ++o)
     if (!solid[o] && lines[o] >= kLines) solid[o] = 1;
 }

@@ -119,7 +119,9 @@ Status applyOverrides(pipeline::Recipe& r, const Args& a) {
     });
     if (it == r.stages.end()) return badInput("--solidify needs a recipe with a region_competition stage");
     while (it != r.stages.end() && (std::holds_alternative<SnakeParams>(*it) || std::holds_alternative<HoleFillParams>(*it))) ++it;
-    r.stages.insert(it, SolidifyParams{});
+    SolidifyParams solid;
+    if (const auto* ir = r.find<IntensityRegionParams>()) solid.rimHu = ir->lower;  // the rim: as bright as the bone threshold
+    r.stages.insert(it, solid);
   }
   if (a.has("strokes")) {
     // The classifier, trained on the strokes, gives the probability map in place of the thresholds.
@@ -173,12 +175,15 @@ Status applyOverrides(pipeline::Recipe& r, const Args& a) {
   if (a.has("lower") || a.has("upper") || a.has("smoothness")) {
     auto* ir = r.find<IntensityRegionParams>();
     if (!ir) return badInput("the recipe has no intensity_region stage for --lower/--upper/--smoothness");
+    const double lower = ir->lower;
     for (auto [flag, field] : {std::pair{"lower", &ir->lower}, {"upper", &ir->upper}, {"smoothness", &ir->smoothness}})
       if (a.has(flag)) {
         auto v = parseNumber(a.get(flag), std::string("--") + flag);
         if (!v) return v.error();
         *field = *v;
       }
+    for (auto& s : r.stages)  // a rim at the bone threshold follows it
+      if (auto* solid = std::get_if<SolidifyParams>(&s); solid && solid->rimHu == lower) solid->rimHu = ir->lower;
   }
   if (a.has("label")) {
     auto n = labelValue(a, "label", "");
@@ -272,6 +277,7 @@ int phantomCommand(const Argv& argv) {
   // at their midpoint puts the contour where the truth has its boundary (the preset's 170 HU sits
   // about one voxel outside it).
   recipe->find<segmentation::IntensityRegionParams>()->lower = 650;
+  recipe->find<segmentation::SolidifyParams>()->rimHu = 650;  // solidify's rim at the same bone threshold
   const std::string recipePath = (dir / "phantom-recipe.json").string();
   if (auto s = outputs.stageText(recipePath, pipeline::recipeText(*recipe)); !s) return fail(s.error());
   if (auto s = outputs.commit(); !s) return fail(s.error());

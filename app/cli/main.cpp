@@ -31,7 +31,8 @@ const char* kUsage = R"(usage: osteomesh-cli COMMAND [ARGS]
       Scan -> filters -> intensity region -> region competition -> hole filling -> largest component.
       --auto-bubbles: a bubble in each bright component of the bone probability map (suggest_bubbles).
       --solidify: the whole bone (marrow and cancellous cavities filled in 3D inside a wrap of the
-      cortex; --set solidify.closing_mm=R sets the wrap's radius).
+      cortex; --set solidify.closing_mm=R sets the wrap's radius; the scan's thin cortex the snake
+      left out, at the intensity region's lower threshold, closes the shell within rim_mm, 10 mm).
       Bubbles with a label grow that bone; bones of different labels compete (several in one run).
       --split-joints: where labels touch, the boundary moves to the bone's narrowest neck between them.
       --strokes: a random forest trained on painted strokes (1 = bone, 2 = not bone) gives the bone

@@ -98,23 +98,23 @@ ToolPanel::ToolPanel(const std::vector<std::unique_ptr<LabelTool>>& tools, QWidg
   auto* solidifyButton = makeButton("solidify", tr("Solidify"),
                               tr("The whole bone from its cortex: the marrow and cancellous cavities filled in 3D inside "
                                  "a wrap of the label (never past it, never into another label), undoable"));
-  closing_ = new QDoubleSpinBox;
-  closing_->setObjectName("solidify-closing");
-  closing_->setRange(0, 50);
-  closing_->setDecimals(1);
-  closing_->setValue(segmentation::SolidifyParams{}.closingMm);
-  closing_->setSuffix(tr(" mm"));
-  closing_->setToolTip(tr("Radius of the wrap's closing: gaps in the cortex up to twice this wide are bridged"));
-  closing_->setPrefix(tr("wrap "));
-  rim_ = new QDoubleSpinBox;
-  rim_->setObjectName("solidify-rim");
-  rim_->setRange(0, 50);
-  rim_->setDecimals(1);
-  rim_->setValue(segmentation::SolidifyParams{}.rimMm);
-  rim_->setPrefix(tr("rim "));
-  rim_->setSuffix(tr(" mm"));
-  rim_->setToolTip(tr("Reach of the rim: the scan's voxels above the lower threshold joined to the bone within this "
-                      "distance close its shell where the label left the thin cortex open (0 = none)"));
+  // Solidify's distances: 0-50 mm, as the stage takes them.
+  auto mmBox = [](const char* name, const QString& prefix, double value, const QString& tip) {
+    auto* box = new QDoubleSpinBox;
+    box->setObjectName(name);
+    box->setRange(0, 50);
+    box->setDecimals(1);
+    box->setValue(value);
+    box->setPrefix(prefix);
+    box->setSuffix(tr(" mm"));
+    box->setToolTip(tip);
+    return box;
+  };
+  closing_ = mmBox("solidify-closing", tr("wrap "), segmentation::SolidifyParams{}.closingMm,
+                   tr("Radius of the wrap's closing: gaps in the cortex up to twice this wide are bridged"));
+  rim_ = mmBox("solidify-rim", tr("rim "), segmentation::SolidifyParams{}.rimMm,
+               tr("Reach of the rim: the scan's voxels above the lower threshold joined to the bone within this "
+                  "distance close its shell where the label left the thin cortex open (0 = none)"));
   cleanRow->addWidget(holes, 0, 0);
   cleanRow->addWidget(largest, 0, 1);
   auto* split = makeButton("split-above", tr("Split above the crosshair"),

@@ -184,7 +184,7 @@ TEST_F(CliPhantom, SegmentSolidifyRunsAfterTheSnakeAndKeepsTheTibia) {
   ASSERT_EQ(plain.status, 0) << plain.err;
   auto solid = cli("segment " + file("phantom.nii.gz") + " --recipe " + file("phantom-recipe.json") + " --solidify --out " +
                    file("solid.nii.gz") + " --truth " + file("phantom-truth.nii.gz") + " --truth-label 6 --report " +
-                   file("solid.json") + " --set solidify.closing_mm=2");
+                   file("solid.json") + " --set solidify.closing_mm=2 --lower 640");
   ASSERT_EQ(solid.status, 0) << solid.err;
   const auto report = readJson(file("solid.json"));
   std::vector<std::string> ids;
@@ -193,6 +193,10 @@ TEST_F(CliPhantom, SegmentSolidifyRunsAfterTheSnakeAndKeepsTheTibia) {
   ASSERT_NE(at, ids.end());
   EXPECT_EQ(*(at - 1), "fill_holes");  // after the snake and its hole filling, before the clean-up
   EXPECT_EQ(report["recipe"]["stages"][at - ids.begin()]["params"]["closing_mm"], 2.0);
+  double lower = 0;  // the rim at the recipe's bone threshold, which --lower moved
+  for (const auto& s : report["recipe"]["stages"])
+    if (s["stage"] == "intensity_region") lower = s["params"]["lower"];
+  EXPECT_EQ(report["recipe"]["stages"][at - ids.begin()]["params"]["rim_hu"], lower);
   const double before = readJson(file("plain.json"))["dice"], after = report["dice"];
   std::printf("phantom tibia: Dice %.4f without solidify, %.4f with\n", before, after);
   EXPECT_GE(after, before - 0.005);

@@ -74,4 +74,13 @@ std::vector<float> squaredDistanceMm(const std::vector<uint8_t>& mask, const Ind
   return d;
 }
 
+void closeMm(std::vector<uint8_t>& mask, const Index3& dims, const Vec3& spacing, double radiusMm) {
+  const float r2 = float(radiusMm * radiusMm);
+  const std::vector<float> toMask = squaredDistanceMm(mask, dims, spacing);
+  std::vector<uint8_t> beyond(mask.size());
+  for (size_t o = 0; o < mask.size(); ++o) beyond[o] = toMask[o] > r2;
+  const std::vector<float> toBeyond = squaredDistanceMm(beyond, dims, spacing);
+  for (size_t o = 0; o < mask.size(); ++o) mask[o] = mask[o] || toBeyond[o] > r2;
+}
+
 }  // namespace osteo::image

@@ -13,4 +13,7 @@ namespace osteo::image {
 // mask: dims[0] * dims[1] * dims[2] bytes, x fastest; non-zero = feature.
 std::vector<float> squaredDistanceMm(const std::vector<uint8_t>& mask, const Index3& dims, const Vec3& spacing);
 
+// Closes `mask` in place by a ball of radiusMm (> 0): dilation, then erosion, from exact distances.
+void closeMm(std::vector<uint8_t>& mask, const Index3& dims, const Vec3& spacing, double radiusMm);
+
 }  // namespace osteo::image

@@ -101,18 +101,9 @@ void fillSurrounded(std::vector<uint8_t>& solid, const Box& b) {
     if (!solid[o] && lines[o] >= kLines) solid[o] = 1;
 }
 
-// The wrap, the closing (dilation, then erosion) by a ball of closing_mm from exact distances, and
-// the cavities it encloses: surrounded voxels, then enclosed in 3D, then (optionally) in axial slices.
+// The wrap, the closing by a ball of closing_mm, and the cavities it encloses: surrounded voxels, then enclosed in 3D, then (optionally) in axial slices.
 Status wrapAndFill(std::vector<uint8_t>& solid, const Box& b, const Geometry& g, const SolidifyParams& p, const TaskContext& ctx) {
-  if (p.closingMm > 0) {
-    const float r2 = float(p.closingMm * p.closingMm);
-    const std::vector<float> toLabel = image::squaredDistanceMm(solid, b.n, g.spacing);
-    std::vector<uint8_t> beyond(solid.size());
-    for (size_t o = 0; o < solid.size(); ++o) beyond[o] = toLabel[o] > r2;
-    if (ctx.cancelled()) return cancelledError();
-    const std::vector<float> toBeyond = image::squaredDistanceMm(beyond, b.n, g.spacing);
-    for (size_t o = 0; o < solid.size(); ++o) solid[o] = solid[o] || toBeyond[o] > r2;
-  }
+  if (p.closingMm > 0) image::closeMm(solid, b.n, g.spacing, p.closingMm);
   if (ctx.cancelled()) return cancelledError();
   if (p.surroundFill) fillSurrounded(solid, b);
   if (ctx.cancelled()) return cancelledError();

@@ -133,29 +133,23 @@ std::map<std::string, BoneFigure> segmentNeck(const std::string& id, double* sec
   return out;
 }
 
-// How whole a bone's top cross-sections are: in each of its `slices` topmost axial slices, the label
-// closed by a disc of `radiusMm` with its holes filled is the section, and the figure is the labelled
-// fraction of all of them (1 = solid; a plateau whose side the segmentation left open is hollow).
-double topSectionsLabelled(const image::LabelVolume& l, uint8_t v, int64_t slices, double radiusMm) {
+// How whole a bone's top cross-sections are: in each axial slice from `top` down, `slices` of them,
+// the label closed by a disc of `radiusMm` with its holes filled is the section, and the figure is the
+// labelled fraction of all of them (1 = solid; a plateau whose side the segmentation left open is hollow).
+double topSectionsLabelled(const image::LabelVolume& l, uint8_t v, int64_t top, int64_t slices, double radiusMm) {
   const Index3 d = l.geom.dims;
-  int64_t top = -1;
-  for (int64_t o = 0; o < int64_t(l.data.size()); ++o)
-    if (l.data[size_t(o)] == v) top = std::max(top, o / (d[0] * d[1]));
   const Index3 plane{d[0], d[1], 1};
-  const float r2 = float(radiusMm * radiusMm);
   int64_t labelled = 0, section = 0;
   for (int64_t k = std::max<int64_t>(0, top - slices + 1); k <= top; ++k) {
     std::vector<uint8_t> in(size_t(d[0] * d[1]));
     for (int64_t o = 0; o < d[0] * d[1]; ++o) in[size_t(o)] = l.data[size_t(o + k * d[0] * d[1])] == v;
-    const auto toIn = image::squaredDistanceMm(in, plane, l.geom.spacing);
-    std::vector<uint8_t> beyond(in.size());
-    for (size_t o = 0; o < in.size(); ++o) beyond[o] = toIn[o] > r2;
-    const auto toBeyond = image::squaredDistanceMm(beyond, plane, l.geom.spacing);
+    std::vector<uint8_t> closed = in;
+    image::closeMm(closed, plane, l.geom.spacing, radiusMm);
     std::vector<uint8_t> outside(in.size(), 0);  // reached from the slice's edge around the closed label
     std::vector<int64_t> stack;
     auto reach = [&](int64_t i, int64_t j) {
       const int64_t o = i + d[0] * j;
-      if (i < 0 || j < 0 || i >= d[0] || j >= d[1] || outside[size_t(o)] || in[size_t(o)] || toBeyond[size_t(o)] > r2) return;
+      if (i < 0 || j < 0 || i >= d[0] || j >= d[1] || outside[size_t(o)] || closed[size_t(o)]) return;
       outside[size_t(o)] = 1;
       stack.push_back(o);
     };
@@ -261,7 +255,7 @@ TEST(VhfKneeWholeBones, FemurPatellaTibiaAndFibulaAsSeparateBonesInOneRun) {
     EXPECT_EQ(femurTibiaFaces, 0);  // separate bodies: no face shared across the joint
     // The whole proximal tibia: its plateau's side, one or two voxels of cortex by the fibula's head,
     // which the snake leaves out, closed by solidify's rim (without it 0.807 right, 0.912 left).
-    const double whole = topSectionsLabelled(l, 6, 37, 10.0);
+    const double whole = topSectionsLabelled(l, 6, top[6], 37, 10.0);
     std::printf("%s tibia: %.3f of its top 37 cross-sections labelled\n", leg.name, whole);
     EXPECT_GE(whole, 0.95);
   }

@@ -137,13 +137,20 @@ Status applyOverrides(pipeline::Recipe& r, const Args& a) {
       r.stages.insert(it, c);
     }
   }
-  if (a.has("split-joints") && !r.find<JointSplitParams>()) {
-    // Before the clean-up: the labels' pieces are final only once the joints are split.
+  // Before the clean-up: the labels' pieces are final only once their edges are trimmed and their
+  // joints split.
+  auto beforeCleanup = [&r](pipeline::Stage stage, const char* flag) -> Status {
     auto it = std::find_if(r.stages.begin(), r.stages.end(),
                            [](const pipeline::Stage& s) { return std::holds_alternative<ComponentsParams>(s); });
-    if (it == r.stages.end() && !r.find<SnakeParams>()) return badInput("--split-joints needs a recipe with a region_competition stage");
-    r.stages.insert(it, JointSplitParams{});
-  }
+    if (it == r.stages.end() && !r.find<SnakeParams>())
+      return badInput(std::string("--") + flag + " needs a recipe with a region_competition stage");
+    r.stages.insert(it, std::move(stage));
+    return ok();
+  };
+  if (a.has("trim-edges") && !r.find<EdgeTrimParams>())
+    if (auto s = beforeCleanup(EdgeTrimParams{}, "trim-edges"); !s) return s;
+  if (a.has("split-joints") && !r.find<JointSplitParams>())
+    if (auto s = beforeCleanup(JointSplitParams{}, "split-joints"); !s) return s;
   auto* snake = r.find<SnakeParams>();
   if (a.has("bubble") || a.has("iterations")) {
     if (!snake) return badInput("the recipe has no region_competition stage for --bubble/--iterations");
@@ -290,7 +297,7 @@ int segmentCommand(const Argv& argv) {
   auto a = parseOr(argv,
                    {"out", "preset", "recipe", "roi", "bubble", "iterations", "lower", "upper", "smoothness", "label",
                     "report", "series", "truth", "truth-label", "save-recipe", "bits", "set", "strokes"},
-                   {"replace-defective", "solidify", "auto-bubbles", "split-joints"}, 1, "segment SCAN --out LABELS [options] (see --help)");
+                   {"replace-defective", "solidify", "auto-bubbles", "trim-edges", "split-joints"}, 1, "segment SCAN --out LABELS [options] (see --help)");
   if (!a) return fail(a.error());
   if (a->has("preset") && a->has("recipe")) return fail(badInput("give --preset or --recipe, not both"));
   auto recipe = a->has("recipe") ? pipeline::loadRecipe(a->get("recipe")) : pipeline::loadPreset(a->get("preset", "tibia"));

@@ -26,14 +26,16 @@ const char* kUsage = R"(usage: osteomesh-cli COMMAND [ARGS]
   segment SCAN --out LABELS.nii.gz [--preset NAME] [--recipe FILE] [--roi i0,j0,k0,i1,j1,k1]
           [--bubble i,j,k,r_mm[,label]]... [--iterations N] [--lower HU --upper HU --smoothness S] [--label N]
           [--report REPORT.json] [--series UID] [--replace-defective] [--truth LABELS --truth-label N]
-          [--save-recipe FILE] [--bits 8|16] [--auto-bubbles] [--solidify] [--split-joints]
-          [--strokes STROKES.nii.gz] [--set STAGE.FIELD=VALUE]...
+          [--save-recipe FILE] [--bits 8|16] [--auto-bubbles] [--solidify] [--trim-edges]
+          [--split-joints] [--strokes STROKES.nii.gz] [--set STAGE.FIELD=VALUE]...
       Scan -> filters -> intensity region -> region competition -> hole filling -> largest component.
       --auto-bubbles: a bubble in each bright component of the bone probability map (suggest_bubbles).
       --solidify: the whole bone (marrow and cancellous cavities filled in 3D inside a wrap of the
       cortex; --set solidify.closing_mm=R sets the wrap's radius; the scan's thin cortex the snake
       left out, at the intensity region's lower threshold, closes the shell within rim_mm, 10 mm).
       Bubbles with a label grow that bone; bones of different labels compete (several in one run).
+      --trim-edges: the partial-volume halo off the bones' surfaces (voxels facing the background
+      below 0.15 of the way from the darkest to the brightest voxel within 3 mm, up to 3 mm deep).
       --split-joints: where labels touch, the boundary moves to the bone's narrowest neck between them.
       --strokes: a random forest trained on painted strokes (1 = bone, 2 = not bone) gives the bone
       probability map instead of the thresholds (classify).

@@ -142,6 +142,14 @@ class MainWindow : public QMainWindow {
   void splitActiveLabelAbove();
   // A job: where labels touch, the boundary moves to the neck between them (one undoable edit).
   void splitJoints();
+  // A job: every label's partial-volume halo trimmed against the scan (one undoable edit).
+  void trimEdges();
+  // A job editing a copy of the whole map (`edit` returns the voxels it changed, or says why it
+  // could not), then one undoable edit named `what` of the voxels that still hold what it saw;
+  // `done` words the status message from the voxels changed.
+  void editAllLabels(const QString& running, const QString& what, const nlohmann::json& stage,
+                     std::function<Result<int64_t>(image::LabelVolume&, TaskContext&)> edit,
+                     std::function<QString(int64_t)> done);
   // Voxels (offsets, all holding label `from`) moved into a new label, the active one from then on, in
   // one undoable edit named `what`; the new label's value, or 0 (said) when all 255 are used.
   uint8_t moveToNewLabel(const std::vector<int64_t>& voxels, uint8_t from, const QString& what);

@@ -33,6 +33,7 @@
 #include "base/ParamsJson.h"
 #include "document/Project.h"
 #include "segmentation/BubbleSuggestions.h"
+#include "segmentation/EdgeTrim.h"
 #include "segmentation/JointSplit.h"
 #include "segmentation/Brush.h"
 #include "segmentation/ConnectedComponents.h"
@@ -117,6 +118,7 @@ void MainWindow::buildSegmentationDocks() {
   connect(toolPanel_, &ToolPanel::solidify, this, &MainWindow::solidifyActiveLabel);
   connect(toolPanel_, &ToolPanel::splitAbove, this, &MainWindow::splitActiveLabelAbove);
   connect(toolPanel_, &ToolPanel::splitJoints, this, &MainWindow::splitJoints);
+  connect(toolPanel_, &ToolPanel::trimEdges, this, &MainWindow::trimEdges);
 
   snakePanel_ = new SnakePanel;
   runner_ = new SnakeRunner(this);
@@ -559,29 +561,53 @@ void MainWindow::solidifyActiveLabel() {
 }
 
 
-void MainWindow::splitJoints() {
+void MainWindow::editAllLabels(const QString& running, const QString& what, const nlohmann::json& stage,
+                               std::function<Result<int64_t>(image::LabelVolume&, TaskContext&)> edit,
+                               std::function<QString(int64_t)> done) {
   if (!doc_.labels()) return;
   auto work = std::make_shared<image::LabelVolume>(*doc_.labels());
   const auto before = std::make_shared<const std::vector<uint8_t>>(work->data);
-  const segmentation::JointSplitParams p;
   startJob(
-      tr("Splitting at joints..."),
-      [work, p](TaskContext& ctx) -> QString {
-        auto r = segmentation::splitJoints(*work, p, ctx);
+      running,
+      [work, edit](TaskContext& ctx) -> QString {
+        auto r = edit(*work, ctx);
         return r ? QString() : QString::fromStdString(r.error().message);
       },
-      [this, work, before, p] {
-        // Only voxels that still hold what the split saw change: an edit made meanwhile is kept.
+      [this, work, before, what, stage, done] {
+        // Only voxels that still hold what the job saw change: an edit made meanwhile is kept.
         const image::LabelVolume& now = *doc_.labels();
         if (now.geom.dims != work->geom.dims) return;  // cropped meanwhile: the result is of another grid
-        std::vector<segmentation::LabelDelta::Change> moved;
+        std::vector<segmentation::LabelDelta::Change> changed;
         for (size_t o = 0; o < now.data.size(); ++o)
-          if (work->data[o] != (*before)[o] && now.data[o] == (*before)[o]) moved.push_back({int64_t(o), now.data[o], work->data[o]});
-        const int64_t n = int64_t(moved.size());
-        commitLabelEdit(segmentation::LabelDelta::fromChanges(std::move(moved)), false, tr("Split at joints"),
-                        {{"stages", {pipeline::stageToJson(p)}}});
-        statusBar()->showMessage(n ? tr("%1 voxels moved to the bone on their side of the joint").arg(n)
-                                   : tr("No two labels touch: nothing to split"), 5000);
+          if (work->data[o] != (*before)[o] && now.data[o] == (*before)[o]) changed.push_back({int64_t(o), now.data[o], work->data[o]});
+        const int64_t n = int64_t(changed.size());
+        commitLabelEdit(segmentation::LabelDelta::fromChanges(std::move(changed)), false, what, {{"stages", {stage}}});
+        statusBar()->showMessage(done(n), 5000);
+      });
+}
+
+void MainWindow::splitJoints() {
+  const segmentation::JointSplitParams p;
+  editAllLabels(
+      tr("Splitting at joints..."), tr("Split at joints"), pipeline::stageToJson(p),
+      [p](image::LabelVolume& l, TaskContext& ctx) { return segmentation::splitJoints(l, p, ctx); },
+      [](int64_t n) {
+        return n ? tr("%1 voxels moved to the bone on their side of the joint").arg(n) : tr("No two labels touch: nothing to split");
+      });
+}
+
+void MainWindow::trimEdges() {
+  const segmentation::EdgeTrimParams p = toolPanel_->trimParams();
+  std::shared_ptr<const image::ScanVolume> scan = doc_.volume();
+  editAllLabels(
+      tr("Trimming edges..."), tr("Trim edges"), pipeline::stageToJson(p),
+      [p, scan](image::LabelVolume& l, TaskContext& ctx) -> Result<int64_t> {
+        if (!scan) return badInput("trim edges needs the scan under the label map");
+        return segmentation::trimEdges(l, *scan, p, ctx);
+      },
+      [](int64_t n) {
+        return n ? tr("%1 voxels of partial volume trimmed off the bones' surfaces").arg(n)
+                 : tr("No surface voxel below the fraction: nothing to trim");
       });
 }
 

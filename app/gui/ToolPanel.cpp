@@ -128,6 +128,22 @@ ToolPanel::ToolPanel(const std::vector<std::unique_ptr<LabelTool>>& tools, QWidg
                             tr("Every label: where two labels touch, the boundary moves to the narrowest neck of the "
                                "bone between them (the joint), undoable"));
   cleanRow->addWidget(joints, 4, 0, 1, 2);
+  auto* trim = makeButton("trim-edges", tr("Trim edges"),
+                          tr("Every label: the partial-volume halo off its surface (voxels facing the background "
+                             "that read below the fraction of the way from the darkest to the brightest voxel "
+                             "within 3 mm), up to 3 mm deep, undoable"));
+  trimFraction_ = new QDoubleSpinBox;
+  trimFraction_->setObjectName("trim-fraction");
+  trimFraction_->setRange(0, 1);
+  trimFraction_->setDecimals(2);
+  trimFraction_->setSingleStep(0.05);
+  trimFraction_->setValue(segmentation::EdgeTrimParams{}.fraction);
+  trimFraction_->setPrefix(tr("below "));
+  trimFraction_->setToolTip(tr("Surface voxels below this fraction of the way from the soft tissue to the cortex "
+                               "around them are trimmed (0 = none)"));
+  cleanRow->addWidget(trim, 5, 0);
+  cleanRow->addWidget(trimFraction_, 5, 1);
+  connect(trim, &QPushButton::clicked, this, [this] { emit trimEdges(); });
   connect(split, &QPushButton::clicked, this, [this] { emit splitAbove(); });
   connect(joints, &QPushButton::clicked, this, [this] { emit splitJoints(); });
   connect(holes, &QPushButton::clicked, this, [this] { emit fillHoles(); });
@@ -152,6 +168,12 @@ segmentation::SolidifyParams ToolPanel::solidifyParams() const {
   segmentation::SolidifyParams p;
   p.closingMm = closing_->value();
   p.rimMm = rim_->value();
+  return p;
+}
+
+segmentation::EdgeTrimParams ToolPanel::trimParams() const {
+  segmentation::EdgeTrimParams p;
+  p.fraction = trimFraction_->value();
   return p;
 }
 

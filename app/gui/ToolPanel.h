@@ -3,7 +3,7 @@
 // mode (paint or erase), shape (round or square), size (voxels or mm) and 2D disc or 3D sphere; the
 // polygon's Fill, Erase inside, Paste onto the next slice, Clear and Split through all slices; and the clean-up actions on the
 // active label: fill holes per slice, keep the largest component, solidify (the whole bone), and split
-// it in two at the crosshair's axial plane.
+// it in two at the crosshair's axial plane; and on every label: split at joints, trim the edges.
 #include <QWidget>
 
 #include <memory>
@@ -12,6 +12,7 @@
 #include "SliceView.h"
 #include "tools/LabelTool.h"
 #include "segmentation/Brush.h"
+#include "segmentation/EdgeTrim.h"
 #include "segmentation/Solidify.h"
 
 class QButtonGroup;
@@ -34,6 +35,7 @@ class ToolPanel : public QWidget {
   void setErasing(bool erase);
   QDoubleSpinBox* sizeBox() const { return size_; }
   segmentation::SolidifyParams solidifyParams() const;
+  segmentation::EdgeTrimParams trimParams() const;
   QPushButton* button(const QString& name) const;  // by object name, for tests
 
  signals:
@@ -48,6 +50,7 @@ class ToolPanel : public QWidget {
   void solidify();
   void splitAbove();
   void splitJoints();
+  void trimEdges();
 
  private:
   QButtonGroup* tools_ = nullptr;
@@ -58,6 +61,7 @@ class ToolPanel : public QWidget {
   QCheckBox* sphere_ = nullptr;
   QDoubleSpinBox* closing_ = nullptr;
   QDoubleSpinBox* rim_ = nullptr;
+  QDoubleSpinBox* trimFraction_ = nullptr;
 };
 
 }  // namespace osteo::app

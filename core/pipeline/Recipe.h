@@ -23,6 +23,7 @@
 #include "segmentation/BubbleSuggestions.h"
 #include "segmentation/Classifier.h"
 #include "segmentation/ConnectedComponents.h"
+#include "segmentation/EdgeTrim.h"
 #include "segmentation/HoleFill.h"
 #include "segmentation/IntensityRegion.h"
 #include "segmentation/JointSplit.h"
@@ -38,7 +39,8 @@ using Stage = std::variant<io::ReplaceSlicesParams, segmentation::TableRemovalPa
                            image::WienerParams, image::JointGapParams, segmentation::IntensityRegionParams, segmentation::ClassifyParams,
                            segmentation::SuggestBubblesParams,
                            segmentation::SnakeParams,
-                           segmentation::HoleFillParams, segmentation::SolidifyParams, segmentation::JointSplitParams,
+                           segmentation::HoleFillParams, segmentation::SolidifyParams, segmentation::EdgeTrimParams,
+                           segmentation::JointSplitParams,
                            segmentation::ComponentsParams,
                            surface::SurfaceParams,
                            volmesh::TetParams, ExportParams>;

@@ -43,6 +43,8 @@ struct State {
   // bits when the scan itself is released for the filtered image.
   std::vector<bool> rimBright;
   image::Box rimBox;
+  // The scan on the ROI, kept for trim_edges when the scan itself is released.
+  std::optional<image::ScanVolume> trimScan;
   std::optional<LabelVolume> labels;  // on the full grid, for the mesh stages
   segmentation::LabelTable table;
   std::optional<surface::LabelSurfaces> surfaces;  // one body per meshed label
@@ -68,6 +70,7 @@ struct State {
   FloatVolume& ensureWork() {
     if (!work) {
       keepRimBright();
+      if (recipe->find<segmentation::EdgeTrimParams>()) trimScan = image::crop(scan.volume, roi);
       FloatVolume w;
       if (roi.lo == Index3{0, 0, 0} && roi.size() == scan.volume.geom.dims) {
         // The whole scan: converted page by page, never resident twice.
@@ -278,6 +281,13 @@ struct Runner {
       added += *n;
     }
     return cleanupFigures("voxels_added", added, *st.mask);
+  }
+  StageOutcome operator()(const segmentation::EdgeTrimParams& p) {
+    if (!st.mask) return needsMask("trim_edges");
+    if (!st.trimScan) return badInput("trim_edges needs the scan the label map was segmented from");
+    auto trimmed = segmentation::trimEdges(*st.mask, *st.trimScan, p, ctx);
+    if (!trimmed) return trimmed.error();
+    return cleanupFigures("voxels_trimmed", *trimmed, *st.mask);
   }
   StageOutcome operator()(const segmentation::JointSplitParams& p) {
     if (!st.mask) return needsMask("split_joints");

@@ -33,6 +33,8 @@ int64_t bytesPerVoxel(const Stage& s) {
           // Per voxel of the bone's box: the label, the result and a wrap's distances (9 bytes);
           // with the rim, the rim, its bright voxels and a second wrap alongside.
           return p.rimMm > 0 ? 24 : 12;
+        } else if constexpr (std::is_same_v<P, segmentation::EdgeTrimParams>) {
+          return 6;  // the scan kept for it and its box's darkest and brightest neighbours
         } else if constexpr (std::is_same_v<P, segmentation::SuggestBubblesParams> ||
                              std::is_same_v<P, segmentation::HoleFillParams> ||
                              std::is_same_v<P, segmentation::JointSplitParams> ||

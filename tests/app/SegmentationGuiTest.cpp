@@ -495,6 +495,55 @@ class SegmentationGuiTest : public QObject {
     screenshot(window_.get(), "segmentation-solidify-rim");
   }
 
+  // Trim edges: the phantom tibia labelled with a halo one voxel wide around it (what a threshold
+  // low enough for a dim cortex takes: the phantom's blurred edge reads about a quarter of the way
+  // from the soft tissue to the cortex there, its surface voxels three quarters); with 0.4 typed in,
+  // Trim edges takes the halo off and leaves the bone; with 0 it trims nothing and says so; undo
+  // brings the halo back.
+  void trimEdgesTakesTheHaloOffAndLeavesTheBone() {
+    const auto ph = phantom::makeLimbPhantom({});
+    const auto& g = ph.truth.geom;
+    image::LabelVolume haloed = *window_->labels();
+    int64_t halo = 0, truth = 0;
+    for (int64_t k = 0; k < g.dims[2]; ++k)
+      for (int64_t j = 1; j + 1 < g.dims[1]; ++j)
+        for (int64_t i = 1; i + 1 < g.dims[0]; ++i) {
+          const bool in = ph.truth.at(i, j, k) == phantom::kTibiaLabel;
+          const bool beside = ph.truth.at(i, j, k) == 0 &&
+                              (ph.truth.at(i - 1, j, k) == phantom::kTibiaLabel || ph.truth.at(i + 1, j, k) == phantom::kTibiaLabel ||
+                               ph.truth.at(i, j - 1, k) == phantom::kTibiaLabel || ph.truth.at(i, j + 1, k) == phantom::kTibiaLabel);
+          truth += in;
+          halo += beside;
+          haloed.at(i, j, k) = in || beside ? phantom::kTibiaLabel : 0;
+        }
+    window_->commitLabelEdit(segmentation::LabelDelta::between(*window_->labels(), haloed), false, "tibia with a halo");
+    raise(window_.get(), "labels");
+    const int64_t before = count(*window_->labels(), phantom::kTibiaLabel);
+    typeIntoSpinBox(window_->toolPanel(), "trim-fraction", 0);
+    click(window_->toolPanel()->button("trim-edges"));
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->busy(), 20000);
+    QTRY_VERIFY(window_->statusBar()->currentMessage().contains("nothing to trim"));
+    QCOMPARE(count(*window_->labels(), phantom::kTibiaLabel), before);
+    typeIntoSpinBox(window_->toolPanel(), "trim-fraction", 0.4);
+    click(window_->toolPanel()->button("trim-edges"));
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->busy(), 20000);
+    int64_t haloLeft = 0, boneLost = 0;
+    for (size_t o = 0; o < ph.truth.data.size(); ++o) {
+      const bool labelled = window_->labels()->data[o] == phantom::kTibiaLabel;
+      haloLeft += labelled && ph.truth.data[o] != phantom::kTibiaLabel;
+      boneLost += !labelled && ph.truth.data[o] == phantom::kTibiaLabel;
+    }
+    std::printf("phantom tibia with a halo: %lld voxels (truth %lld, halo %lld); trimmed: %lld of the halo left, %lld of the bone lost\n",
+                (long long)before, (long long)truth, (long long)halo, (long long)haloLeft, (long long)boneLost);
+    QVERIFY(haloLeft < halo / 5);
+    QVERIFY(boneLost < truth / 100);
+    QVERIFY(window_->statusBar()->currentMessage().contains("trimmed"));
+    goToAxialSlice(40);
+    screenshot(window_.get(), "segmentation-trim-edges");
+    window_->undoStack()->undo();
+    QCOMPARE(count(*window_->labels(), phantom::kTibiaLabel), before);
+  }
+
   // File > Load reference labels: the phantom's truth, typed into the file dialog; the label panel
   // shows each label's Dice against it, and a brush stroke changes it.
   void referenceLabelsShowTheDicePerLabel() {

@@ -187,7 +187,7 @@ int main(int argc, char** argv) {
   const std::string cmd = std::string(OSTEO_CLI) + " segment " + scanPath + " --out " + out +
                           " --preset tibia --replace-defective --roi 80,170,0,279,369,349"
                           " --bubble 200,282,100,12 --bubble 190,277,180,12 --bubble 180,270,260,12"
-                          " --iterations 200 --solidify --report " + report + " >/dev/null";
+                          " --iterations 200 --solidify --trim-edges --report " + report + " >/dev/null";
   t0 = Clock::now();
   if (std::system(cmd.c_str()) != 0) {
     std::fprintf(stderr, "segment_bench: segment failed\n");
@@ -196,7 +196,7 @@ int main(int argc, char** argv) {
   const double wall = since(t0);
   std::ifstream in(report);
   const auto r = nlohmann::json::parse(in);
-  std::printf("segment (tibia preset, 200 iterations, solidified): %.1f s, peak %.0f MB = %.2f x the int16 volume, %lld voxels\n", wall,
+  std::printf("segment (tibia preset, 200 iterations, solidified, edges trimmed): %.1f s, peak %.0f MB = %.2f x the int16 volume, %lld voxels\n", wall,
               r["peak_rss_mb"].get<double>(), r["peak_rss_mb"].get<double>() / r["scan_int16_mb"].get<double>(),
               (long long)r["label_voxels"].get<int64_t>());
   for (const auto& s : r["stages"])

@@ -203,6 +203,34 @@ TEST_F(CliPhantom, SegmentSolidifyRunsAfterTheSnakeAndKeepsTheTibia) {
   EXPECT_GE(after, 0.95);
 }
 
+// The phantom's edge is blurred: at a bone threshold of 250 HU the snake takes a halo the truth
+// (which lies at the half-way HU) does not; the trim at 0.4 of the way takes it off again.
+TEST_F(CliPhantom, TrimEdgesGoesBeforeTheCleanupAndTakesOffTheHalo) {
+  const std::string common = "segment " + file("phantom.nii.gz") + " --recipe " + file("phantom-recipe.json") +
+                             " --lower 250 --truth " + file("phantom-truth.nii.gz") + " --truth-label 6";
+  auto plain = cli(common + " --out " + file("untrimmed.nii.gz") + " --report " + file("untrimmed.json"));
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  auto trimmed = cli(common + " --trim-edges --set trim_edges.fraction=0.4 --out " + file("trimmed.nii.gz") + " --report " +
+                     file("trimmed.json"));
+  ASSERT_EQ(trimmed.status, 0) << trimmed.err;
+  const auto report = readJson(file("trimmed.json"));
+  std::vector<std::string> ids;
+  for (const auto& s : report["recipe"]["stages"]) ids.push_back(s["stage"]);
+  const auto at = std::find(ids.begin(), ids.end(), "trim_edges");
+  ASSERT_NE(at, ids.end());
+  EXPECT_EQ(*(at + 1), "components");
+  EXPECT_EQ(report["recipe"]["stages"][at - ids.begin()]["params"]["fraction"], 0.4);
+  int64_t off = -1;
+  for (const auto& s : report["stages"])
+    if (s["stage"] == "trim_edges") off = s["result"]["voxels_trimmed"].get<int64_t>();
+  const double before = readJson(file("untrimmed.json"))["dice"], after = report["dice"];
+  std::printf("phantom tibia at 250 HU: Dice %.4f untrimmed, %.4f trimmed (%lld voxels)\n", before, after,
+              static_cast<long long>(off));
+  EXPECT_GT(off, 1000);
+  EXPECT_GE(after, before + 0.03);
+  EXPECT_GE(after, 0.98);
+}
+
 TEST_F(CliPhantom, DiceWithoutALabelReportsEveryLabelAtOnce) {
   auto r = cli("dice " + file("phantom-truth.nii.gz") + " " + file("phantom-truth.nii.gz"));
   ASSERT_EQ(r.status, 0) << r.err;

@@ -189,6 +189,8 @@ TEST(Presets, TheSevenBonesCarryTheReferenceParameters) {
   EXPECT_EQ(neck->labelTable.find(14)->name, "C7");
   EXPECT_FALSE(neck->find<segmentation::SolidifyParams>()->sliceFill);
   EXPECT_FALSE(neck->find<segmentation::SolidifyParams>()->surroundFill);
+  ASSERT_TRUE(neck->find<segmentation::EdgeTrimParams>());  // the partial-volume halo off the small bones
+  EXPECT_EQ(neck->find<segmentation::EdgeTrimParams>()->fraction, 0.15);
   EXPECT_FALSE(spine->find<segmentation::SolidifyParams>()->surroundFill);  // nor is the spinal canal
   for (const auto* r : {&*skull, &*spine, &*neck, &*mandible})  // a rim would close the arch's ring around the canal
     EXPECT_EQ(r->find<segmentation::SolidifyParams>()->rimMm, 0) << r->label.name;
@@ -196,6 +198,7 @@ TEST(Presets, TheSevenBonesCarryTheReferenceParameters) {
   ASSERT_TRUE(tibia) << tibia.error().message;
   EXPECT_EQ(tibia->label.name, "tibia");
   EXPECT_TRUE(tibia->find<segmentation::SolidifyParams>()->surroundFill);  // an epiphysis's cancellous cavity is bone
+  EXPECT_FALSE(tibia->find<segmentation::EdgeTrimParams>());  // measured on the neck's small bones only
   auto* ir = tibia->find<segmentation::IntensityRegionParams>();
   ASSERT_TRUE(ir);
   for (const char* bone : {"humerus", "radius", "ulna", "femur", "patella", "tibia", "fibula"}) {

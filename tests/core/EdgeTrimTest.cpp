@@ -1,0 +1,142 @@
+// The edge trim: the partial-volume halo a low threshold takes comes off, the bone itself stays.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "segmentation/EdgeTrim.h"
+
+using namespace osteo;
+
+namespace {
+
+Geometry grid(int64_t n) {
+  Geometry g;
+  g.dims = {n, n, n};
+  g.spacing = {1.5, 1.5, 1.5};
+  return g;
+}
+
+// A ball of 1000 HU cortex, radius 6.3 voxels, in 0 HU soft tissue, each voxel reading the fraction
+// of it inside the ball (4 x 4 x 4 samples): the partial volume a scan has at a bone's surface.
+image::ScanVolume ballScan() {
+  image::ScanVolume s(grid(24));
+  for (int64_t k = 0; k < 24; ++k)
+    for (int64_t j = 0; j < 24; ++j)
+      for (int64_t i = 0; i < 24; ++i) {
+        int inside = 0;
+        for (int a = 0; a < 64; ++a)
+          inside += std::hypot(i + (a % 4 + 0.5) / 4 - 12, j + (a / 4 % 4 + 0.5) / 4 - 12, k + (a / 16 + 0.5) / 4 - 12) < 6.3;
+        s.at(i, j, k) = int16_t(1000 * inside / 64);
+      }
+  return s;
+}
+
+// Label `value` where the scan is at or above `hu`.
+image::LabelVolume threshold(const image::ScanVolume& s, int hu, uint8_t value = 1) {
+  image::LabelVolume l(s.geom);
+  for (size_t v = 0; v < l.data.size(); ++v) l.data[v] = s.data[v] >= hu ? value : 0;
+  return l;
+}
+
+double dice(const image::LabelVolume& a, const image::LabelVolume& b) {
+  int64_t both = 0, na = 0, nb = 0;
+  for (size_t v = 0; v < a.data.size(); ++v) {
+    both += a.data[v] && b.data[v];
+    na += a.data[v] != 0;
+    nb += b.data[v] != 0;
+  }
+  return 2.0 * double(both) / double(na + nb);
+}
+
+}  // namespace
+
+TEST(EdgeTrim, TakesOffTheHaloALowThresholdTookAndKeepsTheBone) {
+  const image::ScanVolume scan = ballScan();
+  const image::LabelVolume truth = threshold(scan, 500);  // the voxels mostly in the ball
+  image::LabelVolume l = threshold(scan, 1);              // a threshold low enough for the dimmest cortex
+  const auto before = l.data;
+  TaskContext ctx;
+  auto trimmed = segmentation::trimEdges(l, scan, {}, ctx);
+  ASSERT_TRUE(trimmed) << trimmed.error().message;
+  const double was = dice(threshold(scan, 1), truth), now = dice(l, truth);
+  std::printf("ball: Dice %.3f -> %.3f, %lld voxels trimmed\n", was, now, static_cast<long long>(*trimmed));
+  EXPECT_GT(*trimmed, 100);
+  EXPECT_GT(now, was + 0.05);
+  for (size_t v = 0; v < l.data.size(); ++v) {
+    EXPECT_TRUE(!l.data[v] || before[v]);                       // only taken off
+    if (before[v] && !l.data[v]) EXPECT_LT(scan.data[v], 150);  // below 0.15 of the way from 0 to 1000 HU
+    if (truth.data[v]) EXPECT_TRUE(l.data[v]);                   // never the bone
+  }
+}
+
+TEST(EdgeTrim, KeepsAThinDimPlateAndABoundaryBetweenLabels) {
+  image::ScanVolume scan(grid(20));
+  image::LabelVolume l(scan.geom);
+  for (int64_t k = 2; k < 18; ++k)
+    for (int64_t j = 2; j < 18; ++j) {
+      scan.at(4, j, k) = 250;  // a plate one voxel thick, dimmed by the partial volume
+      l.at(4, j, k) = 1;
+      for (int64_t i = 10; i < 16; ++i) {  // two touching bones with a joint's dim seam between them
+        scan.at(i, j, k) = i == 12 ? 60 : 900;
+        l.at(i, j, k) = i <= 12 ? 2 : 3;
+      }
+    }
+  const auto before = l.data;
+  TaskContext ctx;
+  auto trimmed = segmentation::trimEdges(l, scan, {}, ctx);
+  ASSERT_TRUE(trimmed) << trimmed.error().message;
+  for (int64_t k = 2; k < 18; ++k)
+    for (int64_t j = 2; j < 18; ++j) {
+      EXPECT_EQ(l.at(4, j, k), 1);  // the plate is its own brightest voxel
+      // The seam faces the other bone, not the background, but at the bones' sides, where it does:
+      // there depth_mm (two layers) of it goes.
+      if (j >= 4 && j < 16 && k >= 4 && k < 16) EXPECT_EQ(l.at(12, j, k), 2);
+    }
+  for (size_t v = 0; v < l.data.size(); ++v)
+    if (l.data[v] != before[v]) EXPECT_EQ(scan.data[v], 60);
+}
+
+TEST(EdgeTrim, GoesNoDeeperThanItsDepth) {
+  // A label reaching 8 voxels into soft tissue beside a bright cube, within the neighbourhood's reach:
+  // every voxel of it is below the fraction, and only depth_mm of it (two layers of 1.5 mm) comes off.
+  image::ScanVolume scan(grid(24));
+  image::LabelVolume l(scan.geom);
+  for (int64_t k = 4; k < 20; ++k)
+    for (int64_t j = 4; j < 20; ++j)
+      for (int64_t i = 4; i < 20; ++i) {
+        scan.at(i, j, k) = i < 12 ? 1000 : 0;
+        l.at(i, j, k) = 1;
+      }
+  TaskContext ctx;
+  segmentation::EdgeTrimParams p;
+  p.reachMm = 15.0;
+  auto trimmed = segmentation::trimEdges(l, scan, p, ctx);
+  ASSERT_TRUE(trimmed) << trimmed.error().message;
+  EXPECT_GT(*trimmed, 0);
+  for (int64_t i = 4; i < 18; ++i) EXPECT_EQ(l.at(i, 12, 12), 1) << i;  // the deep voxels stay
+  EXPECT_EQ(l.at(19, 12, 12), 0);
+  EXPECT_EQ(l.at(18, 12, 12), 0);
+}
+
+TEST(EdgeTrim, RefusesBadParametersAndAnotherGrid) {
+  const image::ScanVolume scan = ballScan();
+  image::LabelVolume l = threshold(scan, 30);
+  const auto before = l.data;
+  TaskContext ctx;
+  for (auto set : {+[](segmentation::EdgeTrimParams& p) { p.fraction = std::nan(""); },
+                   +[](segmentation::EdgeTrimParams& p) { p.fraction = 1.5; },
+                   +[](segmentation::EdgeTrimParams& p) { p.reachMm = -1; },
+                   +[](segmentation::EdgeTrimParams& p) { p.depthMm = INFINITY; }}) {
+    segmentation::EdgeTrimParams p;
+    set(p);
+    EXPECT_FALSE(segmentation::trimEdges(l, scan, p, ctx));
+  }
+  image::ScanVolume other(grid(20));
+  auto r = segmentation::trimEdges(l, other, {}, ctx);
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().message.find("grid"), std::string::npos);
+  EXPECT_EQ(l.data, before);
+  segmentation::EdgeTrimParams off;
+  off.depthMm = 0;
+  EXPECT_EQ(*segmentation::trimEdges(l, scan, off, ctx), 0);
+}

@@ -31,7 +31,9 @@ using test::kSeg;
 // What a user clicks: a bubble in each of a bone's main parts (a vertebra's body and its two sides,
 // a scapula's blade, spine and glenoid), up to `most`. The parts are the bone's voxels clustered by
 // position into `most` groups (k-means from the deepest voxel and then the voxels farthest from the
-// centres so far); each bubble sits at its part's deepest voxel (radius: that depth, 1.5-4 mm).
+// centres so far); each bubble sits in its part's middle, where a user clicks (radius: the depth
+// there, 1.5-4 mm). At each part's deepest voxel instead, the bubbles crowded where the part met the
+// vertebra's body (two of s0002's C3's three 3 voxels apart in it, none in its pillars).
 // Bubbles in only some of a bone's parts lose the others in the race: the fronts of a neighbour
 // seeded nearer reach them first.
 std::string bubblesInParts(const image::LabelVolume& ref, int most) {
@@ -81,16 +83,22 @@ std::string bubblesInParts(const image::LabelVolume& ref, int most) {
         if (count[c]) centres[c] = Vec3{sum[c][0] / count[c], sum[c][1] / count[c], sum[c][2] / count[c]};
     }
     for (int c = 0; c < int(centres.size()); ++c) {
-      int64_t deepest = -1, size = 0;
+      // The part's middle: its voxel nearest its centre among those at least 1.5 mm deep (all of
+      // them in a part thinner than that).
+      int64_t size = 0;
+      float deepest = 0;
       for (size_t n = 0; n < voxels.size(); ++n)
-        if (part[n] == c) {
-          ++size;
-          if (deepest < 0 || depth[voxels[n]] > depth[deepest]) deepest = voxels[n];
-        }
+        if (part[n] == c) ++size, deepest = std::max(deepest, depth[voxels[n]]);
       if (size < 50) continue;  // a sliver of a small bone, not a part
-      const double r = std::clamp(std::sqrt(double(depth[deepest])), 1.5, 4.0);
-      args += " --bubble " + std::to_string(deepest % g.dims[0]) + "," + std::to_string((deepest / g.dims[0]) % g.dims[1]) +
-              "," + std::to_string(deepest / (g.dims[0] * g.dims[1])) + "," + std::to_string(r) + "," +
+      const float deepEnough = std::min(deepest, 1.5f * 1.5f);
+      int64_t middle = -1;
+      double nearest = std::numeric_limits<double>::max();
+      for (size_t n = 0; n < voxels.size(); ++n)
+        if (part[n] == c && depth[voxels[n]] >= deepEnough && far(at[n], centres[c]) < nearest)
+          nearest = far(at[n], centres[c]), middle = voxels[n];
+      const double r = std::clamp(std::sqrt(double(depth[middle])), 1.5, 4.0);
+      args += " --bubble " + std::to_string(middle % g.dims[0]) + "," + std::to_string((middle / g.dims[0]) % g.dims[1]) +
+              "," + std::to_string(middle / (g.dims[0] * g.dims[1])) + "," + std::to_string(r) + "," +
               std::to_string(int(value));
     }
   }

@@ -26,6 +26,13 @@ nlohmann::json readJson(const std::string& path) {
   return nlohmann::json::parse(in);
 }
 
+// The stages of a report's recipe, by name, in order.
+std::vector<std::string> stageIds(const nlohmann::json& report) {
+  std::vector<std::string> ids;
+  for (const auto& s : report["recipe"]["stages"]) ids.push_back(s["stage"]);
+  return ids;
+}
+
 void expectBadInput(const test::CommandResult& r, const std::string& needle) {
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
@@ -187,8 +194,7 @@ TEST_F(CliPhantom, SegmentSolidifyRunsAfterTheSnakeAndKeepsTheTibia) {
                    file("solid.json") + " --set solidify.closing_mm=2 --lower 640");
   ASSERT_EQ(solid.status, 0) << solid.err;
   const auto report = readJson(file("solid.json"));
-  std::vector<std::string> ids;
-  for (const auto& s : report["recipe"]["stages"]) ids.push_back(s["stage"]);
+  const std::vector<std::string> ids = stageIds(report);
   const auto at = std::find(ids.begin(), ids.end(), "solidify");
   ASSERT_NE(at, ids.end());
   EXPECT_EQ(*(at - 1), "fill_holes");  // after the snake and its hole filling, before the clean-up
@@ -214,8 +220,7 @@ TEST_F(CliPhantom, TrimEdgesGoesBeforeTheCleanupAndTakesOffTheHalo) {
                      file("trimmed.json"));
   ASSERT_EQ(trimmed.status, 0) << trimmed.err;
   const auto report = readJson(file("trimmed.json"));
-  std::vector<std::string> ids;
-  for (const auto& s : report["recipe"]["stages"]) ids.push_back(s["stage"]);
+  const std::vector<std::string> ids = stageIds(report);
   const auto at = std::find(ids.begin(), ids.end(), "trim_edges");
   ASSERT_NE(at, ids.end());
   EXPECT_EQ(*(at + 1), "components");

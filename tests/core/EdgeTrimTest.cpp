@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "pipeline/SegmentPipeline.h"
 #include "segmentation/EdgeTrim.h"
 
 using namespace osteo;
@@ -38,16 +39,6 @@ image::LabelVolume threshold(const image::ScanVolume& s, int hu, uint8_t value =
   return l;
 }
 
-double dice(const image::LabelVolume& a, const image::LabelVolume& b) {
-  int64_t both = 0, na = 0, nb = 0;
-  for (size_t v = 0; v < a.data.size(); ++v) {
-    both += a.data[v] && b.data[v];
-    na += a.data[v] != 0;
-    nb += b.data[v] != 0;
-  }
-  return 2.0 * double(both) / double(na + nb);
-}
-
 }  // namespace
 
 TEST(EdgeTrim, TakesOffTheHaloALowThresholdTookAndKeepsTheBone) {
@@ -58,7 +49,7 @@ TEST(EdgeTrim, TakesOffTheHaloALowThresholdTookAndKeepsTheBone) {
   TaskContext ctx;
   auto trimmed = segmentation::trimEdges(l, scan, {}, ctx);
   ASSERT_TRUE(trimmed) << trimmed.error().message;
-  const double was = dice(threshold(scan, 1), truth), now = dice(l, truth);
+  const double was = *pipeline::dice(threshold(scan, 1), 1, truth, 1), now = *pipeline::dice(l, 1, truth, 1);
   std::printf("ball: Dice %.3f -> %.3f, %lld voxels trimmed\n", was, now, static_cast<long long>(*trimmed));
   EXPECT_GT(*trimmed, 100);
   EXPECT_GT(now, was + 0.05);

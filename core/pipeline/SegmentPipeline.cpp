@@ -1,6 +1,7 @@
 #include "pipeline/SegmentPipeline.h"
 #include "pipeline/StageMemory.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <optional>
@@ -43,8 +44,10 @@ struct State {
   // bits when the scan itself is released for the filtered image.
   std::vector<bool> rimBright;
   image::Box rimBox;
-  // The scan on the ROI, kept for trim_edges when the scan itself is released.
+  // The scan on the ROI, kept for the trim_edges stages when the scan itself is released, until the
+  // last of them has run.
   std::optional<image::ScanVolume> trimScan;
+  int64_t trimsLeft = 0;
   std::optional<LabelVolume> labels;  // on the full grid, for the mesh stages
   segmentation::LabelTable table;
   std::optional<surface::LabelSurfaces> surfaces;  // one body per meshed label
@@ -70,7 +73,10 @@ struct State {
   FloatVolume& ensureWork() {
     if (!work) {
       keepRimBright();
-      if (recipe->find<segmentation::EdgeTrimParams>()) trimScan = image::crop(scan.volume, roi);
+      trimsLeft = std::count_if(recipe->stages.begin(), recipe->stages.end(), [](const pipeline::Stage& s) {
+        return std::holds_alternative<segmentation::EdgeTrimParams>(s);
+      });
+      if (trimsLeft) trimScan = image::crop(scan.volume, roi);
       FloatVolume w;
       if (roi.lo == Index3{0, 0, 0} && roi.size() == scan.volume.geom.dims) {
         // The whole scan: converted page by page, never resident twice.
@@ -287,6 +293,7 @@ struct Runner {
     if (!st.trimScan) return badInput("trim_edges needs the scan the label map was segmented from");
     auto trimmed = segmentation::trimEdges(*st.mask, *st.trimScan, p, ctx);
     if (!trimmed) return trimmed.error();
+    if (--st.trimsLeft == 0) st.trimScan.reset();
     return cleanupFigures("voxels_trimmed", *trimmed, *st.mask);
   }
   StageOutcome operator()(const segmentation::JointSplitParams& p) {

@@ -234,6 +234,20 @@ TEST_F(CliPhantom, TrimEdgesGoesBeforeTheCleanupAndTakesOffTheHalo) {
   EXPECT_GT(off, 1000);
   EXPECT_GE(after, before + 0.03);
   EXPECT_GE(after, 0.98);
+  // The report's recipe with a second trim after the first (the scan is kept until the last has run)
+  // replays; the second finds nothing left to trim at the same fraction.
+  auto twice = pipeline::recipeFromJson(report["recipe"]);
+  ASSERT_TRUE(twice) << twice.error().message;
+  twice->stages.insert(twice->stages.begin() + (at - ids.begin()) + 1, twice->stages[size_t(at - ids.begin())]);
+  twice->output = file("twice.nii.gz");
+  ASSERT_TRUE(pipeline::saveRecipe(*twice, file("twice.json")));
+  auto again = cli("run " + file("twice.json") + " --report " + file("twice-report.json"));
+  ASSERT_EQ(again.status, 0) << again.err;
+  std::vector<int64_t> trims;
+  const auto replayed = readJson(file("twice-report.json"));
+  for (const auto& s : replayed["stages"])
+    if (s["stage"] == "trim_edges") trims.push_back(s["result"]["voxels_trimmed"].get<int64_t>());
+  EXPECT_EQ(trims, (std::vector<int64_t>{off, 0}));
 }
 
 TEST_F(CliPhantom, DiceWithoutALabelReportsEveryLabelAtOnce) {

@@ -12,6 +12,7 @@
 #include <QListWidget>
 #include <QMenu>
 #include <QPushButton>
+#include <QScrollArea>
 #include <QSpinBox>
 #include <QTableWidget>
 #include <QStatusBar>
@@ -518,6 +519,9 @@ class SegmentationGuiTest : public QObject {
         }
     window_->commitLabelEdit(segmentation::LabelDelta::between(*window_->labels(), haloed), false, "tibia with a halo");
     raise(window_.get(), "labels");
+    auto* scroll = qobject_cast<QScrollArea*>(window_->findChild<QDockWidget*>("labels")->widget());
+    QVERIFY(scroll);
+    scroll->ensureWidgetVisible(window_->toolPanel()->button("trim-edges"));  // scrolled to, as a user does
     const int64_t before = count(*window_->labels(), phantom::kTibiaLabel);
     typeIntoSpinBox(window_->toolPanel(), "trim-fraction", 0);
     click(window_->toolPanel()->button("trim-edges"));

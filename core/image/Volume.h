@@ -27,6 +27,18 @@ using ScanVolume = Volume<int16_t>;   // CT numbers in HU
 using FloatVolume = Volume<float>;    // filtered intensities, probability maps, level sets
 using LabelVolume = Volume<uint8_t>;   // 0 = background, 1..255 = bone labels (written as uint8 or uint16)
 
+// Whether a face neighbour of voxel `at` inside the grid holds a value `accept` takes.
+template <class T, class Accept>
+bool anyFaceNeighbour(const Volume<T>& v, const Index3& at, Accept accept) {
+  for (int a = 0; a < 3; ++a)
+    for (int s : {-1, 1}) {
+      Index3 nb = at;
+      nb[a] += s;
+      if (nb[a] >= 0 && nb[a] < v.geom.dims[a] && accept(v.at(nb[0], nb[1], nb[2]))) return true;
+    }
+  return false;
+}
+
 template <class Out, class In>
 Volume<Out> convertVolume(const Volume<In>& in) {
   Volume<Out> out;

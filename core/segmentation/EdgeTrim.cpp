@@ -71,14 +71,7 @@ Result<int64_t> trimEdges(image::LabelVolume& labels, const image::ScanVolume& s
           const int64_t v = global(i, j, k);
           if (!labels.data[size_t(v)]) continue;
           const Index3 at{lo[0] + i, lo[1] + j, lo[2] + k};
-          bool facesBackground = false;
-          for (int a = 0; a < 3 && !facesBackground; ++a)
-            for (int s : {-1, 1}) {
-              Index3 nb = at;
-              nb[a] += s;
-              if (nb[a] >= 0 && nb[a] < g.dims[a] && !labels.data[size_t(g.offset(nb[0], nb[1], nb[2]))]) facesBackground = true;
-            }
-          if (!facesBackground) continue;
+          if (!image::anyFaceNeighbour(labels, at, [](uint8_t l) { return l == 0; })) continue;
           const double dark = darkest[size_t(o)], span = double(brightest[size_t(o)]) - dark;
           if (span > 0 && (double(scan.data[size_t(v)]) - dark) < p.fraction * span) off.push_back(v);
         }

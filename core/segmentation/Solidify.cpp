@@ -101,7 +101,8 @@ void fillSurrounded(std::vector<uint8_t>& solid, const Box& b) {
     if (!solid[o] && lines[o] >= kLines) solid[o] = 1;
 }
 
-// The wrap, the closing by a ball of closing_mm, and the cavities it encloses: surrounded voxels, then enclosed in 3D, then (optionally) in axial slices.
+// The wrap, the closing by a ball of closing_mm, and the cavities it encloses: surrounded voxels,
+// then enclosed in 3D, then (optionally) in axial slices.
 Status wrapAndFill(std::vector<uint8_t>& solid, const Box& b, const Geometry& g, const SolidifyParams& p, const TaskContext& ctx) {
   if (p.closingMm > 0) image::closeMm(solid, b.n, g.spacing, p.closingMm);
   if (ctx.cancelled()) return cancelledError();
@@ -261,18 +262,8 @@ Result<int64_t> solidify(image::LabelVolume& labels, uint8_t label, const Solidi
     if (!solid[size_t(o)]) continue;
     const int64_t go = global(o);
     if (labels.data[size_t(go)] != 0) continue;
-    const int64_t i = go % g.dims[0], j = (go / g.dims[0]) % g.dims[1], k = go / (g.dims[0] * g.dims[1]);
-    bool nearOther = false;
-    const Index3 c{i, j, k};
-    for (int a = 0; a < 3 && !nearOther; ++a)
-      for (int s : {-1, 1}) {
-        Index3 nb = c;
-        nb[a] += s;
-        if (nb[a] < 0 || nb[a] >= g.dims[a]) continue;
-        const uint8_t v = labels.data[size_t(g.offset(nb[0], nb[1], nb[2]))];
-        if (v != 0 && v != label) nearOther = true;
-      }
-    if (nearOther) continue;
+    const Index3 at{go % g.dims[0], (go / g.dims[0]) % g.dims[1], go / (g.dims[0] * g.dims[1])};
+    if (image::anyFaceNeighbour(labels, at, [label](uint8_t v) { return v != 0 && v != label; })) continue;
     labels.data[size_t(go)] = label;
     ++added;
   }

@@ -597,7 +597,7 @@ void MainWindow::splitJoints() {
 }
 
 void MainWindow::trimEdges() {
-  const segmentation::EdgeTrimParams p = toolPanel_->trimParams();
+  const segmentation::EdgeTrimParams p = toolPanel_->trimParams(labelPanel_->activeLabel());
   std::shared_ptr<const image::ScanVolume> scan = doc_.volume();
   editAllLabels(
       tr("Trimming edges..."), tr("Trim edges"), pipeline::stageToJson(p),

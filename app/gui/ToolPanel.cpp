@@ -129,9 +129,10 @@ ToolPanel::ToolPanel(const std::vector<std::unique_ptr<LabelTool>>& tools, QWidg
                                "bone between them (the joint), undoable"));
   cleanRow->addWidget(joints, 4, 0, 1, 2);
   auto* trim = makeButton("trim-edges", tr("Trim edges"),
-                          tr("Every label: the partial-volume halo off its surface (voxels facing the background "
-                             "that read below the fraction of the way from the darkest to the brightest voxel "
-                             "within 3 mm), up to 3 mm deep, undoable"));
+                          tr("Every label (or the active one): the partial-volume halo off its surface (voxels "
+                             "facing the background that read below the fraction of the way from the darkest to the "
+                             "brightest voxel within 3 mm, or from the soft tissue to the bone), up to 3 mm deep, "
+                             "undoable"));
   trimFraction_ = new QDoubleSpinBox;
   trimFraction_->setObjectName("trim-fraction");
   trimFraction_->setRange(0, 1);
@@ -141,8 +142,17 @@ ToolPanel::ToolPanel(const std::vector<std::unique_ptr<LabelTool>>& tools, QWidg
   trimFraction_->setPrefix(tr("below "));
   trimFraction_->setToolTip(tr("Surface voxels below this fraction of the way from the soft tissue to the cortex "
                                "around them are trimmed (0 = none)"));
+  trimTissues_ = new QCheckBox(tr("against tissues"));
+  trimTissues_->setObjectName("trim-tissues");
+  trimTissues_->setToolTip(tr("Measure each voxel's share of bone, from the median of the soft tissue within 3 mm to "
+                              "that of the label's inner voxels, instead of from the darkest to the brightest voxel "
+                              "(0.50: the voxels less than half bone go)"));
+  trimActiveOnly_ = new QCheckBox(tr("active label only"));
+  trimActiveOnly_->setObjectName("trim-active-only");
   cleanRow->addWidget(trim, 5, 0);
   cleanRow->addWidget(trimFraction_, 5, 1);
+  cleanRow->addWidget(trimTissues_, 6, 0);
+  cleanRow->addWidget(trimActiveOnly_, 6, 1);
   connect(trim, &QPushButton::clicked, this, [this] { emit trimEdges(); });
   connect(split, &QPushButton::clicked, this, [this] { emit splitAbove(); });
   connect(joints, &QPushButton::clicked, this, [this] { emit splitJoints(); });
@@ -171,9 +181,11 @@ segmentation::SolidifyParams ToolPanel::solidifyParams() const {
   return p;
 }
 
-segmentation::EdgeTrimParams ToolPanel::trimParams() const {
+segmentation::EdgeTrimParams ToolPanel::trimParams(uint8_t activeLabel) const {
   segmentation::EdgeTrimParams p;
   p.fraction = trimFraction_->value();
+  if (trimTissues_->isChecked()) p.scale = "tissues";
+  if (trimActiveOnly_->isChecked()) p.labels = {activeLabel};
   return p;
 }
 

@@ -35,7 +35,7 @@ class ToolPanel : public QWidget {
   void setErasing(bool erase);
   QDoubleSpinBox* sizeBox() const { return size_; }
   segmentation::SolidifyParams solidifyParams() const;
-  segmentation::EdgeTrimParams trimParams() const;
+  segmentation::EdgeTrimParams trimParams(uint8_t activeLabel) const;  // every label, or the active one
   QPushButton* button(const QString& name) const;  // by object name, for tests
 
  signals:
@@ -62,6 +62,8 @@ class ToolPanel : public QWidget {
   QDoubleSpinBox* closing_ = nullptr;
   QDoubleSpinBox* rim_ = nullptr;
   QDoubleSpinBox* trimFraction_ = nullptr;
+  QCheckBox* trimTissues_ = nullptr;
+  QCheckBox* trimActiveOnly_ = nullptr;
 };
 
 }  // namespace osteo::app

@@ -1,6 +1,7 @@
 #include "segmentation/EdgeTrim.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -30,6 +31,13 @@ void extremeAlong(std::vector<int16_t>& a, const Index3& n, int axis, int64_t h,
   });
 }
 
+// The median of `values` (not empty); reorders them.
+double median(std::vector<int16_t>& values) {
+  auto mid = values.begin() + std::ptrdiff_t(values.size() / 2);
+  std::nth_element(values.begin(), mid, values.end());
+  return *mid;
+}
+
 }  // namespace
 
 Result<int64_t> trimEdges(image::LabelVolume& labels, const image::ScanVolume& scan, const EdgeTrimParams& p,
@@ -37,9 +45,17 @@ Result<int64_t> trimEdges(image::LabelVolume& labels, const image::ScanVolume& s
   if (!(p.fraction >= 0 && p.fraction <= 1)) return badInput("trim_edges: fraction must be a number in [0, 1]");
   if (!(p.reachMm >= 0) || !std::isfinite(p.reachMm)) return badInput("trim_edges: reach_mm must be a finite number >= 0");
   if (!(p.depthMm >= 0) || !std::isfinite(p.depthMm)) return badInput("trim_edges: depth_mm must be a finite number >= 0");
+  const bool tissues = p.scale == "tissues";
+  if (!tissues && p.scale != "extremes") return badInput("trim_edges: scale must be extremes or tissues, not '" + p.scale + "'");
+  std::array<bool, 256> trims{};
+  for (int l : p.labels) {
+    if (l < 1 || l > 255) return badInput("trim_edges: labels must be label values in [1, 255]");
+    trims[size_t(l)] = true;
+  }
+  if (p.labels.empty()) trims.fill(true);
   const Geometry& g = labels.geom;
   if (scan.geom.dims != g.dims) return badInput("trim_edges: the scan and the label map are not on one grid");
-  const image::Box found = image::boundsOf(labels, [](uint8_t v) { return v != 0; });
+  const image::Box found = image::boundsOf(labels, [&](uint8_t v) { return v != 0 && trims[v]; });
   const double finest = std::min({g.spacing[0], g.spacing[1], g.spacing[2]});
   const int64_t layers = int64_t(std::floor(p.depthMm / finest + 1e-3));
   if (found.holdsNothing() || p.fraction == 0 || layers == 0) return int64_t(0);
@@ -51,28 +67,66 @@ Result<int64_t> trimEdges(image::LabelVolume& labels, const image::ScanVolume& s
     n[a] = std::min<int64_t>(g.dims[a] - 1, found.hi[a] + h[a]) - lo[a] + 1;
   }
   auto global = [&](int64_t i, int64_t j, int64_t k) { return g.offset(lo[0] + i, lo[1] + j, lo[2] + k); };
-  std::vector<int16_t> darkest(size_t(n[0] * n[1] * n[2]));
-  for (int64_t k = 0, o = 0; k < n[2]; ++k)
-    for (int64_t j = 0; j < n[1]; ++j)
-      for (int64_t i = 0; i < n[0]; ++i) darkest[size_t(o++)] = scan.data[size_t(global(i, j, k))];
-  std::vector<int16_t> brightest = darkest;
-  for (int a = 0; a < 3; ++a) {
-    extremeAlong(darkest, n, a, h[a], [](int16_t x, int16_t y) { return std::min(x, y); });
-    extremeAlong(brightest, n, a, h[a], [](int16_t x, int16_t y) { return std::max(x, y); });
-    if (ctx.cancelled()) return cancelledError();
+  std::vector<int16_t> darkest, brightest;
+  if (!tissues) {
+    darkest.resize(size_t(n[0] * n[1] * n[2]));
+    for (int64_t k = 0, o = 0; k < n[2]; ++k)
+      for (int64_t j = 0; j < n[1]; ++j)
+        for (int64_t i = 0; i < n[0]; ++i) darkest[size_t(o++)] = scan.data[size_t(global(i, j, k))];
+    brightest = darkest;
+    for (int a = 0; a < 3; ++a) {
+      extremeAlong(darkest, n, a, h[a], [](int16_t x, int16_t y) { return std::min(x, y); });
+      extremeAlong(brightest, n, a, h[a], [](int16_t x, int16_t y) { return std::max(x, y); });
+      if (ctx.cancelled()) return cancelledError();
+    }
   }
+  // The soft tissue and the bone around a surface voxel, as medians over the box within reach of it.
+  std::vector<uint8_t> inner;
+  std::vector<int16_t> soft, bone;
+  auto tissuesAround = [&](const Index3& at, uint8_t label, double& dark, double& span) {
+    soft.clear();
+    bone.clear();
+    for (int64_t k = std::max(lo[2], at[2] - h[2]); k <= std::min(lo[2] + n[2] - 1, at[2] + h[2]); ++k)
+      for (int64_t j = std::max(lo[1], at[1] - h[1]); j <= std::min(lo[1] + n[1] - 1, at[1] + h[1]); ++j)
+        for (int64_t i = std::max(lo[0], at[0] - h[0]); i <= std::min(lo[0] + n[0] - 1, at[0] + h[0]); ++i) {
+          const int64_t v = g.offset(i, j, k);
+          const uint8_t l = labels.data[size_t(v)];
+          if (!l) soft.push_back(scan.data[size_t(v)]);
+          else if (l == label && inner[size_t(((k - lo[2]) * n[1] + (j - lo[1])) * n[0] + (i - lo[0]))]) bone.push_back(scan.data[size_t(v)]);
+        }
+    if (soft.empty() || bone.empty()) return false;
+    dark = median(soft);
+    span = median(bone) - dark;
+    return true;
+  };
   int64_t trimmed = 0;
   for (int64_t layer = 0; layer < layers; ++layer) {
+    if (tissues) {  // the labels' inner voxels as this layer's surface leaves them
+      inner.assign(size_t(n[0] * n[1] * n[2]), 0);
+      for (int64_t k = 0, o = 0; k < n[2]; ++k)
+        for (int64_t j = 0; j < n[1]; ++j)
+          for (int64_t i = 0; i < n[0]; ++i, ++o) {
+            const uint8_t l = labels.data[size_t(global(i, j, k))];
+            inner[size_t(o)] = l && !image::anyFaceNeighbour(labels, {lo[0] + i, lo[1] + j, lo[2] + k}, [l](uint8_t x) { return x != l; });
+          }
+    }
     // Judged all before any is taken off: a layer is the surface as it stood.
     std::vector<int64_t> off;
     for (int64_t k = 0, o = 0; k < n[2]; ++k)
       for (int64_t j = 0; j < n[1]; ++j)
         for (int64_t i = 0; i < n[0]; ++i, ++o) {
           const int64_t v = global(i, j, k);
-          if (!labels.data[size_t(v)]) continue;
+          const uint8_t l = labels.data[size_t(v)];
+          if (!l || !trims[l]) continue;
           const Index3 at{lo[0] + i, lo[1] + j, lo[2] + k};
-          if (!image::anyFaceNeighbour(labels, at, [](uint8_t l) { return l == 0; })) continue;
-          const double dark = darkest[size_t(o)], span = double(brightest[size_t(o)]) - dark;
+          if (!image::anyFaceNeighbour(labels, at, [](uint8_t x) { return x == 0; })) continue;
+          double dark = 0, span = 0;
+          if (tissues) {
+            if (!tissuesAround(at, l, dark, span)) continue;
+          } else {
+            dark = darkest[size_t(o)];
+            span = double(brightest[size_t(o)]) - dark;
+          }
           if (span > 0 && (double(scan.data[size_t(v)]) - dark) < p.fraction * span) off.push_back(v);
         }
     for (int64_t v : off) labels.data[size_t(v)] = 0;

@@ -546,6 +546,37 @@ class SegmentationGuiTest : public QObject {
     screenshot(window_.get(), "segmentation-trim-edges");
     window_->undoStack()->undo();
     QCOMPARE(count(*window_->labels(), phantom::kTibiaLabel), before);
+    // Against the tissues, the active label only: with another label active nothing changes; with the
+    // tibia's, the voxels less than half bone go and the bone stays.
+    auto* tissues = window_->toolPanel()->findChild<QCheckBox*>("trim-tissues");
+    auto* activeOnly = window_->toolPanel()->findChild<QCheckBox*>("trim-active-only");
+    QVERIFY(tissues && activeOnly);
+    scroll->ensureWidgetVisible(activeOnly);
+    for (QCheckBox* box : {tissues, activeOnly})  // on the box itself, left of its text
+      QTest::mouseClick(box, Qt::LeftButton, {}, QPoint(8, box->height() / 2));
+    QVERIFY(tissues->isChecked() && activeOnly->isChecked());
+    typeIntoSpinBox(window_->toolPanel(), "trim-fraction", 0.5);
+    window_->labelPanel()->setActiveLabel(phantom::kFibulaLabel);
+    click(window_->toolPanel()->button("trim-edges"));
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->busy(), 20000);
+    QTRY_VERIFY(window_->statusBar()->currentMessage().contains("nothing to trim"));
+    QCOMPARE(count(*window_->labels(), phantom::kTibiaLabel), before);
+    window_->labelPanel()->setActiveLabel(phantom::kTibiaLabel);
+    click(window_->toolPanel()->button("trim-edges"));
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->busy(), 20000);
+    haloLeft = boneLost = 0;
+    for (size_t o = 0; o < ph.truth.data.size(); ++o) {
+      const bool labelled = window_->labels()->data[o] == phantom::kTibiaLabel;
+      haloLeft += labelled && ph.truth.data[o] != phantom::kTibiaLabel;
+      boneLost += !labelled && ph.truth.data[o] == phantom::kTibiaLabel;
+    }
+    std::printf("against the tissues, the tibia only: %lld of the halo left, %lld of the bone lost\n", (long long)haloLeft,
+                (long long)boneLost);
+    QVERIFY(haloLeft < halo / 5);
+    QVERIFY(boneLost < truth / 100);
+    screenshot(window_.get(), "segmentation-trim-edges-tissues");
+    window_->undoStack()->undo();
+    QCOMPARE(count(*window_->labels(), phantom::kTibiaLabel), before);
   }
 
   // File > Load reference labels: the phantom's truth, typed into the file dialog; the label panel

@@ -1,6 +1,7 @@
 // The edge trim: the partial-volume halo a low threshold takes comes off, the bone itself stays.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "pipeline/SegmentPipeline.h"
@@ -109,6 +110,55 @@ TEST(EdgeTrim, GoesNoDeeperThanItsDepth) {
   EXPECT_EQ(l.at(18, 12, 12), 0);
 }
 
+// A vertebra-like bone at 1.5 mm: cancellous inside (400 HU) under a cortex dimmed to 300 HU, in
+// 40 HU soft tissue, with two halo layers a low threshold took: 150 HU (a quarter bone, by the mix
+// of 40 and 400) and outside it 100 HU. Against the extremes the halo is above 0.15 of the way and
+// stays; against the tissues, the outer voxel in every face is below half bone and goes, one layer
+// as depth_mm says; the second label, not listed, is not touched.
+TEST(EdgeTrim, AgainstTheTissuesTakesTheVoxelsMostlySoftTissue) {
+  image::ScanVolume scan(grid(40));
+  image::LabelVolume l(scan.geom);
+  std::fill(scan.data.begin(), scan.data.end(), int16_t(40));
+  auto box = [&](int64_t i0, uint8_t label) {
+    for (int64_t k = 4; k < 36; ++k)
+      for (int64_t j = 4; j < 36; ++j)
+        for (int64_t i = i0; i < i0 + 16; ++i) {
+          const int64_t in = std::min({i - i0, i0 + 15 - i, j - 4, 35 - j, k - 4, 35 - k});  // layers from the face
+          scan.at(i, j, k) = int16_t(in == 0 ? 100 : in == 1 ? 150 : in == 2 ? 300 : 400);
+          l.at(i, j, k) = label;
+        }
+  };
+  box(2, 1);
+  box(22, 2);
+  TaskContext ctx;
+  segmentation::EdgeTrimParams extremes;
+  image::LabelVolume kept = l;
+  EXPECT_EQ(*segmentation::trimEdges(kept, scan, extremes, ctx), 0);  // 100 HU is 0.17 of the way from 40 to 400
+  segmentation::EdgeTrimParams p;
+  p.scale = "tissues";
+  p.fraction = 0.5;
+  p.depthMm = 1.5;
+  p.labels = {1};
+  const auto before = l.data;
+  auto trimmed = segmentation::trimEdges(l, scan, p, ctx);
+  ASSERT_TRUE(trimmed) << trimmed.error().message;
+  EXPECT_GT(*trimmed, 0);
+  for (size_t v = 0; v < l.data.size(); ++v) {
+    if (before[v] == 2) EXPECT_EQ(l.data[v], 2);
+    if (before[v] == 1 && !l.data[v]) EXPECT_EQ(scan.data[v], 100);  // only the outer layer
+    if (before[v] == 1 && scan.data[v] >= 150) EXPECT_EQ(l.data[v], 1);
+  }
+  EXPECT_EQ(l.at(2, 20, 20), 0);  // the outer face voxel, towards the background
+  EXPECT_EQ(l.at(10, 20, 4), 0);
+  EXPECT_EQ(l.at(17, 20, 20), 0);  // the face towards the other bone, across 4 voxels of soft tissue
+  // A plate with no inner voxels (thinner than the blur) is not measured: nothing comes off it.
+  image::LabelVolume plate(scan.geom);
+  for (int64_t k = 4; k < 36; ++k)
+    for (int64_t j = 4; j < 36; ++j) plate.at(20, j, k) = 1;
+  p.labels = {};
+  EXPECT_EQ(*segmentation::trimEdges(plate, scan, p, ctx), 0);
+}
+
 TEST(EdgeTrim, RefusesBadParametersAndAnotherGrid) {
   const image::ScanVolume scan = ballScan();
   image::LabelVolume l = threshold(scan, 30);
@@ -117,7 +167,10 @@ TEST(EdgeTrim, RefusesBadParametersAndAnotherGrid) {
   for (auto set : {+[](segmentation::EdgeTrimParams& p) { p.fraction = std::nan(""); },
                    +[](segmentation::EdgeTrimParams& p) { p.fraction = 1.5; },
                    +[](segmentation::EdgeTrimParams& p) { p.reachMm = -1; },
-                   +[](segmentation::EdgeTrimParams& p) { p.depthMm = INFINITY; }}) {
+                   +[](segmentation::EdgeTrimParams& p) { p.depthMm = INFINITY; },
+                   +[](segmentation::EdgeTrimParams& p) { p.scale = "median"; },
+                   +[](segmentation::EdgeTrimParams& p) { p.labels = {0}; },
+                   +[](segmentation::EdgeTrimParams& p) { p.labels = {3, 256}; }}) {
     segmentation::EdgeTrimParams p;
     set(p);
     EXPECT_FALSE(segmentation::trimEdges(l, scan, p, ctx));

@@ -238,6 +238,7 @@ const std::vector<Case> kCases = {
     {"bubble_label_256", [](auto& d) { return seg(d, "--bubble 12,12,8,2,256"); }, "--bubble label"},
     {"bubble_six_numbers", [](auto& d) { return seg(d, "--bubble 12,12,8,2,6,7"); }, "i,j,k,radius_mm,label"},
     {"trim_edges_fraction_nan", [](auto& d) { return seg(d, "--trim-edges --set trim_edges.fraction=nan"); }, "fraction"},
+    {"trim_edges_scale_unknown", [](auto& d) { return seg(d, "--trim-edges --set trim_edges.scale=median"); }, "scale"},
     {"split_joints_band_nan", [](auto& d) { return seg(d, "--split-joints --set split_joints.band_mm=nan"); }, "band_mm"},
     {"strokes_missing", [](auto& d) { return seg(d, "--strokes " + d.file("none.nii.gz")); }, "none.nii.gz"},
     {"strokes_of_one_class", [](auto& d) { return seg(d, "--strokes " + labels(d)); }, "both bone (1) and not bone (2)"},

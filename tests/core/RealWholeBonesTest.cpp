@@ -187,14 +187,14 @@ TEST(TotalSegNeck, EveryBoneInOneRunDicePerBone) {
     const auto bones = segmentNeck(id, &seconds);
     std::printf("%s: %zu bones in %.1f s\n", id.c_str(), bones.size(), seconds);
     ASSERT_FALSE(bones.empty());
-    // Reached: the clavicles, s0002's left scapula (0.851), C4 and C5 (0.859, 0.873; 0.841 and 0.844
-    // before the edge trim and the bubbles in each part's middle), s0003's right scapula (0.859) and
-    // its C2-C7 (0.917-0.938). Not reached: s0002's C2, C3, C6 and C7 (0.798-0.828), its right
-    // scapula (0.831) and s0003's left (0.845). With bubbles at the deepest voxels 25 mm apart instead
-    // of one in each part, s0002's C2-C7 were 0.635-0.827 and s0003's C7 0.827. These floors keep
-    // what is reached.
+    // Reached: the clavicles, s0002's left scapula (0.851) and C2-C6 (0.859-0.936; 0.798-0.873 before
+    // the vertebrae's second trim, against the tissues), s0003's right scapula (0.859) and its C2-C7
+    // (0.868-0.922; 0.917-0.938 before it). Not reached: s0002's C7 (0.834), its right scapula (0.831)
+    // and s0003's left (0.845). With bubbles at the deepest voxels 25 mm apart instead of one in each
+    // part, s0002's C2-C7 were 0.635-0.827 and s0003's C7 0.827. These floors keep what is reached.
     const std::set<std::string> reached =
-        id == "s0002" ? std::set<std::string>{"clavicula_left", "clavicula_right", "scapula_left", "vertebrae_C4", "vertebrae_C5"}
+        id == "s0002" ? std::set<std::string>{"clavicula_left", "clavicula_right", "scapula_left", "vertebrae_C2",
+                                              "vertebrae_C3", "vertebrae_C4", "vertebrae_C5", "vertebrae_C6"}
                       : std::set<std::string>{"clavicula_left", "clavicula_right", "scapula_right", "vertebrae_C2",
                                               "vertebrae_C3", "vertebrae_C4", "vertebrae_C5", "vertebrae_C6", "vertebrae_C7"};
     for (const char* b : {"clavicula_left", "clavicula_right", "scapula_left", "scapula_right", "vertebrae_C2",

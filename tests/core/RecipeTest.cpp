@@ -189,8 +189,16 @@ TEST(Presets, TheSevenBonesCarryTheReferenceParameters) {
   EXPECT_EQ(neck->labelTable.find(14)->name, "C7");
   EXPECT_FALSE(neck->find<segmentation::SolidifyParams>()->sliceFill);
   EXPECT_FALSE(neck->find<segmentation::SolidifyParams>()->surroundFill);
-  ASSERT_TRUE(neck->find<segmentation::EdgeTrimParams>());  // the partial-volume halo off the small bones
-  EXPECT_EQ(neck->find<segmentation::EdgeTrimParams>()->fraction, 0.15);
+  std::vector<segmentation::EdgeTrimParams> trims;  // the partial-volume halo off the small bones
+  for (const auto& st : neck->stages)
+    if (const auto* t = std::get_if<segmentation::EdgeTrimParams>(&st)) trims.push_back(*t);
+  ASSERT_EQ(trims.size(), 2u);
+  EXPECT_EQ(trims[0].fraction, 0.15);
+  EXPECT_EQ(trims[0].scale, "extremes");
+  EXPECT_TRUE(trims[0].labels.empty());
+  EXPECT_EQ(trims[1].scale, "tissues");  // then the vertebrae's voxels mostly soft tissue
+  EXPECT_EQ(trims[1].fraction, 0.5);
+  EXPECT_EQ(trims[1].labels, (std::vector<int>{8, 9, 10, 11, 12, 13, 14, 15, 16, 17}));
   EXPECT_FALSE(spine->find<segmentation::SolidifyParams>()->surroundFill);  // nor is the spinal canal
   for (const auto* r : {&*skull, &*spine, &*neck, &*mandible})  // a rim would close the arch's ring around the canal
     EXPECT_EQ(r->find<segmentation::SolidifyParams>()->rimMm, 0) << r->label.name;

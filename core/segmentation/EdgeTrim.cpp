@@ -92,7 +92,8 @@ Result<int64_t> trimEdges(image::LabelVolume& labels, const image::ScanVolume& s
           const int64_t v = g.offset(i, j, k);
           const uint8_t l = labels.data[size_t(v)];
           if (!l) soft.push_back(scan.data[size_t(v)]);
-          else if (l == label && inner[size_t(((k - lo[2]) * n[1] + (j - lo[1])) * n[0] + (i - lo[0]))]) bone.push_back(scan.data[size_t(v)]);
+          else if (l == label && inner[size_t(((k - lo[2]) * n[1] + (j - lo[1])) * n[0] + (i - lo[0]))])
+            bone.push_back(scan.data[size_t(v)]);
         }
     if (soft.empty() || bone.empty()) return false;
     dark = median(soft);
@@ -107,7 +108,8 @@ Result<int64_t> trimEdges(image::LabelVolume& labels, const image::ScanVolume& s
         for (int64_t j = 0; j < n[1]; ++j)
           for (int64_t i = 0; i < n[0]; ++i, ++o) {
             const uint8_t l = labels.data[size_t(global(i, j, k))];
-            inner[size_t(o)] = l && !image::anyFaceNeighbour(labels, {lo[0] + i, lo[1] + j, lo[2] + k}, [l](uint8_t x) { return x != l; });
+            const Index3 at{lo[0] + i, lo[1] + j, lo[2] + k};
+            inner[size_t(o)] = l && !image::anyFaceNeighbour(labels, at, [l](uint8_t x) { return x != l; });
           }
     }
     // Judged all before any is taken off: a layer is the surface as it stood.

@@ -149,6 +149,7 @@ ToolPanel::ToolPanel(const std::vector<std::unique_ptr<LabelTool>>& tools, QWidg
                               "(0.50: the voxels less than half bone go)"));
   trimActiveOnly_ = new QCheckBox(tr("active label only"));
   trimActiveOnly_->setObjectName("trim-active-only");
+  trimActiveOnly_->setToolTip(tr("Trim the active label's surface only; the other labels stay as they are"));
   cleanRow->addWidget(trim, 5, 0);
   cleanRow->addWidget(trimFraction_, 5, 1);
   cleanRow->addWidget(trimTissues_, 6, 0);

@@ -114,7 +114,10 @@ Result<int64_t> trimEdges(image::LabelVolume& labels, const image::ScanVolume& s
     }
     // Judged all before any is taken off: a layer is the surface as it stood.
     std::vector<int64_t> off;
-    for (int64_t k = 0, o = 0; k < n[2]; ++k)
+    for (int64_t k = 0, o = 0; k < n[2]; ++k) {
+      // Against the tissues each surface voxel reads its whole neighbourhood: a wide reach is slow.
+      if (ctx.cancelled()) return cancelledError();
+      ctx.progress((double(layer) + double(k) / double(n[2])) / double(layers), "trimming edges");
       for (int64_t j = 0; j < n[1]; ++j)
         for (int64_t i = 0; i < n[0]; ++i, ++o) {
           const int64_t v = global(i, j, k);
@@ -131,6 +134,7 @@ Result<int64_t> trimEdges(image::LabelVolume& labels, const image::ScanVolume& s
           }
           if (span > 0 && (double(scan.data[size_t(v)]) - dark) < p.fraction * span) off.push_back(v);
         }
+    }
     for (int64_t v : off) labels.data[size_t(v)] = 0;
     trimmed += int64_t(off.size());
     if (off.empty()) break;

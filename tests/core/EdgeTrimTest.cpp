@@ -183,4 +183,14 @@ TEST(EdgeTrim, RefusesBadParametersAndAnotherGrid) {
   segmentation::EdgeTrimParams off;
   off.depthMm = 0;
   EXPECT_EQ(*segmentation::trimEdges(l, scan, off, ctx), 0);
+  // Cancelled (the GUI's job), a wide reach against the tissues stops at once and changes nothing.
+  segmentation::EdgeTrimParams wide;
+  wide.scale = "tissues";
+  wide.reachMm = 50;
+  TaskContext cancelled;
+  cancelled.cancel();
+  auto r2 = segmentation::trimEdges(l, scan, wide, cancelled);
+  ASSERT_FALSE(r2);
+  EXPECT_EQ(r2.error().kind, ErrorKind::Cancelled);
+  EXPECT_EQ(l.data, before);
 }

@@ -26,7 +26,7 @@ namespace osteo::segmentation {
 struct EdgeTrimParams {
   static constexpr const char* kStage = "trim_edges";
   static constexpr int kVersion = 2;
-  double fraction = 0.15;  // of the way from the neighbourhood's darkest voxel to its brightest
+  double fraction = 0.15;  // of the way along the scale
   double reachMm = 3.0;    // the neighbourhood: this far from the voxel along each axis
   double depthMm = 3.0;    // how deep under the label's surface the trim may go
   std::string scale = "extremes";  // or "tissues"

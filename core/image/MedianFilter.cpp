@@ -1,8 +1,8 @@
 #include "image/MedianFilter.h"
 
-#include <algorithm>
 #include <vector>
 
+#include "base/Median.h"
 #include "base/Parallel.h"
 #include "image/Neighbourhood.h"
 #include "image/SliceWise.h"
@@ -26,9 +26,7 @@ FloatVolume median(const FloatVolume& in, int size, bool threaded, const TaskCon
         for (int64_t b = j - r[1]; b <= j + r[1]; ++b)
           for (int64_t a = i - r[0]; a <= i + r[0]; ++a)
             win.push_back(in.at(clampIndex(a, d[0]), clampIndex(b, d[1]), clampIndex(c, d[2])));
-      auto mid = win.begin() + win.size() / 2;
-      std::nth_element(win.begin(), mid, win.end());
-      out.at(i, j, k) = *mid;
+      out.at(i, j, k) = medianInPlace(win);
     }
   };
   if (threaded)

@@ -13,6 +13,7 @@
 #include <optional>
 #include <tuple>
 
+#include "base/Median.h"
 #include "base/Parallel.h"
 #include "io/DicomParser.h"
 #include "io/HeaderCheck.h"
@@ -280,11 +281,7 @@ Result<Scan> readDicomFiles(const std::vector<std::string>& files, const std::st
   std::vector<double> gaps;
   for (size_t i = 1; i < headers.size(); ++i) gaps.push_back(info.slicePositionsMm[i] - info.slicePositionsMm[i - 1]);
   double spacing = info.sliceThicknessMm > 0 ? info.sliceThicknessMm : 1.0;
-  if (!gaps.empty()) {
-    std::vector<double> sorted = gaps;
-    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-    spacing = sorted[sorted.size() / 2];
-  }
+  if (!gaps.empty()) spacing = medianInPlace(gaps);
   info.sliceSpacingMm = spacing;
 
   Geometry& g = scan.volume.geom;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "base/Median.h"
 #include "base/Parallel.h"
 #include "image/Crop.h"
 
@@ -29,13 +30,6 @@ void extremeAlong(std::vector<int16_t>& a, const Index3& n, int axis, int64_t h,
       a[size_t(first + t * stride)] = e;
     }
   });
-}
-
-// The median of `values` (not empty); reorders them.
-double median(std::vector<int16_t>& values) {
-  auto mid = values.begin() + std::ptrdiff_t(values.size() / 2);
-  std::nth_element(values.begin(), mid, values.end());
-  return *mid;
 }
 
 }  // namespace
@@ -96,8 +90,8 @@ Result<int64_t> trimEdges(image::LabelVolume& labels, const image::ScanVolume& s
             bone.push_back(scan.data[size_t(v)]);
         }
     if (soft.empty() || bone.empty()) return false;
-    dark = median(soft);
-    span = median(bone) - dark;
+    dark = medianInPlace(soft);
+    span = double(medianInPlace(bone)) - dark;
     return true;
   };
   int64_t trimmed = 0;

@@ -74,20 +74,19 @@ Result<int64_t> trimEdges(image::LabelVolume& labels, const image::ScanVolume& s
       if (ctx.cancelled()) return cancelledError();
     }
   }
-  // The soft tissue and the bone around a surface voxel, as medians over the box within reach of it.
+  // The soft tissue and the bone around the box's voxel (i, j, k), as medians over the box within reach.
   std::vector<uint8_t> inner;
   std::vector<int16_t> soft, bone;
-  auto tissuesAround = [&](const Index3& at, uint8_t label, double& dark, double& span) {
+  auto tissuesAround = [&](int64_t i, int64_t j, int64_t k, uint8_t label, double& dark, double& span) {
     soft.clear();
     bone.clear();
-    for (int64_t k = std::max(lo[2], at[2] - h[2]); k <= std::min(lo[2] + n[2] - 1, at[2] + h[2]); ++k)
-      for (int64_t j = std::max(lo[1], at[1] - h[1]); j <= std::min(lo[1] + n[1] - 1, at[1] + h[1]); ++j)
-        for (int64_t i = std::max(lo[0], at[0] - h[0]); i <= std::min(lo[0] + n[0] - 1, at[0] + h[0]); ++i) {
-          const int64_t v = g.offset(i, j, k);
+    for (int64_t c = std::max<int64_t>(0, k - h[2]); c <= std::min(n[2] - 1, k + h[2]); ++c)
+      for (int64_t b = std::max<int64_t>(0, j - h[1]); b <= std::min(n[1] - 1, j + h[1]); ++b)
+        for (int64_t a = std::max<int64_t>(0, i - h[0]); a <= std::min(n[0] - 1, i + h[0]); ++a) {
+          const int64_t v = global(a, b, c);
           const uint8_t l = labels.data[size_t(v)];
           if (!l) soft.push_back(scan.data[size_t(v)]);
-          else if (l == label && inner[size_t(((k - lo[2]) * n[1] + (j - lo[1])) * n[0] + (i - lo[0]))])
-            bone.push_back(scan.data[size_t(v)]);
+          else if (l == label && inner[size_t((c * n[1] + b) * n[0] + a)]) bone.push_back(scan.data[size_t(v)]);
         }
     if (soft.empty() || bone.empty()) return false;
     dark = medianInPlace(soft);
@@ -121,7 +120,7 @@ Result<int64_t> trimEdges(image::LabelVolume& labels, const image::ScanVolume& s
           if (!image::anyFaceNeighbour(labels, at, [](uint8_t x) { return x == 0; })) continue;
           double dark = 0, span = 0;
           if (tissues) {
-            if (!tissuesAround(at, l, dark, span)) continue;
+            if (!tissuesAround(i, j, k, l, dark, span)) continue;
           } else {
             dark = darkest[size_t(o)];
             span = double(brightest[size_t(o)]) - dark;

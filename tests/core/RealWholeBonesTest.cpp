@@ -192,6 +192,12 @@ TEST(TotalSegNeck, EveryBoneInOneRunDicePerBone) {
     // (0.868-0.922; 0.917-0.938 before it). Not reached: s0002's C7 (0.834), its right scapula (0.831)
     // and s0003's left (0.845). With bubbles at the deepest voxels 25 mm apart instead of one in each
     // part, s0002's C2-C7 were 0.635-0.827 and s0003's C7 0.827. These floors keep what is reached.
+    // Why the three are not: s0002's scapulae each reach into bone at the scan's bottom edge (above
+    // 200 HU, touching no reference bone but that scapula) which the reference leaves unlabelled, 823
+    // of the right one's voxels (scored without it, 0.933 and the left 0.938); s0003's left scapula's
+    // blade, where the field of view cuts it, is ours column by column where it reads above the
+    // preset's 180 HU, and the reference's 1.5 times as wide there; T1 takes s0002's C7's inferior
+    // articular processes (198 voxels) where the facet joint shows no valley.
     const std::set<std::string> reached =
         id == "s0002" ? std::set<std::string>{"clavicula_left", "clavicula_right", "scapula_left", "vertebrae_C2",
                                               "vertebrae_C3", "vertebrae_C4", "vertebrae_C5", "vertebrae_C6"}

@@ -10,6 +10,7 @@
 #include "base/JsonText.h"
 #include "base/Numbers.h"
 #include "pipeline/SegmentPipeline.h"
+#include "volmesh/Quality.h"
 
 namespace osteo::cli {
 
@@ -61,11 +62,20 @@ void printReport(const nlohmann::json& report) {
       for (const auto& b : bodies)
         if (b.contains("improvement")) {
           const auto& im = b.at("improvement");
-          std::printf("%ssliver removal %.2f s: min dihedral %.2f -> %.2f deg, rho min %.3f -> %.3f\n",
-                      b.contains("label") ? ("label " + std::to_string(b.at("label").get<int>()) + ": ").c_str() : "",
+          const std::string body = b.contains("label") ? "label " + std::to_string(b.at("label").get<int>()) + ": " : "";
+          const auto& after = im.at("after");
+          std::printf("%ssliver removal %.2f s: min dihedral %.2f -> %.2f deg, rho min %.3f -> %.3f\n", body.c_str(),
                       im.at("seconds").get<double>(), im.at("before").at("min_dihedral_deg").get<double>(),
-                      im.at("after").at("min_dihedral_deg").get<double>(), im.at("before").at("min_rho").get<double>(),
-                      im.at("after").at("min_rho").get<double>());
+                      after.at("min_dihedral_deg").get<double>(), im.at("before").at("min_rho").get<double>(),
+                      after.at("min_rho").get<double>());
+          // The files are written all the same (the workstation selects the elements to look at),
+          // but a deck a solver would choke on must not pass unnoticed in a batch.
+          if (const int64_t below = after.at("below_fe_ready").get<int64_t>(); below > 0)
+            std::fprintf(stderr,
+                         "osteomesh-cli: warning: %snot FE-ready: %lld elements below %g deg dihedral or rho %g (min "
+                         "dihedral %.2f deg, rho min %.3f)\n",
+                         body.c_str(), (long long)below, volmesh::kFeReadyDihedral, volmesh::kFeReadyRho,
+                         after.at("min_dihedral_deg").get<double>(), after.at("min_rho").get<double>());
           for (int k = 0; k < 2; ++k) {
             const auto& counts = im.at(k ? "after" : "before").at("min_dihedral_histogram_0_75_20_bins");
             auto& sum = dihedrals[k];

@@ -99,6 +99,7 @@ QualitySummary summarize(const TetMesh& m, const std::vector<ElementQuality>& q)
     s.rhoBelow01 += e.rho < 0.1;
     s.rhoBelow02 += e.rho < 0.2;
     s.rhoBelow03 += e.rho < 0.3;
+    s.belowFeReady += e.minDihedralDeg < kFeReadyDihedral || e.rho < kFeReadyRho || e.volume <= 0;
   }
   s.rhoHistogram = histogram(q, QualityMeasure::Rho, 20, 0, 1);
   s.dihedralHistogram = histogram(q, QualityMeasure::MinDihedral, 20, 0, 75);
@@ -123,6 +124,7 @@ void combine(QualitySummary& a, const QualitySummary& b) {
   a.rhoBelow01 += b.rhoBelow01;
   a.rhoBelow02 += b.rhoBelow02;
   a.rhoBelow03 += b.rhoBelow03;
+  a.belowFeReady += b.belowFeReady;
   for (auto [into, other] : {std::pair{&a.rhoHistogram, &b.rhoHistogram}, {&a.dihedralHistogram, &b.dihedralHistogram}})
     for (size_t i = 0; i < into->counts.size() && i < other->counts.size(); ++i) into->counts[i] += other->counts[i];
 }
@@ -133,7 +135,8 @@ nlohmann::json toJson(const QualitySummary& s) {
           {"min_dihedral_deg", s.minDihedral}, {"mean_min_dihedral_deg", s.meanDihedral},
           {"max_radius_edge", s.maxRadiusEdge}, {"volume_mm3", s.totalVolume},
           {"rho_below_0_1", s.rhoBelow01},  {"rho_below_0_2", s.rhoBelow02},
-          {"rho_below_0_3", s.rhoBelow03},  {"rho_histogram_0_1_20_bins", s.rhoHistogram.counts},
+          {"rho_below_0_3", s.rhoBelow03},  {"below_fe_ready", s.belowFeReady},
+          {"fe_ready", feReady(s)},         {"rho_histogram_0_1_20_bins", s.rhoHistogram.counts},
           {"min_dihedral_histogram_0_75_20_bins", s.dihedralHistogram.counts}};
 }
 

@@ -37,10 +37,12 @@ struct QualitySummary {
   int64_t elements = 0, nodes = 0;
   double minRho = 0, meanRho = 0, minDihedral = 0, meanDihedral = 0, maxRadiusEdge = 0, totalVolume = 0;
   int64_t rhoBelow01 = 0, rhoBelow02 = 0, rhoBelow03 = 0;  // counts below thresholds
+  int64_t belowFeReady = 0;  // elements below the FE-ready bounds or inverted
   Histogram rhoHistogram;                                  // 20 bins over [0, 1]
   Histogram dihedralHistogram;                             // 20 bins over [0, 75] degrees
 };
 QualitySummary summarize(const TetMesh& m, const std::vector<ElementQuality>& q);
+inline bool feReady(const QualitySummary& s) { return s.belowFeReady == 0; }
 // Adds the summary of another (separate) mesh: counts and histograms add, extremes and means combine.
 void combine(QualitySummary& into, const QualitySummary& other);
 nlohmann::json toJson(const QualitySummary& s);

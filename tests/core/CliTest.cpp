@@ -113,6 +113,26 @@ TEST_F(CliPhantom, SetChangesAnyParameterOfTheRecipe) {
                  "no tetgen stage (it has: surface, export; osteomesh-cli stages lists every stage)");
 }
 
+// A deck below the FE-ready bounds is written (the workstation shows where), but the command line
+// says so on stderr and in the report; without the sliver removal TetGen leaves the fibula's at 9 degrees.
+TEST_F(CliPhantom, MeshSaysWhenTheDeckIsNotFeReady) {
+  const std::string out = file("fe-ready");
+  for (const bool improve : {false, true}) {
+    auto r = cli("mesh " + file("phantom-truth.nii.gz") + " --label 7 --out " + out + " --formats inp --set tetgen.improve=" +
+                 (improve ? "true" : "false") + " --report " + file("fe-ready.json"));
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_TRUE(fs::exists(out + "/fibula.inp"));
+    const auto report = readJson(file("fe-ready.json"));
+    const auto stages = report["stages"];
+    const auto tetgen = std::find_if(stages.begin(), stages.end(), [](const auto& s) { return s["stage"] == "tetgen"; });
+    ASSERT_NE(tetgen, stages.end());
+    const auto& after = (*tetgen)["result"]["quality"];
+    EXPECT_EQ(after["fe_ready"], improve) << after.dump();
+    EXPECT_EQ(after["below_fe_ready"].get<int64_t>() > 0, !improve);
+    EXPECT_EQ(r.err.find("warning: not FE-ready: ") != std::string::npos, !improve) << r.err;
+  }
+}
+
 TEST_F(CliPhantom, InfoPrintsTheMetadataTables) {
   auto r = cli("info " + file("phantom.nii.gz"));
   ASSERT_EQ(r.status, 0) << r.err;

@@ -65,6 +65,28 @@ TEST(Quality, SliverHasLowRhoAndDihedral) {
   EXPECT_LT(q.rho, 0.8);
 }
 
+TEST(Quality, TheSummaryCountsWhatIsNotFeReady) {
+  TetMesh m;
+  // A regular element, a sliver (dihedral below 10 degrees), a needle (rho below 0.15) and the regular
+  // one inverted.
+  m.points = {{0, 0, 0}, {1, 0, 0}, {0.5, 0.866, 0}, {0.5, 0.289, 0.816}, {0.5, 0.5, 0.01}, {0.05, 0.05, 8}};
+  m.tets = {{0, 1, 2, 3}, {0, 1, 2, 4}, {0, 1, 2, 5}, {1, 0, 2, 3}};
+  auto sum = summarize(m, meshQuality(m));
+  EXPECT_EQ(sum.belowFeReady, 3);
+  EXPECT_FALSE(feReady(sum));
+  const auto json = toJson(sum);
+  EXPECT_EQ(json["below_fe_ready"], 3);
+  EXPECT_EQ(json["fe_ready"], false);
+  m.tets.resize(1);
+  sum = summarize(m, meshQuality(m));
+  EXPECT_EQ(sum.belowFeReady, 0);
+  EXPECT_TRUE(feReady(sum));
+  TetMesh sliver = m;
+  sliver.tets = {{0, 1, 2, 4}};
+  combine(sum, summarize(sliver, meshQuality(sliver)));
+  EXPECT_EQ(sum.belowFeReady, 1);
+}
+
 TEST(TetGen, MeshesAClosedSurfaceWithGoodQualityAndKeepsIt) {
   const auto s = ellipsoidSurface();
   TetParams p;

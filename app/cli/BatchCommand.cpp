@@ -108,13 +108,14 @@ std::string summaryLine(const Batch& b, const pipeline::ManifestRow& r) {
   std::string line = pipeline::csvField(r.id) + "," + pipeline::csvField(r.scan) + "," + status;
   for (const std::string& v : {number(report, "total_seconds"), number(report, "peak_rss_mb"), number(report, "label_voxels"),
                                number(report, "dice"), number(quality, "elements"), number(quality, "min_rho"),
-                               number(quality, "min_dihedral_deg")})
+                               number(quality, "min_dihedral_deg"), number(quality, "below_fe_ready")})
     line += "," + v;
   return line + "," + pipeline::csvField(message) + "\n";
 }
 
 Status writeSummary(const Batch& b) {
-  std::string text = "id,scan,status,seconds,peak_rss_mb,label_voxels,dice,elements,min_rho,min_dihedral_deg,message\n";
+  std::string text =
+      "id,scan,status,seconds,peak_rss_mb,label_voxels,dice,elements,min_rho,min_dihedral_deg,below_fe_ready,message\n";
   for (const auto& r : b.rows) text += summaryLine(b, r);
   FileSet out;  // whole or not at all: tasks of an array rewrite it as they end
   if (auto s = out.stageText((b.out / "summary.csv").string(), text); !s) return s;

@@ -73,6 +73,7 @@ Result<TetResult> meshBodies(const surface::LabelSurfaces& bodies, const volmesh
     im.flips23 += t->improvement.flips23;
     im.edgeRemovals += t->improvement.edgeRemovals;
     im.exuded += t->improvement.exuded;
+    im.collapsed += t->improvement.collapsed;
     im.seconds += t->improvement.seconds;
     im.rounds = std::max(im.rounds, t->improvement.rounds);
     volmesh::combine(im.before, t->improvement.before);

@@ -153,6 +153,17 @@ class Improver {
       ++r.exuded;
       return true;
     }
+    if (failsFeReady(t)) {
+      std::vector<std::pair<double, std::array<int32_t, 2>>> edges;
+      for (const auto& e : kEdges)
+        edges.push_back({norm(sub(m_.points[tet[e[0]]], m_.points[tet[e[1]]])), {tet[e[0]], tet[e[1]]}});
+      std::sort(edges.begin(), edges.end());
+      for (const auto& [length, e] : edges)
+        if (collapse(e[0], e[1]) || collapse(e[1], e[0])) {
+          ++r.collapsed;
+          return true;
+        }
+    }
     return false;
   }
 
@@ -408,6 +419,74 @@ class Improver {
     return bestQ > -2 && replace(ring, best, bestVol);  // -2: an element inverts
   }
 
+  bool failsFeReady(int32_t t) const {
+    const auto q = elementQuality(m_, m_.tets[t]);
+    return q.volume <= 0 || q.minDihedralDeg < kFeReadyDihedral || q.rho < kFeReadyRho;
+  }
+
+  // The last resort for an element still below the FE-ready bounds (a sliver on a crease or a fin of
+  // the surface, its nodes all on the boundary and none free to slide): node u goes onto node v. The
+  // elements around the edge go, the others around u take v instead; kept only if none inverts and
+  // their worst beats the worst around u before. A boundary node goes only along an edge of the
+  // surface (not across a thin wall), only while the surface stays manifold there (the two faces'
+  // third nodes are the only ones next to both) and no face turns by more than three flat angles.
+  bool collapse(int32_t u, int32_t v) {
+    const bool onBoundary = !nodeFaces_[u].empty();
+    if (onBoundary && nodeFaces_[v].empty()) return false;  // v onto u keeps the surface
+    auto holds = [](const auto& nodes, int32_t w) { return std::find(nodes.begin(), nodes.end(), w) != nodes.end(); };
+    std::vector<Face> gone, moved;  // boundary faces at u: with v (they vanish), without (they follow u)
+    for (const auto& f : nodeFaces_[u]) (holds(f, v) ? gone : moved).push_back(f);
+    if (onBoundary) {
+      if (gone.size() != 2) return false;
+      std::vector<int32_t> nextToU, common;
+      for (const auto& f : nodeFaces_[u])
+        for (int32_t w : f)
+          if (w != u && w != v) nextToU.push_back(w);
+      for (const auto& f : nodeFaces_[v])
+        for (int32_t w : f)
+          if (w != v && w != u && holds(nextToU, w) && !holds(common, w)) common.push_back(w);
+      if (common.size() != 2) return false;
+      const double c = std::cos(3 * p_.flatAngle * std::numbers::pi / 180);
+      for (const auto& f : moved) {
+        Face g = f;
+        std::replace(g.begin(), g.end(), u, v);
+        const V after = faceNormal(g);
+        if (norm(after) <= 0 || dot(unit(faceNormal(f)), unit(after)) < c) return false;
+      }
+    }
+    const std::vector<int32_t> star = vt_[u];
+    double before = std::numeric_limits<double>::infinity(), after = before;
+    for (int32_t t : star) {
+      before = std::min(before, quality(t));
+      if (m_.region[t] != m_.region[star[0]]) return false;
+      if (holds(m_.tets[t], v)) continue;
+      Tet x = m_.tets[t];
+      std::replace(x.begin(), x.end(), u, v);
+      after = std::min(after, qualityAt(x, -1, {}));
+    }
+    if (after <= -2 || after <= before + 1e-9) return false;
+    for (int32_t t : star) {
+      for (int32_t w : m_.tets[t]) std::erase(vt_[w], t);
+      if (holds(m_.tets[t], v)) {
+        alive_[t] = 0;
+        continue;
+      }
+      std::replace(m_.tets[t].begin(), m_.tets[t].end(), u, v);
+      for (int32_t w : m_.tets[t]) vt_[w].push_back(t);
+      touched_.push_back(t);
+    }
+    for (const auto& f : nodeFaces_[u])
+      for (int32_t w : f)
+        if (w != u) std::erase_if(nodeFaces_[w], [&](const Face& g) { return sortedFace(g) == sortedFace(f); });
+    for (Face f : moved) {
+      std::replace(f.begin(), f.end(), u, v);
+      for (int32_t w : f) nodeFaces_[w].push_back(f);
+    }
+    nodeFaces_[u].clear();
+    nearHull_[v].insert(nearHull_[v].end(), nearHull_[u].begin(), nearHull_[u].end());
+    return true;
+  }
+
   bool flip23(int32_t t, int f) {
     const Face face = outwardFace(t, f);
     const int32_t p = m_.tets[t][f];
@@ -489,7 +568,8 @@ class Improver {
 nlohmann::json toJson(const ImproveReport& r) {
   return {{"before", toJson(r.before)},   {"after", toJson(r.after)},         {"node_moves", r.nodeMoves},
           {"boundary_moves", r.boundaryMoves}, {"flips_2_3", r.flips23}, {"edge_removals", r.edgeRemovals},
-          {"exuded", r.exuded},             {"rounds", r.rounds},             {"seconds", r.seconds}};
+          {"exuded", r.exuded},             {"collapsed", r.collapsed},       {"rounds", r.rounds},
+          {"seconds", r.seconds}};
 }
 
 Status improveMesh(TetMesh& m, const ImproveParams& p, const TaskContext& ctx, ImproveReport& r) {

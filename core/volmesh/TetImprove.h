@@ -9,7 +9,9 @@
 //     replaces the 3..7 elements around an interior edge by the best triangulation of their ring
 //     (3-2 and 4-4 flips are its smallest cases), kept only if the worst element gets better;
 //   - exudation at the boundary: a flat element with two boundary faces is removed, so the surface
-//     moves by its thickness, allowed up to tan(flat_angle) x its longest edge.
+//     moves by its thickness, allowed up to tan(flat_angle) x its longest edge;
+//   - for an element still below the FE-ready bounds after all that, an edge collapse: one of its
+//     nodes onto another, the surface kept manifold and turned by at most three flat angles.
 // Until every element passes the goal or a round improves nothing, or the time cap is reached.
 #include <nlohmann/json.hpp>
 
@@ -36,7 +38,8 @@ struct ImproveParams {
     v("improve_dihedral", goalDihedral, Range{0, 60}, "Minimum dihedral angle aimed at, degrees");
     v("improve_rho", goalRho, Range{0, 1}, "Minimum rho (min edge / max edge) aimed at");
     v("improve_flat_angle", flatAngle, Range{0, 45},
-      "Largest turn of a boundary face by a node move, and exudation depth as an angle, degrees");
+      "Largest turn of a boundary face by a node move (three times it by an edge collapse), and exudation depth as an "
+      "angle, degrees");
     v("improve_rounds", rounds, Range{0, 1000}, "Rounds over the bad elements");
     v("improve_max_seconds", maxSeconds, Range{0.1, 1e5}, "Time cap in seconds");
   }
@@ -44,7 +47,7 @@ struct ImproveParams {
 
 struct ImproveReport {
   QualitySummary before, after;
-  int64_t nodeMoves = 0, boundaryMoves = 0, flips23 = 0, edgeRemovals = 0, exuded = 0;
+  int64_t nodeMoves = 0, boundaryMoves = 0, flips23 = 0, edgeRemovals = 0, exuded = 0, collapsed = 0;
   int rounds = 0;
   double seconds = 0;
 };

@@ -19,6 +19,7 @@
 #include "image/DistanceTransform.h"
 #include "io/LabelMapFile.h"
 #include "pipeline/SegmentPipeline.h"
+#include "volmesh/Quality.h"
 
 using namespace osteo;
 namespace fs = std::filesystem;
@@ -112,9 +113,8 @@ struct BoneFigure {
 };
 
 // Segments every bone of scan `id` in one run of the neck-shoulder preset, seeded inside each
-// reference bone, and returns each bone's Dice against the reference.
-std::map<std::string, BoneFigure> segmentNeck(const std::string& id, double* seconds) {
-  test::TempDir dir;
+// reference bone, into dir/bones.nii.gz, and returns each bone's Dice against the reference.
+std::map<std::string, BoneFigure> segmentNeck(const std::string& id, const test::TempDir& dir, double* seconds) {
   auto ref = io::readLabelMap(kSeg + "/" + id + "-bones.nii.gz");
   EXPECT_TRUE(ref) << ref.error().message;
   if (!ref) return {};
@@ -184,7 +184,8 @@ TEST(TotalSegNeck, EveryBoneInOneRunDicePerBone) {
   REQUIRE_DATA(kSeg);
   for (const std::string id : {"s0002", "s0003"}) {
     double seconds = 0;
-    const auto bones = segmentNeck(id, &seconds);
+    test::TempDir dir;
+    const auto bones = segmentNeck(id, dir, &seconds);
     std::printf("%s: %zu bones in %.1f s\n", id.c_str(), bones.size(), seconds);
     ASSERT_FALSE(bones.empty());
     // Reached: the clavicles, s0002's left scapula (0.851) and C2-C6 (0.859-0.936; 0.798-0.873 before
@@ -207,6 +208,32 @@ TEST(TotalSegNeck, EveryBoneInOneRunDicePerBone) {
                           "vertebrae_C3", "vertebrae_C4", "vertebrae_C5", "vertebrae_C6", "vertebrae_C7"})
       EXPECT_GE(bones.at(b).dice, reached.count(b) ? 0.85 : 0.78) << id << " " << b;
   }
+}
+
+// Our own label maps are harder to mesh than the references: on s0003's the skull, C1 and C2 touch,
+// and C1 carries thin rims and creases where TetGen left slivers no node could slide out of (0.03
+// degrees); the sliver removal collapses an edge of such an element. Its needles (rho 0.054, a fine
+// surface beside the coarse inside) remain: the command line says the body is not FE-ready.
+TEST(TotalSegNeck, OurOwnSkullC1AndC2MeshWithoutFlatSlivers) {
+  REQUIRE_DATA(kSeg);
+  test::TempDir dir;
+  double seconds = 0;
+  ASSERT_FALSE(segmentNeck("s0003", dir, &seconds).empty());
+  auto r = test::cli("mesh " + dir.file("bones.nii.gz") + " --out " + dir.file("mesh") +
+                     " --label 7,8,9 --surface sds --formats vtu --report " + dir.file("mesh.json"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::printf("%s", r.err.c_str());
+  std::ifstream in(dir.file("mesh.json"));
+  const auto report = nlohmann::json::parse(in);
+  for (const auto& s : report["stages"])
+    if (s["stage"] == "tetgen")
+      for (const auto& body : s["result"]["bodies"]) {
+        const auto& q = body["quality"];
+        std::printf("label %d: min dihedral %.2f deg, rho min %.3f, %lld elements below the FE-ready bounds\n",
+                    body["label"].get<int>(), q["min_dihedral_deg"].get<double>(), q["min_rho"].get<double>(),
+                    (long long)q["below_fe_ready"].get<int64_t>());
+        EXPECT_GE(q["min_dihedral_deg"].get<double>(), volmesh::kFeReadyDihedral) << body["label"];
+      }
 }
 
 TEST(VhfKneeWholeBones, FemurPatellaTibiaAndFibulaAsSeparateBonesInOneRun) {

@@ -99,7 +99,7 @@ QualitySummary summarize(const TetMesh& m, const std::vector<ElementQuality>& q)
     s.rhoBelow01 += e.rho < 0.1;
     s.rhoBelow02 += e.rho < 0.2;
     s.rhoBelow03 += e.rho < 0.3;
-    s.belowFeReady += e.minDihedralDeg < kFeReadyDihedral || e.rho < kFeReadyRho || e.volume <= 0;
+    s.belowFeReady += !feReady(e);
   }
   s.rhoHistogram = histogram(q, QualityMeasure::Rho, 20, 0, 1);
   s.dihedralHistogram = histogram(q, QualityMeasure::MinDihedral, 20, 0, 75);

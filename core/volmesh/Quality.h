@@ -22,6 +22,9 @@ struct ElementQuality {
 
 ElementQuality elementQuality(const TetMesh& m, const Tet& t);
 ElementQuality elementQuality(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d);
+inline bool feReady(const ElementQuality& q) {
+  return q.volume > 0 && q.minDihedralDeg >= kFeReadyDihedral && q.rho >= kFeReadyRho;
+}
 std::vector<ElementQuality> meshQuality(const TetMesh& m);
 
 enum class QualityMeasure { Rho, MinDihedral, RadiusEdge, Volume };

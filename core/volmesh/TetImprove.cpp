@@ -153,7 +153,7 @@ class Improver {
       ++r.exuded;
       return true;
     }
-    if (failsFeReady(t)) {
+    if (!feReady(elementQuality(m_, tet))) {
       std::vector<std::pair<double, std::array<int32_t, 2>>> edges;
       for (const auto& e : kEdges)
         edges.push_back({norm(sub(m_.points[tet[e[0]]], m_.points[tet[e[1]]])), {tet[e[0]], tet[e[1]]}});
@@ -417,11 +417,6 @@ class Improver {
     for (const auto& t : *bestTri)
       for (int32_t apex : {a, b}) best.push_back(oriented({apex, cycle[t[0]], cycle[t[1]], cycle[t[2]]}, bestVol));
     return bestQ > -2 && replace(ring, best, bestVol);  // -2: an element inverts
-  }
-
-  bool failsFeReady(int32_t t) const {
-    const auto q = elementQuality(m_, m_.tets[t]);
-    return q.volume <= 0 || q.minDihedralDeg < kFeReadyDihedral || q.rho < kFeReadyRho;
   }
 
   // The last resort for an element still below the FE-ready bounds (a sliver on a crease or a fin of

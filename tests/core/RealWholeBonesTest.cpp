@@ -225,15 +225,18 @@ TEST(TotalSegNeck, OurOwnSkullC1AndC2MeshWithoutFlatSlivers) {
   std::printf("%s", r.err.c_str());
   std::ifstream in(dir.file("mesh.json"));
   const auto report = nlohmann::json::parse(in);
+  int bodies = 0;
   for (const auto& s : report["stages"])
     if (s["stage"] == "tetgen")
       for (const auto& body : s["result"]["bodies"]) {
+        ++bodies;
         const auto& q = body["quality"];
         std::printf("label %d: min dihedral %.2f deg, rho min %.3f, %lld elements below the FE-ready bounds\n",
                     body["label"].get<int>(), q["min_dihedral_deg"].get<double>(), q["min_rho"].get<double>(),
                     (long long)q["below_fe_ready"].get<int64_t>());
         EXPECT_GE(q["min_dihedral_deg"].get<double>(), volmesh::kFeReadyDihedral) << body["label"];
       }
+  EXPECT_EQ(bodies, 3);
 }
 
 TEST(VhfKneeWholeBones, FemurPatellaTibiaAndFibulaAsSeparateBonesInOneRun) {

@@ -49,6 +49,16 @@ void printReport(const nlohmann::json& report) {
                     "95 %% within %.2f voxels of the iso-surface (max %.2f)\n",
                     b.at("volume_error_percent").get<double>(), b.at("kept_percent").get<double>(),
                     b.at("p95_distance_voxels").get<double>(), b.at("max_distance_voxels").get<double>());
+        const auto& t = b.at("topology");
+        std::printf("before the iso-surface: %lld voxels bridged (%lld taken off beside other labels), %lld tunnels "
+                    "plugged with %lld voxels%s\n",
+                    (long long)t.at("bridged_voxels").get<int64_t>(), (long long)t.at("cut_voxels").get<int64_t>(),
+                    (long long)t.at("plugged_tunnels").get<int64_t>(), (long long)t.at("plugged_voxels").get<int64_t>(),
+                    t.at("widened").get<bool>() ? " (a voxel wider: the first remeshing folded)" : "");
+        if (b.at("remesh").at("fell_back").get<bool>())
+          std::fprintf(stderr, "osteomesh-cli: warning: %sthe remeshed surface crossed itself, the decimated surface is "
+                       "kept (expect poor tetrahedra)\n",
+                       b.contains("label") ? ("label " + std::to_string(b.at("label").get<int>()) + ": ").c_str() : "");
       }
     } else if (stage == "tetgen") {
       const auto& q = s.at("result").at("quality");

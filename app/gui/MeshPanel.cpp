@@ -279,10 +279,19 @@ void MeshPanel::showSurfaceStages(const surface::LabelSurfaces& results,
                   .arg(r.shape.maxDistanceVoxels, 0, 'f', 2);
     if (r.shape.keptPercent < 99.95)
       report += tr("; fragments apart from the bone left out: %1 % of the label kept").arg(r.shape.keptPercent, 0, 'f', 1);
+    const auto& t = r.topology;
+    if (t.bridgedVoxels + t.cutVoxels + t.pluggedVoxels > 0)
+      report += tr("; before the iso-surface %1 voxels bridged where the label touched itself only diagonally (%2 "
+                   "taken off beside other labels), %3 tunnels plugged with %4 voxels%5")
+                    .arg(t.bridgedVoxels).arg(t.cutVoxels).arg(t.pluggedTunnels).arg(t.pluggedVoxels)
+                    .arg(t.widened ? tr(" (a voxel wider: the first remeshing folded)") : QString());
     if (r.remesh.targetMm > 0)
       report += tr("; remeshed to %1 mm (down to %2 mm where thin or curved): edges %3-%4 mm, smallest angle %5 deg")
                     .arg(r.remesh.targetMm, 0, 'g', 3).arg(r.remesh.minTargetMm, 0, 'g', 3).arg(r.remesh.minEdgeMm, 0, 'f', 2)
                     .arg(r.remesh.maxEdgeMm, 0, 'f', 2).arg(r.remesh.minAngleDeg, 0, 'f', 1);
+    if (r.remesh.fellBack)
+      report += tr("; the remeshed surface crossed itself (%1 triangle pairs), so the decimated surface is kept: expect "
+                   "poor tetrahedra").arg(r.remesh.crossingPairs);
     report += ".\n";
   }
   report_->setPlainText(report);

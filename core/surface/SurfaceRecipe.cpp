@@ -42,9 +42,12 @@ ShapeFigures shapeFigures(double labelVolume, const Surface& iso, const Surface&
   return f;
 }
 
+// How far apart touching bodies are kept, in voxels: SQCS moves nodes further (clustering).
+int contactReach(const SurfaceParams& p) { return p.recipe == SurfaceRecipeKind::Sqcs ? 2 : 1; }
+
 // The recipe into r, stage by stage. A stage that fails leaves r.final the surface it was given and
 // r.failedStage its name, so the caller can show where it failed.
-Status runRecipe(const image::LabelVolume& labels, const SurfaceParams& p, const TaskContext& ctx, double tetSizeMm,
+Status runStages(const image::LabelVolume& labels, const SurfaceParams& p, const TaskContext& ctx, double tetSizeMm,
                  SurfaceResult& r) {
   const auto& sp = labels.geom.spacing;
   const double voxelMm = std::min({sp[0], sp[1], sp[2]});
@@ -59,7 +62,9 @@ Status runRecipe(const image::LabelVolume& labels, const SurfaceParams& p, const
     r.final = input;
     return e;
   };
-  auto iso = isoSurface(labels, {p.label}, ctx);
+  auto mask = labelForSurface(labels, p.label, contactReach(p), p.topology, ctx, &r.topology);
+  if (!mask) return failed("isosurface", {}, mask.error());
+  auto iso = isoSurface(*mask, {p.label}, ctx);
   if (!iso) return failed("isosurface", {}, iso.error());
   // One body per label: specks and fragments apart from the bone are left out from the start (the
   // repair would drop them at the end), as they are what remeshing and TetGen cannot shape.
@@ -120,6 +125,27 @@ Status runRecipe(const image::LabelVolume& labels, const SurfaceParams& p, const
   return ok();
 }
 
+// A handle two voxels wide that smoothing pinched thinner than the remeshing's finest edge folds
+// the remeshed surface, which then falls back to the irregular decimated one (TetGen's needles):
+// once, the body is made again with tunnels a voxel wider plugged, kept when its remeshing holds.
+// (Plugging only beside the folds was tried: on a neck scan's C1 the tunnel that mattered lay 13
+// voxels from the fold.)
+Status runRecipe(const image::LabelVolume& labels, const SurfaceParams& p, const TaskContext& ctx, double tetSizeMm,
+                 SurfaceResult& r) {
+  if (auto s = runStages(labels, p, ctx, tetSizeMm, r); !s) return s;
+  constexpr int kWidest = 3;  // plug_tunnels' range
+  if (!r.remesh.fellBack || p.topology.plugVoxels == 0 || p.topology.plugVoxels >= kWidest) return ok();
+  SurfaceParams wider = p;
+  ++wider.topology.plugVoxels;
+  SurfaceResult again;
+  if (auto s = runStages(labels, wider, ctx, tetSizeMm, again); !s)
+    return s.error().kind == ErrorKind::Cancelled ? s : ok();  // else the first attempt stands
+  if (again.remesh.fellBack) return ok();
+  again.topology.widened = true;
+  r = std::move(again);
+  return ok();
+}
+
 }  // namespace
 
 Result<SurfaceResult> runSurfaceRecipe(const image::LabelVolume& labels, const SurfaceParams& p, const TaskContext& ctx,
@@ -155,6 +181,12 @@ nlohmann::json toJson(const SurfaceResult& r) {
           {"max_distance_voxels", r.shape.maxDistanceVoxels},
           {"dropped_fragment_triangles", r.droppedTriangles},
           {"kept_percent", r.shape.keptPercent},
+          {"topology",
+           {{"bridged_voxels", r.topology.bridgedVoxels},
+            {"cut_voxels", r.topology.cutVoxels},
+            {"plugged_voxels", r.topology.pluggedVoxels},
+            {"plugged_tunnels", r.topology.pluggedTunnels},
+            {"widened", r.topology.widened}}},
           {"remesh",
            {{"fell_back", r.remesh.fellBack},
             {"crossing_pairs", r.remesh.crossingPairs},
@@ -191,9 +223,8 @@ Result<LabelSurfaces> runSurfaceRecipes(const image::LabelVolume& labels, const 
     for (int l : wanted) meshed[size_t(l)] = true;
     const auto& d = labels.geom.dims;
     // A bone's voxels within `reach` voxels (in any direction) of another meshed bone are left out,
-    // on both sides: touching and nearly touching bones end at least a voxel apart. SQCS moves nodes
-    // further (clustering): a wider reach.
-    const int64_t reach = p.recipe == SurfaceRecipeKind::Sqcs ? 2 : 1;
+    // on both sides: touching and nearly touching bones end at least a voxel apart.
+    const int64_t reach = contactReach(p);
     std::vector<int64_t> contact;
     for (int64_t k = 0; k < d[2]; ++k)
       for (int64_t j = 0; j < d[1]; ++j)

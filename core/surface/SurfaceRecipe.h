@@ -17,6 +17,7 @@
 #include "base/TaskContext.h"
 #include "image/Volume.h"
 #include "base/Params.h"
+#include "surface/LabelTopology.h"
 #include "surface/Remesh.h"
 #include "surface/Repair.h"
 #include "surface/Simplification.h"
@@ -32,10 +33,11 @@ inline void from_json(const nlohmann::json& j, SurfaceRecipeKind& k) { enumFromJ
 
 struct SurfaceParams {
   static constexpr const char* kStage = "surface";
-  static constexpr int kVersion = 1;
+  static constexpr int kVersion = 2;
   int label = 6;            // label value meshed
   std::vector<int> labels;  // several bones, each its own body (empty: `label` alone)
   SurfaceRecipeKind recipe = SurfaceRecipeKind::Sds;
+  TopologyParams topology;       // the label's voxels made fit for marching cubes
   SmoothParams smooth;           // the first smoothing (Tables 9.6, 9.7); the second as well, but
   int smooth2Iterations = 500;   // with this many iterations (SDS, SQCS)
   DecimateParams decimate;       // SDS (Table 9.6)
@@ -51,12 +53,17 @@ struct SurfaceParams {
     v("label", label, Range{1, 255}, "Label value to mesh");
     v("labels", labels, kAny, "Several label values, each meshed as its own body (empty = label)");
     v("recipe", recipe, kAny, "smooth, sds (smooth-decimate-smooth) or sqcs (smooth-cluster-smooth)");
+    topology.visit(v);
     visitRenamed(smooth, v, kSmooth);
     v("smooth2_iterations", smooth2Iterations, Range{0, 10000}, "Iterations of the second smoothing (SDS, SQCS)");
     decimate.visit(v);
     cluster.visit(v);
     visitRenamed(repair, v, kRepair);
     remesh.visit(v);
+  }
+  // Version 1 made the iso-surface of the label's voxels as they were: its recipes replay as they ran.
+  void upgradeFrom(int version) {
+    if (version < 2) topology = {false, 0};
   }
 };
 
@@ -84,6 +91,7 @@ struct SurfaceResult {
   std::vector<SurfaceStage> stages;
   RepairReport repair;
   bool repaired = false;
+  TopologyReport topology;
   RemeshReport remesh;
   ShapeFigures shape;
   int64_t droppedTriangles = 0;  // iso-surface triangles of components apart from the largest

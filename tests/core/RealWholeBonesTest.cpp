@@ -19,7 +19,6 @@
 #include "image/DistanceTransform.h"
 #include "io/LabelMapFile.h"
 #include "pipeline/SegmentPipeline.h"
-#include "volmesh/Quality.h"
 
 using namespace osteo;
 namespace fs = std::filesystem;
@@ -210,33 +209,46 @@ TEST(TotalSegNeck, EveryBoneInOneRunDicePerBone) {
   }
 }
 
-// Our own label maps are harder to mesh than the references: on s0003's the skull, C1 and C2 touch,
-// and C1 carries thin rims and creases where TetGen left slivers no node could slide out of (0.03
-// degrees); the sliver removal collapses an edge of such an element. Its needles (rho 0.054, a fine
-// surface beside the coarse inside) remain: the command line says the body is not FE-ready.
-TEST(TotalSegNeck, OurOwnSkullC1AndC2MeshWithoutFlatSlivers) {
+// Our own label maps are harder to mesh than the references: they carry tunnels a voxel or two wide
+// and voxels touching only diagonally (s0002's skull 27 handles, s0003's C1 24), each a handle that
+// smoothing pinches below the remeshing's finest edge; the remeshed surface folded there, the
+// irregular decimated surface went to TetGen, and 3 of the 40 bodies ended below the FE-ready bounds
+// (s0003's C1 at rho 0.054, its C4 at 6.71 degrees, s0002's skull at 9.81). Every bone of both
+// scans, meshed as the bodies of one deck: no remeshing falls back, every body FE-ready.
+TEST(TotalSegNeck, OurOwnSegmentationsMeshFeReadyBodyByBody) {
   REQUIRE_DATA(kSeg);
-  test::TempDir dir;
-  double seconds = 0;
-  ASSERT_FALSE(segmentNeck("s0003", dir, &seconds).empty());
-  auto r = test::cli("mesh " + dir.file("bones.nii.gz") + " --out " + dir.file("mesh") +
-                     " --label 7,8,9 --surface sds --formats vtu --report " + dir.file("mesh.json"));
-  ASSERT_EQ(r.status, 0) << r.err;
-  std::printf("%s", r.err.c_str());
-  std::ifstream in(dir.file("mesh.json"));
-  const auto report = nlohmann::json::parse(in);
-  int bodies = 0;
-  for (const auto& s : report["stages"])
-    if (s["stage"] == "tetgen")
-      for (const auto& body : s["result"]["bodies"]) {
-        ++bodies;
-        const auto& q = body["quality"];
-        std::printf("label %d: min dihedral %.2f deg, rho min %.3f, %lld elements below the FE-ready bounds\n",
-                    body["label"].get<int>(), q["min_dihedral_deg"].get<double>(), q["min_rho"].get<double>(),
-                    (long long)q["below_fe_ready"].get<int64_t>());
-        EXPECT_GE(q["min_dihedral_deg"].get<double>(), volmesh::kFeReadyDihedral) << body["label"];
-      }
-  EXPECT_EQ(bodies, 3);
+  for (const std::string id : {"s0002", "s0003"}) {
+    SCOPED_TRACE(id);
+    test::TempDir dir;
+    double seconds = 0;
+    ASSERT_FALSE(segmentNeck(id, dir, &seconds).empty());
+    auto r = test::cli("mesh " + dir.file("bones.nii.gz") + " --out " + dir.file("mesh") +
+                       " --all-labels --surface sds --formats vtu --report " + dir.file("mesh.json"));
+    ASSERT_EQ(r.status, 0) << r.err;
+    std::printf("%s", r.err.c_str());
+    EXPECT_EQ(r.err.find("warning"), std::string::npos);
+    std::ifstream in(dir.file("mesh.json"));
+    const auto report = nlohmann::json::parse(in);
+    int bodies = 0, surfaces = 0;
+    for (const auto& s : report["stages"]) {
+      if (s["stage"] == "surface")
+        for (const auto& body : s["result"]["bodies"]) {
+          ++surfaces;
+          EXPECT_FALSE(body["remesh"]["fell_back"].get<bool>()) << body["label"];
+        }
+      if (s["stage"] == "tetgen")
+        for (const auto& body : s["result"]["bodies"]) {
+          ++bodies;
+          const auto& q = body["quality"];
+          std::printf("%s label %d: min dihedral %.2f deg, rho min %.3f, %lld elements below the FE-ready bounds\n",
+                      id.c_str(), body["label"].get<int>(), q["min_dihedral_deg"].get<double>(),
+                      q["min_rho"].get<double>(), (long long)q["below_fe_ready"].get<int64_t>());
+          EXPECT_EQ(q["below_fe_ready"].get<int64_t>(), 0) << body["label"];
+        }
+    }
+    EXPECT_EQ(bodies, id == "s0002" ? 18 : 22);
+    EXPECT_EQ(surfaces, bodies);
+  }
 }
 
 TEST(VhfKneeWholeBones, FemurPatellaTibiaAndFibulaAsSeparateBonesInOneRun) {

@@ -18,6 +18,7 @@
 #include <QPlainTextEdit>
 #include <QPushButton>
 #include <QTableWidget>
+#include <QScrollArea>
 #include <QSpinBox>
 #include <QTimer>
 
@@ -421,6 +422,47 @@ class MeshGuiTest : public QObject {
     mesh(3.0);
     QVERIFY(window_->failedSurfaces().empty());
     QCOMPARE(window_->view3D()->scene().highlightedTriangles(), int64_t(0));
+  }
+
+  // The label's voxels made fit for marching cubes: both fields reach the recipe, off the label's
+  // voxels go to the iso-surface as they are, and the report says what changed when anything did.
+  void theIsoSurfacesVoxelFixesAreFieldsOfTheRecipe() {
+    window_->findChild<QDockWidget*>("mesh")->raise();
+    app::MeshPanel* panel = window_->meshPanel();
+    auto* bridge = panel->findChild<QCheckBox*>("bridge_diagonals");
+    auto* plugs = panel->findChild<QSpinBox*>("plug_tunnels");
+    QVERIFY(bridge && plugs);
+    QVERIFY(!bridge->toolTip().isEmpty() && !plugs->toolTip().isEmpty());
+    QVERIFY(bridge->isChecked());
+    QCOMPARE(plugs->value(), 1);
+    auto surfaceWith = [&](bool on, surface::TopologyReport& made) {
+      QTest::mouseClick(bridge, Qt::LeftButton, {}, QPoint(8, bridge->height() / 2));
+      QCOMPARE(bridge->isChecked(), on);
+      plugs->setFocus();
+      plugs->selectAll();
+      QTest::keyClicks(plugs, on ? "1" : "0");
+      QTest::keyClick(plugs, Qt::Key_Return);
+      QCOMPARE(panel->surfaceParams().topology.bridge, on);
+      QCOMPARE(panel->surfaceParams().topology.plugVoxels, on ? 1 : 0);
+      click(panel->button("run-surface"));
+      QTRY_VERIFY_WITH_TIMEOUT(!window_->busy(), 120000);
+      QVERIFY2(boxes_.text().isEmpty(), qPrintable(boxes_.text()));
+      QCOMPARE(window_->surfaces().size(), size_t(1));
+      made = window_->surfaces().front().second.topology;
+    };
+    surface::TopologyReport off, on;
+    surfaceWith(false, off);
+    if (QTest::currentTestFailed()) return;
+    QCOMPARE(off.bridgedVoxels + off.cutVoxels + off.pluggedVoxels, int64_t(0));
+    QVERIFY(!panel->report()->toPlainText().contains("before the iso-surface"));
+    surfaceWith(true, on);
+    if (QTest::currentTestFailed()) return;
+    const bool changed = on.bridgedVoxels + on.cutVoxels + on.pluggedVoxels > 0;
+    QCOMPARE(panel->report()->toPlainText().contains("before the iso-surface"), changed);
+    QVERIFY2(panel->report()->toPlainText().contains("Watertight"), qPrintable(panel->report()->toPlainText()));
+    for (auto* scroll : window_->findChildren<QScrollArea*>())
+      if (scroll->widget() && scroll->widget()->isAncestorOf(bridge)) scroll->ensureWidgetVisible(bridge, 50, 200);
+    screenshot(window_.get(), "mesh-iso-voxel-fixes");
   }
 
   // The deck's provenance is the session: `osteomesh-cli run DECK.inp` gives the exported label map

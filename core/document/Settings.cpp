@@ -101,8 +101,12 @@ ReadSettings settingsFromJson(const nlohmann::json& j, const Settings& base) {
   readKey(j, "meshed", problems, [&](const nlohmann::json& v) -> std::string {
     if (!v.is_object()) return "not a JSON object";
     Meshed m;
-    if (v.contains("surface"))
+    if (v.contains("surface")) {
       if (auto why = readParams(v.at("surface"), m.surface.emplace()); !why.empty()) return "surface: " + why;
+      // Shown meshes made before the surface stage's version 2 had the label's voxels as they were:
+      // made again (and replayed) as they ran.
+      if (!v.at("surface").contains("bridge_diagonals")) m.surface->upgradeFrom(1);
+    }
     if (v.contains("tetgen"))
       if (auto why = readParams(v.at("tetgen"), m.tetgen.emplace()); !why.empty()) return "tetgen: " + why;
     s.meshed = std::move(m);

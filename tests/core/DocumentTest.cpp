@@ -196,6 +196,16 @@ TEST(Settings, RoundTripAndKeysAProjectDoesNotHoldOrCannotReadKeepTheirValues) {
   EXPECT_EQ(document::settingsToJson(back.settings), j);
   EXPECT_EQ(back.settings.surfaceToMake().smooth.iterations, 40);  // as the shown meshes were made
   EXPECT_EQ(back.settings.tetgenToMake().sizeMm, s.tetgen.sizeMm);  // no tetrahedra made: as the panel says
+  EXPECT_TRUE(back.settings.surfaceToMake().topology.bridge);
+  // Meshes shown by a project saved before the iso-surface's voxel fixes are made as they were then.
+  nlohmann::json old = j;
+  old["meshed"]["surface"].erase("bridge_diagonals");
+  old["meshed"]["surface"].erase("plug_tunnels");
+  auto before = document::settingsFromJson(old);
+  EXPECT_TRUE(before.problems.empty()) << before.problems;
+  EXPECT_FALSE(before.settings.surfaceToMake().topology.bridge);
+  EXPECT_EQ(before.settings.surfaceToMake().topology.plugVoxels, 0);
+  EXPECT_TRUE(before.settings.surface.topology.bridge);  // the panel's own: today's defaults
 
   document::Settings base;
   base.region.upper = 1800;

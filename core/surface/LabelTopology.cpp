@@ -7,6 +7,7 @@
 
 #include "base/ParamsJson.h"
 #include "image/Crop.h"
+#include "image/DistanceTransform.h"
 
 namespace osteo::surface {
 namespace {
@@ -53,14 +54,14 @@ Grid makeGrid(const image::LabelVolume& labels, uint8_t label, const image::Box&
   }
   g.step = {1, g.n[0], g.n[0] * g.n[1]};
   g.s.assign(size_t(g.n[0] * g.n[1] * g.n[2]), kFree);
-  std::vector<uint8_t> other(g.s.size(), 0), outside(g.s.size(), 0);
+  std::vector<uint8_t> other(g.s.size(), 0);
   for (int64_t k = 0; k < g.n[2]; ++k)
     for (int64_t j = 0; j < g.n[1]; ++j)
       for (int64_t i = 0; i < g.n[0]; ++i) {
         const Index3 at{g.lo[0] + i, g.lo[1] + j, g.lo[2] + k};
         const size_t a = size_t(g.index(i, j, k));
         if (!labels.geom.contains(at)) {
-          outside[a] = 1;
+          g.s[a] = kFixed;
           continue;
         }
         const uint8_t v = labels.at(at[0], at[1], at[2]);
@@ -69,7 +70,7 @@ Grid makeGrid(const image::LabelVolume& labels, uint8_t label, const image::Box&
       }
   for (int axis = 0; axis < 3; ++axis) dilateAxis(other, g, axis, keepAway);
   for (size_t a = 0; a < g.s.size(); ++a)
-    if (g.s[a] == kFree && (other[a] || outside[a])) g.s[a] = kFixed;
+    if (g.s[a] == kFree && other[a]) g.s[a] = kFixed;
   return g;
 }
 
@@ -178,34 +179,15 @@ int64_t eulerGain(const Grid& g, const Index3& lo, const Index3& hi) {
 // The background voxels a closing by a ball of radius r adds, in 26-connected pieces; each piece
 // joins the label when it raises the Euler characteristic (plugs a tunnel).
 void plug(Grid& g, int r, const TaskContext& ctx, TopologyReport& rep) {
-  std::vector<std::array<int64_t, 3>> ball;
-  for (int z = -r; z <= r; ++z)
-    for (int y = -r; y <= r; ++y)
-      for (int x = -r; x <= r; ++x)
-        if (x * x + y * y + z * z <= r * r) ball.push_back({x, y, z});
   auto inside = [&](int64_t i, int64_t j, int64_t k) {
     return i >= 0 && j >= 0 && k >= 0 && i < g.n[0] && j < g.n[1] && k < g.n[2];
   };
-  std::vector<uint8_t> dilated(g.s.size(), 0);
-  for (int64_t k = 0; k < g.n[2]; ++k)
-    for (int64_t j = 0; j < g.n[1]; ++j)
-      for (int64_t i = 0; i < g.n[0]; ++i)
-        if (g.in(g.index(i, j, k)))
-          for (const auto& b : ball)
-            if (inside(i + b[0], j + b[1], k + b[2])) dilated[size_t(g.index(i + b[0], j + b[1], k + b[2]))] = 1;
-  std::vector<uint8_t> candidate(g.s.size(), 0);
-  for (int64_t k = 0; k < g.n[2]; ++k) {
-    if (ctx.cancelled()) return;
-    for (int64_t j = 0; j < g.n[1]; ++j)
-      for (int64_t i = 0; i < g.n[0]; ++i) {
-        const int64_t a = g.index(i, j, k);
-        if (g.s[size_t(a)] != kFree || !dilated[size_t(a)]) continue;
-        bool closed = true;
-        for (const auto& b : ball)
-          closed &= inside(i + b[0], j + b[1], k + b[2]) && dilated[size_t(g.index(i + b[0], j + b[1], k + b[2]))];
-        candidate[size_t(a)] = closed;
-      }
-  }
+  // The closing by a ball of r voxels; the candidates are the free voxels it adds.
+  std::vector<uint8_t> candidate(g.s.size());
+  for (size_t a = 0; a < g.s.size(); ++a) candidate[a] = g.s[a] == kIn;
+  image::closeMm(candidate, g.n, {1, 1, 1}, r);
+  if (ctx.cancelled()) return;
+  for (size_t a = 0; a < g.s.size(); ++a) candidate[a] = candidate[a] && g.s[a] == kFree;
   std::vector<int64_t> piece, stack;
   for (int64_t start = 0; start < int64_t(candidate.size()); ++start) {
     if (!candidate[size_t(start)]) continue;

@@ -28,6 +28,7 @@ namespace osteo::surface {
 struct TopologyParams {
   static constexpr const char* kStage = "topology";
   static constexpr int kVersion = 1;
+  static constexpr int kWidestPlug = 3;  // voxels
   bool bridge = true;
   int plugVoxels = 1;  // a ball of radius 1: tunnels one voxel wide
   template <class V>
@@ -35,7 +36,7 @@ struct TopologyParams {
     v("bridge_diagonals", bridge, kAny,
       "Join voxels that touch only along an edge or at a corner before the iso-surface (each would "
       "be a pinch or a handle smaller than a voxel, which the remeshing folds)");
-    v("plug_tunnels", plugVoxels, Range{0, 3},
+    v("plug_tunnels", plugVoxels, Range{0, kWidestPlug},
       "Plug tunnels through the bone up to this many voxels wide before the iso-surface (0 = none)");
   }
 };

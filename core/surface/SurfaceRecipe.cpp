@@ -133,8 +133,8 @@ Status runStages(const image::LabelVolume& labels, const SurfaceParams& p, const
 Status runRecipe(const image::LabelVolume& labels, const SurfaceParams& p, const TaskContext& ctx, double tetSizeMm,
                  SurfaceResult& r) {
   if (auto s = runStages(labels, p, ctx, tetSizeMm, r); !s) return s;
-  constexpr int kWidest = 3;  // plug_tunnels' range
-  if (!r.remesh.fellBack || p.topology.plugVoxels == 0 || p.topology.plugVoxels >= kWidest) return ok();
+  if (!r.remesh.fellBack || p.topology.plugVoxels == 0 || p.topology.plugVoxels >= TopologyParams::kWidestPlug)
+    return ok();
   SurfaceParams wider = p;
   ++wider.topology.plugVoxels;
   SurfaceResult again;

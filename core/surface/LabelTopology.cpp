@@ -20,6 +20,14 @@ struct Grid {
   Index3 lo{0, 0, 0}, n{0, 0, 0};
   std::array<int64_t, 3> step{1, 0, 0};
   std::vector<uint8_t> s;
+  // Per anchor, a bit for each mode of wellCompose: that mode has to look at its 2x2x2 cube (it
+  // changed since, or adding found a configuration there it could not mend).
+  std::vector<uint8_t> unseen;
+  static constexpr uint8_t kAdd = 1, kCut = 2, kBothModes = kAdd | kCut;
+  void changedAt(int64_t c) {
+    for (int b = 0; b < 8; ++b)
+      unseen[size_t(c - (b & 1) * step[0] - ((b >> 1) & 1) * step[1] - ((b >> 2) & 1) * step[2])] = kBothModes;
+  }
   int64_t index(int64_t i, int64_t j, int64_t k) const { return i + step[1] * j + step[2] * k; }
   bool in(int64_t a) const { return s[size_t(a)] == kIn; }
   bool set(int64_t a, int64_t& count) {
@@ -54,6 +62,7 @@ Grid makeGrid(const image::LabelVolume& labels, uint8_t label, const image::Box&
   }
   g.step = {1, g.n[0], g.n[0] * g.n[1]};
   g.s.assign(size_t(g.n[0] * g.n[1] * g.n[2]), kFree);
+  g.unseen.assign(g.s.size(), Grid::kBothModes);
   std::vector<uint8_t> other(g.s.size(), 0);
   for (int64_t k = 0; k < g.n[2]; ++k)
     for (int64_t j = 0; j < g.n[1]; ++j)
@@ -80,9 +89,14 @@ Grid makeGrid(const image::LabelVolume& labels, uint8_t label, const image::Box&
 // (the pair is bridged). Taking off, for what adding could not mend (no free voxel there, beside
 // another label): one voxel of the pair leaves it, the one with the fewest face neighbours in the
 // label, and is never added back; each mode only adds or only takes off, so it ends.
+// Every configuration lies in the 2x2x2 cube anchored at its lowest voxel, so a mode looks only at
+// the anchors whose cube changed since it last looked at them (after the first pass, on a tibia a
+// few of its box's four million): it mends what full passes would, in the same order.
 int64_t wellCompose(Grid& g, bool adding, const TaskContext& ctx) {
   int64_t changed = 0;
   const auto& st = g.step;
+  const uint8_t mode = adding ? Grid::kAdd : Grid::kCut;
+  bool unmended = false;  // adding found a configuration without a free voxel
   auto faceNeighbours = [&](int64_t a) {
     int n = 0;
     for (int64_t d : {st[0], st[1], st[2]}) n += g.in(a - d) + g.in(a + d);
@@ -92,13 +106,15 @@ int64_t wellCompose(Grid& g, bool adding, const TaskContext& ctx) {
   auto mend = [&](const int64_t* bg, int nbg, const int64_t* fg, int nfg) {
     if (adding) {
       for (int x = 0; x < nbg; ++x)
-        if (g.set(bg[x], changed)) return;
+        if (g.set(bg[x], changed)) return g.changedAt(bg[x]);
+      unmended = true;
       return;
     }
     int64_t off = fg[0];
     for (int x = 1; x < nfg; ++x)
       if (faceNeighbours(fg[x]) < faceNeighbours(off)) off = fg[x];
     g.s[size_t(off)] = kFixed;
+    g.changedAt(off);
     ++changed;
   };
   static constexpr std::array<std::array<int, 2>, 3> kPlanes{{{0, 1}, {0, 2}, {1, 2}}};
@@ -111,6 +127,16 @@ int64_t wellCompose(Grid& g, bool adding, const TaskContext& ctx) {
       for (int64_t j = 1; j + 2 < g.n[1]; ++j)
         for (int64_t i = 1; i + 2 < g.n[0]; ++i) {
           const int64_t a = g.index(i, j, k);
+          if (!(g.unseen[size_t(a)] & mode)) continue;
+          g.unseen[size_t(a)] = 0;
+          unmended = false;
+          int64_t c[8];
+          int count = 0;
+          for (int b = 0; b < 8; ++b) {
+            c[b] = a + (b & 1) * st[0] + ((b >> 1) & 1) * st[1] + ((b >> 2) & 1) * st[2];
+            count += g.in(c[b]);
+          }
+          if (count == 0 || count == 8) continue;  // the squares below are faces of this cube
           for (const auto& [u, v] : kPlanes) {
             const int64_t p10 = a + st[u], p01 = a + st[v], p11 = a + st[u] + st[v];
             const bool i00 = g.in(a), i10 = g.in(p10), i01 = g.in(p01), i11 = g.in(p11);
@@ -122,14 +148,9 @@ int64_t wellCompose(Grid& g, bool adding, const TaskContext& ctx) {
               mend(bg, 2, fg, 2);
             }
           }
-          int64_t c[8];
-          int count = 0;
-          for (int b = 0; b < 8; ++b) {
-            c[b] = a + (b & 1) * st[0] + ((b >> 1) & 1) * st[1] + ((b >> 2) & 1) * st[2];
-            count += g.in(c[b]);
-          }
-          if (count != 2 && count != 6) continue;
-          for (int b = 0; b < 4; ++b) {
+          count = 0;
+          for (int b = 0; b < 8; ++b) count += g.in(c[b]);  // the squares' mends may have changed it
+          for (int b = 0; b < 4 && (count == 2 || count == 6); ++b) {
             const bool pair = g.in(c[b]) == (count == 2) && g.in(c[7 - b]) == (count == 2);
             if (!pair) continue;
             int64_t ends[2]{c[b], c[7 - b]}, rest[6];
@@ -139,6 +160,7 @@ int64_t wellCompose(Grid& g, bool adding, const TaskContext& ctx) {
             else mend(ends, 2, rest, 6);
             break;
           }
+          if (unmended) g.unseen[size_t(a)] |= Grid::kCut;
         }
     }
     if (changed == before) break;
@@ -220,6 +242,7 @@ void plug(Grid& g, int r, const TaskContext& ctx, TopologyReport& rep) {
     const int64_t gain = eulerGain(g, lo, hi);
     for (int64_t a : piece) g.s[size_t(a)] = gain > 0 ? kIn : kFree;
     if (gain > 0) {
+      for (int64_t a : piece) g.changedAt(a);
       rep.pluggedVoxels += int64_t(piece.size());
       rep.pluggedTunnels += gain;
     }

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numeric>
 #include <set>
@@ -193,4 +194,45 @@ TEST(LabelTopology, TheSurfaceRecipeMeshesTheMaskAndAVersionOneRecipeDoesNot) {
   ASSERT_TRUE(asItRan) << asItRan.error().message;
   EXPECT_EQ(asItRan->topology.pluggedTunnels, 0);
   EXPECT_EQ(piecesAndGenus(asItRan->iso), (std::pair{1, 5}));
+}
+
+// Noise: a third of the voxels in the label, some of another; every mend makes or breaks the
+// configurations beside it, so the passes that look only where something changed are put to work.
+// The mask must come out well-composed everywhere, never holding a voxel of label 7.
+TEST(LabelTopology, NoiseComesOutWellComposedEverywhere) {
+  auto l = grid({26, 22, 18});
+  uint32_t seed = 12345;
+  auto next = [&] {
+    seed = seed * 1664525u + 1013904223u;
+    return (seed >> 8) % 100;
+  };
+  for (int64_t k = 3; k < 15; ++k)
+    for (int64_t j = 3; j < 19; ++j)
+      for (int64_t i = 3; i < 23; ++i) {
+        const uint32_t r = next();
+        l.at(i, j, k) = r < 35 ? 6 : r < 40 ? 7 : 0;
+      }
+  TopologyReport rep;
+  auto m = labelForSurface(l, 6, 0, {true, 0}, TaskContext{}, &rep);
+  ASSERT_TRUE(m) << m.error().message;
+  EXPECT_GT(rep.bridgedVoxels, 100);
+  EXPECT_GT(rep.cutVoxels, 0);
+  const Index3 o = offsetIn(*m, l), n = m->geom.dims;
+  auto in = [&](int64_t i, int64_t j, int64_t k) { return m->at(i, j, k) == 6; };
+  int64_t squares = 0, cubes = 0;
+  for (int64_t k = 0; k + 1 < n[2]; ++k)
+    for (int64_t j = 0; j + 1 < n[1]; ++j)
+      for (int64_t i = 0; i + 1 < n[0]; ++i) {
+        ASSERT_NE(l.at(i + o[0], j + o[1], k + o[2]) == 7 && in(i, j, k), true);
+        const bool c[8] = {in(i, j, k),         in(i + 1, j, k),     in(i, j + 1, k),     in(i + 1, j + 1, k),
+                           in(i, j, k + 1),     in(i + 1, j, k + 1), in(i, j + 1, k + 1), in(i + 1, j + 1, k + 1)};
+        // The three squares through the cube's first corner (the others are some other cube's).
+        for (const auto& [a, b, d] : {std::array{1, 2, 3}, std::array{1, 4, 5}, std::array{2, 4, 6}})
+          squares += c[0] == c[d] && c[a] == c[b] && c[0] != c[a];
+        const int count = int(std::count(c, c + 8, true));
+        for (int x = 0; x < 4; ++x)
+          cubes += (count == 2 || count == 6) && c[x] == (count == 2) && c[7 - x] == (count == 2);
+      }
+  EXPECT_EQ(squares, 0);
+  EXPECT_EQ(cubes, 0);
 }

@@ -45,10 +45,18 @@ void printReport(const nlohmann::json& report) {
           std::printf("%-20s %10lld %10lld %10.3f %9.2f\n", row.at("stage").get<std::string>().c_str(),
                       (long long)row.at("elements").get<int64_t>(), (long long)row.at("nodes").get<int64_t>(),
                       row.at("memory_mb").get<double>(), row.at("seconds").get<double>());
-        std::printf("volume %+.2f %% of the label's voxels (%.1f %% of the label kept, fragments left out); "
+        const double kept = b.at("kept_percent").get<double>();
+        const int pieces = b.at("pieces").get<int>();
+        std::printf("volume %+.2f %% of the label's voxels (%d piece%s, %.1f %% of the label kept%s); "
                     "95 %% within %.2f voxels of the iso-surface (max %.2f)\n",
-                    b.at("volume_error_percent").get<double>(), b.at("kept_percent").get<double>(),
-                    b.at("p95_distance_voxels").get<double>(), b.at("max_distance_voxels").get<double>());
+                    b.at("volume_error_percent").get<double>(), pieces, pieces == 1 ? "" : "s", kept,
+                    kept < 99.95 ? ", fragments left out" : "", b.at("p95_distance_voxels").get<double>(),
+                    b.at("max_distance_voxels").get<double>());
+        if (kept < 99)
+          std::fprintf(stderr, "osteomesh-cli: warning: %s%.1f %% of the label is left out of the mesh (pieces "
+                       "smaller than surface.min_piece_mm3)\n",
+                       b.contains("label") ? ("label " + std::to_string(b.at("label").get<int>()) + ": ").c_str() : "",
+                       100 - kept);
         const auto& t = b.at("topology");
         std::printf("before the iso-surface: %lld voxels bridged (%lld taken off beside other labels), %lld tunnels "
                     "plugged with %lld voxels%s\n",

@@ -271,14 +271,15 @@ void MeshPanel::showSurfaceStages(const surface::LabelSurfaces& results,
                     .arg(rp.weldedNodes).arg(rp.removedDegenerate).arg(rp.removedDuplicate).arg(rp.removedNonManifold)
                     .arg(rp.filledHoles).arg(rp.flippedTriangles).arg(rp.maxDisplacementMm, 0, 'g', 3);
     }
-    report += after.watertight() ? tr("Watertight: closed, manifold, oriented outwards, no self-intersections, one "
-                                      "component; volume %1 mm3").arg(after.volumeMm3, 0, 'f', 0)
+    report += after.watertight() ? tr("Watertight: closed, manifold, oriented outwards, no self-intersections, %n "
+                                      "piece(s); volume %1 mm3", nullptr, after.pieces).arg(after.volumeMm3, 0, 'f', 0)
                                  : tr("Not watertight: %1").arg(QString::fromStdString(after.problems()));
     report += tr(", %1 % of the label's voxel volume; 95 % of it within %2 voxels of the iso-surface (at most %3)")
                   .arg(r.shape.volumeErrorPercent, 0, 'f', 2).arg(r.shape.p95DistanceVoxels, 0, 'f', 2)
                   .arg(r.shape.maxDistanceVoxels, 0, 'f', 2);
     if (r.shape.keptPercent < 99.95)
-      report += tr("; fragments apart from the bone left out: %1 % of the label kept").arg(r.shape.keptPercent, 0, 'f', 1);
+      report += tr("; fragments smaller than the pieces' minimum left out: %1 % of the label kept")
+                    .arg(r.shape.keptPercent, 0, 'f', 1);
     const auto& t = r.topology;
     if (t.bridgedVoxels + t.cutVoxels + t.pluggedVoxels > 0)
       report += tr("; before the iso-surface %1 voxels bridged where the label touched itself only diagonally (%2 "

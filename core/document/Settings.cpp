@@ -103,9 +103,10 @@ ReadSettings settingsFromJson(const nlohmann::json& j, const Settings& base) {
     Meshed m;
     if (v.contains("surface")) {
       if (auto why = readParams(v.at("surface"), m.surface.emplace()); !why.empty()) return "surface: " + why;
-      // Shown meshes made before the surface stage's version 2 had the label's voxels as they were:
-      // made again (and replayed) as they ran.
+      // Shown meshes made before the surface stage's version 2 had the label's voxels as they were,
+      // before version 3 the label's largest piece alone: made again (and replayed) as they ran.
       if (!v.at("surface").contains("bridge_diagonals")) m.surface->upgradeFrom(1);
+      else if (!v.at("surface").contains("min_piece_mm3")) m.surface->upgradeFrom(2);
     }
     if (v.contains("tetgen"))
       if (auto why = readParams(v.at("tetgen"), m.tetgen.emplace()); !why.empty()) return "tetgen: " + why;

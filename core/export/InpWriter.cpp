@@ -4,6 +4,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <numeric>
 #include <set>
 
 #include "base/AtomicFile.h"
@@ -35,20 +36,26 @@ Result<InpSummary> writeInp(const volmesh::TetMesh& m, const segmentation::Label
                             const Provenance& prov) {
   if (m.empty()) return badInput("the volume mesh is empty");
   std::array<double, 4> fixed = load.fixedPlane, loaded = load.loadPlane;
-  // Automatic planes are per body (region): each bone is fixed at its own lowest 5% along z and
-  // loaded at its highest 5%, so that no body of a multi-bone deck floats free.
+  // Automatic planes are per connected part (a body; each piece of a bone the scan's edge cut in
+  // two): each is fixed at its own lowest 5% along z and loaded at its highest 5%, so that no part
+  // of the deck floats free.
+  std::vector<int32_t> part(m.points.size());
+  std::iota(part.begin(), part.end(), 0);
+  auto root = [&](int32_t a) {
+    while (part[size_t(a)] != a) a = part[size_t(a)] = part[size_t(part[size_t(a)])];
+    return a;
+  };
+  for (const auto& t : m.tets)
+    for (int c = 1; c < 4; ++c) part[size_t(root(t[c]))] = root(t[0]);
   std::map<int32_t, std::pair<double, double>> zRange;
-  std::vector<int32_t> nodeRegion(m.points.size(), 0);
-  for (size_t t = 0; t < m.tets.size(); ++t)
-    for (int32_t v : m.tets[t]) nodeRegion[size_t(v)] = t < m.region.size() ? m.region[t] : 0;
   for (size_t i = 0; i < m.points.size(); ++i) {
-    auto [it, added] = zRange.try_emplace(nodeRegion[i], m.points[i][2], m.points[i][2]);
+    auto [it, added] = zRange.try_emplace(root(int32_t(i)), m.points[i][2], m.points[i][2]);
     it->second.first = std::min(it->second.first, m.points[i][2]);
     it->second.second = std::max(it->second.second, m.points[i][2]);
   }
   std::vector<int64_t> fixedNodes, loadedNodes;
   for (size_t i = 0; i < m.points.size(); ++i) {
-    const auto [zmin, zmax] = zRange[nodeRegion[i]];
+    const auto [zmin, zmax] = zRange[root(int32_t(i))];
     const double band = 0.05 * (zmax - zmin), z = m.points[i][2];
     const bool isFixed = unset(fixed) ? z <= zmin + band : planeValue(fixed, m.points[i]) <= 0;
     const bool isLoaded = unset(loaded) ? z >= zmax - band : planeValue(loaded, m.points[i]) >= 0;
@@ -132,7 +139,7 @@ Result<InpSummary> writeInp(const volmesh::TetMesh& m, const segmentation::Label
     out << "*NSET, NSET=NLOAD\n";
     writeIdList(out, loadedNodes);
     auto plane = [](const std::array<double, 4>& p) {
-      return unset(p) ? std::string("automatic (5% of each body along z)")
+      return unset(p) ? std::string("automatic (5% of each connected part along z)")
                       : std::to_string(p[0]) + ", " + std::to_string(p[1]) + ", " + std::to_string(p[2]) + ", " +
                             std::to_string(p[3]);
     };

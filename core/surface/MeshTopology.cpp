@@ -2,6 +2,8 @@
 
 #include <numeric>
 
+#include "base/VecMath.h"
+
 namespace osteo::surface {
 
 std::unordered_map<uint64_t, EdgeUse> edgeUses(const Surface& s) {
@@ -84,18 +86,27 @@ std::vector<std::pair<int32_t, std::vector<std::vector<int32_t>>>> nonManifoldVe
   return out;
 }
 
-Surface largestComponent(const Surface& s, int64_t* removed) {
+Surface keepPieces(const Surface& s, double minVolume, int64_t* removed, int* pieces) {
   std::vector<int32_t> comp;
   const int n = connectedTriangleComponents(s, edgeUses(s), comp);
   if (removed) *removed = 0;
+  if (pieces) *pieces = std::min(n, 1);
   if (n <= 1) return s;
   std::vector<int64_t> size(size_t(n), 0);
-  for (int32_t c : comp) ++size[size_t(c)];
+  std::vector<double> volume(size_t(n), 0);  // six times, by the divergence theorem
+  for (size_t t = 0; t < s.triangles.size(); ++t) {
+    const auto& x = s.triangles[t];
+    ++size[size_t(comp[t])];
+    volume[size_t(comp[t])] += dot(s.points[size_t(x[0])], cross(s.points[size_t(x[1])], s.points[size_t(x[2])]));
+  }
   const auto best = int32_t(std::max_element(size.begin(), size.end()) - size.begin());
+  std::vector<uint8_t> keep(size_t(n), 0);
+  for (int c = 0; c < n; ++c) keep[size_t(c)] = c == best || volume[size_t(c)] / 6 >= minVolume;
+  if (pieces) *pieces = int(std::count(keep.begin(), keep.end(), 1));
   Surface out;
   std::vector<int32_t> remap(s.points.size(), -1);
   for (size_t t = 0; t < s.triangles.size(); ++t) {
-    if (comp[t] != best) continue;
+    if (!keep[size_t(comp[t])]) continue;
     Triangle x = s.triangles[t];
     for (auto& v : x) {
       if (remap[size_t(v)] < 0) {

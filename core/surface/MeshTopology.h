@@ -34,9 +34,11 @@ std::vector<std::vector<int32_t>> vertexTriangles(const Surface& s);
 int connectedTriangleComponents(const Surface& s, const std::unordered_map<uint64_t, EdgeUse>& edges,
                                 std::vector<int32_t>& component);
 
-// The triangles of the largest component (through manifold edges) with their nodes renumbered;
-// `removed` gets the number of triangles left out.
-Surface largestComponent(const Surface& s, int64_t* removed = nullptr);
+// The triangles of the largest component (through manifold edges), and of every other component
+// enclosing at least minVolume as it is oriented (a bone the scan's edge cut in two is two pieces,
+// each closed; a cavity's surface, facing into it, encloses a negative volume and is left out), with
+// their nodes renumbered; `removed` gets the number of triangles left out, `pieces` the components kept.
+Surface keepPieces(const Surface& s, double minVolume, int64_t* removed = nullptr, int* pieces = nullptr);
 
 // Vertices whose triangles form more than one fan (bow-ties); each entry lists the fans' triangles.
 std::vector<std::pair<int32_t, std::vector<std::vector<int32_t>>>> nonManifoldVertices(const Surface& s);

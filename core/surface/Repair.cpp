@@ -118,9 +118,25 @@ void orientConsistently(Work& w, RepairReport& r) {
   }
 }
 
-void keepLargestComponent(Work& w, RepairReport& r) {
+// Each piece on its own: one turned inside out is flipped whole.
+void faceOutwards(Work& w, RepairReport& r) {
+  std::vector<int32_t> comp;
+  const int n = connectedTriangleComponents(w.s, edgeUses(w.s), comp);
+  std::vector<double> volume(size_t(n), 0);
+  for (size_t t = 0; t < w.s.triangles.size(); ++t) {
+    const auto& x = w.s.triangles[t];
+    volume[size_t(comp[t])] += dot(w.s.points[size_t(x[0])], cross(w.s.points[size_t(x[1])], w.s.points[size_t(x[2])]));
+  }
+  for (size_t t = 0; t < w.s.triangles.size(); ++t)
+    if (volume[size_t(comp[t])] < 0) {
+      std::swap(w.s.triangles[t][1], w.s.triangles[t][2]);
+      ++r.flippedTriangles;
+    }
+}
+
+void keepPieces(Work& w, double minPieceMm3, int& pieces, RepairReport& r) {
   int64_t removed = 0;
-  w.s = largestComponent(w.s, &removed);
+  w.s = keepPieces(w.s, minPieceMm3, &removed, &pieces);
   r.removedComponentTriangles += removed;
 }
 
@@ -221,9 +237,11 @@ nlohmann::json toJson(const RepairReport& r) {
           {"diagonal_mm", r.diagonalMm}};
 }
 
-Result<Surface> repairSurface(const Surface& in, const RepairParams& p, RepairReport& r) {
+Result<Surface> repairSurface(const Surface& in, const RepairParams& p, RepairReport& r, double minPieceMm3) {
   r = {};
-  r.before = validateSurface(in);
+  int pieces = 1;  // as keepPieces leaves them
+  keepPieces(in, minPieceMm3, nullptr, &pieces);
+  r.before = validateSurface(in, pieces);
   r.diagonalMm = boundingDiagonal(in);
   if (in.empty()) return badInput("the surface is empty");
   if (r.before.watertight()) {
@@ -237,7 +255,8 @@ Result<Surface> repairSurface(const Surface& in, const RepairParams& p, RepairRe
     dropNonManifoldEdges(w, r);
     splitBowTies(w, r);
     orientConsistently(w, r);
-    keepLargestComponent(w, r);
+    faceOutwards(w, r);  // a piece's volume tells it from a fragment only when it faces out
+    keepPieces(w, minPieceMm3, pieces, r);
     if (w.s.triangles.empty()) return badInput("nothing is left of the surface after removing its defects");
     if (auto s = fillHoles(w, p, r); !s) return s.error();
     const auto edges = edgeUses(w.s);
@@ -245,10 +264,7 @@ Result<Surface> repairSurface(const Surface& in, const RepairParams& p, RepairRe
     for (const auto& [k, u] : edges) clean &= u.count == 2 && u.balance == 0;
     if (clean) break;
   }
-  if (signedVolume(w.s) < 0) {
-    for (auto& t : w.s.triangles) std::swap(t[1], t[2]);
-    r.flippedTriangles += int64_t(w.s.triangles.size());
-  }
+  faceOutwards(w, r);
   relaxIntersections(w, r);
   dropUnusedNodes(w);
   // How far the repaired surface is from the input: each node's distance to the input triangles
@@ -258,7 +274,7 @@ Result<Surface> repairSurface(const Surface& in, const RepairParams& p, RepairRe
     const SurfaceDistance distance(in);
     for (const auto& pt : w.s.points) r.maxDisplacementMm = std::max(r.maxDisplacementMm, distance(pt, 2 * bound));
   }
-  r.after = validateSurface(w.s);
+  r.after = validateSurface(w.s, pieces);
   if (bound > 0 && r.maxDisplacementMm > bound) {
     char b[200];
     std::snprintf(b, sizeof b, "repair would move the surface by %s%.3g mm, more than %.3g %% of its diagonal (%.3g mm)",

@@ -1,10 +1,11 @@
 #pragma once
 // Automatic surface repair before TetGen: weld duplicate nodes, drop degenerate and duplicate
 // triangles, drop the triangles of non-manifold edges and split bow-tie vertices, orient every
-// component consistently, keep the largest component, fill the holes (a fan around each hole's
-// centroid), face outwards, and relax self-intersections by local Laplacian smoothing. No node of the
-// result may lie further than maxDisplacement x the bounding-box diagonal from the input surface
-// (0: no bound); past that the repair fails and says why.
+// component consistently and facing outwards, keep the largest component (and pieces as large as
+// asked), fill the holes (a fan around each hole's centroid), and relax self-intersections by local
+// Laplacian smoothing. No node of the result may lie further than maxDisplacement x the
+// bounding-box diagonal from the input surface (0: no bound); past that the repair fails and says why.
+#include <limits>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -36,7 +37,9 @@ struct RepairReport {
 };
 nlohmann::json toJson(const RepairReport& r);
 
-// Returns the watertight surface, or a BadInput error saying what could not be repaired.
-Result<Surface> repairSurface(const Surface& in, const RepairParams& p, RepairReport& report);
+// Returns the watertight surface, or a BadInput error saying what could not be repaired. Of its
+// components the largest is kept, and every other enclosing at least minPieceMm3.
+Result<Surface> repairSurface(const Surface& in, const RepairParams& p, RepairReport& report,
+                              double minPieceMm3 = std::numeric_limits<double>::infinity());
 
 }  // namespace osteo::surface

@@ -66,14 +66,17 @@ Status runStages(const image::LabelVolume& labels, const SurfaceParams& p, const
   if (!mask) return failed("isosurface", {}, mask.error());
   auto iso = isoSurface(*mask, {p.label}, ctx);
   if (!iso) return failed("isosurface", {}, iso.error());
-  // One body per label: specks and fragments apart from the bone are left out from the start (the
-  // repair would drop them at the end), as they are what remeshing and TetGen cannot shape.
-  r.iso = largestComponent(*iso, &r.droppedTriangles);
+  // One body per label, of its largest piece and the pieces as large as min_piece_mm3: specks and
+  // fragments are left out from the start (the repair would drop them at the end), as they are what
+  // remeshing and TetGen cannot shape, and so are the surfaces of cavities inside the bone.
+  r.iso = keepPieces(*iso, p.minPieceMm3, &r.droppedTriangles, &r.pieces);
   record("isosurface", r.iso);
-  // The voxel volume of the kept part: the label's, in the proportion the iso-surfaces enclose.
-  const double isoAll = signedVolume(*iso);
-  const double kept = isoAll > 0 ? std::clamp(signedVolume(r.iso) / isoAll, 0.0, 1.0) : 1.0;
-  const double labelVolume = labelVolumeMm3(labels, p.label) * kept;
+  // The volume the kept surface stands for: the label's voxels, in the proportion the iso-surfaces
+  // enclose, so its cavities count as filled (smoothing restores this volume: short of them, it
+  // would shrink the bone by up to its bound everywhere). kept: the share of the label's pieces.
+  const double isoNet = signedVolume(*iso), isoPieces = signedVolume(keepPieces(*iso, 0)), isoKept = signedVolume(r.iso);
+  const double kept = isoPieces > 0 ? std::clamp(isoKept / isoPieces, 0.0, 1.0) : 1.0;
+  const double labelVolume = labelVolumeMm3(labels, p.label) * (isoNet > 0 ? isoKept / isoNet : kept);
   SmoothParams sm = p.smooth;
   auto smoothed = smooth(r.iso, sm, ctx, voxelMm, labelVolume);
   if (!smoothed) return failed("smooth", r.iso, smoothed.error());
@@ -93,7 +96,7 @@ Status runStages(const image::LabelVolume& labels, const SurfaceParams& p, const
     // repairing first, then smoothing, then checking again keeps SQCS watertight.
     if (p.recipe == SurfaceRecipeKind::Sqcs) {
       RepairReport pre;
-      auto fixed = repairSurface(base, rp, pre);
+      auto fixed = repairSurface(base, rp, pre, p.minPieceMm3);
       if (!fixed) return failed("repair", base, Error{fixed.error().kind, "SQCS: " + fixed.error().message});
       base = std::move(fixed).value();
     }
@@ -109,12 +112,12 @@ Status runStages(const image::LabelVolume& labels, const SurfaceParams& p, const
     record("remesh", *re);
     base = std::move(re).value();
   }
-  r.repair.before = validateSurface(base);
+  r.repair.before = validateSurface(base, r.pieces);
   if (r.repair.before.watertight()) {
     r.repair.after = r.repair.before;
     r.final = std::move(base);
   } else {
-    auto repaired = repairSurface(base, rp, r.repair);
+    auto repaired = repairSurface(base, rp, r.repair, p.minPieceMm3);
     if (!repaired) return failed("repair", base, repaired.error());
     r.final = std::move(repaired).value();
     r.repaired = true;
@@ -181,6 +184,7 @@ nlohmann::json toJson(const SurfaceResult& r) {
           {"max_distance_voxels", r.shape.maxDistanceVoxels},
           {"dropped_fragment_triangles", r.droppedTriangles},
           {"kept_percent", r.shape.keptPercent},
+          {"pieces", r.pieces},
           {"topology",
            {{"bridged_voxels", r.topology.bridgedVoxels},
             {"cut_voxels", r.topology.cutVoxels},

@@ -33,10 +33,12 @@ inline void from_json(const nlohmann::json& j, SurfaceRecipeKind& k) { enumFromJ
 
 struct SurfaceParams {
   static constexpr const char* kStage = "surface";
-  static constexpr int kVersion = 2;
+  static constexpr int kVersion = 3;
+  static constexpr double kLargestPieceOnly = 1e12;  // mm^3: what versions 1 and 2 did
   int label = 6;            // label value meshed
   std::vector<int> labels;  // several bones, each its own body (empty: `label` alone)
   SurfaceRecipeKind recipe = SurfaceRecipeKind::Sds;
+  double minPieceMm3 = 500;      // a bone cut in pieces (by the scan's edge) keeps pieces this large
   TopologyParams topology;       // the label's voxels made fit for marching cubes
   SmoothParams smooth;           // the first smoothing (Tables 9.6, 9.7); the second as well, but
   int smooth2Iterations = 500;   // with this many iterations (SDS, SQCS)
@@ -53,6 +55,9 @@ struct SurfaceParams {
     v("label", label, Range{1, 255}, "Label value to mesh");
     v("labels", labels, kAny, "Several label values, each meshed as its own body (empty = label)");
     v("recipe", recipe, kAny, "smooth, sds (smooth-decimate-smooth) or sqcs (smooth-cluster-smooth)");
+    v("min_piece_mm3", minPieceMm3, Range{0, kLargestPieceOnly},
+      "Pieces of the label apart from its largest (a bone the scan's edge cut in two) are meshed too when they "
+      "enclose at least this much, mm^3; smaller fragments are left out");
     topology.visit(v);
     visitRenamed(smooth, v, kSmooth);
     v("smooth2_iterations", smooth2Iterations, Range{0, 10000}, "Iterations of the second smoothing (SDS, SQCS)");
@@ -61,14 +66,16 @@ struct SurfaceParams {
     visitRenamed(repair, v, kRepair);
     remesh.visit(v);
   }
-  // Version 1 made the iso-surface of the label's voxels as they were: its recipes replay as they ran.
+  // Version 1 made the iso-surface of the label's voxels as they were, versions 1 and 2 meshed the
+  // label's largest piece alone: their recipes replay as they ran.
   void upgradeFrom(int version) {
     if (version < 2) topology = {false, 0};
+    if (version < 3) minPieceMm3 = kLargestPieceOnly;
   }
 };
 
 // How far the final surface is from the label: volume against the voxel count (of the part kept:
-// fragments apart from the bone's largest piece are left out, keptPercent says how much remains),
+// fragments smaller than min_piece_mm3 are left out, keptPercent says how much remains),
 // and the distance of the final surface's nodes to the iso-surface (and back), in voxels of the
 // smallest spacing.
 struct ShapeFigures {
@@ -94,7 +101,8 @@ struct SurfaceResult {
   TopologyReport topology;
   RemeshReport remesh;
   ShapeFigures shape;
-  int64_t droppedTriangles = 0;  // iso-surface triangles of components apart from the largest
+  int64_t droppedTriangles = 0;  // iso-surface triangles of the fragments left out
+  int pieces = 1;                // the label's pieces meshed
   // A recipe that failed: the stage that failed (isosurface ... repair; "bodies" where two bodies
   // cross), its error, `final` the surface that stage was given, and the triangles of it that fail
   // validation (or cross the other body), for the workstation to show where it failed.

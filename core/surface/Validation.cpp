@@ -50,8 +50,9 @@ std::vector<std::pair<int32_t, int32_t>> intersectingTriangles(const Surface& s)
   return out;
 }
 
-ValidationReport validateSurface(const Surface& s) {
+ValidationReport validateSurface(const Surface& s, int pieces) {
   ValidationReport r;
+  r.pieces = pieces;
   r.triangles = int64_t(s.triangles.size());
   r.nodes = int64_t(s.points.size());
   const auto edges = edgeUses(s);
@@ -126,7 +127,9 @@ std::string ValidationReport::problems() const {
   add(degenerateTriangles, "degenerate triangles");
   add(duplicateTriangles, "duplicate triangles");
   add(selfIntersections, "self-intersecting triangle pairs");
-  if (components != 1) p += (p.empty() ? "" : ", ") + std::to_string(components) + " components";
+  if (components != pieces)
+    p += (p.empty() ? "" : ", ") + std::to_string(components) + " components" +
+         (pieces == 1 ? std::string() : " (" + std::to_string(pieces) + " pieces expected)");
   if (volumeMm3 <= 0) p += std::string(p.empty() ? "" : ", ") + "facing inwards";
   return p;
 }
@@ -142,6 +145,7 @@ nlohmann::json toJson(const ValidationReport& r) {
           {"duplicate_triangles", r.duplicateTriangles},
           {"self_intersections", r.selfIntersections},
           {"components", r.components},
+          {"pieces", r.pieces},
           {"volume_mm3", r.volumeMm3},
           {"watertight", r.watertight()}};
 }

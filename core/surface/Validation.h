@@ -22,6 +22,7 @@ struct ValidationReport {
   int64_t duplicateTriangles = 0;
   int64_t selfIntersections = 0;     // pairs of triangles that meet beyond their common nodes (exact, as tetgen -d)
   int components = 0;
+  int pieces = 1;                    // the components it should have (a bone the scan's edge cut in two: 2)
   double volumeMm3 = 0;              // signed: positive = facing outwards
 
   bool closed() const { return boundaryEdges == 0; }
@@ -29,12 +30,12 @@ struct ValidationReport {
   bool oriented() const { return inconsistentEdges == 0 && volumeMm3 > 0; }
   bool watertight() const {
     return closed() && manifold() && oriented() && degenerateTriangles == 0 && duplicateTriangles == 0 &&
-           selfIntersections == 0 && components == 1;
+           selfIntersections == 0 && components == pieces;
   }
   std::string problems() const;  // "" when watertight
 };
 
-ValidationReport validateSurface(const Surface& s);
+ValidationReport validateSurface(const Surface& s, int pieces = 1);
 nlohmann::json toJson(const ValidationReport& r);
 
 // The triangles that make a surface fail validation, sorted, each once: on a hole's edge, a

@@ -206,6 +206,15 @@ TEST(Settings, RoundTripAndKeysAProjectDoesNotHoldOrCannotReadKeepTheirValues) {
   EXPECT_FALSE(before.settings.surfaceToMake().topology.bridge);
   EXPECT_EQ(before.settings.surfaceToMake().topology.plugVoxels, 0);
   EXPECT_TRUE(before.settings.surface.topology.bridge);  // the panel's own: today's defaults
+  EXPECT_EQ(before.settings.surfaceToMake().minPieceMm3, surface::SurfaceParams::kLargestPieceOnly);
+  // Saved before a cut bone's pieces were all meshed: the largest piece alone, the voxel fixes kept.
+  nlohmann::json largest = j;
+  largest["meshed"]["surface"].erase("min_piece_mm3");
+  auto onePiece = document::settingsFromJson(largest);
+  EXPECT_TRUE(onePiece.problems.empty()) << onePiece.problems;
+  EXPECT_EQ(onePiece.settings.surfaceToMake().minPieceMm3, surface::SurfaceParams::kLargestPieceOnly);
+  EXPECT_TRUE(onePiece.settings.surfaceToMake().topology.bridge);
+  EXPECT_EQ(onePiece.settings.surface.minPieceMm3, 500);
 
   document::Settings base;
   base.region.upper = 1800;

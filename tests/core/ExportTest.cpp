@@ -6,6 +6,7 @@
 #include <cctype>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -153,6 +154,78 @@ TEST_F(MeshExport, QuadraticC3D10DeckSolves) {
   auto solved = test::runCommand("cd " + file("quad") + " && ccx -i tibia");
   ASSERT_EQ(solved.status, 0) << solved.out;
   EXPECT_GT(test::maxDisplacement(file("quad/tibia.dat")), 1e-6);
+}
+
+// A bone the scan's edge cut in two is two pieces in the label map: both are meshed (a speck is left
+// out), each piece of the deck is held and loaded at its own ends so that none floats free, and
+// CalculiX solves it. With the pieces' minimum above the smaller piece, the command line says how
+// much of the label the mesh leaves out.
+TEST_F(MeshExport, ABoneCutInTwoIsMeshedWholeAndEachPieceIsHeldAndLoaded) {
+  auto map = io::readLabelMap(file("tibia.nii.gz"));
+  ASSERT_TRUE(map);
+  auto& l = map->labels;
+  const Index3 n = l.geom.dims;
+  int64_t lo = n[2], hi = -1;
+  for (int64_t k = 0; k < n[2]; ++k)
+    for (int64_t o = 0; o < n[0] * n[1]; ++o)
+      if (l.data[size_t(o + k * n[0] * n[1])]) lo = std::min(lo, k), hi = std::max(hi, k);
+  const int64_t cut = lo + (hi - lo) / 3;
+  for (int64_t k = cut - 1; k <= cut + 1; ++k)
+    std::fill_n(l.data.begin() + k * n[0] * n[1], n[0] * n[1], uint8_t(0));
+  for (int64_t k = 1; k <= 2; ++k)  // a speck of two by two by two voxels in a corner
+    for (int64_t j = 1; j <= 2; ++j)
+      for (int64_t i = 1; i <= 2; ++i) l.at(i, j, k) = 6;
+  ASSERT_TRUE(io::writeLabelMap(*map, file("cut.nii.gz")));
+  auto r = cli("mesh " + file("cut.nii.gz") + " --out " + file("cut") + " --tet-size 4 --formats inp --report " +
+               file("cut.json"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("(2 pieces, "), std::string::npos) << r.out;
+  std::ifstream in(file("cut.json"));
+  const auto surface = nlohmann::json::parse(in)["stages"][1]["result"];
+  EXPECT_EQ(surface["pieces"], 2);
+  EXPECT_GT(surface["kept_percent"].get<double>(), 99.0);
+  EXPECT_LT(surface["kept_percent"].get<double>(), 100.0);  // the speck
+  EXPECT_TRUE(surface["validation"]["after"]["watertight"].get<bool>());
+  // Each piece has fixed nodes: the deck's fixed set reaches both sides of the cut.
+  const std::string deck = slurp(file("cut/tibia.inp"));
+  std::map<int64_t, double> z;
+  {
+    std::istringstream nodes(deck.substr(deck.find("*NODE")));
+    std::string line;
+    std::getline(nodes, line);
+    while (std::getline(nodes, line) && line[0] != '*') {
+      int64_t id;
+      double x, y, zz;
+      char c;
+      std::istringstream(line) >> id >> c >> x >> c >> y >> c >> zz;
+      z[id] = zz;
+    }
+  }
+  const double cutZ = l.geom.origin[2] + double(cut) * l.geom.spacing[2];  // axis-aligned phantom
+  bool below = false, above = false;
+  std::istringstream fixed(deck.substr(deck.find("*NSET, NSET=NFIXED")));
+  std::string line;
+  std::getline(fixed, line);
+  while (std::getline(fixed, line) && line[0] != '*') {
+    std::replace(line.begin(), line.end(), ',', ' ');
+    std::istringstream ids(line);
+    for (int64_t id; ids >> id;) (z.at(id) < cutZ ? below : above) = true;
+  }
+  EXPECT_TRUE(below);
+  EXPECT_TRUE(above);
+  auto solved = test::runCommand("cd " + file("cut") + " && ccx -i tibia");
+  ASSERT_EQ(solved.status, 0) << solved.out;
+  const double u = test::maxDisplacement(file("cut/tibia.dat"));
+  EXPECT_GT(u, 1e-6);
+  EXPECT_LT(u, 10.0);
+  // The smaller piece below the minimum: left out, and said.
+  auto one = cli("mesh " + file("cut.nii.gz") + " --out " + file("cut1") + " --no-tets --formats stl --set " +
+                 "surface.min_piece_mm3=1e9");
+  ASSERT_EQ(one.status, 0) << one.err;
+  EXPECT_NE(one.out.find("(1 piece, "), std::string::npos) << one.out;
+  EXPECT_NE(one.err.find("warning: "), std::string::npos) << one.err;
+  EXPECT_NE(one.err.find("of the label is left out of the mesh"), std::string::npos) << one.err;
 }
 
 // Provenance comments never hold a word a loose header parser looks for: TetGen's PLY reader finds

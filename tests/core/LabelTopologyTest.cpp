@@ -180,14 +180,19 @@ TEST(LabelTopology, TheSurfaceRecipeMeshesTheMaskAndAVersionOneRecipeDoesNot) {
   auto stage = [](int version) {
     return pipeline::stageFromJson({{"stage", "surface"}, {"version", version}, {"params", nlohmann::json::object()}});
   };
-  auto v1 = stage(1), v2 = stage(2);
+  auto v1 = stage(1), v2 = stage(2), v3 = stage(3);
   ASSERT_TRUE(v1);
   ASSERT_TRUE(v2);
+  ASSERT_TRUE(v3);
   const auto& old = std::get<SurfaceParams>(*v1).topology;
   EXPECT_FALSE(old.bridge);
   EXPECT_EQ(old.plugVoxels, 0);
   EXPECT_TRUE(std::get<SurfaceParams>(*v2).topology.bridge);
   EXPECT_EQ(std::get<SurfaceParams>(*v2).topology.plugVoxels, 1);
+  // Versions 1 and 2 meshed the label's largest piece alone, version 3 every piece of 500 mm^3.
+  EXPECT_EQ(std::get<SurfaceParams>(*v1).minPieceMm3, SurfaceParams::kLargestPieceOnly);
+  EXPECT_EQ(std::get<SurfaceParams>(*v2).minPieceMm3, SurfaceParams::kLargestPieceOnly);
+  EXPECT_EQ(std::get<SurfaceParams>(*v3).minPieceMm3, 500);
   auto q = p;
   q.topology = old;
   auto asItRan = runSurfaceRecipe(l, q, TaskContext{});

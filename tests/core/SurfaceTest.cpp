@@ -94,6 +94,43 @@ TEST(Surface, SdsAndSqcsReduceAndEndWatertightWithAStageTable) {
   }
 }
 
+// A label in two pieces (a bone the scan's edge cut) with a speck beside them and a closed cavity
+// inside the larger: every recipe meshes both pieces, each closed and facing out, leaves the speck
+// out and the cavity filled (its surface faces into it); with the pieces' minimum above the smaller
+// piece, the largest alone, as versions 1 and 2 of the stage did.
+TEST(Surface, BothPiecesOfACutBoneAreMeshedTheSpeckAndTheCavityAreNot) {
+  auto labels = shapeLabels(true, 8, 8, 14);
+  const Index3 n = labels.geom.dims;
+  for (int64_t j = 0; j < n[1]; ++j)  // the cut: two slices through the cylinder
+    for (int64_t i = 0; i < n[0]; ++i) labels.at(i, j, n[2] / 3) = labels.at(i, j, n[2] / 3 + 1) = 0;
+  for (int64_t k = 2 * n[2] / 3 - 9; k <= 2 * n[2] / 3 + 9; ++k)  // a cavity, a 9.5 mm cube, in the larger
+    for (int64_t j = n[1] / 2 - 9; j <= n[1] / 2 + 9; ++j)
+      for (int64_t i = n[0] / 2 - 9; i <= n[0] / 2 + 9; ++i) labels.at(i, j, k) = 0;
+  labels.at(1, 1, 1) = labels.at(2, 1, 1) = 6;  // a speck
+  const double whole = std::numbers::pi * 8 * 8 * 28;
+  for (auto kind : {SurfaceRecipeKind::Smooth, SurfaceRecipeKind::Sds, SurfaceRecipeKind::Sqcs}) {
+    SCOPED_TRACE(int(kind));
+    SurfaceParams p;
+    p.recipe = kind;
+    p.cluster.divisions = {30, 30, 40};
+    auto r = runSurfaceRecipe(labels, p, TaskContext{});
+    ASSERT_TRUE(r) << r.error().message;
+    EXPECT_EQ(r->pieces, 2);
+    const auto v = validateSurface(r->final, 2);
+    EXPECT_TRUE(v.watertight()) << v.problems();
+    EXPECT_FALSE(validateSurface(r->final).watertight());  // one piece expected: two is a problem
+    EXPECT_NEAR(signedVolume(r->final), whole, 0.06 * whole);  // less the cut's 1 mm, the cavity filled
+    EXPECT_LT(r->shape.keptPercent, 100);
+    EXPECT_GT(r->shape.keptPercent, 99);
+    p.minPieceMm3 = SurfaceParams::kLargestPieceOnly;
+    auto largest = runSurfaceRecipe(labels, p, TaskContext{});
+    ASSERT_TRUE(largest) << largest.error().message;
+    EXPECT_EQ(largest->pieces, 1);
+    EXPECT_TRUE(validateSurface(largest->final).watertight());
+    EXPECT_NEAR(signedVolume(largest->final), whole * 2 / 3, 0.06 * whole);
+  }
+}
+
 TEST(Surface, EmptyOrAbsentLabelIsAClearError) {
   auto labels = shapeLabels(false, 5, 5, 5);
   SurfaceParams p = smoothRecipe();

@@ -271,8 +271,10 @@ void MeshPanel::showSurfaceStages(const surface::LabelSurfaces& results,
                     .arg(rp.weldedNodes).arg(rp.removedDegenerate).arg(rp.removedDuplicate).arg(rp.removedNonManifold)
                     .arg(rp.filledHoles).arg(rp.flippedTriangles).arg(rp.maxDisplacementMm, 0, 'g', 3);
     }
-    report += after.watertight() ? tr("Watertight: closed, manifold, oriented outwards, no self-intersections, %n "
-                                      "piece(s); volume %1 mm3", nullptr, after.pieces).arg(after.volumeMm3, 0, 'f', 0)
+    report += after.watertight() ? tr("Watertight: closed, manifold, oriented outwards, no self-intersections, %1; "
+                                      "volume %2 mm3")
+                                       .arg(after.pieces == 1 ? tr("one piece") : tr("%1 pieces").arg(after.pieces))
+                                       .arg(after.volumeMm3, 0, 'f', 0)
                                  : tr("Not watertight: %1").arg(QString::fromStdString(after.problems()));
     report += tr(", %1 % of the label's voxel volume; 95 % of it within %2 voxels of the iso-surface (at most %3)")
                   .arg(r.shape.volumeErrorPercent, 0, 'f', 2).arg(r.shape.p95DistanceVoxels, 0, 'f', 2)

@@ -465,6 +465,57 @@ class MeshGuiTest : public QObject {
     screenshot(window_.get(), "mesh-iso-voxel-fixes");
   }
 
+  // A bone the scan's edge cut in two (here: the label cleared over two slices): both pieces are
+  // meshed, each its own closed surface, and the report counts them; with the pieces' minimum typed
+  // above the smaller piece, the largest alone, and the report says how much of the label is left out.
+  void bothPiecesOfACutBoneAreMeshed() {
+    QVERIFY(!window_->surfaces().empty());
+    window_->findChild<QDockWidget*>("mesh")->raise();
+    app::MeshPanel* panel = window_->meshPanel();
+    auto* minPiece = panel->findChild<QDoubleSpinBox*>("min_piece_mm3");
+    QVERIFY(minPiece);
+    QVERIFY(!minPiece->toolTip().isEmpty());
+    QCOMPARE(minPiece->value(), 500.0);
+    const uint8_t v = uint8_t(window_->surfaces().front().first);
+    image::LabelVolume& l = *window_->labels();
+    const Index3 n = l.geom.dims;
+    int64_t lo = n[2], hi = -1;
+    for (int64_t k = 0; k < n[2]; ++k)
+      for (int64_t o = 0; o < n[0] * n[1]; ++o)
+        if (l.data[size_t(o + k * n[0] * n[1])] == v) lo = std::min(lo, k), hi = std::max(hi, k);
+    for (int64_t k = lo + (hi - lo) / 4; k <= lo + (hi - lo) / 4 + 1; ++k)
+      for (int64_t o = 0; o < n[0] * n[1]; ++o)
+        if (l.data[size_t(o + k * n[0] * n[1])] == v) l.data[size_t(o + k * n[0] * n[1])] = 0;
+    window_->labelsEdited();
+    auto surfaceWith = [&](const char* typed) {
+      minPiece->setFocus();
+      minPiece->selectAll();
+      QTest::keyClicks(minPiece, typed);
+      QTest::keyClick(minPiece, Qt::Key_Return);
+      QCOMPARE(panel->surfaceParams().minPieceMm3, QString(typed).toDouble());
+      click(panel->button("run-surface"));
+      QTRY_VERIFY_WITH_TIMEOUT(!window_->busy(), 120000);
+      QVERIFY2(boxes_.text().isEmpty(), qPrintable(boxes_.text()));
+      QCOMPARE(window_->surfaces().size(), size_t(1));
+    };
+    surfaceWith("500");
+    if (QTest::currentTestFailed()) return;
+    const auto& both = window_->surfaces().front().second;
+    QCOMPARE(both.pieces, 2);
+    QVERIFY(surface::validateSurface(both.final, 2).watertight());
+    QVERIFY2(panel->report()->toPlainText().contains("2 pieces"), qPrintable(panel->report()->toPlainText()));
+    for (auto* scroll : window_->findChildren<QScrollArea*>())
+      if (scroll->widget() && scroll->widget()->isAncestorOf(minPiece)) scroll->ensureWidgetVisible(minPiece, 50, 200);
+    screenshot(window_.get(), "mesh-cut-bone-pieces");
+    surfaceWith("100000000");
+    if (QTest::currentTestFailed()) return;
+    QCOMPARE(window_->surfaces().front().second.pieces, 1);
+    QVERIFY2(panel->report()->toPlainText().contains("one piece") &&
+                 panel->report()->toPlainText().contains("% of the label kept"),
+             qPrintable(panel->report()->toPlainText()));
+    surfaceWith("500");
+  }
+
   // The deck's provenance is the session: `osteomesh-cli run DECK.inp` gives the exported label map
   // voxel for voxel (issue 16: it had recorded 300 iterations where 1000 ran with Step, a filter never
   // applied, the wrong label, no ROI, no clean-up). The snake is stepped twice by amounts that are

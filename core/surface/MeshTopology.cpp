@@ -86,6 +86,15 @@ std::vector<std::pair<int32_t, std::vector<std::vector<int32_t>>>> nonManifoldVe
   return out;
 }
 
+std::vector<double> componentVolumes6(const Surface& s, const std::vector<int32_t>& component, int components) {
+  std::vector<double> volume(size_t(components), 0);
+  for (size_t t = 0; t < s.triangles.size(); ++t) {
+    const auto& x = s.triangles[t];
+    volume[size_t(component[t])] += dot(s.points[size_t(x[0])], cross(s.points[size_t(x[1])], s.points[size_t(x[2])]));
+  }
+  return volume;
+}
+
 Surface keepPieces(const Surface& s, double minVolume, int64_t* removed, int* pieces) {
   std::vector<int32_t> comp;
   const int n = connectedTriangleComponents(s, edgeUses(s), comp);
@@ -93,12 +102,8 @@ Surface keepPieces(const Surface& s, double minVolume, int64_t* removed, int* pi
   if (pieces) *pieces = std::min(n, 1);
   if (n <= 1) return s;
   std::vector<int64_t> size(size_t(n), 0);
-  std::vector<double> volume(size_t(n), 0);  // six times, by the divergence theorem
-  for (size_t t = 0; t < s.triangles.size(); ++t) {
-    const auto& x = s.triangles[t];
-    ++size[size_t(comp[t])];
-    volume[size_t(comp[t])] += dot(s.points[size_t(x[0])], cross(s.points[size_t(x[1])], s.points[size_t(x[2])]));
-  }
+  for (int32_t c : comp) ++size[size_t(c)];
+  const std::vector<double> volume = componentVolumes6(s, comp, n);
   const auto best = int32_t(std::max_element(size.begin(), size.end()) - size.begin());
   std::vector<uint8_t> keep(size_t(n), 0);
   for (int c = 0; c < n; ++c) keep[size_t(c)] = c == best || volume[size_t(c)] / 6 >= minVolume;

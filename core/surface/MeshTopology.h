@@ -34,6 +34,10 @@ std::vector<std::vector<int32_t>> vertexTriangles(const Surface& s);
 int connectedTriangleComponents(const Surface& s, const std::unordered_map<uint64_t, EdgeUse>& edges,
                                 std::vector<int32_t>& component);
 
+// Six times the volume each component encloses as it is oriented (the divergence theorem; exact
+// when it is closed), by the component ids connectedTriangleComponents gave.
+std::vector<double> componentVolumes6(const Surface& s, const std::vector<int32_t>& component, int components);
+
 // The triangles of the largest component (through manifold edges), and of every other component
 // enclosing at least minVolume as it is oriented (a bone the scan's edge cut in two is two pieces,
 // each closed; a cavity's surface, facing into it, encloses a negative volume and is left out), with

@@ -122,11 +122,7 @@ void orientConsistently(Work& w, RepairReport& r) {
 void faceOutwards(Work& w, RepairReport& r) {
   std::vector<int32_t> comp;
   const int n = connectedTriangleComponents(w.s, edgeUses(w.s), comp);
-  std::vector<double> volume(size_t(n), 0);
-  for (size_t t = 0; t < w.s.triangles.size(); ++t) {
-    const auto& x = w.s.triangles[t];
-    volume[size_t(comp[t])] += dot(w.s.points[size_t(x[0])], cross(w.s.points[size_t(x[1])], w.s.points[size_t(x[2])]));
-  }
+  const std::vector<double> volume = componentVolumes6(w.s, comp, n);
   for (size_t t = 0; t < w.s.triangles.size(); ++t)
     if (volume[size_t(comp[t])] < 0) {
       std::swap(w.s.triangles[t][1], w.s.triangles[t][2]);

@@ -101,21 +101,32 @@ std::string summaryLine(const Batch& b, const pipeline::ManifestRow& r) {
     s << j.at(key).get<double>();
     return s.str();
   };
-  nlohmann::json quality;
+  // least: the smallest share of its label a body's mesh holds (a piece of a bone left out).
+  nlohmann::json quality, least = nlohmann::json::object();
   if (report.is_object() && report.contains("stages"))
-    for (const auto& s : report["stages"])
+    for (const auto& s : report["stages"]) {
       if (s.value("stage", "") == "tetgen" && s.contains("result")) quality = s["result"].value("quality", nlohmann::json());
+      if (s.value("stage", "") == "surface" && s.contains("result")) {
+        const auto& res = s["result"];
+        for (const auto& b : res.contains("bodies") ? res["bodies"] : nlohmann::json::array({res}))
+          if (b.contains("kept_percent") &&
+              (!least.contains("kept_percent") || b["kept_percent"].get<double>() < least["kept_percent"].get<double>()))
+            least["kept_percent"] = b["kept_percent"];
+      }
+    }
   std::string line = pipeline::csvField(r.id) + "," + pipeline::csvField(r.scan) + "," + status;
   for (const std::string& v : {number(report, "total_seconds"), number(report, "peak_rss_mb"), number(report, "label_voxels"),
                                number(report, "dice"), number(quality, "elements"), number(quality, "min_rho"),
-                               number(quality, "min_dihedral_deg"), number(quality, "below_fe_ready")})
+                               number(quality, "min_dihedral_deg"), number(quality, "below_fe_ready"),
+                               number(least, "kept_percent")})
     line += "," + v;
   return line + "," + pipeline::csvField(message) + "\n";
 }
 
 Status writeSummary(const Batch& b) {
   std::string text =
-      "id,scan,status,seconds,peak_rss_mb,label_voxels,dice,elements,min_rho,min_dihedral_deg,below_fe_ready,message\n";
+      "id,scan,status,seconds,peak_rss_mb,label_voxels,dice,elements,min_rho,min_dihedral_deg,below_fe_ready,"
+      "kept_percent,message\n";
   for (const auto& r : b.rows) text += summaryLine(b, r);
   FileSet out;  // whole or not at all: tasks of an array rewrite it as they end
   if (auto s = out.stageText((b.out / "summary.csv").string(), text); !s) return s;

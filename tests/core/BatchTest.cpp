@@ -77,13 +77,14 @@ TEST(Batch, RunsEveryRowToADeckResumesAndSummarises) {
   }
   EXPECT_EQ(std::count(summary.begin(), summary.end(), '\n'), 4);
   EXPECT_EQ(summary.find("failed"), std::string::npos);
-  // Every deck FE-ready: the column of elements below the bounds reads 0 on each row.
-  EXPECT_NE(summary.find(",min_dihedral_deg,below_fe_ready,message\n"), std::string::npos) << summary;
+  // Every deck FE-ready (the column of elements below the bounds reads 0 on each row) and whole (the
+  // least share of its label a body's mesh holds reads 100).
+  EXPECT_NE(summary.find(",min_dihedral_deg,below_fe_ready,kept_percent,message\n"), std::string::npos) << summary;
   for (const char* id : {"leg-1", "leg-2", "leg-3"}) {
     const size_t row = summary.find(std::string("\n") + id + ",");
     ASSERT_NE(row, std::string::npos) << id;
     const std::string line = summary.substr(row + 1, summary.find('\n', row + 1) - row - 1);
-    EXPECT_TRUE(line.ends_with(",0,")) << line;  // no message on a row done
+    EXPECT_TRUE(line.ends_with(",0,100,")) << line;  // no message on a row done
   }
   // The per-row override: leg-3 meshed at 4 mm, fewer elements than leg-2 at 3 mm.
   auto elements = [&](const std::string& id) {

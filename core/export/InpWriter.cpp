@@ -8,6 +8,7 @@
 #include <set>
 
 #include "base/AtomicFile.h"
+#include "base/UnionFind.h"
 
 namespace osteo::exporter {
 namespace {
@@ -41,10 +42,7 @@ Result<InpSummary> writeInp(const volmesh::TetMesh& m, const segmentation::Label
   // of the deck floats free.
   std::vector<int32_t> part(m.points.size());
   std::iota(part.begin(), part.end(), 0);
-  auto root = [&](int32_t a) {
-    while (part[size_t(a)] != a) a = part[size_t(a)] = part[size_t(part[size_t(a)])];
-    return a;
-  };
+  auto root = [&](int32_t a) { return findRoot(part, a); };
   for (const auto& t : m.tets)
     for (int c = 1; c < 4; ++c) part[size_t(root(t[c]))] = root(t[0]);
   std::map<int32_t, std::pair<double, double>> zRange;

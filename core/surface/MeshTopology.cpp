@@ -2,6 +2,7 @@
 
 #include <numeric>
 
+#include "base/UnionFind.h"
 #include "base/VecMath.h"
 
 namespace osteo::surface {
@@ -29,13 +30,6 @@ std::vector<std::vector<int32_t>> vertexTriangles(const Surface& s) {
     for (int32_t v : s.triangles[t]) vt[v].push_back(t);
   return vt;
 }
-
-namespace {
-int32_t findRoot(std::vector<int32_t>& parent, int32_t x) {
-  while (parent[x] != x) x = parent[x] = parent[parent[x]];
-  return x;
-}
-}  // namespace
 
 int connectedTriangleComponents(const Surface& s, const std::unordered_map<uint64_t, EdgeUse>& edges,
                                 std::vector<int32_t>& component) {
@@ -95,19 +89,23 @@ std::vector<double> componentVolumes6(const Surface& s, const std::vector<int32_
   return volume;
 }
 
-Surface keepPieces(const Surface& s, double minVolume, int64_t* removed, int* pieces) {
+Surface keepPieces(const Surface& s, double minVolume, KeptPieces* kept) {
+  KeptPieces k;
   std::vector<int32_t> comp;
   const int n = connectedTriangleComponents(s, edgeUses(s), comp);
-  if (removed) *removed = 0;
-  if (pieces) *pieces = std::min(n, 1);
-  if (n <= 1) return s;
   std::vector<int64_t> size(size_t(n), 0);
   for (int32_t c : comp) ++size[size_t(c)];
   const std::vector<double> volume = componentVolumes6(s, comp, n);
   const auto best = int32_t(std::max_element(size.begin(), size.end()) - size.begin());
   std::vector<uint8_t> keep(size_t(n), 0);
-  for (int c = 0; c < n; ++c) keep[size_t(c)] = c == best || volume[size_t(c)] / 6 >= minVolume;
-  if (pieces) *pieces = int(std::count(keep.begin(), keep.end(), 1));
+  for (int c = 0; c < n; ++c) {
+    keep[size_t(c)] = c == best || volume[size_t(c)] / 6 >= minVolume;
+    k.pieces += keep[size_t(c)];
+    if (keep[size_t(c)]) k.keptVolume += volume[size_t(c)] / 6;
+    if (c == best || volume[size_t(c)] >= 0) k.piecesVolume += volume[size_t(c)] / 6;
+  }
+  if (kept) *kept = k;
+  if (n <= 1) return s;
   Surface out;
   std::vector<int32_t> remap(s.points.size(), -1);
   for (size_t t = 0; t < s.triangles.size(); ++t) {
@@ -122,7 +120,7 @@ Surface keepPieces(const Surface& s, double minVolume, int64_t* removed, int* pi
     }
     out.triangles.push_back(x);
   }
-  if (removed) *removed = int64_t(s.triangles.size() - out.triangles.size());
+  if (kept) kept->removedTriangles = int64_t(s.triangles.size() - out.triangles.size());
   return out;
 }
 

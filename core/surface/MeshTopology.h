@@ -38,11 +38,20 @@ int connectedTriangleComponents(const Surface& s, const std::unordered_map<uint6
 // when it is closed), by the component ids connectedTriangleComponents gave.
 std::vector<double> componentVolumes6(const Surface& s, const std::vector<int32_t>& component, int components);
 
+// What keepPieces kept: the components, the triangles it left out, the volume the kept ones enclose
+// and that all the pieces enclose (the largest component and every other facing outwards, kept or
+// not; cavities are none), summed alike so that they are equal when every piece is kept.
+struct KeptPieces {
+  int pieces = 0;
+  int64_t removedTriangles = 0;
+  double keptVolume = 0, piecesVolume = 0;
+};
+
 // The triangles of the largest component (through manifold edges), and of every other component
 // enclosing at least minVolume as it is oriented (a bone the scan's edge cut in two is two pieces,
 // each closed; a cavity's surface, facing into it, encloses a negative volume and is left out), with
-// their nodes renumbered; `removed` gets the number of triangles left out, `pieces` the components kept.
-Surface keepPieces(const Surface& s, double minVolume, int64_t* removed = nullptr, int* pieces = nullptr);
+// their nodes renumbered.
+Surface keepPieces(const Surface& s, double minVolume, KeptPieces* kept = nullptr);
 
 // Vertices whose triangles form more than one fan (bow-ties); each entry lists the fans' triangles.
 std::vector<std::pair<int32_t, std::vector<std::vector<int32_t>>>> nonManifoldVertices(const Surface& s);

@@ -131,9 +131,10 @@ void faceOutwards(Work& w, RepairReport& r) {
 }
 
 void keepPieces(Work& w, double minPieceMm3, int& pieces, RepairReport& r) {
-  int64_t removed = 0;
-  w.s = keepPieces(w.s, minPieceMm3, &removed, &pieces);
-  r.removedComponentTriangles += removed;
+  KeptPieces kept;
+  w.s = keepPieces(w.s, minPieceMm3, &kept);
+  pieces = kept.pieces;
+  r.removedComponentTriangles += kept.removedTriangles;
 }
 
 Status fillHoles(Work& w, const RepairParams& p, RepairReport& r) {
@@ -235,8 +236,9 @@ nlohmann::json toJson(const RepairReport& r) {
 
 Result<Surface> repairSurface(const Surface& in, const RepairParams& p, RepairReport& r, double minPieceMm3) {
   r = {};
-  int pieces = 1;  // as keepPieces leaves them
-  keepPieces(in, minPieceMm3, nullptr, &pieces);
+  KeptPieces asGiven;  // the pieces keepPieces would leave
+  keepPieces(in, minPieceMm3, &asGiven);
+  int pieces = asGiven.pieces;
   r.before = validateSurface(in, pieces);
   r.diagonalMm = boundingDiagonal(in);
   if (in.empty()) return badInput("the surface is empty");

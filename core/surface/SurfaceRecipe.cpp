@@ -69,13 +69,16 @@ Status runStages(const image::LabelVolume& labels, const SurfaceParams& p, const
   // One body per label, of its largest piece and the pieces as large as min_piece_mm3: specks and
   // fragments are left out from the start (the repair would drop them at the end), as they are what
   // remeshing and TetGen cannot shape, and so are the surfaces of cavities inside the bone.
-  r.iso = keepPieces(*iso, p.minPieceMm3, &r.droppedTriangles, &r.pieces);
+  KeptPieces pieces;
+  r.iso = keepPieces(*iso, p.minPieceMm3, &pieces);
+  r.droppedTriangles = pieces.removedTriangles;
+  r.pieces = pieces.pieces;
   record("isosurface", r.iso);
   // The volume the kept surface stands for: the label's voxels, in the proportion the iso-surfaces
   // enclose, so its cavities count as filled (smoothing restores this volume: short of them, it
   // would shrink the bone by up to its bound everywhere). kept: the share of the label's pieces.
-  const double isoNet = signedVolume(*iso), isoPieces = signedVolume(keepPieces(*iso, 0)), isoKept = signedVolume(r.iso);
-  const double kept = isoPieces > 0 ? std::clamp(isoKept / isoPieces, 0.0, 1.0) : 1.0;
+  const double isoNet = signedVolume(*iso), isoKept = signedVolume(r.iso);
+  const double kept = pieces.piecesVolume > 0 ? std::clamp(pieces.keptVolume / pieces.piecesVolume, 0.0, 1.0) : 1.0;
   const double labelVolume = labelVolumeMm3(labels, p.label) * (isoNet > 0 ? isoKept / isoNet : kept);
   SmoothParams sm = p.smooth;
   auto smoothed = smooth(r.iso, sm, ctx, voxelMm, labelVolume);

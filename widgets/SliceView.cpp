@@ -98,8 +98,15 @@ void SliceView::setSnake(std::shared_ptr<const image::LabelVolume> mask, const I
 }
 
 void SliceView::setBubbles(const std::vector<segmentation::Bubble>& bubbles, int selected) {
+  if (bubbles != bubbles_) offBone_.clear();  // found for other bubbles
   bubbles_ = bubbles;
   selectedBubble_ = selected;
+  update();
+}
+
+void SliceView::setBubblesOffBone(const std::vector<size_t>& offBone) {
+  if (offBone == offBone_) return;
+  offBone_ = offBone;
   update();
 }
 
@@ -298,7 +305,8 @@ void SliceView::paintEvent(QPaintEvent*) {
     const bool selected = int(i) == selectedBubble_;
     // in the colour of the label it grows, so bubbles of different bones can be told apart
     const QColor own = b.label && colours_.alpha[b.label] > 0 ? QColor(colours_.rgb[b.label]) : QColor(0, 255, 255);
-    p.setPen(QPen(selected ? QColor(255, 255, 0) : own, selected ? 2.5 : 1.5));
+    const bool off = std::find(offBone_.begin(), offBone_.end(), i) != offBone_.end();  // it shrinks away
+    p.setPen(QPen(selected ? QColor(255, 255, 0) : own, selected ? 2.5 : 1.5, off ? Qt::DashLine : Qt::SolidLine));
     p.setBrush(Qt::NoBrush);
     p.drawEllipse(widgetPoint(double(b.center[axisU()]), double(b.center[axisV()])), rc, rc);
   }

@@ -26,11 +26,30 @@ void printReport(const nlohmann::json& report) {
     const std::string result = s.contains("result") && !mesh ? jsonText(s.at("result")) : "";
     std::printf("%-20s %9.2f %10.1f  %s\n", stage.c_str(), s.at("seconds").get<double>(),
                 s.at("peak_rss_mb").get<double>(), result.c_str());
+    if (stage == "region_competition" && s.contains("result") && s.at("result").contains("bubbles_off_bone"))
+      for (const auto& b : s.at("result").at("bubbles_off_bone")) {
+        const auto& c = b.at("center");
+        std::fprintf(stderr,
+                     "osteomesh-cli: warning: bubble %d (label %d) at voxel %lld,%lld,%lld lies on no bone (the bone "
+                     "map is at or below 0 throughout it): it shrinks away and grows nothing; move it onto the bone "
+                     "or enlarge it\n",
+                     b.at("bubble").get<int>(), b.at("label").get<int>(), (long long)c[0].get<int64_t>(),
+                     (long long)c[1].get<int64_t>(), (long long)c[2].get<int64_t>());
+      }
   }
   std::printf("total %.2f s, peak memory %.1f MB (%.2f x the grid as int16)", report.at("total_seconds").get<double>(),
               report.at("peak_rss_mb").get<double>(),
               report.at("peak_rss_mb").get<double>() / report.at("scan_int16_mb").get<double>());
-  if (report.contains("label_voxels")) std::printf(", %lld label voxels", (long long)report.at("label_voxels").get<int64_t>());
+  // A run of several bones reports them all: the recipe's active label alone read as if the
+  // other bones had been lost.
+  const auto perLabel = report.contains("voxels_per_label") ? report.at("voxels_per_label") : nlohmann::json::object();
+  if (perLabel.size() > 1) {
+    int64_t all = 0;
+    for (const auto& [label, voxels] : perLabel.items()) all += voxels.get<int64_t>();
+    std::printf(", %lld label voxels in %d labels", (long long)all, int(perLabel.size()));
+  } else if (report.contains("label_voxels")) {
+    std::printf(", %lld label voxels", (long long)report.at("label_voxels").get<int64_t>());
+  }
   std::printf("\n");
   if (report.contains("dice")) std::printf("Dice against the truth: %.4f\n", report.at("dice").get<double>());
   for (const auto& s : report.at("stages")) {

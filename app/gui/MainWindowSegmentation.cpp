@@ -397,7 +397,19 @@ void MainWindow::showSnakeFrame(const SnakeFrame& f) {
     view3d_->setContour(f.surface.get());
     if (first && viewState_->roi()) view3d_->frameContent();
   }
-  snakePanel_->setStatus(f.status, runner_->running(), runner_->running() ? QString() : snakeStopReason());
+  const std::vector<size_t> off = runner_->bubblesOffBone();
+  snakePanel_->setBubblesOffBone(off);
+  for (SliceView* v : views_) v->setBubblesOffBone(off);
+  QString why = runner_->running() ? QString() : snakeStopReason();
+  if (!off.empty()) {
+    QStringList numbers;
+    for (size_t b : off) numbers << QString::number(b + 1);
+    why += (why.isEmpty() ? QString() : QString("\n")) +
+           (off.size() == 1 ? tr("Bubble %1 lies on no bone: it shrinks away (drag it onto the bone or make it larger)")
+                            : tr("Bubbles %1 lie on no bone: they shrink away (drag them onto the bone or make them larger)"))
+               .arg(numbers.join(", "));
+  }
+  snakePanel_->setStatus(f.status, runner_->running(), why);
 }
 
 QString MainWindow::snakeStopReason() const {

@@ -1,5 +1,6 @@
 #include "SnakePanel.h"
 
+#include <QColor>
 #include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QFormLayout>
@@ -11,6 +12,8 @@
 #include <QSpinBox>
 #include <QStackedWidget>
 #include <QVBoxLayout>
+
+#include <algorithm>
 
 #include "ParamForm.h"
 
@@ -144,19 +147,34 @@ void SnakePanel::setParams(const segmentation::SnakeParams& p) {
 }
 
 void SnakePanel::setBubbles(const std::vector<segmentation::Bubble>& bubbles, int selected) {
+  if (bubbles != params_.bubbles) offBone_.clear();  // found for other bubbles
   params_.bubbles = bubbles;
   const QSignalBlocker block(bubbles_);
   bubbles_->clear();
   for (size_t i = 0; i < bubbles.size(); ++i) {
     const auto& b = bubbles[i];
-    bubbles_->addItem(QString("%1: voxel %2, %3, %4   r %5 mm   label %6").arg(i + 1).arg(b.center[0]).arg(b.center[1])
-                          .arg(b.center[2]).arg(b.radiusMm, 0, 'f', 1).arg(b.label));
+    const bool off = std::find(offBone_.begin(), offBone_.end(), i) != offBone_.end();
+    auto* item = new QListWidgetItem(QString("%1: voxel %2, %3, %4   r %5 mm   label %6%7").arg(i + 1).arg(b.center[0])
+                                         .arg(b.center[1]).arg(b.center[2]).arg(b.radiusMm, 0, 'f', 1).arg(b.label)
+                                         .arg(off ? tr("   on no bone") : QString()));
+    if (off) {
+      item->setForeground(QColor(200, 40, 40));
+      item->setToolTip(tr("The bone map is at or below 0 throughout this bubble: it shrinks away and grows nothing. "
+                          "Drag it onto the bone or make it larger."));
+    }
+    bubbles_->addItem(item);
   }
   bubbles_->setCurrentRow(selected);
   if (selected >= 0 && selected < int(bubbles.size())) {
     const QSignalBlocker b2(radius_);
     radius_->setValue(bubbles[size_t(selected)].radiusMm);
   }
+}
+
+void SnakePanel::setBubblesOffBone(const std::vector<size_t>& offBone) {
+  if (offBone == offBone_) return;
+  offBone_ = offBone;
+  setBubbles(params_.bubbles, bubbles_->currentRow());
 }
 
 double SnakePanel::radius() const { return radius_->value(); }

@@ -27,6 +27,8 @@ class SnakePanel : public QWidget {
   segmentation::SnakeParams params() const { return params_; }
   void setParams(const segmentation::SnakeParams& p);  // does not emit paramsChanged
   void setBubbles(const std::vector<segmentation::Bubble>& bubbles, int selected);
+  // Marks the bubbles (indices) the snake found on no bone, until the bubbles change.
+  void setBubblesOffBone(const std::vector<size_t>& offBone);
   double radius() const;
   void setActiveTool(const QString& text);  // the tool a click in a view uses
   // `why`: the reason a run stopped, when it is not obvious (the maximum reached)
@@ -55,6 +57,7 @@ class SnakePanel : public QWidget {
 
  private:
   segmentation::SnakeParams params_;
+  std::vector<size_t> offBone_;
   QListWidget* bubbles_ = nullptr;
   QDoubleSpinBox* radius_ = nullptr;
   QComboBox* mode_ = nullptr;

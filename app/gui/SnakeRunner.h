@@ -58,6 +58,8 @@ class SnakeRunner : public QObject {
   void unpark(const ParkedSnake& p);
   bool running() const { return watcher_ != nullptr; }
   const SnakeFrame& latest() const { return latest_; }
+  // The session's bubbles on no bone (indices into its bubbles; none before a session).
+  std::vector<size_t> bubblesOffBone() const { return session_ ? session_->bubblesOffBone() : std::vector<size_t>{}; }
   // The last run was a Play that stopped because it reached the maximum iterations.
   bool reachedMaximum() const { return reachedMaximum_; }
   int maximum() const { return params_.iterations; }

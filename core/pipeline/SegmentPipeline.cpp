@@ -262,11 +262,16 @@ struct Runner {
     auto status = (*rc)->run(p.iterations, ctx);
     if (!status) return status.error();
     st.mask = (*rc)->labels();
+    // Numbered as the workstation's bubble list numbers them (from 1, the recipe's bubbles first).
+    nlohmann::json offBone = nlohmann::json::array();
+    for (size_t b : (*rc)->bubblesOffBone())
+      offBone.push_back({{"bubble", b + 1}, {"center", p.bubbles[b].center}, {"label", st.seeds[b].label}});
     return nlohmann::json{{"iterations", status->iterations},
                           {"rms_change", status->rmsChange},
                           {"moved_voxels_per_iteration", status->movedVoxels},
                           {"converged", status->converged},
                           {"contested_voxels", (*rc)->contested()},
+                          {"bubbles_off_bone", offBone},
                           {"voxels_per_label", voxelsPerLabel(*st.mask)}};
   }
   StageOutcome operator()(const segmentation::HoleFillParams&) {

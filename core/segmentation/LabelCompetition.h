@@ -44,6 +44,10 @@ class LabelCompetition {
   Around labelsAround() const;
   const std::vector<uint8_t>& values() const { return values_; }  // the competing labels, ascending
   int64_t contested() const { return contested_; }  // voxels two fronts claimed at the last labels()
+  // The bubbles (indices into the parameters' bubbles) with no voxel of bone in them: the map is at
+  // or below 0 throughout the sphere, so the front shrinks away at once and its label grows nothing
+  // from there. A user who clicked the marrow or a gap beside the bone is told which.
+  const std::vector<size_t>& bubblesOffBone() const { return offBone_; }
 
  private:
   LabelCompetition() = default;
@@ -57,6 +61,7 @@ class LabelCompetition {
   image::LabelVolume labelsOn(const image::Box& box) const;
   bool barriersValid_ = false;  // renewed once since the start or the last rewind: later renewals may be local
   mutable int64_t contested_ = 0;
+  std::vector<size_t> offBone_;
 };
 
 }  // namespace osteo::segmentation

@@ -138,6 +138,42 @@ class SegmentationGuiTest : public QObject {
     QCOMPARE(count(*window_->labels(), phantom::kTibiaLabel), int64_t(0));
   }
 
+  // A bubble clicked beside the bone shrinks away at the first step: the list and the status name it,
+  // the views draw it dashed; dragged onto the bone it is a seed like the other.
+  void aBubbleOnNoBoneIsNamedUntilItIsMovedOntoTheBone() {
+    const auto ph = phantom::makeLimbPhantom({});
+    setLowerThreshold(650);
+    raise(window_.get(), "labels");
+    window_->labelPanel()->setActiveLabel(phantom::kTibiaLabel);
+    click(window_->toolPanel()->button("tool-bubble"));
+    raise(window_.get(), "snake");
+    SliceView* axial = window_->sliceView(0);
+    const auto& b = ph.tibiaBubbles[0];
+    goToAxialSlice(b.center[2]);
+    QTest::mouseClick(axial, Qt::LeftButton, {}, axial->widgetPoint(double(b.center[0]), double(b.center[1])).toPoint());
+    QTest::mouseClick(axial, Qt::LeftButton, {}, axial->widgetPoint(6, 6).toPoint());  // the corner: air
+    QCOMPARE(window_->bubbles().size(), size_t(2));
+    auto* steps = window_->snakePanel()->findChild<QSpinBox*>();
+    steps->setValue(10);
+    click(window_->snakePanel()->stepButton());
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->snakeRunner()->running() && window_->snakeRunner()->latest().status.iterations == 10, 30000);
+    QListWidget* list = window_->snakePanel()->bubbleList();
+    QVERIFY(!list->item(0)->text().contains("on no bone"));
+    QVERIFY2(list->item(1)->text().contains("on no bone"), qPrintable(list->item(1)->text()));
+    QLabel* status = window_->snakePanel()->findChild<QLabel*>("snake-status");
+    QVERIFY2(status->text().contains("Bubble 2 lies on no bone"), qPrintable(status->text()));
+    screenshot(window_.get(), "segmentation-bubble-on-no-bone");
+    // Dragged into the tibia's cortex (beside the first), the snake restarts and names none.
+    const QPointF onBone = axial->widgetPoint(double(b.center[0]) + 1, double(b.center[1]));
+    drag(axial, {axial->widgetPoint(6, 6), (axial->widgetPoint(6, 6) + onBone) / 2, onBone});
+    QCOMPARE(window_->bubbles()[1].center[0], b.center[0] + 1);
+    QVERIFY(!list->item(1)->text().contains("on no bone"));
+    click(window_->snakePanel()->stepButton());
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->snakeRunner()->running() && window_->snakeRunner()->latest().status.iterations == 10, 30000);
+    QVERIFY(!list->item(1)->text().contains("on no bone"));
+    QVERIFY(!status->text().contains("on no bone"));
+  }
+
   void pauseAndRewindRestoreTheExactBubbleState() {
     const auto ph = phantom::makeLimbPhantom({});
     setLowerThreshold(650);

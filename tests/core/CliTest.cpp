@@ -99,6 +99,33 @@ TEST_F(CliPhantom, SegmentWithRoiAndFlagsKeepsTheFullGridAndReplays) {
   EXPECT_EQ(io::readLabelMap(file("replay.nii.gz"))->labels.data, labels->labels.data);
 }
 
+// A bubble in the air beside the limb grows nothing: segment says which on stderr and in the report,
+// and writes the tibia its other bubble grew.
+TEST_F(CliPhantom, ABubbleOnNoBoneIsNamedAndTheRunGoesOn) {
+  auto recipe = pipeline::loadRecipe(file("phantom-recipe.json"));
+  ASSERT_TRUE(recipe);
+  const auto& tibia = recipe->find<segmentation::SnakeParams>()->bubbles.front();
+  const std::string c = std::to_string(tibia.center[0]) + "," + std::to_string(tibia.center[1]) + "," +
+                        std::to_string(tibia.center[2]);
+  auto r = cli("segment " + file("phantom.nii.gz") + " --preset tibia --lower 650 --iterations 100 --bubble " + c + "," +
+               std::to_string(tibia.radiusMm) + ",6 --bubble 3,3,40,2,7 --out " + file("off-bone.nii.gz") +
+               " --report " + file("off-bone.json"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: bubble 2 (label 7) at voxel 3,3,40 lies on no bone"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("bubble 1 "), std::string::npos) << r.err;
+  const auto report = readJson(file("off-bone.json"));
+  const auto stages = report["stages"];
+  const auto rc = std::find_if(stages.begin(), stages.end(), [](const auto& s) { return s["stage"] == "region_competition"; });
+  ASSERT_NE(rc, stages.end());
+  const auto off = (*rc)["result"]["bubbles_off_bone"];
+  ASSERT_EQ(off.size(), 1u) << off.dump();
+  EXPECT_EQ(off[0]["bubble"], 2);
+  EXPECT_EQ(off[0]["label"], 7);
+  EXPECT_EQ(off[0]["center"], (nlohmann::json{3, 3, 40}));
+  EXPECT_FALSE((*rc)["result"]["voxels_per_label"].contains("7"));
+  EXPECT_NE(r.out.find(" label voxels\n"), std::string::npos) << r.out;  // one label: its own count
+}
+
 TEST_F(CliPhantom, SetChangesAnyParameterOfTheRecipe) {
   const std::string out = file("set-out");
   auto r = cli("mesh " + file("phantom-truth.nii.gz") + " --label 6 --no-tets --out " + out +

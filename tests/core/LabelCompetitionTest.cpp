@@ -1,6 +1,7 @@
 // Several bones in one snake run: bubbles carry labels, the labels compete, clean-up works per label.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "phantom/LimbPhantom.h"
@@ -153,6 +154,34 @@ TEST(LabelCompetition, ABubbleOutsideTheImageIsRefused) {
   p.bubbles[1].center = {12, 12, 99};
   EXPECT_FALSE(segmentation::LabelCompetition::create(j.speed, p, {0, 0, 0}, 6));
   EXPECT_FALSE(segmentation::LabelCompetition::create(j.speed, twoSeeds(), {0, 0, 0}, 0));
+}
+
+TEST(LabelCompetition, ABubbleOnNoBoneIsNamedAndGrowsNothing) {
+  // Bubble 2 (label 5) in the background beside the bone; bubble 3 (label 7) centred beside it too
+  // but reaching into the bone: only bubble 2 is on no bone, and its label ends with no voxel.
+  const Joint j = joint();
+  SnakeParams p;
+  p.bubbles = {{{12, 12, 14}, 3.0, 4}, {{2, 2, 40}, 1.5, 5}, {{19, 12, 50}, 3.0, 7}};
+  auto lc = segmentation::LabelCompetition::create(j.speed, p, {0, 0, 0}, 6);
+  ASSERT_TRUE(lc) << lc.error().message;
+  EXPECT_EQ((*lc)->bubblesOffBone(), std::vector<size_t>{1});
+  TaskContext ctx;
+  ASSERT_TRUE((*lc)->run(60, ctx));
+  const auto labels = (*lc)->labels();
+  EXPECT_EQ(std::count(labels.data.begin(), labels.data.end(), uint8_t(5)), 0);
+  EXPECT_GT(std::count(labels.data.begin(), labels.data.end(), uint8_t(7)), 100);
+  // On a region of the scan (a shifted grid) the same bubble is found; a sphere larger than the grid is read within it.
+  Geometry g = j.speed.geom;
+  g.dims = {24, 24, 40};
+  image::FloatVolume upper(g);
+  for (int64_t k = 0; k < 40; ++k)
+    for (int64_t y = 0; y < 24; ++y)
+      for (int64_t x = 0; x < 24; ++x) upper.at(x, y, k) = j.speed.at(x, y, k + 24);
+  p.bubbles.erase(p.bubbles.begin());
+  p.bubbles.push_back({{2, 2, 60}, 1e9, 8});
+  auto shifted = segmentation::LabelCompetition::create(upper, p, {0, 0, 24}, 6);
+  ASSERT_TRUE(shifted) << shifted.error().message;
+  EXPECT_EQ((*shifted)->bubblesOffBone(), std::vector<size_t>{0});
 }
 
 TEST(SegmentPipeline, TibiaAndFibulaInOneRunKeepTheirLargestComponentEach) {

@@ -125,6 +125,7 @@ std::map<std::string, BoneFigure> segmentNeck(const std::string& id, const test:
                             dir.file("report.json"));
   EXPECT_EQ(r.status, 0) << r.err;
   if (r.status != 0) return {};
+  EXPECT_NE(r.out.find(" label voxels in "), std::string::npos) << r.out;  // every bone counted, not C2's alone
   std::ifstream rin(dir.file("report.json"));
   *seconds = nlohmann::json::parse(rin)["total_seconds"].get<double>();
   auto ours = io::readLabelMap(dir.file("bones.nii.gz"));

@@ -437,7 +437,8 @@ Status MainWindow::applyPreset(const QString& bone) {
   // The preset's bones join the label table (journalled) where the table lacks their values.
   segmentation::LabelTable table = doc_.settings().labels;
   bool added = false;
-  for (const auto& l : recipe->namedLabels().labels)
+  const segmentation::LabelTable named = recipe->namedLabels();
+  for (const auto& l : named.labels)
     if (!table.find(l.value)) {
       table.labels.push_back(l);
       added = true;

@@ -11,6 +11,7 @@ packaging/build.sh
 DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq python3-paraview >/dev/null
 build/tests/bench/segment_bench "$@" || true
 build/tests/bench/mesh_bench || true
+build/tests/bench/neck_clicks_bench || true
 xvfb-run -a -s "-screen 0 1600x1200x24" build/tests/bench/gui_bench || true
 xvfb-run -a -s "-screen 0 1600x1200x24" build/tests/bench/segmentation_bench || true
 xvfb-run -a -s "-screen 0 1600x1200x24" build/tests/bench/mesh_gui_bench || true

@@ -23,3 +23,7 @@ target_compile_definitions(mesh_gui_bench PRIVATE OSTEO_CLI="$<TARGET_FILE:osteo
 add_executable(first_session_bench first_session_bench.cpp)
 target_link_libraries(first_session_bench PRIVATE osteo_gui Qt6::Test)
 target_compile_definitions(first_session_bench PRIVATE OSTEO_DATA="${OSTEO_SHARED_DATA}" OSTEO_CLI="$<TARGET_FILE:osteomesh-cli>")
+
+add_executable(neck_clicks_bench neck_clicks_bench.cpp ../core/ClicksInParts.cpp ../core/TempDir.cpp)
+target_link_libraries(neck_clicks_bench PRIVATE osteo_core)
+target_compile_definitions(neck_clicks_bench PRIVATE OSTEO_DATA="${OSTEO_SHARED_DATA}" OSTEO_CLI="$<TARGET_FILE:osteomesh-cli>")

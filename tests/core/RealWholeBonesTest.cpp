@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ClicksInParts.h"
 #include "RealData.h"
 #include "TempDir.h"
 #include "base/VecMath.h"
@@ -27,83 +28,6 @@ namespace {
 
 using test::kData;
 using test::kSeg;
-
-// What a user clicks: a bubble in each of a bone's main parts (a vertebra's body and its two sides,
-// a scapula's blade, spine and glenoid), up to `most`. The parts are the bone's voxels clustered by
-// position into `most` groups (k-means from the deepest voxel and then the voxels farthest from the
-// centres so far); each bubble sits in its part's middle, where a user clicks (radius: the depth
-// there, 1.5-4 mm). At each part's deepest voxel instead, the bubbles crowded where the part met the
-// vertebra's body (two of s0002's C3's three 3 voxels apart in it, none in its pillars).
-// Bubbles in only some of a bone's parts lose the others in the race: the fronts of a neighbour
-// seeded nearer reach them first.
-std::string bubblesInParts(const image::LabelVolume& ref, int most) {
-  const Geometry& g = ref.geom;
-  std::string args;
-  for (uint8_t value : segmentation::labelsIn(ref)) {
-    std::vector<uint8_t> outside(ref.data.size());
-    for (size_t v = 0; v < outside.size(); ++v) outside[v] = ref.data[v] != value;
-    const std::vector<float> depth = image::squaredDistanceMm(outside, g.dims, g.spacing);
-    std::vector<int64_t> voxels;
-    std::vector<Vec3> at;  // each voxel's position, mm
-    for (size_t v = 0; v < outside.size(); ++v)
-      if (!outside[v]) {
-        const int64_t o = int64_t(v);
-        voxels.push_back(o);
-        at.push_back({double(o % g.dims[0]) * g.spacing[0], double((o / g.dims[0]) % g.dims[1]) * g.spacing[1],
-                      double(o / (g.dims[0] * g.dims[1])) * g.spacing[2]});
-      }
-    const auto far = [](const Vec3& a, const Vec3& b) { return dot(sub(a, b), sub(a, b)); };
-    std::vector<Vec3> centres{at[size_t(std::max_element(voxels.begin(), voxels.end(),
-                                                         [&](int64_t a, int64_t b) { return depth[a] < depth[b]; }) -
-                                        voxels.begin())]};
-    while (int(centres.size()) < most) {
-      double best = -1;
-      Vec3 next{};
-      for (const Vec3& p : at) {
-        double nearest = std::numeric_limits<double>::max();
-        for (const Vec3& c : centres) nearest = std::min(nearest, far(p, c));
-        if (nearest > best) best = nearest, next = p;
-      }
-      centres.push_back(next);
-    }
-    std::vector<int> part(voxels.size());
-    for (int round = 0; round < 20; ++round) {
-      std::vector<Vec3> sum(centres.size(), Vec3{0, 0, 0});
-      std::vector<int64_t> count(centres.size(), 0);
-      for (size_t n = 0; n < voxels.size(); ++n) {
-        const Vec3& p = at[n];
-        int nearest = 0;
-        for (int c = 1; c < int(centres.size()); ++c)
-          if (far(p, centres[c]) < far(p, centres[nearest])) nearest = c;
-        part[n] = nearest;
-        for (int a = 0; a < 3; ++a) sum[nearest][a] += p[a];
-        ++count[nearest];
-      }
-      for (size_t c = 0; c < centres.size(); ++c)
-        if (count[c]) centres[c] = Vec3{sum[c][0] / count[c], sum[c][1] / count[c], sum[c][2] / count[c]};
-    }
-    for (int c = 0; c < int(centres.size()); ++c) {
-      // The part's middle: its voxel nearest its centre among those at least 1.5 mm deep (all of
-      // them in a part thinner than that).
-      int64_t size = 0;
-      float deepest = 0;
-      for (size_t n = 0; n < voxels.size(); ++n)
-        if (part[n] == c) ++size, deepest = std::max(deepest, depth[voxels[n]]);
-      if (size < 50) continue;  // a sliver of a small bone, not a part
-      const float deepEnough = std::min(deepest, 1.5f * 1.5f);
-      int64_t middle = -1;
-      double nearest = std::numeric_limits<double>::max();
-      for (size_t n = 0; n < voxels.size(); ++n)
-        if (part[n] == c && depth[voxels[n]] >= deepEnough && far(at[n], centres[c]) < nearest)
-          nearest = far(at[n], centres[c]), middle = voxels[n];
-      const double r = std::clamp(std::sqrt(double(depth[middle])), 1.5, 4.0);
-      args += " --bubble " + std::to_string(middle % g.dims[0]) + "," + std::to_string((middle / g.dims[0]) % g.dims[1]) +
-              "," + std::to_string(middle / (g.dims[0] * g.dims[1])) + "," + std::to_string(r) + "," +
-              std::to_string(int(value));
-    }
-  }
-  return args;
-}
 
 struct BoneFigure {
   std::string name;
@@ -121,7 +45,7 @@ std::map<std::string, BoneFigure> segmentNeck(const std::string& id, const test:
   std::map<int, std::string> names;
   for (const auto& b : nlohmann::json::parse(in)) names[b["value"].get<int>()] = b["name"];
   auto r = test::runCommand(std::string(OSTEO_CLI) + " segment " + kSeg + "/" + id + "-ct.nii.gz --preset neck-shoulder" +
-                            bubblesInParts(ref->labels, 3) + " --out " + dir.file("bones.nii.gz") + " --report " +
+                            test::bubbleArgs(test::bubblesInParts(ref->labels, 3)) + " --out " + dir.file("bones.nii.gz") + " --report " +
                             dir.file("report.json"));
   EXPECT_EQ(r.status, 0) << r.err;
   if (r.status != 0) return {};

@@ -348,7 +348,28 @@ void MainWindow::setBubbles(std::vector<segmentation::Bubble> bubbles, int selec
   if (changed) {
     snakeSettingsChanged();
     settingsTimer_->start();
+    const std::vector<size_t>& off = snakePanel_->bubblesOffBone();  // as snakeSettingsChanged found them
+    if (!off.empty() && selectedBubble_ >= 0 && std::count(off.begin(), off.end(), size_t(selectedBubble_)))
+      statusBar()->showMessage(tr("Bubble %1 lies on no bone: it would shrink away (drag it onto the bone or make it larger)")
+                                   .arg(selectedBubble_ + 1), 5000);
   }
+}
+
+std::vector<size_t> MainWindow::bubblesOffBone() const {
+  if (runner_->hasSession()) return runner_->bubblesOffBone();
+  const auto volume = doc_.volume();
+  if (!volume || doc_.settings().classifier.use || bubbles_.empty()) return {};
+  const Index3 d = volume->geom.dims;
+  const segmentation::SpeedField f(segmentation::ScanRegion{volume, {{0, 0, 0}, {d[0] - 1, d[1] - 1, d[2] - 1}}, doc_.settings().region},
+                                   snakePanel_->params());
+  return segmentation::bubblesOffBone(f, bubbles_, {0, 0, 0});
+}
+
+std::vector<size_t> MainWindow::showBubblesOffBone() {
+  const std::vector<size_t> off = bubblesOffBone();
+  snakePanel_->setBubblesOffBone(off);
+  for (SliceView* v : views_) v->setBubblesOffBone(off);
+  return off;
 }
 
 void MainWindow::restoreBubbles(std::vector<segmentation::Bubble> bubbles, int selected, const ParkedSnake* snake) {
@@ -362,12 +383,15 @@ void MainWindow::restoreBubbles(std::vector<segmentation::Bubble> bubbles, int s
 }
 
 void MainWindow::snakeSettingsChanged() {
-  if (!runner_ || !runner_->hasSession()) return;
-  runner_->reset();
-  for (SliceView* v : views_) v->setSnake(nullptr, {0, 0, 0});
-  view3d_->setContour(nullptr);
-  snakePanel_->setStatus({}, false);
-  statusBar()->showMessage(tr("The snake restarts from the bubbles"), 3000);
+  if (!runner_ || !snakePanel_) return;
+  if (runner_->hasSession()) {
+    runner_->reset();
+    for (SliceView* v : views_) v->setSnake(nullptr, {0, 0, 0});
+    view3d_->setContour(nullptr);
+    snakePanel_->setStatus({}, false);
+    statusBar()->showMessage(tr("The snake restarts from the bubbles"), 3000);
+  }
+  showBubblesOffBone();  // the bubbles or the thresholds may have moved one off or onto the bone
 }
 
 void MainWindow::ensureSnakeSession() {
@@ -397,9 +421,7 @@ void MainWindow::showSnakeFrame(const SnakeFrame& f) {
     view3d_->setContour(f.surface.get());
     if (first && viewState_->roi()) view3d_->frameContent();
   }
-  const std::vector<size_t> off = runner_->bubblesOffBone();
-  snakePanel_->setBubblesOffBone(off);
-  for (SliceView* v : views_) v->setBubblesOffBone(off);
+  const std::vector<size_t> off = showBubblesOffBone();
   QString why = runner_->running() ? QString() : snakeStopReason();
   if (!off.empty()) {
     QStringList numbers;

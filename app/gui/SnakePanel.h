@@ -29,6 +29,7 @@ class SnakePanel : public QWidget {
   void setBubbles(const std::vector<segmentation::Bubble>& bubbles, int selected);
   // Marks the bubbles (indices) the snake found on no bone, until the bubbles change.
   void setBubblesOffBone(const std::vector<size_t>& offBone);
+  const std::vector<size_t>& bubblesOffBone() const { return offBone_; }
   double radius() const;
   void setActiveTool(const QString& text);  // the tool a click in a view uses
   // `why`: the reason a run stopped, when it is not obvious (the maximum reached)

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <atomic>
 #include <barrier>
-#include <cmath>
 #include <limits>
 #include <thread>
 
@@ -14,24 +13,6 @@ namespace {
 constexpr uint8_t kSeveral = OwnerMap::kSeveral;
 uint8_t codeOf(size_t front) { return uint8_t(front + 1); }
 
-// Whether the sphere of bubble b (its centre voxel at least) holds a voxel where the map is above 0.
-bool onBone(const SpeedField& f, const Bubble& b, const Index3& shift) {
-  const Geometry& g = f.grid();
-  Index3 lo, hi;
-  for (int a = 0; a < 3; ++a) {
-    const int64_t c = b.center[size_t(a)] - shift[a], r = int64_t(std::min(b.radiusMm / g.spacing[a], double(g.dims[a])));
-    lo[a] = std::max<int64_t>(0, c - r);
-    hi[a] = std::min<int64_t>(g.dims[a] - 1, c + r);
-  }
-  for (int64_t k = lo[2]; k <= hi[2]; ++k)
-    for (int64_t j = lo[1]; j <= hi[1]; ++j)
-      for (int64_t i = lo[0]; i <= hi[0]; ++i) {
-        const double d[3] = {double(i + shift[0] - b.center[0]) * g.spacing[0], double(j + shift[1] - b.center[1]) * g.spacing[1],
-                             double(k + shift[2] - b.center[2]) * g.spacing[2]};
-        if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] <= b.radiusMm * b.radiusMm && f.probability(f.at(i, j, k)) > 0) return true;
-      }
-  return false;
-}
 }  // namespace
 
 Result<std::unique_ptr<LabelCompetition>> LabelCompetition::create(SpeedSource speed, const SnakeParams& p,
@@ -56,8 +37,7 @@ Result<std::unique_ptr<LabelCompetition>> LabelCompetition::create(SpeedSource s
     if (!rc) return rc.error();
     lc->fronts_.push_back(std::move(rc).value());
   }
-  for (size_t b = 0; b < p.bubbles.size(); ++b)  // each inside the grid, of a positive radius (create checked)
-    if (!onBone(*forces, p.bubbles[b], shift)) lc->offBone_.push_back(b);
+  lc->offBone_ = segmentation::bubblesOffBone(*forces, p.bubbles, shift);  // each inside the grid (create checked)
   if (lc->fronts_.size() > 1) {
     lc->owners_ = std::make_unique<OwnerMap>(forces->grid().dims);
     for (size_t f = 0; f < lc->fronts_.size(); ++f) {

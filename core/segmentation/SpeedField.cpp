@@ -1,5 +1,6 @@
 #include "segmentation/SpeedField.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "base/Memory.h"
@@ -43,6 +44,35 @@ SpeedField::SpeedField(SpeedSource source, const SnakeParams& p)
   prop_ = table(p.propagation, p.propagationExponent, true);
   if (p.curvatureExponent != 0) curv_ = table(p.curvature, p.curvatureExponent, false);
   if (p.advection != 0) adv_ = table(p.advection, p.advectionExponent, true);
+}
+
+namespace {
+
+// Whether the sphere of bubble b (its centre voxel at least) holds a voxel where the map is above 0.
+bool onBone(const SpeedField& f, const Bubble& b, const Index3& shift) {
+  const Geometry& g = f.grid();
+  Index3 lo, hi;
+  for (int a = 0; a < 3; ++a) {
+    const int64_t c = b.center[size_t(a)] - shift[a], r = int64_t(std::min(b.radiusMm / g.spacing[a], double(g.dims[a])));
+    lo[a] = std::max<int64_t>(0, c - r);
+    hi[a] = std::min<int64_t>(g.dims[a] - 1, c + r);
+  }
+  for (int64_t k = lo[2]; k <= hi[2]; ++k)
+    for (int64_t j = lo[1]; j <= hi[1]; ++j)
+      for (int64_t i = lo[0]; i <= hi[0]; ++i) {
+        const double d[3] = {double(i + shift[0] - b.center[0]) * g.spacing[0], double(j + shift[1] - b.center[1]) * g.spacing[1],
+                             double(k + shift[2] - b.center[2]) * g.spacing[2]};
+        if (d[0] * d[0] + d[1] * d[1] + d[2] * d[2] <= b.radiusMm * b.radiusMm && f.probability(f.at(i, j, k)) > 0) return true;
+      }
+  return false;
+}
+}  // namespace
+
+std::vector<size_t> bubblesOffBone(const SpeedField& f, const std::vector<Bubble>& bubbles, const Index3& shift) {
+  std::vector<size_t> off;
+  for (size_t b = 0; b < bubbles.size(); ++b)
+    if (!onBone(f, bubbles[b], shift)) off.push_back(b);
+  return off;
 }
 
 }  // namespace osteo::segmentation

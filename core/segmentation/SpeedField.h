@@ -51,4 +51,9 @@ class SpeedField {
   float curvatureWeight_ = 0, blocked_ = -1;
 };
 
+// The bubbles (indices into `bubbles`) with no voxel above 0 of the map in their sphere (the centre
+// voxel at least; `shift`: the grid's first voxel in scan indices, a sphere read within the grid, a
+// bubble whose centre lies off it counted): their fronts shrink away at once and grow nothing.
+std::vector<size_t> bubblesOffBone(const SpeedField& f, const std::vector<Bubble>& bubbles, const Index3& shift);
+
 }  // namespace osteo::segmentation

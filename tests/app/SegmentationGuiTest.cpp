@@ -138,8 +138,9 @@ class SegmentationGuiTest : public QObject {
     QCOMPARE(count(*window_->labels(), phantom::kTibiaLabel), int64_t(0));
   }
 
-  // A bubble clicked beside the bone shrinks away at the first step: the list and the status name it,
-  // the views draw it dashed; dragged onto the bone it is a seed like the other.
+  // A bubble clicked beside the bone would shrink away: from the click the list names it and the views
+  // draw it dashed, the snake's status from its first step; dragged onto the bone it is a seed like
+  // the other. Thresholds that leave no bone in a bubble mark it too.
   void aBubbleOnNoBoneIsNamedUntilItIsMovedOntoTheBone() {
     const auto ph = phantom::makeLimbPhantom({});
     setLowerThreshold(650);
@@ -153,15 +154,20 @@ class SegmentationGuiTest : public QObject {
     QTest::mouseClick(axial, Qt::LeftButton, {}, axial->widgetPoint(double(b.center[0]), double(b.center[1])).toPoint());
     QTest::mouseClick(axial, Qt::LeftButton, {}, axial->widgetPoint(6, 6).toPoint());  // the corner: air
     QCOMPARE(window_->bubbles().size(), size_t(2));
+    QListWidget* list = window_->snakePanel()->bubbleList();
+    QVERIFY(!list->item(0)->text().contains("on no bone"));
+    QVERIFY2(list->item(1)->text().contains("on no bone"), qPrintable(list->item(1)->text()));
+    QVERIFY(window_->statusBar()->currentMessage().contains("Bubble 2 lies on no bone"));
     auto* steps = window_->snakePanel()->findChild<QSpinBox*>();
     steps->setValue(10);
     click(window_->snakePanel()->stepButton());
     QTRY_VERIFY_WITH_TIMEOUT(!window_->snakeRunner()->running() && window_->snakeRunner()->latest().status.iterations == 10, 30000);
-    QListWidget* list = window_->snakePanel()->bubbleList();
     QVERIFY(!list->item(0)->text().contains("on no bone"));
     QVERIFY2(list->item(1)->text().contains("on no bone"), qPrintable(list->item(1)->text()));
     QLabel* status = window_->snakePanel()->findChild<QLabel*>("snake-status");
     QVERIFY2(status->text().contains("Bubble 2 lies on no bone"), qPrintable(status->text()));
+    QTest::mouseClick(list->viewport(), Qt::LeftButton, {}, list->visualItemRect(list->item(0)).center());  // its line unselected, in red
+    QCOMPARE(list->currentRow(), 0);
     screenshot(window_.get(), "segmentation-bubble-on-no-bone");
     // Dragged into the tibia's cortex (beside the first), the snake restarts and names none.
     const QPointF onBone = axial->widgetPoint(double(b.center[0]) + 1, double(b.center[1]));
@@ -172,6 +178,11 @@ class SegmentationGuiTest : public QObject {
     QTRY_VERIFY_WITH_TIMEOUT(!window_->snakeRunner()->running() && window_->snakeRunner()->latest().status.iterations == 10, 30000);
     QVERIFY(!list->item(1)->text().contains("on no bone"));
     QVERIFY(!status->text().contains("on no bone"));
+    // A lower threshold above the phantom's cortex: no bubble holds bone; back at 650, both do.
+    setLowerThreshold(2100);
+    QTRY_VERIFY(list->item(0)->text().contains("on no bone") && list->item(1)->text().contains("on no bone"));
+    setLowerThreshold(650);
+    QTRY_VERIFY(!list->item(0)->text().contains("on no bone") && !list->item(1)->text().contains("on no bone"));
   }
 
   void pauseAndRewindRestoreTheExactBubbleState() {

@@ -61,7 +61,7 @@ class SliceView : public QWidget {
   // The snake's inside (non-zero voxels) on its own grid, whose first voxel is `shift` in the scan.
   void setSnake(std::shared_ptr<const image::LabelVolume> mask, const Index3& shift);
   void setBubbles(const std::vector<segmentation::Bubble>& bubbles, int selected);
-  // The bubbles (indices) the snake found on no bone, drawn dashed until the bubbles change.
+  // The bubbles (indices) on no bone, drawn dashed until the bubbles change.
   void setBubblesOffBone(const std::vector<size_t>& offBone);
   // Polygon vertices in this view's in-plane voxel coordinates (u, v), shown on slice `slice` only.
   void setPolygon(const std::vector<QPointF>& uv, bool closed, int64_t slice);

@@ -251,8 +251,8 @@ class MainWindow : public QMainWindow {
   void showGuideStep(int step);
   QString snakeStopReason() const;  // why the last run stopped, when the user could not tell
   void snakeSettingsChanged();  // the contour restarts from the bubbles
-  // The bubbles (indices) on no bone: the snake's finding once it started from them; before, with the
-  // thresholds as its speed, read off the scan at once (a classifier's map exists only once it starts).
+  // The bubbles (indices) on no bone: with the thresholds as the snake's speed read off the scan at
+  // once; with a classifier's map, the snake's finding once it started (the map is made then).
   std::vector<size_t> bubblesOffBone() const;
   std::vector<size_t> showBubblesOffBone();  // marked in the list and the views; returned
   void ensureSnakeSession();

@@ -356,9 +356,9 @@ void MainWindow::setBubbles(std::vector<segmentation::Bubble> bubbles, int selec
 }
 
 std::vector<size_t> MainWindow::bubblesOffBone() const {
-  if (runner_->hasSession()) return runner_->bubblesOffBone();
+  if (doc_.settings().classifier.use) return runner_->bubblesOffBone();
   const auto volume = doc_.volume();
-  if (!volume || doc_.settings().classifier.use || bubbles_.empty()) return {};
+  if (!volume || bubbles_.empty()) return {};
   const Index3 d = volume->geom.dims;
   const segmentation::SpeedField f(segmentation::ScanRegion{volume, {{0, 0, 0}, {d[0] - 1, d[1] - 1, d[2] - 1}}, doc_.settings().region},
                                    snakePanel_->params());

@@ -27,7 +27,7 @@ class SnakePanel : public QWidget {
   segmentation::SnakeParams params() const { return params_; }
   void setParams(const segmentation::SnakeParams& p);  // does not emit paramsChanged
   void setBubbles(const std::vector<segmentation::Bubble>& bubbles, int selected);
-  // Marks the bubbles (indices) the snake found on no bone, until the bubbles change.
+  // Marks the bubbles (indices) on no bone, until the bubbles change.
   void setBubblesOffBone(const std::vector<size_t>& offBone);
   const std::vector<size_t>& bubblesOffBone() const { return offBone_; }
   double radius() const;

@@ -12,7 +12,6 @@ namespace {
 // A front's code in the owner map: its index + 1 (0 is no front, kSeveral two or more).
 constexpr uint8_t kSeveral = OwnerMap::kSeveral;
 uint8_t codeOf(size_t front) { return uint8_t(front + 1); }
-
 }  // namespace
 
 Result<std::unique_ptr<LabelCompetition>> LabelCompetition::create(SpeedSource speed, const SnakeParams& p,

@@ -66,6 +66,7 @@ bool onBone(const SpeedField& f, const Bubble& b, const Index3& shift) {
       }
   return false;
 }
+
 }  // namespace
 
 std::vector<size_t> bubblesOffBone(const SpeedField& f, const std::vector<Bubble>& bubbles, const Index3& shift) {

@@ -82,7 +82,7 @@ void splitBowTies(Work& w, RepairReport& r) {
 }
 
 // Breadth-first over shared edges, flipping neighbours to traverse each edge opposite ways.
-void orientConsistently(Work& w, RepairReport& r) {
+void orientConsistently(Work& w) {
   const auto edges = edgeUses(w.s);
   const size_t n = w.s.triangles.size();
   std::vector<char> done(n, 0);
@@ -107,10 +107,7 @@ void orientConsistently(Work& w, RepairReport& r) {
         if (u.count != 2) continue;
         const int32_t other = u.first == t ? u.second : u.first;
         if (done[other]) continue;
-        if (traverses(other, a, b)) {
-          std::swap(w.s.triangles[other][1], w.s.triangles[other][2]);
-          ++r.flippedTriangles;
-        }
+        if (traverses(other, a, b)) std::swap(w.s.triangles[other][1], w.s.triangles[other][2]);
         done[other] = 1;
         q.push(other);
       }
@@ -119,15 +116,35 @@ void orientConsistently(Work& w, RepairReport& r) {
 }
 
 // Each piece on its own: one turned inside out is flipped whole.
-void faceOutwards(Work& w, RepairReport& r) {
+void faceOutwards(Work& w) {
   std::vector<int32_t> comp;
   const int n = connectedTriangleComponents(w.s, edgeUses(w.s), comp);
   const std::vector<double> volume = componentVolumes6(w.s, comp, n);
   for (size_t t = 0; t < w.s.triangles.size(); ++t)
-    if (volume[size_t(comp[t])] < 0) {
-      std::swap(w.s.triangles[t][1], w.s.triangles[t][2]);
-      ++r.flippedTriangles;
-    }
+    if (volume[size_t(comp[t])] < 0) std::swap(w.s.triangles[t][1], w.s.triangles[t][2]);
+}
+
+// A triangle by where its corners are (on the weld's grid, so that welded and split nodes count as
+// the one they were), turned to start at its least corner: the same for every rotation of it.
+using Corners = std::array<std::array<int64_t, 3>, 3>;
+Corners cornersOf(const Surface& s, const Triangle& t, double tol) {
+  Corners c;
+  for (int e = 0; e < 3; ++e)
+    for (int a = 0; a < 3; ++a) c[size_t(e)][size_t(a)] = std::llround(s.points[size_t(t[e])][a] / tol);
+  std::rotate(c.begin(), std::min_element(c.begin(), c.end()), c.end());
+  return c;
+}
+
+// The input's triangles the result holds the other way round. Counted once at the end: orienting a
+// piece and facing it out may turn a triangle twice (an open piece faced out by its open volume and
+// back once its holes are filled), which is no flip.
+int64_t flippedFrom(const Surface& in, const Surface& out, double tol) {
+  std::set<Corners> given;
+  for (const auto& t : in.triangles) given.insert(cornersOf(in, t, tol));
+  int64_t flipped = 0;
+  for (const auto& t : out.triangles)
+    if (!given.count(cornersOf(out, t, tol)) && given.count(cornersOf(out, {t[0], t[2], t[1]}, tol))) ++flipped;
+  return flipped;
 }
 
 void keepPieces(Work& w, double minPieceMm3, int& pieces, RepairReport& r) {
@@ -247,13 +264,14 @@ Result<Surface> repairSurface(const Surface& in, const RepairParams& p, RepairRe
     return in;
   }
   Work w{in};
-  r.weldedNodes = weld(w, 1e-7 * r.diagonalMm);
+  const double weldTolerance = 1e-7 * r.diagonalMm;
+  r.weldedNodes = weld(w, weldTolerance);
   for (int pass = 0; pass < 4; ++pass) {
     dropDegenerateAndDuplicates(w, r.diagonalMm, r);
     dropNonManifoldEdges(w, r);
     splitBowTies(w, r);
-    orientConsistently(w, r);
-    faceOutwards(w, r);  // a piece's volume tells it from a fragment only when it faces out
+    orientConsistently(w);
+    faceOutwards(w);  // a piece's volume tells it from a fragment only when it faces out
     keepPieces(w, minPieceMm3, pieces, r);
     if (w.s.triangles.empty()) return badInput("nothing is left of the surface after removing its defects");
     if (auto s = fillHoles(w, p, r); !s) return s.error();
@@ -262,7 +280,8 @@ Result<Surface> repairSurface(const Surface& in, const RepairParams& p, RepairRe
     for (const auto& [k, u] : edges) clean &= u.count == 2 && u.balance == 0;
     if (clean) break;
   }
-  faceOutwards(w, r);
+  faceOutwards(w);
+  r.flippedTriangles = flippedFrom(in, w.s, weldTolerance);  // before any node moves
   relaxIntersections(w, r);
   dropUnusedNodes(w);
   // How far the repaired surface is from the input: each node's distance to the input triangles

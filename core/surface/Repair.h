@@ -31,6 +31,8 @@ struct RepairParams {
 
 struct RepairReport {
   ValidationReport before, after;
+  // flippedTriangles: the input's triangles the result holds the other way round (not how often the
+  // repair turned one: orienting a piece and facing it out may turn a triangle twice).
   int64_t weldedNodes = 0, removedDegenerate = 0, removedDuplicate = 0, removedNonManifold = 0, splitVertices = 0,
           flippedTriangles = 0, removedComponentTriangles = 0, filledHoles = 0, smoothedNodes = 0;
   double maxDisplacementMm = 0, diagonalMm = 0;  // distance of the result's nodes to the input (capped at 2x the bound)

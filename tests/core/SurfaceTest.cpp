@@ -154,8 +154,40 @@ TEST(Repair, FillsHolesAndFixesFlippedFaces) {
   ASSERT_TRUE(fixed) << fixed.error().message;
   EXPECT_TRUE(r.after.watertight()) << r.after.problems();
   EXPECT_GE(r.filledHoles, 2);
-  EXPECT_GT(r.flippedTriangles, 0);
+  EXPECT_EQ(r.flippedTriangles, 10);  // the ten turned, and no other
   EXPECT_LE(r.maxDisplacementMm, 0.01 * r.diagonalMm);
+}
+
+// An open piece's volume depends on where the origin is: a sphere 1 km along x with its +x cap cut
+// off encloses a negative volume until the hole is filled. Facing out, it is faced out twice (by its
+// open volume and back once closed) and none of its triangles is flipped; inside out, all of them are.
+TEST(Repair, AnOpenPieceIsCountedFlippedOnlyWhereItsTrianglesEndTheOtherWayRound) {
+  Surface s = sphereSurface();
+  Vec3 c{0, 0, 0};
+  for (auto& p : s.points) {
+    p[0] += 1000;
+    for (int a = 0; a < 3; ++a) c[a] += p[a] / double(s.points.size());
+  }
+  std::vector<Triangle> open;
+  for (const auto& t : s.triangles)
+    if ((s.points[t[0]][0] + s.points[t[1]][0] + s.points[t[2]][0]) / 3 < c[0] + 5) open.push_back(t);
+  const size_t kept = open.size();
+  ASSERT_LT(kept, s.triangles.size());
+  s.triangles = open;
+  ASSERT_LT(signedVolume(s), 0);  // open: the origin's side of the cut decides
+  RepairParams unbounded;
+  unbounded.maxDisplacement = 0;  // the cap's patch is a flat fan millimetres from the removed cap
+  for (const bool inside : {false, true}) {
+    Surface given = s;
+    if (inside)
+      for (auto& t : given.triangles) std::swap(t[1], t[2]);
+    RepairReport r;
+    auto fixed = repairSurface(given, unbounded, r);
+    ASSERT_TRUE(fixed) << fixed.error().message;
+    EXPECT_TRUE(r.after.watertight()) << r.after.problems();
+    EXPECT_GT(signedVolume(*fixed), 0);
+    EXPECT_EQ(r.flippedTriangles, inside ? int64_t(kept) : 0) << (inside ? "inside out" : "facing out");
+  }
 }
 
 TEST(Repair, WeldsDuplicateVerticesAndDropsDuplicateAndDegenerateTriangles) {

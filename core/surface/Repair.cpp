@@ -139,11 +139,14 @@ Corners cornersOf(const Surface& s, const Triangle& t, double tol) {
 // piece and facing it out may turn a triangle twice (an open piece faced out by its open volume and
 // back once its holes are filled), which is no flip.
 int64_t flippedFrom(const Surface& in, const Surface& out, double tol) {
-  std::set<Corners> given;
-  for (const auto& t : in.triangles) given.insert(cornersOf(in, t, tol));
+  std::vector<Corners> given;  // sorted, half a std::set's memory
+  given.reserve(in.triangles.size());
+  for (const auto& t : in.triangles) given.push_back(cornersOf(in, t, tol));
+  std::sort(given.begin(), given.end());
+  const auto held = [&](const Corners& c) { return std::binary_search(given.begin(), given.end(), c); };
   int64_t flipped = 0;
   for (const auto& t : out.triangles)
-    if (!given.count(cornersOf(out, t, tol)) && given.count(cornersOf(out, {t[0], t[2], t[1]}, tol))) ++flipped;
+    if (!held(cornersOf(out, t, tol)) && held(cornersOf(out, {t[0], t[2], t[1]}, tol))) ++flipped;
   return flipped;
 }
 

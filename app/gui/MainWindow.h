@@ -249,7 +249,9 @@ class MainWindow : public QMainWindow {
   void buildGuideDock();
   void updateGuide();
   void showGuideStep(int step);
-  QString snakeStopReason() const;  // why the last run stopped, when the user could not tell
+  // What the snake's status adds: why the last run stopped, when the user could not tell, and the
+  // bubbles on no bone.
+  QString snakeNotes() const;
   void snakeSettingsChanged();  // the contour restarts from the bubbles
   // The bubbles (indices) on no bone: with the thresholds as the snake's speed read off the scan at
   // once; with a classifier's map, the snake's finding once it started (the map is made then).

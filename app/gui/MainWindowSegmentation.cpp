@@ -162,7 +162,7 @@ void MainWindow::buildSegmentationDocks() {
   connect(snakePanel_, &SnakePanel::rewindRequested, runner_, &SnakeRunner::rewind);
   connect(snakePanel_, &SnakePanel::finishRequested, this, &MainWindow::finishSnake);
   connect(runner_, &SnakeRunner::frame, this, &MainWindow::showSnakeFrame);
-  connect(runner_, &SnakeRunner::stopped, this, [this] { snakePanel_->setStatus(runner_->latest().status, false, snakeStopReason()); });
+  connect(runner_, &SnakeRunner::stopped, this, [this] { snakePanel_->setStatus(runner_->latest().status, false, snakeNotes()); });
   connect(runner_, &SnakeRunner::failed, this, [this](const QString& m) {
     snakePanel_->setStatus(runner_->latest().status, false);
     QMessageBox::warning(this, tr("Snake"), m);
@@ -421,22 +421,23 @@ void MainWindow::showSnakeFrame(const SnakeFrame& f) {
     view3d_->setContour(f.surface.get());
     if (first && viewState_->roi()) view3d_->frameContent();
   }
-  const std::vector<size_t> off = showBubblesOffBone();
-  QString why = runner_->running() ? QString() : snakeStopReason();
+  showBubblesOffBone();
+  snakePanel_->setStatus(f.status, runner_->running(), snakeNotes());
+}
+
+QString MainWindow::snakeNotes() const {
+  QStringList notes;
+  if (!runner_->running() && runner_->reachedMaximum())
+    notes << tr("Stopped at the maximum of %1 iterations (Iterations, under Advanced); Play runs %1 more").arg(runner_->maximum());
+  const std::vector<size_t>& off = snakePanel_->bubblesOffBone();
   if (!off.empty()) {
     QStringList numbers;
     for (size_t b : off) numbers << QString::number(b + 1);
-    why += (why.isEmpty() ? QString() : QString("\n")) +
-           (off.size() == 1 ? tr("Bubble %1 lies on no bone: it shrinks away (drag it onto the bone or make it larger)")
-                            : tr("Bubbles %1 lie on no bone: they shrink away (drag them onto the bone or make them larger)"))
-               .arg(numbers.join(", "));
+    notes << (off.size() == 1 ? tr("Bubble %1 lies on no bone: it shrinks away (drag it onto the bone or make it larger)")
+                              : tr("Bubbles %1 lie on no bone: they shrink away (drag them onto the bone or make them larger)"))
+                 .arg(numbers.join(", "));
   }
-  snakePanel_->setStatus(f.status, runner_->running(), why);
-}
-
-QString MainWindow::snakeStopReason() const {
-  if (!runner_->reachedMaximum()) return {};
-  return tr("Stopped at the maximum of %1 iterations (Iterations, under Advanced); Play runs %1 more").arg(runner_->maximum());
+  return notes.join("\n");
 }
 
 void MainWindow::finishSnake() {

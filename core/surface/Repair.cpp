@@ -139,7 +139,7 @@ Corners cornersOf(const Surface& s, const Triangle& t, double tol) {
 // piece and facing it out may turn a triangle twice (an open piece faced out by its open volume and
 // back once its holes are filled), which is no flip.
 int64_t flippedFrom(const Surface& in, const Surface& out, double tol) {
-  std::vector<Corners> given;  // sorted, half a std::set's memory
+  std::vector<Corners> given;  // sorted: none of a set's per-node memory
   given.reserve(in.triangles.size());
   for (const auto& t : in.triangles) given.push_back(cornersOf(in, t, tol));
   std::sort(given.begin(), given.end());

@@ -421,7 +421,9 @@ void MainWindow::showSnakeFrame(const SnakeFrame& f) {
     view3d_->setContour(f.surface.get());
     if (first && viewState_->roi()) view3d_->frameContent();
   }
-  showBubblesOffBone();
+  // With the thresholds the marks were set when the bubbles or the thresholds last changed (either
+  // restarts the snake); a classifier's map is the session's, made before its first frame.
+  if (doc_.settings().classifier.use) showBubblesOffBone();
   snakePanel_->setStatus(f.status, runner_->running(), snakeNotes());
 }
 

@@ -1,5 +1,6 @@
 #include "surface/MeshTopology.h"
 
+#include <algorithm>
 #include <numeric>
 
 #include "base/UnionFind.h"
@@ -89,27 +90,48 @@ std::vector<double> componentVolumes6(const Surface& s, const std::vector<int32_
   return volume;
 }
 
-Surface keepPieces(const Surface& s, double minVolume, KeptPieces* kept) {
-  KeptPieces k;
-  std::vector<int32_t> comp;
-  const int n = connectedTriangleComponents(s, edgeUses(s), comp);
+namespace {
+
+// Which components keepPieces keeps, and its figures.
+struct PieceChoice {
+  std::vector<int32_t> component;  // per triangle
+  std::vector<uint8_t> keep;       // per component
+  int components = 0;
+  KeptPieces kept;
+};
+
+PieceChoice choosePieces(const Surface& s, double minVolume) {
+  PieceChoice c;
+  c.components = connectedTriangleComponents(s, edgeUses(s), c.component);
+  const int n = c.components;
   std::vector<int64_t> size(size_t(n), 0);
-  for (int32_t c : comp) ++size[size_t(c)];
-  const std::vector<double> volume = componentVolumes6(s, comp, n);
+  for (int32_t t : c.component) ++size[size_t(t)];
+  const std::vector<double> volume = componentVolumes6(s, c.component, n);
   const auto best = int32_t(std::max_element(size.begin(), size.end()) - size.begin());
-  std::vector<uint8_t> keep(size_t(n), 0);
-  for (int c = 0; c < n; ++c) {
-    keep[size_t(c)] = c == best || volume[size_t(c)] / 6 >= minVolume;
-    k.pieces += keep[size_t(c)];
-    if (keep[size_t(c)]) k.keptVolume += volume[size_t(c)] / 6;
-    if (c == best || volume[size_t(c)] >= 0) k.piecesVolume += volume[size_t(c)] / 6;
+  c.keep.assign(size_t(n), 0);
+  KeptPieces& k = c.kept;
+  for (int p = 0; p < n; ++p) {
+    c.keep[size_t(p)] = p == best || volume[size_t(p)] / 6 >= minVolume;
+    k.pieces += c.keep[size_t(p)];
+    if (c.keep[size_t(p)]) k.keptVolume += volume[size_t(p)] / 6;
+    else k.removedTriangles += size[size_t(p)];
+    if (p == best || volume[size_t(p)] >= 0) k.piecesVolume += volume[size_t(p)] / 6;
   }
-  if (kept) *kept = k;
-  if (n <= 1) return s;
+  return c;
+}
+
+}  // namespace
+
+KeptPieces countPieces(const Surface& s, double minVolume) { return choosePieces(s, minVolume).kept; }
+
+Surface keepPieces(const Surface& s, double minVolume, KeptPieces* kept) {
+  const PieceChoice c = choosePieces(s, minVolume);
+  if (kept) *kept = c.kept;
+  if (c.components <= 1) return s;
   Surface out;
   std::vector<int32_t> remap(s.points.size(), -1);
   for (size_t t = 0; t < s.triangles.size(); ++t) {
-    if (!keep[size_t(comp[t])]) continue;
+    if (!c.keep[size_t(c.component[t])]) continue;
     Triangle x = s.triangles[t];
     for (auto& v : x) {
       if (remap[size_t(v)] < 0) {
@@ -120,7 +142,6 @@ Surface keepPieces(const Surface& s, double minVolume, KeptPieces* kept) {
     }
     out.triangles.push_back(x);
   }
-  if (kept) kept->removedTriangles = int64_t(s.triangles.size() - out.triangles.size());
   return out;
 }
 

@@ -52,6 +52,8 @@ struct KeptPieces {
 // each closed; a cavity's surface, facing into it, encloses a negative volume and is left out), with
 // their nodes renumbered.
 Surface keepPieces(const Surface& s, double minVolume, KeptPieces* kept = nullptr);
+// What keepPieces would keep, without the copy.
+KeptPieces countPieces(const Surface& s, double minVolume);
 
 // Vertices whose triangles form more than one fan (bow-ties); each entry lists the fans' triangles.
 std::vector<std::pair<int32_t, std::vector<std::vector<int32_t>>>> nonManifoldVertices(const Surface& s);

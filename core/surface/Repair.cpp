@@ -256,9 +256,7 @@ nlohmann::json toJson(const RepairReport& r) {
 
 Result<Surface> repairSurface(const Surface& in, const RepairParams& p, RepairReport& r, double minPieceMm3) {
   r = {};
-  KeptPieces asGiven;  // the pieces keepPieces would leave
-  keepPieces(in, minPieceMm3, &asGiven);
-  int pieces = asGiven.pieces;
+  int pieces = countPieces(in, minPieceMm3).pieces;  // as keepPieces would leave them
   r.before = validateSurface(in, pieces);
   r.diagonalMm = boundingDiagonal(in);
   if (in.empty()) return badInput("the surface is empty");

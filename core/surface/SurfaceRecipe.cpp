@@ -77,7 +77,7 @@ Status runStages(const image::LabelVolume& labels, const SurfaceParams& p, const
   // The volume the kept surface stands for: the label's voxels, in the proportion the iso-surfaces
   // enclose, so its cavities count as filled (smoothing restores this volume: short of them, it
   // would shrink the bone by up to its bound everywhere). kept: the share of the label's pieces.
-  const double isoNet = signedVolume(*iso), isoKept = signedVolume(r.iso);
+  const double isoNet = signedVolume(*iso), isoKept = pieces.keptVolume;
   const double kept = pieces.piecesVolume > 0 ? std::clamp(pieces.keptVolume / pieces.piecesVolume, 0.0, 1.0) : 1.0;
   const double labelVolume = labelVolumeMm3(labels, p.label) * (isoNet > 0 ? isoKept / isoNet : kept);
   SmoothParams sm = p.smooth;

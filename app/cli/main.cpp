@@ -29,7 +29,8 @@ const char* kUsage = R"(usage: osteomesh-cli COMMAND [ARGS]
           [--save-recipe FILE] [--bits 8|16] [--auto-bubbles] [--solidify] [--trim-edges]
           [--split-joints] [--strokes STROKES.nii.gz] [--set STAGE.FIELD=VALUE]...
       Scan -> filters -> intensity region -> region competition -> hole filling -> largest component.
-      --auto-bubbles: a bubble in each bright component of the bone probability map (suggest_bubbles).
+      --auto-bubbles: a bubble in each bone of the bone probability map not seeded yet, each its own label
+      (its bright voxels split where bones meet at a narrow neck: suggest_bubbles).
       --solidify: the whole bone (marrow and cancellous cavities filled in 3D inside a wrap of the
       cortex; --set solidify.closing_mm=R sets the wrap's radius; the scan's thin cortex the snake
       left out, at the intensity region's lower threshold, closes the shell within rim_mm, 10 mm).

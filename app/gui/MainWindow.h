@@ -137,7 +137,7 @@ class MainWindow : public QMainWindow {
   void fillHolesOfActiveLabel();
   void keepLargestOfActiveLabel();
   void solidifyActiveLabel();  // a job: the label map copied, solidified off the GUI thread
-  void suggestBubbles();       // a job: one bubble per bright component of the ROI, added to the bubbles
+  void suggestBubbles();       // a job: one bubble per unseeded bone of the ROI, added to the bubbles
   // The active label's voxels above the crosshair's axial plane become a new label: one undoable edit.
   void splitActiveLabelAbove();
   // A job: where labels touch, the boundary moves to the neck between them (one undoable edit).

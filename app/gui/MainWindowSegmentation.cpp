@@ -545,23 +545,38 @@ void MainWindow::suggestBubbles() {
   auto volume = doc_.volume();
   const auto region = regionParams();
   auto found = std::make_shared<std::vector<segmentation::Bubble>>();
-  const uint8_t label = labelPanel_->activeLabel();
+  segmentation::SuggestBubblesParams params;
+  params.eachLabel = snakePanel_->labelPerBone();
   startJob(
       tr("Suggesting bubbles..."),
-      [volume, box, region, found, label](TaskContext&) -> QString {
+      [volume, box, region, found, params, placed = bubbles_](TaskContext& ctx) -> QString {
         auto p = segmentation::intensityRegionIn(*volume, box, region);
         if (!p) return QString::fromStdString(p.error().message);
-        *found = segmentation::suggestBubbles(*p, box.lo, {});
-        for (auto& b : *found) b.label = label;
+        auto bones = segmentation::suggestBubbles(*p, box.lo, params, placed, ctx);
+        if (!bones) return QString::fromStdString(bones.error().message);
+        *found = std::move(bones).value();
         return {};
       },
-      [this, found] {
+      [this, found, params] {
+        const uint8_t active = labelPanel_->activeLabel();
+        if (params.eachLabel) {
+          std::vector<uint8_t> inUse, named;
+          for (const auto& b : bubbles_) inUse.push_back(b.label ? b.label : active);
+          for (const auto& l : labelPanel_->table().labels) named.push_back(l.value);
+          segmentation::labelSuggestions(*found, active, inUse, named);
+          for (auto& b : *found)  // a new value: a new line of the label table
+            if (!labelPanel_->table().find(b.label)) b.label = labelPanel_->addLabel();
+          std::erase_if(*found, [](const segmentation::Bubble& b) { return b.label == 0; });  // all 255 used
+          labelPanel_->setActiveLabel(active);
+        } else {
+          for (auto& b : *found) b.label = active;
+        }
         newBubbleGesture();
         auto b = bubbles_;
         const int first = int(b.size());
         b.insert(b.end(), found->begin(), found->end());
         setBubbles(std::move(b), found->empty() ? selectedBubble_ : first);
-        statusBar()->showMessage(found->empty() ? tr("No bright component large enough for a bubble")
+        statusBar()->showMessage(found->empty() ? tr("No unseeded bone large enough for a bubble")
                                                 : tr("%1 bubble(s) suggested: keep them, or select one and Delete it").arg(found->size()),
                                  6000);
       });

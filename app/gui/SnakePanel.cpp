@@ -1,5 +1,6 @@
 #include "SnakePanel.h"
 
+#include <QCheckBox>
 #include <QColor>
 #include <QComboBox>
 #include <QDoubleSpinBox>
@@ -47,11 +48,20 @@ SnakePanel::SnakePanel(QWidget* parent) : QWidget(parent) {
   bubbleRow->addWidget(add);
   bubbleRow->addWidget(del);
   layout->addLayout(bubbleRow);
+  auto* suggestRow = new QHBoxLayout;
   auto* suggest = new QPushButton(tr("Suggest bubbles"));
   suggest->setObjectName("suggest-bubbles");
-  suggest->setToolTip(tr("A bubble in each bright component of the bone probability map (the thresholds), in the "
-                         "ROI: keep them, or select one and Delete it"));
-  layout->addWidget(suggest);
+  suggest->setToolTip(tr("A bubble in each bone of the bone probability map (the thresholds), in the ROI: the bright "
+                         "voxels split where bones meet at a narrow neck (a joint, a facet); bones that hold a bubble "
+                         "already get none. Keep them, or select one and Delete it"));
+  labelPerBone_ = new QCheckBox(tr("A label per bone"));
+  labelPerBone_->setObjectName("suggest-label-per-bone");
+  labelPerBone_->setChecked(true);
+  labelPerBone_->setToolTip(tr("Each suggested bone gets a label of its own (the active label first, if no bubble has "
+                               "it yet; new labels after it), so that the bones compete; unticked, all get the active label"));
+  suggestRow->addWidget(suggest);
+  suggestRow->addWidget(labelPerBone_);
+  layout->addLayout(suggestRow);
   connect(suggest, &QPushButton::clicked, this, [this] { emit suggestBubblesRequested(); });
   connect(bubbles_, &QListWidget::currentRowChanged, this, [this](int row) { emit bubbleSelected(row); });
   connect(radius_, &QDoubleSpinBox::valueChanged, this, [this](double v) { emit radiusChanged(v); });
@@ -176,6 +186,8 @@ void SnakePanel::setBubblesOffBone(const std::vector<size_t>& offBone) {
   offBone_ = offBone;
   setBubbles(params_.bubbles, bubbles_->currentRow());
 }
+
+bool SnakePanel::labelPerBone() const { return labelPerBone_->isChecked(); }
 
 double SnakePanel::radius() const { return radius_->value(); }
 int SnakePanel::stepSize() const { return stepSize_->value(); }

@@ -14,6 +14,7 @@ class QPushButton;
 class QLabel;
 class QComboBox;
 class QStackedWidget;
+class QCheckBox;
 
 namespace osteo::app {
 
@@ -31,6 +32,7 @@ class SnakePanel : public QWidget {
   void setBubblesOffBone(const std::vector<size_t>& offBone);
   const std::vector<size_t>& bubblesOffBone() const { return offBone_; }
   double radius() const;
+  bool labelPerBone() const;  // suggestions: each bone a label of its own
   void setActiveTool(const QString& text);  // the tool a click in a view uses
   // `why`: the reason a run stopped, when it is not obvious (the maximum reached)
   void setStatus(const segmentation::SnakeStatus& s, bool running, const QString& why = {});
@@ -49,7 +51,7 @@ class SnakePanel : public QWidget {
   void bubbleSelected(int index);
   void radiusChanged(double mm);  // for the selected bubble
   void addBubbleRequested();      // at the crosshair
-  void suggestBubblesRequested();  // one per bright component (segmentation::suggestBubbles)
+  void suggestBubblesRequested();  // one per bone (segmentation::suggestBubbles)
   void deleteBubbleRequested();
   void stepRequested(int iterations);
   void playToggled(bool play);
@@ -61,6 +63,7 @@ class SnakePanel : public QWidget {
   std::vector<size_t> offBone_;
   QListWidget* bubbles_ = nullptr;
   QDoubleSpinBox* radius_ = nullptr;
+  QCheckBox* labelPerBone_ = nullptr;
   QComboBox* mode_ = nullptr;
   QStackedWidget* modes_ = nullptr;
   QDoubleSpinBox* balloon_ = nullptr;

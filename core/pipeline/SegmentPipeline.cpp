@@ -150,6 +150,23 @@ nlohmann::json cleanupFigures(const char* what, int64_t changed, const LabelVolu
   return nlohmann::json{{what, changed}, {"voxels_per_label", voxelsPerLabel(m)}};
 }
 
+// A snake's world seeds (bubbles_mm) on the scan's grid.
+Result<std::vector<segmentation::Bubble>> worldBubbles(const segmentation::SnakeParams& p, const Geometry& grid) {
+  std::vector<segmentation::Bubble> out;
+  for (const auto& b : p.bubblesMm) {
+    for (double v : {b.center[0], b.center[1], b.center[2], b.radiusMm})
+      if (!std::isfinite(v)) return badInput("region_competition: bubbles_mm holds a number that is not finite");
+    const Vec3 ix = grid.toIndex({b.center[0], b.center[1], b.center[2]});
+    segmentation::Bubble bubble{{}, b.radiusMm, b.label};
+    for (int a = 0; a < 3; ++a) {
+      if (!(std::abs(ix[a]) < 1e9)) return badInput("region_competition: a bubble_mm lies far outside the scan");
+      bubble.center[size_t(a)] = std::llround(ix[a]);
+    }
+    out.push_back(bubble);
+  }
+  return out;
+}
+
 struct Runner {
   State& st;
   TaskContext& ctx;
@@ -232,27 +249,40 @@ struct Runner {
   }
   StageOutcome operator()(const segmentation::SuggestBubblesParams& p) {
     if (!st.speed) return badInput("suggest_bubbles needs intensity_region before it");
-    st.suggested = segmentation::suggestBubbles(*st.speed, st.roi.lo, p);
+    // The bubbles the snake will start from: a bone that holds one gets no suggestion, and with a label
+    // per bone the suggestions take labels none of them has.
+    std::vector<segmentation::Bubble> placed;
+    if (const auto* snake = st.recipe->find<segmentation::SnakeParams>()) {
+      auto world = worldBubbles(*snake, st.fullGrid);
+      if (!world) return world.error();
+      placed = snake->bubbles;
+      placed.insert(placed.end(), world->begin(), world->end());
+    }
+    auto found = segmentation::suggestBubbles(*st.speed, st.roi.lo, p, placed, ctx);
+    if (!found) return found.error();
+    st.suggested = std::move(found).value();
+    if (p.eachLabel) {
+      std::vector<uint8_t> inUse, named;
+      for (const auto& b : placed) inUse.push_back(b.label ? b.label : st.recipe->label.value);
+      for (const auto& l : st.recipe->namedLabels().labels) named.push_back(l.value);
+      segmentation::labelSuggestions(st.suggested, st.recipe->label.value, inUse, named);
+    }
     nlohmann::json bubbles = nlohmann::json::array();
-    for (const auto& b : st.suggested) bubbles.push_back({b.center[0], b.center[1], b.center[2], b.radiusMm});
+    for (const auto& b : st.suggested) {
+      nlohmann::json one = {b.center[0], b.center[1], b.center[2], b.radiusMm};
+      if (b.label) one.push_back(b.label);
+      bubbles.push_back(one);
+    }
     return nlohmann::json{{"bubbles", bubbles}};
   }
   StageOutcome operator()(const segmentation::SnakeParams& given) {
     if (!st.speed) return badInput("region_competition needs intensity_region before it");
     if (auto s = validate(given); !s) return s.error();
     segmentation::SnakeParams p = given;
+    auto world = worldBubbles(given, st.fullGrid);
+    if (!world) return world.error();
     p.bubbles.insert(p.bubbles.end(), st.suggested.begin(), st.suggested.end());
-    for (const auto& b : given.bubblesMm) {  // world seeds onto this scan's grid
-      for (double v : {b.center[0], b.center[1], b.center[2], b.radiusMm})
-        if (!std::isfinite(v)) return badInput("region_competition: bubbles_mm holds a number that is not finite");
-      const Vec3 ix = st.fullGrid.toIndex({b.center[0], b.center[1], b.center[2]});
-      segmentation::Bubble bubble{{}, b.radiusMm, b.label};
-      for (int a = 0; a < 3; ++a) {
-        if (!(std::abs(ix[a]) < 1e9)) return badInput("region_competition: a bubble_mm lies far outside the scan");
-        bubble.center[size_t(a)] = std::llround(ix[a]);
-      }
-      p.bubbles.push_back(bubble);
-    }
+    p.bubbles.insert(p.bubbles.end(), world->begin(), world->end());
     st.seeds = p.bubbles;
     for (auto& b : st.seeds)
       if (!b.label) b.label = st.recipe->label.value;

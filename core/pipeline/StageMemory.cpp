@@ -35,8 +35,11 @@ int64_t bytesPerVoxel(const Stage& s) {
           return p.rimMm > 0 ? 24 : 12;
         } else if constexpr (std::is_same_v<P, segmentation::EdgeTrimParams>) {
           return 6;  // the scan kept for it and its box's darkest and brightest neighbours
-        } else if constexpr (std::is_same_v<P, segmentation::SuggestBubblesParams> ||
-                             std::is_same_v<P, segmentation::HoleFillParams> ||
+        } else if constexpr (std::is_same_v<P, segmentation::SuggestBubblesParams>) {
+          // The bright voxels, the solids, a voxel's number and a distance map (10 bytes); with the
+          // split, the wrap while it runs and the solid voxels' watershed (about a tenth of the box).
+          return p.neckRatio > 0 ? 16 : 10;
+        } else if constexpr (std::is_same_v<P, segmentation::HoleFillParams> ||
                              std::is_same_v<P, segmentation::JointSplitParams> ||
                              std::is_same_v<P, segmentation::ComponentsParams>) {
           return 8;

@@ -2,41 +2,179 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <numeric>
 
 #include "image/DistanceTransform.h"
 #include "segmentation/ConnectedComponents.h"
 
 namespace osteo::segmentation {
 
-std::vector<Bubble> suggestBubbles(const image::FloatVolume& probability, const Index3& shift, const SuggestBubblesParams& p) {
+namespace {
+
+// Union-find over the solid voxels (numbered in offset order); each root keeps its basin's deepest
+// depth (mm).
+struct Basins {
+  std::vector<int32_t> parent;
+  std::vector<float> peak;
+  explicit Basins(size_t m) : parent(m, -1), peak(m, 0) {}
+  int32_t find(int32_t v) {
+    while (parent[size_t(v)] != v) {
+      parent[size_t(v)] = parent[size_t(parent[size_t(v)])];
+      v = parent[size_t(v)];
+    }
+    return v;
+  }
+};
+
+// The solids: the bright voxels closed by a ball of wrapMm, and every pocket of the rest (a 6-connected
+// component of the background) no deeper than cavityMm filled: marrow, between cortices the closing
+// bridged. The space around the bones, and a pocket as deep as a skull's or a thorax's inside, stays.
+std::vector<uint8_t> solids(const std::vector<uint8_t>& bright, const Geometry& g, double wrapMm, double cavityMm) {
+  std::vector<uint8_t> solid = bright;
+  if (wrapMm > 0) image::closeMm(solid, g.dims, g.spacing, wrapMm);
+  image::LabelVolume rest(g);
+  for (size_t i = 0; i < solid.size(); ++i) rest.data[i] = !solid[i];
+  const Components pockets = labelComponents(rest, 1);
+  const std::vector<float> depth = image::squaredDistanceMm(solid, g.dims, g.spacing);
+  std::vector<float> deepest(pockets.sizes.size(), 0);
+  for (size_t i = 0; i < solid.size(); ++i)
+    if (const int32_t id = pockets.ids[i]; id > 0) deepest[size_t(id - 1)] = std::max(deepest[size_t(id - 1)], depth[i]);
+  const float limit = float(cavityMm * cavityMm);
+  for (size_t i = 0; i < solid.size(); ++i)
+    if (const int32_t id = pockets.ids[i]; id > 0 && deepest[size_t(id - 1)] <= limit) solid[i] = 1;
+  return solid;
+}
+
+}  // namespace
+
+Result<std::vector<Bubble>> suggestBubbles(const image::FloatVolume& probability, const Index3& shift,
+                                           const SuggestBubblesParams& p, const std::vector<Bubble>& seeded,
+                                           const TaskContext& ctx) {
+  if (!(p.neckRatio >= 0 && p.neckRatio <= 1)) return badInput("suggest_bubbles: neck_ratio must lie in [0, 1]");
+  if (!(p.wrapMm >= 0) || !std::isfinite(p.wrapMm)) return badInput("suggest_bubbles: wrap_mm must be a finite number >= 0");
+  if (!(p.cavityMm >= 0) || !std::isfinite(p.cavityMm)) return badInput("suggest_bubbles: cavity_mm must be a finite number >= 0");
   const Geometry& g = probability.geom;
-  image::LabelVolume bright(g);
-  std::vector<uint8_t> outside(bright.data.size());
-  for (size_t i = 0; i < bright.data.size(); ++i) {
-    bright.data[i] = probability.data[i] > 0;
-    outside[i] = !bright.data[i];
+  const size_t n = probability.data.size();
+  std::vector<uint8_t> bright(n), outside(n);
+  for (size_t i = 0; i < n; ++i) bright[i] = probability.data[i] > 0;
+  // Without a split, the basins are the bright components: no wrap, and every meeting merges.
+  std::vector<uint8_t> solid = bright;
+  if (p.neckRatio > 0) solid = solids(bright, g, p.wrapMm, p.cavityMm);
+  if (ctx.cancelled()) return cancelledError();
+  // The solid voxels, numbered; their depth.
+  std::vector<int32_t> number(n, -1);
+  std::vector<int64_t> offset;
+  for (size_t i = 0; i < n; ++i) {
+    outside[i] = !solid[i];
+    if (solid[i]) {
+      if (offset.size() >= size_t(std::numeric_limits<int32_t>::max())) return badInput("suggest_bubbles: too many bright voxels");
+      number[i] = int32_t(offset.size());
+      offset.push_back(int64_t(i));
+    }
   }
-  const Components c = labelComponents(bright, 1);
-  const std::vector<float> depth = image::squaredDistanceMm(outside, g.dims, g.spacing);
+  std::vector<float> depth(offset.size());
+  {
+    const std::vector<float> d = image::squaredDistanceMm(outside, g.dims, g.spacing);
+    for (size_t m = 0; m < offset.size(); ++m) depth[m] = std::sqrt(d[size_t(offset[m])]);
+  }
+  std::vector<int32_t> order(offset.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int32_t a, int32_t b) { return depth[size_t(a)] > depth[size_t(b)]; });
+  // The watershed, deepest voxels first: a voxel joins the deepest basin beside it; two basins that
+  // meet merge unless the voxel where they meet (the neck) is thinner than neck_ratio of the
+  // shallower basin's peak.
+  Basins basins(offset.size());
+  const int64_t stride[3] = {1, g.dims[0], g.dims[0] * g.dims[1]};
+  std::vector<int32_t> roots;
+  for (const int32_t m : order) {
+    if (ctx.cancelled()) return cancelledError();
+    const int64_t v = offset[size_t(m)];
+    const int64_t ix[3] = {v % g.dims[0], (v / g.dims[0]) % g.dims[1], v / (g.dims[0] * g.dims[1])};
+    roots.clear();
+    for (int a = 0; a < 3; ++a)
+      for (const int s : {-1, 1}) {
+        if ((s < 0 && ix[a] == 0) || (s > 0 && ix[a] + 1 >= g.dims[a])) continue;
+        const int32_t q = number[size_t(v + s * stride[a])];
+        if (q >= 0 && basins.parent[size_t(q)] >= 0) roots.push_back(basins.find(q));
+      }
+    const float here = depth[size_t(m)];
+    if (roots.empty()) {
+      basins.parent[size_t(m)] = m;
+      basins.peak[size_t(m)] = here;
+      continue;
+    }
+    std::sort(roots.begin(), roots.end());
+    roots.erase(std::unique(roots.begin(), roots.end()), roots.end());
+    const int32_t main = *std::max_element(roots.begin(), roots.end(), [&](int32_t a, int32_t b) {
+      return basins.peak[size_t(a)] < basins.peak[size_t(b)] || (basins.peak[size_t(a)] == basins.peak[size_t(b)] && a > b);
+    });
+    for (const int32_t r : roots)
+      if (r != main && here >= p.neckRatio * basins.peak[size_t(r)]) basins.parent[size_t(r)] = main;
+    basins.parent[size_t(m)] = main;
+  }
+  depth = {};
+  order = {};
+  // Per basin: its bright voxels and the deepest of them (the first in offset order among equals).
+  for (size_t i = 0; i < n; ++i) outside[i] = !bright[i];
+  const std::vector<float> brightDepth = image::squaredDistanceMm(outside, g.dims, g.spacing);
+  std::vector<int64_t> size(offset.size(), 0), deepest(offset.size(), -1);
+  for (size_t m = 0; m < offset.size(); ++m) {
+    const size_t i = size_t(offset[m]);
+    if (!bright[i]) continue;
+    const int32_t r = basins.find(int32_t(m));
+    ++size[size_t(r)];
+    int64_t& best = deepest[size_t(r)];
+    if (best < 0 || brightDepth[i] > brightDepth[size_t(best)]) best = int64_t(i);
+  }
+  for (const Bubble& b : seeded) {
+    Index3 ix{};
+    bool inside = true;
+    for (int a = 0; a < 3; ++a) {
+      ix[a] = b.center[size_t(a)] - shift[a];
+      inside = inside && ix[a] >= 0 && ix[a] < g.dims[a];
+    }
+    if (!inside) continue;
+    const int32_t m = number[size_t(ix[0] + ix[1] * stride[1] + ix[2] * stride[2])];
+    if (m >= 0) size[size_t(basins.find(m))] = 0;  // that bone is seeded already
+  }
   const double voxelMm3 = g.spacing[0] * g.spacing[1] * g.spacing[2];
-  // The deepest voxel of each component large enough.
-  std::vector<int64_t> deepest(c.sizes.size(), -1);
-  for (size_t i = 0; i < c.ids.size(); ++i) {
-    const int32_t id = c.ids[i];
-    if (id <= 0 || double(c.sizes[size_t(id - 1)]) * voxelMm3 < p.minVolumeMm3) continue;
-    int64_t& best = deepest[size_t(id - 1)];
-    if (best < 0 || depth[i] > depth[size_t(best)]) best = int64_t(i);
-  }
+  std::vector<int32_t> bones;
+  for (size_t r = 0; r < offset.size(); ++r)
+    if (deepest[r] >= 0 && size[r] > 0 && double(size[r]) * voxelMm3 >= p.minVolumeMm3) bones.push_back(int32_t(r));
+  std::stable_sort(bones.begin(), bones.end(), [&](int32_t a, int32_t b) { return size[size_t(a)] > size[size_t(b)]; });
+  if (bones.size() > size_t(p.maxBubbles)) bones.resize(size_t(p.maxBubbles));
   std::vector<Bubble> out;
   const double voxel = std::min({g.spacing[0], g.spacing[1], g.spacing[2]});
-  for (size_t id = 0; id < deepest.size() && int(out.size()) < p.maxBubbles; ++id) {  // sizes: largest first
-    const int64_t o = deepest[id];
-    if (o < 0) continue;
+  for (const int32_t r : bones) {
+    const int64_t o = deepest[size_t(r)];
     const Index3 ix{o % g.dims[0], (o / g.dims[0]) % g.dims[1], o / (g.dims[0] * g.dims[1])};
-    const double r = std::clamp(std::sqrt(double(depth[size_t(o)])), voxel, p.maxRadiusMm);
-    out.push_back({{ix[0] + shift[0], ix[1] + shift[1], ix[2] + shift[2]}, r});
+    const double radius = std::clamp(std::sqrt(double(brightDepth[size_t(o)])), voxel, p.maxRadiusMm);
+    out.push_back({{ix[0] + shift[0], ix[1] + shift[1], ix[2] + shift[2]}, radius});
   }
   return out;
+}
+
+void labelSuggestions(std::vector<Bubble>& suggested, uint8_t preferred, const std::vector<uint8_t>& inUse,
+                      const std::vector<uint8_t>& named) {
+  int next = preferred;
+  for (const auto* values : {&inUse, &named})
+    for (uint8_t v : *values) next = std::max<int>(next, v);
+  ++next;
+  bool preferredFree = preferred != 0 && std::find(inUse.begin(), inUse.end(), preferred) == inUse.end();
+  std::vector<Bubble> labelled;
+  for (Bubble b : suggested) {
+    if (preferredFree) {
+      b.label = preferred;
+      preferredFree = false;
+    } else if (next <= 255) {
+      b.label = uint8_t(next++);
+    } else {
+      continue;
+    }
+    labelled.push_back(b);
+  }
+  suggested = std::move(labelled);
 }
 
 }  // namespace osteo::segmentation

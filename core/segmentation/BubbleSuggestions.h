@@ -1,11 +1,19 @@
 #pragma once
-// Bubble suggestions: one seed per bright component of the bone probability map (P > 0, 6-connected)
-// of at least a volume, at its deepest voxel (farthest from where P <= 0), with that depth as radius
-// (capped), largest components first. The user keeps or deletes them; recipes add them before the snake.
+// Bubble suggestions: one seed per bone. The bone probability map's bright voxels (P > 0, 6-connected)
+// are wrapped into solids (a closing and a 3D cavity fill, as solidify does), and each solid is split
+// where it narrows: a watershed on the depth (the distance to the solid's outside) whose basins stay
+// apart where the neck between them is thinner than neck_ratio of the shallower one's deepest voxel
+// (femur and tibia joined across the joint, vertebrae at their facets), while a bump of a bone's own
+// surface, whose neck is nearly as deep as its top, joins its bone. A bone of at least a volume of
+// bright voxels gets a seed at its deepest bright voxel (farthest from where P <= 0), with that depth as
+// radius (capped), largest bones first; a bone that already holds a bubble gets none. The user keeps
+// or deletes them; recipes add them before the snake.
 #include <cstdint>
 #include <vector>
 
 #include "base/Params.h"
+#include "base/Result.h"
+#include "base/TaskContext.h"
 #include "image/Volume.h"
 #include "segmentation/Bubble.h"
 
@@ -13,20 +21,49 @@ namespace osteo::segmentation {
 
 struct SuggestBubblesParams {
   static constexpr const char* kStage = "suggest_bubbles";
-  static constexpr int kVersion = 1;
-  double minVolumeMm3 = 1000;  // smaller bright components (vessels, calcifications, noise) get none
+  static constexpr int kVersion = 2;
+  double minVolumeMm3 = 1000;  // smaller bright bones (vessels, calcifications, noise) get none
   double maxRadiusMm = 5;
   int maxBubbles = 20;
+  double neckRatio = 0.35;  // 0: one bubble per bright component
+  double wrapMm = 1.5;      // the solids' closing radius
+  double cavityMm = 15;    // pockets up to this deep (from their middle to the bone) are filled
+  bool eachLabel = true;   // each bone a label of its own
   template <class V>
   void visit(V& v) {
-    v("min_volume_mm3", minVolumeMm3, Range{0, 1e9}, "Smallest bright component that gets a bubble, mm^3");
+    v("min_volume_mm3", minVolumeMm3, Range{0, 1e9}, "Smallest bright bone that gets a bubble, mm^3");
     v("max_radius_mm", maxRadiusMm, Range{0.1, 100}, "Largest bubble radius, mm");
-    v("max_bubbles", maxBubbles, Range{1, 1000}, "At most this many bubbles, largest components first");
+    v("max_bubbles", maxBubbles, Range{1, 1000}, "At most this many bubbles, largest bones first");
+    v("neck_ratio", neckRatio, Range{0, 1},
+      "Bones joined by a neck thinner than this fraction of the shallower one's depth get a bubble each (0 = one per "
+      "bright component)");
+    v("wrap_mm", wrapMm, Range{0, 50}, "Radius of the closing that wraps the bright voxels into solids before the split, mm");
+    v("cavity_mm", cavityMm, Range{0, 1000},
+      "Pockets the bright voxels enclose up to this deep (marrow) are filled before the split, mm; deeper ones (a skull's "
+      "or a thorax's inside) are not");
+    v("each_label", eachLabel, kAny, "Each suggested bone a label of its own (else all the recipe's or active label)");
+  }
+  // Version 1 gave one bubble per bright component, all of one label: its recipes replay as they ran.
+  void upgradeFrom(int version) {
+    if (version < 2) {
+      neckRatio = 0;
+      eachLabel = false;
+    }
   }
 };
 
 // `probability`: the intensity region's map in [-1, 1]; `shift`: the index of its first voxel in the
-// scan (an ROI's corner), so the bubbles are in the scan's voxel indices.
-std::vector<Bubble> suggestBubbles(const image::FloatVolume& probability, const Index3& shift, const SuggestBubblesParams& p);
+// scan (an ROI's corner), so the bubbles are in the scan's voxel indices, as `seeded` (the bubbles
+// placed already) is. The bubbles' labels are 0: labelSuggestions gives them theirs.
+Result<std::vector<Bubble>> suggestBubbles(const image::FloatVolume& probability, const Index3& shift,
+                                           const SuggestBubblesParams& p, const std::vector<Bubble>& seeded,
+                                           const TaskContext& ctx);
+
+// Labels for suggestions when each bone gets its own: `preferred` (the recipe's or active label) first
+// if no bubble holds it yet (`inUse`: the placed bubbles' labels), then the values above every one in
+// use, named (the label table's) or preferred. A suggestion left without a value (all 255 taken) is
+// dropped.
+void labelSuggestions(std::vector<Bubble>& suggested, uint8_t preferred, const std::vector<uint8_t>& inUse,
+                      const std::vector<uint8_t>& named);
 
 }  // namespace osteo::segmentation

@@ -1,6 +1,7 @@
 #pragma once
 // Helpers of the GUI tests: real mouse, wheel and key events on widgets, menus and file dialogs, and screenshots.
 #include <QApplication>
+#include <QCheckBox>
 #include <QDir>
 #include <QDoubleSpinBox>
 #include <QFileDialog>
@@ -10,6 +11,8 @@
 #include <QMouseEvent>
 #include <QPushButton>
 #include <QStandardPaths>
+#include <QStyle>
+#include <QStyleOptionButton>
 #include <QTimer>
 #include <QTest>
 #include <QWheelEvent>
@@ -41,7 +44,13 @@ inline void drag(QWidget* w, const std::vector<QPointF>& points, Qt::KeyboardMod
   QTest::mouseRelease(w, Qt::LeftButton, mods, points.back().toPoint());
 }
 
-inline void click(QPushButton* b) { QTest::mouseClick(b, Qt::LeftButton, {}, b->rect().center()); }
+inline void click(QAbstractButton* b) { QTest::mouseClick(b, Qt::LeftButton, {}, b->rect().center()); }
+// A check box: on its indicator (the box may be wider than its text, and a click past the text misses).
+inline void click(QCheckBox* c) {
+  QStyleOptionButton o;
+  o.initFrom(c);
+  QTest::mouseClick(c, Qt::LeftButton, {}, c->style()->subElementRect(QStyle::SE_CheckBoxIndicator, &o, c).center());
+}
 
 inline void shiftDrag(QWidget* w, QPointF from, QPointF to) {
   std::vector<QPointF> points;

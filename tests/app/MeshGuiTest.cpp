@@ -166,7 +166,7 @@ class MeshGuiTest : public QObject {
       dialog->folderEdit()->setText(folder);
       dialog->findChild<QLineEdit*>("export-name")->setText("tibia");
       for (const char* f : {"inp", "msh", "vtu", "stl", "ply", "obj"})
-        if (!dialog->formatBox(f)->isChecked()) QTest::mouseClick(dialog->formatBox(f), Qt::LeftButton, {}, QPoint(6, 6));
+        if (!dialog->formatBox(f)->isChecked()) click(dialog->formatBox(f));
       screenshot(dialog, "mesh-export-dialog");
       click(dialog->findChild<QPushButton*>("export-ok"));
       driven = true;
@@ -436,7 +436,7 @@ class MeshGuiTest : public QObject {
     QVERIFY(bridge->isChecked());
     QCOMPARE(plugs->value(), 1);
     auto surfaceWith = [&](bool on, surface::TopologyReport& made) {
-      QTest::mouseClick(bridge, Qt::LeftButton, {}, QPoint(8, bridge->height() / 2));
+      click(bridge);
       QCOMPARE(bridge->isChecked(), on);
       plugs->setFocus();
       plugs->selectAll();

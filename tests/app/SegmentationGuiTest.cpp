@@ -599,8 +599,8 @@ class SegmentationGuiTest : public QObject {
     auto* activeOnly = window_->toolPanel()->findChild<QCheckBox*>("trim-active-only");
     QVERIFY(tissues && activeOnly);
     scroll->ensureWidgetVisible(activeOnly);
-    for (QCheckBox* box : {tissues, activeOnly})  // on the box itself, left of its text
-      QTest::mouseClick(box, Qt::LeftButton, {}, QPoint(8, box->height() / 2));
+    for (QCheckBox* box : {tissues, activeOnly})
+      click(box);
     QVERIFY(tissues->isChecked() && activeOnly->isChecked());
     typeIntoSpinBox(window_->toolPanel(), "trim-fraction", 0.5);
     window_->labelPanel()->setActiveLabel(phantom::kFibulaLabel);
@@ -721,7 +721,7 @@ class SegmentationGuiTest : public QObject {
     window_->setScan(phantom::phantomScan(params));
     setLowerThreshold(650);
     auto* show = window_->findChild<QCheckBox*>("region-show");
-    QTest::mouseClick(show, Qt::LeftButton, {}, QPoint(8, show->height() / 2));
+    click(show);
     QVERIFY(show->isChecked());
     raise(window_.get(), "intensity-region");
     SliceView* axial = window_->sliceView(0);
@@ -843,19 +843,43 @@ class SegmentationGuiTest : public QObject {
     QCOMPARE(count(*window_->labels(), 6), painted);
   }
 
-  // Suggest bubbles: one in each bone of the phantom, each inside its bone, added to the list.
+  // Suggest bubbles: one in each bone of the phantom, each inside its bone and with a label of its own,
+  // added to the list; a bone that holds a bubble gets none; unticked, every bubble the active label.
   void suggestBubblesPlacesOneInEachBone() {
     raise(window_.get(), "snake");
-    const size_t before = window_->bubbles().size();
-    click(window_->snakePanel()->findChild<QPushButton*>("suggest-bubbles"));
-    QTRY_VERIFY_WITH_TIMEOUT(!window_->busy() && window_->bubbles().size() >= before + 2, 10000);
+    window_->setBubbles({}, -1);
+    auto* suggest = window_->snakePanel()->findChild<QPushButton*>("suggest-bubbles");
+    auto* perBone = window_->snakePanel()->findChild<QCheckBox*>("suggest-label-per-bone");
+    QVERIFY(perBone && perBone->isChecked());
+    const uint8_t active = window_->labelPanel()->activeLabel();
+    const size_t labels = window_->labelPanel()->table().labels.size();
+    click(suggest);
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->busy() && window_->bubbles().size() >= 2, 10000);
     const auto ph = phantom::makeLimbPhantom({});
-    const auto& b = window_->bubbles();
-    QCOMPARE(ph.truth.at(b[before].center[0], b[before].center[1], b[before].center[2]), phantom::kTibiaLabel);
-    QCOMPARE(ph.truth.at(b[before + 1].center[0], b[before + 1].center[1], b[before + 1].center[2]), phantom::kFibulaLabel);
-    QCOMPARE(window_->selectedBubble(), int(before));
-    goToAxialSlice(b[before].center[2]);
+    const auto b = window_->bubbles();
+    QCOMPARE(ph.truth.at(b[0].center[0], b[0].center[1], b[0].center[2]), phantom::kTibiaLabel);
+    QCOMPARE(ph.truth.at(b[1].center[0], b[1].center[1], b[1].center[2]), phantom::kFibulaLabel);
+    QCOMPARE(b[0].label, active);
+    QVERIFY(b[1].label != active);
+    QCOMPARE(window_->labelPanel()->table().labels.size(), labels + b.size() - 1);  // a new label per further bone
+    QVERIFY(window_->labelPanel()->table().find(b[1].label));
+    QCOMPARE(window_->labelPanel()->activeLabel(), active);
+    QCOMPARE(window_->selectedBubble(), 0);
+    goToAxialSlice(b[0].center[2]);
     screenshot(window_.get(), "segmentation-suggested-bubbles");
+    // Again: every bone holds a bubble now.
+    click(suggest);
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->busy(), 10000);
+    QCOMPARE(window_->bubbles().size(), b.size());
+    QVERIFY(window_->statusBar()->currentMessage().contains("No unseeded bone"));
+    // One label for all.
+    click(perBone);
+    QVERIFY(!perBone->isChecked());
+    window_->setBubbles({}, -1);
+    click(suggest);
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->busy() && window_->bubbles().size() >= 2, 10000);
+    for (const auto& one : window_->bubbles()) QCOMPARE(one.label, active);
+    click(perBone);
   }
 
   void presetLoadsFilterChainThresholdsAndSnakeForces() {

@@ -376,7 +376,7 @@ class WorkstationTest : public QObject {
     QCOMPARE(axial->slice(), bubble.center[2]);
     auto* show = window_->findChild<QCheckBox*>("region-show");
     QVERIFY(show);
-    QTest::mouseClick(show, Qt::LeftButton, {}, QPoint(8, show->height() / 2));
+    click(show);
     QVERIFY(show->isChecked());
     auto* lower = window_->findChild<QDoubleSpinBox*>("region-lower");
     QVERIFY(lower);

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -245,5 +246,32 @@ TEST(VhfKneeWholeBones, FemurPatellaTibiaAndFibulaAsSeparateBonesInOneRun) {
     const double whole = topSectionsLabelled(l, 6, top[6], 37, 10.0);
     std::printf("%s tibia: %.3f of its top 37 cross-sections labelled\n", leg.name, whole);
     EXPECT_GE(whole, 0.95);
+
+    // Suggested bubbles, no click: one bone each (the bright voxels split where they narrow), each
+    // its own label. The bones named by the run above.
+    auto s = test::runCommand(std::string(OSTEO_CLI) + " segment " + knee + " --preset tibia --replace-defective --roi " + leg.roi +
+                              " --set 'region_competition.bubbles=[]' --auto-bubbles --iterations 1 --out " +
+                              dir.file("suggested.nii.gz") + " --report " + dir.file("suggested.json"));
+    ASSERT_EQ(s.status, 0) << s.err;
+    std::ifstream in(dir.file("suggested.json"));
+    const auto report = nlohmann::json::parse(in);
+    std::array<int, 256> inBone{};
+    std::set<int> labels;
+    size_t suggested = 0;
+    for (const auto& stage : report["stages"])
+      if (stage["stage"] == "suggest_bubbles")
+        for (const auto& b : stage["result"]["bubbles"]) {
+          ++inBone[l.at(b[0].get<int64_t>(), b[1].get<int64_t>(), b[2].get<int64_t>())];
+          labels.insert(b[4].get<int>());
+          ++suggested;
+        }
+    std::printf("%s leg: %zu bubbles suggested: femur %d, patella %d, tibia %d, fibula %d, elsewhere %d\n", leg.name, suggested,
+                inBone[4], inBone[5], inBone[6], inBone[7], inBone[0]);
+    EXPECT_EQ(labels.size(), suggested);
+    for (int bone : {4, 6, 7}) {
+      EXPECT_GE(inBone[size_t(bone)], 1) << bone;
+      EXPECT_LE(inBone[size_t(bone)], 2) << bone;
+    }
+    if (n[5] > 1000) EXPECT_EQ(inBone[5], 1);  // a patella of 1,000 mm^3 (the left one: the scan keeps its tip)
   }
 }

@@ -318,7 +318,10 @@ TEST(BubbleSuggestions, OneBubbleInEachBoneOfThePhantomAndNoneInTheTable) {
   const auto ph = phantom::makeLimbPhantom({});
   auto p = segmentation::intensityRegion(image::convertVolume<float>(ph.scan), segmentation::IntensityRegionParams{});
   ASSERT_TRUE(p);
-  const auto bubbles = segmentation::suggestBubbles(*p, {0, 0, 0}, {});
+  TaskContext ctx;
+  const auto found = segmentation::suggestBubbles(*p, {0, 0, 0}, {}, {}, ctx);
+  ASSERT_TRUE(found) << found.error().message;
+  const auto& bubbles = *found;
   ASSERT_GE(bubbles.size(), 2u);
   // Largest first: the tibia, then the fibula; each seed inside its bone.
   EXPECT_EQ(ph.truth.at(bubbles[0].center[0], bubbles[0].center[1], bubbles[0].center[2]), phantom::kTibiaLabel);
@@ -330,9 +333,85 @@ TEST(BubbleSuggestions, OneBubbleInEachBoneOfThePhantomAndNoneInTheTable) {
   // A shift moves them onto the scan's indices (an ROI's corner); a larger bound leaves only the tibia.
   segmentation::SuggestBubblesParams one;
   one.maxBubbles = 1;
-  const auto shifted = segmentation::suggestBubbles(*p, {10, 20, 30}, one);
-  ASSERT_EQ(shifted.size(), 1u);
-  EXPECT_EQ(shifted[0].center[2], bubbles[0].center[2] + 30);
+  const auto shifted = segmentation::suggestBubbles(*p, {10, 20, 30}, one, {}, ctx);
+  ASSERT_TRUE(shifted);
+  ASSERT_EQ(shifted->size(), 1u);
+  EXPECT_EQ((*shifted)[0].center[2], bubbles[0].center[2] + 30);
+}
+
+namespace {
+
+// A bone probability map of 1 mm voxels: +1 inside `inside`, -1 elsewhere.
+template <class Inside>
+image::FloatVolume mapOf(const Index3& dims, Inside inside) {
+  image::FloatVolume p(Geometry{dims, {1, 1, 1}});
+  for (int64_t k = 0; k < dims[2]; ++k)
+    for (int64_t j = 0; j < dims[1]; ++j)
+      for (int64_t i = 0; i < dims[0]; ++i) p.data[size_t(i + dims[0] * (j + dims[1] * k))] = inside(i, j, k) ? 1.f : -1.f;
+  return p;
+}
+
+bool inBall(int64_t i, int64_t j, int64_t k, double ci, double cj, double ck, double r) {
+  return (i - ci) * (i - ci) + (j - cj) * (j - cj) + (k - ck) * (k - ck) <= r * r;
+}
+
+}  // namespace
+
+TEST(BubbleSuggestions, TwoBonesJoinedAtANarrowNeckGetABubbleEachAndABumpNone) {
+  // Two balls of radius 10 mm, 24 mm apart, joined by a rod of radius 2 (a joint the threshold
+  // bridges); the second carries a bump (a ball of radius 6 whose middle is on its surface).
+  const auto joined = mapOf({64, 32, 32}, [](int64_t i, int64_t j, int64_t k) {
+    const bool rod = i >= 20 && i <= 44 && (j - 16) * (j - 16) + (k - 16) * (k - 16) <= 4;
+    return inBall(i, j, k, 20, 16, 16, 10) || inBall(i, j, k, 44, 16, 16, 10) || inBall(i, j, k, 44, 16, 6, 6) || rod;
+  });
+  TaskContext ctx;
+  auto two = segmentation::suggestBubbles(joined, {0, 0, 0}, {}, {}, ctx);
+  ASSERT_TRUE(two) << two.error().message;
+  ASSERT_EQ(two->size(), 2u);
+  EXPECT_GT((*two)[0].center[0], 32);  // the larger (with its bump) first
+  EXPECT_LT((*two)[1].center[0], 32);
+  // Version 1, one per bright component: one.
+  segmentation::SuggestBubblesParams v1;
+  v1.upgradeFrom(1);
+  auto one = segmentation::suggestBubbles(joined, {0, 0, 0}, v1, {}, ctx);
+  ASSERT_TRUE(one);
+  EXPECT_EQ(one->size(), 1u);
+  // A bone that holds a bubble gets none: the other one only (indices of the scan, the map shifted).
+  const std::vector<segmentation::Bubble> placed{{{5 + 44, 16, 16}, 3, 4}};
+  auto rest = segmentation::suggestBubbles(joined, {5, 0, 0}, {}, placed, ctx);
+  ASSERT_TRUE(rest);
+  ASSERT_EQ(rest->size(), 1u);
+  EXPECT_LT((*rest)[0].center[0], 5 + 32);
+  // A hollow bone (a shell 3 mm thick round marrow 10 mm deep) is one: the marrow is filled first.
+  const auto hollow = mapOf({40, 40, 40}, [](int64_t i, int64_t j, int64_t k) {
+    return inBall(i, j, k, 20, 20, 20, 16) && !inBall(i, j, k, 20, 20, 20, 13);
+  });
+  auto shell = segmentation::suggestBubbles(hollow, {0, 0, 0}, {}, {}, ctx);
+  ASSERT_TRUE(shell);
+  EXPECT_EQ(shell->size(), 1u);
+  segmentation::SuggestBubblesParams bad;
+  bad.neckRatio = std::nan("");
+  EXPECT_FALSE(segmentation::suggestBubbles(joined, {0, 0, 0}, bad, {}, ctx));
+}
+
+TEST(BubbleSuggestions, EachBoneTakesALabelNoBubbleHas) {
+  std::vector<segmentation::Bubble> found(3);
+  // The preferred label is free: it goes first, then the values above all in use or named.
+  segmentation::labelSuggestions(found, 6, {7}, {4, 5, 6, 7});
+  ASSERT_EQ(found.size(), 3u);
+  EXPECT_EQ(found[0].label, 6);
+  EXPECT_EQ(found[1].label, 8);
+  EXPECT_EQ(found[2].label, 9);
+  // A bubble has it already: new values only.
+  std::vector<segmentation::Bubble> again(2);
+  segmentation::labelSuggestions(again, 6, {6, 20}, {6});
+  EXPECT_EQ(again[0].label, 21);
+  EXPECT_EQ(again[1].label, 22);
+  // Past 255: dropped.
+  std::vector<segmentation::Bubble> full(3);
+  segmentation::labelSuggestions(full, 6, {6, 254}, {});
+  ASSERT_EQ(full.size(), 1u);
+  EXPECT_EQ(full[0].label, 255);
 }
 
 TEST(StageMemory, AWholeScanThatCannotFitStopsBeforeTheSnakeStarts) {

@@ -15,6 +15,7 @@
 #include <QtConcurrent/QtConcurrentRun>
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "ClassifierPanel.h"
 #include "EditCommands.h"
@@ -149,6 +150,14 @@ void MainWindow::buildSegmentationDocks() {
     auto b = bubbles_;
     b.erase(b.begin() + selectedBubble_);
     setBubbles(std::move(b), std::min(selectedBubble_, int(b.size()) - 1));
+  });
+  connect(snakePanel_, &SnakePanel::relabelBubbleRequested, this, [this] {
+    const uint8_t active = labelPanel_->activeLabel();
+    if (selectedBubble_ < 0 || !active || bubbles_[size_t(selectedBubble_)].label == active) return;
+    newBubbleGesture();
+    auto b = bubbles_;
+    b[size_t(selectedBubble_)].label = active;
+    setBubbles(std::move(b), selectedBubble_);
   });
   connect(snakePanel_, &SnakePanel::stepRequested, this, [this](int n) {
     ensureSnakeSession();
@@ -559,18 +568,21 @@ void MainWindow::suggestBubbles() {
       },
       [this, found, params] {
         const uint8_t active = labelPanel_->activeLabel();
-        if (params.eachLabel) {
-          std::vector<uint8_t> inUse, named;
-          for (const auto& b : bubbles_) inUse.push_back(b.label ? b.label : active);
-          for (const auto& l : labelPanel_->table().labels) named.push_back(l.value);
-          segmentation::labelSuggestions(*found, active, inUse, named);
-          for (auto& b : *found)  // a new value: a new line of the label table
-            if (!labelPanel_->table().find(b.label)) b.label = labelPanel_->addLabel();
-          std::erase_if(*found, [](const segmentation::Bubble& b) { return b.label == 0; });  // all 255 used
-          labelPanel_->setActiveLabel(active);
-        } else {
-          for (auto& b : *found) b.label = active;
+        std::vector<uint8_t> inUse, named;
+        for (const auto& b : bubbles_) inUse.push_back(b.label ? b.label : active);
+        for (const auto& l : labelPanel_->table().labels) named.push_back(l.value);
+        segmentation::labelSuggestions(*found, active, inUse, named, params.eachLabel);
+        std::map<uint8_t, uint8_t> added;  // a value new to the label table -> its new line's
+        for (auto& b : *found) {
+          if (auto it = added.find(b.label); it != added.end()) {
+            b.label = it->second;
+          } else if (!labelPanel_->table().find(b.label)) {
+            const uint8_t value = b.label;
+            b.label = added[value] = labelPanel_->addLabel();
+          }
         }
+        std::erase_if(*found, [](const segmentation::Bubble& b) { return b.label == 0; });  // all 255 used
+        labelPanel_->setActiveLabel(active);
         newBubbleGesture();
         auto b = bubbles_;
         const int first = int(b.size());

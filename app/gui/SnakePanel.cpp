@@ -43,6 +43,10 @@ SnakePanel::SnakePanel(QWidget* parent) : QWidget(parent) {
   auto* add = new QPushButton(tr("Add at cursor"));
   add->setToolTip(tr("A bubble at the crosshair"));
   auto* del = new QPushButton(tr("Delete"));
+  auto* relabel = new QPushButton(tr("Use active label"));
+  relabel->setObjectName("bubble-active-label");
+  relabel->setToolTip(tr("The selected bubble grows the active label (the label list's current line): a suggestion "
+                         "that landed in a bone seeded with another label joins it"));
   bubbleRow->addWidget(new QLabel(tr("Radius")));
   bubbleRow->addWidget(radius_);
   bubbleRow->addWidget(add);
@@ -61,12 +65,14 @@ SnakePanel::SnakePanel(QWidget* parent) : QWidget(parent) {
                                "it yet; new labels after it), so that the bones compete; unticked, all get the active label"));
   suggestRow->addWidget(suggest);
   suggestRow->addWidget(labelPerBone_);
+  suggestRow->addWidget(relabel);
   layout->addLayout(suggestRow);
   connect(suggest, &QPushButton::clicked, this, [this] { emit suggestBubblesRequested(); });
   connect(bubbles_, &QListWidget::currentRowChanged, this, [this](int row) { emit bubbleSelected(row); });
   connect(radius_, &QDoubleSpinBox::valueChanged, this, [this](double v) { emit radiusChanged(v); });
   connect(add, &QPushButton::clicked, this, [this] { emit addBubbleRequested(); });
   connect(del, &QPushButton::clicked, this, [this] { emit deleteBubbleRequested(); });
+  connect(relabel, &QPushButton::clicked, this, [this] { emit relabelBubbleRequested(); });
 
   mode_ = new QComboBox;
   mode_->setObjectName("snake-mode");

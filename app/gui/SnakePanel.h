@@ -53,6 +53,7 @@ class SnakePanel : public QWidget {
   void addBubbleRequested();      // at the crosshair
   void suggestBubblesRequested();  // one per bone (segmentation::suggestBubbles)
   void deleteBubbleRequested();
+  void relabelBubbleRequested();  // the selected bubble to the active label
   void stepRequested(int iterations);
   void playToggled(bool play);
   void rewindRequested();

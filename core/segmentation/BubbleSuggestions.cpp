@@ -1,6 +1,7 @@
 #include "segmentation/BubbleSuggestions.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -143,20 +144,26 @@ Result<std::vector<Bubble>> suggestBubbles(const image::FloatVolume& probability
   for (size_t r = 0; r < offset.size(); ++r)
     if (deepest[r] >= 0 && size[r] > 0 && double(size[r]) * voxelMm3 >= p.minVolumeMm3) bones.push_back(int32_t(r));
   std::stable_sort(bones.begin(), bones.end(), [&](int32_t a, int32_t b) { return size[size_t(a)] > size[size_t(b)]; });
-  if (bones.size() > size_t(p.maxBubbles)) bones.resize(size_t(p.maxBubbles));
+  bones.resize(std::min({bones.size(), size_t(p.maxBubbles), size_t(255)}));
   std::vector<Bubble> out;
   const double voxel = std::min({g.spacing[0], g.spacing[1], g.spacing[2]});
-  for (const int32_t r : bones) {
-    const int64_t o = deepest[size_t(r)];
+  for (size_t b = 0; b < bones.size(); ++b) {
+    const int64_t o = deepest[size_t(bones[b])];
     const Index3 ix{o % g.dims[0], (o / g.dims[0]) % g.dims[1], o / (g.dims[0] * g.dims[1])};
     const double radius = std::clamp(std::sqrt(double(brightDepth[size_t(o)])), voxel, p.maxRadiusMm);
-    out.push_back({{ix[0] + shift[0], ix[1] + shift[1], ix[2] + shift[2]}, radius});
+    out.push_back({{ix[0] + shift[0], ix[1] + shift[1], ix[2] + shift[2]}, radius, uint8_t(b + 1)});
   }
   return out;
 }
 
 void labelSuggestions(std::vector<Bubble>& suggested, uint8_t preferred, const std::vector<uint8_t>& inUse,
-                      const std::vector<uint8_t>& named) {
+                      const std::vector<uint8_t>& named, bool eachLabel) {
+  if (!eachLabel) {
+    for (Bubble& b : suggested) b.label = preferred;
+    return;
+  }
+  // value[bone]: the label of bone number `bone`, in the order the bones first appear (largest first).
+  std::array<int, 256> value{};
   int next = preferred;
   for (const auto* values : {&inUse, &named})
     for (uint8_t v : *values) next = std::max<int>(next, v);
@@ -164,14 +171,17 @@ void labelSuggestions(std::vector<Bubble>& suggested, uint8_t preferred, const s
   bool preferredFree = preferred != 0 && std::find(inUse.begin(), inUse.end(), preferred) == inUse.end();
   std::vector<Bubble> labelled;
   for (Bubble b : suggested) {
-    if (preferredFree) {
-      b.label = preferred;
-      preferredFree = false;
-    } else if (next <= 255) {
-      b.label = uint8_t(next++);
-    } else {
-      continue;
+    int& v = value[b.label];
+    if (!v) {
+      if (preferredFree) {
+        v = preferred;
+        preferredFree = false;
+      } else {
+        v = next <= 255 ? next++ : -1;
+      }
     }
+    if (v < 0) continue;  // all 255 values taken
+    b.label = uint8_t(v);
     labelled.push_back(b);
   }
   suggested = std::move(labelled);

@@ -7,7 +7,9 @@
 // surface, whose neck is nearly as deep as its top, joins its bone. A bone of at least a volume of
 // bright voxels gets a seed at its deepest bright voxel (farthest from where P <= 0), with that depth as
 // radius (capped), largest bones first; a bone that already holds a bubble gets none. The user keeps
-// or deletes them; recipes add them before the snake.
+// or deletes them; recipes add them before the snake. A long bone still needs more along its length,
+// or a neighbour seeded nearer its end takes it: the split's basins follow depth, not joints, and may
+// hold part of a neighbour (a fibula's end against its tibia), so only their deepest voxels are used.
 #include <cstdint>
 #include <vector>
 
@@ -33,7 +35,7 @@ struct SuggestBubblesParams {
   void visit(V& v) {
     v("min_volume_mm3", minVolumeMm3, Range{0, 1e9}, "Smallest bright bone that gets a bubble, mm^3");
     v("max_radius_mm", maxRadiusMm, Range{0.1, 100}, "Largest bubble radius, mm");
-    v("max_bubbles", maxBubbles, Range{1, 1000}, "At most this many bubbles, largest bones first");
+    v("max_bubbles", maxBubbles, Range{1, 1000}, "At most this many bubbles, largest bones first (255 at most)");
     v("neck_ratio", neckRatio, Range{0, 1},
       "Bones joined by a neck thinner than this fraction of the shallower one's depth get a bubble each (0 = one per "
       "bright component)");
@@ -54,16 +56,18 @@ struct SuggestBubblesParams {
 
 // `probability`: the intensity region's map in [-1, 1]; `shift`: the index of its first voxel in the
 // scan (an ROI's corner), so the bubbles are in the scan's voxel indices, as `seeded` (the bubbles
-// placed already) is. The bubbles' labels are 0: labelSuggestions gives them theirs.
+// placed already) is. The bubbles' labels number them (1 = the largest bone's): labelSuggestions gives
+// them their labels.
 Result<std::vector<Bubble>> suggestBubbles(const image::FloatVolume& probability, const Index3& shift,
                                            const SuggestBubblesParams& p, const std::vector<Bubble>& seeded,
                                            const TaskContext& ctx);
 
-// Labels for suggestions when each bone gets its own: `preferred` (the recipe's or active label) first
-// if no bubble holds it yet (`inUse`: the placed bubbles' labels), then the values above every one in
-// use, named (the label table's) or preferred. A suggestion left without a value (all 255 taken) is
-// dropped.
+// The suggestions' labels. With eachLabel, a label per bone (bubbles of one number share it):
+// `preferred` (the recipe's or active label) for the first if no bubble holds it yet (`inUse`: the
+// placed bubbles' labels), then the values above every one in use, named (the label table's) or
+// preferred; a bone left without a value (all 255 taken) loses its bubbles. Else every bubble gets
+// `preferred`.
 void labelSuggestions(std::vector<Bubble>& suggested, uint8_t preferred, const std::vector<uint8_t>& inUse,
-                      const std::vector<uint8_t>& named);
+                      const std::vector<uint8_t>& named, bool eachLabel);
 
 }  // namespace osteo::segmentation

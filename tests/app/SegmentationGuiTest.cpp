@@ -19,7 +19,9 @@
 #include <QTimer>
 #include <QToolButton>
 #include <QUndoStack>
+#include <algorithm>
 #include <filesystem>
+#include <set>
 
 #include "../core/JointPhantom.h"
 #include "../core/TempDir.h"
@@ -857,12 +859,17 @@ class SegmentationGuiTest : public QObject {
     QTRY_VERIFY_WITH_TIMEOUT(!window_->busy() && window_->bubbles().size() >= 2, 10000);
     const auto ph = phantom::makeLimbPhantom({});
     const auto b = window_->bubbles();
-    QCOMPARE(ph.truth.at(b[0].center[0], b[0].center[1], b[0].center[2]), phantom::kTibiaLabel);
-    QCOMPARE(ph.truth.at(b[1].center[0], b[1].center[1], b[1].center[2]), phantom::kFibulaLabel);
-    QCOMPARE(b[0].label, active);
-    QVERIFY(b[1].label != active);
-    QCOMPARE(window_->labelPanel()->table().labels.size(), labels + b.size() - 1);  // a new label per further bone
-    QVERIFY(window_->labelPanel()->table().find(b[1].label));
+    // The tibia's with the active label, the fibula's with a new one.
+    std::set<uint8_t> fibula;
+    for (const auto& one : b) {
+      const uint8_t bone = ph.truth.at(one.center[0], one.center[1], one.center[2]);
+      QVERIFY(bone == phantom::kTibiaLabel || bone == phantom::kFibulaLabel);
+      QCOMPARE(one.label == active, bone == phantom::kTibiaLabel);
+      if (bone == phantom::kFibulaLabel) fibula.insert(one.label);
+    }
+    QCOMPARE(fibula.size(), size_t(1));
+    QCOMPARE(window_->labelPanel()->table().labels.size(), labels + 1);
+    QVERIFY(window_->labelPanel()->table().find(*fibula.begin()));
     QCOMPARE(window_->labelPanel()->activeLabel(), active);
     QCOMPARE(window_->selectedBubble(), 0);
     goToAxialSlice(b[0].center[2]);
@@ -872,6 +879,15 @@ class SegmentationGuiTest : public QObject {
     QTRY_VERIFY_WITH_TIMEOUT(!window_->busy(), 10000);
     QCOMPARE(window_->bubbles().size(), b.size());
     QVERIFY(window_->statusBar()->currentMessage().contains("No unseeded bone"));
+    // The fibula's bubble given the active label: picked in the list, then the button; undoable.
+    const int fibulaRow = int(std::find_if(b.begin(), b.end(), [&](const auto& one) { return one.label != active; }) - b.begin());
+    QListWidget* list = window_->snakePanel()->bubbleList();
+    QTest::mouseClick(list->viewport(), Qt::LeftButton, {}, list->visualItemRect(list->item(fibulaRow)).center());
+    QCOMPARE(window_->selectedBubble(), fibulaRow);
+    click(window_->snakePanel()->findChild<QPushButton*>("bubble-active-label"));
+    QCOMPARE(window_->bubbles()[size_t(fibulaRow)].label, active);
+    window_->undoStack()->undo();
+    QCOMPARE(window_->bubbles()[size_t(fibulaRow)].label, b[size_t(fibulaRow)].label);
     // One label for all.
     click(perBone);
     QVERIFY(!perBone->isChecked());

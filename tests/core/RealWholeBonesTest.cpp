@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <set>
 
 #include <nlohmann/json.hpp>
@@ -255,23 +256,25 @@ TEST(VhfKneeWholeBones, FemurPatellaTibiaAndFibulaAsSeparateBonesInOneRun) {
     ASSERT_EQ(s.status, 0) << s.err;
     std::ifstream in(dir.file("suggested.json"));
     const auto report = nlohmann::json::parse(in);
-    std::array<int, 256> inBone{};
-    std::set<int> labels;
+    std::map<int, std::set<int>> bonesOf, labelsIn;  // a label's bones, a bone's labels
     size_t suggested = 0;
     for (const auto& stage : report["stages"])
       if (stage["stage"] == "suggest_bubbles")
         for (const auto& b : stage["result"]["bubbles"]) {
-          ++inBone[l.at(b[0].get<int64_t>(), b[1].get<int64_t>(), b[2].get<int64_t>())];
-          labels.insert(b[4].get<int>());
+          const int bone = l.at(b[0].get<int64_t>(), b[1].get<int64_t>(), b[2].get<int64_t>());
+          if (bone) bonesOf[b[4].get<int>()].insert(bone);
+          labelsIn[bone].insert(b[4].get<int>());
           ++suggested;
         }
-    std::printf("%s leg: %zu bubbles suggested: femur %d, patella %d, tibia %d, fibula %d, elsewhere %d\n", leg.name, suggested,
-                inBone[4], inBone[5], inBone[6], inBone[7], inBone[0]);
-    EXPECT_EQ(labels.size(), suggested);
+    std::array<size_t, 256> inBone{};
+    for (const auto& [bone, labels] : labelsIn) inBone[size_t(bone)] = labels.size();
+    std::printf("%s leg: %zu bubbles suggested, labels in the femur %zu, patella %zu, tibia %zu, fibula %zu, elsewhere %zu\n",
+                leg.name, suggested, inBone[4], inBone[5], inBone[6], inBone[7], inBone[0]);
+    for (const auto& [label, bones] : bonesOf) EXPECT_EQ(bones.size(), 1u) << "label " << label << " in two bones";
     for (int bone : {4, 6, 7}) {
-      EXPECT_GE(inBone[size_t(bone)], 1) << bone;
-      EXPECT_LE(inBone[size_t(bone)], 2) << bone;
+      EXPECT_GE(inBone[size_t(bone)], 1u) << bone;
+      EXPECT_LE(inBone[size_t(bone)], 2u) << bone;
     }
-    if (n[5] > 1000) EXPECT_EQ(inBone[5], 1);  // a patella of 1,000 mm^3 (the left one: the scan keeps its tip)
+    if (n[5] > 1000) EXPECT_EQ(inBone[5], 1u);  // a patella of 1,000 mm^3 (the left one: the scan keeps its tip)
   }
 }

@@ -323,12 +323,13 @@ TEST(BubbleSuggestions, OneBubbleInEachBoneOfThePhantomAndNoneInTheTable) {
   ASSERT_TRUE(found) << found.error().message;
   const auto& bubbles = *found;
   ASSERT_GE(bubbles.size(), 2u);
-  // Largest first: the tibia, then the fibula; each seed inside its bone.
+  // Largest first: the tibia, then the fibula, numbered so; each seed inside its bone.
   EXPECT_EQ(ph.truth.at(bubbles[0].center[0], bubbles[0].center[1], bubbles[0].center[2]), phantom::kTibiaLabel);
   EXPECT_EQ(ph.truth.at(bubbles[1].center[0], bubbles[1].center[1], bubbles[1].center[2]), phantom::kFibulaLabel);
-  for (const auto& b : bubbles) {
-    EXPECT_GT(b.radiusMm, 0);
-    EXPECT_LE(b.radiusMm, 5.0);
+  for (size_t i = 0; i < bubbles.size(); ++i) {
+    EXPECT_EQ(bubbles[i].label, i + 1);
+    EXPECT_GT(bubbles[i].radiusMm, 0);
+    EXPECT_LE(bubbles[i].radiusMm, 5.0);
   }
   // A shift moves them onto the scan's indices (an ROI's corner); a larger bound leaves only the tibia.
   segmentation::SuggestBubblesParams one;
@@ -395,23 +396,32 @@ TEST(BubbleSuggestions, TwoBonesJoinedAtANarrowNeckGetABubbleEachAndABumpNone) {
 }
 
 TEST(BubbleSuggestions, EachBoneTakesALabelNoBubbleHas) {
-  std::vector<segmentation::Bubble> found(3);
-  // The preferred label is free: it goes first, then the values above all in use or named.
-  segmentation::labelSuggestions(found, 6, {7}, {4, 5, 6, 7});
-  ASSERT_EQ(found.size(), 3u);
+  // Bubbles of bones 1, 1, 2, 3 (the suggestion's numbering).
+  const std::vector<segmentation::Bubble> numbered{{{0, 0, 0}, 5, 1}, {{9, 0, 0}, 5, 1}, {{0, 9, 0}, 5, 2}, {{0, 0, 9}, 5, 3}};
+  // The preferred label is free: the first bone's, then the values above all in use or named.
+  auto found = numbered;
+  segmentation::labelSuggestions(found, 6, {7}, {4, 5, 6, 7}, true);
+  ASSERT_EQ(found.size(), 4u);
   EXPECT_EQ(found[0].label, 6);
-  EXPECT_EQ(found[1].label, 8);
-  EXPECT_EQ(found[2].label, 9);
+  EXPECT_EQ(found[1].label, 6);
+  EXPECT_EQ(found[2].label, 8);
+  EXPECT_EQ(found[3].label, 9);
   // A bubble has it already: new values only.
-  std::vector<segmentation::Bubble> again(2);
-  segmentation::labelSuggestions(again, 6, {6, 20}, {6});
+  auto again = numbered;
+  segmentation::labelSuggestions(again, 6, {6, 20}, {6}, true);
   EXPECT_EQ(again[0].label, 21);
-  EXPECT_EQ(again[1].label, 22);
-  // Past 255: dropped.
-  std::vector<segmentation::Bubble> full(3);
-  segmentation::labelSuggestions(full, 6, {6, 254}, {});
-  ASSERT_EQ(full.size(), 1u);
+  EXPECT_EQ(again[2].label, 22);
+  // Past 255: the bones left without a value lose their bubbles.
+  auto full = numbered;
+  segmentation::labelSuggestions(full, 6, {6, 254}, {}, true);
+  ASSERT_EQ(full.size(), 2u);
   EXPECT_EQ(full[0].label, 255);
+  EXPECT_EQ(full[1].label, 255);
+  // One label for all.
+  auto same = numbered;
+  segmentation::labelSuggestions(same, 6, {6}, {}, false);
+  ASSERT_EQ(same.size(), 4u);
+  for (const auto& b : same) EXPECT_EQ(b.label, 6);
 }
 
 TEST(StageMemory, AWholeScanThatCannotFitStopsBeforeTheSnakeStarts) {

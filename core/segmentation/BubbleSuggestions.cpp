@@ -7,7 +7,6 @@
 #include <numeric>
 
 #include "image/DistanceTransform.h"
-#include "segmentation/ConnectedComponents.h"
 
 namespace osteo::segmentation {
 
@@ -29,21 +28,47 @@ struct Basins {
 };
 
 // The solids: the bright voxels closed by a ball of wrapMm, and every pocket of the rest (a 6-connected
-// component of the background) no deeper than cavityMm filled: marrow, between cortices the closing
-// bridged. The space around the bones, and a pocket as deep as a skull's or a thorax's inside, stays.
+// region of the background) no deeper than cavityMm filled: marrow, between cortices the closing
+// bridged. The space around the bones, and a pocket as deep as a skull's or a thorax's inside, stays:
+// it is what a flood through the background from its voxels deeper than cavityMm reaches.
 std::vector<uint8_t> solids(const std::vector<uint8_t>& bright, const Geometry& g, double wrapMm, double cavityMm) {
   std::vector<uint8_t> solid = bright;
   if (wrapMm > 0) image::closeMm(solid, g.dims, g.spacing, wrapMm);
-  image::LabelVolume rest(g);
-  for (size_t i = 0; i < solid.size(); ++i) rest.data[i] = !solid[i];
-  const Components pockets = labelComponents(rest, 1);
-  const std::vector<float> depth = image::squaredDistanceMm(solid, g.dims, g.spacing);
-  std::vector<float> deepest(pockets.sizes.size(), 0);
-  for (size_t i = 0; i < solid.size(); ++i)
-    if (const int32_t id = pockets.ids[i]; id > 0) deepest[size_t(id - 1)] = std::max(deepest[size_t(id - 1)], depth[i]);
-  const float limit = float(cavityMm * cavityMm);
-  for (size_t i = 0; i < solid.size(); ++i)
-    if (const int32_t id = pockets.ids[i]; id > 0 && deepest[size_t(id - 1)] <= limit) solid[i] = 1;
+  const size_t n = solid.size();
+  std::vector<uint8_t> open(n, 0);
+  {
+    const std::vector<float> depth = image::squaredDistanceMm(solid, g.dims, g.spacing);
+    const float limit = float(cavityMm * cavityMm);
+    for (size_t i = 0; i < n; ++i) open[i] = !solid[i] && depth[i] > limit;
+  }
+  const int64_t stride[3] = {1, g.dims[0], g.dims[0] * g.dims[1]};
+  auto neighbours = [&](int64_t o, auto&& f) {
+    const int64_t ix[3] = {o % g.dims[0], (o / g.dims[0]) % g.dims[1], o / (g.dims[0] * g.dims[1])};
+    for (int a = 0; a < 3; ++a) {
+      if (ix[a] > 0) f(o - stride[a]);
+      if (ix[a] + 1 < g.dims[a]) f(o + stride[a]);
+    }
+  };
+  std::vector<int64_t> front;
+  for (size_t i = 0; i < n; ++i)
+    if (!solid[i] && !open[i]) {
+      bool beside = false;
+      neighbours(int64_t(i), [&](int64_t q) { beside = beside || open[size_t(q)] == 1; });
+      if (beside) front.push_back(int64_t(i));
+    }
+  for (int64_t o : front) open[size_t(o)] = 2;  // reached, not a seed of the scan above
+  while (!front.empty()) {
+    const int64_t o = front.back();
+    front.pop_back();
+    neighbours(o, [&](int64_t q) {
+      if (!solid[size_t(q)] && !open[size_t(q)]) {
+        open[size_t(q)] = 2;
+        front.push_back(q);
+      }
+    });
+  }
+  for (size_t i = 0; i < n; ++i)
+    if (!solid[i] && !open[i]) solid[i] = 1;
   return solid;
 }
 
@@ -61,7 +86,10 @@ Result<std::vector<Bubble>> suggestBubbles(const image::FloatVolume& probability
   for (size_t i = 0; i < n; ++i) bright[i] = probability.data[i] > 0;
   // Without a split, the basins are the bright components: no wrap, and every meeting merges.
   std::vector<uint8_t> solid = bright;
-  if (p.neckRatio > 0) solid = solids(bright, g, p.wrapMm, p.cavityMm);
+  if (p.neckRatio > 0) {
+    ctx.progress(-1, "Suggesting bubbles: wrapping the bright voxels");
+    solid = solids(bright, g, p.wrapMm, p.cavityMm);
+  }
   if (ctx.cancelled()) return cancelledError();
   // The solid voxels, numbered; their depth.
   std::vector<int32_t> number(n, -1);
@@ -79,6 +107,7 @@ Result<std::vector<Bubble>> suggestBubbles(const image::FloatVolume& probability
     const std::vector<float> d = image::squaredDistanceMm(outside, g.dims, g.spacing);
     for (size_t m = 0; m < offset.size(); ++m) depth[m] = std::sqrt(d[size_t(offset[m])]);
   }
+  ctx.progress(-1, "Suggesting bubbles: splitting at the necks");
   std::vector<int32_t> order(offset.size());
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](int32_t a, int32_t b) { return depth[size_t(a)] > depth[size_t(b)]; });

@@ -23,6 +23,7 @@
 #include "io/DicomReader.h"
 #include "io/LabelMapFile.h"
 #include "io/SliceCheck.h"
+#include "segmentation/BubbleSuggestions.h"
 #include "segmentation/Classifier.h"
 #include "segmentation/IntensityRegion.h"
 #include "segmentation/RegionCompetition.h"
@@ -142,6 +143,23 @@ int main(int argc, char** argv) {
                   slice[0] * 1000, slice[1] * 1000, slice[2] * 1000);
     else
       std::printf("classify failed: %s\n", speed.error().message.c_str());
+  }
+
+  {
+    // Bubble suggestions on the whole volume (the workstation's Suggest without a ROI): split at the
+    // bones' necks, against one per bright component (version 1).
+    auto p = segmentation::intensityRegion(image::convertVolume<float>(scan->volume), segmentation::IntensityRegionParams{});
+    segmentation::SuggestBubblesParams v1;
+    v1.upgradeFrom(1);
+    for (const auto& [name, params] : {std::pair{"split at necks", segmentation::SuggestBubblesParams{}}, std::pair{"v1", v1}}) {
+      t0 = Clock::now();
+      auto found = segmentation::suggestBubbles(*p, {0, 0, 0}, params, {}, ctx);
+      const double sec = since(t0);
+      if (found)
+        std::printf("suggest_bubbles 512x512x350, %s: %.1f s, %zu bubbles\n", name, sec, found->size());
+      else
+        std::printf("suggest_bubbles failed: %s\n", found.error().message.c_str());
+    }
   }
 
   auto box = image::resolveBox(kRoi, scan->volume.geom);

@@ -7,6 +7,7 @@
 #include <numeric>
 
 #include "image/DistanceTransform.h"
+#include "image/Neighbourhood.h"
 
 namespace osteo::segmentation {
 
@@ -41,14 +42,7 @@ std::vector<uint8_t> solids(const std::vector<uint8_t>& bright, const Geometry& 
     const float limit = float(cavityMm * cavityMm);
     for (size_t i = 0; i < n; ++i) open[i] = !solid[i] && depth[i] > limit;
   }
-  const int64_t stride[3] = {1, g.dims[0], g.dims[0] * g.dims[1]};
-  auto neighbours = [&](int64_t o, auto&& f) {
-    const int64_t ix[3] = {o % g.dims[0], (o / g.dims[0]) % g.dims[1], o / (g.dims[0] * g.dims[1])};
-    for (int a = 0; a < 3; ++a) {
-      if (ix[a] > 0) f(o - stride[a]);
-      if (ix[a] + 1 < g.dims[a]) f(o + stride[a]);
-    }
-  };
+  auto neighbours = [&](int64_t o, auto&& f) { image::forFaceNeighbours(g.dims, o, f); };
   std::vector<int64_t> front;
   for (size_t i = 0; i < n; ++i)
     if (!solid[i] && !open[i]) {
@@ -115,19 +109,14 @@ Result<std::vector<Bubble>> suggestBubbles(const image::FloatVolume& probability
   // meet merge unless the voxel where they meet (the neck) is thinner than neck_ratio of the
   // shallower basin's peak.
   Basins basins(offset.size());
-  const int64_t stride[3] = {1, g.dims[0], g.dims[0] * g.dims[1]};
   std::vector<int32_t> roots;
   for (const int32_t m : order) {
     if (ctx.cancelled()) return cancelledError();
-    const int64_t v = offset[size_t(m)];
-    const int64_t ix[3] = {v % g.dims[0], (v / g.dims[0]) % g.dims[1], v / (g.dims[0] * g.dims[1])};
     roots.clear();
-    for (int a = 0; a < 3; ++a)
-      for (const int s : {-1, 1}) {
-        if ((s < 0 && ix[a] == 0) || (s > 0 && ix[a] + 1 >= g.dims[a])) continue;
-        const int32_t q = number[size_t(v + s * stride[a])];
-        if (q >= 0 && basins.parent[size_t(q)] >= 0) roots.push_back(basins.find(q));
-      }
+    image::forFaceNeighbours(g.dims, offset[size_t(m)], [&](int64_t o) {
+      const int32_t q = number[size_t(o)];
+      if (q >= 0 && basins.parent[size_t(q)] >= 0) roots.push_back(basins.find(q));
+    });
     const float here = depth[size_t(m)];
     if (roots.empty()) {
       basins.parent[size_t(m)] = m;
@@ -165,7 +154,7 @@ Result<std::vector<Bubble>> suggestBubbles(const image::FloatVolume& probability
       inside = inside && ix[a] >= 0 && ix[a] < g.dims[a];
     }
     if (!inside) continue;
-    const int32_t m = number[size_t(ix[0] + ix[1] * stride[1] + ix[2] * stride[2])];
+    const int32_t m = number[size_t(ix[0] + g.dims[0] * (ix[1] + g.dims[1] * ix[2]))];
     if (m >= 0) size[size_t(basins.find(m))] = 0;  // that bone is seeded already
   }
   const double voxelMm3 = g.spacing[0] * g.spacing[1] * g.spacing[2];

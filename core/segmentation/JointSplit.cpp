@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "image/DistanceTransform.h"
+#include "image/Neighbourhood.h"
 #include "segmentation/LabelTable.h"
 
 namespace osteo::segmentation {
@@ -45,14 +46,7 @@ Result<int64_t> splitJoints(image::LabelVolume& labels, const JointSplitParams& 
   using Item = std::pair<float, int64_t>;
   auto later = [](const Item& a, const Item& b) { return a.first < b.first || (a.first == b.first && a.second > b.second); };
   std::priority_queue<Item, std::vector<Item>, decltype(later)> front(later);
-  const int64_t stride[3] = {1, g.dims[0], g.dims[0] * g.dims[1]};
-  auto neighbours = [&](int64_t o, auto&& f) {
-    const int64_t ix[3] = {o % g.dims[0], (o / g.dims[0]) % g.dims[1], o / (g.dims[0] * g.dims[1])};
-    for (int a = 0; a < 3; ++a) {
-      if (ix[a] > 0) f(o - stride[a]);
-      if (ix[a] + 1 < g.dims[a]) f(o + stride[a]);
-    }
-  };
+  auto neighbours = [&](int64_t o, auto&& f) { image::forFaceNeighbours(g.dims, o, f); };
   std::vector<uint8_t> queued(n, 0);
   auto offer = [&](int64_t o) {
     if (labels.data[size_t(o)] && !out[size_t(o)] && !queued[size_t(o)]) {

@@ -561,7 +561,7 @@ void MainWindow::suggestBubbles() {
       [volume, box, region, found, params, placed = bubbles_](TaskContext& ctx) -> QString {
         auto p = segmentation::intensityRegionIn(*volume, box, region);
         if (!p) return QString::fromStdString(p.error().message);
-        auto bones = segmentation::suggestBubbles(*p, box.lo, params, placed, ctx);
+        auto bones = segmentation::suggestBubbles(*p, box.lo, volume->geom.dims, params, placed, ctx);
         if (!bones) return QString::fromStdString(bones.error().message);
         *found = std::move(bones).value();
         return {};

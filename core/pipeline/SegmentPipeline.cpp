@@ -258,7 +258,7 @@ struct Runner {
       placed = snake->bubbles;
       placed.insert(placed.end(), world->begin(), world->end());
     }
-    auto found = segmentation::suggestBubbles(*st.speed, st.roi.lo, p, placed, ctx);
+    auto found = segmentation::suggestBubbles(*st.speed, st.roi.lo, st.fullGrid.dims, p, placed, ctx);
     if (!found) return found.error();
     st.suggested = std::move(found).value();
     std::vector<uint8_t> inUse, named;

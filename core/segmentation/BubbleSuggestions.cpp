@@ -31,8 +31,11 @@ struct Basins {
 // The solids: the bright voxels closed by a ball of wrapMm, and every pocket of the rest (a 6-connected
 // region of the background) no deeper than cavityMm filled: marrow, between cortices the closing
 // bridged. The space around the bones, and a pocket as deep as a skull's or a thorax's inside, stays:
-// it is what a flood through the background from its voxels deeper than cavityMm reaches.
-std::vector<uint8_t> solids(const std::vector<uint8_t>& bright, const Geometry& g, double wrapMm, double cavityMm) {
+// it is what a flood through the background from its voxels deeper than cavityMm reaches, and from
+// the map's faces that lie inside the scan (an ROI's: the map ends there, the body does not); on the
+// scan's own faces a cavity the scan cuts stays closed (a tibia's marrow at the scan's last slice).
+std::vector<uint8_t> solids(const std::vector<uint8_t>& bright, const Geometry& g, const Index3& shift, const Index3& scanDims,
+                            double wrapMm, double cavityMm) {
   std::vector<uint8_t> solid = bright;
   if (wrapMm > 0) image::closeMm(solid, g.dims, g.spacing, wrapMm);
   const size_t n = solid.size();
@@ -42,6 +45,16 @@ std::vector<uint8_t> solids(const std::vector<uint8_t>& bright, const Geometry& 
     const float limit = float(cavityMm * cavityMm);
     for (size_t i = 0; i < n; ++i) open[i] = !solid[i] && depth[i] > limit;
   }
+  for (int64_t k = 0; k < g.dims[2]; ++k)
+    for (int64_t j = 0; j < g.dims[1]; ++j)
+      for (int64_t i = 0; i < g.dims[0]; ++i) {
+        const int64_t ix[3] = {i, j, k};
+        bool cut = false;  // on a face of the map inside the scan
+        for (int a = 0; a < 3; ++a)
+          cut = cut || (ix[a] == 0 && shift[a] > 0) || (ix[a] + 1 == g.dims[a] && shift[a] + g.dims[a] < scanDims[a]);
+        const size_t o = size_t(i + g.dims[0] * (j + g.dims[1] * k));
+        if (cut && !solid[o]) open[o] = 1;
+      }
   auto neighbours = [&](int64_t o, auto&& f) { image::forFaceNeighbours(g.dims, o, f); };
   std::vector<int64_t> front;
   for (size_t i = 0; i < n; ++i)
@@ -69,8 +82,8 @@ std::vector<uint8_t> solids(const std::vector<uint8_t>& bright, const Geometry& 
 }  // namespace
 
 Result<std::vector<Bubble>> suggestBubbles(const image::FloatVolume& probability, const Index3& shift,
-                                           const SuggestBubblesParams& p, const std::vector<Bubble>& seeded,
-                                           const TaskContext& ctx) {
+                                           const Index3& scanDims, const SuggestBubblesParams& p,
+                                           const std::vector<Bubble>& seeded, const TaskContext& ctx) {
   if (!(p.neckRatio >= 0 && p.neckRatio <= 1)) return badInput("suggest_bubbles: neck_ratio must lie in [0, 1]");
   if (!(p.wrapMm >= 0) || !std::isfinite(p.wrapMm)) return badInput("suggest_bubbles: wrap_mm must be a finite number >= 0");
   if (!(p.cavityMm >= 0) || !std::isfinite(p.cavityMm)) return badInput("suggest_bubbles: cavity_mm must be a finite number >= 0");
@@ -82,7 +95,7 @@ Result<std::vector<Bubble>> suggestBubbles(const image::FloatVolume& probability
   std::vector<uint8_t> solid = bright;
   if (p.neckRatio > 0) {
     ctx.progress(-1, "Suggesting bubbles: wrapping the bright voxels");
-    solid = solids(bright, g, p.wrapMm, p.cavityMm);
+    solid = solids(bright, g, shift, scanDims, p.wrapMm, p.cavityMm);
   }
   if (ctx.cancelled()) return cancelledError();
   // The solid voxels, numbered; their depth.

@@ -54,13 +54,13 @@ struct SuggestBubblesParams {
   }
 };
 
-// `probability`: the intensity region's map in [-1, 1]; `shift`: the index of its first voxel in the
-// scan (an ROI's corner), so the bubbles are in the scan's voxel indices, as `seeded` (the bubbles
-// placed already) is. The bubbles' labels number them (1 = the largest bone's): labelSuggestions gives
-// them their labels.
+// `probability`: the intensity region's map in [-1, 1]; `shift`: the index of its first voxel in a scan
+// of `scanDims` voxels (an ROI's corner), so the bubbles are in the scan's voxel indices, as `seeded`
+// (the bubbles placed already) is. The bubbles' labels number them (1 = the largest bone's):
+// labelSuggestions gives them their labels.
 Result<std::vector<Bubble>> suggestBubbles(const image::FloatVolume& probability, const Index3& shift,
-                                           const SuggestBubblesParams& p, const std::vector<Bubble>& seeded,
-                                           const TaskContext& ctx);
+                                           const Index3& scanDims, const SuggestBubblesParams& p,
+                                           const std::vector<Bubble>& seeded, const TaskContext& ctx);
 
 // The suggestions' labels. With eachLabel, a label per bone (bubbles of one number share it):
 // `preferred` (the recipe's or active label) for the first if no bubble holds it yet (`inUse`: the

@@ -153,7 +153,7 @@ int main(int argc, char** argv) {
     v1.upgradeFrom(1);
     for (const auto& [name, params] : {std::pair{"split at necks", segmentation::SuggestBubblesParams{}}, std::pair{"v1", v1}}) {
       t0 = Clock::now();
-      auto found = segmentation::suggestBubbles(*p, {0, 0, 0}, params, {}, ctx);
+      auto found = segmentation::suggestBubbles(*p, {0, 0, 0}, p->geom.dims, params, {}, ctx);
       const double sec = since(t0);
       if (found)
         std::printf("suggest_bubbles 512x512x350, %s: %.1f s, %zu bubbles\n", name, sec, found->size());

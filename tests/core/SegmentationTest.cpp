@@ -319,7 +319,7 @@ TEST(BubbleSuggestions, OneBubbleInEachBoneOfThePhantomAndNoneInTheTable) {
   auto p = segmentation::intensityRegion(image::convertVolume<float>(ph.scan), segmentation::IntensityRegionParams{});
   ASSERT_TRUE(p);
   TaskContext ctx;
-  const auto found = segmentation::suggestBubbles(*p, {0, 0, 0}, {}, {}, ctx);
+  const auto found = segmentation::suggestBubbles(*p, {0, 0, 0}, p->geom.dims, {}, {}, ctx);
   ASSERT_TRUE(found) << found.error().message;
   const auto& bubbles = *found;
   ASSERT_GE(bubbles.size(), 2u);
@@ -334,7 +334,7 @@ TEST(BubbleSuggestions, OneBubbleInEachBoneOfThePhantomAndNoneInTheTable) {
   // A shift moves them onto the scan's indices (an ROI's corner); a larger bound leaves only the tibia.
   segmentation::SuggestBubblesParams one;
   one.maxBubbles = 1;
-  const auto shifted = segmentation::suggestBubbles(*p, {10, 20, 30}, one, {}, ctx);
+  const auto shifted = segmentation::suggestBubbles(*p, {10, 20, 30}, {p->geom.dims[0] + 10, p->geom.dims[1] + 20, p->geom.dims[2] + 30}, one, {}, ctx);
   ASSERT_TRUE(shifted);
   ASSERT_EQ(shifted->size(), 1u);
   EXPECT_EQ((*shifted)[0].center[2], bubbles[0].center[2] + 30);
@@ -366,7 +366,7 @@ TEST(BubbleSuggestions, TwoBonesJoinedAtANarrowNeckGetABubbleEachAndABumpNone) {
     return inBall(i, j, k, 20, 16, 16, 10) || inBall(i, j, k, 44, 16, 16, 10) || inBall(i, j, k, 44, 16, 6, 6) || rod;
   });
   TaskContext ctx;
-  auto two = segmentation::suggestBubbles(joined, {0, 0, 0}, {}, {}, ctx);
+  auto two = segmentation::suggestBubbles(joined, {0, 0, 0}, joined.geom.dims, {}, {}, ctx);
   ASSERT_TRUE(two) << two.error().message;
   ASSERT_EQ(two->size(), 2u);
   EXPECT_GT((*two)[0].center[0], 32);  // the larger (with its bump) first
@@ -374,12 +374,12 @@ TEST(BubbleSuggestions, TwoBonesJoinedAtANarrowNeckGetABubbleEachAndABumpNone) {
   // Version 1, one per bright component: one.
   segmentation::SuggestBubblesParams v1;
   v1.upgradeFrom(1);
-  auto one = segmentation::suggestBubbles(joined, {0, 0, 0}, v1, {}, ctx);
+  auto one = segmentation::suggestBubbles(joined, {0, 0, 0}, joined.geom.dims, v1, {}, ctx);
   ASSERT_TRUE(one);
   EXPECT_EQ(one->size(), 1u);
   // A bone that holds a bubble gets none: the other one only (indices of the scan, the map shifted).
   const std::vector<segmentation::Bubble> placed{{{5 + 44, 16, 16}, 3, 4}};
-  auto rest = segmentation::suggestBubbles(joined, {5, 0, 0}, {}, placed, ctx);
+  auto rest = segmentation::suggestBubbles(joined, {5, 0, 0}, {69, 32, 32}, {}, placed, ctx);
   ASSERT_TRUE(rest);
   ASSERT_EQ(rest->size(), 1u);
   EXPECT_LT((*rest)[0].center[0], 5 + 32);
@@ -387,12 +387,21 @@ TEST(BubbleSuggestions, TwoBonesJoinedAtANarrowNeckGetABubbleEachAndABumpNone) {
   const auto hollow = mapOf({40, 40, 40}, [](int64_t i, int64_t j, int64_t k) {
     return inBall(i, j, k, 20, 20, 20, 16) && !inBall(i, j, k, 20, 20, 20, 13);
   });
-  auto shell = segmentation::suggestBubbles(hollow, {0, 0, 0}, {}, {}, ctx);
+  auto shell = segmentation::suggestBubbles(hollow, {0, 0, 0}, hollow.geom.dims, {}, {}, ctx);
   ASSERT_TRUE(shell);
   EXPECT_EQ(shell->size(), 1u);
+  // The same two in an ROI drawn tight round them (1 mm of margin): the soft tissue the ROI cuts is
+  // no pocket, though no deeper than marrow (the ROI's faces inside the scan are open).
+  const auto tight = mapOf({47, 23, 23}, [](int64_t i, int64_t j, int64_t k) {
+    const bool rod = i >= 11 && i <= 35 && (j - 11) * (j - 11) + (k - 11) * (k - 11) <= 4;
+    return inBall(i, j, k, 11, 11, 11, 10) || inBall(i, j, k, 35, 11, 11, 10) || rod;
+  });
+  auto inRoi = segmentation::suggestBubbles(tight, {20, 20, 20}, {100, 100, 100}, {}, {}, ctx);
+  ASSERT_TRUE(inRoi);
+  EXPECT_EQ(inRoi->size(), 2u);
   segmentation::SuggestBubblesParams bad;
   bad.neckRatio = std::nan("");
-  EXPECT_FALSE(segmentation::suggestBubbles(joined, {0, 0, 0}, bad, {}, ctx));
+  EXPECT_FALSE(segmentation::suggestBubbles(joined, {0, 0, 0}, joined.geom.dims, bad, {}, ctx));
 }
 
 TEST(BubbleSuggestions, EachBoneTakesALabelNoBubbleHas) {

@@ -568,10 +568,7 @@ void MainWindow::suggestBubbles() {
       },
       [this, found, params] {
         const uint8_t active = labelPanel_->activeLabel();
-        std::vector<uint8_t> inUse, named;
-        for (const auto& b : bubbles_) inUse.push_back(b.label ? b.label : active);
-        for (const auto& l : labelPanel_->table().labels) named.push_back(l.value);
-        segmentation::labelSuggestions(*found, active, inUse, named, params.eachLabel);
+        segmentation::labelSuggestions(*found, active, bubbles_, labelPanel_->table(), params.eachLabel);
         std::map<uint8_t, uint8_t> added;  // a value new to the label table -> its new line's
         for (auto& b : *found) {
           if (auto it = added.find(b.label); it != added.end()) {

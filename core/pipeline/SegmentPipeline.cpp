@@ -261,10 +261,7 @@ struct Runner {
     auto found = segmentation::suggestBubbles(*st.speed, st.roi.lo, st.fullGrid.dims, p, placed, ctx);
     if (!found) return found.error();
     st.suggested = std::move(found).value();
-    std::vector<uint8_t> inUse, named;
-    for (const auto& b : placed) inUse.push_back(b.label ? b.label : st.recipe->label.value);
-    for (const auto& l : st.recipe->namedLabels().labels) named.push_back(l.value);
-    segmentation::labelSuggestions(st.suggested, st.recipe->label.value, inUse, named, p.eachLabel);
+    segmentation::labelSuggestions(st.suggested, st.recipe->label.value, placed, st.recipe->namedLabels(), p.eachLabel);
     nlohmann::json bubbles = nlohmann::json::array();
     for (const auto& b : st.suggested) {
       nlohmann::json one = {b.center[0], b.center[1], b.center[2], b.radiusMm};

@@ -187,8 +187,8 @@ Result<std::vector<Bubble>> suggestBubbles(const image::FloatVolume& probability
   return out;
 }
 
-void labelSuggestions(std::vector<Bubble>& suggested, uint8_t preferred, const std::vector<uint8_t>& inUse,
-                      const std::vector<uint8_t>& named, bool eachLabel) {
+void labelSuggestions(std::vector<Bubble>& suggested, uint8_t preferred, const std::vector<Bubble>& placed,
+                      const LabelTable& table, bool eachLabel) {
   if (!eachLabel) {
     for (Bubble& b : suggested) b.label = preferred;
     return;
@@ -196,10 +196,14 @@ void labelSuggestions(std::vector<Bubble>& suggested, uint8_t preferred, const s
   // value[bone]: the label of bone number `bone`, in the order the bones first appear (largest first).
   std::array<int, 256> value{};
   int next = preferred;
-  for (const auto* values : {&inUse, &named})
-    for (uint8_t v : *values) next = std::max<int>(next, v);
+  bool preferredFree = preferred != 0;
+  for (const Bubble& b : placed) {
+    const uint8_t grows = b.label ? b.label : preferred;
+    next = std::max<int>(next, grows);
+    preferredFree = preferredFree && grows != preferred;
+  }
+  for (const Label& l : table.labels) next = std::max<int>(next, l.value);
   ++next;
-  bool preferredFree = preferred != 0 && std::find(inUse.begin(), inUse.end(), preferred) == inUse.end();
   std::vector<Bubble> labelled;
   for (Bubble b : suggested) {
     int& v = value[b.label];

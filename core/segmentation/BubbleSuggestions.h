@@ -1,6 +1,7 @@
 #pragma once
 // Bubble suggestions: one seed per bone. The bone probability map's bright voxels (P > 0, 6-connected)
-// are wrapped into solids (a closing and a 3D cavity fill, as solidify does), and each solid is split
+// are wrapped into solids (a closing, and the pockets it leaves filled if no deeper than marrow), and
+// each solid is split
 // where it narrows: a watershed on the depth (the distance to the solid's outside) whose basins stay
 // apart where the neck between them is thinner than neck_ratio of the shallower one's deepest voxel
 // (femur and tibia joined across the joint, vertebrae at their facets), while a bump of a bone's own
@@ -18,6 +19,7 @@
 #include "base/TaskContext.h"
 #include "image/Volume.h"
 #include "segmentation/Bubble.h"
+#include "segmentation/LabelTable.h"
 
 namespace osteo::segmentation {
 
@@ -63,11 +65,11 @@ Result<std::vector<Bubble>> suggestBubbles(const image::FloatVolume& probability
                                            const std::vector<Bubble>& seeded, const TaskContext& ctx);
 
 // The suggestions' labels. With eachLabel, a label per bone (bubbles of one number share it):
-// `preferred` (the recipe's or active label) for the first if no bubble holds it yet (`inUse`: the
-// placed bubbles' labels), then the values above every one in use, named (the label table's) or
+// `preferred` (the recipe's or active label) for the first if no bubble of `placed` holds it yet (one
+// without a label grows `preferred`), then the values above every one placed, named (in `table`) or
 // preferred; a bone left without a value (all 255 taken) loses its bubbles. Else every bubble gets
 // `preferred`.
-void labelSuggestions(std::vector<Bubble>& suggested, uint8_t preferred, const std::vector<uint8_t>& inUse,
-                      const std::vector<uint8_t>& named, bool eachLabel);
+void labelSuggestions(std::vector<Bubble>& suggested, uint8_t preferred, const std::vector<Bubble>& placed,
+                      const LabelTable& table, bool eachLabel);
 
 }  // namespace osteo::segmentation

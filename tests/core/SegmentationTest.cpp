@@ -407,9 +407,20 @@ TEST(BubbleSuggestions, TwoBonesJoinedAtANarrowNeckGetABubbleEachAndABumpNone) {
 TEST(BubbleSuggestions, EachBoneTakesALabelNoBubbleHas) {
   // Bubbles of bones 1, 1, 2, 3 (the suggestion's numbering).
   const std::vector<segmentation::Bubble> numbered{{{0, 0, 0}, 5, 1}, {{9, 0, 0}, 5, 1}, {{0, 9, 0}, 5, 2}, {{0, 0, 9}, 5, 3}};
+  // Bubbles placed with these labels, and a label table naming these values.
+  auto placed = [](std::vector<uint8_t> labels) {
+    std::vector<segmentation::Bubble> out;
+    for (uint8_t l : labels) out.push_back({{0, 0, 0}, 5, l});
+    return out;
+  };
+  auto table = [](std::vector<uint8_t> values) {
+    segmentation::LabelTable t;
+    for (uint8_t v : values) t.labels.push_back({v, "label " + std::to_string(v)});
+    return t;
+  };
   // The preferred label is free: the first bone's, then the values above all in use or named.
   auto found = numbered;
-  segmentation::labelSuggestions(found, 6, {7}, {4, 5, 6, 7}, true);
+  segmentation::labelSuggestions(found, 6, placed({7}), table({4, 5, 6, 7}), true);
   ASSERT_EQ(found.size(), 4u);
   EXPECT_EQ(found[0].label, 6);
   EXPECT_EQ(found[1].label, 6);
@@ -417,18 +428,22 @@ TEST(BubbleSuggestions, EachBoneTakesALabelNoBubbleHas) {
   EXPECT_EQ(found[3].label, 9);
   // A bubble has it already: new values only.
   auto again = numbered;
-  segmentation::labelSuggestions(again, 6, {6, 20}, {6}, true);
+  segmentation::labelSuggestions(again, 6, placed({6, 20}), table({6}), true);
   EXPECT_EQ(again[0].label, 21);
   EXPECT_EQ(again[2].label, 22);
+  // A placed bubble without a label grows the preferred one: taken too.
+  auto unlabelled = numbered;
+  segmentation::labelSuggestions(unlabelled, 6, placed({0}), {}, true);
+  EXPECT_EQ(unlabelled[0].label, 7);
   // Past 255: the bones left without a value lose their bubbles.
   auto full = numbered;
-  segmentation::labelSuggestions(full, 6, {6, 254}, {}, true);
+  segmentation::labelSuggestions(full, 6, placed({6, 254}), {}, true);
   ASSERT_EQ(full.size(), 2u);
   EXPECT_EQ(full[0].label, 255);
   EXPECT_EQ(full[1].label, 255);
   // One label for all.
   auto same = numbered;
-  segmentation::labelSuggestions(same, 6, {6}, {}, false);
+  segmentation::labelSuggestions(same, 6, placed({6}), {}, false);
   ASSERT_EQ(same.size(), 4u);
   for (const auto& b : same) EXPECT_EQ(b.label, 6);
 }

@@ -19,26 +19,31 @@ void DocumentCommand::redo() {
 
 BubbleCommand::BubbleCommand(MainWindow* w, std::vector<segmentation::Bubble> before, int selectedBefore,
                              std::vector<segmentation::Bubble> after, int selectedAfter, std::shared_ptr<ParkedSnake> snake,
-                             int gesture)
-    : QUndoCommand(after.size() > before.size()   ? QObject::tr("Place a bubble")
+                             int gesture, std::vector<segmentation::Label> labelsAdded)
+    : QUndoCommand(!labelsAdded.empty()           ? QObject::tr("Suggest bubbles")
+                   : after.size() > before.size() ? QObject::tr("Place a bubble")
                    : after.size() < before.size() ? QObject::tr("Delete a bubble")
                                                   : QObject::tr("Move or resize a bubble")),
       w_(w), before_(std::move(before)), after_(std::move(after)), selectedBefore_(selectedBefore),
-      selectedAfter_(selectedAfter), snake_(std::move(snake)), gesture_(gesture) {}
+      selectedAfter_(selectedAfter), snake_(std::move(snake)), labelsAdded_(std::move(labelsAdded)), gesture_(gesture) {}
 
-void BubbleCommand::undo() { w_->restoreBubbles(before_, selectedBefore_, snake_.get()); }
+void BubbleCommand::undo() {
+  w_->restoreBubbles(before_, selectedBefore_, snake_.get());
+  if (!labelsAdded_.empty()) w_->setLabelLines(labelsAdded_, false);
+}
 
 void BubbleCommand::redo() {
   if (first_) {  // pushed once the window has the new bubbles
     first_ = false;
     return;
   }
+  if (!labelsAdded_.empty()) w_->setLabelLines(labelsAdded_, true);
   w_->restoreBubbles(after_, selectedAfter_, nullptr);
 }
 
 bool BubbleCommand::mergeWith(const QUndoCommand* other) {
   const auto* o = static_cast<const BubbleCommand*>(other);
-  if (o->gesture_ != gesture_ || !sameCount() || !o->sameCount() || o->selectedBefore_ != selectedAfter_ || o->selectedAfter_ != selectedAfter_ ||
+  if (o->gesture_ != gesture_ || !labelsAdded_.empty() || !o->labelsAdded_.empty() || !sameCount() || !o->sameCount() || o->selectedBefore_ != selectedAfter_ || o->selectedAfter_ != selectedAfter_ ||
       o->before_ != after_)
     return false;
   after_ = o->after_;

@@ -119,9 +119,13 @@ class MainWindow : public QMainWindow {
   const std::vector<segmentation::Bubble>& bubbles() const { return bubbles_; }
   int selectedBubble() const { return selectedBubble_; }
   GuidePanel* guidePanel() const { return guide_; }
-  void setBubbles(std::vector<segmentation::Bubble> bubbles, int selected);  // undoable
+  // Undoable; `labelsAdded`: lines the change added to the label table (suggestions), which its
+  // undo takes out again.
+  void setBubbles(std::vector<segmentation::Bubble> bubbles, int selected, std::vector<segmentation::Label> labelsAdded = {});
   // The bubbles of an undo or redo, with the snake they had when it is still parked.
   void restoreBubbles(std::vector<segmentation::Bubble> bubbles, int selected, const ParkedSnake* snake);
+  // The label table with `lines` put in (those it lacks) or taken out (by value), journalled.
+  void setLabelLines(const std::vector<segmentation::Label>& lines, bool present);
   void newBubbleGesture() { ++bubbleGesture_; }  // a press: the next bubble changes are a command of their own
   void setStretch(const image::StretchParams& s);
   const image::StretchParams& stretch() const { return stretch_; }

@@ -339,7 +339,7 @@ void MainWindow::stretchWindow(double lo, double hi) {
 
 // ---- bubbles and the snake ----
 
-void MainWindow::setBubbles(std::vector<segmentation::Bubble> bubbles, int selected) {
+void MainWindow::setBubbles(std::vector<segmentation::Bubble> bubbles, int selected, std::vector<segmentation::Label> labelsAdded) {
   const bool changed = bubbles != bubbles_;
   if (changed && !restoringBubbles_ && !replaying_ && doc_.volume()) {
     // The snake this change restarts is parked in the command; only the newest keeps one.
@@ -348,7 +348,8 @@ void MainWindow::setBubbles(std::vector<segmentation::Bubble> bubbles, int selec
       if (auto older = parkedSnake_.lock()) *older = {};
       parkedSnake_ = snake;
     }
-    undo_->push(new BubbleCommand(this, bubbles_, selectedBubble_, bubbles, selected, std::move(snake), bubbleGesture_));
+    undo_->push(new BubbleCommand(this, bubbles_, selectedBubble_, bubbles, selected, std::move(snake), bubbleGesture_,
+                                 std::move(labelsAdded)));
   }
   bubbles_ = std::move(bubbles);
   selectedBubble_ = selected >= 0 && selected < int(bubbles_.size()) ? selected : -1;
@@ -389,6 +390,20 @@ void MainWindow::restoreBubbles(std::vector<segmentation::Bubble> bubbles, int s
     runner_->unpark(*snake);
     statusBar()->showMessage(tr("The snake is back at iteration %1").arg(snake->latest.status.iterations), 4000);
   }
+}
+
+void MainWindow::setLabelLines(const std::vector<segmentation::Label>& lines, bool present) {
+  segmentation::LabelTable t = labelPanel_->table();
+  for (const segmentation::Label& l : lines) {
+    const bool has = t.find(l.value).has_value();
+    if (present && !has) t.labels.push_back(l);
+    if (!present) std::erase_if(t.labels, [&](const segmentation::Label& m) { return m.value == l.value; });
+  }
+  const uint8_t active = labelPanel_->activeLabel();
+  if (!changeSettings([&](document::Settings& s) { s.labels = t; })) return;
+  labelPanel_->setTable(t);
+  labelPanel_->setActiveLabel(active);
+  updateLabelColours();
 }
 
 void MainWindow::snakeSettingsChanged() {
@@ -579,12 +594,15 @@ void MainWindow::suggestBubbles() {
           }
         }
         std::erase_if(*found, [](const segmentation::Bubble& b) { return b.label == 0; });  // all 255 used
+        std::vector<segmentation::Label> lines;
+        for (const auto& [value, line] : added)
+          if (auto l = labelPanel_->table().find(line)) lines.push_back(*l);
         labelPanel_->setActiveLabel(active);
         newBubbleGesture();
         auto b = bubbles_;
         const int first = int(b.size());
         b.insert(b.end(), found->begin(), found->end());
-        setBubbles(std::move(b), found->empty() ? selectedBubble_ : first);
+        setBubbles(std::move(b), found->empty() ? selectedBubble_ : first, std::move(lines));
         statusBar()->showMessage(found->empty() ? tr("No unseeded bone large enough for a bubble")
                                                 : tr("%1 bubble(s) suggested: keep them, or select one and Delete it").arg(found->size()),
                                  6000);

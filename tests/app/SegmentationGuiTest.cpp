@@ -888,6 +888,23 @@ class SegmentationGuiTest : public QObject {
     QCOMPARE(window_->bubbles()[size_t(fibulaRow)].label, active);
     window_->undoStack()->undo();
     QCOMPARE(window_->bubbles()[size_t(fibulaRow)].label, b[size_t(fibulaRow)].label);
+    // Ctrl+Z takes the suggestion back whole: its bubbles and the table's line it added; Ctrl+Shift+Z
+    // brings both back.
+    SliceView* axial = window_->sliceView(0);
+    window_->activateWindow();  // shortcuts go to the active window
+    QVERIFY(QTest::qWaitForWindowActive(window_.get()));
+    QCOMPARE(window_->undoStack()->undoText(), QString("Suggest bubbles"));
+    QTest::keyClick(axial, Qt::Key_Z, Qt::ControlModifier);
+    QVERIFY(window_->bubbles().empty());
+    QCOMPARE(window_->labelPanel()->table().labels.size(), labels);
+    QVERIFY(!window_->labelPanel()->table().find(*fibula.begin()));
+    QCOMPARE(window_->document().settings().labels, window_->labelPanel()->table());
+    QCOMPARE(window_->labelPanel()->activeLabel(), active);
+    QTest::keyClick(axial, Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier);
+    QCOMPARE(window_->bubbles(), b);
+    QCOMPARE(window_->labelPanel()->table().labels.size(), labels + 1);
+    QVERIFY(window_->labelPanel()->table().find(*fibula.begin()));
+    QCOMPARE(window_->document().settings().labels, window_->labelPanel()->table());
     // One label for all.
     click(perBone);
     QVERIFY(!perBone->isChecked());

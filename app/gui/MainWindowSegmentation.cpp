@@ -573,10 +573,11 @@ void MainWindow::suggestBubbles() {
   params.eachLabel = snakePanel_->labelPerBone();
   startJob(
       tr("Suggesting bubbles..."),
-      [volume, box, region, found, params, placed = bubbles_](TaskContext& ctx) -> QString {
+      [volume, box, region, found, params, placed = bubbles_, focus = viewState_->cursor()](TaskContext& ctx) -> QString {
         auto p = segmentation::intensityRegionIn(*volume, box, region);
         if (!p) return QString::fromStdString(p.error().message);
-        auto bones = segmentation::suggestBubbles(*p, box.lo, volume->geom.dims, params, placed, ctx);
+        // The bone under the crosshair first: it takes the active label.
+        auto bones = segmentation::suggestBubbles(*p, box.lo, volume->geom.dims, params, placed, ctx, focus);
         if (!bones) return QString::fromStdString(bones.error().message);
         *found = std::move(bones).value();
         return {};

@@ -83,7 +83,8 @@ std::vector<uint8_t> solids(const std::vector<uint8_t>& bright, const Geometry& 
 
 Result<std::vector<Bubble>> suggestBubbles(const image::FloatVolume& probability, const Index3& shift,
                                            const Index3& scanDims, const SuggestBubblesParams& p,
-                                           const std::vector<Bubble>& seeded, const TaskContext& ctx) {
+                                           const std::vector<Bubble>& seeded, const TaskContext& ctx,
+                                           const std::optional<Index3>& focus) {
   if (!(p.neckRatio >= 0 && p.neckRatio <= 1)) return badInput("suggest_bubbles: neck_ratio must lie in [0, 1]");
   if (!(p.wrapMm >= 0) || !std::isfinite(p.wrapMm)) return badInput("suggest_bubbles: wrap_mm must be a finite number >= 0");
   if (!(p.cavityMm >= 0) || !std::isfinite(p.cavityMm)) return badInput("suggest_bubbles: cavity_mm must be a finite number >= 0");
@@ -159,22 +160,26 @@ Result<std::vector<Bubble>> suggestBubbles(const image::FloatVolume& probability
     int64_t& best = deepest[size_t(r)];
     if (best < 0 || brightDepth[i] > brightDepth[size_t(best)]) best = int64_t(i);
   }
-  for (const Bubble& b : seeded) {
+  // The basin a scan voxel lies in (its root), or -1 outside the solids or the map.
+  auto basinAt = [&](const Index3& voxel) -> int32_t {
     Index3 ix{};
-    bool inside = true;
     for (int a = 0; a < 3; ++a) {
-      ix[a] = b.center[size_t(a)] - shift[a];
-      inside = inside && ix[a] >= 0 && ix[a] < g.dims[a];
+      ix[a] = voxel[size_t(a)] - shift[a];
+      if (ix[a] < 0 || ix[a] >= g.dims[a]) return -1;
     }
-    if (!inside) continue;
     const int32_t m = number[size_t(ix[0] + g.dims[0] * (ix[1] + g.dims[1] * ix[2]))];
-    if (m >= 0) size[size_t(basins.find(m))] = 0;  // that bone is seeded already
-  }
+    return m >= 0 ? basins.find(m) : -1;
+  };
+  for (const Bubble& b : seeded)
+    if (const int32_t r = basinAt(b.center); r >= 0) size[size_t(r)] = 0;  // that bone is seeded already
+  const int32_t focused = focus ? basinAt(*focus) : -1;
   const double voxelMm3 = g.spacing[0] * g.spacing[1] * g.spacing[2];
   std::vector<int32_t> bones;
   for (size_t r = 0; r < offset.size(); ++r)
     if (deepest[r] >= 0 && size[r] > 0 && double(size[r]) * voxelMm3 >= p.minVolumeMm3) bones.push_back(int32_t(r));
-  std::stable_sort(bones.begin(), bones.end(), [&](int32_t a, int32_t b) { return size[size_t(a)] > size[size_t(b)]; });
+  std::stable_sort(bones.begin(), bones.end(), [&](int32_t a, int32_t b) {
+    return (a == focused) > (b == focused) || ((a == focused) == (b == focused) && size[size_t(a)] > size[size_t(b)]);
+  });
   bones.resize(std::min({bones.size(), size_t(p.maxBubbles), size_t(255)}));
   std::vector<Bubble> out;
   const double voxel = std::min({g.spacing[0], g.spacing[1], g.spacing[2]});

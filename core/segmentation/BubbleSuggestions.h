@@ -12,6 +12,7 @@
 // or a neighbour seeded nearer its end takes it: the split's basins follow depth, not joints, and may
 // hold part of a neighbour (a fibula's end against its tibia), so only their deepest voxels are used.
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "base/Params.h"
@@ -58,11 +59,13 @@ struct SuggestBubblesParams {
 
 // `probability`: the intensity region's map in [-1, 1]; `shift`: the index of its first voxel in a scan
 // of `scanDims` voxels (an ROI's corner), so the bubbles are in the scan's voxel indices, as `seeded`
-// (the bubbles placed already) is. The bubbles' labels number them (1 = the largest bone's):
-// labelSuggestions gives them their labels.
+// (the bubbles placed already) is. The bubbles' labels number them (1 = the largest bone's, or the
+// bone `focus` lies in, a scan voxel: the workstation's crosshair, so that the bone the user looks at
+// takes the active label): labelSuggestions gives them their labels.
 Result<std::vector<Bubble>> suggestBubbles(const image::FloatVolume& probability, const Index3& shift,
                                            const Index3& scanDims, const SuggestBubblesParams& p,
-                                           const std::vector<Bubble>& seeded, const TaskContext& ctx);
+                                           const std::vector<Bubble>& seeded, const TaskContext& ctx,
+                                           const std::optional<Index3>& focus = std::nullopt);
 
 // The suggestions' labels. With eachLabel, a label per bone (bubbles of one number share it):
 // `preferred` (the recipe's or active label) for the first if no bubble of `placed` holds it yet (one

@@ -855,9 +855,10 @@ class SegmentationGuiTest : public QObject {
     QVERIFY(perBone && perBone->isChecked());
     const uint8_t active = window_->labelPanel()->activeLabel();
     const size_t labels = window_->labelPanel()->table().labels.size();
+    const auto ph = phantom::makeLimbPhantom({});
+    window_->moveCursor(ph.tibiaBubbles[0].center);  // the bone under the crosshair takes the active label
     click(suggest);
     QTRY_VERIFY_WITH_TIMEOUT(!window_->busy() && window_->bubbles().size() >= 2, 10000);
-    const auto ph = phantom::makeLimbPhantom({});
     const auto b = window_->bubbles();
     // The tibia's with the active label, the fibula's with a new one.
     std::set<uint8_t> fibula;
@@ -913,6 +914,13 @@ class SegmentationGuiTest : public QObject {
     QTRY_VERIFY_WITH_TIMEOUT(!window_->busy() && window_->bubbles().size() >= 2, 10000);
     for (const auto& one : window_->bubbles()) QCOMPARE(one.label, active);
     click(perBone);
+    // The crosshair on the fibula: the fibula's bubble takes the active label, the tibia's a new one.
+    window_->setBubbles({}, -1);
+    window_->moveCursor(ph.fibulaBubbles[0].center);
+    click(suggest);
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->busy() && window_->bubbles().size() >= 2, 10000);
+    for (const auto& one : window_->bubbles())
+      QCOMPARE(one.label == active, ph.truth.at(one.center[0], one.center[1], one.center[2]) == phantom::kFibulaLabel);
   }
 
   void presetLoadsFilterChainThresholdsAndSnakeForces() {

@@ -331,6 +331,19 @@ TEST(BubbleSuggestions, OneBubbleInEachBoneOfThePhantomAndNoneInTheTable) {
     EXPECT_GT(bubbles[i].radiusMm, 0);
     EXPECT_LE(bubbles[i].radiusMm, 5.0);
   }
+  // The bone the crosshair is on (the fibula, or a voxel of its marrow) comes first, to take the active
+  // label; off the bones, the largest does.
+  for (const Index3& on : {bubbles[1].center, ph.fibulaBubbles[0].center}) {
+    const auto focused = segmentation::suggestBubbles(*p, {0, 0, 0}, p->geom.dims, {}, {}, ctx, on);
+    ASSERT_TRUE(focused);
+    ASSERT_EQ(focused->size(), bubbles.size());
+    EXPECT_EQ(ph.truth.at((*focused)[0].center[0], (*focused)[0].center[1], (*focused)[0].center[2]), phantom::kFibulaLabel);
+    EXPECT_EQ((*focused)[0].label, 1);
+    EXPECT_EQ(ph.truth.at((*focused)[1].center[0], (*focused)[1].center[1], (*focused)[1].center[2]), phantom::kTibiaLabel);
+  }
+  const auto off = segmentation::suggestBubbles(*p, {0, 0, 0}, p->geom.dims, {}, {}, ctx, Index3{0, 0, 0});
+  ASSERT_TRUE(off);
+  EXPECT_EQ(*off, bubbles);
   // A shift moves them onto the scan's indices (an ROI's corner); a larger bound leaves only the tibia.
   segmentation::SuggestBubblesParams one;
   one.maxBubbles = 1;

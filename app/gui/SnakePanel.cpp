@@ -61,8 +61,9 @@ SnakePanel::SnakePanel(QWidget* parent) : QWidget(parent) {
   labelPerBone_ = new QCheckBox(tr("A label per bone"));
   labelPerBone_->setObjectName("suggest-label-per-bone");
   labelPerBone_->setChecked(true);
-  labelPerBone_->setToolTip(tr("Each suggested bone gets a label of its own (the active label first, if no bubble has "
-                               "it yet; new labels after it), so that the bones compete; unticked, all get the active label"));
+  labelPerBone_->setToolTip(tr("Each suggested bone gets a label of its own, so that the bones compete: the bone under "
+                               "the crosshair (or the largest) the active label, if no bubble has it yet, the others new "
+                               "labels; unticked, all get the active label"));
   suggestRow->addWidget(suggest);
   suggestRow->addWidget(labelPerBone_);
   suggestRow->addWidget(relabel);

@@ -43,8 +43,8 @@ void BubbleCommand::redo() {
 
 bool BubbleCommand::mergeWith(const QUndoCommand* other) {
   const auto* o = static_cast<const BubbleCommand*>(other);
-  if (o->gesture_ != gesture_ || !labelsAdded_.empty() || !o->labelsAdded_.empty() || !sameCount() || !o->sameCount() || o->selectedBefore_ != selectedAfter_ || o->selectedAfter_ != selectedAfter_ ||
-      o->before_ != after_)
+  if (o->gesture_ != gesture_ || !labelsAdded_.empty() || !o->labelsAdded_.empty() || !sameCount() || !o->sameCount() ||
+      o->selectedBefore_ != selectedAfter_ || o->selectedAfter_ != selectedAfter_ || o->before_ != after_)
     return false;
   after_ = o->after_;
   return true;

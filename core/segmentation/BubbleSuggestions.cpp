@@ -6,6 +6,7 @@
 #include <limits>
 #include <numeric>
 
+#include "image/Crop.h"
 #include "image/DistanceTransform.h"
 #include "image/Neighbourhood.h"
 
@@ -79,15 +80,10 @@ std::vector<uint8_t> solids(const std::vector<uint8_t>& bright, const Geometry& 
   return solid;
 }
 
-}  // namespace
-
-Result<std::vector<Bubble>> suggestBubbles(const image::FloatVolume& probability, const Index3& shift,
-                                           const Index3& scanDims, const SuggestBubblesParams& p,
-                                           const std::vector<Bubble>& seeded, const TaskContext& ctx,
-                                           const std::optional<Index3>& focus) {
-  if (!(p.neckRatio >= 0 && p.neckRatio <= 1)) return badInput("suggest_bubbles: neck_ratio must lie in [0, 1]");
-  if (!(p.wrapMm >= 0) || !std::isfinite(p.wrapMm)) return badInput("suggest_bubbles: wrap_mm must be a finite number >= 0");
-  if (!(p.cavityMm >= 0) || !std::isfinite(p.cavityMm)) return badInput("suggest_bubbles: cavity_mm must be a finite number >= 0");
+// suggestBubbles on a map whose box its caller chose.
+Result<std::vector<Bubble>> suggestIn(const image::FloatVolume& probability, const Index3& shift, const Index3& scanDims,
+                                      const SuggestBubblesParams& p, const std::vector<Bubble>& seeded,
+                                      const TaskContext& ctx, const std::optional<Index3>& focus) {
   const Geometry& g = probability.geom;
   const size_t n = probability.data.size();
   std::vector<uint8_t> bright(n), outside(n);
@@ -190,6 +186,37 @@ Result<std::vector<Bubble>> suggestBubbles(const image::FloatVolume& probability
     out.push_back({{ix[0] + shift[0], ix[1] + shift[1], ix[2] + shift[2]}, radius, uint8_t(b + 1)});
   }
   return out;
+}
+
+}  // namespace
+
+Result<std::vector<Bubble>> suggestBubbles(const image::FloatVolume& probability, const Index3& shift,
+                                           const Index3& scanDims, const SuggestBubblesParams& p,
+                                           const std::vector<Bubble>& seeded, const TaskContext& ctx,
+                                           const std::optional<Index3>& focus) {
+  if (!(p.neckRatio >= 0 && p.neckRatio <= 1)) return badInput("suggest_bubbles: neck_ratio must lie in [0, 1]");
+  if (!(p.wrapMm >= 0) || !std::isfinite(p.wrapMm)) return badInput("suggest_bubbles: wrap_mm must be a finite number >= 0");
+  if (!(p.cavityMm >= 0) || !std::isfinite(p.cavityMm)) return badInput("suggest_bubbles: cavity_mm must be a finite number >= 0");
+  // Only the bright voxels' box and a margin round it matter, so the work is done there (an eighth of
+  // vhf-knee's grid): the closing stays inside the box, and with wrap_mm twice and cavity_mm more
+  // round it, the closing's erosion sees no voxel the margin cut off and every voxel on the margin's
+  // faces is background deeper than cavity_mm, open as the faces of an ROI inside the scan are.
+  const Geometry& g = probability.geom;
+  image::Box box = image::Box::none(g.dims);
+  for (int64_t k = 0; k < g.dims[2]; ++k)
+    for (int64_t j = 0; j < g.dims[1]; ++j)
+      for (int64_t i = 0; i < g.dims[0]; ++i)
+        if (probability.data[size_t(g.offset(i, j, k))] > 0) box.include({i, j, k}, {i, j, k});
+  if (box.holdsNothing()) return std::vector<Bubble>{};
+  const double marginMm = p.neckRatio > 0 ? p.cavityMm + 2 * p.wrapMm : 0;
+  for (int a = 0; a < 3; ++a) {
+    const int64_t margin = int64_t(std::ceil(marginMm / g.spacing[a])) + 2;
+    box.lo[a] = std::max<int64_t>(0, box.lo[a] - margin);
+    box.hi[a] = std::min<int64_t>(g.dims[a] - 1, box.hi[a] + margin);
+  }
+  if (box.size() == g.dims) return suggestIn(probability, shift, scanDims, p, seeded, ctx, focus);
+  const Index3 first{shift[0] + box.lo[0], shift[1] + box.lo[1], shift[2] + box.lo[2]};
+  return suggestIn(image::crop(probability, box), first, scanDims, p, seeded, ctx, focus);
 }
 
 void labelSuggestions(std::vector<Bubble>& suggested, uint8_t preferred, const std::vector<Bubble>& placed,

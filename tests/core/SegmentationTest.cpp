@@ -384,6 +384,20 @@ TEST(BubbleSuggestions, TwoBonesJoinedAtANarrowNeckGetABubbleEachAndABumpNone) {
   ASSERT_EQ(two->size(), 2u);
   EXPECT_GT((*two)[0].center[0], 32);  // the larger (with its bump) first
   EXPECT_LT((*two)[1].center[0], 32);
+  // The same two in a grid five times as wide, far from its faces: the work is done on a box round
+  // the bright voxels, with the same bubbles.
+  image::FloatVolume wide(Geometry{{160, 96, 96}, {1, 1, 1}});
+  std::fill(wide.data.begin(), wide.data.end(), -1.f);
+  for (int64_t k = 0; k < 32; ++k)
+    for (int64_t j = 0; j < 32; ++j)
+      for (int64_t i = 0; i < 64; ++i) wide.at(i + 40, j + 30, k + 30) = joined.at(i, j, k);
+  auto far = segmentation::suggestBubbles(wide, {0, 0, 0}, wide.geom.dims, {}, {}, ctx);
+  ASSERT_TRUE(far);
+  ASSERT_EQ(far->size(), two->size());
+  for (size_t b = 0; b < far->size(); ++b) {
+    EXPECT_EQ((*far)[b].center, (Index3{(*two)[b].center[0] + 40, (*two)[b].center[1] + 30, (*two)[b].center[2] + 30}));
+    EXPECT_EQ((*far)[b].radiusMm, (*two)[b].radiusMm);
+  }
   // Version 1, one per bright component: one.
   segmentation::SuggestBubblesParams v1;
   v1.upgradeFrom(1);

@@ -197,7 +197,7 @@ Result<std::vector<Bubble>> suggestBubbles(const image::FloatVolume& probability
   if (!(p.neckRatio >= 0 && p.neckRatio <= 1)) return badInput("suggest_bubbles: neck_ratio must lie in [0, 1]");
   if (!(p.wrapMm >= 0) || !std::isfinite(p.wrapMm)) return badInput("suggest_bubbles: wrap_mm must be a finite number >= 0");
   if (!(p.cavityMm >= 0) || !std::isfinite(p.cavityMm)) return badInput("suggest_bubbles: cavity_mm must be a finite number >= 0");
-  // Only the bright voxels' box and a margin round it matter, so the work is done there (an eighth of
+  // Only the bright voxels' box and a margin round it matter, so the work is done there (a fifth of
   // vhf-knee's grid): the closing stays inside the box, and with wrap_mm twice and cavity_mm more
   // round it, the closing's erosion sees no voxel the margin cut off and every voxel on the margin's
   // faces is background deeper than cavity_mm, open as the faces of an ROI inside the scan are.

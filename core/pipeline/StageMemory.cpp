@@ -37,8 +37,9 @@ int64_t bytesPerVoxel(const Stage& s) {
           return 6;  // the scan kept for it and its box's darkest and brightest neighbours
         } else if constexpr (std::is_same_v<P, segmentation::SuggestBubblesParams>) {
           // The bright voxels, the solids, a voxel's number and a distance map (10 bytes); with the
-          // split, the wrap while it runs and the solid voxels' watershed (about a tenth of the box).
-          return p.neckRatio > 0 ? 16 : 10;
+          // split, the wrap while it runs and the solid voxels' watershed (about a tenth of the box);
+          // the bubbles' pieces, a distance map and their numbers while they are found.
+          return (p.neckRatio > 0 ? 16 : 10) + (p.pieceRatio > 0 ? 9 : 0);
         } else if constexpr (std::is_same_v<P, segmentation::HoleFillParams> ||
                              std::is_same_v<P, segmentation::JointSplitParams> ||
                              std::is_same_v<P, segmentation::ComponentsParams>) {

@@ -80,6 +80,30 @@ std::vector<uint8_t> solids(const std::vector<uint8_t>& bright, const Geometry& 
   return solid;
 }
 
+// The 6-connected pieces of `mask`, numbered from 0; -1 elsewhere.
+std::vector<int32_t> pieces(const std::vector<uint8_t>& mask, const Index3& dims) {
+  std::vector<int32_t> piece(mask.size(), -1);
+  std::vector<int64_t> stack;
+  int32_t count = 0;
+  for (size_t v = 0; v < mask.size(); ++v) {
+    if (!mask[v] || piece[v] >= 0) continue;
+    piece[v] = count;
+    stack.push_back(int64_t(v));
+    while (!stack.empty()) {
+      const int64_t o = stack.back();
+      stack.pop_back();
+      image::forFaceNeighbours(dims, o, [&](int64_t q) {
+        if (mask[size_t(q)] && piece[size_t(q)] < 0) {
+          piece[size_t(q)] = count;
+          stack.push_back(q);
+        }
+      });
+    }
+    ++count;
+  }
+  return piece;
+}
+
 // suggestBubbles on a map whose box its caller chose.
 Result<std::vector<Bubble>> suggestIn(const image::FloatVolume& probability, const Index3& shift, const Index3& scanDims,
                                       const SuggestBubblesParams& p, const std::vector<Bubble>& seeded,
@@ -147,12 +171,34 @@ Result<std::vector<Bubble>> suggestIn(const image::FloatVolume& probability, con
   // Per basin: its bright voxels and the deepest of them (the first in offset order among equals).
   for (size_t i = 0; i < n; ++i) outside[i] = !bright[i];
   const std::vector<float> brightDepth = image::squaredDistanceMm(outside, g.dims, g.spacing);
+  // A bubble goes on a piece of the bright voxels opened by a voxel (6-connected) of at least
+  // piece_ratio of the smallest bone's volume: a speck of bright marrow, joined to a shaft's cortex by
+  // thin strands, may be deeper than the cortex, and a bubble there grows nothing (vhf-knee's tibiae:
+  // 80 voxels in 100 iterations, a label of its own inside the bone).
+  const double voxelMm3 = g.spacing[0] * g.spacing[1] * g.spacing[2];
+  std::vector<uint8_t> large(n, 1);
+  if (p.pieceRatio > 0) {
+    const float voxel2 = float(std::pow(std::min({g.spacing[0], g.spacing[1], g.spacing[2]}), 2));
+    for (size_t i = 0; i < n; ++i) outside[i] = brightDepth[i] > voxel2;  // the bright voxels eroded by a voxel
+    const std::vector<float> fromCore = image::squaredDistanceMm(outside, g.dims, g.spacing);
+    for (size_t i = 0; i < n; ++i) outside[i] = bright[i] && fromCore[i] <= voxel2;  // the opened bright voxels
+    const std::vector<int32_t> piece = pieces(outside, g.dims);
+    std::vector<int64_t> voxels;
+    for (size_t i = 0; i < n; ++i)
+      if (piece[i] >= 0) {
+        if (size_t(piece[i]) >= voxels.size()) voxels.resize(size_t(piece[i]) + 1, 0);
+        ++voxels[size_t(piece[i])];
+      }
+    const double least = p.pieceRatio * p.minVolumeMm3 / voxelMm3;
+    for (size_t i = 0; i < n; ++i) large[i] = piece[i] >= 0 && double(voxels[size_t(piece[i])]) >= least;
+  }
   std::vector<int64_t> size(offset.size(), 0), deepest(offset.size(), -1);
   for (size_t m = 0; m < offset.size(); ++m) {
     const size_t i = size_t(offset[m]);
     if (!bright[i]) continue;
     const int32_t r = basins.find(int32_t(m));
     ++size[size_t(r)];
+    if (!large[i]) continue;
     int64_t& best = deepest[size_t(r)];
     if (best < 0 || brightDepth[i] > brightDepth[size_t(best)]) best = int64_t(i);
   }
@@ -169,7 +215,6 @@ Result<std::vector<Bubble>> suggestIn(const image::FloatVolume& probability, con
   for (const Bubble& b : seeded)
     if (const int32_t r = basinAt(b.center); r >= 0) size[size_t(r)] = 0;  // that bone is seeded already
   const int32_t focused = focus ? basinAt(*focus) : -1;
-  const double voxelMm3 = g.spacing[0] * g.spacing[1] * g.spacing[2];
   std::vector<int32_t> bones;
   for (size_t r = 0; r < offset.size(); ++r)
     if (deepest[r] >= 0 && size[r] > 0 && double(size[r]) * voxelMm3 >= p.minVolumeMm3) bones.push_back(int32_t(r));
@@ -197,6 +242,7 @@ Result<std::vector<Bubble>> suggestBubbles(const image::FloatVolume& probability
   if (!(p.neckRatio >= 0 && p.neckRatio <= 1)) return badInput("suggest_bubbles: neck_ratio must lie in [0, 1]");
   if (!(p.wrapMm >= 0) || !std::isfinite(p.wrapMm)) return badInput("suggest_bubbles: wrap_mm must be a finite number >= 0");
   if (!(p.cavityMm >= 0) || !std::isfinite(p.cavityMm)) return badInput("suggest_bubbles: cavity_mm must be a finite number >= 0");
+  if (!(p.pieceRatio >= 0 && p.pieceRatio <= 1)) return badInput("suggest_bubbles: piece_ratio must lie in [0, 1]");
   // Only the bright voxels' box and a margin round it matter, so the work is done there (a fifth of
   // vhf-knee's grid): the closing stays inside the box, and with wrap_mm twice and cavity_mm more
   // round it, the closing's erosion sees no voxel the margin cut off and every voxel on the margin's

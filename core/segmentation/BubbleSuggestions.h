@@ -6,8 +6,8 @@
 // apart where the neck between them is thinner than neck_ratio of the shallower one's deepest voxel
 // (femur and tibia joined across the joint, vertebrae at their facets), while a bump of a bone's own
 // surface, whose neck is nearly as deep as its top, joins its bone. A bone of at least a volume of
-// bright voxels gets a seed at its deepest bright voxel (farthest from where P <= 0), with that depth as
-// radius (capped), largest bones first; a bone that already holds a bubble gets none. The user keeps
+// bright voxels gets a seed at its deepest bright voxel (farthest from where P <= 0) that lies on a
+// piece of bright bone, not on a speck of the marrow, with that depth as radius (capped), largest bones first; a bone that already holds a bubble gets none. The user keeps
 // or deletes them; recipes add them before the snake. A long bone still needs more along its length,
 // or a neighbour seeded nearer its end takes it: the split's basins follow depth, not joints, and may
 // hold part of a neighbour (a fibula's end against its tibia), so only their deepest voxels are used.
@@ -26,7 +26,7 @@ namespace osteo::segmentation {
 
 struct SuggestBubblesParams {
   static constexpr const char* kStage = "suggest_bubbles";
-  static constexpr int kVersion = 2;
+  static constexpr int kVersion = 3;
   double minVolumeMm3 = 1000;  // smaller bright bones (vessels, calcifications, noise) get none
   double maxRadiusMm = 5;
   int maxBubbles = 20;
@@ -34,6 +34,7 @@ struct SuggestBubblesParams {
   double wrapMm = 1.5;      // the solids' closing radius
   double cavityMm = 15;    // pockets up to this deep (from their middle to the bone) are filled
   bool eachLabel = true;   // each bone a label of its own
+  double pieceRatio = 0.5;  // a bubble's piece of bright bone: at least this fraction of min_volume_mm3
   template <class V>
   void visit(V& v) {
     v("min_volume_mm3", minVolumeMm3, Range{0, 1e9}, "Smallest bright bone that gets a bubble, mm^3");
@@ -47,13 +48,18 @@ struct SuggestBubblesParams {
       "Pockets the bright voxels enclose up to this deep (marrow) are filled before the split, mm; deeper ones (a skull's "
       "or a thorax's inside) are not");
     v("each_label", eachLabel, kAny, "Each suggested bone a label of its own (else all the recipe's or active label)");
+    v("piece_ratio", pieceRatio, Range{0, 1},
+      "A bubble lies on a piece of the bright voxels (opened by a voxel) of at least this fraction of min_volume_mm3, not "
+      "on a speck in the marrow (0 = any bright voxel)");
   }
-  // Version 1 gave one bubble per bright component, all of one label: its recipes replay as they ran.
+  // Version 1 gave one bubble per bright component, all of one label, version 2 a bubble on any
+  // bright voxel: their recipes replay as they ran.
   void upgradeFrom(int version) {
     if (version < 2) {
       neckRatio = 0;
       eachLabel = false;
     }
+    if (version < 3) pieceRatio = 0;
   }
 };
 

@@ -239,6 +239,8 @@ const std::vector<Case> kCases = {
     {"auto_bubbles_cavity_huge", [](auto& d) { return seg(d, "--auto-bubbles --set suggest_bubbles.cavity_mm=1e9"); }, "cavity_mm"},
     {"auto_bubbles_each_label_number", [](auto& d) { return seg(d, "--auto-bubbles --set suggest_bubbles.each_label=3"); },
      "each_label"},
+    {"auto_bubbles_piece_ratio_nan", [](auto& d) { return seg(d, "--auto-bubbles --set suggest_bubbles.piece_ratio=nan"); },
+     "piece_ratio"},
     {"bubble_label_zero", [](auto& d) { return seg(d, "--bubble 12,12,8,2,0"); }, "--bubble label"},
     {"bubble_label_256", [](auto& d) { return seg(d, "--bubble 12,12,8,2,256"); }, "--bubble label"},
     {"bubble_six_numbers", [](auto& d) { return seg(d, "--bubble 12,12,8,2,6,7"); }, "i,j,k,radius_mm,label"},

@@ -431,6 +431,34 @@ TEST(BubbleSuggestions, TwoBonesJoinedAtANarrowNeckGetABubbleEachAndABumpNone) {
   EXPECT_FALSE(segmentation::suggestBubbles(joined, {0, 0, 0}, joined.geom.dims, bad, {}, ctx));
 }
 
+TEST(BubbleSuggestions, NotOnASpeckInTheMarrow) {
+  // A shaft (a capped tube, cortex 4 mm, its marrow filled as a pocket) with a bright speck on its axis
+  // (a ball of radius 3, deeper than the cortex) joined to the cortex by a strand one voxel thin.
+  const auto shaft = mapOf({40, 40, 70}, [](int64_t i, int64_t j, int64_t k) {
+    const int64_t r2 = (i - 20) * (i - 20) + (j - 20) * (j - 20);
+    const bool tube = k >= 5 && k <= 65 && r2 <= 144 && (r2 >= 64 || k <= 8 || k >= 62);
+    const bool strand = i == 20 && k == 35 && j >= 20 && j <= 28;
+    return tube || strand || inBall(i, j, k, 20, 20, 35, 3);
+  });
+  auto onSpeck = [](const segmentation::Bubble& b) { return inBall(b.center[0], b.center[1], b.center[2], 20, 20, 35, 3); };
+  TaskContext ctx;
+  auto found = segmentation::suggestBubbles(shaft, {0, 0, 0}, shaft.geom.dims, {}, {}, ctx);
+  ASSERT_TRUE(found) << found.error().message;
+  ASSERT_EQ(found->size(), 1u);
+  EXPECT_FALSE(onSpeck(found->front()));
+  // Version 2 put it on the speck, the deepest bright voxel.
+  segmentation::SuggestBubblesParams v2;
+  v2.upgradeFrom(2);
+  EXPECT_EQ(v2.pieceRatio, 0);
+  auto old = segmentation::suggestBubbles(shaft, {0, 0, 0}, shaft.geom.dims, v2, {}, ctx);
+  ASSERT_TRUE(old);
+  ASSERT_EQ(old->size(), 1u);
+  EXPECT_TRUE(onSpeck(old->front()));
+  segmentation::SuggestBubblesParams bad;
+  bad.pieceRatio = 2;
+  EXPECT_FALSE(segmentation::suggestBubbles(shaft, {0, 0, 0}, shaft.geom.dims, bad, {}, ctx));
+}
+
 TEST(BubbleSuggestions, EachBoneTakesALabelNoBubbleHas) {
   // Bubbles of bones 1, 1, 2, 3 (the suggestion's numbering).
   const std::vector<segmentation::Bubble> numbered{{{0, 0, 0}, 5, 1}, {{9, 0, 0}, 5, 1}, {{0, 9, 0}, 5, 2}, {{0, 0, 9}, 5, 3}};

@@ -9,6 +9,7 @@
 #include "image/Crop.h"
 #include "image/DistanceTransform.h"
 #include "image/Neighbourhood.h"
+#include "segmentation/ConnectedComponents.h"
 
 namespace osteo::segmentation {
 
@@ -78,30 +79,6 @@ std::vector<uint8_t> solids(const std::vector<uint8_t>& bright, const Geometry& 
   for (size_t i = 0; i < n; ++i)
     if (!solid[i] && !open[i]) solid[i] = 1;
   return solid;
-}
-
-// The 6-connected pieces of `mask`, numbered from 0; -1 elsewhere.
-std::vector<int32_t> pieces(const std::vector<uint8_t>& mask, const Index3& dims) {
-  std::vector<int32_t> piece(mask.size(), -1);
-  std::vector<int64_t> stack;
-  int32_t count = 0;
-  for (size_t v = 0; v < mask.size(); ++v) {
-    if (!mask[v] || piece[v] >= 0) continue;
-    piece[v] = count;
-    stack.push_back(int64_t(v));
-    while (!stack.empty()) {
-      const int64_t o = stack.back();
-      stack.pop_back();
-      image::forFaceNeighbours(dims, o, [&](int64_t q) {
-        if (mask[size_t(q)] && piece[size_t(q)] < 0) {
-          piece[size_t(q)] = count;
-          stack.push_back(q);
-        }
-      });
-    }
-    ++count;
-  }
-  return piece;
 }
 
 // suggestBubbles on a map whose box its caller chose.
@@ -181,16 +158,12 @@ Result<std::vector<Bubble>> suggestIn(const image::FloatVolume& probability, con
     const float voxel2 = float(std::pow(std::min({g.spacing[0], g.spacing[1], g.spacing[2]}), 2));
     for (size_t i = 0; i < n; ++i) outside[i] = brightDepth[i] > voxel2;  // the bright voxels eroded by a voxel
     const std::vector<float> fromCore = image::squaredDistanceMm(outside, g.dims, g.spacing);
-    for (size_t i = 0; i < n; ++i) outside[i] = bright[i] && fromCore[i] <= voxel2;  // the opened bright voxels
-    const std::vector<int32_t> piece = pieces(outside, g.dims);
-    std::vector<int64_t> voxels;
-    for (size_t i = 0; i < n; ++i)
-      if (piece[i] >= 0) {
-        if (size_t(piece[i]) >= voxels.size()) voxels.resize(size_t(piece[i]) + 1, 0);
-        ++voxels[size_t(piece[i])];
-      }
+    image::LabelVolume opened(g);
+    for (size_t i = 0; i < n; ++i) opened.data[i] = bright[i] && fromCore[i] <= voxel2;
+    const Components pieces = labelComponents(opened, 1);
     const double least = p.pieceRatio * p.minVolumeMm3 / voxelMm3;
-    for (size_t i = 0; i < n; ++i) large[i] = piece[i] >= 0 && double(voxels[size_t(piece[i])]) >= least;
+    for (size_t i = 0; i < n; ++i)
+      large[i] = pieces.ids[i] > 0 && double(pieces.sizes[size_t(pieces.ids[i] - 1)]) >= least;
   }
   std::vector<int64_t> size(offset.size(), 0), deepest(offset.size(), -1);
   for (size_t m = 0; m < offset.size(); ++m) {

@@ -8,9 +8,10 @@
 // surface, whose neck is nearly as deep as its top, joins its bone. A bone of at least a volume of
 // bright voxels gets a seed at its deepest bright voxel (farthest from where P <= 0) that lies on a
 // piece of bright bone, not on a speck of the marrow, with that depth as radius (capped), largest
-// bones first; a bone that already holds a bubble gets none. The user keeps or deletes them; recipes add them before the snake. A long bone still needs more along its length,
-// or a neighbour seeded nearer its end takes it: the split's basins follow depth, not joints, and may
-// hold part of a neighbour (a fibula's end against its tibia), so only their deepest voxels are used.
+// bones first; a bone that already holds a bubble gets none. The user keeps or deletes them; recipes
+// add them before the snake. A long bone still needs more along its length, or a neighbour seeded
+// nearer its end takes it: the split's basins follow depth, not joints, and may hold part of a
+// neighbour (a fibula's end against its tibia), so only their deepest voxels are used.
 #include <cstdint>
 #include <optional>
 #include <vector>

@@ -29,15 +29,15 @@ struct Box {
   }
 };
 
-// The box of the voxels whose label `in` accepts (holdsNothing() when there are none).
-template <class Accept>
-Box boundsOf(const LabelVolume& labels, Accept in) {
-  const Geometry& g = labels.geom;
+// The box of the voxels whose value `in` accepts (holdsNothing() when there are none).
+template <class T, class Accept>
+Box boundsOf(const Volume<T>& volume, Accept in) {
+  const Geometry& g = volume.geom;
   Box box = Box::none(g.dims);
   for (int64_t k = 0; k < g.dims[2]; ++k)
     for (int64_t j = 0; j < g.dims[1]; ++j)
       for (int64_t i = 0; i < g.dims[0]; ++i)
-        if (in(labels.data[size_t(g.offset(i, j, k))])) box.include({i, j, k}, {i, j, k});
+        if (in(volume.data[size_t(g.offset(i, j, k))])) box.include({i, j, k}, {i, j, k});
   return box;
 }
 

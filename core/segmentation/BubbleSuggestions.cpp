@@ -221,11 +221,7 @@ Result<std::vector<Bubble>> suggestBubbles(const image::FloatVolume& probability
   // round it, the closing's erosion sees no voxel the margin cut off and every voxel on the margin's
   // faces is background deeper than cavity_mm, open as the faces of an ROI inside the scan are.
   const Geometry& g = probability.geom;
-  image::Box box = image::Box::none(g.dims);
-  for (int64_t k = 0; k < g.dims[2]; ++k)
-    for (int64_t j = 0; j < g.dims[1]; ++j)
-      for (int64_t i = 0; i < g.dims[0]; ++i)
-        if (probability.data[size_t(g.offset(i, j, k))] > 0) box.include({i, j, k}, {i, j, k});
+  image::Box box = image::boundsOf(probability, [](float v) { return v > 0; });
   if (box.holdsNothing()) return std::vector<Bubble>{};
   const double marginMm = p.neckRatio > 0 ? p.cavityMm + 2 * p.wrapMm : 0;
   for (int a = 0; a < 3; ++a) {

@@ -27,6 +27,15 @@ struct Box {
       hi[a] = std::max(hi[a], to[a]);
     }
   }
+  // The box grown by by[a] voxels along each axis a, cut to a grid of `dims`.
+  Box grownWithin(const Index3& by, const Index3& dims) const {
+    Box b;
+    for (int a = 0; a < 3; ++a) {
+      b.lo[a] = std::max<int64_t>(0, lo[a] - by[a]);
+      b.hi[a] = std::min<int64_t>(dims[a] - 1, hi[a] + by[a]);
+    }
+    return b;
+  }
 };
 
 // The box of the voxels whose value `in` accepts (holdsNothing() when there are none).

@@ -221,14 +221,12 @@ Result<std::vector<Bubble>> suggestBubbles(const image::FloatVolume& probability
   // round it, the closing's erosion sees no voxel the margin cut off and every voxel on the margin's
   // faces is background deeper than cavity_mm, open as the faces of an ROI inside the scan are.
   const Geometry& g = probability.geom;
-  image::Box box = image::boundsOf(probability, [](float v) { return v > 0; });
-  if (box.holdsNothing()) return std::vector<Bubble>{};
+  const image::Box found = image::boundsOf(probability, [](float v) { return v > 0; });
+  if (found.holdsNothing()) return std::vector<Bubble>{};
   const double marginMm = p.neckRatio > 0 ? p.cavityMm + 2 * p.wrapMm : 0;
-  for (int a = 0; a < 3; ++a) {
-    const int64_t margin = int64_t(std::ceil(marginMm / g.spacing[a])) + 2;
-    box.lo[a] = std::max<int64_t>(0, box.lo[a] - margin);
-    box.hi[a] = std::min<int64_t>(g.dims[a] - 1, box.hi[a] + margin);
-  }
+  Index3 margin;
+  for (int a = 0; a < 3; ++a) margin[a] = int64_t(std::ceil(marginMm / g.spacing[a])) + 2;
+  const image::Box box = found.grownWithin(margin, g.dims);
   if (box.size() == g.dims) return suggestIn(probability, shift, scanDims, p, seeded, ctx, focus);
   const Index3 first{shift[0] + box.lo[0], shift[1] + box.lo[1], shift[2] + box.lo[2]};
   return suggestIn(image::crop(probability, box), first, scanDims, p, seeded, ctx, focus);

@@ -54,12 +54,10 @@ Result<int64_t> trimEdges(image::LabelVolume& labels, const image::ScanVolume& s
   const int64_t layers = int64_t(std::floor(p.depthMm / finest + 1e-3));
   if (found.holdsNothing() || p.fraction == 0 || layers == 0) return int64_t(0);
   // The bones' box, grown by the neighbourhood's reach so that every label voxel sees all of it.
-  Index3 h, lo, n;
-  for (int a = 0; a < 3; ++a) {
-    h[a] = int64_t(std::floor(p.reachMm / g.spacing[a] + 1e-3));
-    lo[a] = std::max<int64_t>(0, found.lo[a] - h[a]);
-    n[a] = std::min<int64_t>(g.dims[a] - 1, found.hi[a] + h[a]) - lo[a] + 1;
-  }
+  Index3 h;
+  for (int a = 0; a < 3; ++a) h[a] = int64_t(std::floor(p.reachMm / g.spacing[a] + 1e-3));
+  const image::Box box = found.grownWithin(h, g.dims);
+  const Index3 lo = box.lo, n = box.size();
   auto global = [&](int64_t i, int64_t j, int64_t k) { return g.offset(lo[0] + i, lo[1] + j, lo[2] + k); };
   std::vector<int16_t> darkest, brightest;
   if (!tissues) {

@@ -221,14 +221,11 @@ Result<int64_t> solidify(image::LabelVolume& labels, uint8_t label, const Solidi
   const Geometry& g = labels.geom;
   const image::Box found = image::boundsOf(labels, [label](uint8_t v) { return v == label; });
   if (found.holdsNothing()) return int64_t(0);
-  const Index3 &lo = found.lo, &hi = found.hi;
   const bool withRim = p.rimMm > 0 && bright;
-  Box b;
-  for (int a = 0; a < 3; ++a) {
-    const int64_t pad = int64_t(std::ceil((p.closingMm + (withRim ? p.rimMm : 0)) / g.spacing[a])) + 1;
-    b.lo[a] = std::max<int64_t>(0, lo[a] - pad);
-    b.n[a] = std::min<int64_t>(g.dims[a] - 1, hi[a] + pad) - b.lo[a] + 1;
-  }
+  Index3 pad;
+  for (int a = 0; a < 3; ++a) pad[a] = int64_t(std::ceil((p.closingMm + (withRim ? p.rimMm : 0)) / g.spacing[a])) + 1;
+  const image::Box grown = found.grownWithin(pad, g.dims);
+  const Box b{grown.lo, grown.size()};
   auto global = [&](int64_t o) {
     const int64_t i = o % b.n[0], j = (o / b.n[0]) % b.n[1], k = o / (b.n[0] * b.n[1]);
     return g.offset(b.lo[0] + i, b.lo[1] + j, b.lo[2] + k);

@@ -5,6 +5,9 @@
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
+#include <QIcon>
+#include <QMenu>
+#include <QPixmap>
 #include <QPushButton>
 #include <QSpinBox>
 #include <QTableWidget>
@@ -35,10 +38,28 @@ LabelPanel::LabelPanel(QWidget* parent) : QWidget(parent), table_(segmentation::
   auto* add = new QPushButton(tr("Add label"));
   add->setToolTip(tr("A new label with the next free value"));
   connect(add, &QPushButton::clicked, this, &LabelPanel::addLabel);
+  merge_ = new QPushButton(tr("Merge into"));
+  merge_->setObjectName("merge-label");
+  merge_->setToolTip(tr("The active label's voxels and bubbles become the label chosen here (one bone that took two "
+                        "labels, as suggested bubbles may give a long bone), undoable"));
+  auto* into = new QMenu(merge_);
+  into->setObjectName("merge-label-menu");
+  merge_->setMenu(into);
+  connect(into, &QMenu::aboutToShow, this, [this, into] {
+    into->clear();
+    const uint8_t active = activeLabel();
+    for (const auto& l : table_.labels)
+      if (l.value != active) {
+        QPixmap swatch(12, 12);
+        swatch.fill(QColor(l.color[0], l.color[1], l.color[2]));
+        into->addAction(QIcon(swatch), QString::fromStdString(l.name), this, [this, v = l.value] { emit mergeRequested(v); });
+      }
+  });
   drawOver_ = new QComboBox;
   drawOver_->setObjectName("draw-over");
   drawOver_->setToolTip(tr("Draw over: which voxels painting, polygons and Finish may change"));
   row->addWidget(add);
+  row->addWidget(merge_);
   row->addWidget(new QLabel(tr("Draw over")));
   row->addWidget(drawOver_, 1);
   layout->addLayout(row);

@@ -2,8 +2,8 @@
 // The label list (the seven bones by default, in distinct colours): the active label is the
 // selected row; each has a visibility box, a colour (double-click to change it), an editable name
 // and an opacity, and with reference labels loaded its Dice against them. Add creates the next
-// label. The draw-over rule decides which voxels painting may change: all, unlabeled only, or one
-// chosen label.
+// label; Merge into gives the active label's voxels and bubbles to another. The draw-over rule
+// decides which voxels painting may change: all, unlabeled only, or one chosen label.
 #include <QWidget>
 #include <map>
 
@@ -12,6 +12,7 @@
 
 class QTableWidget;
 class QComboBox;
+class QPushButton;
 
 namespace osteo::app {
 
@@ -32,6 +33,7 @@ class LabelPanel : public QWidget {
   void setDrawRule(const segmentation::DrawRule& r);
   QTableWidget* tableWidget() const { return list_; }
   QComboBox* drawOverBox() const { return drawOver_; }
+  QPushButton* mergeButton() const { return merge_; }
   uint8_t addLabel();  // the value added, 0 when all 255 are used
   void setColour(int row, const QColor& c);
 
@@ -39,6 +41,7 @@ class LabelPanel : public QWidget {
   void tableChanged();  // names, colours, visibility, opacity, labels added
   void activeChanged();
   void drawRuleChanged();
+  void mergeRequested(uint8_t into);  // the active label into label `into`
 
  private:
   void refresh();
@@ -48,6 +51,7 @@ class LabelPanel : public QWidget {
   std::map<uint8_t, double> dice_;
   QTableWidget* list_ = nullptr;
   QComboBox* drawOver_ = nullptr;
+  QPushButton* merge_ = nullptr;
   bool refreshing_ = false;
 };
 

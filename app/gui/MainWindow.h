@@ -144,6 +144,7 @@ class MainWindow : public QMainWindow {
   void suggestBubbles();       // a job: one bubble per unseeded bone of the ROI, added to the bubbles
   // The active label's voxels above the crosshair's axial plane become a new label: one undoable edit.
   void splitActiveLabelAbove();
+  void mergeActiveLabelInto(uint8_t into);
   // A job: where labels touch, the boundary moves to the neck between them (one undoable edit).
   void splitJoints();
   // A job: every label's partial-volume halo trimmed against the scan (one undoable edit).

@@ -96,6 +96,7 @@ void MainWindow::buildSegmentationDocks() {
   });
   connect(labelPanel_, &LabelPanel::activeChanged, this, [this] { settingsTimer_->start(); });
   connect(labelPanel_, &LabelPanel::drawRuleChanged, this, [this] { settingsTimer_->start(); });
+  connect(labelPanel_, &LabelPanel::mergeRequested, this, &MainWindow::mergeActiveLabelInto);
   connect(toolPanel_, &ToolPanel::toolChanged, this, &MainWindow::showActiveTool);
   connect(toolPanel_, &ToolPanel::brushChanged, this, &MainWindow::updateBrushOutline);
   // Tool keys wherever the focus is (a spin box included), except while typing in a text field.
@@ -547,6 +548,37 @@ void MainWindow::splitActiveLabelAbove() {
   const int64_t n = int64_t(voxels.size());
   if (const uint8_t next = moveToNewLabel(voxels, label, tr("Split above slice %1").arg(plane)))
     statusBar()->showMessage(tr("%1 voxels above slice %2 are now label %3").arg(n).arg(plane).arg(next), 5000);
+}
+
+void MainWindow::mergeActiveLabelInto(uint8_t into) {
+  const uint8_t from = labelPanel_->activeLabel();
+  if (!doc_.volume() || from == 0 || into == 0 || from == into) return;
+  const segmentation::LabelDelta delta =
+      doc_.labels() ? segmentation::LabelDelta::relabel(*doc_.labels(), from, into) : segmentation::LabelDelta{};
+  auto bubbles = bubbles_;
+  int moved = 0;
+  for (auto& b : bubbles)
+    if (b.label == from) b.label = into, ++moved;
+  auto nameOf = [this](uint8_t v) {
+    const auto l = labelPanel_->table().find(v);
+    return l ? QString::fromStdString(l->name) : tr("label %1").arg(v);
+  };
+  const QString name = nameOf(from), target = nameOf(into);
+  if (delta.empty() && moved == 0) {
+    statusBar()->showMessage(tr("%1 has no voxel and no bubble to merge").arg(name), 4000);
+    return;
+  }
+  // One undo step: the voxels (an edit of the document) and the bubbles (settings) together.
+  const QString what = tr("Merge %1 into %2").arg(name, target);
+  undo_->beginMacro(what);
+  commitLabelEdit(delta, false, what);
+  if (moved) {
+    newBubbleGesture();
+    setBubbles(std::move(bubbles), selectedBubble_);
+  }
+  undo_->endMacro();
+  labelPanel_->setActiveLabel(into);
+  statusBar()->showMessage(tr("%1 merged into %2: %3 voxels, bubbles: %4").arg(name, target).arg(delta.voxels()).arg(moved), 5000);
 }
 
 uint8_t MainWindow::moveToNewLabel(const std::vector<int64_t>& voxels, uint8_t from, const QString& what) {

@@ -42,6 +42,23 @@ LabelDelta LabelDelta::fromChanges(std::vector<Change> changes) {
   return d;
 }
 
+LabelDelta LabelDelta::relabel(const image::LabelVolume& labels, uint8_t from, uint8_t into) {
+  LabelDelta d;
+  if (from == into) return d;
+  const int64_t n = int64_t(labels.data.size());
+  for (int64_t o = 0; o < n;) {
+    if (labels.data[size_t(o)] != from) {
+      ++o;
+      continue;
+    }
+    int64_t end = o + 1;
+    while (end < n && labels.data[size_t(end)] == from && end - o < INT32_MAX) ++end;
+    d.runs_.push_back({o, int32_t(end - o), from, into});
+    o = end;
+  }
+  return d;
+}
+
 void LabelDelta::apply(image::LabelVolume& labels) const {
   for (const LabelRun& r : runs_) std::fill_n(labels.data.begin() + r.start, r.length, r.after);
 }

@@ -45,6 +45,8 @@ class LabelDelta {
     uint8_t before, after;
   };
   static LabelDelta fromChanges(std::vector<Change> changes);
+  // Every voxel of label `from` becomes `into`: two labels merged into one bone.
+  static LabelDelta relabel(const image::LabelVolume& labels, uint8_t from, uint8_t into);
 
   void apply(image::LabelVolume& labels) const;
   void revert(image::LabelVolume& labels) const;

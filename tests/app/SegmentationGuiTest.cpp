@@ -845,6 +845,72 @@ class SegmentationGuiTest : public QObject {
     QCOMPARE(count(*window_->labels(), 6), painted);
   }
 
+  // Merge into: one bone painted as two labels (as suggested bubbles may give a long bone), each with a
+  // bubble; the second picked in the list, merged into the first from the button's menu: its voxels and
+  // its bubble are the first's, in one undo step.
+  void mergeIntoJoinsTwoLabelsOfOneBone() {
+    SliceView* axial = window_->sliceView(0);
+    raise(window_.get(), "labels");
+    QTableWidget* list = window_->labelPanel()->tableWidget();
+    auto pickRow = [&](uint8_t value) {
+      const auto& labels = window_->labelPanel()->table().labels;
+      const int row = int(std::find_if(labels.begin(), labels.end(), [&](const auto& l) { return l.value == value; }) - labels.begin());
+      QTest::mouseClick(list->viewport(), Qt::LeftButton, {}, list->visualItemRect(list->item(row, 2)).center());
+      QCOMPARE(window_->labelPanel()->activeLabel(), value);
+    };
+    click(window_->toolPanel()->button("tool-brush"));
+    for (const uint8_t label : {uint8_t(6), uint8_t(7)}) {
+      pickRow(label);
+      for (int64_t k = label == 6 ? 40 : 43; k < (label == 6 ? 43 : 46); ++k) {
+        goToAxialSlice(k);
+        drag(axial, {axial->widgetPoint(60, 64), axial->widgetPoint(68, 64)});
+      }
+    }
+    const int64_t six = count(*window_->labels(), 6), seven = count(*window_->labels(), 7);
+    QVERIFY(six > 0 && seven > 0);
+    const std::vector<segmentation::Bubble> placed{{{64, 64, 41}, 2.0, 6}, {{64, 64, 44}, 2.0, 7}};
+    window_->setBubbles(placed, -1);
+    auto* merge = window_->labelPanel()->mergeButton();
+    QVERIFY(merge && !merge->toolTip().isEmpty());
+    // The menu lists every other label; clicking tibia merges the active fibula into it.
+    QStringList offered;
+    QTimer::singleShot(0, this, [&] {
+      auto* menu = qobject_cast<QMenu*>(QApplication::activePopupWidget());
+      QVERIFY(menu);
+      QAction* tibia = nullptr;
+      for (QAction* a : menu->actions()) {
+        offered << a->text();
+        if (a->text() == "tibia") tibia = a;
+      }
+      QVERIFY(tibia);
+      QTest::qWait(50);
+      screenshot(menu, "segmentation-merge-menu");
+      QTest::mouseClick(menu, Qt::LeftButton, {}, menu->actionGeometry(tibia).center());
+    });
+    click(merge);
+    QTRY_VERIFY_WITH_TIMEOUT(!QApplication::activePopupWidget(), 5000);
+    QVERIFY(!offered.contains("fibula") && offered.contains("femur"));
+    QCOMPARE(count(*window_->labels(), 7), int64_t(0));
+    QCOMPARE(count(*window_->labels(), 6), six + seven);
+    QCOMPARE(window_->bubbles()[1].label, uint8_t(6));
+    QCOMPARE(window_->bubbles()[0], placed[0]);
+    QCOMPARE(window_->labelPanel()->activeLabel(), uint8_t(6));
+    QCOMPARE(window_->undoStack()->undoText(), QString("Merge fibula into tibia"));
+    goToAxialSlice(44);
+    QTest::qWait(100);
+    screenshot(window_.get(), "segmentation-merged-labels");
+    // One Ctrl+Z brings back both the voxels and the bubble; Ctrl+Shift+Z merges them again.
+    window_->activateWindow();
+    QVERIFY(QTest::qWaitForWindowActive(window_.get()));
+    QTest::keyClick(axial, Qt::Key_Z, Qt::ControlModifier);
+    QCOMPARE(count(*window_->labels(), 7), seven);
+    QCOMPARE(count(*window_->labels(), 6), six);
+    QCOMPARE(window_->bubbles(), placed);
+    QTest::keyClick(axial, Qt::Key_Z, Qt::ControlModifier | Qt::ShiftModifier);
+    QCOMPARE(count(*window_->labels(), 7), int64_t(0));
+    QCOMPARE(window_->bubbles()[1].label, uint8_t(6));
+  }
+
   // Suggest bubbles: one in each bone of the phantom, each inside its bone and with a label of its own,
   // added to the list; a bone that holds a bubble gets none; unticked, every bubble the active label.
   void suggestBubblesPlacesOneInEachBone() {

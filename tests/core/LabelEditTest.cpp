@@ -1,6 +1,7 @@
 // Label-map edits (deltas, strokes, draw-over rules), brush footprints, polygon fill and the filter chain.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "image/SliceWise.h"
@@ -39,6 +40,28 @@ TEST(LabelEdit, DeltaRevertsAndReappliesExactly) {
   EXPECT_TRUE(*back == d);
   EXPECT_FALSE(segmentation::LabelDelta::fromJson({0, 5, 0, 1, 2, 1, 0, 1}, 100));  // overlapping runs
   EXPECT_FALSE(segmentation::LabelDelta::fromJson({95, 10, 0, 1}, 100));           // past the end
+}
+
+TEST(LabelEdit, RelabelMergesOneLabelIntoAnotherAndRevertsExactly) {
+  image::LabelVolume a(grid(20));
+  std::mt19937 rng(5);
+  for (auto& v : a.data) v = uint8_t(rng() % 4);
+  const auto d = segmentation::LabelDelta::relabel(a, 2, 3);
+  EXPECT_EQ(d.voxels(), std::count(a.data.begin(), a.data.end(), uint8_t(2)));
+  EXPECT_TRUE(d == segmentation::LabelDelta::between(a, [&] {
+    image::LabelVolume b = a;
+    std::replace(b.data.begin(), b.data.end(), uint8_t(2), uint8_t(3));
+    return b;
+  }()));
+  image::LabelVolume x = a;
+  d.apply(x);
+  EXPECT_EQ(std::count(x.data.begin(), x.data.end(), uint8_t(2)), 0);
+  EXPECT_EQ(std::count(x.data.begin(), x.data.end(), uint8_t(3)),
+            std::count(a.data.begin(), a.data.end(), uint8_t(2)) + std::count(a.data.begin(), a.data.end(), uint8_t(3)));
+  d.revert(x);
+  EXPECT_EQ(x.data, a.data);
+  EXPECT_TRUE(segmentation::LabelDelta::relabel(a, 2, 2).empty());
+  EXPECT_TRUE(segmentation::LabelDelta::relabel(a, 9, 1).empty());  // a label with no voxel
 }
 
 TEST(LabelEdit, StrokeFollowsTheDrawOverRule) {

@@ -875,14 +875,17 @@ class SegmentationGuiTest : public QObject {
     // The menu lists every other label; clicking tibia merges the active fibula into it.
     QStringList offered;
     QTimer::singleShot(0, this, [&] {
+      QTRY_VERIFY(qobject_cast<QMenu*>(QApplication::activePopupWidget()));
       auto* menu = qobject_cast<QMenu*>(QApplication::activePopupWidget());
-      QVERIFY(menu);
       QAction* tibia = nullptr;
       for (QAction* a : menu->actions()) {
         offered << a->text();
         if (a->text() == "tibia") tibia = a;
       }
-      QVERIFY(tibia);
+      if (!tibia) {  // the checks below fail, and the menu does not hang the test
+        menu->close();
+        return;
+      }
       QTest::qWait(50);
       screenshot(menu, "segmentation-merge-menu");
       QTest::mouseClick(menu, Qt::LeftButton, {}, menu->actionGeometry(tibia).center());

@@ -1,10 +1,12 @@
 #include "CommandSupport.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
 #include <sstream>
+#include <vector>
 
 #include "base/Guard.h"
 #include "base/JsonText.h"
@@ -17,6 +19,29 @@ namespace osteo::cli {
 namespace fs = std::filesystem;
 
 namespace {
+
+// One row per label, one column per stage that changed the labels: how each step moved each bone.
+void printDiceAfterEachStage(const nlohmann::json& report) {
+  std::vector<const nlohmann::json*> scored;
+  for (const auto& s : report.at("stages"))
+    if (s.contains("dice_per_label")) scored.push_back(&s);
+  auto width = [](const nlohmann::json* s) { return int(std::max<size_t>(6, s->at("stage").get<std::string>().size())); };
+  std::printf("Dice per label after each stage, against the truth:\n%5s  %-16s", "label", "name");
+  for (const auto* s : scored) std::printf(" %*s", width(s), s->at("stage").get<std::string>().c_str());
+  std::printf("\n");
+  for (const auto& l : report.at("dice_per_label")) {
+    const std::string key = std::to_string(l.at("label").get<int>());
+    std::printf("%5s  %-16s", key.c_str(), l.at("name").get<std::string>().c_str());
+    for (const auto* s : scored) {
+      const auto& d = s->at("dice_per_label");
+      if (d.contains(key))
+        std::printf(" %*.3f", width(s), d.at(key).get<double>());
+      else
+        std::printf(" %*s", width(s), "-");
+    }
+    std::printf("\n");
+  }
+}
 
 void printReport(const nlohmann::json& report) {
   std::printf("%-20s %9s %10s  %s\n", "stage", "seconds", "peak MB", "result");
@@ -52,6 +77,7 @@ void printReport(const nlohmann::json& report) {
   }
   std::printf("\n");
   if (report.contains("dice")) std::printf("Dice against the truth: %.4f\n", report.at("dice").get<double>());
+  if (report.contains("dice_per_label")) printDiceAfterEachStage(report);
   for (const auto& s : report.at("stages")) {
     const std::string stage = s.at("stage");
     if (stage == "surface") {
@@ -217,6 +243,7 @@ int execute(pipeline::Recipe recipe, const Args& a, io::LabelMap* labels, FileSe
   FileSet& outputs = staged ? *staged : own;
   auto options = runOptions();
   options.outputs = &outputs;
+  if (truth) options.truth = &*truth;
   TaskContext ctx;
   auto result = pipeline::runRecipe(recipe, options, ctx, nullptr, labels);
   if (!result) return fail(result.error());

@@ -413,12 +413,8 @@ int dicePerLabelCommand(const io::LabelMap& x, const io::LabelMap& y) {
   if (!all) return fail(all.error());
   std::printf("%5s  %-16s %8s %12s %12s\n", "label", "name", "dice", "voxels A", "voxels B");
   double sum = 0;
-  const auto bones = segmentation::LabelTable::bones();
   for (const auto& o : *all) {
-    auto l = x.table.find(o.label);
-    if (!l) l = y.table.find(o.label);
-    if (!l) l = bones.find(o.label);
-    const std::string name = l ? l->name : "label " + std::to_string(o.label);
+    const std::string name = segmentation::nameOf(o.label, x.table, y.table);
     std::printf("%5d  %-16s %8.4f %12lld %12lld\n", o.label, name.c_str(), o.dice(), (long long)o.voxelsA, (long long)o.voxelsB);
     sum += o.dice();
   }

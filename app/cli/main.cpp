@@ -40,6 +40,8 @@ const char* kUsage = R"(usage: osteomesh-cli COMMAND [ARGS]
       --split-joints: where labels touch, the boundary moves to the bone's narrowest neck between them.
       --strokes: a random forest trained on painted strokes (1 = bone, 2 = not bone) gives the bone
       probability map instead of the thresholds (classify).
+      --truth: the Dice of --truth-label (default the recipe's label), and of every label after each
+      stage that changes the labels (a table, and dice_per_label in the report).
   mesh LABELS --out DIR [--label N[,M...] | --all-labels] [--surface smooth|sds|sqcs] [--preset BONE] [--tet-size MM]
           [--quality Q] [--formats {formats}] [--materials homogeneous|hu
           --scan SCAN] [--name NAME] [--quadratic] [--no-tets] [--report REPORT.json]

@@ -405,6 +405,19 @@ Result<io::Scan> readRecipeScan(const Recipe& recipe, TaskContext& ctx) {
   return io::readScan(recipe.scan, recipe.seriesUid, ctx);
 }
 
+// The stages after which the labels may differ: each is scored against a truth.
+bool changesLabels(const Stage& s) {
+  return std::holds_alternative<segmentation::SnakeParams>(s) || std::holds_alternative<segmentation::HoleFillParams>(s) ||
+         std::holds_alternative<segmentation::SolidifyParams>(s) || std::holds_alternative<segmentation::EdgeTrimParams>(s) ||
+         std::holds_alternative<segmentation::JointSplitParams>(s) || std::holds_alternative<segmentation::ComponentsParams>(s);
+}
+
+nlohmann::json diceByLabel(const std::vector<LabelOverlap>& overlaps) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& o : overlaps) j[std::to_string(o.label)] = o.dice();
+  return j;
+}
+
 }  // namespace
 
 nlohmann::json scanInfoToJson(const io::ScanInfo& i) {
@@ -480,6 +493,8 @@ Result<SegmentResult> runRecipe(const Recipe& recipe, const RunOptions& options,
     if (auto gaps = io::refuseGaps(st.scan.info); !gaps) return gaps.error();
     st.fullGrid = st.scan.volume.geom;
   }
+  if (options.truth && !options.truth->labels.geom.sameGrid(st.fullGrid))
+    return badInput("the truth label map is not on the scan's grid");
   const nlohmann::json scanJson = scanInfoToJson(st.scan.info);
   st.roi = {{0, 0, 0}, {st.fullGrid.dims[0] - 1, st.fullGrid.dims[1] - 1, st.fullGrid.dims[2] - 1}};
 
@@ -497,6 +512,8 @@ Result<SegmentResult> runRecipe(const Recipe& recipe, const RunOptions& options,
     rec["seconds"] = std::chrono::duration<double>(Clock::now() - s0).count();
     rec["peak_rss_mb"] = mb(peakResidentBytes());
     rec["result"] = std::move(outcome).value();
+    if (options.truth && st.mask && changesLabels(stage))
+      rec["dice_per_label"] = diceByLabel(dicePerLabelAt(*st.mask, st.roi.lo, options.truth->labels));
     stages.push_back(std::move(rec));
   }
   if (!st.mask && !st.surfaces)
@@ -519,6 +536,16 @@ Result<SegmentResult> runRecipe(const Recipe& recipe, const RunOptions& options,
     out.report["label_voxels"] = countValue<uint8_t>(out.labels, recipe.label.value);
     out.report["voxels_per_label"] = voxelsPerLabel(out.labels);
     out.table = st.table;
+    if (options.truth) {
+      nlohmann::json scored = nlohmann::json::array();
+      for (const auto& o : dicePerLabelAt(out.labels, {0, 0, 0}, options.truth->labels))
+        scored.push_back({{"label", o.label},
+                          {"name", segmentation::nameOf(o.label, out.table, options.truth->table)},
+                          {"dice", o.dice()},
+                          {"voxels", o.voxelsA},
+                          {"truth_voxels", o.voxelsB}});
+      out.report["dice_per_label"] = std::move(scored);
+    }
   }
   return out;
 }
@@ -538,16 +565,27 @@ Result<double> dice(const image::LabelVolume& x, uint8_t a, const image::LabelVo
 
 Result<std::vector<LabelOverlap>> dicePerLabel(const image::LabelVolume& x, const image::LabelVolume& y) {
   if (!x.geom.sameGrid(y.geom)) return badInput("dice: the label maps are on different grids");
+  auto out = dicePerLabelAt(x, {0, 0, 0}, y);
+  if (out.empty()) return badInput("dice: neither label map holds a label");
+  return out;
+}
+
+std::vector<LabelOverlap> dicePerLabelAt(const image::LabelVolume& x, const Index3& at, const image::LabelVolume& y) {
   std::array<int64_t, 256> inA{}, inB{}, both{};
-  for (size_t i = 0; i < x.data.size(); ++i) {
-    ++inA[x.data[i]];
-    ++inB[y.data[i]];
-    if (x.data[i] == y.data[i]) ++both[x.data[i]];
-  }
+  for (uint8_t v : y.data) ++inB[v];
+  const Index3 d = x.geom.dims;
+  for (int64_t k = 0; k < d[2]; ++k)
+    for (int64_t j = 0; j < d[1]; ++j) {
+      const uint8_t* a = x.data.data() + d[0] * (j + d[1] * k);
+      const uint8_t* b = y.data.data() + y.geom.offset(at[0], at[1] + j, at[2] + k);
+      for (int64_t i = 0; i < d[0]; ++i) {
+        ++inA[a[i]];
+        if (a[i] == b[i]) ++both[a[i]];
+      }
+    }
   std::vector<LabelOverlap> out;
   for (int v = 1; v < 256; ++v)
     if (inA[size_t(v)] || inB[size_t(v)]) out.push_back({uint8_t(v), inA[size_t(v)], inB[size_t(v)], both[size_t(v)]});
-  if (out.empty()) return badInput("dice: neither label map holds a label");
   return out;
 }
 

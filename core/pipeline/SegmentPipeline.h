@@ -21,6 +21,10 @@ struct RunOptions {
   // Where export stages stage their files, for the caller to commit with its own outputs; without
   // it each export is committed when its stage ends.
   FileSet* outputs = nullptr;
+  // A reference label map on the scan's grid: after each stage that changes the labels, the Dice of
+  // every label against it goes into that stage's report (dice_per_label), and the last stage's,
+  // with the labels' names and voxel counts, into the report's dice_per_label.
+  const io::LabelMap* truth = nullptr;
 };
 
 struct SegmentResult {
@@ -44,6 +48,9 @@ struct LabelOverlap {
   double dice() const { return voxelsA + voxelsB ? 2.0 * double(both) / double(voxelsA + voxelsB) : 0.0; }
 };
 Result<std::vector<LabelOverlap>> dicePerLabel(const image::LabelVolume& x, const image::LabelVolume& y);
+// The same with `x` a box of y's grid whose first voxel is y's voxel `at`: y's voxels outside the box
+// count as x's background.
+std::vector<LabelOverlap> dicePerLabelAt(const image::LabelVolume& x, const Index3& at, const image::LabelVolume& y);
 
 nlohmann::json scanInfoToJson(const io::ScanInfo& info);
 

@@ -56,4 +56,10 @@ LabelTable tableFor(const std::vector<uint8_t>& values, const LabelTable& given)
   return out;
 }
 
+std::string nameOf(uint8_t value, const LabelTable& first, const LabelTable& second) {
+  auto l = first.find(value);
+  if (!l) l = second.find(value);
+  return tableFor({value}, l ? LabelTable{{*l}} : LabelTable{}).labels[0].name;
+}
+
 }  // namespace osteo::segmentation

@@ -36,6 +36,8 @@ struct LabelTable {
 std::vector<uint8_t> labelsIn(const image::LabelVolume& labels);
 // A table naming `values`: each from `given` if it has it, else from the bones' table, else "label N".
 LabelTable tableFor(const std::vector<uint8_t>& values, const LabelTable& given);
+// The name of `value`: first's, else second's, else the bones' table's, else "label N".
+std::string nameOf(uint8_t value, const LabelTable& first, const LabelTable& second);
 
 void to_json(nlohmann::json& j, const LabelTable& t);
 void from_json(const nlohmann::json& j, LabelTable& t);

@@ -305,6 +305,73 @@ TEST_F(CliPhantom, DiceWithoutALabelReportsEveryLabelAtOnce) {
   EXPECT_NE(r.out.find("mean Dice of 2 labels: 1.0000"), std::string::npos) << r.out;
 }
 
+// With a truth, every label is scored after each stage that changes the labels (the report's
+// dice_per_label per stage, the last with names and counts, and a table on stdout): how each step
+// moved each bone. The tibia from the recipe's bubbles, the fibula from three on its cortex.
+TEST_F(CliPhantom, TruthScoresEveryLabelAfterEachStage) {
+  auto truth = io::readLabelMap(file("phantom-truth.nii.gz"));
+  auto scan = io::readImage<float>(file("phantom.nii.gz"));
+  ASSERT_TRUE(truth && scan);
+  std::string bubbles;  // --bubble replaces the recipe's bubbles: the tibia's given again
+  const auto recipe = readJson(file("phantom-recipe.json"));
+  for (const auto& s : recipe["stages"])
+    if (s["stage"] == "region_competition")
+      for (const auto& b : s["params"]["bubbles"])
+        bubbles += " --bubble " + std::to_string(b["center"][0].get<int>()) + "," + std::to_string(b["center"][1].get<int>()) +
+                   "," + std::to_string(b["center"][2].get<int>()) + "," + std::to_string(b["radius_mm"].get<double>());
+  const Index3 d = truth->labels.geom.dims;
+  int64_t fibulaVoxels = 0;
+  for (uint8_t v : truth->labels.data) fibulaVoxels += v == 7;
+  for (int64_t k : {d[2] / 4, d[2] / 2, 3 * d[2] / 4}) {
+    bool placed = false;
+    for (int64_t j = 0; j < d[1] && !placed; ++j)
+      for (int64_t i = 0; i < d[0] && !placed; ++i)
+        if (truth->labels.at(i, j, k) == 7 && scan->at(i, j, k) > 1000) {
+          bubbles += " --bubble " + std::to_string(i) + "," + std::to_string(j) + "," + std::to_string(k) + ",3,7";
+          placed = true;
+        }
+    ASSERT_TRUE(placed) << k;
+  }
+  auto r = cli("segment " + file("phantom.nii.gz") + " --recipe " + file("phantom-recipe.json") + bubbles +
+               " --solidify --out " + file("scored.nii.gz") + " --truth " + file("phantom-truth.nii.gz") + " --report " +
+               file("scored.json"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto report = readJson(file("scored.json"));
+  std::vector<std::string> scored;
+  nlohmann::json last;
+  for (const auto& s : report["stages"])
+    if (s.contains("dice_per_label")) {
+      scored.push_back(s["stage"]);
+      last = s["dice_per_label"];
+      for (const char* label : {"6", "7"}) {
+        ASSERT_TRUE(last.contains(label)) << s["stage"] << " " << label;
+        EXPECT_GT(last[label].get<double>(), 0.1) << s["stage"] << " " << label;  // the snake grew each
+        EXPECT_LE(last[label].get<double>(), 1.0);
+      }
+    }
+  EXPECT_EQ(scored, (std::vector<std::string>{"region_competition", "fill_holes", "solidify", "components"}));
+  ASSERT_EQ(report["dice_per_label"].size(), 2u);
+  for (const auto& l : report["dice_per_label"]) {
+    const int label = l["label"];
+    EXPECT_EQ(l["name"], label == 6 ? "tibia" : "fibula");
+    EXPECT_DOUBLE_EQ(l["dice"].get<double>(), last[std::to_string(label)].get<double>());
+    if (label == 7) EXPECT_EQ(l["truth_voxels"].get<int64_t>(), fibulaVoxels);
+  }
+  EXPECT_DOUBLE_EQ(report["dice"].get<double>(), last["6"].get<double>());  // --truth-label: the recipe's label
+  EXPECT_GE(report["dice"].get<double>(), 0.95);
+  EXPECT_NE(r.out.find("Dice per label after each stage"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("fibula"), std::string::npos) << r.out;
+
+  // A truth on another grid is refused before any stage runs, and nothing is written.
+  const std::string other = file("other-grid.nii.gz");
+  image::LabelVolume small(Geometry{{4, 4, 4}, {1, 1, 1}, {0, 0, 0}});
+  ASSERT_TRUE(io::writeLabelMap({small, {}}, other));
+  expectBadInput(cli("segment " + file("phantom.nii.gz") + " --recipe " + file("phantom-recipe.json") + " --out " +
+                     file("refused.nii.gz") + " --truth " + other),
+                 "not on the scan's grid");
+  EXPECT_FALSE(fs::exists(file("refused.nii.gz")));
+}
+
 TEST_F(CliPhantom, SegmentAutoBubblesSeedsTheSnakeWithoutAnyBubbleGiven) {
   auto r = cli("segment " + file("phantom.nii.gz") + " --recipe " + file("phantom-recipe.json") +
                " --set 'region_competition.bubbles=[]' --auto-bubbles --set suggest_bubbles.max_bubbles=1 --out " +

@@ -48,10 +48,13 @@ std::map<std::string, BoneFigure> segmentNeck(const std::string& id, const test:
   for (const auto& b : nlohmann::json::parse(in)) names[b["value"].get<int>()] = b["name"];
   auto r = test::runCommand(std::string(OSTEO_CLI) + " segment " + kSeg + "/" + id + "-ct.nii.gz --preset neck-shoulder" +
                             test::bubbleArgs(test::bubblesInParts(ref->labels, 3)) + " --out " + dir.file("bones.nii.gz") + " --report " +
-                            dir.file("report.json"));
+                            dir.file("report.json") + " --truth " + kSeg + "/" + id + "-bones.nii.gz");
   EXPECT_EQ(r.status, 0) << r.err;
   if (r.status != 0) return {};
   EXPECT_NE(r.out.find(" label voxels in "), std::string::npos) << r.out;  // every bone counted, not C2's alone
+  const size_t steps = r.out.find("Dice per label after each stage");  // each bone before and after each step
+  EXPECT_NE(steps, std::string::npos) << r.out;
+  if (steps != std::string::npos) std::printf("%s %s", id.c_str(), r.out.substr(steps, r.out.find("wrote ", steps) - steps).c_str());
   std::ifstream rin(dir.file("report.json"));
   *seconds = nlohmann::json::parse(rin)["total_seconds"].get<double>();
   auto ours = io::readLabelMap(dir.file("bones.nii.gz"));

@@ -61,6 +61,13 @@ void printReport(const nlohmann::json& report) {
                      b.at("bubble").get<int>(), b.at("label").get<int>(), (long long)c[0].get<int64_t>(),
                      (long long)c[1].get<int64_t>(), (long long)c[2].get<int64_t>());
       }
+    if (stage == "region_competition" && s.contains("result") && s.at("result").contains("labels_grown_nothing"))
+      for (const auto& l : s.at("result").at("labels_grown_nothing"))
+        std::fprintf(stderr,
+                     "osteomesh-cli: warning: label %d grew nothing: its contour shrank away (bone thinner than its "
+                     "bubbles, or than the curvature weight lets a contour hold); place them where the bone is "
+                     "thickest, or lower region_competition.curvature\n",
+                     l.get<int>());
   }
   std::printf("total %.2f s, peak memory %.1f MB (%.2f x the grid as int16)", report.at("total_seconds").get<double>(),
               report.at("peak_rss_mb").get<double>(),

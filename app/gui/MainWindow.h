@@ -158,6 +158,7 @@ class MainWindow : public QMainWindow {
   // Voxels (offsets, all holding label `from`) moved into a new label, the active one from then on, in
   // one undoable edit named `what`; the new label's value, or 0 (said) when all 255 are used.
   uint8_t moveToNewLabel(const std::vector<int64_t>& voxels, uint8_t from, const QString& what);
+  QString labelName(uint8_t value) const;  // the label table's name, else "label N"
   // The classifier (MainWindowClassifier.cpp): the brush in the bone or the not-bone strokes' label
   // (the latter made on first use), training on the strokes inside the ROI (a job), and the not-bone
   // strokes erased (one undoable edit).

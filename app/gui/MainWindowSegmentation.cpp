@@ -39,6 +39,7 @@
 #include "segmentation/Brush.h"
 #include "segmentation/ConnectedComponents.h"
 #include "segmentation/HoleFill.h"
+#include "segmentation/LabelCompetition.h"
 
 namespace osteo::app {
 
@@ -499,7 +500,22 @@ void MainWindow::finishSnake() {
   view3d_->frameContent();  // the grown bone (or its ROI), while its contour is still shown
   // The contour is now the label: its overlay and surface go (the bubbles stay for another run).
   snakeSettingsChanged();
-  statusBar()->showMessage(tr("The contour set %1 voxels of its bubbles' labels").arg(n), 4000);
+  QStringList vanished;
+  for (uint8_t v : segmentation::labelsGrownNothing(*f.mask, bubbles_, snakePanel_->bubblesOffBone(), label))
+    vanished << labelName(v);
+  statusBar()->showMessage(
+      vanished.isEmpty()
+          ? tr("The contour set %1 voxels of its bubbles' labels").arg(n)
+          : tr("The contour set %1 voxels of its bubbles' labels; %2 grew nothing: its contour shrank away "
+               "(place its bubbles where the bone is thickest, or lower the curvature weight)")
+                .arg(n)
+                .arg(vanished.join(", ")),
+      vanished.isEmpty() ? 4000 : 10000);
+}
+
+QString MainWindow::labelName(uint8_t value) const {
+  const auto l = labelPanel_->table().find(value);
+  return l ? QString::fromStdString(l->name) : tr("label %1").arg(value);
 }
 
 // ---- label clean-up ----
@@ -559,11 +575,7 @@ void MainWindow::mergeActiveLabelInto(uint8_t into) {
   int moved = 0;
   for (auto& b : bubbles)
     if (b.label == from) b.label = into, ++moved;
-  auto nameOf = [this](uint8_t v) {
-    const auto l = labelPanel_->table().find(v);
-    return l ? QString::fromStdString(l->name) : tr("label %1").arg(v);
-  };
-  const QString name = nameOf(from), target = nameOf(into);
+  const QString name = labelName(from), target = labelName(into);
   if (delta.empty() && moved == 0) {
     statusBar()->showMessage(tr("%1 has no voxel and no bubble to merge").arg(name), 4000);
     return;

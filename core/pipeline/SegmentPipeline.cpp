@@ -297,6 +297,7 @@ struct Runner {
                           {"converged", status->converged},
                           {"contested_voxels", (*rc)->contested()},
                           {"bubbles_off_bone", offBone},
+                          {"labels_grown_nothing", segmentation::labelsGrownNothing(*st.mask, st.seeds, (*rc)->bubblesOffBone(), 0)},
                           {"voxels_per_label", voxelsPerLabel(*st.mask)}};
   }
   StageOutcome operator()(const segmentation::HoleFillParams&) {

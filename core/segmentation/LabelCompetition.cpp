@@ -6,6 +6,8 @@
 #include <limits>
 #include <thread>
 
+#include "segmentation/LabelTable.h"
+
 
 namespace osteo::segmentation {
 namespace {
@@ -192,6 +194,20 @@ image::LabelVolume LabelCompetition::labelsOn(const image::Box& box) const {
         }
         if (o) o = values_[o - 1];
       }
+  return out;
+}
+
+std::vector<uint8_t> labelsGrownNothing(const image::LabelVolume& grown, const std::vector<Bubble>& bubbles,
+                                        const std::vector<size_t>& offBone, uint8_t defaultLabel) {
+  const std::vector<uint8_t> present = labelsIn(grown);
+  std::vector<uint8_t> out;
+  for (size_t b = 0; b < bubbles.size(); ++b) {
+    const uint8_t l = bubbles[b].label ? bubbles[b].label : defaultLabel;
+    if (std::find(offBone.begin(), offBone.end(), b) == offBone.end() &&
+        !std::binary_search(present.begin(), present.end(), l) && std::find(out.begin(), out.end(), l) == out.end())
+      out.push_back(l);
+  }
+  std::sort(out.begin(), out.end());
   return out;
 }
 

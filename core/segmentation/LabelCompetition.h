@@ -64,4 +64,11 @@ class LabelCompetition {
   std::vector<size_t> offBone_;
 };
 
+// The labels a bubble on bone seeded (bubbles carrying none: `defaultLabel`) that `grown`, the run's
+// labels, lacks: each contour shrank away (bubbles wider than the cortex they sit on, or a cortex
+// thinner than the curvature weight lets a contour hold). Bubbles on no bone (`offBone`) are
+// reported as such, not here.
+std::vector<uint8_t> labelsGrownNothing(const image::LabelVolume& grown, const std::vector<Bubble>& bubbles,
+                                        const std::vector<size_t>& offBone, uint8_t defaultLabel);
+
 }  // namespace osteo::segmentation

@@ -187,6 +187,39 @@ class SegmentationGuiTest : public QObject {
     QTRY_VERIFY(!list->item(0)->text().contains("on no bone") && !list->item(1)->text().contains("on no bone"));
   }
 
+  // Bubbles of 2 mm on the tibia's cortex and on the fibula's thinner one: the fibula's contour
+  // grows a little, then shrinks away (its cortex thinner than the curvature weight lets a contour
+  // hold); Finish writes the tibia and names the label that grew nothing.
+  void finishNamesALabelWhoseContourShrankAway() {
+    const auto ph = phantom::makeLimbPhantom({});
+    setLowerThreshold(650);
+    raise(window_.get(), "snake");
+    typeIntoSpinBox(window_.get(), "bubble-radius", 2);
+    raise(window_.get(), "labels");
+    click(window_->toolPanel()->button("tool-bubble"));
+    SliceView* axial = window_->sliceView(0);
+    for (const auto& [b, label] : {std::pair{ph.tibiaBubbles[0], phantom::kTibiaLabel}, std::pair{ph.fibulaBubbles[0], phantom::kFibulaLabel}}) {
+      window_->labelPanel()->setActiveLabel(label);  // the bubbles carry the active label
+      goToAxialSlice(b.center[2]);
+      QTest::mouseClick(axial, Qt::LeftButton, {}, axial->widgetPoint(double(b.center[0]), double(b.center[1])).toPoint());
+    }
+    QCOMPARE(window_->bubbles().size(), size_t(2));
+    QCOMPARE(window_->bubbles()[1].label, phantom::kFibulaLabel);
+    QCOMPARE(window_->bubbles()[1].radiusMm, 2.0);
+    QListWidget* list = window_->snakePanel()->bubbleList();
+    QVERIFY2(!list->item(1)->text().contains("on no bone"), qPrintable(list->item(1)->text()));  // on bone
+    raise(window_.get(), "snake");
+    window_->snakePanel()->findChild<QSpinBox*>()->setValue(300);
+    click(window_->snakePanel()->stepButton());
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->snakeRunner()->running() && window_->snakeRunner()->latest().status.iterations == 300, 60000);
+    click(window_->snakePanel()->finishButton());
+    QVERIFY(count(*window_->labels(), phantom::kTibiaLabel) > 1000);
+    QCOMPARE(count(*window_->labels(), phantom::kFibulaLabel), int64_t(0));
+    const QString message = window_->statusBar()->currentMessage();
+    QVERIFY2(message.contains("fibula grew nothing: its contour shrank away"), qPrintable(message));
+    screenshot(window_.get(), "segmentation-label-grew-nothing");
+  }
+
   void pauseAndRewindRestoreTheExactBubbleState() {
     const auto ph = phantom::makeLimbPhantom({});
     setLowerThreshold(650);

@@ -220,3 +220,17 @@ TEST(SegmentPipeline, TibiaAndFibulaInOneRunKeepTheirLargestComponentEach) {
     if (s["stage"] == "components") EXPECT_EQ(s["result"]["voxels_per_label"].size(), 2u);  // both kept
 }
 
+
+// The labels a bubble on bone seeded that the result lacks; a label with any voxel, or seeded only
+// by bubbles on no bone (named as such), is not one; bubbles without a label seed the default.
+TEST(LabelCompetition, LabelsGrownNothingAreTheSeededOnesTheResultLacks) {
+  Geometry g;
+  g.dims = {8, 8, 8};
+  image::LabelVolume grown(g);
+  grown.at(1, 1, 1) = 4;
+  const std::vector<segmentation::Bubble> bubbles = {
+      {{1, 1, 1}, 2.0, 4}, {{5, 5, 5}, 2.0, 5}, {{6, 6, 6}, 2.0, 5}, {{2, 6, 2}, 2.0, 7}, {{6, 2, 2}, 2.0, 0}};
+  EXPECT_EQ(segmentation::labelsGrownNothing(grown, bubbles, {}, 9), (std::vector<uint8_t>{5, 7, 9}));
+  EXPECT_EQ(segmentation::labelsGrownNothing(grown, bubbles, {3}, 9), (std::vector<uint8_t>{5, 9}));  // 7: on no bone
+  EXPECT_EQ(segmentation::labelsGrownNothing(grown, bubbles, {1}, 4), (std::vector<uint8_t>{5, 7}));  // 5's other bubble
+}

@@ -80,27 +80,37 @@ Result<int> runRow(const Batch& b, const pipeline::ManifestRow& r) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
-// One summary line per row, from what its folder holds.
-std::string summaryLine(const Batch& b, const pipeline::ManifestRow& r) {
-  const fs::path dir = rowFolder(b, r);
+// What a row's folder holds: its status, why it failed, and its report (when done).
+struct RowOutcome {
   std::string status = "pending", message;
   nlohmann::json report;
+};
+
+RowOutcome rowOutcome(const Batch& b, const pipeline::ManifestRow& r) {
+  RowOutcome o;
   if (fs::exists(reportOf(b, r))) {
     std::ifstream in(reportOf(b, r));
-    report = nlohmann::json::parse(in, nullptr, false);
-    status = report.is_discarded() ? "failed" : "done";
-    if (report.is_discarded()) message = "the report does not read";
-  } else if (fs::exists(dir / "failed.txt")) {
-    status = "failed";
-    std::ifstream in(dir / "failed.txt");
-    std::getline(in, message);
+    o.report = nlohmann::json::parse(in, nullptr, false);
+    o.status = o.report.is_discarded() ? "failed" : "done";
+    if (o.report.is_discarded()) o.message = "the report does not read";
+  } else if (fs::exists(rowFolder(b, r) / "failed.txt")) {
+    o.status = "failed";
+    std::ifstream in(rowFolder(b, r) / "failed.txt");
+    std::getline(in, o.message);
   }
-  auto number = [&](const nlohmann::json& j, const char* key) -> std::string {
-    if (!j.is_object() || !j.contains(key) || !j.at(key).is_number()) return "";
-    std::ostringstream s;
-    s << j.at(key).get<double>();
-    return s.str();
-  };
+  return o;
+}
+
+std::string numberText(const nlohmann::json& j, const char* key) {
+  if (!j.is_object() || !j.contains(key) || !j.at(key).is_number()) return "";
+  std::ostringstream s;
+  s << j.at(key).get<double>();
+  return s.str();
+}
+
+// One summary line per row.
+std::string summaryLine(const pipeline::ManifestRow& r, const RowOutcome& o) {
+  const nlohmann::json& report = o.report;
   // least: the smallest share of its label a body's mesh holds (a piece of a bone left out).
   nlohmann::json quality, least = nlohmann::json::object();
   if (report.is_object() && report.contains("stages"))
@@ -114,22 +124,42 @@ std::string summaryLine(const Batch& b, const pipeline::ManifestRow& r) {
             least["kept_percent"] = b["kept_percent"];
       }
     }
-  std::string line = pipeline::csvField(r.id) + "," + pipeline::csvField(r.scan) + "," + status;
-  for (const std::string& v : {number(report, "total_seconds"), number(report, "peak_rss_mb"), number(report, "label_voxels"),
-                               number(report, "dice"), number(quality, "elements"), number(quality, "min_rho"),
-                               number(quality, "min_dihedral_deg"), number(quality, "below_fe_ready"),
-                               number(least, "kept_percent")})
+  std::string line = pipeline::csvField(r.id) + "," + pipeline::csvField(r.scan) + "," + o.status;
+  for (const std::string& v : {numberText(report, "total_seconds"), numberText(report, "peak_rss_mb"),
+                               numberText(report, "label_voxels"), numberText(report, "dice"), numberText(quality, "elements"),
+                               numberText(quality, "min_rho"), numberText(quality, "min_dihedral_deg"),
+                               numberText(quality, "below_fe_ready"), numberText(least, "kept_percent")})
     line += "," + v;
-  return line + "," + pipeline::csvField(message) + "\n";
+  return line + "," + pipeline::csvField(o.message) + "\n";
 }
 
+// A row's Dice per label against its truth, one line per label (a cohort's statistics read it long).
+std::string diceLines(const pipeline::ManifestRow& r, const RowOutcome& o) {
+  std::string lines;
+  if (o.report.is_object() && o.report.contains("dice_per_label"))
+    for (const auto& l : o.report["dice_per_label"])
+      lines += pipeline::csvField(r.id) + "," + numberText(l, "label") + "," + pipeline::csvField(l.value("name", "")) + "," +
+               numberText(l, "dice") + "," + numberText(l, "voxels") + "," + numberText(l, "truth_voxels") + "\n";
+  return lines;
+}
+
+// summary.csv, and with a truth column dice_per_label.csv: whole or not at all (tasks of an array
+// rewrite them as they end).
 Status writeSummary(const Batch& b) {
   std::string text =
       "id,scan,status,seconds,peak_rss_mb,label_voxels,dice,elements,min_rho,min_dihedral_deg,below_fe_ready,"
       "kept_percent,message\n";
-  for (const auto& r : b.rows) text += summaryLine(b, r);
-  FileSet out;  // whole or not at all: tasks of an array rewrite it as they end
+  std::string dice;
+  for (const auto& r : b.rows) {
+    const RowOutcome o = rowOutcome(b, r);
+    text += summaryLine(r, o);
+    dice += diceLines(r, o);
+  }
+  FileSet out;
   if (auto s = out.stageText((b.out / "summary.csv").string(), text); !s) return s;
+  if (!dice.empty())
+    if (auto s = out.stageText((b.out / "dice_per_label.csv").string(), "id,label,name,dice,voxels,truth_voxels\n" + dice); !s)
+      return s;
   return out.commit();
 }
 

@@ -66,7 +66,8 @@ const char* kUsage = R"(usage: osteomesh-cli COMMAND [ARGS]
       truth, truth_label, and STAGE.FIELD columns that set a parameter for their row, e.g.
       region_competition.bubbles_mm); each row runs in its own process into DIR/ID/ (labels,
       report, meshes, log.txt). Rows already done are skipped (rerun to resume); DIR/summary.csv
-      lists each row's status, time, memory, voxels, Dice and mesh quality. --row N runs row N only;
+      lists each row's status, time, memory, voxels, Dice and mesh quality (with a truth column,
+      DIR/dice_per_label.csv each row's Dice per label, one line each). --row N runs row N only;
       --emit slurm writes DIR/batch.sbatch, a SLURM job array whose task N runs row N.
   dice A B [--label N] [--label-b M]
       Dice overlap of label N in A and label M (default N) in B; without --label, of every label

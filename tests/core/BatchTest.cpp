@@ -3,6 +3,7 @@
 // script; and the manifest's parser on what spreadsheets write and on what they should not.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -85,6 +86,18 @@ TEST(Batch, RunsEveryRowToADeckResumesAndSummarises) {
     ASSERT_NE(row, std::string::npos) << id;
     const std::string line = summary.substr(row + 1, summary.find('\n', row + 1) - row - 1);
     EXPECT_TRUE(line.ends_with(",0,100,")) << line;  // no message on a row done
+  }
+  // With a truth column, every row's Dice per label, one line each: the tibia the recipe grows, and
+  // the fibula its truth holds (which the recipe does not grow: 0).
+  const std::string dice = slurp(c.out("all", "dice_per_label.csv"));
+  std::printf("%s", dice.c_str());
+  EXPECT_TRUE(dice.starts_with("id,label,name,dice,voxels,truth_voxels\n")) << dice;
+  EXPECT_EQ(std::count(dice.begin(), dice.end(), '\n'), 7) << dice;
+  for (const char* id : {"leg-1", "leg-2", "leg-3"}) {
+    const size_t tibia = dice.find(std::string("\n") + id + ",6,tibia,");
+    ASSERT_NE(tibia, std::string::npos) << id;
+    EXPECT_GE(std::stod(dice.substr(tibia + std::strlen(id) + 10)), 0.95) << id;
+    EXPECT_NE(dice.find(std::string("\n") + id + ",7,fibula,0,0,"), std::string::npos) << id;
   }
   // The per-row override: leg-3 meshed at 4 mm, fewer elements than leg-2 at 3 mm.
   auto elements = [&](const std::string& id) {

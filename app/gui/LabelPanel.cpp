@@ -12,6 +12,7 @@
 #include <QSpinBox>
 #include <QTableWidget>
 #include <QVBoxLayout>
+#include <cmath>
 
 namespace osteo::app {
 
@@ -139,6 +140,10 @@ void LabelPanel::refreshDrawOver() {
 }
 
 void LabelPanel::setDice(std::map<uint8_t, double> dice) {
+  if (dice.empty()) diceBefore_.clear();
+  for (const auto& [label, value] : dice)
+    if (const auto was = dice_.find(label); was != dice_.end() && std::abs(was->second - value) >= 0.0005)
+      diceBefore_[label] = was->second;  // as shown: a change below the third decimal is none
   dice_ = std::move(dice);
   list_->setColumnHidden(4, dice_.empty());
   showDice();  // after every edit: only the column's texts, not the rows' widgets
@@ -148,8 +153,22 @@ void LabelPanel::showDice() {
   const bool was = refreshing_;
   refreshing_ = true;  // not a rename
   for (int r = 0; r < list_->rowCount(); ++r) {
-    const auto d = dice_.find(table_.labels[size_t(r)].value);
-    list_->item(r, 4)->setText(d == dice_.end() ? QString("-") : QString::number(d->second, 'f', 3));
+    const uint8_t label = table_.labels[size_t(r)].value;
+    const auto d = dice_.find(label);
+    const auto before = diceBefore_.find(label);
+    QTableWidgetItem* item = list_->item(r, 4);
+    if (d == dice_.end()) {
+      item->setText("-");
+      item->setToolTip(tr("Not in the reference labels"));
+    } else if (before == diceBefore_.end()) {
+      item->setText(QString::number(d->second, 'f', 3));
+      item->setToolTip(tr("Dice against the reference labels"));
+    } else {
+      const double change = d->second - before->second;
+      item->setText(QString("%1 (%2%3)").arg(d->second, 0, 'f', 3).arg(change > 0 ? "+" : "-").arg(std::abs(change), 0, 'f', 3));
+      item->setToolTip(tr("Dice against the reference labels; %1 before the last edit that changed it")
+                           .arg(before->second, 0, 'f', 3));
+    }
   }
   refreshing_ = was;
 }

@@ -24,7 +24,8 @@ class LabelPanel : public QWidget {
   explicit LabelPanel(QWidget* parent = nullptr);
   const segmentation::LabelTable& table() const { return table_; }
   void setTable(const segmentation::LabelTable& t);  // does not emit
-  // The Dice of each label against the reference labels, in a column of its own (empty: hidden).
+  // The Dice of each label against the reference labels, in a column of its own (empty: hidden),
+  // with the change the last edit that moved it made (each step's effect on each bone).
   void setDice(std::map<uint8_t, double> dice);
   const std::map<uint8_t, double>& dice() const { return dice_; }
   uint8_t activeLabel() const;
@@ -49,6 +50,7 @@ class LabelPanel : public QWidget {
   void showDice();
   segmentation::LabelTable table_;
   std::map<uint8_t, double> dice_;
+  std::map<uint8_t, double> diceBefore_;  // each label's Dice before the last edit that changed it
   QTableWidget* list_ = nullptr;
   QComboBox* drawOver_ = nullptr;
   QPushButton* merge_ = nullptr;

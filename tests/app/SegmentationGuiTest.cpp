@@ -687,8 +687,20 @@ class SegmentationGuiTest : public QObject {
     window_->toolPanel()->sizeBox()->setValue(15);
     drag(axial, {axial->widgetPoint(double(c[0]) - 4, double(c[1])), axial->widgetPoint(double(c[0]) + 4, double(c[1]))});
     QTRY_VERIFY(window_->labelPanel()->dice().at(6) > first);
+    // The cell shows what the stroke did: the Dice, and its change from before it.
+    const double second = window_->labelPanel()->dice().at(6);
+    QCOMPARE(table->item(5, 4)->text(), QString("%1 (+%2)").arg(second, 0, 'f', 3).arg(second - first, 0, 'f', 3));
+    QVERIFY2(table->item(5, 4)->toolTip().contains(QString::number(first, 'f', 3) + " before the last edit"),
+             qPrintable(table->item(5, 4)->toolTip()));
+    QCOMPARE(table->item(6, 4)->text(), QString("0.000"));  // the fibula: no edit changed it
     raise(window_.get(), "labels");
     screenshot(window_.get(), "segmentation-reference-dice");
+    // Ctrl+Z takes the stroke back, and the change with it.
+    window_->activateWindow();
+    QVERIFY(QTest::qWaitForWindowActive(window_.get()));
+    QTest::keyClick(window_.get(), Qt::Key_Z, Qt::ControlModifier);
+    QTRY_COMPARE(window_->labelPanel()->dice().at(6), first);
+    QCOMPARE(table->item(5, 4)->text(), QString("%1 (-%2)").arg(first, 0, 'f', 3).arg(second - first, 0, 'f', 3));
   }
 
   // Several bones in one run: a bubble placed while the tibia is the active label, one while the

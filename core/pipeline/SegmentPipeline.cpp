@@ -494,8 +494,11 @@ Result<SegmentResult> runRecipe(const Recipe& recipe, const RunOptions& options,
     if (auto gaps = io::refuseGaps(st.scan.info); !gaps) return gaps.error();
     st.fullGrid = st.scan.volume.geom;
   }
-  if (options.truth && !options.truth->labels.geom.sameGrid(st.fullGrid))
-    return badInput("the truth label map is not on the scan's grid");
+  if (options.truth && !options.truth->labels.geom.sameGrid(st.fullGrid)) {
+    auto size = [](const Index3& d) { return std::to_string(d[0]) + " x " + std::to_string(d[1]) + " x " + std::to_string(d[2]); };
+    return badInput("the truth label map (" + size(options.truth->labels.geom.dims) + " voxels) is not on the scan's grid (" +
+                    size(st.fullGrid.dims) + "; spacing, origin and axes must match too)");
+  }
   const nlohmann::json scanJson = scanInfoToJson(st.scan.info);
   st.roi = {{0, 0, 0}, {st.fullGrid.dims[0] - 1, st.fullGrid.dims[1] - 1, st.fullGrid.dims[2] - 1}};
 

@@ -15,7 +15,8 @@ add_dependencies(core_tests osteomesh-cli)
 gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS core TIMEOUT 300)
 
 # Tests on ../shared/data (CTest label realdata); they skip with a message when the folder is absent.
-add_executable(realdata_tests core/RealDataTest.cpp core/RealMeshTest.cpp core/RealWholeBonesTest.cpp core/ClicksInParts.cpp core/DicomFixtures.cpp
+add_executable(realdata_tests core/RealDataTest.cpp core/RealMeshTest.cpp core/RealWholeBonesTest.cpp core/RealThickSlicesTest.cpp
+  core/ClicksInParts.cpp core/DicomFixtures.cpp
   core/TempDir.cpp)
 target_link_libraries(realdata_tests PRIVATE osteo_core GTest::gtest_main)
 target_compile_definitions(realdata_tests PRIVATE OSTEO_DATA="${OSTEO_SHARED_DATA}" OSTEO_CLI="$<TARGET_FILE:osteomesh-cli>"

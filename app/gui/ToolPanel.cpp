@@ -111,7 +111,8 @@ ToolPanel::ToolPanel(const std::vector<std::unique_ptr<LabelTool>>& tools, QWidg
     return box;
   };
   closing_ = mmBox("solidify-closing", tr("wrap "), segmentation::SolidifyParams{}.closingMm,
-                   tr("Radius of the wrap's closing: gaps in the cortex up to twice this wide are bridged"));
+                   tr("Radius of the wrap's closing (at least twice the scan's coarsest spacing): gaps in the cortex up to "
+                      "twice this wide are bridged"));
   rim_ = mmBox("solidify-rim", tr("rim "), segmentation::SolidifyParams{}.rimMm,
                tr("Reach of the rim: the scan's voxels above the lower threshold joined to the bone within this "
                   "distance close its shell where the label left the thin cortex open (0 = none)"));

@@ -317,7 +317,9 @@ struct Runner {
       if (!n) return n.error();
       added += *n;
     }
-    return cleanupFigures("voxels_added", added, *st.mask);
+    nlohmann::json figures = cleanupFigures("voxels_added", added, *st.mask);
+    figures["closing_mm_used"] = segmentation::wrapRadiusMm(p, st.mask->geom.spacing);
+    return figures;
   }
   StageOutcome operator()(const segmentation::EdgeTrimParams& p) {
     if (!st.mask) return needsMask("trim_edges");

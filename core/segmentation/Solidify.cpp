@@ -104,7 +104,7 @@ void fillSurrounded(std::vector<uint8_t>& solid, const Box& b) {
 // The wrap, the closing by a ball of closing_mm, and the cavities it encloses: surrounded voxels,
 // then enclosed in 3D, then (optionally) in axial slices.
 Status wrapAndFill(std::vector<uint8_t>& solid, const Box& b, const Geometry& g, const SolidifyParams& p, const TaskContext& ctx) {
-  if (p.closingMm > 0) image::closeMm(solid, b.n, g.spacing, p.closingMm);
+  if (p.closingMm > 0) image::closeMm(solid, b.n, g.spacing, wrapRadiusMm(p, g.spacing));
   if (ctx.cancelled()) return cancelledError();
   if (p.surroundFill) fillSurrounded(solid, b);
   if (ctx.cancelled()) return cancelledError();
@@ -212,6 +212,10 @@ RimTest brightIn(const image::ScanVolume& scan, const Index3& offset, double hu)
   };
 }
 
+double wrapRadiusMm(const SolidifyParams& p, const Vec3& spacing) {
+  return p.closingMm > 0 ? std::max(p.closingMm, 2 * std::max({spacing[0], spacing[1], spacing[2]})) : 0.0;
+}
+
 Result<int64_t> solidify(image::LabelVolume& labels, uint8_t label, const SolidifyParams& p, const TaskContext& ctx,
                          const RimTest& bright) {
   if (label == 0) return badInput("solidify: label 0 is the background");
@@ -223,7 +227,7 @@ Result<int64_t> solidify(image::LabelVolume& labels, uint8_t label, const Solidi
   if (found.holdsNothing()) return int64_t(0);
   const bool withRim = p.rimMm > 0 && bright;
   Index3 pad;
-  for (int a = 0; a < 3; ++a) pad[a] = int64_t(std::ceil((p.closingMm + (withRim ? p.rimMm : 0)) / g.spacing[a])) + 1;
+  for (int a = 0; a < 3; ++a) pad[a] = int64_t(std::ceil((wrapRadiusMm(p, g.spacing) + (withRim ? p.rimMm : 0)) / g.spacing[a])) + 1;
   const image::Box grown = found.grownWithin(pad, g.dims);
   const Box b{grown.lo, grown.size()};
   auto global = [&](int64_t o) {

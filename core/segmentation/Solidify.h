@@ -34,7 +34,8 @@ struct SolidifyParams {
   double rimHu = 170.0;      // the rim's voxels: the scan at or above this, HU
   template <class V>
   void visit(V& v) {
-    v("closing_mm", closingMm, Range{0, 50}, "Radius of the closing that wraps the cortex, mm (0 = no closing)");
+    v("closing_mm", closingMm, Range{0, 50},
+      "Radius of the closing that wraps the cortex, mm, at least twice the scan's coarsest spacing (0 = no closing)");
     v("slice_fill", sliceFill, kAny, "Also fill cross-sections closed in an axial slice");
     v("surround_fill", surroundFill, kAny, "Also fill voxels with the bone on both sides along 12 of the 13 lines through them");
     v("rim_mm", rimMm, Range{0, 50}, "Reach of the rim (the scan's bright voxels joined to the bone that close its shell), mm (0 = none)");
@@ -52,6 +53,13 @@ using RimTest = std::function<bool(const Index3&)>;
 
 // The rim test on a scan whose voxel (i, j, k) + offset lies under label voxel (i, j, k).
 RimTest brightIn(const image::ScanVolume& scan, const Index3& offset, double hu);
+
+// The wrap's radius on a grid of `spacing`: closing_mm, but at least twice the coarsest spacing. A
+// cortex thinner than the slices, oblique to them, reads in each slice as gaps about a slice
+// thickness long (2.5 mm slices of a 1 mm cortex: the metaphysis' shell below the threshold over
+// several mm), which a wrap scaled for 1 mm voxels leaves open and the marrow behind them hollow.
+// At 1-1.5 mm it is closing_mm itself. 0 (no closing) stays 0.
+double wrapRadiusMm(const SolidifyParams& p, const Vec3& spacing);
 
 // Solidifies the voxels equal to `label`; returns the voxels added. Without a rim test (a label map
 // alone), without the rim.

@@ -117,10 +117,11 @@ TEST(TotalSegNeck, EveryBoneInOneRunDicePerBone) {
     const auto bones = segmentNeck(id, dir, &seconds);
     std::printf("%s: %zu bones in %.1f s\n", id.c_str(), bones.size(), seconds);
     ASSERT_FALSE(bones.empty());
-    // Reached: the clavicles, s0002's left scapula (0.851) and C2-C6 (0.859-0.936; 0.798-0.873 before
+    // Reached: the clavicles, s0002's left scapula (0.857) and C2-C6 (0.859-0.936; 0.798-0.873 before
     // the vertebrae's second trim, against the tissues), s0003's right scapula (0.859) and its C2-C7
-    // (0.868-0.922; 0.917-0.938 before it). Not reached: s0002's C7 (0.834), its right scapula (0.831)
-    // and s0003's left (0.845). With bubbles at the deepest voxels 25 mm apart instead of one in each
+    // (0.868-0.922; 0.917-0.938 before it). Not reached: s0002's C7 (0.833), its right scapula (0.833)
+    // and s0003's left (0.845; 0.837 on the scan mirrored left to right, the solver's order of
+    // near-ties). With bubbles at the deepest voxels 25 mm apart instead of one in each
     // part, s0002's C2-C7 were 0.635-0.827 and s0003's C7 0.827. These floors keep what is reached.
     // Why the three are not: s0002's scapulae each reach into bone at the scan's bottom edge (above
     // 200 HU, touching no reference bone but that scapula) which the reference leaves unlabelled, 823

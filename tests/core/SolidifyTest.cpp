@@ -238,3 +238,29 @@ TEST(Solidify, TheRimClosesAThinCortexTheLabelLeftOutAndLeavesANeighboursMarrow)
   for (size_t o = 0; o < with.data.size(); ++o)
     if (isNeighbour[o] && scan.data[o] == 60) ASSERT_EQ(with.data[o], 0) << o;
 }
+
+// The wrap's radius: closing_mm, or twice the coarsest spacing where that is more (thick slices),
+// with a header's float noise in the spacing read as the spacing it means.
+TEST(Solidify, TheWrapSpansTwoOfTheCoarsestVoxels) {
+  segmentation::SolidifyParams p;
+  EXPECT_EQ(segmentation::wrapRadiusMm(p, {1, 1, 1}), 3.0);
+  EXPECT_EQ(segmentation::wrapRadiusMm(p, {1.5, 1.5000001192, 1.5}), 3.0);
+  EXPECT_EQ(segmentation::wrapRadiusMm(p, {0.75, 0.75, 2.5}), 5.0);
+  p.closingMm = 0;
+  EXPECT_EQ(segmentation::wrapRadiusMm(p, {0.75, 0.75, 2.5}), 0.0);
+}
+
+// A closing's ball holds the voxels at its radius: two planes 4 voxels apart on a grid of 1.5 mm
+// read as 1.5000001 across them are bridged by a 3 mm ball (two voxels each way), as on a grid of
+// exactly 1.5 mm.
+TEST(Solidify, AClosingBallKeepsItsTipsOnAFloatSpacing) {
+  for (const double h : {1.5, 1.5000001192}) {
+    const Index3 d{6, 9, 6};
+    std::vector<uint8_t> mask(size_t(d[0] * d[1] * d[2]), 0);
+    for (int64_t k = 0; k < d[2]; ++k)
+      for (int64_t i = 0; i < d[0]; ++i)
+        for (int64_t j : {2, 6}) mask[size_t(i + d[0] * (j + d[1] * k))] = 1;
+    image::closeMm(mask, d, {1.5, h, 1.5}, 3.0);
+    for (int64_t j = 2; j <= 6; ++j) EXPECT_EQ(mask[size_t(2 + d[0] * (j + d[1] * 2))], 1) << h << " " << j;
+  }
+}

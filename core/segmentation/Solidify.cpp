@@ -101,7 +101,7 @@ void fillSurrounded(std::vector<uint8_t>& solid, const Box& b) {
     if (!solid[o] && lines[o] >= kLines) solid[o] = 1;
 }
 
-// The wrap, the closing by a ball of closing_mm, and the cavities it encloses: surrounded voxels,
+// The wrap, the closing by a ball of the wrap radius (wrapRadiusMm), and the cavities it encloses: surrounded voxels,
 // then enclosed in 3D, then (optionally) in axial slices.
 Status wrapAndFill(std::vector<uint8_t>& solid, const Box& b, const Geometry& g, const SolidifyParams& p, const TaskContext& ctx) {
   if (p.closingMm > 0) image::closeMm(solid, b.n, g.spacing, wrapRadiusMm(p, g.spacing));

@@ -505,6 +505,7 @@ Result<SegmentResult> runRecipe(const Recipe& recipe, const RunOptions& options,
   st.roi = {{0, 0, 0}, {st.fullGrid.dims[0] - 1, st.fullGrid.dims[1] - 1, st.fullGrid.dims[2] - 1}};
 
   Runner run{st, ctx};
+  std::vector<LabelOverlap> scored;  // against the truth, after the last stage that changed the labels
   for (const Stage& stage : recipe.stages) {
     if (ctx.cancelled()) return cancelledError();
     const auto s0 = Clock::now();
@@ -518,8 +519,10 @@ Result<SegmentResult> runRecipe(const Recipe& recipe, const RunOptions& options,
     rec["seconds"] = std::chrono::duration<double>(Clock::now() - s0).count();
     rec["peak_rss_mb"] = mb(peakResidentBytes());
     rec["result"] = std::move(outcome).value();
-    if (options.truth && st.mask && changesLabels(stage))
-      rec["dice_per_label"] = diceByLabel(dicePerLabelAt(*st.mask, st.roi.lo, options.truth->labels));
+    if (options.truth && st.mask && changesLabels(stage)) {
+      scored = dicePerLabelAt(*st.mask, st.roi.lo, options.truth->labels);
+      rec["dice_per_label"] = diceByLabel(scored);
+    }
     stages.push_back(std::move(rec));
   }
   if (!st.mask && !st.surfaces)
@@ -542,15 +545,15 @@ Result<SegmentResult> runRecipe(const Recipe& recipe, const RunOptions& options,
     out.report["label_voxels"] = countValue<uint8_t>(out.labels, recipe.label.value);
     out.report["voxels_per_label"] = voxelsPerLabel(out.labels);
     out.table = st.table;
-    if (options.truth) {
-      nlohmann::json scored = nlohmann::json::array();
-      for (const auto& o : dicePerLabelAt(out.labels, {0, 0, 0}, options.truth->labels))
-        scored.push_back({{"label", o.label},
-                          {"name", segmentation::nameOf(o.label, out.table, options.truth->table)},
-                          {"dice", o.dice()},
-                          {"voxels", o.voxelsA},
-                          {"truth_voxels", o.voxelsB}});
-      out.report["dice_per_label"] = std::move(scored);
+    if (options.truth) {  // the labels as the last label stage left them, scored there
+      nlohmann::json named = nlohmann::json::array();
+      for (const auto& o : scored)
+        named.push_back({{"label", o.label},
+                         {"name", segmentation::nameOf(o.label, out.table, options.truth->table)},
+                         {"dice", o.dice()},
+                         {"voxels", o.voxelsA},
+                         {"truth_voxels", o.voxelsB}});
+      out.report["dice_per_label"] = std::move(named);
     }
   }
   return out;

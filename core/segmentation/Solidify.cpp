@@ -101,10 +101,10 @@ void fillSurrounded(std::vector<uint8_t>& solid, const Box& b) {
     if (!solid[o] && lines[o] >= kLines) solid[o] = 1;
 }
 
-// The wrap, the closing by a ball of the wrap radius (wrapRadiusMm), and the cavities it encloses: surrounded voxels,
+// The wrap, the closing by a ball of wrapRadiusMm, and the cavities it encloses: surrounded voxels,
 // then enclosed in 3D, then (optionally) in axial slices.
 Status wrapAndFill(std::vector<uint8_t>& solid, const Box& b, const Geometry& g, const SolidifyParams& p, const TaskContext& ctx) {
-  if (p.closingMm > 0) image::closeMm(solid, b.n, g.spacing, wrapRadiusMm(p, g.spacing));
+  if (const double r = wrapRadiusMm(p, g.spacing); r > 0) image::closeMm(solid, b.n, g.spacing, r);
   if (ctx.cancelled()) return cancelledError();
   if (p.surroundFill) fillSurrounded(solid, b);
   if (ctx.cancelled()) return cancelledError();
@@ -230,8 +230,9 @@ Result<int64_t> solidify(image::LabelVolume& labels, uint8_t label, const Solidi
   const image::Box found = image::boundsOf(labels, [label](uint8_t v) { return v == label; });
   if (found.holdsNothing()) return int64_t(0);
   const bool withRim = p.rimMm > 0 && bright;
+  const double reach = wrapRadiusMm(p, g.spacing) + (withRim ? p.rimMm : 0);
   Index3 pad;
-  for (int a = 0; a < 3; ++a) pad[a] = int64_t(std::ceil((wrapRadiusMm(p, g.spacing) + (withRim ? p.rimMm : 0)) / g.spacing[a])) + 1;
+  for (int a = 0; a < 3; ++a) pad[a] = int64_t(std::ceil(reach / g.spacing[a])) + 1;
   const image::Box grown = found.grownWithin(pad, g.dims);
   const Box b{grown.lo, grown.size()};
   auto global = [&](int64_t o) {

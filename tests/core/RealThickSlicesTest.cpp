@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ClicksInParts.h"
 #include "RealData.h"
 #include "TempDir.h"
 #include "io/ImageFile.h"
@@ -61,12 +62,8 @@ image::ScanVolume thickSlices(const image::ScanVolume& mm) {
   return out;
 }
 
-// " --bubble i,j,k,r_mm,label" on the thick-slice grid for a bubble at 1 mm voxel (i, j, k).
-std::string thickBubble(int64_t i, int64_t j, int64_t k, double r, int label) {
-  auto at = [](int64_t v, int64_t lo, double step) { return std::to_string(std::lround(double(v - lo) / step)); };
-  return " --bubble " + at(i, kLo[0], kPixelMm) + "," + at(j, kLo[1], kPixelMm) + "," + at(k, kLo[2], kSliceMm) + "," +
-         std::to_string(r) + "," + std::to_string(label);
-}
+// The thick-slice voxel index along axis a of 1 mm voxel index v (nearest).
+int64_t thickIndex(int64_t v, int a) { return std::lround(double(v - kLo[a]) / (a < 2 ? kPixelMm : kSliceMm)); }
 
 }  // namespace
 
@@ -82,26 +79,18 @@ TEST(VhfKneeThickSlices, TibiaAndFibulaComeOutAsAtOneMillimetre) {
   scan->volume = {};
 
   // The tibia along its shaft, the fibula along its own (as the whole-bone test seeds them).
-  struct Seed {
-    int64_t i, j, k;
-    double r;
-    int label;
-  };
-  const Seed seeds[] = {{200, 282, 100, 12, 6}, {190, 277, 180, 12, 6}, {180, 270, 260, 12, 6},
-                        {178, 313, 150, 3, 7},  {163, 309, 250, 3, 7}};
-  std::string fine, thick;
-  for (const Seed& s : seeds) {
-    fine += " --bubble " + std::to_string(s.i) + "," + std::to_string(s.j) + "," + std::to_string(s.k) + "," + std::to_string(s.r) +
-            "," + std::to_string(s.label);
-    thick += thickBubble(s.i, s.j, s.k, s.r, s.label);
-  }
+  const std::vector<segmentation::Bubble> fine = {{{200, 282, 100}, 12, 6}, {{190, 277, 180}, 12, 6}, {{180, 270, 260}, 12, 6},
+                                                  {{178, 313, 150}, 3, 7},  {{163, 309, 250}, 3, 7}};
+  std::vector<segmentation::Bubble> thick = fine;
+  for (auto& b : thick)
+    for (int a = 0; a < 3; ++a) b.center[size_t(a)] = thickIndex(b.center[size_t(a)], a);
   const std::string roi = std::to_string(kLo[0]) + "," + std::to_string(kLo[1]) + "," + std::to_string(kLo[2]) + "," +
                           std::to_string(kHi[0]) + "," + std::to_string(kHi[1]) + "," + std::to_string(kHi[2]);
   auto a = test::runCommand(std::string(OSTEO_CLI) + " segment " + knee + " --preset tibia --replace-defective --roi " + roi +
-                            " --iterations 1000 --trim-edges" + fine + " --out " + dir.file("fine.nii.gz"));
+                            " --iterations 1000 --trim-edges" + test::bubbleArgs(fine) + " --out " + dir.file("fine.nii.gz"));
   ASSERT_EQ(a.status, 0) << a.err;
   auto b = test::runCommand(std::string(OSTEO_CLI) + " segment " + dir.file("thick.nii.gz") + " --preset tibia --iterations 1000 --trim-edges" +
-                            thick + " --out " + dir.file("thick-labels.nii.gz"));
+                            test::bubbleArgs(thick) + " --out " + dir.file("thick-labels.nii.gz"));
   ASSERT_EQ(b.status, 0) << b.err;
   EXPECT_EQ(b.err.find("warning"), std::string::npos) << b.err;  // every bubble on bone, every label grown
   auto fineMap = io::readLabelMap(dir.file("fine.nii.gz"));
@@ -114,17 +103,14 @@ TEST(VhfKneeThickSlices, TibiaAndFibulaComeOutAsAtOneMillimetre) {
   // voxel it lies in), where the 1 mm run is itself right: the tibia's whole box, the fibula's shaft
   // below slice 290 (at its head the tibia's front, nearer through the tibiofibular joint, takes most
   // of it at 1 mm; the thick-slice run has it whole).
-  const auto near = [](int64_t v, int64_t lo, double step, int64_t n) {
-    return std::clamp<int64_t>(std::lround(double(v - lo) / step), 0, n - 1);
-  };
+  const auto near = [&t](int64_t v, int a) { return std::clamp<int64_t>(thickIndex(v, a), 0, t.geom.dims[a] - 1); };
   for (const auto& [label, top] : {std::pair{6, kHi[2]}, std::pair{7, int64_t(289)}}) {
     int64_t inFine = 0, inThick = 0, both = 0;
     for (int64_t k = kLo[2]; k <= top; ++k)
       for (int64_t j = kLo[1]; j <= kHi[1]; ++j)
         for (int64_t i = kLo[0]; i <= kHi[0]; ++i) {
           const bool a1 = f.at(i, j, k) == label;
-          const bool b1 = t.at(near(i, kLo[0], kPixelMm, t.geom.dims[0]), near(j, kLo[1], kPixelMm, t.geom.dims[1]),
-                               near(k, kLo[2], kSliceMm, t.geom.dims[2])) == label;
+          const bool b1 = t.at(near(i, 0), near(j, 1), near(k, 2)) == label;
           inFine += a1;
           inThick += b1;
           both += a1 && b1;

@@ -546,10 +546,12 @@ Result<SegmentResult> runRecipe(const Recipe& recipe, const RunOptions& options,
     out.report["voxels_per_label"] = voxelsPerLabel(out.labels);
     out.table = st.table;
     if (options.truth) {  // the labels as the last label stage left them, scored there
+      // Named as the recipe names them, also those the run grew none of (a truth bone left unseeded).
+      const segmentation::LabelTable recipeNames = recipe.namedLabels();
       nlohmann::json named = nlohmann::json::array();
       for (const auto& o : scored)
         named.push_back({{"label", o.label},
-                         {"name", segmentation::nameOf(o.label, out.table, options.truth->table)},
+                         {"name", segmentation::nameOf(o.label, recipeNames, options.truth->table)},
                          {"dice", o.dice()},
                          {"voxels", o.voxelsA},
                          {"truth_voxels", o.voxelsB}});

@@ -362,6 +362,19 @@ TEST_F(CliPhantom, TruthScoresEveryLabelAfterEachStage) {
   EXPECT_NE(r.out.find("Dice per label after each stage"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("fibula"), std::string::npos) << r.out;
 
+  // A truth bone the run seeded none of keeps the name the recipe gives it (not the bones' table's).
+  auto named = recipe;
+  named["label_table"] = nlohmann::json::array({{{"value", 7}, {"name", "left fibula"}, {"color", {200, 200, 60}}}});
+  std::ofstream(file("named-recipe.json")) << named.dump();
+  r = cli("segment " + file("phantom.nii.gz") + " --recipe " + file("named-recipe.json") + " --out " +
+          file("tibia-only.nii.gz") + " --truth " + file("phantom-truth.nii.gz") + " --report " + file("tibia-only.json"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto fibula = readJson(file("tibia-only.json"))["dice_per_label"][1];
+  EXPECT_EQ(fibula["label"], 7);
+  EXPECT_EQ(fibula["name"], "left fibula");
+  EXPECT_EQ(fibula["voxels"], 0);
+  EXPECT_NE(r.out.find("left fibula"), std::string::npos) << r.out;
+
   // A truth on another grid is refused before any stage runs, and nothing is written.
   const std::string other = file("other-grid.nii.gz");
   image::LabelVolume small(Geometry{{4, 4, 4}, {1, 1, 1}, {0, 0, 0}});

@@ -4,21 +4,18 @@
 #include <array>
 #include <cmath>
 #include <atomic>
+#include <cstdio>
 
 #include "base/Parallel.h"
 
 namespace osteo::segmentation {
 namespace {
 
-// The widest box, 15 x 15 voxels in the slice and 7 across (slices are mostly thicker than pixels are
-// wide): wide enough to tell a bone's wall from a vessel as bright; its depth is the slabs' halo.
-constexpr int64_t kWide = 7, kWideAcross = 3;
-constexpr int64_t kHalo = 3;
 constexpr int64_t kSlab = 16;   // slices per slab
 constexpr int kMinLeaf = 5;     // samples below which a node is not split
 constexpr size_t kMostSamples = 50000;  // per class
 
-// Box mean of radius r along x and y and rz along z, in place (at the borders over the voxels there are): along
+// Box mean of half-widths r (along x, y and z), in place (at the borders over the voxels there are): along
 // x by prefix sums of each row, along y and z by a window sliding over whole rows and planes, so the
 // inner loops run over contiguous memory.
 struct BoxScratch {
@@ -27,17 +24,18 @@ struct BoxScratch {
 };
 
 // Only planes [zFrom, zTo) come out along z (the slab's own slices; its halo is input only).
-void boxMean(std::vector<float>& v, const Index3& d, int64_t r, int64_t rz, int64_t zFrom, int64_t zTo, BoxScratch& w) {
+void boxMean(std::vector<float>& v, const Index3& d, const std::array<int64_t, 3>& r, int64_t zFrom, int64_t zTo, BoxScratch& w) {
   std::vector<double>& sum = w.sum;
   std::vector<float>& scale = w.scale;
   sum.resize(size_t(d[0] + 1));
   scale.resize(size_t(d[0]));
-  for (int64_t i = 0; i < d[0]; ++i) scale[size_t(i)] = 1.0f / float(std::min(d[0] - 1, i + r) - std::max<int64_t>(0, i - r) + 1);
+  const int64_t rx = r[0];
+  for (int64_t i = 0; i < d[0]; ++i) scale[size_t(i)] = 1.0f / float(std::min(d[0] - 1, i + rx) - std::max<int64_t>(0, i - rx) + 1);
   for (int64_t row = 0; row < d[1] * d[2]; ++row) {
     float* x = v.data() + row * d[0];
     for (int64_t i = 0; i < d[0]; ++i) sum[size_t(i + 1)] = sum[size_t(i)] + x[i];
     for (int64_t i = 0; i < d[0]; ++i)
-      x[i] = float(sum[size_t(std::min(d[0] - 1, i + r) + 1)] - sum[size_t(std::max<int64_t>(0, i - r))]) * scale[size_t(i)];
+      x[i] = float(sum[size_t(std::min(d[0] - 1, i + rx) + 1)] - sum[size_t(std::max<int64_t>(0, i - rx))]) * scale[size_t(i)];
   }
   // Along y (lines of nx within a plane) and z (planes of nx * ny): the same window over blocks,
   // for outputs [from, to). Float accumulators: the window adds and removes at most a few hundred
@@ -60,8 +58,41 @@ void boxMean(std::vector<float>& v, const Index3& d, int64_t r, int64_t rz, int6
     for (int64_t i = from; i < to; ++i) std::copy_n(out.data() + (i - from) * block, block, first + i * step);
   };
   const int64_t plane = d[0] * d[1];
-  for (int64_t k = 0; k < d[2]; ++k) slide(v.data() + k * plane, d[1], d[0], d[0], r, 0, d[1], w.acc, w.out);
-  slide(v.data(), d[2], plane, plane, rz, zFrom, zTo, w.acc, w.out);
+  for (int64_t k = 0; k < d[2]; ++k) slide(v.data() + k * plane, d[1], d[0], d[0], r[1], 0, d[1], w.acc, w.out);
+  slide(v.data(), d[2], plane, plane, r[2], zFrom, zTo, w.acc, w.out);
+}
+
+// The three boxes' half-widths in voxels along x, y and z. On the training scan's grid 1, 3 and 7 in
+// the slice and 1, 3 and 3 across (slices are mostly thicker than pixels are wide): the widest tells
+// a bone's wall from a vessel as bright, around the wall lies more bone. On a scan of another voxel
+// size the same millimetres, so that a stored model's features mean there what they meant where it
+// learned them.
+struct Radii {
+  std::array<std::array<int64_t, 3>, 3> box;
+  int64_t halo;  // slices each slab reads beyond its own: the deepest box, the 3x3x3 one's gradient
+};
+
+constexpr std::array<std::array<int64_t, 3>, 3> kTrainedRadii = {{{1, 1, 1}, {3, 3, 3}, {7, 7, 3}}};
+constexpr double kFarthestRescale = 4;  // a model on voxels more than 4 times finer or coarser is refused
+
+Result<Radii> radiiFor(const Forest& forest, const Vec3& spacing) {
+  Radii r{kTrainedRadii, 0};
+  if (forest.spacingMm[0] > 0)
+    for (int a = 0; a < 3; ++a) {
+      const double scale = forest.spacingMm[size_t(a)] / spacing[a];
+      if (!(scale <= kFarthestRescale && scale >= 1 / kFarthestRescale))
+      {
+        char why[200];
+        std::snprintf(why, sizeof why,
+                      "classify: the model learned on voxels of %.3g mm along %c, this scan's are %.3g mm: more than %g times "
+                      "finer or coarser, paint strokes and train it on this scan",
+                      forest.spacingMm[size_t(a)], "xyz"[a], spacing[a], kFarthestRescale);
+        return badInput(why);
+      }
+      for (size_t b = 0; b < 3; ++b) r.box[b][size_t(a)] = std::max<int64_t>(1, std::lround(double(kTrainedRadii[b][size_t(a)]) * scale));
+    }
+  r.halo = std::max({r.box[0][2] + 1, r.box[1][2], r.box[2][2]});
+  return r;
 }
 
 }  // namespace
@@ -74,12 +105,12 @@ struct SlabFeatures {
   std::vector<float> x, m1, s1, m3, s3, m7, s7;
   std::array<BoxScratch, 6> scratch;
   // `spread`: the six box means over the workers (one slice's preview; whole volumes spread slabs).
-  void compute(const image::FloatVolume& image, int64_t k0, int64_t k1, bool spread = false);
+  void compute(const image::FloatVolume& image, int64_t k0, int64_t k1, const Radii& radii, bool spread = false);
 };
 
-void SlabFeatures::compute(const image::FloatVolume& image, int64_t k0, int64_t k1, bool spread) {
+void SlabFeatures::compute(const image::FloatVolume& image, int64_t k0, int64_t k1, const Radii& radii, bool spread) {
   const Index3 d = image.geom.dims;
-  const int64_t z0 = std::max<int64_t>(0, k0 - kHalo), z1 = std::min(d[2], k1 + kHalo);
+  const int64_t z0 = std::max<int64_t>(0, k0 - radii.halo), z1 = std::min(d[2], k1 + radii.halo);
   const Index3 e{d[0], d[1], z1 - z0};
   const int64_t plane = d[0] * d[1];
   const size_t n = size_t(plane * e[2]);
@@ -92,12 +123,11 @@ void SlabFeatures::compute(const image::FloatVolume& image, int64_t k0, int64_t 
   m7 = x;
   s7 = s1;
   const std::array<std::vector<float>*, 6> boxes = {&m1, &s1, &m3, &s3, &m7, &s7};
-  const int64_t radius[3][2] = {{1, 1}, {3, 3}, {kWide, kWideAcross}};
   // The slab's own slices come out of each box; the 3x3x3 mean one more on each side, for its gradient.
   auto box = [&](int64_t b) {
     const int64_t grow = b == 0 ? 1 : 0;
-    boxMean(*boxes[size_t(b)], e, radius[b / 2][0], radius[b / 2][1], std::max<int64_t>(0, k0 - z0 - grow),
-            std::min(e[2], k1 - z0 + grow), scratch[size_t(b)]);
+    boxMean(*boxes[size_t(b)], e, radii.box[size_t(b / 2)], std::max<int64_t>(0, k0 - z0 - grow), std::min(e[2], k1 - z0 + grow),
+            scratch[size_t(b)]);
   };
   if (spread) parallelFor(0, 6, box);
   else
@@ -243,12 +273,15 @@ Result<Forest> trainForest(const image::FloatVolume& image, const image::LabelVo
     before[n] = running;
     for (int64_t o = slices[n] * plane; o < (slices[n] + 1) * plane; ++o) ++running[std::min<uint8_t>(strokes.data[size_t(o)], 2)];
   }
+  Forest forest;
+  forest.spacingMm = {image.geom.spacing[0], image.geom.spacing[1], image.geom.spacing[2]};
+  const Radii radii = *radiiFor(forest, image.geom.spacing);
   std::vector<Samples> per(slices.size());
   parallelFor(0, int64_t(slices.size()), [&](int64_t n) {
     if (ctx.cancelled()) return;
     const int64_t k = slices[size_t(n)];
     SlabFeatures f;
-    f.compute(image, k, k + 1);
+    f.compute(image, k, k + 1, radii);
     std::array<int64_t, 3> seen = before[size_t(n)];
     for (int64_t q = 0; q < plane; ++q) {
       const uint8_t c = strokes.data[size_t(k * plane + q)];
@@ -266,7 +299,6 @@ Result<Forest> trainForest(const image::FloatVolume& image, const image::LabelVo
     s.x.insert(s.x.end(), p1.x.begin(), p1.x.end());
     s.bone.insert(s.bone.end(), p1.bone.begin(), p1.bone.end());
   }
-  Forest forest;
   forest.trees.resize(size_t(p.trees));
   parallelFor(0, p.trees, [&](int64_t t) {
     Random rng{0x9E3779B97F4A7C15ull * uint64_t(t + 1)};
@@ -330,6 +362,8 @@ void predict(const Forest& forest, const SlabFeatures& f, int64_t q0, int64_t q1
 
 Result<image::FloatVolume> classify(const image::FloatVolume& image, const Forest& forest, const TaskContext& ctx) {
   if (forest.empty()) return badInput("classify: there is no model: paint strokes and train first");
+  const auto radii = radiiFor(forest, image.geom.spacing);
+  if (!radii) return radii.error();
   const Index3 d = image.geom.dims;
   const int64_t plane = d[0] * d[1], slabs = (d[2] + kSlab - 1) / kSlab;
   image::FloatVolume out(image.geom);
@@ -339,7 +373,7 @@ Result<image::FloatVolume> classify(const image::FloatVolume& image, const Fores
     SlabFeatures f;
     for (int64_t b = w; b < slabs && !ctx.cancelled(); b += workers) {
       const int64_t k0 = b * kSlab, k1 = std::min(d[2], k0 + kSlab);
-      f.compute(image, k0, k1);
+      f.compute(image, k0, k1, *radii);
       predict(forest, f, 0, (k1 - k0) * plane, out.data.data() + k0 * plane);
       ctx.progress(double(++done) / double(slabs), "classifying");
     }
@@ -359,9 +393,10 @@ SlicePreview::~SlicePreview() = default;
 std::vector<float> SlicePreview::classify(const image::FloatVolume& image, const Forest& forest, int64_t k) {
   const int64_t plane = image.geom.dims[0] * image.geom.dims[1];
   std::vector<float> out(size_t(plane), -1.0f);
-  if (forest.empty() || k < 0 || k >= image.geom.dims[2]) return out;
+  const auto radii = radiiFor(forest, image.geom.spacing);
+  if (forest.empty() || !radii || k < 0 || k >= image.geom.dims[2]) return out;  // a model classify refuses: no bone
   SlabFeatures& f = *features_;
-  f.compute(image, k, k + 1, true);
+  f.compute(image, k, k + 1, *radii, true);
   const int64_t rows = image.geom.dims[1], row = image.geom.dims[0];
   parallelFor(0, rows, [&](int64_t j) { predict(forest, f, j * row, (j + 1) * row, out.data() + j * row); });  // keeps up with the mouse
   return out;

@@ -5,7 +5,8 @@
 // runs on, in place of the intensity region's. For scans where the threshold cannot tell bone from
 // something as bright (contrast-filled vessels, enamel, metal), the texture around a voxel can.
 // Features per voxel: the intensity; the mean and standard deviation of the 3x3x3, 7x7x7 and
-// 15x15x7 neighbourhoods; the gradient magnitude of the 3x3x3 mean. The widest scale is what tells
+// 15x15x7 neighbourhoods (on the training scan's voxels; as many millimetres on another scan's);
+// the gradient magnitude of the 3x3x3 mean. The widest scale is what tells
 // the middle of a bone's wall from the middle of a vessel as bright and as thick: around the wall
 // lies more bone. Trees: extremely randomised (a random
 // feature subset and random thresholds per split), seeded, so training is fast and deterministic.
@@ -38,7 +39,7 @@ struct ClassifyParams {
     v("strokes", strokes, kAny, "Label map of training strokes: 1 = bone, 2 = not bone (empty: use the model)");
     v("trees", trees, Range{1, 200}, "Trees in the forest");
     v("depth", depth, Range{1, 20}, "Largest depth of a tree");
-    v("model", model, kAny, "A trained forest, as the stage's report records it");
+    v("model", model, kAny, "A trained forest and the voxel size it learned on, as the stage's report records it");
   }
 };
 

@@ -8,7 +8,7 @@
 namespace osteo::segmentation {
 
 void to_json(nlohmann::json& j, const Forest& f) {
-  j = nlohmann::json::array();
+  nlohmann::json trees = nlohmann::json::array();
   for (const auto& t : f.trees) {
     nlohmann::json flat = nlohmann::json::array();
     for (const auto& n : t) {
@@ -17,14 +17,27 @@ void to_json(nlohmann::json& j, const Forest& f) {
       flat.push_back(n.left);
       flat.push_back(n.bone);
     }
-    j.push_back(std::move(flat));
+    trees.push_back(std::move(flat));
   }
+  if (f.spacingMm[0] > 0) j = {{"spacing_mm", f.spacingMm}, {"trees", std::move(trees)}};
+  else j = std::move(trees);
 }
 
 void from_json(const nlohmann::json& j, Forest& f) {
-  if (!j.is_array()) throw std::invalid_argument("a classify model is an array of trees");
+  f.spacingMm = {0, 0, 0};
+  const nlohmann::json* trees = &j;
+  if (j.is_object()) {
+    if (!j.contains("spacing_mm") || !j.contains("trees") || !j.at("spacing_mm").is_array() || j.at("spacing_mm").size() != 3)
+      throw std::invalid_argument("a classify model holds spacing_mm (three numbers) and its trees");
+    for (size_t a = 0; a < 3; ++a) {
+      f.spacingMm[a] = j.at("spacing_mm")[a].get<double>();
+      if (!(f.spacingMm[a] > 0 && f.spacingMm[a] < 1000)) throw std::invalid_argument("a classify model's spacing_mm lies outside (0, 1000) mm");
+    }
+    trees = &j.at("trees");
+  }
+  if (!trees->is_array()) throw std::invalid_argument("a classify model is an array of trees");
   f.trees.clear();
-  for (const auto& flat : j) {
+  for (const auto& flat : *trees) {
     if (!flat.is_array() || flat.empty() || flat.size() % 4 != 0)
       throw std::invalid_argument("a tree of the model is a flat array of nodes [feature, threshold, left, bone]");
     std::vector<ForestNode> t(flat.size() / 4);

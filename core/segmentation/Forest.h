@@ -1,7 +1,9 @@
 #pragma once
 // The classifier's random forest: trees of threshold splits on the voxel features, each leaf the
-// fraction of bone samples that reached it; its JSON (a flat array of nodes per tree) is what a
-// recipe stores, checked on reading so that no walk can leave a tree or loop.
+// fraction of bone samples that reached it; its JSON ({"spacing_mm": [x, y, z], "trees": [a flat
+// array of nodes per tree]}, or the bare trees of a model from before the spacing was kept) is what
+// a recipe stores, checked on reading so that no walk can leave a tree or loop.
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -20,6 +22,10 @@ struct ForestNode {
 
 struct Forest {
   std::vector<std::vector<ForestNode>> trees;
+  // The voxel size of the scan it was trained on (mm), so that on a scan of another its
+  // neighbourhoods span the same millimetres; 0 for a model kept before it was recorded (its
+  // neighbourhoods stay the voxels they are).
+  std::array<double, 3> spacingMm{0, 0, 0};
   bool empty() const { return trees.empty(); }
 };
 

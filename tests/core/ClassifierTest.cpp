@@ -2,6 +2,7 @@
 // phantom's cortex from a contrast-filled vessel as bright as it, which no threshold can.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 
@@ -90,6 +91,52 @@ TEST(Classifier, TellsCortexFromAVesselAsBright) {
   EXPECT_EQ(replay->data, speed->data);
 }
 
+// A model replayed on a scan of finer voxels (the same leg at 0.6 x 0.6 x 0.83 mm instead of 0.9 x
+// 0.9 x 1.25): its neighbourhoods span the millimetres it learned on, not the voxels, so the widest
+// still reaches past a vessel's wall into the muscle around it. A model from before the spacing was
+// kept reads as it was and keeps its voxels.
+TEST(Classifier, AStoredModelSpansTheSameMillimetresOnAFinerScan) {
+  const phantom::LimbPhantom coarse = vesselLimb();
+  phantom::LimbPhantomParams fp;
+  fp.vesselHu = 1300;
+  fp.nx = fp.ny = 192;
+  fp.nz = 144;
+  fp.pixelMm = 0.6;
+  fp.sliceMm = 1.25 * 96 / 144;
+  const phantom::LimbPhantom fine = phantom::makeLimbPhantom(fp);
+  TaskContext ctx;
+  auto forest = segmentation::trainForest(image::convertVolume<float>(coarse.scan), strokes(coarse), {}, ctx);
+  ASSERT_TRUE(forest) << forest.error().message;
+  const image::FloatVolume img = image::convertVolume<float>(fine.scan);
+  image::LabelVolume cortex(img.geom);
+  for (size_t o = 0; o < cortex.data.size(); ++o)
+    cortex.data[o] = fine.truth.data[o] == phantom::kTibiaLabel && fine.scan.data[o] > 600;
+  auto speed = segmentation::classify(img, *forest, ctx);
+  ASSERT_TRUE(speed) << speed.error().message;
+  segmentation::Forest voxels = *forest;
+  voxels.spacingMm = {0, 0, 0};
+  auto asVoxels = segmentation::classify(img, voxels, ctx);
+  ASSERT_TRUE(asVoxels);
+  const double onVessel = fractionPositive(*speed, fine.vessel), onCortex = fractionPositive(*speed, cortex);
+  std::printf("model of 0.9 mm voxels on 0.6 mm ones: %.1f%% of the vessel and %.1f%% of the cortex called bone; "
+              "with its boxes in voxels %.1f%% and %.1f%%\n",
+              100 * onVessel, 100 * onCortex, 100 * fractionPositive(*asVoxels, fine.vessel), 100 * fractionPositive(*asVoxels, cortex));
+  EXPECT_LT(onVessel, 0.1);
+  EXPECT_GT(onCortex, 0.9);
+  // Its JSON keeps the spacing; a model without one (as stored before) reads and classifies as it did.
+  const segmentation::Forest back = nlohmann::json(*forest).get<segmentation::Forest>();
+  EXPECT_EQ(back.spacingMm, forest->spacingMm);
+  const nlohmann::json bare = nlohmann::json(*forest)["trees"];
+  const segmentation::Forest old = bare.get<segmentation::Forest>();
+  EXPECT_EQ(old.spacingMm, (std::array<double, 3>{0, 0, 0}));
+  EXPECT_EQ(segmentation::classify(img, old, ctx)->data, asVoxels->data);
+  // Voxels more than four times finer or coarser than it learned on: refused, saying so.
+  image::FloatVolume tiny(Geometry{{8, 8, 8}, {0.2, 0.2, 0.2}, {0, 0, 0}});
+  auto refused = segmentation::classify(tiny, *forest, ctx);
+  ASSERT_FALSE(refused);
+  EXPECT_NE(refused.error().message.find("train it on this scan"), std::string::npos) << refused.error().message;
+}
+
 TEST(Classifier, RefusesStrokesOfOneClassAndBrokenModels) {
   const phantom::LimbPhantom v = vesselLimb();
   const image::FloatVolume img = image::convertVolume<float>(v.scan);
@@ -101,7 +148,10 @@ TEST(Classifier, RefusesStrokesOfOneClassAndBrokenModels) {
   for (const char* bad : {R"([[0, 100.0, 0, 0.5]])",             // a child pointing at itself: a walk would not end
                           R"([[0, 100.0, 1, 0.5, -1, 0, 0, 1]])",  // a right child outside the tree
                           R"([[9, 1.0, 1, 0.5, -1, 0, 0, 1, -1, 0, 0, 0]])",  // no such feature
-                          R"([[-1, 0, 0, 1.5]])", R"({"trees": 1})"})
+                          R"([[-1, 0, 0, 1.5]])", R"({"trees": 1})",
+                          R"({"spacing_mm": [1, 1], "trees": [[-1, 0, 0, 1]]})",     // two axes
+                          R"({"spacing_mm": [1, 0, 1], "trees": [[-1, 0, 0, 1]]})",  // a voxel of no size
+                          R"({"trees": [[-1, 0, 0, 1]]})"})
     EXPECT_THROW(nlohmann::json::parse(bad).get<segmentation::Forest>(), std::exception) << bad;
 }
 
@@ -126,8 +176,9 @@ TEST(Classifier, SegmentWithStrokesReplacesTheThresholdsAndRecordsTheModel) {
   nlohmann::json model;
   for (const auto& s : r->report["stages"])
     if (s["stage"] == "classify") model = s["result"]["model"];
-  ASSERT_TRUE(model.is_array());
-  EXPECT_EQ(model.size(), 8u);
+  ASSERT_TRUE(model.is_object());
+  EXPECT_EQ(model["trees"].size(), 8u);
+  EXPECT_EQ(model["spacing_mm"], nlohmann::json(v.scan.geom.spacing));  // what its neighbourhoods' millimetres are
   int64_t inVessel = 0;
   for (size_t o = 0; o < v.vessel.data.size(); ++o) inVessel += v.vessel.data[o] && r->labels.data[o];
   EXPECT_EQ(inVessel, 0);

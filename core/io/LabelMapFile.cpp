@@ -2,7 +2,7 @@
 
 #include <filesystem>
 #include <fstream>
-#include <set>
+#include <map>
 
 #include "base/AtomicFile.h"
 #include "base/JsonText.h"
@@ -10,7 +10,10 @@
 
 namespace osteo::io {
 
-std::string labelSidecarPath(const std::string& imagePath) {
+namespace {
+
+// The image's path without its extension.
+std::string stemOf(const std::string& imagePath) {
   std::string base = imagePath;
   for (const char* ext : {".nii.gz", ".nii", ".nrrd", ".mha", ".mhd"}) {
     const std::string e(ext);
@@ -19,8 +22,31 @@ std::string labelSidecarPath(const std::string& imagePath) {
       break;
     }
   }
-  return base + ".labels.json";
+  return base;
 }
+
+// The names a list beside a map from another tool gives its values, as datasets ship them
+// (STEM.json: [{"value": 1, "name": "clavicula_left", ...}, ...]); nothing if there is no such list
+// (a file of another kind of that name is not ours to refuse).
+std::map<uint8_t, std::string> namesBeside(const std::string& imagePath) {
+  std::ifstream in(stemOf(imagePath) + ".json");
+  if (!in) return {};
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (!j.is_array()) return {};
+  std::map<uint8_t, std::string> names;
+  for (const auto& e : j) {
+    if (!e.is_object() || !e.contains("value") || !e.contains("name") || !e["value"].is_number_integer() || !e["name"].is_string())
+      return {};
+    const int64_t v = e["value"].get<int64_t>();
+    if (v < 1 || v > 255) return {};
+    names[uint8_t(v)] = e["name"].get<std::string>();
+  }
+  return names;
+}
+
+}  // namespace
+
+std::string labelSidecarPath(const std::string& imagePath) { return stemOf(imagePath) + ".labels.json"; }
 
 Status stageLabelMap(FileSet& files, const LabelMap& map, const std::string& path, int bits) {
   if (bits != 8 && bits != 16) return badInput("label maps are written with 8 or 16 bits");
@@ -49,11 +75,11 @@ Result<LabelMap> readLabelMap(const std::string& path) {
     } catch (const std::exception& e) {
       return badInput(labelSidecarPath(path) + " is not a valid label table: " + e.what());
     }
-  } else {
-    const auto bones = segmentation::LabelTable::bones();
-    std::set<uint8_t> present(map.labels.data.begin(), map.labels.data.end());
-    for (uint8_t v : present)
-      if (v) map.table.labels.push_back(bones.find(v).value_or(segmentation::Label{v, "label " + std::to_string(v)}));
+  } else {  // another tool's map: named by the list beside it, else as the bones' table numbers them
+    map.table = segmentation::tableFor(segmentation::labelsIn(map.labels), {});
+    const auto names = namesBeside(path);
+    for (auto& l : map.table.labels)
+      if (const auto n = names.find(l.value); n != names.end()) l.name = n->second;
   }
   return map;
 }

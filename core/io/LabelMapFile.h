@@ -19,7 +19,9 @@ std::string labelSidecarPath(const std::string& imagePath);
 Status writeLabelMap(const LabelMap& map, const std::string& path, int bits = 8);
 // Writes the image and its sidecar as part of `files`, which the caller commits with its other outputs.
 Status stageLabelMap(FileSet& files, const LabelMap& map, const std::string& path, int bits = 8);
-// Labels above 255 are refused. Without a sidecar the table lists the bone names of the values present.
+// Labels above 255 are refused. Without a sidecar (a map another tool wrote) the table names the values
+// present from a list beside it (STEM.json of {"value", "name"} entries, as datasets ship names), else
+// from the bones' table or "label N".
 Result<LabelMap> readLabelMap(const std::string& path);
 
 }  // namespace osteo::io

@@ -116,6 +116,38 @@ TEST(ImageFile, CorruptFileIsAClearErrorAndFailedWritesLeaveNoFile) {
   EXPECT_EQ(files, 1u);
 }
 
+// A map another tool wrote has no table of ours. A list of its values' names beside it (as the
+// TotalSegmentator dataset ships clavicula_left = 1, ...) names them, so that no bone is called by
+// what our own table numbers 1; without one, or beside a JSON of another kind, the bones' table.
+TEST(LabelMapFile, AnotherToolsMapIsNamedByTheListBesideIt) {
+  test::TempDir dir;
+  image::LabelVolume l(obliqueGeometry());
+  l.data[3] = 1;
+  l.data[9] = 22;
+  const std::string path = dir.file("bones.nii.gz");
+  ASSERT_TRUE(io::writeImage(l, path));
+  auto plain = io::readLabelMap(path);
+  ASSERT_TRUE(plain) << plain.error().message;
+  ASSERT_EQ(plain->table.labels.size(), 2u);
+  EXPECT_EQ(plain->table.labels[0].name, "humerus");
+  EXPECT_EQ(plain->table.labels[1].name, "label 22");
+  std::ofstream(dir.file("bones.json")) << R"([{"value": 1, "name": "clavicula_left", "voxels": 3344},
+                                              {"value": 22, "name": "rib_right_2", "voxels": 741},
+                                              {"value": 7, "name": "skull", "voxels": 83989}])";
+  auto named = io::readLabelMap(path);
+  ASSERT_TRUE(named);
+  ASSERT_EQ(named->table.labels.size(), 2u);  // the values the map holds
+  EXPECT_EQ(named->table.labels[0].name, "clavicula_left");
+  EXPECT_EQ(named->table.labels[1].name, "rib_right_2");
+  EXPECT_EQ(named->table.labels[0].color, plain->table.labels[0].color);
+  for (const char* other : {R"({"value": 1, "name": "x"})", R"([{"value": 300, "name": "x"}])", R"([{"value": 1}])", "not json"}) {
+    std::ofstream(dir.file("bones.json")) << other;
+    auto back = io::readLabelMap(path);
+    ASSERT_TRUE(back) << other;
+    EXPECT_EQ(back->table, plain->table) << other;
+  }
+}
+
 TEST(LabelMapFile, KeepsNamesColoursAndSixteenBitFiles) {
   test::TempDir dir;
   io::LabelMap m;

@@ -22,6 +22,7 @@
 #include "image/DistanceTransform.h"
 #include "io/LabelMapFile.h"
 #include "pipeline/SegmentPipeline.h"
+#include "segmentation/LabelTable.h"
 
 using namespace osteo;
 namespace fs = std::filesystem;
@@ -43,9 +44,6 @@ std::map<std::string, BoneFigure> segmentNeck(const std::string& id, const test:
   auto ref = io::readLabelMap(kSeg + "/" + id + "-bones.nii.gz");
   EXPECT_TRUE(ref) << ref.error().message;
   if (!ref) return {};
-  std::ifstream in(kSeg + "/" + id + "-bones.json");
-  std::map<int, std::string> names;
-  for (const auto& b : nlohmann::json::parse(in)) names[b["value"].get<int>()] = b["name"];
   auto r = test::runCommand(std::string(OSTEO_CLI) + " segment " + kSeg + "/" + id + "-ct.nii.gz --preset neck-shoulder" +
                             test::bubbleArgs(test::bubblesInParts(ref->labels, 3)) + " --out " + dir.file("bones.nii.gz") + " --report " +
                             dir.file("report.json") + " --truth " + kSeg + "/" + id + "-bones.nii.gz");
@@ -63,7 +61,7 @@ std::map<std::string, BoneFigure> segmentNeck(const std::string& id, const test:
   EXPECT_TRUE(overlaps);
   std::map<std::string, BoneFigure> out;
   for (const auto& o : *overlaps) {
-    const std::string name = names.count(o.label) ? names[o.label] : "label " + std::to_string(o.label);
+    const std::string name = segmentation::nameOf(o.label, ref->table, {});  // the dataset's names, from its list
     out[name] = {name, o.dice(), o.voxelsA, o.voxelsB};
     std::printf("%s %-16s Dice %.3f  (%lld voxels, reference %lld)\n", id.c_str(), name.c_str(), o.dice(),
                 static_cast<long long>(o.voxelsA), static_cast<long long>(o.voxelsB));

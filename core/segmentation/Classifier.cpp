@@ -80,8 +80,7 @@ Result<Radii> radiiFor(const Forest& forest, const Vec3& spacing) {
   if (forest.spacingMm[0] > 0)
     for (int a = 0; a < 3; ++a) {
       const double scale = forest.spacingMm[size_t(a)] / spacing[a];
-      if (!(scale <= kFarthestRescale && scale >= 1 / kFarthestRescale))
-      {
+      if (!(scale <= kFarthestRescale && scale >= 1 / kFarthestRescale)) {
         char why[200];
         std::snprintf(why, sizeof why,
                       "classify: the model learned on voxels of %.3g mm along %c, this scan's are %.3g mm: more than %g times "

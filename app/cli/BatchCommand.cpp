@@ -93,9 +93,9 @@ RowOutcome rowOutcome(const Batch& b, const pipeline::ManifestRow& r) {
     o.report = nlohmann::json::parse(in, nullptr, false);
     o.status = o.report.is_discarded() ? "failed" : "done";
     if (o.report.is_discarded()) o.message = "the report does not read";
-  } else if (fs::exists(rowFolder(b, r) / "failed.txt")) {
+  } else if (const fs::path failed = rowFolder(b, r) / "failed.txt"; fs::exists(failed)) {
     o.status = "failed";
-    std::ifstream in(rowFolder(b, r) / "failed.txt");
+    std::ifstream in(failed);
     std::getline(in, o.message);
   }
   return o;

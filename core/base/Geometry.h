@@ -12,6 +12,10 @@ using Mat3 = std::array<std::array<double, 3>, 3>;  // row-major: m[row][col]
 
 inline Mat3 identity3() { return {{{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}}; }
 
+// Two grids are the same within this (mm, and per direction cosine): a header's float spacing
+// (1.5000001 mm) is the spacing it means.
+inline constexpr double kGridToleranceMm = 1e-4;
+
 struct Geometry {
   Index3 dims{0, 0, 0};
   Vec3 spacing{1, 1, 1};
@@ -43,7 +47,7 @@ struct Geometry {
     }
     return ix;
   }
-  bool sameGrid(const Geometry& o, double tol = 1e-4) const;
+  bool sameGrid(const Geometry& o, double tol = kGridToleranceMm) const;
 };
 
 }  // namespace osteo

@@ -75,10 +75,11 @@ std::vector<float> squaredDistanceMm(const std::vector<uint8_t>& mask, const Ind
 }
 
 void closeMm(std::vector<uint8_t>& mask, const Index3& dims, const Vec3& spacing, double radiusMm) {
-  // The ball holds the voxels at radiusMm too, to 1e-4 mm (as grids are compared): a header's float
-  // spacing (1.5000001 mm) must not take the tips of a 3 mm ball off one axis, and the squared
-  // distances are floats.
-  const float r2 = float((radiusMm + 1e-4) * (radiusMm + 1e-4));
+  // The ball holds the voxels at radiusMm too, to the grids' tolerance: a header's float spacing
+  // (1.5000001 mm) must not take the tips of a 3 mm ball off one axis, and the squared distances
+  // are floats.
+  const double r = radiusMm + kGridToleranceMm;
+  const float r2 = float(r * r);
   const std::vector<float> toMask = squaredDistanceMm(mask, dims, spacing);
   std::vector<uint8_t> beyond(mask.size());
   for (size_t o = 0; o < mask.size(); ++o) beyond[o] = toMask[o] > r2;

@@ -214,10 +214,9 @@ RimTest brightIn(const image::ScanVolume& scan, const Index3& offset, double hu)
 
 double wrapRadiusMm(const SolidifyParams& p, const Vec3& spacing) {
   if (p.closingMm <= 0) return 0.0;
-  // A header's float spacing (1.5000001 mm) is the spacing it means: within 1e-4 mm of the floor,
-  // closing_mm is kept (the ball holds voxels to that tolerance).
+  // Within the grids' tolerance of the floor closing_mm is kept (the ball holds voxels to it too).
   const double least = 2 * std::max({spacing[0], spacing[1], spacing[2]});
-  return p.closingMm >= least - 1e-4 ? p.closingMm : least;
+  return p.closingMm >= least - kGridToleranceMm ? p.closingMm : least;
 }
 
 Result<int64_t> solidify(image::LabelVolume& labels, uint8_t label, const SolidifyParams& p, const TaskContext& ctx,

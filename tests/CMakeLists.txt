@@ -7,7 +7,7 @@ add_executable(core_tests
   core/SegmentationTest.cpp core/RecipeTest.cpp core/PhantomTest.cpp core/CliTest.cpp
   core/SurfaceTest.cpp core/ThinShapesTest.cpp core/SelfIntersectionTest.cpp core/VolumeMeshTest.cpp core/ExportTest.cpp core/JournalTest.cpp core/LabelEditTest.cpp
   core/MalformedInputTest.cpp core/ReplayTest.cpp core/DocumentTest.cpp core/SolidifyTest.cpp core/LabelCompetitionTest.cpp
-  core/JointSplitTest.cpp core/EdgeTrimTest.cpp core/LabelTopologyTest.cpp core/JointGapsTest.cpp core/ClassifierTest.cpp core/BatchTest.cpp core/NarrowBandTest.cpp
+  core/JointSplitTest.cpp core/EdgeTrimTest.cpp core/LabelTopologyTest.cpp core/JointGapsTest.cpp core/CortexReachTest.cpp core/ClassifierTest.cpp core/BatchTest.cpp core/NarrowBandTest.cpp
   core/DicomFixtures.cpp core/TempDir.cpp)
 target_link_libraries(core_tests PRIVATE osteo_core GTest::gtest_main)
 target_compile_definitions(core_tests PRIVATE OSTEO_CLI="$<TARGET_FILE:osteomesh-cli>")

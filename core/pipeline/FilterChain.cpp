@@ -17,7 +17,8 @@ Result<image::FloatVolume> applyFilter(image::FloatVolume in, const FilterStage&
         else if constexpr (std::is_same_v<P, image::GaussianParams>) return image::gaussianFilter(std::move(in), p, ctx);
         else if constexpr (std::is_same_v<P, image::MedianParams>) return image::medianFilter(std::move(in), p, ctx);
         else if constexpr (std::is_same_v<P, image::WienerParams>) return image::wienerFilter(std::move(in), p, ctx);
-        else return image::openJointGaps(std::move(in), p, ctx);
+        else if constexpr (std::is_same_v<P, image::JointGapParams>) return image::openJointGaps(std::move(in), p, ctx);
+        else return image::dropFarFromCortex(std::move(in), p, ctx);
       },
       s);
 }
@@ -62,7 +63,12 @@ Result<image::FloatVolume> previewSlice(const image::ScanVolume& scan, const Fil
   const bool inPlane = std::all_of(chain.begin(), chain.end(), [axis](const FilterStage& s) {
     return image::normalAxis(planeOf(s)) == axis;
   });
-  const int64_t half = inPlane ? 0 : kPreviewHalfSlab;
+  int64_t half = inPlane ? 0 : kPreviewHalfSlab;
+  // The cortex reach looks farther than a few slices: its slab spans the reach, or the preview would
+  // take away what the cortex beyond the slab keeps.
+  for (const FilterStage& s : chain)
+    if (const auto* c = std::get_if<image::CortexReachParams>(&s); c && image::normalAxis(c->plane) != axis)
+      half = std::max(half, int64_t(std::ceil(c->reachMm / scan.geom.spacing[axis])));
   image::Box slab{{0, 0, 0}, {scan.geom.dims[0] - 1, scan.geom.dims[1] - 1, scan.geom.dims[2] - 1}};
   slab.lo[axis] = std::max<int64_t>(0, index - half);
   slab.hi[axis] = std::min<int64_t>(scan.geom.dims[axis] - 1, index + half);

@@ -1,6 +1,6 @@
 #pragma once
 // The enhance-and-restore chain of the workstation's filter panel (reference ch. 5): anisotropic
-// diffusion, Gaussian, median and Wiener stages and the joint gaps in any order, each slice-wise in
+// diffusion, Gaussian, median and Wiener stages, the joint gaps and the cortex reach in any order, each slice-wise in
 // its plane or in 3D.
 // The same stages run in recipes; here they also preview one slice and apply to a box of the scan.
 #include <optional>
@@ -12,6 +12,7 @@
 #include "base/Result.h"
 #include "base/TaskContext.h"
 #include "image/AnisotropicDiffusion.h"
+#include "image/CortexReach.h"
 #include "image/Crop.h"
 #include "image/GaussianFilter.h"
 #include "image/JointGaps.h"
@@ -21,7 +22,8 @@
 namespace osteo::pipeline {
 
 using FilterStage =
-    std::variant<image::AnisoParams, image::GaussianParams, image::MedianParams, image::WienerParams, image::JointGapParams>;
+    std::variant<image::AnisoParams, image::GaussianParams, image::MedianParams, image::WienerParams, image::JointGapParams,
+                 image::CortexReachParams>;
 using FilterChain = std::vector<FilterStage>;
 
 // Slice-wise stages filter the volume given in place: move it in to spare a copy.
@@ -36,7 +38,8 @@ const std::vector<FilterStage>& filterKinds();
 
 // Slice `index` normal to voxel axis `axis`, filtered by the chain. Stages slice-wise in that same
 // plane need only the slice; any other stage runs on a slab of kPreviewHalfSlab slices either side,
-// which is what a 3D filter of a few iterations or voxels reaches (the slab's faces replicate).
+// which is what a 3D filter of a few iterations or voxels reaches (the slab's faces replicate), or
+// of the cortex reach's millimetres.
 inline constexpr int64_t kPreviewHalfSlab = 4;
 Result<image::FloatVolume> previewSlice(const image::ScanVolume& scan, const FilterChain& chain, int axis,
                                         int64_t index, TaskContext& ctx);

@@ -215,10 +215,20 @@ struct Runner {
     return filter(p, [](FloatVolume v, const image::StretchParams& q) { return image::contrastStretch(std::move(v), q); });
   }
   template <class P>
-    requires std::is_constructible_v<FilterStage, P>  // aniso, Gaussian, median, Wiener, joint gaps
+    requires std::is_constructible_v<FilterStage, P>  // aniso, Gaussian, median, Wiener, joint gaps, cortex reach
   StageOutcome operator()(const P& p) {
-    return filter(p, [this](FloatVolume v, const P& q) { return applyFilter(std::move(v), FilterStage(q), ctx); });
+    auto run = [&] { return filter(p, [this](FloatVolume v, const P& q) { return applyFilter(std::move(v), FilterStage(q), ctx); }); };
+    if constexpr (std::is_same_v<P, image::JointGapParams> || std::is_same_v<P, image::CortexReachParams>) {
+      // These set what they find to water: the report says how much (the voxels at 0 HU they add).
+      static_assert(image::kJointSpaceHu == 0 && image::kOffCortexHu == 0);
+      const int64_t before = st.scan.volume.empty() && !st.work ? 0 : waterVoxels(st.ensureWork());
+      auto out = run();
+      if (out) (*out)["set_to_water_voxels"] = waterVoxels(*st.work) - before;
+      return out;
+    }
+    return run();
   }
+  static int64_t waterVoxels(const FloatVolume& v) { return std::count(v.data.begin(), v.data.end(), 0.0f); }
   StageOutcome operator()(const segmentation::IntensityRegionParams& p) {
     auto out = segmentation::intensityRegion(std::move(st.ensureWork()), p);  // in place
     st.work.reset();  // the snake only needs the probability map

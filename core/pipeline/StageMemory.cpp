@@ -23,7 +23,7 @@ int64_t bytesPerVoxel(const Stage& s) {
           return 8 + 24 * int64_t(std::max<size_t>(labels.size(), 1));
         } else if constexpr (std::is_same_v<P, image::AnisoParams> || std::is_same_v<P, image::GaussianParams> ||
                              std::is_same_v<P, image::MedianParams> || std::is_same_v<P, image::WienerParams> ||
-                             std::is_same_v<P, image::JointGapParams> ||
+                             std::is_same_v<P, image::JointGapParams> || std::is_same_v<P, image::CortexReachParams> ||
                              std::is_same_v<P, image::StretchParams> ||
                              std::is_same_v<P, segmentation::IntensityRegionParams>) {
           return 4;  // in place: slice by slice, in 3D slab by slab, or voxel by voxel

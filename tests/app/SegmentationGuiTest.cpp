@@ -25,6 +25,7 @@
 
 #include "../core/JointPhantom.h"
 #include "../core/TempDir.h"
+#include "../core/VeinPhantom.h"
 #include "FilterPanel.h"
 #include <QStandardPaths>
 
@@ -74,6 +75,41 @@ std::vector<QPointF> ringAround(SliceView* view, double u, double v, double r) {
 
 // Brings a panel's tab to the front, as a user would before using it (and for the screenshots).
 void raise(app::MainWindow* w, const char* dock) { w->findChild<QDockWidget*>(dock)->raise(); }
+
+// Empties the filter chain with its Remove button.
+void emptyTheChain(app::FilterPanel* panel) {
+  auto* list = panel->findChild<QListWidget*>("filter-chain");
+  QPushButton* remove = nullptr;
+  for (auto* b : panel->findChildren<QPushButton*>())
+    if (b->text() == "Remove") remove = b;
+  QVERIFY(list && remove);
+  while (list->count() > 0) {
+    list->setCurrentRow(0);
+    click(remove);
+  }
+  QCOMPARE(panel->chain().size(), size_t(0));
+}
+
+// Add > `name`, clicked in the popup menu: the chain's one stage then.
+void addFromTheMenu(app::FilterPanel* panel, const QString& name) {
+  QToolButton* add = nullptr;
+  for (auto* b : panel->findChildren<QToolButton*>())
+    if (b->text() == "Add") add = b;
+  QVERIFY(add);
+  bool picked = false;
+  QTimer::singleShot(200, [&] {
+    auto* menu = qobject_cast<QMenu*>(QApplication::activePopupWidget());
+    if (!menu) return;
+    for (QAction* a : menu->actions())
+      if (a->text() == name) {
+        QTest::mouseClick(menu, Qt::LeftButton, {}, menu->actionGeometry(a).center());
+        picked = true;
+      }
+  });
+  QTest::mouseClick(add, Qt::LeftButton, {}, add->rect().center());
+  QTRY_VERIFY(picked);
+  QTRY_COMPARE(panel->chain().size(), size_t(1));
+}
 
 }  // namespace
 
@@ -1084,34 +1120,8 @@ class SegmentationGuiTest : public QObject {
     window_->setScan(test::jointScan());
     auto* panel = window_->filterPanel();
     raise(window_.get(), "filters");
-    auto* list = panel->findChild<QListWidget*>("filter-chain");
-    QPushButton* remove = nullptr;
-    for (auto* b : panel->findChildren<QPushButton*>())
-      if (b->text() == "Remove") remove = b;
-    QVERIFY(list && remove);
-    while (list->count() > 0) {  // the chain emptied with the Remove button
-      list->setCurrentRow(0);
-      click(remove);
-    }
-    QCOMPARE(panel->chain().size(), size_t(0));
-    // Add > Joint gaps, clicked in the popup menu.
-    QToolButton* add = nullptr;
-    for (auto* b : panel->findChildren<QToolButton*>())
-      if (b->text() == "Add") add = b;
-    QVERIFY(add);
-    bool picked = false;
-    QTimer::singleShot(200, [&] {
-      auto* menu = qobject_cast<QMenu*>(QApplication::activePopupWidget());
-      if (!menu) return;
-      for (QAction* a : menu->actions())
-        if (a->text() == "Joint gaps") {
-          QTest::mouseClick(menu, Qt::LeftButton, {}, menu->actionGeometry(a).center());
-          picked = true;
-        }
-    });
-    QTest::mouseClick(add, Qt::LeftButton, {}, add->rect().center());
-    QTRY_VERIFY(picked);
-    QTRY_COMPARE(panel->chain().size(), size_t(1));
+    emptyTheChain(panel);
+    addFromTheMenu(panel, "Joint gaps");
     QVERIFY(std::holds_alternative<image::JointGapParams>(panel->chain().front()));
     QVERIFY(panel->form()->field("depth_hu"));
     const auto before = *window_->volume();
@@ -1123,6 +1133,36 @@ class SegmentationGuiTest : public QObject {
     QCOMPARE(window_->volume()->at(12, 15, 15), before.at(12, 15, 15));
     QCOMPARE(window_->volume()->at(33, 15, 15), before.at(33, 15, 15));
     screenshot(window_.get(), "segmentation-joint-gaps");
+    window_->undoStack()->undo();
+    QVERIFY(window_->volume()->data == before.data);
+  }
+
+  void cortexReachFromTheAddMenuTakesAVeinOffTheBone() {
+    window_->setScan(test::veinScan());
+    auto* panel = window_->filterPanel();
+    raise(window_.get(), "filters");
+    emptyTheChain(panel);
+    addFromTheMenu(panel, "Cortex reach");
+    QVERIFY(std::holds_alternative<image::CortexReachParams>(panel->chain().front()));
+    // The reach typed into its field: 10 mm.
+    auto* reach = qobject_cast<QDoubleSpinBox*>(panel->form()->field("reach_mm"));
+    QVERIFY(reach);
+    reach->setFocus();
+    reach->selectAll();
+    QTest::keyClicks(reach, "10");
+    QTest::keyClick(reach, Qt::Key_Return);
+    QCOMPARE(std::get<image::CortexReachParams>(panel->chain().front()).reachMm, 10.0);
+    const auto before = *window_->volume();
+    for (auto* b : panel->findChildren<QPushButton*>())
+      if (b->text() == "Apply to volume") click(b);
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->busy(), 20000);
+    // The vein is water 15 mm past the body and still itself beside it; the body is as it was.
+    const auto& v = *window_->volume();
+    QCOMPARE(v.at(test::kVeinI, test::kVeinJ, test::kBodyHi + 10), int16_t(image::kOffCortexHu));
+    QCOMPARE(v.at(test::kVeinI, test::kVeinJ, test::kBodyHi), before.at(test::kVeinI, test::kVeinJ, test::kBodyHi));
+    for (int64_t k = test::kBodyLo; k <= test::kBodyHi; ++k) QCOMPARE(v.at(12, 12, k), before.at(12, 12, k));
+    goToAxialSlice(test::kBodyHi + 10);
+    screenshot(window_.get(), "segmentation-cortex-reach");
     window_->undoStack()->undo();
     QVERIFY(window_->volume()->data == before.data);
   }

@@ -18,6 +18,7 @@
 #include "base/Memory.h"
 #include "base/Parallel.h"
 #include "image/AnisotropicDiffusion.h"
+#include "image/CortexReach.h"
 #include "image/Crop.h"
 #include "image/JointGaps.h"
 #include "io/DicomReader.h"
@@ -188,6 +189,20 @@ int main(int argc, char** argv) {
       for (float v : opened->data) gaps += v == image::kJointSpaceHu;
     std::printf("joint gaps on 512x512x350 (3D, sigma 1 mm): %.2f s, %lld voxels at 0 HU after\n", s,
                 static_cast<long long>(gaps));
+  }
+
+  {  // the cortex reach on the whole scan, in place, slab by slab
+    auto whole = image::convertVolume<float>(scan->volume);
+    int64_t before = 0;
+    for (float v : whole.data) before += v == image::kOffCortexHu;
+    t0 = Clock::now();
+    auto kept = image::dropFarFromCortex(std::move(whole), {}, ctx);
+    const double s = since(t0);
+    int64_t after = 0;
+    if (kept)
+      for (float v : kept->data) after += v == image::kOffCortexHu;
+    std::printf("cortex reach on 512x512x350 (3D, 12 mm): %.2f s, %lld voxels set to water\n", s,
+                static_cast<long long>(after - before));
   }
 
   segmentation::IntensityRegionParams ir;  // tibia, Table 9.6

@@ -17,9 +17,10 @@ JobRunner::JobRunner(QProgressBar* progress, QPushButton* cancel, QObject* paren
 
 JobRunner::~JobRunner() { cancelAndWait(); }
 
-void JobRunner::enqueue(const QString& what, Work work, Finished finished, std::function<void()> always) {
+void JobRunner::enqueue(const QString& what, Work work, Finished finished, std::function<void()> always,
+                        std::function<void()> prepare) {
   const bool wasBusy = busy();
-  queue_.push_back({what, std::move(work), std::move(finished), std::move(always)});
+  queue_.push_back({what, std::move(work), std::move(finished), std::move(always), std::move(prepare)});
   if (!wasBusy) emit busyChanged(true);
   if (!running_ && !finishing_) startNext();
 }
@@ -54,6 +55,7 @@ void JobRunner::startNext() {
   progress_->show();
   cancel_->show();
   emit started(current_.what);
+  if (current_.prepare) current_.prepare();
   running_ = new QFutureWatcher<QString>(this);
   connect(running_, &QFutureWatcher<QString>::finished, this, [this] {
     const QString error = running_->result();

@@ -27,7 +27,10 @@ class JobRunner : public QObject {
   JobRunner(QProgressBar* progress, QPushButton* cancel, QObject* parent);
   ~JobRunner() override;
   // `always` runs however the job ends, after `finished` or when it is cancelled or dropped.
-  void enqueue(const QString& what, Work work, Finished finished, std::function<void()> always = {});
+  // `prepare` runs on the GUI thread when the job starts, after every job queued before it has
+  // finished: a job that works on a copy of the document takes its copy there.
+  void enqueue(const QString& what, Work work, Finished finished, std::function<void()> always = {},
+               std::function<void()> prepare = {});
   void cancel();
   void cancelAndWait();  // for the window's destructor: no job thread outlives it
   bool busy() const { return running_ != nullptr || finishing_ || !queue_.empty(); }
@@ -43,6 +46,7 @@ class JobRunner : public QObject {
     Work work;
     Finished finished;
     std::function<void()> always;
+    std::function<void()> prepare;
   };
   void startNext();
   std::shared_ptr<TaskContext> progressContext();

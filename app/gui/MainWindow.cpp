@@ -39,6 +39,7 @@
 #include "MeshPanel.h"
 #include "SliceView.h"
 #include "SnakePanel.h"
+#include "ToolPanel.h"
 #include "VolumeView3D.h"
 #include "WelcomePage.h"
 #include "base/Parallel.h"
@@ -448,6 +449,11 @@ Status MainWindow::applyPreset(const QString& bone) {
     updateLabelColours();
   }
   labelPanel_->setActiveLabel(recipe->label.value);
+  // Its clean-up as its recipe runs it (the neck's solidify without the per-slice fill, which would
+  // fill the spinal canal); a preset without such a stage leaves the defaults.
+  const auto* solid = recipe->find<segmentation::SolidifyParams>();
+  const auto* trim = recipe->find<segmentation::EdgeTrimParams>();
+  toolPanel_->setCleanupParams(solid ? *solid : segmentation::SolidifyParams{}, trim ? *trim : segmentation::EdgeTrimParams{});
   snakeSettingsChanged();
   schedulePreview();
   settingsTimer_->start();
@@ -540,7 +546,7 @@ void MainWindow::updateHistogram() {
 void MainWindow::moveCursor(const Index3& voxel) { viewState_->setCursor(voxel); }
 
 bool MainWindow::startJob(const QString& what, std::function<QString(TaskContext&)> work, std::function<void()> done,
-                          std::function<void()> always) {
+                          std::function<void()> always, std::function<void()> prepare) {
   if (!doc_.volume()) {
     if (always) always();
     return false;
@@ -555,7 +561,7 @@ bool MainWindow::startJob(const QString& what, std::function<QString(TaskContext
         }
         done();
       },
-      std::move(always));
+      std::move(always), std::move(prepare));
   return true;
 }
 

@@ -138,9 +138,10 @@ class MainWindow : public QMainWindow {
   void commitLabelEdit(segmentation::LabelDelta delta, bool painted, const QString& what, const nlohmann::json& from = nullptr);
   void applyFilterChain(bool roiOnly);  // a job; undoable once done
   void finishSnake();                   // the newest contour into the active label
-  void fillHolesOfActiveLabel();
-  void keepLargestOfActiveLabel();
-  void solidifyActiveLabel();  // a job: the label map copied, solidified off the GUI thread
+  // Jobs on every label or, as the tool panel says, the active one (one undoable edit each).
+  void fillHolesOfLabels();
+  void keepLargestOfLabels();
+  void solidifyLabels();
   void suggestBubbles();       // a job: one bubble per unseeded bone of the ROI, added to the bubbles
   // The active label's voxels above the crosshair's axial plane become a new label: one undoable edit.
   void splitActiveLabelAbove();
@@ -278,14 +279,12 @@ class MainWindow : public QMainWindow {
   void showSnakeFrame(const SnakeFrame& f);
   int viewIndex(const QObject* view) const;
   LabelTool& toolOf(int view) const;  // the tool a slice view has on
-  // A label-map operation on a copy (returns the voxels it changed), committed as one undoable edit.
-  void editActiveLabel(const QString& what, const std::function<int64_t(image::LabelVolume&, uint8_t)>& edit,
-                       const QString& done, const pipeline::Stage& stage);
   void buildMeshDock();
   // A job of the one queue (JobRunner): `work` runs off the GUI thread (its result: an error message
-  // or ""), `done` on it afterwards, only when it succeeded; `always` however it ends.
+  // or ""), `done` on it afterwards, only when it succeeded; `always` however it ends; `prepare` on
+  // it when the job starts, once the jobs before it are done.
   bool startJob(const QString& what, std::function<QString(TaskContext&)> work, std::function<void()> done,
-                std::function<void()> always = {});
+                std::function<void()> always = {}, std::function<void()> prepare = {});
   void restoreProject(const document::ProjectState& s);  // on the scan just opened; a job
   void setInputEnabled(bool enabled);
   void remakeMeshes(const document::Meshed& meshed);     // the meshes a project was saved with, as jobs

@@ -116,9 +116,9 @@ void MainWindow::buildSegmentationDocks() {
   connect(toolPanel_, &ToolPanel::polygonPaste, this, &MainWindow::pastePolygonOnNextSlice);
   connect(toolPanel_, &ToolPanel::polygonClear, this, [this] { polygonTool_->clear(); });
   connect(toolPanel_, &ToolPanel::polygonSplit, this, [this] { polygonTool_->splitThrough(); });
-  connect(toolPanel_, &ToolPanel::fillHoles, this, &MainWindow::fillHolesOfActiveLabel);
-  connect(toolPanel_, &ToolPanel::keepLargest, this, &MainWindow::keepLargestOfActiveLabel);
-  connect(toolPanel_, &ToolPanel::solidify, this, &MainWindow::solidifyActiveLabel);
+  connect(toolPanel_, &ToolPanel::fillHoles, this, &MainWindow::fillHolesOfLabels);
+  connect(toolPanel_, &ToolPanel::keepLargest, this, &MainWindow::keepLargestOfLabels);
+  connect(toolPanel_, &ToolPanel::solidify, this, &MainWindow::solidifyLabels);
   connect(toolPanel_, &ToolPanel::splitAbove, this, &MainWindow::splitActiveLabelAbove);
   connect(toolPanel_, &ToolPanel::splitJoints, this, &MainWindow::splitJoints);
   connect(toolPanel_, &ToolPanel::trimEdges, this, &MainWindow::trimEdges);
@@ -520,32 +520,32 @@ QString MainWindow::labelName(uint8_t value) const {
 
 // ---- label clean-up ----
 
-void MainWindow::editActiveLabel(const QString& what, const std::function<int64_t(image::LabelVolume&, uint8_t)>& edit,
-                                 const QString& done, const pipeline::Stage& stage) {
-  if (!doc_.labels()) return;
-  image::LabelVolume after = *doc_.labels();
-  const int64_t n = edit(after, labelPanel_->activeLabel());
-  commitLabelEdit(segmentation::LabelDelta::between(*doc_.labels(), after), false, what, {{"label", labelPanel_->activeLabel()}, {"stages", {pipeline::stageToJson(stage)}}});
-  statusBar()->showMessage(done.arg(n), 4000);
+void MainWindow::fillHolesOfLabels() {
+  segmentation::HoleFillParams p;
+  p.labels = toolPanel_->cleanupLabels(labelPanel_->activeLabel());
+  editAllLabels(
+      tr("Filling holes..."), tr("Fill holes"), pipeline::stageToJson(p),
+      [p](image::LabelVolume& l, TaskContext&) { return segmentation::fillHoles(l, p); },
+      [](int64_t n) { return tr("Filled %1 voxels").arg(n); });
 }
 
-void MainWindow::fillHolesOfActiveLabel() {
-  editActiveLabel(tr("Fill holes"), segmentation::fillHolesAxial, tr("Filled %1 voxels"), segmentation::HoleFillParams{});
-}
-
-void MainWindow::keepLargestOfActiveLabel() {
+void MainWindow::keepLargestOfLabels() {
   // The bubbles' components are kept too, as the recipe's clean-up does with the snake's bubbles
   // (so that a replay of the session gives the same voxels).
-  editActiveLabel(
-      tr("Keep largest component"),
-      [this](image::LabelVolume& l, uint8_t label) {
-        std::vector<int64_t> seeds;
-        for (const auto& b : bubbles_)
-          if ((b.label ? b.label : label) == label && l.geom.contains(b.center))
-            seeds.push_back(l.geom.offset(b.center[0], b.center[1], b.center[2]));
-        return segmentation::cleanComponents(l, label, segmentation::ComponentsParams{}, seeds);
+  segmentation::ComponentsParams p;
+  p.labels = toolPanel_->cleanupLabels(labelPanel_->activeLabel());
+  editAllLabels(
+      tr("Keeping the largest components..."), tr("Keep largest component"), pipeline::stageToJson(p),
+      [p, bubbles = bubbles_, active = labelPanel_->activeLabel()](image::LabelVolume& l, TaskContext&) {
+        return segmentation::cleanLabels(l, p, [&](uint8_t label) {
+          std::vector<int64_t> seeds;
+          for (const auto& b : bubbles)
+            if ((b.label ? b.label : active) == label && l.geom.contains(b.center))
+              seeds.push_back(l.geom.offset(b.center[0], b.center[1], b.center[2]));
+          return seeds;
+        });
       },
-      tr("Removed %1 voxels of smaller components"), segmentation::ComponentsParams{});
+      [](int64_t n) { return tr("Removed %1 voxels of smaller components").arg(n); });
 }
 
 void MainWindow::splitActiveLabelAbove() {
@@ -654,34 +654,19 @@ void MainWindow::suggestBubbles() {
       });
 }
 
-void MainWindow::solidifyActiveLabel() {
-  if (!doc_.labels()) return;
-  auto work = std::make_shared<image::LabelVolume>(*doc_.labels());
-  const uint8_t label = labelPanel_->activeLabel();
-  segmentation::SolidifyParams p = toolPanel_->solidifyParams();
+void MainWindow::solidifyLabels() {
+  segmentation::SolidifyParams p = toolPanel_->solidifyParams(labelPanel_->activeLabel());
   p.rimHu = regionParams().lower;  // the rim: the scan's voxels as bright as the bone threshold
   std::shared_ptr<const image::ScanVolume> scan = doc_.volume();
-  startJob(
-      tr("Solidifying..."),
-      [work, label, p, scan](TaskContext& ctx) -> QString {
-        const bool sameGrid = scan && scan->geom.dims == work->geom.dims;
-        auto r = segmentation::solidify(*work, label, p, ctx, sameGrid ? segmentation::brightIn(*scan, {0, 0, 0}, p.rimHu)
-                                                                       : segmentation::RimTest{});
-        return r ? QString() : QString::fromStdString(r.error().message);
+  // Solidify only turns background into a label; what it added goes in where the map (which may
+  // have been edited meanwhile) is still background.
+  editAllLabels(
+      tr("Solidifying..."), tr("Solidify"), pipeline::stageToJson(p),
+      [p, scan](image::LabelVolume& l, TaskContext& ctx) {
+        const bool sameGrid = scan && scan->geom.dims == l.geom.dims;
+        return segmentation::solidifyLabels(l, p, ctx, sameGrid ? segmentation::brightIn(*scan, {0, 0, 0}, p.rimHu) : segmentation::RimTest{});
       },
-      [this, work, label, p] {
-        // Solidify only turns background into the label: what it added, where the map (which may have
-        // been edited meanwhile) is still background.
-        const image::LabelVolume& now = *doc_.labels();
-        if (now.geom.dims != work->geom.dims) return;  // cropped meanwhile: the result is of another grid
-        std::vector<segmentation::LabelDelta::Change> added;
-        for (size_t o = 0; o < now.data.size(); ++o)
-          if (work->data[o] == label && now.data[o] == 0) added.push_back({int64_t(o), 0, label});
-        const int64_t n = int64_t(added.size());
-        commitLabelEdit(segmentation::LabelDelta::fromChanges(std::move(added)), false, tr("Solidify"),
-                        {{"label", label}, {"stages", {pipeline::stageToJson(p)}}});
-        statusBar()->showMessage(tr("Solidify filled %1 voxels of the bone").arg(n), 5000);
-      });
+      [](int64_t n) { return tr("Solidify filled %1 voxels of the bones").arg(n); });
 }
 
 
@@ -689,24 +674,33 @@ void MainWindow::editAllLabels(const QString& running, const QString& what, cons
                                std::function<Result<int64_t>(image::LabelVolume&, TaskContext&)> edit,
                                std::function<QString(int64_t)> done) {
   if (!doc_.labels()) return;
-  auto work = std::make_shared<image::LabelVolume>(*doc_.labels());
-  const auto before = std::make_shared<const std::vector<uint8_t>>(work->data);
+  // The map as the jobs queued before this one leave it: Fill holes, Keep largest and Solidify
+  // clicked in a row work one after the other, as a recipe's stages do.
+  auto work = std::make_shared<image::LabelVolume>();
+  auto before = std::make_shared<std::vector<uint8_t>>();
   startJob(
       running,
       [work, edit](TaskContext& ctx) -> QString {
+        if (work->data.empty()) return {};  // the scan was closed meanwhile
         auto r = edit(*work, ctx);
         return r ? QString() : QString::fromStdString(r.error().message);
       },
       [this, work, before, what, stage, done] {
         // Only voxels that still hold what the job saw change: an edit made meanwhile is kept.
+        if (!doc_.labels() || doc_.labels()->geom.dims != work->geom.dims) return;  // another scan, or cropped meanwhile
         const image::LabelVolume& now = *doc_.labels();
-        if (now.geom.dims != work->geom.dims) return;  // cropped meanwhile: the result is of another grid
         std::vector<segmentation::LabelDelta::Change> changed;
         for (size_t o = 0; o < now.data.size(); ++o)
           if (work->data[o] != (*before)[o] && now.data[o] == (*before)[o]) changed.push_back({int64_t(o), now.data[o], work->data[o]});
         const int64_t n = int64_t(changed.size());
         commitLabelEdit(segmentation::LabelDelta::fromChanges(std::move(changed)), false, what, {{"stages", {stage}}});
         statusBar()->showMessage(done(n), 5000);
+      },
+      {},
+      [this, work, before] {
+        if (!doc_.labels()) return;
+        *work = *doc_.labels();
+        *before = work->data;
       });
 }
 

@@ -90,13 +90,17 @@ ToolPanel::ToolPanel(const std::vector<std::unique_ptr<LabelTool>>& tools, QWidg
   connect(cut, &QPushButton::clicked, this, [this] { emit polygonSplit(); });
   layout->addWidget(polyBox);
 
-  auto* cleanBox = new QGroupBox(tr("Clean up the active label"));
+  auto* cleanBox = new QGroupBox(tr("Clean up the labels"));
   auto* cleanRow = new QGridLayout(cleanBox);
+  activeOnly_ = new QCheckBox(tr("active label only"));
+  activeOnly_->setObjectName("cleanup-active-only");
+  activeOnly_->setToolTip(tr("Fill holes, Keep largest, Solidify and Trim edges work on the active label only; the "
+                             "other labels stay as they are (unchecked: on every label, as a recipe's stages do)"));
   auto* holes = makeButton("fill-holes", tr("Fill holes"), tr("Fill the holes of each axial slice (the marrow), undoable"));
-  auto* largest = makeButton("keep-largest", tr("Keep largest"), tr("Keep the largest 6-connected component of the active label and those holding one of its "
+  auto* largest = makeButton("keep-largest", tr("Keep largest"), tr("Keep each label's largest 6-connected component and those holding one of its "
                                                              "bubbles (a bone the scan's partial volume cuts in two), undoable"));
   auto* solidifyButton = makeButton("solidify", tr("Solidify"),
-                              tr("The whole bone from its cortex: the marrow and cancellous cavities filled in 3D inside "
+                              tr("Each whole bone from its cortex: the marrow and cancellous cavities filled in 3D inside "
                                  "a wrap of the label (never past it, never into another label), undoable"));
   // Solidify's distances: 0-50 mm, as the stage takes them.
   auto mmBox = [](const char* name, const QString& prefix, double value, const QString& tip) {
@@ -116,21 +120,22 @@ ToolPanel::ToolPanel(const std::vector<std::unique_ptr<LabelTool>>& tools, QWidg
   rim_ = mmBox("solidify-rim", tr("rim "), segmentation::SolidifyParams{}.rimMm,
                tr("Reach of the rim: the scan's voxels above the lower threshold joined to the bone within this "
                   "distance close its shell where the label left the thin cortex open (0 = none)"));
-  cleanRow->addWidget(holes, 0, 0);
-  cleanRow->addWidget(largest, 0, 1);
+  cleanRow->addWidget(activeOnly_, 0, 0, 1, 2);
+  cleanRow->addWidget(holes, 1, 0);
+  cleanRow->addWidget(largest, 1, 1);
   auto* split = makeButton("split-above", tr("Split above the crosshair"),
                            tr("The active label's voxels above the crosshair's axial plane become a new label (two "
                               "bones joined at a joint), undoable"));
-  cleanRow->addWidget(solidifyButton, 1, 0);
-  cleanRow->addWidget(closing_, 1, 1);
-  cleanRow->addWidget(rim_, 2, 1);
-  cleanRow->addWidget(split, 3, 0, 1, 2);
+  cleanRow->addWidget(solidifyButton, 2, 0);
+  cleanRow->addWidget(closing_, 2, 1);
+  cleanRow->addWidget(rim_, 3, 1);
+  cleanRow->addWidget(split, 4, 0, 1, 2);
   auto* joints = makeButton("split-joints", tr("Split at joints"),
                             tr("Every label: where two labels touch, the boundary moves to the narrowest neck of the "
                                "bone between them (the joint), undoable"));
-  cleanRow->addWidget(joints, 4, 0, 1, 2);
+  cleanRow->addWidget(joints, 5, 0, 1, 2);
   auto* trim = makeButton("trim-edges", tr("Trim edges"),
-                          tr("Every label (or the active one): the partial-volume halo off its surface (voxels "
+                          tr("The partial-volume halo off each label's surface (voxels "
                              "facing the background that read below the fraction of the way from the darkest to the "
                              "brightest voxel within 3 mm, or from the soft tissue to the bone), up to 3 mm deep, "
                              "undoable"));
@@ -148,13 +153,9 @@ ToolPanel::ToolPanel(const std::vector<std::unique_ptr<LabelTool>>& tools, QWidg
   trimTissues_->setToolTip(tr("Measure each voxel's share of bone, from the median of the soft tissue within 3 mm to "
                               "that of the label's inner voxels, instead of from the darkest to the brightest voxel "
                               "(0.50: the voxels less than half bone go)"));
-  trimActiveOnly_ = new QCheckBox(tr("active label only"));
-  trimActiveOnly_->setObjectName("trim-active-only");
-  trimActiveOnly_->setToolTip(tr("Trim the active label's surface only; the other labels stay as they are"));
-  cleanRow->addWidget(trim, 5, 0);
-  cleanRow->addWidget(trimFraction_, 5, 1);
-  cleanRow->addWidget(trimTissues_, 6, 0);
-  cleanRow->addWidget(trimActiveOnly_, 6, 1);
+  cleanRow->addWidget(trim, 6, 0);
+  cleanRow->addWidget(trimFraction_, 6, 1);
+  cleanRow->addWidget(trimTissues_, 7, 0);
   connect(trim, &QPushButton::clicked, this, [this] { emit trimEdges(); });
   connect(split, &QPushButton::clicked, this, [this] { emit splitAbove(); });
   connect(joints, &QPushButton::clicked, this, [this] { emit splitJoints(); });
@@ -176,19 +177,33 @@ segmentation::BrushShape ToolPanel::brush() const {
   return {size_->value(), units_->currentIndex() == 1, shape_->currentIndex() == 0, sphere_->isChecked()};
 }
 
-segmentation::SolidifyParams ToolPanel::solidifyParams() const {
-  segmentation::SolidifyParams p;
+std::vector<int> ToolPanel::cleanupLabels(uint8_t activeLabel) const {
+  return activeOnly_->isChecked() ? std::vector<int>{activeLabel} : std::vector<int>{};
+}
+
+segmentation::SolidifyParams ToolPanel::solidifyParams(uint8_t activeLabel) const {
+  segmentation::SolidifyParams p = solidify_;
   p.closingMm = closing_->value();
   p.rimMm = rim_->value();
+  p.labels = cleanupLabels(activeLabel);
   return p;
 }
 
 segmentation::EdgeTrimParams ToolPanel::trimParams(uint8_t activeLabel) const {
-  segmentation::EdgeTrimParams p;
+  segmentation::EdgeTrimParams p = trim_;
   p.fraction = trimFraction_->value();
-  if (trimTissues_->isChecked()) p.scale = "tissues";
-  if (trimActiveOnly_->isChecked()) p.labels = {activeLabel};
+  p.scale = trimTissues_->isChecked() ? "tissues" : "extremes";
+  p.labels = cleanupLabels(activeLabel);
   return p;
+}
+
+void ToolPanel::setCleanupParams(const segmentation::SolidifyParams& solidify, const segmentation::EdgeTrimParams& trim) {
+  solidify_ = solidify;
+  trim_ = trim;
+  closing_->setValue(solidify.closingMm);
+  rim_->setValue(solidify.rimMm);
+  trimFraction_->setValue(trim.fraction);
+  trimTissues_->setChecked(trim.scale == "tissues");
 }
 
 bool ToolPanel::erasing() const { return mode_->currentIndex() == 1; }

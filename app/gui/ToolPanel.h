@@ -1,9 +1,11 @@
 #pragma once
 // The manual-correction tools: navigate, paintbrush, polygon and bubble placement; the brush's
 // mode (paint or erase), shape (round or square), size (voxels or mm) and 2D disc or 3D sphere; the
-// polygon's Fill, Erase inside, Paste onto the next slice, Clear and Split through all slices; and the clean-up actions on the
-// active label: fill holes per slice, keep the largest component, solidify (the whole bone), and split
-// it in two at the crosshair's axial plane; and on every label: split at joints, trim the edges.
+// polygon's Fill, Erase inside, Paste onto the next slice, Clear and Split through all slices; and the
+// clean-up actions on every label (or, checked so, on the active one only): fill holes per slice, keep
+// the largest component, solidify (the whole bone), trim the edges; on every label, split at joints;
+// on the active label, split it in two at the crosshair's axial plane. A preset sets the solidify and
+// trim parameters it runs with.
 #include <QWidget>
 
 #include <memory>
@@ -34,8 +36,12 @@ class ToolPanel : public QWidget {
   bool erasing() const;
   void setErasing(bool erase);
   QDoubleSpinBox* sizeBox() const { return size_; }
-  segmentation::SolidifyParams solidifyParams() const;
-  segmentation::EdgeTrimParams trimParams(uint8_t activeLabel) const;  // every label, or the active one
+  // Each clean-up's stage: for every label, or for the active one only.
+  std::vector<int> cleanupLabels(uint8_t activeLabel) const;
+  segmentation::SolidifyParams solidifyParams(uint8_t activeLabel) const;
+  segmentation::EdgeTrimParams trimParams(uint8_t activeLabel) const;
+  // A preset's solidify and (first) trim stage, for the buttons to run as the preset's recipe does.
+  void setCleanupParams(const segmentation::SolidifyParams& solidify, const segmentation::EdgeTrimParams& trim);
   QPushButton* button(const QString& name) const;  // by object name, for tests
 
  signals:
@@ -63,7 +69,9 @@ class ToolPanel : public QWidget {
   QDoubleSpinBox* rim_ = nullptr;
   QDoubleSpinBox* trimFraction_ = nullptr;
   QCheckBox* trimTissues_ = nullptr;
-  QCheckBox* trimActiveOnly_ = nullptr;
+  QCheckBox* activeOnly_ = nullptr;
+  segmentation::SolidifyParams solidify_;  // its fills as the last preset set them; the wrap and rim from the boxes
+  segmentation::EdgeTrimParams trim_;      // its reach and depth as the last preset set them
 };
 
 }  // namespace osteo::app

@@ -310,24 +310,20 @@ struct Runner {
                           {"labels_grown_nothing", segmentation::labelsGrownNothing(*st.mask, st.seeds, (*rc)->bubblesOffBone(), 0)},
                           {"voxels_per_label", voxelsPerLabel(*st.mask)}};
   }
-  StageOutcome operator()(const segmentation::HoleFillParams&) {
+  StageOutcome operator()(const segmentation::HoleFillParams& p) {
     if (!st.mask) return needsMask("fill_holes");
-    int64_t filled = 0;
-    for (uint8_t l : segmentation::labelsIn(*st.mask)) filled += segmentation::fillHolesAxial(*st.mask, l);
-    return cleanupFigures("voxels_filled", filled, *st.mask);
+    auto filled = segmentation::fillHoles(*st.mask, p);
+    if (!filled) return filled.error();
+    return cleanupFigures("voxels_filled", *filled, *st.mask);
   }
   StageOutcome operator()(const segmentation::SolidifyParams& p) {
     if (!st.mask) return needsMask("solidify");
     if (p.rimMm > 0 && st.rimStage()->rimHu != p.rimHu)  // the bits kept are of one threshold
       return badInput("solidify: a recipe's solidify stages with a rim share one rim_hu");
     const segmentation::RimTest rim = p.rimMm > 0 ? st.rimTest() : segmentation::RimTest{};
-    int64_t added = 0;
-    for (uint8_t l : segmentation::labelsIn(*st.mask)) {
-      auto n = segmentation::solidify(*st.mask, l, p, ctx, rim);
-      if (!n) return n.error();
-      added += *n;
-    }
-    nlohmann::json figures = cleanupFigures("voxels_added", added, *st.mask);
+    auto added = segmentation::solidifyLabels(*st.mask, p, ctx, rim);
+    if (!added) return added.error();
+    nlohmann::json figures = cleanupFigures("voxels_added", *added, *st.mask);
     figures["closing_mm_used"] = segmentation::wrapRadiusMm(p, st.mask->geom.spacing);
     return figures;
   }
@@ -396,19 +392,19 @@ struct Runner {
   }
   StageOutcome operator()(const segmentation::ComponentsParams& p) {
     if (!st.mask) return needsMask("components");
-    if (auto s = validate(p); !s) return s.error();
-    int64_t removed = 0;  // per label: the largest component of each bone is kept, and the seeded ones
     const Geometry& g = st.mask->geom;
-    for (uint8_t l : segmentation::labelsIn(*st.mask)) {
-      std::vector<int64_t> seeds;
+    auto removed = segmentation::cleanLabels(*st.mask, p, [&](uint8_t l) {
+      std::vector<int64_t> seeds;  // the label's bubbles, on the ROI's grid
       for (const auto& b : st.seeds) {
         const Index3 c{b.center[0] - st.roi.lo[0], b.center[1] - st.roi.lo[1], b.center[2] - st.roi.lo[2]};
         if (b.label == l && g.contains(c)) seeds.push_back(g.offset(c[0], c[1], c[2]));
       }
-      removed += segmentation::cleanComponents(*st.mask, l, p, seeds);
-    }
-    return cleanupFigures("voxels_removed", removed, *st.mask);
+      return seeds;
+    });
+    if (!removed) return removed.error();
+    return cleanupFigures("voxels_removed", *removed, *st.mask);
   }
+
 };
 
 // The recipe's scan: a file or DICOM folder, or "phantom", the built-in phantom a workstation

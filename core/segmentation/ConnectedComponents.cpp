@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <numeric>
 
+#include "base/ParamsJson.h"
+#include "segmentation/LabelTable.h"
+
 namespace osteo::segmentation {
 namespace {
 
@@ -113,6 +116,16 @@ int64_t cleanComponents(image::LabelVolume& labels, uint8_t label, const Compone
       labels, label,
       [&](const ComponentInfo& c) { return p.keepLargest ? c.isLargest || (p.keepSeeded && c.seeded) : c.size >= p.minVoxels; },
       p.keepSeeded ? seeds : std::vector<int64_t>{});
+}
+
+Result<int64_t> cleanLabels(image::LabelVolume& labels, const ComponentsParams& p,
+                            const std::function<std::vector<int64_t>(uint8_t)>& seedsOf) {
+  if (auto s = validate(p); !s) return s.error();
+  auto chosen = labelsChosen(labels, p.labels, p.kStage);
+  if (!chosen) return chosen.error();
+  int64_t removed = 0;  // per label: the largest component of each bone is kept, and the seeded ones
+  for (uint8_t l : *chosen) removed += cleanComponents(labels, l, p, seedsOf(l));
+  return removed;
 }
 
 }  // namespace osteo::segmentation

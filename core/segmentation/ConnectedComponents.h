@@ -5,8 +5,9 @@
 #include <functional>
 #include <vector>
 
-#include "image/Volume.h"
 #include "base/Params.h"
+#include "base/Result.h"
+#include "image/Volume.h"
 
 namespace osteo::segmentation {
 
@@ -18,11 +19,13 @@ struct ComponentsParams {
   // partial volume cuts in two (a scapula's blade at 1.5 mm) is one bone the user seeded twice.
   bool keepSeeded = true;
   int64_t minVoxels = 0;     // otherwise: remove components smaller than this
+  std::vector<int> labels;   // the labels cleaned; empty: every label
   template <class V>
   void visit(V& v) {
     v("keep_largest", keepLargest, kAny, "Keep only the largest connected component");
     v("keep_seeded", keepSeeded, kAny, "With keep_largest, also keep every component that holds a bubble of its label");
     v("min_voxels", minVoxels, Range{0, 1e12}, "Remove components with fewer voxels (if not keep_largest)");
+    v("labels", labels, kAny, "The label values cleaned (empty: every label)");
   }
   // Version 1 kept the largest component only: its recipes replay as they ran.
   void upgradeFrom(int version) {
@@ -53,5 +56,8 @@ int64_t keepComponents(image::LabelVolume& labels, uint8_t label, const KeepComp
 // components are kept too when p.keepSeeded.
 int64_t cleanComponents(image::LabelVolume& labels, uint8_t label, const ComponentsParams& p,
                         const std::vector<int64_t>& seeds = {});
+// Each label p.labels names (every one if none), with the seeds seedsOf(label) gives; the voxels removed.
+Result<int64_t> cleanLabels(image::LabelVolume& labels, const ComponentsParams& p,
+                            const std::function<std::vector<int64_t>(uint8_t)>& seedsOf);
 
 }  // namespace osteo::segmentation

@@ -8,6 +8,7 @@
 #include "base/Median.h"
 #include "base/Parallel.h"
 #include "image/Crop.h"
+#include "segmentation/LabelTable.h"
 
 namespace osteo::segmentation {
 namespace {
@@ -41,12 +42,10 @@ Result<int64_t> trimEdges(image::LabelVolume& labels, const image::ScanVolume& s
   if (!(p.depthMm >= 0) || !std::isfinite(p.depthMm)) return badInput("trim_edges: depth_mm must be a finite number >= 0");
   const bool tissues = p.scale == "tissues";
   if (!tissues && p.scale != "extremes") return badInput("trim_edges: scale must be extremes or tissues, not '" + p.scale + "'");
+  auto chosen = labelsChosen(labels, p.labels, "trim_edges");
+  if (!chosen) return chosen.error();
   std::array<bool, 256> trims{};
-  for (int l : p.labels) {
-    if (l < 1 || l > 255) return badInput("trim_edges: labels must be label values in [1, 255]");
-    trims[size_t(l)] = true;
-  }
-  if (p.labels.empty()) trims.fill(true);
+  for (uint8_t l : *chosen) trims[l] = true;
   const Geometry& g = labels.geom;
   if (scan.geom.dims != g.dims) return badInput("trim_edges: the scan and the label map are not on one grid");
   const image::Box found = image::boundsOf(labels, [&](uint8_t v) { return v != 0 && trims[v]; });

@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "base/Parallel.h"
+#include "segmentation/LabelTable.h"
 
 namespace osteo::segmentation {
 
@@ -41,6 +42,14 @@ int64_t fillHolesAxial(image::LabelVolume& labels, uint8_t label) {
       }
     filled += n;
   });
+  return filled;
+}
+
+Result<int64_t> fillHoles(image::LabelVolume& labels, const HoleFillParams& p) {
+  auto chosen = labelsChosen(labels, p.labels, p.kStage);
+  if (!chosen) return chosen.error();
+  int64_t filled = 0;
+  for (uint8_t l : *chosen) filled += fillHolesAxial(labels, l);
   return filled;
 }
 

@@ -48,6 +48,17 @@ std::vector<uint8_t> labelsIn(const image::LabelVolume& labels) {
   return out;
 }
 
+Result<std::vector<uint8_t>> labelsChosen(const image::LabelVolume& labels, const std::vector<int>& chosen, const char* stage) {
+  std::array<bool, 256> wanted{};
+  for (int l : chosen) {
+    if (l < 1 || l > 255) return badInput(std::string(stage) + ": labels must be label values in [1, 255]");
+    wanted[size_t(l)] = true;
+  }
+  std::vector<uint8_t> out = labelsIn(labels);
+  if (!chosen.empty()) std::erase_if(out, [&](uint8_t v) { return !wanted[v]; });
+  return out;
+}
+
 LabelTable tableFor(const std::vector<uint8_t>& values, const LabelTable& given) {
   static const LabelTable bones = LabelTable::bones();
   LabelTable out;

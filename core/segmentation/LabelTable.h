@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "base/Result.h"
 #include "image/Volume.h"
 
 namespace osteo::segmentation {
@@ -34,6 +35,9 @@ struct LabelTable {
 
 // The non-zero values a label map holds, ascending.
 std::vector<uint8_t> labelsIn(const image::LabelVolume& labels);
+// Those of them a clean-up stage's `labels` names (every one if it names none); an error names the
+// stage if a value is not in [1, 255].
+Result<std::vector<uint8_t>> labelsChosen(const image::LabelVolume& labels, const std::vector<int>& chosen, const char* stage);
 // A table naming `values`: each from `given` if it has it, else from the bones' table, else "label N".
 LabelTable tableFor(const std::vector<uint8_t>& values, const LabelTable& given);
 // The name of `value`: first's, else second's, else the bones' table's, else "label N".

@@ -7,6 +7,7 @@
 #include "base/Parallel.h"
 #include "image/Crop.h"
 #include "image/DistanceTransform.h"
+#include "segmentation/LabelTable.h"
 
 namespace osteo::segmentation {
 namespace {
@@ -271,6 +272,19 @@ Result<int64_t> solidify(image::LabelVolume& labels, uint8_t label, const Solidi
     if (image::anyFaceNeighbour(labels, at, [label](uint8_t v) { return v != 0 && v != label; })) continue;
     labels.data[size_t(go)] = label;
     ++added;
+  }
+  return added;
+}
+
+Result<int64_t> solidifyLabels(image::LabelVolume& labels, const SolidifyParams& p, const TaskContext& ctx,
+                               const RimTest& bright) {
+  auto chosen = labelsChosen(labels, p.labels, p.kStage);
+  if (!chosen) return chosen.error();
+  int64_t added = 0;
+  for (uint8_t l : *chosen) {
+    auto n = solidify(labels, l, p, ctx, bright);
+    if (!n) return n.error();
+    added += *n;
   }
   return added;
 }

@@ -32,6 +32,7 @@ struct SolidifyParams {
   bool surroundFill = true;  // also fill voxels the bone surrounds along 12 of the 13 lines through them
   double rimMm = 10.0;       // reach of the rim from the bone, mm (0 = no rim)
   double rimHu = 170.0;      // the rim's voxels: the scan at or above this, HU
+  std::vector<int> labels;   // the labels solidified; empty: every label
   template <class V>
   void visit(V& v) {
     v("closing_mm", closingMm, Range{0, 50},
@@ -40,6 +41,7 @@ struct SolidifyParams {
     v("surround_fill", surroundFill, kAny, "Also fill voxels with the bone on both sides along 12 of the 13 lines through them");
     v("rim_mm", rimMm, Range{0, 50}, "Reach of the rim (the scan's bright voxels joined to the bone that close its shell), mm (0 = none)");
     v("rim_hu", rimHu, Range{-1024, 4000}, "The rim's voxels: the scan at or above this, HU (the bone threshold)");
+    v("labels", labels, kAny, "The label values solidified (empty: every label)");
   }
   // Version 1 had no surround fill, version 2 no rim: their recipes replay as they ran.
   void upgradeFrom(int version) {
@@ -65,5 +67,8 @@ double wrapRadiusMm(const SolidifyParams& p, const Vec3& spacing);
 // alone), without the rim.
 Result<int64_t> solidify(image::LabelVolume& labels, uint8_t label, const SolidifyParams& p, const TaskContext& ctx,
                          const RimTest& bright = {});
+// Each label p.labels names (every one if none), in turn; the voxels added.
+Result<int64_t> solidifyLabels(image::LabelVolume& labels, const SolidifyParams& p, const TaskContext& ctx,
+                               const RimTest& bright = {});
 
 }  // namespace osteo::segmentation

@@ -111,6 +111,7 @@ class MeshGuiTest : public QObject {
     window_->findChild<QDockWidget*>("labels")->raise();
     click(window_->toolPanel()->button("fill-holes"));
     click(window_->toolPanel()->button("keep-largest"));
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->busy(), 20000);
     QVERIFY(std::count(window_->labels()->data.begin(), window_->labels()->data.end(), 6) > 1000);
   }
 
@@ -540,6 +541,7 @@ class MeshGuiTest : public QObject {
     window_->findChild<QDockWidget*>("labels")->raise();
     click(window_->toolPanel()->button("fill-holes"));
     click(window_->toolPanel()->button("keep-largest"));
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->busy(), 20000);
     mesh(3.0);
     test::TempDir d;
     exportAndSolve(QString::fromStdString(d.file("deck")));

@@ -520,23 +520,45 @@ class SegmentationGuiTest : public QObject {
     QCOMPARE(count(l, l.at(50, 50, k)), int64_t(segmentation::brushVoxels(l.geom, {50, 50, k}, 2, {5, false, true, true}).size()));
   }
 
+  // Two bones' rings drawn with the brush, each with a speck far away: Fill holes and Keep largest,
+  // clicked in a row, fill both rings and take both specks (one job after the other, each one
+  // undoable); with "active label only" checked they touch the active label alone.
   void holeFillingAndLargestComponentAreUndoableActions() {
-    window_->labelPanel()->setActiveLabel(6);
     SliceView* axial = window_->sliceView(0);
-    // A ring drawn with the brush, plus a speck far away.
     click(window_->toolPanel()->button("tool-brush"));
     window_->toolPanel()->sizeBox()->setValue(3);
-    const std::vector<QPointF> ring = ringAround(axial, 64, 64, 15);
-    drag(axial, ring);
+    window_->labelPanel()->setActiveLabel(7);
+    drag(axial, ringAround(axial, 100, 100, 10));
+    drag(axial, {axial->widgetPoint(120, 10)});
+    window_->labelPanel()->setActiveLabel(6);
+    drag(axial, ringAround(axial, 50, 50, 15));
     drag(axial, {axial->widgetPoint(10, 10)});
-    const int64_t ringVoxels = count(*window_->labels(), 6);
+    const int64_t ringVoxels = count(*window_->labels(), 6), otherRing = count(*window_->labels(), 7);
+    const int64_t k = axial->slice();
+    raise(window_.get(), "labels");
     click(window_->toolPanel()->button("fill-holes"));
-    QVERIFY(count(*window_->labels(), 6) > ringVoxels + 400);  // the inside, about pi 14^2
     click(window_->toolPanel()->button("keep-largest"));
-    QCOMPARE(window_->labels()->at(10, 10, axial->slice()), uint8_t(0));
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->busy(), 10000);
+    QVERIFY(count(*window_->labels(), 6) > ringVoxels + 400);  // the inside, about pi 14^2
+    QVERIFY(count(*window_->labels(), 7) > otherRing + 150);   // about pi 9^2
+    QCOMPARE(window_->labels()->at(10, 10, k), uint8_t(0));
+    QCOMPARE(window_->labels()->at(120, 10, k), uint8_t(0));
     window_->undoStack()->undo();
     window_->undoStack()->undo();
     QCOMPARE(count(*window_->labels(), 6), ringVoxels);
+    QCOMPARE(count(*window_->labels(), 7), otherRing);
+    auto* activeOnly = window_->toolPanel()->findChild<QCheckBox*>("cleanup-active-only");
+    QVERIFY(activeOnly && !activeOnly->isChecked());
+    click(activeOnly);
+    click(window_->toolPanel()->button("fill-holes"));
+    click(window_->toolPanel()->button("keep-largest"));
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->busy(), 10000);
+    QVERIFY(count(*window_->labels(), 6) > ringVoxels + 400);
+    QCOMPARE(window_->labels()->at(10, 10, k), uint8_t(0));
+    QCOMPARE(count(*window_->labels(), 7), otherRing);  // the other bone as it was, speck and all
+    QCOMPARE(window_->labels()->at(120, 10, k), uint8_t(7));
+    QVERIFY(window_->state().edits.back()["from"]["stages"][0]["params"]["labels"] == nlohmann::json::array({6}));
+    click(activeOnly);
   }
 
   // Solidify on a hollow shaft drawn with the brush over five slices: the shaft's inside is filled (a
@@ -667,7 +689,7 @@ class SegmentationGuiTest : public QObject {
     // Against the tissues, the active label only: with another label active nothing changes; with the
     // tibia's, the voxels less than half bone go and the bone stays.
     auto* tissues = window_->toolPanel()->findChild<QCheckBox*>("trim-tissues");
-    auto* activeOnly = window_->toolPanel()->findChild<QCheckBox*>("trim-active-only");
+    auto* activeOnly = window_->toolPanel()->findChild<QCheckBox*>("cleanup-active-only");
     QVERIFY(tissues && activeOnly);
     scroll->ensureWidgetVisible(activeOnly);
     for (QCheckBox* box : {tissues, activeOnly})
@@ -1092,6 +1114,48 @@ class SegmentationGuiTest : public QObject {
     exponent->setValue(1.0);
     QCOMPARE(window_->snakePanel()->params().curvatureExponent, 1.0);
     QCOMPARE(window_->snakePanel()->params().curvature, 0.2);
+  }
+
+  // A preset's clean-up is what the buttons run: the spine's Solidify (no per-slice fill) leaves a
+  // ring's inside open, as a vertebra's spinal canal must stay; the tibia's fills it, the marrow.
+  // Both chosen with the keyboard in the Preset box.
+  void aPresetsSolidifyIsWhatTheButtonRuns() {
+    auto* preset = window_->findChild<QDockWidget*>("intensity-region")->findChild<QComboBox*>();
+    QVERIFY(preset);
+    preset->setFocus();
+    QTest::keyClicks(preset, "spi");
+    QTRY_COMPARE(preset->currentText(), QString("spine"));
+    auto* rim = window_->toolPanel()->findChild<QDoubleSpinBox*>("solidify-rim");
+    QVERIFY(rim);
+    QCOMPARE(rim->value(), 0.0);
+    QVERIFY(!window_->toolPanel()->solidifyParams(1).sliceFill);
+    SliceView* axial = window_->sliceView(0);
+    click(window_->toolPanel()->button("tool-brush"));
+    window_->toolPanel()->sizeBox()->setValue(3);
+    const std::vector<QPointF> ring = ringAround(axial, 64, 64, 15);
+    for (int64_t k = 40; k < 45; ++k) {
+      goToAxialSlice(k);
+      drag(axial, ring);
+    }
+    const uint8_t label = window_->labelPanel()->activeLabel();
+    const int64_t wall = count(*window_->labels(), label);
+    raise(window_.get(), "labels");
+    click(window_->toolPanel()->button("solidify"));
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->busy(), 10000);
+    QCOMPARE(window_->labels()->at(64, 64, 42), uint8_t(0));  // the canal stays open
+    std::printf("a ring on five slices, %lld voxels: the spine's solidify %lld", (long long)wall,
+                (long long)count(*window_->labels(), label));
+    window_->undoStack()->undo();
+    QTest::qWait(QApplication::keyboardInputInterval() + 100);  // a new keyboard search, not "spit"
+    preset->setFocus();
+    QTest::keyClick(preset, Qt::Key_T);
+    QTRY_COMPARE(preset->currentText(), QString("tibia"));
+    QCOMPARE(rim->value(), 10.0);
+    window_->labelPanel()->setActiveLabel(label);
+    click(window_->toolPanel()->button("solidify"));
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->busy(), 10000);
+    std::printf(", the tibia's %lld\n", (long long)count(*window_->labels(), label));
+    QCOMPARE(window_->labels()->at(64, 64, 42), label);  // the marrow filled
   }
 
   void filterPreviewSplitsTheSliceAndApplyIsUndoable() {

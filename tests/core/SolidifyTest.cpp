@@ -7,6 +7,8 @@
 #include <random>
 
 #include "image/DistanceTransform.h"
+#include "segmentation/ConnectedComponents.h"
+#include "segmentation/HoleFill.h"
 #include "segmentation/Solidify.h"
 
 using namespace osteo;
@@ -263,4 +265,48 @@ TEST(Solidify, AClosingBallKeepsItsTipsOnAFloatSpacing) {
     image::closeMm(mask, d, {1.5, h, 1.5}, 3.0);
     for (int64_t j = 2; j <= 6; ++j) EXPECT_EQ(mask[size_t(2 + d[0] * (j + d[1] * 2))], 1) << h << " " << j;
   }
+}
+
+TEST(Solidify, TheLabelsAStageNamesAndNoOther) {
+  // Two hollow boxes of labels 4 and 5: the stage with labels [5] fills box 5's inside only, with no
+  // labels both; fill_holes and components choose by the same list; a value outside 1..255 is refused.
+  auto labels = grid({50, 30, 30}, {1, 1, 1});
+  auto box = [&](int64_t i0, int64_t i1, uint8_t v) {
+    for (int64_t k = 5; k <= 24; ++k)
+      for (int64_t j = 5; j <= 24; ++j)
+        for (int64_t i = i0; i <= i1; ++i)
+          if (k == 5 || k == 24 || j == 5 || j == 24 || i == i0 || i == i1) labels.at(i, j, k) = v;
+  };
+  box(5, 22, 4);
+  box(25, 44, 5);
+  const image::LabelVolume hollow = labels;
+  TaskContext ctx;
+  segmentation::SolidifyParams p;
+  p.labels = {5};
+  auto added = segmentation::solidifyLabels(labels, p, ctx);
+  ASSERT_TRUE(added);
+  EXPECT_EQ(*added, 18 * 18 * 18);
+  EXPECT_EQ(labels.at(14, 14, 14), 0);
+  EXPECT_EQ(labels.at(34, 14, 14), 5);
+  p.labels = {};
+  EXPECT_EQ(*segmentation::solidifyLabels(labels, p, ctx), 16 * 18 * 18);
+  EXPECT_EQ(labels.at(14, 14, 14), 4);
+
+  labels = hollow;
+  labels.at(1, 1, 1) = 4;  // a speck of each
+  labels.at(48, 1, 1) = 5;
+  segmentation::ComponentsParams c;
+  c.labels = {4};
+  EXPECT_EQ(*segmentation::cleanLabels(labels, c, [](uint8_t) { return std::vector<int64_t>{}; }), 1);
+  EXPECT_EQ(labels.at(1, 1, 1), 0);
+  EXPECT_EQ(labels.at(48, 1, 1), 5);
+  segmentation::HoleFillParams h;
+  h.labels = {4};
+  EXPECT_EQ(*segmentation::fillHoles(labels, h), 16 * 18 * 18);  // each axial slice of box 4's inside, not box 5's
+  EXPECT_EQ(labels.at(34, 14, 14), 0);
+
+  p.labels = {0};
+  EXPECT_FALSE(segmentation::solidifyLabels(labels, p, ctx));
+  c.labels = {256};
+  EXPECT_FALSE(segmentation::cleanLabels(labels, c, [](uint8_t) { return std::vector<int64_t>{}; }));
 }

@@ -435,16 +435,28 @@ Status MainWindow::applyPreset(const QString& bone) {
     p.bubbles = bubbles_;
     snakePanel_->setParams(p);
   }
-  // The preset's bones join the label table (journalled) where the table lacks their values.
+  // The preset's bones join the label table (journalled): a value the table lacks is added, and one
+  // no voxel or bubble carries yet takes the preset's name and colour (the neck's 1 is the left
+  // clavicle, not the humerus); a value in use keeps the name the user knows it by.
   segmentation::LabelTable table = doc_.settings().labels;
-  bool added = false;
+  std::array<bool, 256> used{};
+  if (doc_.labels())
+    for (uint8_t v : segmentation::labelsIn(*doc_.labels())) used[v] = true;
+  for (const auto& b : bubbles_) used[b.label] = true;
+  bool changed = false;
   const segmentation::LabelTable named = recipe->namedLabels();
-  for (const auto& l : named.labels)
-    if (!table.find(l.value)) {
+  for (const auto& l : named.labels) {
+    auto it = std::find_if(table.labels.begin(), table.labels.end(), [&](const auto& t) { return t.value == l.value; });
+    if (it == table.labels.end()) {
       table.labels.push_back(l);
-      added = true;
+      changed = true;
+    } else if (!used[l.value] && (it->name != l.name || it->color != l.color)) {
+      it->name = l.name;
+      it->color = l.color;
+      changed = true;
     }
-  if (added && changeSettings([&](document::Settings& s) { s.labels = table; })) {
+  }
+  if (changed && changeSettings([&](document::Settings& s) { s.labels = table; })) {
     labelPanel_->setTable(doc_.settings().labels);
     updateLabelColours();
   }

@@ -90,6 +90,10 @@ inline void typeIntoSpinBox(QWidget* w, const char* name, double value) {
 inline void typeLowerThreshold(app::MainWindow* w, double hu) { typeIntoSpinBox(w, "region-lower", hu); }
 
 inline void screenshot(QWidget* w, const QString& name) {
+  // As the window looks once the event loop has run: widgets replaced meanwhile (a table's cell
+  // widgets) are deleted only then, and would show at their old places.
+  QCoreApplication::sendPostedEvents(nullptr, QEvent::DeferredDelete);
+  QCoreApplication::processEvents();
   QDir().mkpath(OSTEO_SCREENSHOTS);
   QVERIFY(w->grab().save(QString(OSTEO_SCREENSHOTS) + "/" + name + ".png"));
 }

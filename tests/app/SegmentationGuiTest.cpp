@@ -1116,6 +1116,27 @@ class SegmentationGuiTest : public QObject {
     QCOMPARE(window_->snakePanel()->params().curvature, 0.2);
   }
 
+  // A preset names the labels no voxel or bubble carries yet: after the neck's, value 1 is the left
+  // clavicle in the label list; a value already painted keeps the name it was painted as.
+  void aPresetNamesTheLabelsNoVoxelCarriesYet() {
+    window_->labelPanel()->setActiveLabel(2);
+    click(window_->toolPanel()->button("tool-brush"));
+    SliceView* axial = window_->sliceView(0);
+    drag(axial, {axial->widgetPoint(20, 20)});
+    QVERIFY(window_->applyPreset("neck-shoulder"));
+    const auto& table = window_->labelPanel()->table();
+    QCOMPARE(QString::fromStdString(table.find(1)->name), QString("clavicle left"));
+    QCOMPARE(QString::fromStdString(table.find(2)->name), QString("radius"));  // painted before
+    QCOMPARE(QString::fromStdString(table.find(23)->name), QString("rib right 3"));
+    auto* list = window_->findChild<QDockWidget*>("labels")->findChild<QTableWidget*>();
+    QVERIFY(list);
+    QStringList names;
+    for (int r = 0; r < list->rowCount(); ++r) names << list->item(r, 2)->text();
+    QVERIFY2(names.contains("clavicle left") && names.contains("radius") && !names.contains("humerus"), qPrintable(names.join(", ")));
+    raise(window_.get(), "labels");
+    screenshot(window_.get(), "segmentation-preset-names-labels");
+  }
+
   // A preset's clean-up is what the buttons run: the spine's Solidify (no per-slice fill) leaves a
   // ring's inside open, as a vertebra's spinal canal must stay; the tibia's fills it, the marrow.
   // Both chosen with the keyboard in the Preset box.

@@ -77,6 +77,15 @@ add_test(NAME segmentation_gui_vhf_knee COMMAND ${OSTEO_XVFB} $<TARGET_FILE:segm
 set_tests_properties(segmentation_gui_vhf_knee PROPERTIES LABELS "gui;realdata" TIMEOUT 300 SKIP_REGULAR_EXPRESSION "SKIP"
                      ENVIRONMENT "QT_QPA_PLATFORM=xcb;OSTEO_REALDATA=1")
 
+add_executable(neck_gui_tests app/NeckGuiTest.cpp core/ClicksInParts.cpp core/TempDir.cpp)
+set_target_properties(neck_gui_tests PROPERTIES AUTOMOC ON)
+target_link_libraries(neck_gui_tests PRIVATE osteo_gui Qt6::Test)
+target_compile_definitions(neck_gui_tests PRIVATE OSTEO_SCREENSHOTS="${CMAKE_BINARY_DIR}/screenshots"
+                           OSTEO_CLI="$<TARGET_FILE:osteomesh-cli>" OSTEO_DATA="${OSTEO_SHARED_DATA}")
+add_test(NAME neck_gui COMMAND ${OSTEO_XVFB} $<TARGET_FILE:neck_gui_tests>)
+set_tests_properties(neck_gui PROPERTIES LABELS "gui;realdata" TIMEOUT 600 SKIP_REGULAR_EXPRESSION "SKIP"
+                     ENVIRONMENT "QT_QPA_PLATFORM=xcb")
+
 add_executable(usability_gui_tests app/UsabilityGuiTest.cpp core/TempDir.cpp)
 set_target_properties(usability_gui_tests PROPERTIES AUTOMOC ON)
 target_link_libraries(usability_gui_tests PRIVATE osteo_gui Qt6::Test)

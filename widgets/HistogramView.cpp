@@ -142,16 +142,21 @@ void HistogramView::paintEvent(QPaintEvent*) {
     for (size_t i = 0; i < stretch_.points.size(); ++i) p.drawRect(QRectF(pointPosition(i) - QPointF(3.5, 3.5), QSizeF(7, 7)));
     p.restore();
   }
-  // Axes: decades of counts, HU ticks every 500.
+  // Axes: decades of counts; HU ticks every 500, or as much more as keeps their numbers apart (a
+  // scan up to 3000 HU in a narrow dock ran "-1000", "-500", "0" ... into one another).
   p.setPen(Qt::gray);
   for (int d = 0; d <= int(maxLog); ++d) {
     const double y = plot.bottom() - d / maxLog * plot.height();
     p.drawText(QPointF(2, y + 4), QString("1e%1").arg(d));
   }
-  for (int hu = int(std::ceil(hu0 / 500.0)) * 500; hu <= hu1; hu += 500) {
+  const double widest = p.fontMetrics().horizontalAdvance(QString::number(-int(std::max(std::abs(hu0), std::abs(hu1))))) + 8;
+  int step = 500;
+  while (step < 100000 && step / std::max(hu1 - hu0, 1.0) * plot.width() < widest) step *= 2;
+  for (int hu = int(std::ceil(hu0 / step)) * step; hu <= hu1; hu += step) {
     const double x = xOf(hu);
+    const QString text = QString::number(hu);
     p.drawLine(QPointF(x, plot.bottom()), QPointF(x, plot.bottom() + 4));
-    p.drawText(QPointF(x - 14, height() - 6), QString::number(hu));
+    p.drawText(QPointF(x - p.fontMetrics().horizontalAdvance(text) / 2.0, height() - 6), text);
   }
   p.drawText(QPointF(plot.left() + 4, 13), title_ + tr("  (log count, HU)"));
 }

@@ -39,8 +39,9 @@ QString hintFor(GuidePanel::Step s, const GuideState& state) {
         return GuidePanel::tr("The last surface failed (Mesh panel: the stage in red, and why; the 3D view: its "
                               "offending triangles in red). Change the recipe (more smoothing, a finer reduction, a "
                               "larger repair displacement) or correct the label, then Make surfaces again.");
-      return GuidePanel::tr("Correct the label if needed (brush B, polygon P, Fill holes, Keep largest), then Make "
-                            "surfaces (Mesh panel). The tetrahedra wait for a surface.");
+      return GuidePanel::tr("Clean up the labels (Clean up as the preset: its solidify, trims and largest parts in one "
+                            "click) and correct them if needed (brush B, polygon P), then Make surfaces (Mesh panel). The "
+                            "tetrahedra wait for a surface.");
     case GuidePanel::Tets:
       return GuidePanel::tr("Make tetrahedra (Mesh panel): TetGen and the sliver removal. Export waits for them "
                             "(surface formats do not).");

@@ -421,6 +421,7 @@ Status MainWindow::applyPreset(const QString& bone) {
   auto preset = pipeline::loadPresetFile(bone.toStdString());
   if (!preset) return preset.error();
   const pipeline::Recipe* recipe = &preset->recipe;
+  if (const int at = preset_->findText(bone); at > 0) preset_->setCurrentIndex(at);  // as chosen there (activated is not emitted)
   // Table 9.5's filter chain, Table 9.7's snake forces (the bubbles stay: they belong to this scan).
   pipeline::FilterChain chain;
   for (const auto& stage : recipe->stages)
@@ -456,6 +457,8 @@ Status MainWindow::applyPreset(const QString& bone) {
       changed = true;
     }
   }
+  // In value order, as the bones' table and Add label keep it (the preset's own label came first).
+  std::stable_sort(table.labels.begin(), table.labels.end(), [](const auto& a, const auto& b) { return a.value < b.value; });
   if (changed && changeSettings([&](document::Settings& s) { s.labels = table; })) {
     labelPanel_->setTable(doc_.settings().labels);
     updateLabelColours();
@@ -466,6 +469,14 @@ Status MainWindow::applyPreset(const QString& bone) {
   const auto* solid = recipe->find<segmentation::SolidifyParams>();
   const auto* trim = recipe->find<segmentation::EdgeTrimParams>();
   toolPanel_->setCleanupParams(solid ? *solid : segmentation::SolidifyParams{}, trim ? *trim : segmentation::EdgeTrimParams{});
+  presetCleanup_.clear();
+  QStringList cleanup;
+  for (const auto& stage : recipe->stages)
+    if (pipeline::isCleanup(stage)) {
+      presetCleanup_.push_back(stage);
+      cleanup << pipeline::stageId(stage);
+    }
+  toolPanel_->setPresetCleanup(cleanup);
   snakeSettingsChanged();
   schedulePreview();
   settingsTimer_->start();

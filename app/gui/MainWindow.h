@@ -150,10 +150,12 @@ class MainWindow : public QMainWindow {
   void splitJoints();
   // A job: every label's partial-volume halo trimmed against the scan (one undoable edit).
   void trimEdges();
-  // A job editing a copy of the whole map (`edit` returns the voxels it changed, or says why it
-  // could not), then one undoable edit named `what` of the voxels that still hold what it saw;
-  // `done` words the status message from the voxels changed.
-  void editAllLabels(const QString& running, const QString& what, const nlohmann::json& stage,
+  // A job: the last preset's clean-up stages, in order, on the label map (one undoable edit).
+  void cleanUpAsThePreset();
+  // A job editing a copy of the whole map (`edit` says why it could not; its count is not used),
+  // then one undoable edit named `what`, made by the recipe stages `stages`, of the voxels that
+  // still hold what it saw; `done` words the status message from the voxels changed.
+  void editAllLabels(const QString& running, const QString& what, const nlohmann::json& stages,
                      std::function<Result<int64_t>(image::LabelVolume&, TaskContext&)> edit,
                      std::function<QString(int64_t)> done);
   // Voxels (offsets, all holding label `from`) moved into a new label, the active one from then on, in
@@ -311,6 +313,7 @@ class MainWindow : public QMainWindow {
   std::weak_ptr<const image::ScanVolume> classifiedScan_;  // the layer it was made on
   bool classifying_ = false;                              // classifyForOverlay's job is queued or runs
   image::StretchParams stretch_;
+  std::vector<pipeline::Stage> presetCleanup_;  // the clean-up stages of the last preset applied
   std::vector<segmentation::Bubble> bubbles_;
   bool restoringBubbles_ = false;
   std::optional<Geometry> shownGrid_;  // the grid the views show (showLayers keeps the ROI on it)

@@ -33,6 +33,7 @@
 #include "base/JsonInteger.h"
 #include "base/ParamsJson.h"
 #include "document/Project.h"
+#include "pipeline/SegmentPipeline.h"
 #include "segmentation/BubbleSuggestions.h"
 #include "segmentation/EdgeTrim.h"
 #include "segmentation/JointSplit.h"
@@ -119,6 +120,7 @@ void MainWindow::buildSegmentationDocks() {
   connect(toolPanel_, &ToolPanel::fillHoles, this, &MainWindow::fillHolesOfLabels);
   connect(toolPanel_, &ToolPanel::keepLargest, this, &MainWindow::keepLargestOfLabels);
   connect(toolPanel_, &ToolPanel::solidify, this, &MainWindow::solidifyLabels);
+  connect(toolPanel_, &ToolPanel::presetCleanup, this, &MainWindow::cleanUpAsThePreset);
   connect(toolPanel_, &ToolPanel::splitAbove, this, &MainWindow::splitActiveLabelAbove);
   connect(toolPanel_, &ToolPanel::splitJoints, this, &MainWindow::splitJoints);
   connect(toolPanel_, &ToolPanel::trimEdges, this, &MainWindow::trimEdges);
@@ -524,7 +526,7 @@ void MainWindow::fillHolesOfLabels() {
   segmentation::HoleFillParams p;
   p.labels = toolPanel_->cleanupLabels(labelPanel_->activeLabel());
   editAllLabels(
-      tr("Filling holes..."), tr("Fill holes"), pipeline::stageToJson(p),
+      tr("Filling holes..."), tr("Fill holes"), nlohmann::json::array({pipeline::stageToJson(p)}),
       [p](image::LabelVolume& l, TaskContext&) { return segmentation::fillHoles(l, p); },
       [](int64_t n) { return tr("Filled %1 voxels").arg(n); });
 }
@@ -535,7 +537,7 @@ void MainWindow::keepLargestOfLabels() {
   segmentation::ComponentsParams p;
   p.labels = toolPanel_->cleanupLabels(labelPanel_->activeLabel());
   editAllLabels(
-      tr("Keeping the largest components..."), tr("Keep largest component"), pipeline::stageToJson(p),
+      tr("Keeping the largest components..."), tr("Keep largest component"), nlohmann::json::array({pipeline::stageToJson(p)}),
       [p, bubbles = bubbles_, active = labelPanel_->activeLabel()](image::LabelVolume& l, TaskContext&) {
         return segmentation::cleanLabels(l, p, [&](uint8_t label) {
           std::vector<int64_t> seeds;
@@ -661,7 +663,7 @@ void MainWindow::solidifyLabels() {
   // Solidify only turns background into a label; what it added goes in where the map (which may
   // have been edited meanwhile) is still background.
   editAllLabels(
-      tr("Solidifying..."), tr("Solidify"), pipeline::stageToJson(p),
+      tr("Solidifying..."), tr("Solidify"), nlohmann::json::array({pipeline::stageToJson(p)}),
       [p, scan](image::LabelVolume& l, TaskContext& ctx) {
         const bool sameGrid = scan && scan->geom.dims == l.geom.dims;
         return segmentation::solidifyLabels(l, p, ctx, sameGrid ? segmentation::brightIn(*scan, {0, 0, 0}, p.rimHu) : segmentation::RimTest{});
@@ -670,7 +672,26 @@ void MainWindow::solidifyLabels() {
 }
 
 
-void MainWindow::editAllLabels(const QString& running, const QString& what, const nlohmann::json& stage,
+void MainWindow::cleanUpAsThePreset() {
+  if (presetCleanup_.empty()) return;
+  std::vector<segmentation::Bubble> seeds = bubbles_;  // their components are kept, as the run keeps them
+  for (auto& b : seeds)
+    if (!b.label) b.label = labelPanel_->activeLabel();
+  nlohmann::json stages = nlohmann::json::array();
+  for (const auto& s : presetCleanup_) stages.push_back(pipeline::stageToJson(s));
+  std::shared_ptr<const image::ScanVolume> scan = doc_.volume();
+  editAllLabels(
+      tr("Cleaning up as the preset..."), tr("Clean up as the preset"), stages,
+      [scan, cleanup = presetCleanup_, seeds](image::LabelVolume& l, TaskContext& ctx) -> Result<int64_t> {
+        if (!scan) return badInput("the clean-up needs the scan under the label map");
+        auto figures = pipeline::cleanUpLabels(l, *scan, cleanup, seeds, ctx);
+        if (!figures) return figures.error();
+        return int64_t(figures->size());
+      },
+      [](int64_t n) { return tr("The preset's clean-up changed %1 voxels").arg(n); });
+}
+
+void MainWindow::editAllLabels(const QString& running, const QString& what, const nlohmann::json& stages,
                                std::function<Result<int64_t>(image::LabelVolume&, TaskContext&)> edit,
                                std::function<QString(int64_t)> done) {
   if (!doc_.labels()) return;
@@ -685,7 +706,7 @@ void MainWindow::editAllLabels(const QString& running, const QString& what, cons
         auto r = edit(*work, ctx);
         return r ? QString() : QString::fromStdString(r.error().message);
       },
-      [this, work, before, what, stage, done] {
+      [this, work, before, what, stages, done] {
         // Only voxels that still hold what the job saw change: an edit made meanwhile is kept.
         if (!doc_.labels() || doc_.labels()->geom.dims != work->geom.dims) return;  // another scan, or cropped meanwhile
         const image::LabelVolume& now = *doc_.labels();
@@ -693,7 +714,7 @@ void MainWindow::editAllLabels(const QString& running, const QString& what, cons
         for (size_t o = 0; o < now.data.size(); ++o)
           if (work->data[o] != (*before)[o] && now.data[o] == (*before)[o]) changed.push_back({int64_t(o), now.data[o], work->data[o]});
         const int64_t n = int64_t(changed.size());
-        commitLabelEdit(segmentation::LabelDelta::fromChanges(std::move(changed)), false, what, {{"stages", {stage}}});
+        commitLabelEdit(segmentation::LabelDelta::fromChanges(std::move(changed)), false, what, {{"stages", stages}});
         statusBar()->showMessage(done(n), 5000);
       },
       {},
@@ -707,7 +728,7 @@ void MainWindow::editAllLabels(const QString& running, const QString& what, cons
 void MainWindow::splitJoints() {
   const segmentation::JointSplitParams p;
   editAllLabels(
-      tr("Splitting at joints..."), tr("Split at joints"), pipeline::stageToJson(p),
+      tr("Splitting at joints..."), tr("Split at joints"), nlohmann::json::array({pipeline::stageToJson(p)}),
       [p](image::LabelVolume& l, TaskContext& ctx) { return segmentation::splitJoints(l, p, ctx); },
       [](int64_t n) {
         return n ? tr("%1 voxels moved to the bone on their side of the joint").arg(n) : tr("No two labels touch: nothing to split");
@@ -718,7 +739,7 @@ void MainWindow::trimEdges() {
   const segmentation::EdgeTrimParams p = toolPanel_->trimParams(labelPanel_->activeLabel());
   std::shared_ptr<const image::ScanVolume> scan = doc_.volume();
   editAllLabels(
-      tr("Trimming edges..."), tr("Trim edges"), pipeline::stageToJson(p),
+      tr("Trimming edges..."), tr("Trim edges"), nlohmann::json::array({pipeline::stageToJson(p)}),
       [p, scan](image::LabelVolume& l, TaskContext& ctx) -> Result<int64_t> {
         if (!scan) return badInput("trim edges needs the scan under the label map");
         return segmentation::trimEdges(l, *scan, p, ctx);

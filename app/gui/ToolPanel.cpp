@@ -120,20 +120,24 @@ ToolPanel::ToolPanel(const std::vector<std::unique_ptr<LabelTool>>& tools, QWidg
   rim_ = mmBox("solidify-rim", tr("rim "), segmentation::SolidifyParams{}.rimMm,
                tr("Reach of the rim: the scan's voxels above the lower threshold joined to the bone within this "
                   "distance close its shell where the label left the thin cortex open (0 = none)"));
-  cleanRow->addWidget(activeOnly_, 0, 0, 1, 2);
-  cleanRow->addWidget(holes, 1, 0);
-  cleanRow->addWidget(largest, 1, 1);
+  presetCleanup_ = makeButton("preset-cleanup", tr("Clean up as the preset"), {});
+  setPresetCleanup({});
+  connect(presetCleanup_, &QPushButton::clicked, this, [this] { emit presetCleanup(); });
+  cleanRow->addWidget(presetCleanup_, 0, 0, 1, 2);
+  cleanRow->addWidget(activeOnly_, 1, 0, 1, 2);
+  cleanRow->addWidget(holes, 2, 0);
+  cleanRow->addWidget(largest, 2, 1);
   auto* split = makeButton("split-above", tr("Split above the crosshair"),
                            tr("The active label's voxels above the crosshair's axial plane become a new label (two "
                               "bones joined at a joint), undoable"));
-  cleanRow->addWidget(solidifyButton, 2, 0);
-  cleanRow->addWidget(closing_, 2, 1);
-  cleanRow->addWidget(rim_, 3, 1);
-  cleanRow->addWidget(split, 4, 0, 1, 2);
+  cleanRow->addWidget(solidifyButton, 3, 0);
+  cleanRow->addWidget(closing_, 3, 1);
+  cleanRow->addWidget(rim_, 4, 1);
+  cleanRow->addWidget(split, 5, 0, 1, 2);
   auto* joints = makeButton("split-joints", tr("Split at joints"),
                             tr("Every label: where two labels touch, the boundary moves to the narrowest neck of the "
                                "bone between them (the joint), undoable"));
-  cleanRow->addWidget(joints, 5, 0, 1, 2);
+  cleanRow->addWidget(joints, 6, 0, 1, 2);
   auto* trim = makeButton("trim-edges", tr("Trim edges"),
                           tr("The partial-volume halo off each label's surface (voxels "
                              "facing the background that read below the fraction of the way from the darkest to the "
@@ -153,9 +157,9 @@ ToolPanel::ToolPanel(const std::vector<std::unique_ptr<LabelTool>>& tools, QWidg
   trimTissues_->setToolTip(tr("Measure each voxel's share of bone, from the median of the soft tissue within 3 mm to "
                               "that of the label's inner voxels, instead of from the darkest to the brightest voxel "
                               "(0.50: the voxels less than half bone go)"));
-  cleanRow->addWidget(trim, 6, 0);
-  cleanRow->addWidget(trimFraction_, 6, 1);
-  cleanRow->addWidget(trimTissues_, 7, 0);
+  cleanRow->addWidget(trim, 7, 0);
+  cleanRow->addWidget(trimFraction_, 7, 1);
+  cleanRow->addWidget(trimTissues_, 8, 0);
   connect(trim, &QPushButton::clicked, this, [this] { emit trimEdges(); });
   connect(split, &QPushButton::clicked, this, [this] { emit splitAbove(); });
   connect(joints, &QPushButton::clicked, this, [this] { emit splitJoints(); });
@@ -195,6 +199,14 @@ segmentation::EdgeTrimParams ToolPanel::trimParams(uint8_t activeLabel) const {
   p.scale = trimTissues_->isChecked() ? "tissues" : "extremes";
   p.labels = cleanupLabels(activeLabel);
   return p;
+}
+
+void ToolPanel::setPresetCleanup(const QStringList& stages) {
+  presetCleanup_->setEnabled(!stages.isEmpty());
+  presetCleanup_->setToolTip(stages.isEmpty() ? tr("Choose a preset first: its clean-up stages run here, in order, on every label")
+                                              : tr("The preset's clean-up, as its recipe runs it after the snake, on every label, "
+                                                   "one undoable edit: %1")
+                                                    .arg(stages.join(", ")));
 }
 
 void ToolPanel::setCleanupParams(const segmentation::SolidifyParams& solidify, const segmentation::EdgeTrimParams& trim) {

@@ -42,6 +42,8 @@ class ToolPanel : public QWidget {
   segmentation::EdgeTrimParams trimParams(uint8_t activeLabel) const;
   // A preset's solidify and (first) trim stage, for the buttons to run as the preset's recipe does.
   void setCleanupParams(const segmentation::SolidifyParams& solidify, const segmentation::EdgeTrimParams& trim);
+  // "Clean up as the preset": enabled with the preset's stages named in its tooltip, or disabled (none).
+  void setPresetCleanup(const QStringList& stages);
   QPushButton* button(const QString& name) const;  // by object name, for tests
 
  signals:
@@ -57,6 +59,7 @@ class ToolPanel : public QWidget {
   void splitAbove();
   void splitJoints();
   void trimEdges();
+  void presetCleanup();
 
  private:
   QButtonGroup* tools_ = nullptr;
@@ -70,6 +73,7 @@ class ToolPanel : public QWidget {
   QDoubleSpinBox* trimFraction_ = nullptr;
   QCheckBox* trimTissues_ = nullptr;
   QCheckBox* activeOnly_ = nullptr;
+  QPushButton* presetCleanup_ = nullptr;
   segmentation::SolidifyParams solidify_;  // its fills as the last preset set them; the wrap and rim from the boxes
   segmentation::EdgeTrimParams trim_;      // its reach and depth as the last preset set them
 };

@@ -41,6 +41,12 @@ const char* stageId(const Stage& s) {
   return std::visit([](const auto& p) { return std::decay_t<decltype(p)>::kStage; }, s);
 }
 
+bool isCleanup(const Stage& s) {
+  return std::holds_alternative<segmentation::HoleFillParams>(s) || std::holds_alternative<segmentation::SolidifyParams>(s) ||
+         std::holds_alternative<segmentation::EdgeTrimParams>(s) || std::holds_alternative<segmentation::JointSplitParams>(s) ||
+         std::holds_alternative<segmentation::ComponentsParams>(s);
+}
+
 nlohmann::json stageToJson(const Stage& s) {
   return std::visit(
       [](const auto& p) {

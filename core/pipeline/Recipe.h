@@ -47,6 +47,9 @@ using Stage = std::variant<io::ReplaceSlicesParams, segmentation::TableRemovalPa
                            volmesh::TetParams, ExportParams>;
 
 const char* stageId(const Stage& s);
+// Whether a stage is one of the clean-up after the snake (fill_holes, solidify, trim_edges,
+// split_joints, components).
+bool isCleanup(const Stage& s);
 
 struct Recipe {
   std::string scan;       // DICOM folder or file, NIfTI, NRRD, MHA, Analyze

@@ -415,11 +415,7 @@ Result<io::Scan> readRecipeScan(const Recipe& recipe, TaskContext& ctx) {
 }
 
 // The stages after which the labels may differ: each is scored against a truth.
-bool changesLabels(const Stage& s) {
-  return std::holds_alternative<segmentation::SnakeParams>(s) || std::holds_alternative<segmentation::HoleFillParams>(s) ||
-         std::holds_alternative<segmentation::SolidifyParams>(s) || std::holds_alternative<segmentation::EdgeTrimParams>(s) ||
-         std::holds_alternative<segmentation::JointSplitParams>(s) || std::holds_alternative<segmentation::ComponentsParams>(s);
-}
+bool changesLabels(const Stage& s) { return std::holds_alternative<segmentation::SnakeParams>(s) || isCleanup(s); }
 
 nlohmann::json diceByLabel(const std::vector<LabelOverlap>& overlaps) {
   nlohmann::json j = nlohmann::json::object();
@@ -428,6 +424,39 @@ nlohmann::json diceByLabel(const std::vector<LabelOverlap>& overlaps) {
 }
 
 }  // namespace
+
+Result<nlohmann::json> cleanUpLabels(image::LabelVolume& labels, const image::ScanVolume& scan, const std::vector<Stage>& stages,
+                                     const std::vector<segmentation::Bubble>& seeds, TaskContext& ctx) {
+  if (!labels.geom.sameGrid(scan.geom)) return badInput("the clean-up needs the label map on the scan's grid");
+  Recipe recipe;
+  for (const Stage& s : stages) {
+    if (!isCleanup(s)) return badInput(std::string(stageId(s)) + " is not a clean-up stage");
+    recipe.stages.push_back(s);
+  }
+  const RunOptions options;
+  State st;
+  st.recipe = &recipe;
+  st.options = &options;
+  st.fullGrid = scan.geom;
+  st.roi = {{0, 0, 0}, {scan.geom.dims[0] - 1, scan.geom.dims[1] - 1, scan.geom.dims[2] - 1}};
+  st.seeds = seeds;
+  st.scan.volume = scan;
+  st.keepRimBright();
+  st.trimsLeft = std::count_if(stages.begin(), stages.end(), [](const Stage& s) { return std::holds_alternative<segmentation::EdgeTrimParams>(s); });
+  if (st.trimsLeft) st.trimScan = std::move(st.scan.volume);
+  st.mask = labels;
+  Runner run{st, ctx};
+  nlohmann::json figures = nlohmann::json::array();
+  for (const Stage& s : stages) {
+    if (ctx.cancelled()) return cancelledError();
+    auto outcome = std::visit(run, s);
+    if (!outcome) return outcome.error();
+    (*outcome)["stage"] = stageId(s);
+    figures.push_back(std::move(outcome).value());
+  }
+  labels = std::move(*st.mask);
+  return figures;
+}
 
 nlohmann::json scanInfoToJson(const io::ScanInfo& i) {
   nlohmann::json issues = nlohmann::json::array();

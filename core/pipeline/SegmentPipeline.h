@@ -38,6 +38,13 @@ struct SegmentResult {
 Result<SegmentResult> runRecipe(const Recipe& recipe, const RunOptions& options, TaskContext& ctx,
                                 io::Scan* scan = nullptr, io::LabelMap* labels = nullptr);
 
+// Those stages on a label map of `scan`'s grid, in order, as a run does them after its snake
+// (`seeds`: the bubbles, scan voxels, each with its label, whose components the clean-up keeps):
+// what the workstation's "Clean up as the preset" runs. Each stage's figures, in order; on an error
+// `labels` is as it was given.
+Result<nlohmann::json> cleanUpLabels(image::LabelVolume& labels, const image::ScanVolume& scan, const std::vector<Stage>& stages,
+                                     const std::vector<segmentation::Bubble>& seeds, TaskContext& ctx);
+
 // Dice overlap 2|A∩B| / (|A| + |B|) of label a in `x` and label b in `y` (same grid).
 Result<double> dice(const image::LabelVolume& x, uint8_t a, const image::LabelVolume& y, uint8_t b);
 

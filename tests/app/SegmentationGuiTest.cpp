@@ -1116,6 +1116,39 @@ class SegmentationGuiTest : public QObject {
     QCOMPARE(window_->snakePanel()->params().curvature, 0.2);
   }
 
+  // Clean up as the preset: disabled until a preset is chosen; then the tibia's solidify and
+  // components in one click and one undoable edit: a hollow shaft drawn with the brush is filled and
+  // a speck beside it goes.
+  void cleanUpAsThePresetRunsItsStagesInOneEdit() {
+    QPushButton* cleanup = window_->toolPanel()->button("preset-cleanup");
+    QVERIFY(cleanup && !cleanup->isEnabled());
+    QVERIFY(window_->applyPreset("tibia"));
+    QVERIFY(cleanup->isEnabled());
+    QVERIFY2(cleanup->toolTip().contains("solidify, components"), qPrintable(cleanup->toolTip()));
+    SliceView* axial = window_->sliceView(0);
+    click(window_->toolPanel()->button("tool-brush"));
+    window_->toolPanel()->sizeBox()->setValue(3);
+    const std::vector<QPointF> ring = ringAround(axial, 64, 64, 15);
+    for (int64_t k = 40; k < 45; ++k) {
+      goToAxialSlice(k);
+      drag(axial, ring);
+    }
+    drag(axial, {axial->widgetPoint(10, 10)});
+    const uint8_t tibia = window_->labelPanel()->activeLabel();
+    const int64_t drawn = count(*window_->labels(), tibia);
+    const int edits = window_->undoStack()->count();
+    raise(window_.get(), "labels");
+    click(cleanup);
+    QTRY_VERIFY_WITH_TIMEOUT(!window_->busy(), 10000);
+    QCOMPARE(window_->undoStack()->count(), edits + 1);
+    QCOMPARE(window_->labels()->at(64, 64, 42), tibia);  // the shaft's inside
+    QCOMPARE(window_->labels()->at(10, 10, 44), uint8_t(0));  // the speck
+    QVERIFY(window_->statusBar()->currentMessage().contains("clean-up changed"));
+    screenshot(window_.get(), "segmentation-clean-up-as-the-preset");
+    window_->undoStack()->undo();
+    QCOMPARE(count(*window_->labels(), tibia), drawn);
+  }
+
   // A preset names the labels no voxel or bubble carries yet: after the neck's, value 1 is the left
   // clavicle in the label list; a value already painted keeps the name it was painted as.
   void aPresetNamesTheLabelsNoVoxelCarriesYet() {

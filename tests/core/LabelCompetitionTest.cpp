@@ -221,6 +221,53 @@ TEST(SegmentPipeline, TibiaAndFibulaInOneRunKeepTheirLargestComponentEach) {
 }
 
 
+TEST(SegmentPipeline, TheCleanUpOnALabelMapIsTheRunsOwn) {
+  // The tibia preset's run with both bones' bubbles, and the same run without its clean-up stages
+  // followed by cleanUpLabels with them (what the workstation's "Clean up as the preset" runs on
+  // the snake's result): the same voxels.
+  const auto ph = phantom::makeLimbPhantom({});
+  auto recipe = pipeline::loadPreset("tibia");
+  ASSERT_TRUE(recipe) << recipe.error().message;
+  auto* snake = recipe->find<SnakeParams>();
+  ASSERT_TRUE(snake);
+  snake->bubbles = ph.tibiaBubbles;
+  for (auto b : ph.fibulaBubbles) {
+    b.label = phantom::kFibulaLabel;
+    snake->bubbles.push_back(b);
+  }
+  std::vector<segmentation::Bubble> seeds = snake->bubbles;
+  for (auto& b : seeds)
+    if (!b.label) b.label = recipe->label.value;
+  pipeline::Recipe snakeOnly = *recipe;
+  std::vector<pipeline::Stage> cleanup;
+  std::erase_if(snakeOnly.stages, [&](const pipeline::Stage& s) {
+    if (!pipeline::isCleanup(s)) return false;
+    cleanup.push_back(s);
+    return true;
+  });
+  ASSERT_GE(cleanup.size(), 2u);  // solidify and components
+  TaskContext ctx;
+  io::Scan scan = phantom::phantomScan();
+  auto whole = pipeline::runRecipe(*recipe, {}, ctx, &scan);
+  ASSERT_TRUE(whole) << whole.error().message;
+  io::Scan again = phantom::phantomScan();
+  auto grown = pipeline::runRecipe(snakeOnly, {}, ctx, &again);
+  ASSERT_TRUE(grown) << grown.error().message;
+  image::LabelVolume labels = grown->labels;
+  auto figures = pipeline::cleanUpLabels(labels, phantom::phantomScan().volume, cleanup, seeds, ctx);
+  ASSERT_TRUE(figures) << figures.error().message;
+  EXPECT_EQ(figures->size(), cleanup.size());
+  EXPECT_EQ((*figures)[0]["stage"], pipeline::stageId(cleanup[0]));
+  EXPECT_NE(labels.data, grown->labels.data);
+  EXPECT_EQ(labels.data, whole->labels.data);
+  // Only clean-up stages, and on the scan's grid.
+  image::LabelVolume before = grown->labels;
+  EXPECT_FALSE(pipeline::cleanUpLabels(labels, phantom::phantomScan().volume, {segmentation::IntensityRegionParams{}}, seeds, ctx));
+  image::ScanVolume smaller(Geometry{{4, 4, 4}});
+  EXPECT_FALSE(pipeline::cleanUpLabels(before, smaller, cleanup, seeds, ctx));
+  EXPECT_EQ(before.data, grown->labels.data);
+}
+
 // The labels a bubble on bone seeded that the result lacks; a label with any voxel, or seeded only
 // by bubbles on no bone (named as such), is not one; bubbles without a label seed the default.
 TEST(LabelCompetition, LabelsGrownNothingAreTheSeededOnesTheResultLacks) {

@@ -565,14 +565,7 @@ class SegmentationGuiTest : public QObject {
   // job off the GUI thread), the wall stays, and one undo takes it back.
   void solidifyFillsAHollowShaftAndIsUndoable() {
     window_->labelPanel()->setActiveLabel(6);
-    SliceView* axial = window_->sliceView(0);
-    click(window_->toolPanel()->button("tool-brush"));
-    window_->toolPanel()->sizeBox()->setValue(3);
-    const std::vector<QPointF> ring = ringAround(axial, 64, 64, 15);
-    for (int64_t k = 40; k < 45; ++k) {
-      goToAxialSlice(k);
-      drag(axial, ring);
-    }
+    drawHollowShaft();
     const int64_t wall = count(*window_->labels(), 6);
     raise(window_.get(), "labels");
     click(window_->toolPanel()->button("solidify"));
@@ -1125,14 +1118,8 @@ class SegmentationGuiTest : public QObject {
     QVERIFY(window_->applyPreset("tibia"));
     QVERIFY(cleanup->isEnabled());
     QVERIFY2(cleanup->toolTip().contains("solidify, components"), qPrintable(cleanup->toolTip()));
+    drawHollowShaft();
     SliceView* axial = window_->sliceView(0);
-    click(window_->toolPanel()->button("tool-brush"));
-    window_->toolPanel()->sizeBox()->setValue(3);
-    const std::vector<QPointF> ring = ringAround(axial, 64, 64, 15);
-    for (int64_t k = 40; k < 45; ++k) {
-      goToAxialSlice(k);
-      drag(axial, ring);
-    }
     drag(axial, {axial->widgetPoint(10, 10)});
     const uint8_t tibia = window_->labelPanel()->activeLabel();
     const int64_t drawn = count(*window_->labels(), tibia);
@@ -1183,14 +1170,7 @@ class SegmentationGuiTest : public QObject {
     QVERIFY(rim);
     QCOMPARE(rim->value(), 0.0);
     QVERIFY(!window_->toolPanel()->solidifyParams(1).sliceFill);
-    SliceView* axial = window_->sliceView(0);
-    click(window_->toolPanel()->button("tool-brush"));
-    window_->toolPanel()->sizeBox()->setValue(3);
-    const std::vector<QPointF> ring = ringAround(axial, 64, 64, 15);
-    for (int64_t k = 40; k < 45; ++k) {
-      goToAxialSlice(k);
-      drag(axial, ring);
-    }
+    drawHollowShaft();
     const uint8_t label = window_->labelPanel()->activeLabel();
     const int64_t wall = count(*window_->labels(), label);
     raise(window_.get(), "labels");
@@ -1351,6 +1331,19 @@ class SegmentationGuiTest : public QObject {
   }
 
  private:
+  // A hollow shaft of the active label, drawn with the brush (3 voxels) as a ring of radius 15 about
+  // voxel (64, 64) on axial slices 40-44.
+  void drawHollowShaft() {
+    SliceView* axial = window_->sliceView(0);
+    click(window_->toolPanel()->button("tool-brush"));
+    window_->toolPanel()->sizeBox()->setValue(3);
+    const std::vector<QPointF> ring = ringAround(axial, 64, 64, 15);
+    for (int64_t k = 40; k < 45; ++k) {
+      goToAxialSlice(k);
+      drag(axial, ring);
+    }
+  }
+
   std::unique_ptr<TestWindow> fixture_;  // the session folder
   std::unique_ptr<app::MainWindow> window_;
 };

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -179,31 +180,19 @@ int main(int argc, char** argv) {
   t0 = Clock::now();
   auto sagittal = image::anisotropicDiffusion(roi, aniso, ctx);
   std::printf("aniso sagittal 10 it on 200x200x350 (reference chain): %.2f s\n", since(t0));
-  {  // the joint gaps on the whole scan, in place
+  // The joint gaps and the cortex reach on the whole scan, in place: each sets what it finds to water.
+  static_assert(image::kJointSpaceHu == 0 && image::kOffCortexHu == 0);
+  auto toWater = [&](const char* what, auto filter) {
     auto whole = image::convertVolume<float>(scan->volume);
+    const int64_t before = std::count(whole.data.begin(), whole.data.end(), 0.0f);
     t0 = Clock::now();
-    auto opened = image::openJointGaps(std::move(whole), {}, ctx);
+    auto out = filter(std::move(whole));
     const double s = since(t0);
-    int64_t gaps = 0;
-    if (opened)
-      for (float v : opened->data) gaps += v == image::kJointSpaceHu;
-    std::printf("joint gaps on 512x512x350 (3D, sigma 1 mm): %.2f s, %lld voxels at 0 HU after\n", s,
-                static_cast<long long>(gaps));
-  }
-
-  {  // the cortex reach on the whole scan, in place, slab by slab
-    auto whole = image::convertVolume<float>(scan->volume);
-    int64_t before = 0;
-    for (float v : whole.data) before += v == image::kOffCortexHu;
-    t0 = Clock::now();
-    auto kept = image::dropFarFromCortex(std::move(whole), {}, ctx);
-    const double s = since(t0);
-    int64_t after = 0;
-    if (kept)
-      for (float v : kept->data) after += v == image::kOffCortexHu;
-    std::printf("cortex reach on 512x512x350 (3D, 12 mm): %.2f s, %lld voxels set to water\n", s,
-                static_cast<long long>(after - before));
-  }
+    const int64_t after = out ? std::count(out->data.begin(), out->data.end(), 0.0f) : before;
+    std::printf("%s on 512x512x350: %.2f s, %lld voxels set to water\n", what, s, static_cast<long long>(after - before));
+  };
+  toWater("joint gaps (3D, sigma 1 mm)", [&](image::FloatVolume v) { return image::openJointGaps(std::move(v), {}, ctx); });
+  toWater("cortex reach (3D, 12 mm)", [&](image::FloatVolume v) { return image::dropFarFromCortex(std::move(v), {}, ctx); });
 
   segmentation::IntensityRegionParams ir;  // tibia, Table 9.6
   auto speed = segmentation::intensityRegion(*sagittal, ir);

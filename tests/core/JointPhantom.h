@@ -5,8 +5,8 @@
 // as a disc's rim at this spacing); and a lone thin plate (two voxels of 700 HU) above them.
 #include <cstdint>
 
+#include "ScanOf.h"
 #include "image/Volume.h"
-#include "io/Scan.h"
 
 namespace osteo::test {
 
@@ -42,12 +42,6 @@ inline image::FloatVolume twoBlocksAcrossAJoint() {
   return v;
 }
 
-inline io::Scan jointScan() {
-  const image::FloatVolume v = twoBlocksAcrossAJoint();
-  io::Scan scan;
-  scan.volume.geom = v.geom;
-  for (float hu : v.data) scan.volume.data.push_back(int16_t(hu));
-  return scan;
-}
+inline io::Scan jointScan() { return scanOf(twoBlocksAcrossAJoint()); }
 
 }  // namespace osteo::test

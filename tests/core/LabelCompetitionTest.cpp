@@ -41,6 +41,21 @@ SnakeParams twoSeeds() {
   return p;
 }
 
+// The tibia preset's recipe with the phantom's tibia bubbles (the recipe's label, 6) and its fibula
+// bubbles carrying label 7.
+Result<pipeline::Recipe> tibiaAndFibulaRecipe(const phantom::LimbPhantom& ph) {
+  auto recipe = pipeline::loadPreset("tibia");
+  if (!recipe) return recipe;
+  auto* snake = recipe->find<SnakeParams>();
+  if (!snake) return badInput("the tibia preset has no snake");
+  snake->bubbles = ph.tibiaBubbles;
+  for (auto b : ph.fibulaBubbles) {
+    b.label = phantom::kFibulaLabel;
+    snake->bubbles.push_back(b);
+  }
+  return recipe;
+}
+
 }  // namespace
 
 TEST(LabelCompetition, TwoBonesAcrossAJointStaySeparate) {
@@ -188,15 +203,8 @@ TEST(SegmentPipeline, TibiaAndFibulaInOneRunKeepTheirLargestComponentEach) {
   // The tibia preset's recipe with the phantom's tibia bubbles (the recipe's label, 6) and fibula
   // bubbles carrying label 7: both bones come out, each named, no voxel shared, each near its truth.
   const auto ph = phantom::makeLimbPhantom({});
-  auto recipe = pipeline::loadPreset("tibia");
+  auto recipe = tibiaAndFibulaRecipe(ph);
   ASSERT_TRUE(recipe) << recipe.error().message;
-  auto* snake = recipe->find<SnakeParams>();
-  ASSERT_TRUE(snake);
-  snake->bubbles = ph.tibiaBubbles;
-  for (auto b : ph.fibulaBubbles) {
-    b.label = phantom::kFibulaLabel;
-    snake->bubbles.push_back(b);
-  }
   recipe->stages.insert(recipe->stages.begin(), segmentation::TableRemovalParams{});  // as the phantom's recipe
   recipe->labelTable.labels = {{phantom::kFibulaLabel, "fibula (phantom)", {1, 2, 3}}};
   io::Scan scan = phantom::phantomScan();
@@ -226,16 +234,9 @@ TEST(SegmentPipeline, TheCleanUpOnALabelMapIsTheRunsOwn) {
   // followed by cleanUpLabels with them (what the workstation's "Clean up as the preset" runs on
   // the snake's result): the same voxels.
   const auto ph = phantom::makeLimbPhantom({});
-  auto recipe = pipeline::loadPreset("tibia");
+  auto recipe = tibiaAndFibulaRecipe(ph);
   ASSERT_TRUE(recipe) << recipe.error().message;
-  auto* snake = recipe->find<SnakeParams>();
-  ASSERT_TRUE(snake);
-  snake->bubbles = ph.tibiaBubbles;
-  for (auto b : ph.fibulaBubbles) {
-    b.label = phantom::kFibulaLabel;
-    snake->bubbles.push_back(b);
-  }
-  std::vector<segmentation::Bubble> seeds = snake->bubbles;
+  std::vector<segmentation::Bubble> seeds = recipe->find<SnakeParams>()->bubbles;
   for (auto& b : seeds)
     if (!b.label) b.label = recipe->label.value;
   pipeline::Recipe snakeOnly = *recipe;

@@ -34,6 +34,21 @@ double dice(const image::LabelVolume& a, const image::LabelVolume& b, uint8_t la
 
 int64_t count(const image::LabelVolume& l, uint8_t v) { return std::count(l.data.begin(), l.data.end(), v); }
 
+// Two hollow boxes 20 voxels high, of labels 4 (i 5-22) and 5 (i 25-44), two voxels apart, on a
+// 50 x 30 x 30 grid of 1 mm.
+image::LabelVolume twoHollowBoxes() {
+  auto labels = grid({50, 30, 30}, {1, 1, 1});
+  auto box = [&](int64_t i0, int64_t i1, uint8_t v) {
+    for (int64_t k = 5; k <= 24; ++k)
+      for (int64_t j = 5; j <= 24; ++j)
+        for (int64_t i = i0; i <= i1; ++i)
+          if (k == 5 || k == 24 || j == 5 || j == 24 || i == i0 || i == i1) labels.at(i, j, k) = v;
+  };
+  box(5, 22, 4);
+  box(25, 44, 5);
+  return labels;
+}
+
 }  // namespace
 
 TEST(DistanceTransform, MatchesBruteForceOnAnAnisotropicGrid) {
@@ -125,15 +140,7 @@ TEST(Solidify, AFlatBoneWithAGappedRimIsFilledBetweenItsPlates) {
 
 TEST(Solidify, NeverTakesOrTouchesAnotherBone) {
   // Two hollow boxes side by side, two voxels apart, and a voxel of label 5 inside label 4's cavity.
-  auto labels = grid({50, 30, 30}, {1, 1, 1});
-  auto box = [&](int64_t i0, int64_t i1, uint8_t v) {
-    for (int64_t k = 5; k <= 24; ++k)
-      for (int64_t j = 5; j <= 24; ++j)
-        for (int64_t i = i0; i <= i1; ++i)
-          if (k == 5 || k == 24 || j == 5 || j == 24 || i == i0 || i == i1) labels.at(i, j, k) = v;
-  };
-  box(5, 22, 4);
-  box(25, 44, 5);
+  auto labels = twoHollowBoxes();
   labels.at(14, 14, 14) = 5;
   const int64_t five = count(labels, 5);
   TaskContext ctx;
@@ -270,15 +277,7 @@ TEST(Solidify, AClosingBallKeepsItsTipsOnAFloatSpacing) {
 TEST(Solidify, TheLabelsAStageNamesAndNoOther) {
   // Two hollow boxes of labels 4 and 5: the stage with labels [5] fills box 5's inside only, with no
   // labels both; fill_holes and components choose by the same list; a value outside 1..255 is refused.
-  auto labels = grid({50, 30, 30}, {1, 1, 1});
-  auto box = [&](int64_t i0, int64_t i1, uint8_t v) {
-    for (int64_t k = 5; k <= 24; ++k)
-      for (int64_t j = 5; j <= 24; ++j)
-        for (int64_t i = i0; i <= i1; ++i)
-          if (k == 5 || k == 24 || j == 5 || j == 24 || i == i0 || i == i1) labels.at(i, j, k) = v;
-  };
-  box(5, 22, 4);
-  box(25, 44, 5);
+  auto labels = twoHollowBoxes();
   const image::LabelVolume hollow = labels;
   TaskContext ctx;
   segmentation::SolidifyParams p;

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <cstdint>
 
+#include "ScanOf.h"
 #include "image/Volume.h"
-#include "io/Scan.h"
 
 namespace osteo::test {
 
@@ -40,12 +40,6 @@ inline image::FloatVolume boneAndVein() {
   return v;
 }
 
-inline io::Scan veinScan() {
-  const image::FloatVolume v = boneAndVein();
-  io::Scan scan;
-  scan.volume.geom = v.geom;
-  for (float hu : v.data) scan.volume.data.push_back(int16_t(hu));
-  return scan;
-}
+inline io::Scan veinScan() { return scanOf(boneAndVein()); }
 
 }  // namespace osteo::test

@@ -671,7 +671,6 @@ void MainWindow::solidifyLabels() {
       [](int64_t n) { return tr("Solidify filled %1 voxels of the bones").arg(n); });
 }
 
-
 void MainWindow::cleanUpAsThePreset() {
   if (presetCleanup_.empty()) return;
   std::vector<segmentation::Bubble> seeds = bubbles_;  // their components are kept, as the run keeps them

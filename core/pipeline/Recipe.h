@@ -13,9 +13,9 @@
 #include "base/Result.h"
 #include "image/AnisotropicDiffusion.h"
 #include "image/ContrastStretch.h"
+#include "image/CortexReach.h"
 #include "image/Crop.h"
 #include "image/GaussianFilter.h"
-#include "image/CortexReach.h"
 #include "image/JointGaps.h"
 #include "image/MedianFilter.h"
 #include "image/WienerFilter.h"
@@ -37,7 +37,8 @@ namespace osteo::pipeline {
 
 using Stage = std::variant<io::ReplaceSlicesParams, segmentation::TableRemovalParams, image::CropParams,
                            image::StretchParams, image::AnisoParams, image::GaussianParams, image::MedianParams,
-                           image::WienerParams, image::JointGapParams, image::CortexReachParams, segmentation::IntensityRegionParams, segmentation::ClassifyParams,
+                           image::WienerParams, image::JointGapParams, image::CortexReachParams,
+                           segmentation::IntensityRegionParams, segmentation::ClassifyParams,
                            segmentation::SuggestBubblesParams,
                            segmentation::SnakeParams,
                            segmentation::HoleFillParams, segmentation::SolidifyParams, segmentation::EdgeTrimParams,

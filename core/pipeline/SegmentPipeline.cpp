@@ -404,7 +404,6 @@ struct Runner {
     if (!removed) return removed.error();
     return cleanupFigures("voxels_removed", *removed, *st.mask);
   }
-
 };
 
 // The recipe's scan: a file or DICOM folder, or "phantom", the built-in phantom a workstation
@@ -440,9 +439,10 @@ Result<nlohmann::json> cleanUpLabels(image::LabelVolume& labels, const image::Sc
   st.fullGrid = scan.geom;
   st.roi = {{0, 0, 0}, {scan.geom.dims[0] - 1, scan.geom.dims[1] - 1, scan.geom.dims[2] - 1}};
   st.seeds = seeds;
-  st.scan.volume = scan;
-  st.keepRimBright();
+  // The scan is read only for a rim's bright voxels and by the trims: copied only for them.
   st.trimsLeft = std::count_if(stages.begin(), stages.end(), [](const Stage& s) { return std::holds_alternative<segmentation::EdgeTrimParams>(s); });
+  if (st.rimStage() || st.trimsLeft) st.scan.volume = scan;
+  st.keepRimBright();
   if (st.trimsLeft) st.trimScan = std::move(st.scan.volume);
   st.mask = labels;
   Runner run{st, ctx};

@@ -42,7 +42,7 @@ Result<int64_t> trimEdges(image::LabelVolume& labels, const image::ScanVolume& s
   if (!(p.depthMm >= 0) || !std::isfinite(p.depthMm)) return badInput("trim_edges: depth_mm must be a finite number >= 0");
   const bool tissues = p.scale == "tissues";
   if (!tissues && p.scale != "extremes") return badInput("trim_edges: scale must be extremes or tissues, not '" + p.scale + "'");
-  auto chosen = labelsChosen(labels, p.labels, "trim_edges");
+  auto chosen = labelsChosen(labels, p.labels, p.kStage);
   if (!chosen) return chosen.error();
   std::array<bool, 256> trims{};
   for (uint8_t l : *chosen) trims[l] = true;
